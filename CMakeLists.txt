@@ -1,0 +1,66 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.22)
+project(ltsg VERSION 0.1.0 LANGUAGES CXX DESCRIPTION "Learning-based Time Shift Governor for spacecraft rendezvous")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LTSG_BUILD_TESTS "Build the unit tests" ON)
+option(LTSG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(LTSG_BUILD_APPS "Build the ltsg command-line program" ON)
+option(LTSG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (ON in CI)" OFF)
+set(LTSG_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address;undefined")
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+include(LtsgHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# Version and commit recorded in every manifest.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE LTSG_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT LTSG_GIT_COMMIT)
+  set(LTSG_GIT_COMMIT "unknown")
+endif()
+configure_file(cmake/build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ltsg/build_info.hpp @ONLY)
+
+add_subdirectory(src)
+if(LTSG_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(apps/ltsg)
+endif()
+if(LTSG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LTSG_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Package config: find_package(ltsg) -> ltsg::ltsg.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/ltsg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/ltsg/build_info.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ltsg)
+install(EXPORT ltsgTargets NAMESPACE ltsg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
+configure_package_config_file(cmake/ltsgConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ltsgConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
+install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg)

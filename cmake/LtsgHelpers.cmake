@@ -1,0 +1,47 @@
+# ltsg_add_module(NAME SOURCES... [DEPENDS targets...] [PRIVATE_DEPENDS targets...])
+# Builds static library ltsg_<NAME> with alias ltsg::<NAME>, exported with the package.
+function(ltsg_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                         -Wno-sign-conversion)
+  if(LTSG_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+function(ltsg_apply_sanitizers target)
+  if(LTSG_SANITIZE)
+    list(JOIN LTSG_SANITIZE "," _san)
+    target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer
+                           -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE -fsanitize=${_san})
+  endif()
+endfunction()
+
+function(ltsg_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  add_library(ltsg_${name} STATIC ${ARG_SOURCES})
+  add_library(ltsg::${name} ALIAS ltsg_${name})
+  set_target_properties(ltsg_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(ltsg_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(ltsg_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
+  ltsg_set_warnings(ltsg_${name})
+  ltsg_apply_sanitizers(ltsg_${name})
+  install(TARGETS ltsg_${name} EXPORT ltsgTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# ltsg_add_test(MODULE FILE [LIBS targets...]): tests/<MODULE>/<FILE>_test.cpp -> <MODULE>_<FILE>_test
+function(ltsg_add_test module file)
+  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
+  set(target ${module}_${file}_test)
+  add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/${module}/${file}_test.cpp)
+  target_link_libraries(${target} PRIVATE ltsg::ltsg ltsg_testing GTest::gtest_main ${ARG_LIBS})
+  ltsg_set_warnings(${target})
+  ltsg_apply_sanitizers(${target})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${module};${ARG_LABELS}")
+endfunction()

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// Tabulated Chief ephemeris over one period with cubic Hermite interpolation (SPEC §3: "or a
+// table of it: the orbit is periodic"). The hot path reads X_c(t) and X_c(t + t_back) here.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "ltsg/astro/kepler.hpp"
+#include "ltsg/common/types.hpp"
+
+namespace ltsg::astro {
+
+/// Exact Kepler states at N equally spaced nodes of one period, interpolated with cubic
+/// Hermite polynomials (position from r and v, velocity from v and the two-body acceleration).
+/// Interpolation error ~ h^4 n^4 r / 384: about 1e-10 km at h = 1 s in LEO and at Molniya's
+/// perigee. Immutable after construction; share one instance between threads.
+class ChiefEphemeris {
+ public:
+  /// Position on the table: node index in [0, size) and fraction in [0, 1].
+  struct Location {
+    int index = 0;
+    double frac = 0.0;
+  };
+
+  /// Tabulates `orbit` at N = ceil(period / max_step_s) nodes. Precondition: max_step_s > 0.
+  ChiefEphemeris(const KeplerOrbit& orbit, double max_step_s);
+
+  /// Returns the table location of time t_s (any t, reduced modulo the period).
+  Location Locate(double t_s) const {
+    double u = t_s * inv_step_;
+    u -= n_ * std::floor(u * inv_n_);
+    int i = static_cast<int>(u);
+    if (i >= n_) i = n_ - 1;  // u within rounding of n
+    if (i < 0) i = 0;
+    return {i, u - i};
+  }
+
+  /// Returns the interpolated ECI state at a location. Allocates nothing.
+  State Interpolate(Location loc) const {
+    const Node& a = nodes_[loc.index];
+    const Node& b = nodes_[loc.index + 1];
+    const double f = loc.frac;
+    const double g = 1.0 - f;
+    const double h00 = (1.0 + 2.0 * f) * g * g;
+    const double h10 = f * g * g * step_s_;
+    const double h01 = f * f * (3.0 - 2.0 * f);
+    const double h11 = -f * f * g * step_s_;
+    State x;
+    for (int k = 0; k < 3; ++k) {
+      x[k] = h00 * a.r[k] + h10 * a.v[k] + h01 * b.r[k] + h11 * b.v[k];
+      x[k + 3] = h00 * a.v[k] + h10 * a.a[k] + h01 * b.v[k] + h11 * b.a[k];
+    }
+    return x;
+  }
+
+  /// Returns the interpolated ECI state at time t_s.
+  State StateAt(double t_s) const { return Interpolate(Locate(t_s)); }
+
+  /// Returns the exact state of node i in [0, size()].
+  State NodeState(int i) const;
+
+  int size() const { return n_; }
+  double step_s() const { return step_s_; }
+  double period_s() const { return orbit_.period_s(); }
+  const KeplerOrbit& orbit() const { return orbit_; }
+
+ private:
+  struct Node {
+    double r[3];
+    double v[3];
+    double a[3];
+  };
+  KeplerOrbit orbit_;
+  int n_;
+  double step_s_;
+  double inv_step_;
+  double inv_n_;
+  std::vector<Node> nodes_;  // n_ + 1 nodes; the last repeats the first one period later
+};
+
+}  // namespace ltsg::astro

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+// Closed-loop prediction with the time shift held constant (SPEC §5): the governor's
+// feasibility test and its hot path. Stops at the first violation; allocates nothing.
+#pragma once
+
+#include "ltsg/constraints/constraint_set.hpp"
+#include "ltsg/governor/closed_loop_model.hpp"
+
+namespace ltsg::governor {
+
+/// Outcome of one prediction.
+struct PredictionResult {
+  bool feasible = false;
+  /// Control steps simulated (RK4 propagations over dt), <= horizon.
+  int steps = 0;
+  /// Step (from the start) of the first violation, -1 if none.
+  int violation_step = -1;
+  constraints::Violation violation = constraints::Violation::kNone;
+};
+
+/// Simulates the closed loop from the Deputy state at step k0 for `horizon_steps` control steps
+/// with t_back_s held, checking h1 and h3 at every step (including the first and the last state)
+/// and the thrust after saturation. Feasible iff nothing is violated. Cost: up to horizon_steps
+/// RK4 propagations; returns at the first violation.
+PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const State& deputy,
+                                   double t_back_s, int horizon_steps);
+
+/// Same over the model's horizon (one Chief period).
+inline PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0,
+                                          const State& deputy, double t_back_s) {
+  return PredictClosedLoop(model, k0, deputy, t_back_s, model.horizon_steps());
+}
+
+}  // namespace ltsg::governor

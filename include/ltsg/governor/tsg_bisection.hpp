@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: MIT
+// The conventional Time Shift Governor (paper §III, SPEC §5): initial shift from the closest
+// point of the Chief's orbit, then bisection on [t_back_prev, 0] at every update.
+#pragma once
+
+#include <string>
+
+#include "ltsg/governor/closed_loop_model.hpp"
+#include "ltsg/governor/prediction.hpp"
+
+namespace ltsg::governor {
+
+struct TsgOptions {
+  /// Bisection stops when the bracket is narrower than this, s (> 0). SPEC §5: 1e-3 s; the
+  /// strict-docking scenario needs 1e-5 s (README).
+  double tolerance_s = 1e-3;
+  /// Bisection iterations allowed per update (>= 1). SPEC §5: 30.
+  int max_iterations = 30;
+  /// Try t_back = 0 before bisecting (SPEC §5); finishes the approach in one prediction.
+  bool test_zero_first = true;
+  /// Backward step of the initial-shift search when the closest point is infeasible, s (> 0).
+  double initial_search_step_s = 0.1;
+  /// Throws std::invalid_argument naming the field when a value is out of range.
+  void Validate() const;
+};
+
+/// What one governor update did (Ceres Summary shape).
+struct UpdateSummary {
+  enum class Termination {
+    kReachedZero,  ///< t_back = 0 verified: the governor is finished
+    kImproved,     ///< a shift closer to 0 than the previous one verified
+    kUnchanged,    ///< nothing closer to 0 verified; the previous shift is kept
+  };
+  Termination termination = Termination::kUnchanged;
+  double t_back_prev_s = 0.0;
+  double t_back_s = 0.0;
+  bool ran_bisection = false;
+  int iterations = 0;       ///< bisection midpoints tested
+  int predictions = 0;      ///< closed-loop predictions run (zero test + midpoints + others)
+  long steps = 0;           ///< control steps simulated over all predictions
+  double time_s = 0.0;      ///< wall time of the update
+};
+const char* ToString(UpdateSummary::Termination t);
+
+/// Result of the initial time-shift search.
+struct InitialShiftSummary {
+  bool feasible = false;
+  double t_back_s = 0.0;            ///< feasible initial shift (valid when feasible)
+  double closest_shift_s = 0.0;     ///< shift of the Chief orbit point closest to the Deputy
+  double closest_distance_km = 0.0;
+  int predictions = 0;
+  long steps = 0;
+  double time_s = 0.0;
+  std::string message;
+};
+
+/// Finds the initial shift: the closest Chief-orbit point over [-P, 0] (position distance), then
+/// backwards in steps of initial_search_step_s until a prediction is feasible. Infeasible
+/// (feasible = false, with a message) when nothing within one period verifies.
+InitialShiftSummary FindInitialShift(const ClosedLoopModel& model, long k0, const State& deputy,
+                                     const TsgOptions& options);
+
+/// Bisection TSG update. Stateless and const: safe to share between threads.
+class TsgBisection {
+ public:
+  /// Throws std::invalid_argument for bad options.
+  TsgBisection(const ClosedLoopModel& model, const TsgOptions& options);
+
+  /// Returns the largest feasible shift in [t_back_prev_s, 0] found by bisection (0 tested
+  /// first). Never returns less than t_back_prev_s. Precondition: t_back_prev_s <= 0.
+  UpdateSummary Update(long k, const State& deputy, double t_back_prev_s) const;
+
+  /// Runs the bisection only (no zero test) on [lo_s, 0], adding its work to *summary.
+  /// Returns the best verified shift (lo_s if none). Used by hybrid governors.
+  double Bisect(long k, const State& deputy, double lo_s, UpdateSummary* summary) const;
+
+  const TsgOptions& options() const { return options_; }
+  const ClosedLoopModel& model() const { return *model_; }
+
+ private:
+  const ClosedLoopModel* model_;
+  TsgOptions options_;
+};
+
+}  // namespace ltsg::governor

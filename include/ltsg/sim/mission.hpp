@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+// One closed-loop mission (paper §V, SPEC §5): the plant flies the same closed loop the governor
+// predicts, the governor updates every P_TSG, and the full time histories are recorded.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ltsg/constraints/constraint_set.hpp"
+#include "ltsg/governor/closed_loop_model.hpp"
+#include "ltsg/governor/shift_governor.hpp"
+
+namespace ltsg::sim {
+
+struct MissionOptions {
+  /// Mission length in Chief periods (> 0). Paper: 2.
+  double duration_periods = 2.0;
+  /// Governor update period in control steps (>= 1): P_TSG / dt. SPEC §2: 10 (LEO), 1 (Molniya).
+  int update_every_steps = 10;
+  /// Success thresholds at the end (SPEC §5).
+  double success_distance_km = 1e-3;
+  double success_speed_km_s = 1e-5;
+  /// Keep one TrajectorySample per control step.
+  bool record_trajectory = true;
+  void Validate() const;
+};
+
+/// One control step of the executed mission (ECI).
+struct TrajectorySample {
+  double t_s;
+  State chief;
+  State deputy;
+  State virtual_target;
+  Vector3 u_km_s2;
+  double t_back_s;
+  constraints::ConstraintValues h;
+};
+
+enum class MissionStatus {
+  kSuccess,
+  kInfeasibleStart,  ///< no feasible initial shift
+  kNotDocked,        ///< t_back never reached 0, or the end state is outside the thresholds
+  kViolation,        ///< a constraint was violated on the executed trajectory
+  kNonFinite,        ///< the state became NaN or infinite; the mission was stopped
+};
+const char* ToString(MissionStatus s);
+
+struct MissionResult {
+  MissionStatus status = MissionStatus::kNotDocked;
+  bool success = false;
+  std::string message;
+  int violations = 0;          ///< control steps with any violation
+  double max_h1 = -1e300;      ///< maxima over evaluated steps (NaN-free); -1e300 if never
+  double max_h2_km_s2 = -1e300;
+  double max_h3_km_s = -1e300;
+  double final_distance_km = 0.0;
+  double final_rel_speed_km_s = 0.0;
+  double t_back_initial_s = 0.0;
+  std::optional<double> dock_time_s;  ///< first time t_back = 0
+  double delta_v_km_s = 0.0;          ///< sum |u_k| dt
+  int active_updates = 0;             ///< updates run while t_back < 0
+  int bisection_updates = 0;
+  long predictions = 0;               ///< over active updates
+  long prediction_steps = 0;
+  double update_time_mean_s = 0.0;
+  double update_time_max_s = 0.0;
+  long steps = 0;                     ///< control steps flown
+  State initial_deputy;
+  governor::InitialShiftSummary initial_shift;
+  std::vector<governor::UpdateSummary> updates;   ///< active updates, in order
+  std::vector<TrajectorySample> trajectory;       ///< if recorded
+  double bisections_avoided() const {
+    return active_updates == 0 ? 0.0 : 1.0 - double(bisection_updates) / active_updates;
+  }
+};
+
+/// Flies one mission from the Deputy state `deputy0` at step 0. `governor` may be null: then
+/// t_back = 0 throughout (the LQR flies straight at the Chief). Never throws for a failed or
+/// infeasible mission: the status says what happened.
+MissionResult RunMission(const governor::ClosedLoopModel& model, governor::ShiftGovernor* governor,
+                         const State& deputy0, const MissionOptions& options);
+
+}  // namespace ltsg::sim

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/constraints/constraint_set.hpp"
+
+#include <numbers>
+
+#include "ltsg/common/check.hpp"
+
+namespace ltsg::constraints {
+
+void ConstraintOptions::Validate() const {
+  LTSG_CHECK_ARG(cone_half_angle_rad > 0.0 && cone_half_angle_rad < 0.5 * std::numbers::pi,
+                 "cone half angle must be in (0, 90) deg");
+  LTSG_CHECK_ARG(u_max_km_s2 > 0.0 && std::isfinite(u_max_km_s2), "u_max_km_s2 must be > 0");
+  LTSG_CHECK_ARG(g1_km > 0.0 && std::isfinite(g1_km), "g1_km must be > 0");
+  LTSG_CHECK_ARG(g2_1_s >= 0.0 && std::isfinite(g2_1_s), "g2_1_s must be >= 0");
+  LTSG_CHECK_ARG(g3_km_s >= 0.0 && std::isfinite(g3_km_s), "g3_km_s must be >= 0");
+  LTSG_CHECK_ARG(r_contact_km >= 0.0 && std::isfinite(r_contact_km), "r_contact_km must be >= 0");
+  LTSG_CHECK_ARG(violation_tol >= 0.0, "violation_tol must be >= 0");
+  LTSG_CHECK_ARG(thrust_rel_tol >= 0.0, "thrust_rel_tol must be >= 0");
+}
+
+const char* ToString(Violation v) {
+  switch (v) {
+    case Violation::kNone:
+      return "none";
+    case Violation::kLosCone:
+      return "h1 (LoS cone)";
+    case Violation::kThrust:
+      return "h2 (thrust)";
+    case Violation::kSoftDocking:
+      return "h3 (soft docking)";
+    case Violation::kNonFinite:
+      return "non-finite state";
+  }
+  return "unknown";
+}
+
+double LosConeValue(const Vector3& v_chief_km_s, const Vector3& p_rel_km, ApproachSide side,
+                    double cos_alpha) {
+  const double sign = side == ApproachSide::kMinusVbar ? -1.0 : 1.0;
+  return cos_alpha - sign * v_chief_km_s.dot(p_rel_km) / (v_chief_km_s.norm() * p_rel_km.norm());
+}
+
+ConstraintSet::ConstraintSet(const ConstraintOptions& options) : options_(options) {
+  options.Validate();
+  axis_sign_ = options.approach == ApproachSide::kMinusVbar ? -1.0 : 1.0;
+  cos_alpha_ = std::cos(options.cone_half_angle_rad);
+  cos_minus_tol_ = cos_alpha_ - options.violation_tol;
+  r_contact2_ = options.r_contact_km * options.r_contact_km;
+  g1_2_ = options.g1_km * options.g1_km;
+  const double u_limit = options.u_max_km_s2 * (1.0 + options.thrust_rel_tol);
+  u_limit2_ = u_limit * u_limit;
+}
+
+ConstraintValues ConstraintSet::Evaluate(const State& chief, const State& deputy,
+                                         const Vector3& u) const {
+  ConstraintValues out;
+  out.h2 = ThrustLimitValue(u, options_.u_max_km_s2);
+  const Vector3 p = Position(deputy) - Position(chief);
+  const Vector3 v = Velocity(deputy) - Velocity(chief);
+  const double d = p.norm();
+  if (d <= options_.r_contact_km) {
+    out.docked = true;
+    return out;
+  }
+  out.h1 = LosConeValue(Velocity(chief), p, options_.approach, cos_alpha_);
+  if (d <= options_.g1_km) out.h3 = SoftDockingValue(p, v, options_.g2_1_s, options_.g3_km_s);
+  return out;
+}
+
+}  // namespace ltsg::constraints
