@@ -17,7 +17,7 @@ ltsg_add_module(sim
   DEPENDS ltsg::governor)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/scenario_config.cpp)
 ltsg_add_module(io
-  SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/model_factory.cpp
+  SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp
   DEPENDS ltsg::sim
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 endif()

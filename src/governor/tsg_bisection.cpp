@@ -143,6 +143,7 @@ UpdateSummary TsgBisection::Update(long k, const State& deputy, double t_back_pr
   LTSG_CHECK_ARG(t_back_prev_s <= 0.0, "t_back_prev_s must be <= 0");
   const auto start = Clock::now();
   UpdateSummary s;
+  s.ran_bisection = true;  // the zero test is part of the bisection update (SPEC §5)
   s.t_back_prev_s = t_back_prev_s;
   s.t_back_s = t_back_prev_s;
   bool zero_feasible = t_back_prev_s == 0.0;

@@ -71,7 +71,7 @@ struct MissionResult {
   std::vector<governor::UpdateSummary> updates;   ///< active updates, in order
   std::vector<TrajectorySample> trajectory;       ///< if recorded
   double bisections_avoided() const {
-    return active_updates == 0 ? 0.0 : 1.0 - double(bisection_updates) / active_updates;
+    return active_updates == 0 ? 0.0 : 1.0 - static_cast<double>(bisection_updates) / active_updates;
   }
 };
 

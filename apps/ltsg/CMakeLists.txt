@@ -1,0 +1,6 @@
+add_executable(ltsg_cli main.cpp simulate.cpp gains.cpp keys.cpp)
+set_target_properties(ltsg_cli PROPERTIES OUTPUT_NAME ltsg)
+target_link_libraries(ltsg_cli PRIVATE ltsg::ltsg CLI11::CLI11 fmt::fmt)
+ltsg_set_warnings(ltsg_cli)
+ltsg_apply_sanitizers(ltsg_cli)
+install(TARGETS ltsg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

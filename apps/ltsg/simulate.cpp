@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+// ltsg simulate: one mission on the nominal or a dispersed initial state; prints a summary and
+// writes summary.json, trajectory.csv, config.resolved.toml and manifest.json (all atomically,
+// and only once the mission has run, so bad input never leaves a partial directory).
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "commands.hpp"
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/results.hpp"
+#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/sim/dispersion.hpp"
+#include "ltsg/sim/mission.hpp"
+
+namespace ltsg::apps {
+namespace {
+
+struct Args {
+  std::string scenario;
+  std::string governor = "tsg";
+  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> run_index;
+  std::string out;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+void PrintSummary(const io::Scenario& sc, const Args& a, const sim::MissionResult& r,
+                  const std::string& out_dir) {
+  const std::string start =
+      a.run_index ? fmt::format("dispersed draw {} of seed {}", *a.run_index, a.seed) : "nominal";
+  fmt::print("ltsg simulate: {} (governor {}, {} start)\n", sc.name, a.governor, start);
+  fmt::print("  status           {} ({})\n", sim::ToString(r.status), r.message);
+  if (a.governor != "none") {
+    fmt::print("  initial shift    {:.4f} s (closest point {:.4f} s at {:.3f} km)\n",
+               r.t_back_initial_s, r.initial_shift.closest_shift_s,
+               r.initial_shift.closest_distance_km);
+  }
+  fmt::print("  dock time        {}\n",
+             r.dock_time_s ? fmt::format("{:.1f} s (t_back = 0)", *r.dock_time_s) : "never");
+  fmt::print("  final state      {:.3e} km, {:.3e} km/s from the Chief\n", r.final_distance_km,
+             r.final_rel_speed_km_s);
+  auto max_or_dash = [](double v) { return v > -1e299 ? fmt::format("{:.3e}", v) : "-"; };
+  fmt::print("  violations       {} (max h1 {}, h2 {} km/s^2, h3 {} km/s)\n", r.violations,
+             max_or_dash(r.max_h1), max_or_dash(r.max_h2_km_s2), max_or_dash(r.max_h3_km_s));
+  fmt::print("  delta-V          {:.4f} km/s\n", r.delta_v_km_s);
+  if (r.active_updates > 0) {
+    fmt::print("  active updates   {} (bisection {}, avoided {:.1f} %)\n", r.active_updates,
+               r.bisection_updates, 100.0 * r.bisections_avoided());
+    fmt::print("  predictions      {} ({:.2f} per update, {:.1f} steps each)\n", r.predictions,
+               static_cast<double>(r.predictions) / r.active_updates,
+               r.predictions ? static_cast<double>(r.prediction_steps) / static_cast<double>(r.predictions)
+                             : 0.0);
+    fmt::print("  update time      mean {:.3f} ms, max {:.3f} ms\n", 1e3 * r.update_time_mean_s,
+               1e3 * r.update_time_max_s);
+  }
+  fmt::print("  outputs          {}/\n", out_dir);
+}
+
+}  // namespace
+
+Runner AddSimulateCommand(CLI::App& app) {
+  auto a = std::make_shared<Args>();
+  app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
+  app.add_option("--governor", a->governor, "Time-shift governor: tsg, or none (t_back = 0)")
+      ->check(CLI::IsMember({"tsg", "none"}))
+      ->capture_default_str();
+  app.add_option("--seed", a->seed, "Master seed of the dispersion")->capture_default_str();
+  app.add_option("--run-index", a->run_index,
+                 "Fly dispersed draw K of the seed instead of the nominal state");
+  app.add_option("--out", a->out, "Output directory (default out/<scenario>-<governor>)");
+  app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_flag("--quiet", a->quiet, "Print nothing on success");
+  return [a]() {
+    const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
+    const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+
+    State deputy0;
+    int draws = 1;
+    if (a->run_index) {
+      const sim::DispersedStart d = sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion,
+                                                           sc.tsg, a->seed, *a->run_index);
+      if (!d.accepted) {
+        throw InputError(sc.source, "dispersion.max_draws",
+                         fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
+                                     *a->run_index, a->seed, d.draws));
+      }
+      deputy0 = d.deputy_eci;
+      draws = d.draws;
+    } else {
+      deputy0 = sim::NominalStart(model, 0, sc.deputy_mean);
+      const State chief0 = model.ChiefAt(0);
+      const auto v = model.constraints().CheckState(chief0, deputy0);
+      if (v != constraints::Violation::kNone) {
+        throw InputError(sc.source, "deputy.dr_eci_km",
+                         fmt::format("the nominal initial state violates {} at t = 0",
+                                     constraints::ToString(v)));
+      }
+    }
+
+    governor::TsgGovernor tsg(model, sc.tsg);
+    governor::ShiftGovernor* gov = a->governor == "tsg" ? &tsg : nullptr;
+    const sim::MissionResult r = sim::RunMission(model, gov, deputy0, sc.mission);
+    if (r.status == sim::MissionStatus::kInfeasibleStart) {
+      throw InputError(sc.source, a->run_index ? "dispersion" : "deputy.dr_eci_km", r.message);
+    }
+
+    const std::string out_dir =
+        a->out.empty() ? fmt::format("out/{}-{}", sc.name, a->governor) : a->out;
+    std::filesystem::create_directories(out_dir);
+    const io::MissionLabel label{a->governor, a->seed, a->run_index, draws};
+    io::WriteFileAtomic(out_dir + "/trajectory.csv", io::TrajectoryCsv(r));
+    io::WriteFileAtomic(out_dir + "/config.resolved.toml", sc.resolved_toml);
+    io::WriteFileAtomic(out_dir + "/manifest.json", io::ManifestJson(sc, a->seed, CommandLine()));
+    io::WriteFileAtomic(out_dir + "/summary.json", io::MissionSummaryJson(sc, label, r));
+    if (!a->quiet) PrintSummary(sc, *a, r, out_dir);
+    return 0;
+  };
+}
+
+}  // namespace ltsg::apps

@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: MIT
+// Validated TOML scenario files (README "Scenario file format"): every key is checked for type,
+// finiteness and range, unknown keys are rejected with the closest known key, and the resolved
+// configuration (defaults filled in) is canonical TOML whose SHA-256 identifies the scenario.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ltsg/astro/orbital_elements.hpp"
+#include "ltsg/governor/closed_loop_model.hpp"
+#include "ltsg/governor/tsg_bisection.hpp"
+#include "ltsg/sim/dispersion.hpp"
+#include "ltsg/sim/mission.hpp"
+
+namespace ltsg::io {
+
+/// Everything a scenario file says, converted to SI-like project units (SPEC §1).
+struct Scenario {
+  std::string source;  ///< file the scenario came from
+  std::string name;
+  std::string description;
+  astro::OrbitalElements chief;  ///< elements at t = 0 (nu = nu0)
+  sim::RelativeStart deputy_mean;
+  governor::ClosedLoopOptions closed_loop;
+  governor::TsgOptions tsg;
+  double update_period_s = 10.0;  ///< P_TSG; an integer multiple of dt_s
+  sim::MissionOptions mission;
+  sim::DispersionOptions dispersion;
+  std::string resolved_toml;  ///< canonical TOML of every key, defaults included
+  std::string hash;           ///< SHA-256 (hex) of resolved_toml
+};
+
+/// Loads and validates a scenario file, then applies `overrides` ("dotted.key=VALUE", VALUE in
+/// TOML syntax; a bare word is taken as a string), validated exactly like the file.
+/// Throws InputError naming the file, the key and the reason for any problem.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Same from text; `source` names it in error messages.
+Scenario ParseScenario(std::string_view text, const std::string& source,
+                       const std::vector<std::string>& overrides = {});
+
+/// One documented scenario key (for `ltsg keys` and the README table).
+struct ScenarioKey {
+  std::string path;
+  std::string type;
+  bool required;
+  std::string default_value;  ///< empty when required
+  std::string description;
+};
+std::vector<ScenarioKey> ScenarioKeys();
+
+}  // namespace ltsg::io

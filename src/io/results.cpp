@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/results.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "ltsg/build_info.hpp"
+#include "ltsg/common/errors.hpp"
+
+namespace ltsg::io {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json MaybeMax(double v) { return v > -1e299 ? json(v) : json(nullptr); }
+
+json StateJson(const State& x) {
+  json a = json::array();
+  for (int i = 0; i < 6; ++i) a.push_back(x[i]);
+  return a;
+}
+
+}  // namespace
+
+void WriteFileAtomic(const std::string& path, std::string_view content) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path tmp =
+      target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(fmt::format("{}: cannot create: {}", tmp.string(), std::strerror(errno)));
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw IoError(fmt::format("{}: write failed: {}", path, std::strerror(err)));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(fmt::format("{}: flush failed: {}", path, std::strerror(err)));
+  }
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(fmt::format("{}: rename failed: {}", path, std::strerror(err)));
+  }
+}
+
+std::string MissionSummaryJson(const Scenario& scenario, const MissionLabel& label,
+                               const sim::MissionResult& r) {
+  json j;
+  j["scenario"] = scenario.name;
+  j["scenario_hash"] = scenario.hash;
+  j["governor"] = label.governor;
+  j["seed"] = label.seed;
+  j["run_index"] = label.run_index ? json(*label.run_index) : json(nullptr);
+  j["status"] = sim::ToString(r.status);
+  j["message"] = r.message;
+  j["success"] = r.success;
+  j["violations"] = r.violations;
+  j["max_h1"] = MaybeMax(r.max_h1);
+  j["max_h2_km_s2"] = MaybeMax(r.max_h2_km_s2);
+  j["max_h3_km_s"] = MaybeMax(r.max_h3_km_s);
+  j["final_distance_km"] = r.final_distance_km;
+  j["final_rel_speed_km_s"] = r.final_rel_speed_km_s;
+  j["t_back_initial_s"] = r.t_back_initial_s;
+  j["dock_time_s"] = r.dock_time_s ? json(*r.dock_time_s) : json(nullptr);
+  j["delta_v_km_s"] = r.delta_v_km_s;
+  j["active_updates"] = r.active_updates;
+  j["update_time_mean_s"] = r.update_time_mean_s;
+  j["update_time_max_s"] = r.update_time_max_s;
+  j["predictions"] = r.predictions;
+  j["prediction_steps"] = r.prediction_steps;
+  j["bisection_updates"] = r.bisection_updates;
+  j["bisections_avoided"] = r.bisections_avoided();
+  j["steps"] = r.steps;
+  j["dispersion_draws"] = label.draws;
+  j["initial_state_eci"] = StateJson(r.initial_deputy);
+  j["initial_shift"] = {{"feasible", r.initial_shift.feasible},
+                        {"t_back_s", r.initial_shift.t_back_s},
+                        {"closest_shift_s", r.initial_shift.closest_shift_s},
+                        {"closest_distance_km", r.initial_shift.closest_distance_km},
+                        {"predictions", r.initial_shift.predictions},
+                        {"time_s", r.initial_shift.time_s}};
+  return j.dump(2) + "\n";
+}
+
+std::string TrajectoryCsv(const sim::MissionResult& r) {
+  fmt::memory_buffer out;
+  fmt::format_to(std::back_inserter(out),
+                 "t_s,"
+                 "chief_x_km,chief_y_km,chief_z_km,chief_vx_km_s,chief_vy_km_s,chief_vz_km_s,"
+                 "deputy_x_km,deputy_y_km,deputy_z_km,deputy_vx_km_s,deputy_vy_km_s,deputy_vz_km_s,"
+                 "target_x_km,target_y_km,target_z_km,target_vx_km_s,target_vy_km_s,target_vz_km_s,"
+                 "ux_km_s2,uy_km_s2,uz_km_s2,t_back_s,h1,h2_km_s2,h3_km_s\n");
+  auto num = [&](double v) {
+    if (std::isnan(v)) {
+      fmt::format_to(std::back_inserter(out), "nan");
+    } else {
+      fmt::format_to(std::back_inserter(out), "{}", v);
+    }
+  };
+  for (const auto& s : r.trajectory) {
+    num(s.t_s);
+    for (const State* x : {&s.chief, &s.deputy, &s.virtual_target}) {
+      for (int i = 0; i < 6; ++i) {
+        out.push_back(',');
+        num((*x)[i]);
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      out.push_back(',');
+      num(s.u_km_s2[i]);
+    }
+    for (double v : {s.t_back_s, s.h.h1, s.h.h2, s.h.h3}) {
+      out.push_back(',');
+      num(v);
+    }
+    out.push_back('\n');
+  }
+  return fmt::to_string(out);
+}
+
+std::string ManifestJson(const Scenario& scenario, std::uint64_t seed, const std::string& command) {
+  json j;
+  j["program"] = "ltsg";
+  j["version"] = kVersion;
+  j["git_commit"] = kGitCommit;
+  j["compiler"] = kCompiler;
+  j["build_type"] = kBuildType;
+  j["scenario"] = scenario.name;
+  j["scenario_source"] = scenario.source;
+  j["scenario_hash"] = scenario.hash;
+  j["seed"] = seed;
+  j["command"] = command;
+  return j.dump(2) + "\n";
+}
+
+std::string GainsCsv(const governor::ClosedLoopModel& model) {
+  fmt::memory_buffer out;
+  fmt::format_to(std::back_inserter(out), "phase_s");
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 6; ++j) fmt::format_to(std::back_inserter(out), ",K{}{}", i, j);
+  out.push_back('\n');
+  const control::GainSchedule& g = model.gains();
+  for (int n = 0; n < g.size(); ++n) {
+    fmt::format_to(std::back_inserter(out), "{}", n * g.node_step_s());
+    const GainMatrix& K = g.NodeGain(n);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 6; ++j) fmt::format_to(std::back_inserter(out), ",{}", K(i, j));
+    out.push_back('\n');
+  }
+  return fmt::to_string(out);
+}
+
+}  // namespace ltsg::io

@@ -1,0 +1,514 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/scenario_config.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+#include <variant>
+
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/sha256.hpp"
+
+namespace ltsg::io {
+namespace {
+
+enum class Kind { kDouble, kInt, kBool, kString, kVec3, kVec6 };
+using Value = std::variant<double, std::int64_t, bool, std::string, std::vector<double>>;
+// Returns an empty string when the value is valid, else the reason.
+using Check = std::function<std::string(const Value&)>;
+
+struct KeySpec {
+  const char* path;
+  Kind kind;
+  std::optional<Value> default_value;  // nullopt: required
+  Check check;
+  const char* description;
+};
+
+const char* KindName(Kind k) {
+  switch (k) {
+    case Kind::kDouble: return "float";
+    case Kind::kInt: return "integer";
+    case Kind::kBool: return "boolean";
+    case Kind::kString: return "string";
+    case Kind::kVec3: return "array of 3 floats";
+    case Kind::kVec6: return "array of 6 floats";
+  }
+  return "?";
+}
+
+std::string FormatDouble(double v) {
+  std::string s = fmt::format("{}", v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep TOML floats floats
+  return s;
+}
+
+std::string FormatValue(const Value& v) {
+  struct Visitor {
+    std::string operator()(double d) const { return FormatDouble(d); }
+    std::string operator()(std::int64_t i) const { return std::to_string(i); }
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(const std::string& s) const {
+      std::string out = "\"";
+      for (char c : s) {
+        if (c == '"' || c == '\\') {
+          out += '\\';
+          out += c;
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+          out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+        } else {
+          out += c;
+        }
+      }
+      return out + "\"";
+    }
+    std::string operator()(const std::vector<double>& a) const {
+      std::string out = "[";
+      for (std::size_t i = 0; i < a.size(); ++i) out += (i ? ", " : "") + FormatDouble(a[i]);
+      return out + "]";
+    }
+  };
+  return std::visit(Visitor{}, v);
+}
+
+// ---- range checks ----
+Check Gt(double lo) {
+  return [lo](const Value& v) -> std::string {
+    const double d = std::holds_alternative<double>(v) ? std::get<double>(v)
+                                                       : double(std::get<std::int64_t>(v));
+    return d > lo ? "" : fmt::format("must be > {}", lo);
+  };
+}
+Check Ge(double lo) {
+  return [lo](const Value& v) -> std::string {
+    const double d = std::holds_alternative<double>(v) ? std::get<double>(v)
+                                                       : double(std::get<std::int64_t>(v));
+    return d >= lo ? "" : fmt::format("must be >= {}", lo);
+  };
+}
+Check Open(double lo, double hi) {
+  return [lo, hi](const Value& v) -> std::string {
+    const double d = std::get<double>(v);
+    return d > lo && d < hi ? "" : fmt::format("must be in ({}, {})", lo, hi);
+  };
+}
+Check Closed(double lo, double hi) {
+  return [lo, hi](const Value& v) -> std::string {
+    const double d = std::get<double>(v);
+    return d >= lo && d <= hi ? "" : fmt::format("must be in [{}, {}]", lo, hi);
+  };
+}
+Check AllGe(double lo) {
+  return [lo](const Value& v) -> std::string {
+    for (double d : std::get<std::vector<double>>(v))
+      if (!(d >= lo)) return fmt::format("every entry must be >= {}", lo);
+    return "";
+  };
+}
+Check AllGt(double lo) {
+  return [lo](const Value& v) -> std::string {
+    for (double d : std::get<std::vector<double>>(v))
+      if (!(d > lo)) return fmt::format("every entry must be > {}", lo);
+    return "";
+  };
+}
+Check OneOf(std::vector<std::string> options) {
+  return [options](const Value& v) -> std::string {
+    const auto& s = std::get<std::string>(v);
+    for (const auto& o : options)
+      if (s == o) return "";
+    std::string all;
+    for (const auto& o : options) all += (all.empty() ? "\"" : ", \"") + o + "\"";
+    return "must be one of " + all;
+  };
+}
+Check NonEmpty() {
+  return [](const Value& v) -> std::string {
+    return std::get<std::string>(v).empty() ? "must not be empty" : "";
+  };
+}
+Check Any() {
+  return [](const Value&) { return std::string(); };
+}
+
+const std::vector<KeySpec>& Specs() {
+  static const std::vector<KeySpec> specs = {
+      {"scenario.name", Kind::kString, std::nullopt, NonEmpty(), "short name used in outputs"},
+      {"scenario.description", Kind::kString, Value(std::string()), Any(), "free text"},
+      {"chief.a_km", Kind::kDouble, std::nullopt, Gt(0), "semi-major axis, km"},
+      {"chief.e", Kind::kDouble, std::nullopt, Closed(0.0, 0.99), "eccentricity"},
+      {"chief.i_rad", Kind::kDouble, std::nullopt, Closed(0.0, std::numbers::pi),
+       "inclination, rad"},
+      {"chief.raan_rad", Kind::kDouble, std::nullopt, Any(), "right ascension of the node, rad"},
+      {"chief.argp_rad", Kind::kDouble, std::nullopt, Any(), "argument of periapsis, rad"},
+      {"chief.nu0_rad", Kind::kDouble, std::nullopt, Any(), "true anomaly at t = 0, rad"},
+      {"chief.mu_km3_s2", Kind::kDouble, Value(398600.4418), Gt(0),
+       "gravitational parameter, km^3/s^2"},
+      {"deputy.dr_eci_km", Kind::kVec3, std::nullopt, Any(),
+       "mean initial position relative to the Chief, ECI, km"},
+      {"deputy.dv_eci_km_s", Kind::kVec3, std::nullopt, Any(),
+       "mean initial velocity relative to the Chief, ECI, km/s"},
+      {"deputy.u_max_km_s2", Kind::kDouble, std::nullopt, Gt(0), "thrust limit, km/s^2"},
+      {"controller.dt_s", Kind::kDouble, std::nullopt, Gt(0), "control period, s"},
+      {"controller.substeps", Kind::kInt, Value(std::int64_t{1}), Ge(1),
+       "RK4 steps per control period"},
+      {"controller.q_diag", Kind::kVec6, Value(std::vector<double>{10, 10, 10, 1, 1, 1}),
+       AllGe(0), "diagonal of Q"},
+      {"controller.r_diag", Kind::kVec3, Value(std::vector<double>{1, 1, 1}), AllGt(0),
+       "diagonal of R"},
+      {"controller.table_step_s", Kind::kDouble, Value(1.0), Gt(0),
+       "largest node spacing of the Chief ephemeris and gain table, s"},
+      {"constraints.approach", Kind::kString, Value(std::string("-vbar")),
+       OneOf({"-vbar", "+vbar"}), "approach side; sets the docking axis"},
+      {"constraints.cone_half_angle_deg", Kind::kDouble, std::nullopt, Open(0, 90),
+       "LoS half-cone angle, deg"},
+      {"constraints.g1_km", Kind::kDouble, std::nullopt, Gt(0), "soft docking active range, km"},
+      {"constraints.g2_1_s", Kind::kDouble, std::nullopt, Ge(0), "soft docking slope, 1/s"},
+      {"constraints.g3_km_s", Kind::kDouble, std::nullopt, Ge(0), "soft docking offset, km/s"},
+      {"constraints.r_contact_km", Kind::kDouble, Value(0.01), Ge(0), "contact radius, km"},
+      {"constraints.violation_tol", Kind::kDouble, Value(1e-9), Ge(0),
+       "constraint value counted as a violation"},
+      {"governor.update_period_s", Kind::kDouble, std::nullopt, Gt(0),
+       "TSG update period P_TSG, s (integer multiple of dt_s)"},
+      {"governor.tolerance_s", Kind::kDouble, Value(1e-3), Gt(0), "bisection tolerance, s"},
+      {"governor.max_iterations", Kind::kInt, Value(std::int64_t{30}), Ge(1),
+       "bisection iterations per update"},
+      {"governor.test_zero_first", Kind::kBool, Value(true), Any(), "try t_back = 0 first"},
+      {"governor.initial_search_step_s", Kind::kDouble, Value(0.1), Gt(0),
+       "backward step of the initial-shift search, s"},
+      {"mission.duration_periods", Kind::kDouble, Value(2.0), Gt(0),
+       "mission length, Chief periods"},
+      {"mission.success_distance_km", Kind::kDouble, Value(1e-3), Gt(0),
+       "success: final distance at most this, km"},
+      {"mission.success_speed_km_s", Kind::kDouble, Value(1e-5), Gt(0),
+       "success: final relative speed at most this, km/s"},
+      {"dispersion.position_sigma_frac", Kind::kDouble, Value(0.1), Ge(0),
+       "position sigma / |dr_mean|"},
+      {"dispersion.velocity_sigma_frac", Kind::kDouble, Value(0.01), Ge(0),
+       "velocity sigma / |dv_mean|"},
+      {"dispersion.max_draws", Kind::kInt, Value(std::int64_t{1000}), Ge(1),
+       "draws allowed per run before giving up"},
+  };
+  return specs;
+}
+
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t prev = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cur = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string Suggestion(const std::string& path) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  const std::string leaf = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+  for (const auto& s : Specs()) {
+    const std::string p = s.path;
+    const std::string pleaf = p.substr(p.rfind('.') + 1);
+    const std::size_t d = std::min(EditDistance(path, p), EditDistance(leaf, pleaf) + 1);
+    if (d < best_d) {
+      best_d = d;
+      best = p;
+    }
+  }
+  if (best_d <= std::max<std::size_t>(3, path.size() / 3)) return "; did you mean '" + best + "'?";
+  return "";
+}
+
+bool IsSection(const std::string& path) {
+  for (const auto& s : Specs())
+    if (std::string_view(s.path).starts_with(path + ".")) return true;
+  return false;
+}
+
+class Loader {
+ public:
+  Loader(std::string source, std::set<std::string> overridden)
+      : source_(std::move(source)), overridden_(std::move(overridden)) {}
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& reason) const {
+    const std::string where =
+        overridden_.count(field) ? source_ + " (--set " + field + ")" : source_;
+    throw InputError(where, field, reason);
+  }
+
+  void RejectUnknown(const toml::table& table, const std::string& prefix) {
+    for (auto&& [key, node] : table) {
+      const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+      const bool known_leaf = std::any_of(Specs().begin(), Specs().end(),
+                                          [&](const KeySpec& s) { return path == s.path; });
+      if (known_leaf) continue;
+      if (IsSection(path)) {
+        if (const toml::table* sub = node.as_table()) {
+          RejectUnknown(*sub, path);
+          continue;
+        }
+        Fail(path, fmt::format("wrong type: expected a table [{}], got a {}", path,
+                               TypeName(node)));
+      }
+      Fail(path, "unknown key" + Suggestion(path));
+    }
+  }
+
+  static std::string TypeName(const toml::node& node) {
+    switch (node.type()) {
+      case toml::node_type::table: return "table";
+      case toml::node_type::array: return "array";
+      case toml::node_type::string: return "string";
+      case toml::node_type::integer: return "integer";
+      case toml::node_type::floating_point: return "float";
+      case toml::node_type::boolean: return "boolean";
+      case toml::node_type::date: return "date";
+      case toml::node_type::time: return "time";
+      case toml::node_type::date_time: return "date-time";
+      default: return "value";
+    }
+  }
+
+  double ReadNumber(const std::string& path, const toml::node& node) const {
+    double d;
+    if (const auto* f = node.as_floating_point()) {
+      d = f->get();
+    } else if (const auto* i = node.as_integer()) {
+      d = static_cast<double>(i->get());
+    } else {
+      Fail(path, fmt::format("wrong type: expected a float, got a {}", TypeName(node)));
+    }
+    if (!std::isfinite(d)) Fail(path, fmt::format("= {}: must be finite", FormatDouble(d)));
+    return d;
+  }
+
+  Value Read(const KeySpec& spec, const toml::node& node) const {
+    const std::string path = spec.path;
+    switch (spec.kind) {
+      case Kind::kDouble:
+        return ReadNumber(path, node);
+      case Kind::kInt:
+        if (const auto* i = node.as_integer()) return i->get();
+        Fail(path, fmt::format("wrong type: expected an integer, got a {}", TypeName(node)));
+      case Kind::kBool:
+        if (const auto* b = node.as_boolean()) return b->get();
+        Fail(path, fmt::format("wrong type: expected a boolean, got a {}", TypeName(node)));
+      case Kind::kString:
+        if (const auto* s = node.as_string()) return std::string(s->get());
+        Fail(path, fmt::format("wrong type: expected a string, got a {}", TypeName(node)));
+      case Kind::kVec3:
+      case Kind::kVec6: {
+        const std::size_t n = spec.kind == Kind::kVec3 ? 3 : 6;
+        const toml::array* arr = node.as_array();
+        if (arr == nullptr)
+          Fail(path, fmt::format("wrong type: expected an {}, got a {}", KindName(spec.kind),
+                                 TypeName(node)));
+        if (arr->size() != n)
+          Fail(path, fmt::format("expected {} entries, got {}", n, arr->size()));
+        std::vector<double> out;
+        for (std::size_t i = 0; i < n; ++i)
+          out.push_back(ReadNumber(fmt::format("{}[{}]", path, i), *arr->get(i)));
+        return out;
+      }
+    }
+    Fail(path, "unsupported kind");
+  }
+
+  std::map<std::string, Value> Resolve(const toml::table& root) {
+    RejectUnknown(root, "");
+    std::map<std::string, Value> values;
+    for (const auto& spec : Specs()) {
+      const toml::node* node = root.at_path(spec.path).node();
+      Value v;
+      if (node == nullptr) {
+        if (!spec.default_value) Fail(spec.path, "missing required key");
+        v = *spec.default_value;
+      } else {
+        v = Read(spec, *node);
+      }
+      if (const std::string why = spec.check(v); !why.empty())
+        Fail(spec.path, fmt::format("= {}: {}", FormatValue(v), why));
+      values[spec.path] = v;
+    }
+    return values;
+  }
+
+ private:
+  std::string source_;
+  std::set<std::string> overridden_;
+};
+
+toml::table ParseToml(std::string_view text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InputError(source, "", fmt::format("TOML syntax error at line {}, column {}: {}",
+                                             b.line, b.column, e.description()));
+  }
+}
+
+// Inserts one --set assignment into the table; returns its key.
+std::string ApplyOverride(toml::table& root, const std::string& assignment,
+                          const std::string& source) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(source + " (--set)", assignment, "expected KEY=VALUE");
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  if (!std::any_of(Specs().begin(), Specs().end(), [&](const KeySpec& s) { return key == s.path; }))
+    throw InputError(source + " (--set)", key, "unknown key" + Suggestion(key));
+  toml::table parsed;
+  bool as_toml = true;
+  try {
+    parsed = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    as_toml = false;
+  }
+  toml::table* table = &root;
+  std::size_t start = 0;
+  for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', start)) {
+    const std::string part = key.substr(start, dot - start);
+    if (!table->contains(part)) table->insert(part, toml::table{});
+    table = table->get(part)->as_table();
+    if (table == nullptr)
+      throw InputError(source + " (--set)", key, "'" + part + "' is not a table in the file");
+    start = dot + 1;
+  }
+  const std::string leaf = key.substr(start);
+  if (as_toml) {
+    table->insert_or_assign(leaf, *parsed.get("v"));
+  } else {
+    table->insert_or_assign(leaf, text);  // bare word: a string, e.g. approach=+vbar
+  }
+  return key;
+}
+
+std::string ResolvedToml(const std::map<std::string, Value>& values) {
+  std::string out = "# Resolved ltsg scenario: every key, defaults filled in.\n";
+  std::string section;
+  for (const auto& spec : Specs()) {
+    const std::string path = spec.path;
+    const std::string sec = path.substr(0, path.find('.'));
+    if (sec != section) {
+      out += (section.empty() ? "\n[" : "\n[") + sec + "]\n";
+      section = sec;
+    }
+    out += path.substr(path.find('.') + 1) + " = " + FormatValue(values.at(path)) + "\n";
+  }
+  return out;
+}
+
+Vector3 ToVec3(const Value& v) {
+  const auto& a = std::get<std::vector<double>>(v);
+  return Vector3(a[0], a[1], a[2]);
+}
+
+Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
+               const Loader& loader) {
+  auto d = [&](const char* k) { return std::get<double>(v.at(k)); };
+  auto i = [&](const char* k) { return static_cast<int>(std::get<std::int64_t>(v.at(k))); };
+  Scenario s;
+  s.source = source;
+  s.name = std::get<std::string>(v.at("scenario.name"));
+  s.description = std::get<std::string>(v.at("scenario.description"));
+  s.chief = {d("chief.a_km"),     d("chief.e"),        d("chief.i_rad"),
+             d("chief.raan_rad"), d("chief.argp_rad"), d("chief.nu0_rad")};
+  s.deputy_mean.dr_eci_km = ToVec3(v.at("deputy.dr_eci_km"));
+  s.deputy_mean.dv_eci_km_s = ToVec3(v.at("deputy.dv_eci_km_s"));
+
+  auto& cl = s.closed_loop;
+  cl.mu_km3_s2 = d("chief.mu_km3_s2");
+  cl.dt_s = d("controller.dt_s");
+  cl.substeps = i("controller.substeps");
+  cl.table_step_s = d("controller.table_step_s");
+  const auto& q = std::get<std::vector<double>>(v.at("controller.q_diag"));
+  for (int k = 0; k < 6; ++k) cl.gains.q_diag[k] = q[static_cast<std::size_t>(k)];
+  cl.gains.r_diag = ToVec3(v.at("controller.r_diag"));
+  cl.gains.dt_s = cl.dt_s;
+  auto& c = cl.constraints;
+  c.approach = std::get<std::string>(v.at("constraints.approach")) == "+vbar"
+                   ? constraints::ApproachSide::kPlusVbar
+                   : constraints::ApproachSide::kMinusVbar;
+  c.cone_half_angle_rad = d("constraints.cone_half_angle_deg") * std::numbers::pi / 180.0;
+  c.u_max_km_s2 = d("deputy.u_max_km_s2");
+  c.g1_km = d("constraints.g1_km");
+  c.g2_1_s = d("constraints.g2_1_s");
+  c.g3_km_s = d("constraints.g3_km_s");
+  c.r_contact_km = d("constraints.r_contact_km");
+  c.violation_tol = d("constraints.violation_tol");
+
+  s.tsg.tolerance_s = d("governor.tolerance_s");
+  s.tsg.max_iterations = i("governor.max_iterations");
+  s.tsg.test_zero_first = std::get<bool>(v.at("governor.test_zero_first"));
+  s.tsg.initial_search_step_s = d("governor.initial_search_step_s");
+  s.update_period_s = d("governor.update_period_s");
+  const double ratio = s.update_period_s / cl.dt_s;
+  const double rounded = std::round(ratio);
+  if (std::abs(ratio - rounded) > 1e-9 * std::max(1.0, ratio) || rounded < 1.0) {
+    loader.Fail("governor.update_period_s",
+                fmt::format("= {}: must be a positive integer multiple of controller.dt_s = {}",
+                            FormatDouble(s.update_period_s), FormatDouble(cl.dt_s)));
+  }
+  s.mission.update_every_steps = static_cast<int>(rounded);
+  s.mission.duration_periods = d("mission.duration_periods");
+  s.mission.success_distance_km = d("mission.success_distance_km");
+  s.mission.success_speed_km_s = d("mission.success_speed_km_s");
+  s.dispersion.position_sigma_frac = d("dispersion.position_sigma_frac");
+  s.dispersion.velocity_sigma_frac = d("dispersion.velocity_sigma_frac");
+  s.dispersion.max_draws = i("dispersion.max_draws");
+  s.resolved_toml = ResolvedToml(v);
+  s.hash = Sha256Hex(s.resolved_toml);
+  return s;
+}
+
+}  // namespace
+
+Scenario ParseScenario(std::string_view text, const std::string& source,
+                       const std::vector<std::string>& overrides) {
+  if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
+    throw InputError(source, "", "file is empty");
+  toml::table root = ParseToml(text, source);
+  std::set<std::string> overridden;
+  for (const auto& o : overrides) overridden.insert(ApplyOverride(root, o, source));
+  Loader loader(source, overridden);
+  return Build(loader.Resolve(root), source, loader);
+}
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError(path, "", "no such file");
+  if (fs::is_directory(st)) throw InputError(path, "", "is a directory, expected a TOML file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot be opened for reading");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return ParseScenario(buf.str(), path, overrides);
+}
+
+std::vector<ScenarioKey> ScenarioKeys() {
+  std::vector<ScenarioKey> out;
+  for (const auto& s : Specs()) {
+    out.push_back({s.path, KindName(s.kind), !s.default_value.has_value(),
+                   s.default_value ? FormatValue(*s.default_value) : "", s.description});
+  }
+  return out;
+}
+
+}  // namespace ltsg::io
