@@ -15,15 +15,13 @@ ltsg_add_module(governor
 ltsg_add_module(sim
   SOURCES sim/random.cpp sim/dispersion.cpp sim/mission.cpp
   DEPENDS ltsg::governor)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/scenario_config.cpp)
 ltsg_add_module(io
   SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp
   DEPENDS ltsg::sim
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
-endif()
 
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)
 target_link_libraries(ltsg INTERFACE ltsg::astro ltsg::control ltsg::constraints ltsg::governor
-                                     ltsg::sim $<$<TARGET_EXISTS:ltsg_io>:ltsg::io>)
+                                     ltsg::sim ltsg::io)
 install(TARGETS ltsg EXPORT ltsgTargets)

@@ -58,6 +58,11 @@ MissionResult RunMission(const governor::ClosedLoopModel& model, governor::Shift
   double time_sum = 0.0;
   State x = deputy0;
   for (long k = 0; k < total; ++k) {
+    if (!x.allFinite()) {  // never command thrust from a NaN or infinite state
+      r.status = MissionStatus::kNonFinite;
+      r.message = "deputy state is not finite at t = " + std::to_string(model.TimeOfStep(k)) + " s";
+      return r;
+    }
     if (gov != nullptr && k > 0 && k % options.update_every_steps == 0 && !gov->finished()) {
       governor::UpdateSummary u = gov->Update(k, x);
       t_back = u.t_back_s;
@@ -84,11 +89,11 @@ MissionResult RunMission(const governor::ClosedLoopModel& model, governor::Shift
     r.delta_v_km_s += u.norm() * dt;
     x = model.Propagate(x, u);
     r.steps = k + 1;
-    if (!x.allFinite()) {
-      r.status = MissionStatus::kNonFinite;
-      r.message = "deputy state became non-finite at t = " + std::to_string(model.TimeOfStep(k + 1)) + " s";
-      return r;
-    }
+  }
+  if (!x.allFinite()) {
+    r.status = MissionStatus::kNonFinite;
+    r.message = "deputy state is not finite at the end";
+    return r;
   }
   const State chief_end = model.ChiefAt(total);
   if (cs.CheckState(chief_end, x) != constraints::Violation::kNone) ++r.violations;

@@ -72,9 +72,9 @@ class ConstraintSet {
   /// Returns the first state constraint (h1, h3) violated by the pair, or kNone. A non-finite
   /// deputy state is a violation (kNonFinite), never a pass. Hot path: one or two square roots.
   Violation CheckState(const State& chief, const State& deputy) const {
+    if (!std::isfinite(deputy.sum())) return Violation::kNonFinite;  // any NaN or inf entry
     const Vector3 p = deputy.head<3>() - chief.head<3>();
     const double d2 = p.squaredNorm();
-    if (!std::isfinite(d2)) return Violation::kNonFinite;
     if (d2 <= r_contact2_) return Violation::kNone;
     const Vector3 vc = chief.tail<3>();
     const double dot = axis_sign_ * vc.dot(p);

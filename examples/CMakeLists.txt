@@ -1,0 +1,8 @@
+# Built against the *installed* ltsg package, as a user's project would be.
+cmake_minimum_required(VERSION 3.22)
+project(ltsg_examples LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+find_package(ltsg 0.1 REQUIRED)
+add_executable(embed_governor embed_governor.cpp)
+target_link_libraries(embed_governor PRIVATE ltsg::ltsg)

@@ -1,0 +1,42 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(ltsg_testing STATIC testing/fixtures.cpp)
+target_include_directories(ltsg_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ltsg_testing PUBLIC ltsg::ltsg GTest::gtest)
+target_compile_definitions(ltsg_testing PUBLIC LTSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ltsg_apply_sanitizers(ltsg_testing)
+
+ltsg_add_test(astro kepler)
+ltsg_add_test(astro orbital_elements)
+ltsg_add_test(astro ephemeris)
+ltsg_add_test(astro frames)
+ltsg_add_test(astro integrators)
+ltsg_add_test(control linearization)
+ltsg_add_test(control zoh)
+ltsg_add_test(control dare)
+ltsg_add_test(control gain_schedule)
+ltsg_add_test(constraints constraint_set)
+ltsg_add_test(governor prediction)
+ltsg_add_test(governor tsg_bisection)
+ltsg_add_test(sim random)
+ltsg_add_test(sim dispersion)
+ltsg_add_test(sim mission)
+ltsg_add_test(io sha256)
+ltsg_add_test(io scenario_config)
+ltsg_add_test(io results)
+if(TARGET ltsg_cli)
+  ltsg_add_test(apps cli)
+  target_compile_definitions(apps_cli_test PRIVATE LTSG_CLI_PATH="$<TARGET_FILE:ltsg_cli>")
+endif()
+
+# examples/ built against the installed package (find_package(ltsg)), as a user would.
+add_test(NAME install.embed_governor_against_installed_package
+         COMMAND ${CMAKE_COMMAND}
+                 -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+                 -DCONFIG=$<CONFIG>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(install.embed_governor_against_installed_package PROPERTIES
+                     LABELS install TIMEOUT 600)

@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: MIT
+// End-to-end tests of the ltsg program: outputs, exit codes and error messages.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "testing/fixtures.hpp"
+
+namespace ltsg {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CliRun RunCli(const std::string& args) {
+  const std::string cmd = std::string(LTSG_CLI_PATH) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("ltsg_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Leo() const { return testing::SourcePath("scenarios/leo.toml"); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    const std::string p = (dir_ / name).string();
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::string LeoText() const {
+    std::ifstream in(Leo());
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  // Bad input: exit 2, message names the file and the field, no output directory.
+  void ExpectInputError(const std::string& args, const std::string& file, const std::string& field) {
+    const std::string out = (dir_ / "out").string();
+    const CliRun r = RunCli(args + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(file), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(field), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << "partial output left for: " << args;
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, SimulateWritesTheSummaryTrajectoryConfigAndManifest) {
+  const std::string out = (dir_ / "leo").string();
+  const CliRun r = RunCli("simulate " + Leo() + " --governor tsg --out " + out +
+                       " --set governor.initial_search_step_s=0.2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("success"), std::string::npos);
+  for (const char* f : {"summary.json", "trajectory.csv", "config.resolved.toml", "manifest.json"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  std::ifstream in(out + "/summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["scenario"], "leo");
+  EXPECT_EQ(j["governor"], "tsg");
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_EQ(j["violations"], 0);
+  EXPECT_TRUE(j["run_index"].is_null());
+  std::ifstream cfg(out + "/config.resolved.toml");
+  const std::string resolved((std::istreambuf_iterator<char>(cfg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(resolved.find("initial_search_step_s = 0.2"), std::string::npos);  // --set recorded
+  std::ifstream man(out + "/manifest.json");
+  const auto m = nlohmann::json::parse(man);
+  EXPECT_EQ(m["scenario_hash"], j["scenario_hash"]);
+  EXPECT_TRUE(m.contains("git_commit"));
+}
+
+TEST_F(CliTest, DispersedRunIsReproducible) {
+  const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string();
+  const std::string args = "simulate " + Leo() + " --seed 5 --run-index 3 --quiet --set mission.duration_periods=0.1 --out ";
+  ASSERT_EQ(RunCli(args + a).exit_code, 0);
+  ASSERT_EQ(RunCli(args + b).exit_code, 0);
+  std::ifstream ia(a + "/trajectory.csv"), ib(b + "/trajectory.csv");
+  const std::string ta((std::istreambuf_iterator<char>(ia)), std::istreambuf_iterator<char>());
+  const std::string tb((std::istreambuf_iterator<char>(ib)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(ta, tb);
+  std::ifstream sa(a + "/summary.json");
+  const auto j = nlohmann::json::parse(sa);
+  EXPECT_EQ(j["run_index"], 3);
+  EXPECT_EQ(j["seed"], 5);
+}
+
+TEST_F(CliTest, GainsWritesOneRowPerNode) {
+  const std::string out = (dir_ / "gains.csv").string();
+  ASSERT_EQ(RunCli("gains " + Leo() + " --out " + out).exit_code, 0);
+  std::ifstream in(out);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("phase_s,K00", 0), 0u);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 18);
+  long rows = 0;
+  while (std::getline(in, row)) ++rows;
+  EXPECT_EQ(rows, testing::ShippedModel("leo").gains().size());
+}
+
+TEST_F(CliTest, MissingFileIsAnInputError) {
+  ExpectInputError("simulate " + (dir_ / "nope.toml").string(), "nope.toml", "no such file");
+}
+
+TEST_F(CliTest, SyntaxErrorIsAnInputError) {
+  ExpectInputError("simulate " + Write("bad.toml", LeoText() + "\n[oops\n"), "bad.toml", "line");
+}
+
+TEST_F(CliTest, UnknownKeyIsAnInputError) {
+  ExpectInputError("simulate " + Write("u.toml", LeoText() + "\n[mission]\nduraton = 1\n"),
+                   "u.toml", "mission");
+  ExpectInputError("simulate " + Leo() + " --set governor.tolerence_s=1", "leo.toml",
+                   "governor.tolerance_s");
+}
+
+TEST_F(CliTest, BadValuesAreInputErrors) {
+  ExpectInputError("simulate " + Leo() + " --set controller.dt_s=0", "leo.toml", "controller.dt_s");
+  ExpectInputError("simulate " + Leo() + " --set controller.dt_s=nan", "leo.toml", "controller.dt_s");
+  ExpectInputError("simulate " + Leo() + " --set constraints.cone_half_angle_deg=95", "leo.toml",
+                   "constraints.cone_half_angle_deg");
+  ExpectInputError("simulate " + Leo() + " --set chief.e=true", "leo.toml", "chief.e");
+}
+
+TEST_F(CliTest, InfeasibleInitialStateIsAnInputError) {
+  ExpectInputError("simulate " + Leo() +
+                       " --set 'deputy.dv_eci_km_s=[1.0, 1.0, 1.0]' --set governor.initial_search_step_s=2",
+                   "leo.toml", "deputy.dr_eci_km");
+  ExpectInputError("simulate " + Leo() + " --set 'deputy.dr_eci_km=[25.9809, -27.8498, -22.7715]'",
+                   "leo.toml", "violates h1");
+}
+
+TEST_F(CliTest, BadFlagsAreInputErrors) {
+  const CliRun r = RunCli("simulate " + Leo() + " --governor magic");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(RunCli("frobnicate").exit_code, 2);
+  EXPECT_EQ(RunCli("--help").exit_code, 0);
+}
+
+}  // namespace
+}  // namespace ltsg

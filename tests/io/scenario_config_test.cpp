@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/scenario_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "ltsg/common/errors.hpp"
+#include "testing/fixtures.hpp"
+
+namespace ltsg::io {
+namespace {
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string Leo() { return ReadFile(testing::SourcePath("scenarios/leo.toml")); }
+
+// Replaces the first line that starts with `key =` by `replacement` (or deletes it if empty).
+std::string WithLine(std::string text, const std::string& key, const std::string& replacement) {
+  const std::regex line("(^|\n)" + key + " = [^\n]*");
+  EXPECT_TRUE(std::regex_search(text, line)) << key;
+  return std::regex_replace(text, line, replacement.empty() ? "$1" : "$1" + replacement,
+                            std::regex_constants::format_first_only);
+}
+
+// Expects ParseScenario to throw an InputError whose message names the file and `field`.
+void ExpectInputError(const std::string& text, const std::string& field, const std::string& reason,
+                      const std::vector<std::string>& overrides = {}) {
+  try {
+    ParseScenario(text, "test.toml", overrides);
+    FAIL() << "no error for " << field;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("test.toml"), std::string::npos) << what;
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+    EXPECT_NE(what.find(reason), std::string::npos) << what;
+    EXPECT_EQ(e.code(), ExitCode::kInput);
+  }
+}
+
+TEST(ScenarioConfig, ShippedScenariosLoadWithThePaperValues) {
+  const Scenario leo = LoadScenario(testing::SourcePath("scenarios/leo.toml"));
+  EXPECT_EQ(leo.name, "leo");
+  EXPECT_DOUBLE_EQ(leo.chief.a_km, 6798.281637);
+  EXPECT_DOUBLE_EQ(leo.closed_loop.constraints.u_max_km_s2, 5e-4);
+  EXPECT_NEAR(leo.closed_loop.constraints.cone_half_angle_rad, 20.0 * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(leo.mission.update_every_steps, 10);
+  EXPECT_EQ(leo.hash.size(), 64u);
+  const Scenario mol = LoadScenario(testing::SourcePath("scenarios/molniya.toml"));
+  EXPECT_EQ(mol.mission.update_every_steps, 1);
+  EXPECT_DOUBLE_EQ(mol.chief.e, 0.74);
+  const Scenario strict = LoadScenario(testing::SourcePath("scenarios/leo_strict_docking.toml"));
+  EXPECT_DOUBLE_EQ(strict.closed_loop.constraints.g2_1_s, 0.002);
+  EXPECT_DOUBLE_EQ(strict.tsg.tolerance_s, 1e-5);
+}
+
+TEST(ScenarioConfig, ResolvedTomlRoundTripsToTheSameHash) {
+  const Scenario a = ParseScenario(Leo(), "a.toml");
+  const Scenario b = ParseScenario(a.resolved_toml, "b.toml");
+  EXPECT_EQ(a.hash, b.hash);
+  EXPECT_EQ(a.resolved_toml, b.resolved_toml);
+  EXPECT_NE(a.resolved_toml.find("initial_search_step_s = 0.1"), std::string::npos);  // default
+}
+
+TEST(ScenarioConfig, SyntaxErrorNamesTheLine) {
+  ExpectInputError(Leo() + "\n[broken\n", "", "TOML syntax error at line");
+}
+
+TEST(ScenarioConfig, EmptyFileIsRejected) { ExpectInputError("  \n\n", "", "empty"); }
+
+TEST(ScenarioConfig, MissingFileAndDirectoryAreRejected) {
+  try {
+    LoadScenario("/nonexistent/leo.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/leo.toml: no such file"), std::string::npos);
+  }
+  try {
+    LoadScenario(testing::SourcePath("scenarios"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos);
+  }
+}
+
+TEST(ScenarioConfig, UnknownKeySuggestsTheCloseMatch) {
+  ExpectInputError(WithLine(Leo(), "tolerance_s", "tolerence_s = 1e-3"), "governor.tolerence_s",
+                   "did you mean 'governor.tolerance_s'");
+  ExpectInputError(Leo() + "\n[extra]\nfoo = 1\n", "extra", "unknown key");
+}
+
+TEST(ScenarioConfig, MissingRequiredKeyIsNamed) {
+  ExpectInputError(WithLine(Leo(), "dt_s", ""), "controller.dt_s", "missing required key");
+}
+
+TEST(ScenarioConfig, WrongTypeIsNamed) {
+  ExpectInputError(WithLine(Leo(), "dt_s", "dt_s = \"one\""), "controller.dt_s",
+                   "expected a float, got a string");
+  ExpectInputError(WithLine(Leo(), "max_iterations", "max_iterations = 30.5"),
+                   "governor.max_iterations", "expected an integer");
+  ExpectInputError(WithLine(Leo(), "dr_eci_km", "dr_eci_km = [1.0, 2.0]"), "deputy.dr_eci_km",
+                   "expected 3 entries, got 2");
+  ExpectInputError(Leo() + "\n[chief.sub]\nx = 1\n", "chief.sub", "unknown key");
+}
+
+TEST(ScenarioConfig, NanAndInfAreRejected) {
+  ExpectInputError(WithLine(Leo(), "a_km", "a_km = nan"), "chief.a_km", "must be finite");
+  ExpectInputError(WithLine(Leo(), "u_max_km_s2", "u_max_km_s2 = inf"), "deputy.u_max_km_s2",
+                   "must be finite");
+  ExpectInputError(WithLine(Leo(), "dv_eci_km_s", "dv_eci_km_s = [0.0, -inf, 0.0]"),
+                   "deputy.dv_eci_km_s[1]", "must be finite");
+}
+
+TEST(ScenarioConfig, OutOfRangeValuesAreRejected) {
+  ExpectInputError(WithLine(Leo(), "dt_s", "dt_s = 0.0"), "controller.dt_s", "must be > 0");
+  ExpectInputError(WithLine(Leo(), "dt_s", "dt_s = -1.0"), "controller.dt_s", "must be > 0");
+  ExpectInputError(WithLine(Leo(), "cone_half_angle_deg", "cone_half_angle_deg = 90.0"),
+                   "constraints.cone_half_angle_deg", "must be in (0, 90)");
+  ExpectInputError(WithLine(Leo(), "cone_half_angle_deg", "cone_half_angle_deg = 0"),
+                   "constraints.cone_half_angle_deg", "must be in (0, 90)");
+  ExpectInputError(WithLine(Leo(), "e", "e = 1.2"), "chief.e", "must be in [0, 0.99]");
+  ExpectInputError(WithLine(Leo(), "approach", "approach = \"sideways\""), "constraints.approach",
+                   "must be one of");
+  ExpectInputError(WithLine(Leo(), "update_period_s", "update_period_s = 2.5"),
+                   "governor.update_period_s", "integer multiple of controller.dt_s");
+}
+
+TEST(ScenarioConfig, OverridesAreValidatedLikeTheFile) {
+  const Scenario s = ParseScenario(Leo(), "test.toml",
+                                   {"governor.tolerance_s=1e-5", "constraints.approach=+vbar"});
+  EXPECT_DOUBLE_EQ(s.tsg.tolerance_s, 1e-5);
+  EXPECT_EQ(s.closed_loop.constraints.approach, constraints::ApproachSide::kPlusVbar);
+  EXPECT_NE(s.resolved_toml.find("tolerance_s = 1e-05"), std::string::npos) << s.resolved_toml;
+  EXPECT_NE(s.hash, ParseScenario(Leo(), "test.toml").hash);
+  ExpectInputError(Leo(), "governor.tolerance_s", "--set governor.tolerance_s", {"governor.tolerance_s=-1"});
+  ExpectInputError(Leo(), "governor.tolerance_s", "expected a float", {"governor.tolerance_s=abc"});
+  ExpectInputError(Leo(), "governor.tolerence_s", "did you mean", {"governor.tolerence_s=1"});
+  ExpectInputError(Leo(), "governor", "expected KEY=VALUE", {"governor"});
+}
+
+TEST(ScenarioConfig, EveryKeyIsDocumented) {
+  const auto keys = ScenarioKeys();
+  EXPECT_GT(keys.size(), 30u);
+  for (const auto& k : keys) {
+    EXPECT_FALSE(k.description.empty()) << k.path;
+    EXPECT_EQ(k.required, k.default_value.empty()) << k.path;
+  }
+}
+
+}  // namespace
+}  // namespace ltsg::io

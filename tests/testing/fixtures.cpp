@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+#include "testing/fixtures.hpp"
+
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "ltsg/sim/dispersion.hpp"
+
+namespace ltsg::testing {
+
+std::string SourcePath(const std::string& relative) {
+  return std::string(LTSG_SOURCE_DIR) + "/" + relative;
+}
+
+const io::Scenario& ShippedScenario(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<io::Scenario>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[name];
+  if (!slot) slot = std::make_unique<io::Scenario>(io::LoadScenario(SourcePath("scenarios/" + name + ".toml")));
+  return *slot;
+}
+
+const governor::ClosedLoopModel& ShippedModel(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<governor::ClosedLoopModel>> cache;
+  const io::Scenario& sc = ShippedScenario(name);
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[name];
+  if (!slot) slot = std::make_unique<governor::ClosedLoopModel>(sc.chief, sc.closed_loop);
+  return *slot;
+}
+
+State NominalDeputy(const std::string& name) {
+  return sim::NominalStart(ShippedModel(name), 0, ShippedScenario(name).deputy_mean);
+}
+
+}  // namespace ltsg::testing

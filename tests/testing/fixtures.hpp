@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+// Shared test fixtures: the shipped scenarios and their models, built once per test binary.
+#pragma once
+
+#include <string>
+
+#include "ltsg/governor/closed_loop_model.hpp"
+#include "ltsg/io/scenario_config.hpp"
+
+namespace ltsg::testing {
+
+/// Returns the path of a file under the source tree, e.g. "scenarios/leo.toml".
+std::string SourcePath(const std::string& relative);
+
+/// Returns the shipped scenario `name` ("leo", "molniya", "leo_strict_docking"), loaded once.
+const io::Scenario& ShippedScenario(const std::string& name);
+
+/// Returns the closed-loop model of a shipped scenario, built once and shared.
+const governor::ClosedLoopModel& ShippedModel(const std::string& name);
+
+/// Nominal Deputy state of a shipped scenario at step 0.
+State NominalDeputy(const std::string& name);
+
+}  // namespace ltsg::testing
