@@ -19,23 +19,15 @@ ChiefEphemeris::ChiefEphemeris(const KeplerOrbit& orbit, double max_step_s) : or
     const State x = orbit.StateAt(i == n_ ? 0.0 : i * step_s_);
     const Vector3 acc = TwoBodyAcceleration(Position(x), orbit.mu_km3_s2());
     Node& node = nodes_[static_cast<std::size_t>(i)];
-    for (int k = 0; k < 3; ++k) {
-      node.r[k] = x[k];
-      node.v[k] = x[k + 3];
-      node.a[k] = acc[k];
-    }
+    for (int k = 0; k < 6; ++k) node.x[k] = x[k];
+    for (int k = 0; k < 3; ++k) node.x[6 + k] = acc[k];
   }
 }
 
 State ChiefEphemeris::NodeState(int i) const {
   LTSG_CHECK_ARG(i >= 0 && i <= n_, "node index out of range");
   const Node& node = nodes_[static_cast<std::size_t>(i)];
-  State x;
-  for (int k = 0; k < 3; ++k) {
-    x[k] = node.r[k];
-    x[k + 3] = node.v[k];
-  }
-  return x;
+  return Eigen::Map<const State>(node.x);
 }
 
 }  // namespace ltsg::astro

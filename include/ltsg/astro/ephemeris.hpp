@@ -38,20 +38,18 @@ class ChiefEphemeris {
 
   /// Returns the interpolated ECI state at a location. Allocates nothing.
   State Interpolate(Location loc) const {
-    const Node& a = nodes_[loc.index];
-    const Node& b = nodes_[loc.index + 1];
+    // Each node stores [r, v, a] contiguously, so [r, v] and [v, a] are overlapping 6-vectors:
+    // x = h00 [r;v]_a + h10 [v;a]_a + h01 [r;v]_b + h11 [v;a]_b (vectorizes).
+    const double* a = nodes_[loc.index].x;
+    const double* b = nodes_[loc.index + 1].x;
     const double f = loc.frac;
     const double g = 1.0 - f;
     const double h00 = (1.0 + 2.0 * f) * g * g;
     const double h10 = f * g * g * step_s_;
     const double h01 = f * f * (3.0 - 2.0 * f);
     const double h11 = -f * f * g * step_s_;
-    State x;
-    for (int k = 0; k < 3; ++k) {
-      x[k] = h00 * a.r[k] + h10 * a.v[k] + h01 * b.r[k] + h11 * b.v[k];
-      x[k + 3] = h00 * a.v[k] + h10 * a.a[k] + h01 * b.v[k] + h11 * b.a[k];
-    }
-    return x;
+    using Map6 = Eigen::Map<const State>;
+    return h00 * Map6(a) + h10 * Map6(a + 3) + h01 * Map6(b) + h11 * Map6(b + 3);
   }
 
   /// Returns the interpolated ECI state at time t_s.
@@ -67,9 +65,7 @@ class ChiefEphemeris {
 
  private:
   struct Node {
-    double r[3];
-    double v[3];
-    double a[3];
+    double x[9];  // r km, v km/s, a km/s^2
   };
   KeplerOrbit orbit_;
   int n_;

@@ -1,0 +1,47 @@
+# The README's two commands: `make demo` (set up, build, fly the LEO mission) and `make test`
+# (set up, build, run every test through CTest). CI=true turns warnings into errors.
+BUILD_DIR ?= build
+SAN_DIR ?= build-sanitize
+JOBS ?= $(shell nproc)
+BUILD_TYPE ?= Release
+WERROR := $(if $(filter true,$(CI)),ON,OFF)
+LTSG := $(BUILD_DIR)/apps/ltsg/ltsg
+
+.PHONY: all deps configure build demo test test-sanitize bench format clean
+
+all: build
+
+deps:
+	bash scripts/install-deps.sh
+
+configure: deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DLTSG_WARNINGS_AS_ERRORS=$(WERROR) \
+	  -DLTSG_BUILD_TESTS=ON -DLTSG_BUILD_BENCHMARKS=ON -DLTSG_BUILD_APPS=ON
+
+build: configure
+	cmake --build $(BUILD_DIR) --parallel $(JOBS)
+
+demo: build
+	$(LTSG) simulate scenarios/leo.toml --governor tsg --out out/demo-leo
+
+test: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure --parallel $(JOBS) --timeout 900
+
+# Same suite under AddressSanitizer + UndefinedBehaviorSanitizer (benchmarks not built).
+test-sanitize: deps
+	cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLTSG_WARNINGS_AS_ERRORS=$(WERROR) \
+	  -DLTSG_SANITIZE="address;undefined" -DLTSG_BUILD_BENCHMARKS=OFF
+	cmake --build $(SAN_DIR) --parallel $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(SAN_DIR) --output-on-failure --parallel $(JOBS) --timeout 1800 -LE install
+
+bench: build
+	mkdir -p bench/results
+	$(BUILD_DIR)/bench/ltsg_benchmarks --benchmark_out=bench/results/$(shell hostname)-$(shell date +%Y%m%d).json \
+	  --benchmark_out_format=json
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf $(BUILD_DIR) $(SAN_DIR)

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+add_executable(ltsg_benchmarks governor_benchmark.cpp sim_benchmark.cpp)
+target_link_libraries(ltsg_benchmarks PRIVATE ltsg::ltsg benchmark::benchmark_main)
+target_compile_definitions(ltsg_benchmarks PRIVATE LTSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ltsg_set_warnings(ltsg_benchmarks)

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+// The hot path: one closed-loop prediction (full horizon = accepted, early exit = rejected)
+// and one bisection update, for both orbits.
+#include <benchmark/benchmark.h>
+
+#include "bench_fixtures.hpp"
+#include "ltsg/governor/prediction.hpp"
+#include "ltsg/governor/tsg_bisection.hpp"
+
+namespace ltsg::bench {
+namespace {
+
+// A Deputy on its virtual target X_c(0 + s): every step is simulated (accepted, full horizon).
+void BM_PredictionFullHorizon(benchmark::State& state) {
+  const auto& model = Model(kScenarioNames[state.range(0)]);
+  const double s = -6.0;
+  const State x0 = model.ephemeris().StateAt(s);
+  long steps = 0;
+  for (auto _ : state) {
+    const governor::PredictionResult p = governor::PredictClosedLoop(model, 0, x0, s);
+    benchmark::DoNotOptimize(p);
+    if (!p.feasible) state.SkipWithError("prediction unexpectedly infeasible");
+    steps += p.steps;
+  }
+  state.SetLabel(kScenarioNames[state.range(0)]);
+  state.counters["steps"] = model.horizon_steps();
+  state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(steps) * 1e-9,
+                                                     benchmark::Counter::kIsRate |
+                                                         benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PredictionFullHorizon)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The nominal start with t_back = 0: the LQR heads straight for the Chief and leaves the cone.
+void BM_PredictionRejected(benchmark::State& state) {
+  const auto& model = Model(kScenarioNames[state.range(0)]);
+  const State x0 = sim::NominalStart(model, 0, Scenario(kScenarioNames[state.range(0)]).deputy_mean);
+  int steps = 0;
+  for (auto _ : state) {
+    const governor::PredictionResult p = governor::PredictClosedLoop(model, 0, x0, 0.0);
+    benchmark::DoNotOptimize(p);
+    steps = p.steps;
+  }
+  state.SetLabel(kScenarioNames[state.range(0)]);
+  state.counters["steps"] = steps;
+}
+BENCHMARK(BM_PredictionRejected)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The first TSG update of the nominal mission (one P_TSG after the start).
+void BM_BisectionUpdate(benchmark::State& state) {
+  const char* name = kScenarioNames[state.range(0)];
+  const auto& model = Model(name);
+  const auto& sc = Scenario(name);
+  State x = sim::NominalStart(model, 0, sc.deputy_mean);
+  const double t_back = governor::FindInitialShift(model, 0, x, sc.tsg).t_back_s;
+  const long k = sc.mission.update_every_steps;
+  for (long j = 0; j < k; ++j) x = model.Propagate(x, model.Control(j, x, t_back));
+  const governor::TsgBisection tsg(model, sc.tsg);
+  governor::UpdateSummary last;
+  for (auto _ : state) {
+    last = tsg.Update(k, x, t_back);
+    benchmark::DoNotOptimize(last);
+  }
+  state.SetLabel(name);
+  state.counters["predictions"] = last.predictions;
+  state.counters["steps"] = static_cast<double>(last.steps);
+}
+BENCHMARK(BM_BisectionUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace ltsg::bench

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+// Whole nominal missions under the TSG (issue #2 target: <= 5 s each) and the model build
+// (ephemeris + one DARE per node).
+#include <benchmark/benchmark.h>
+
+#include "bench_fixtures.hpp"
+#include "ltsg/sim/mission.hpp"
+
+namespace ltsg::bench {
+namespace {
+
+void BM_ModelBuild(benchmark::State& state) {
+  const auto& sc = Scenario(kScenarioNames[state.range(0)]);
+  for (auto _ : state) {
+    governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+    benchmark::DoNotOptimize(model);
+  }
+  state.SetLabel(kScenarioNames[state.range(0)]);
+}
+BENCHMARK(BM_ModelBuild)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_MissionNominalTsg(benchmark::State& state) {
+  const char* name = kScenarioNames[state.range(0)];
+  const auto& model = Model(name);
+  const auto& sc = Scenario(name);
+  sim::MissionOptions opts = sc.mission;
+  opts.record_trajectory = false;
+  const State x0 = sim::NominalStart(model, 0, sc.deputy_mean);
+  sim::MissionResult r;
+  for (auto _ : state) {
+    governor::TsgGovernor gov(model, sc.tsg);
+    r = sim::RunMission(model, &gov, x0, opts);
+    benchmark::DoNotOptimize(r);
+    if (!r.success) state.SkipWithError("nominal mission failed");
+  }
+  state.SetLabel(name);
+  state.counters["update_mean_ms"] = 1e3 * r.update_time_mean_s;
+  state.counters["update_max_ms"] = 1e3 * r.update_time_max_s;
+  state.counters["predictions_per_update"] =
+      static_cast<double>(r.predictions) / r.active_updates;
+  state.counters["steps_per_prediction"] =
+      static_cast<double>(r.prediction_steps) / static_cast<double>(r.predictions);
+}
+BENCHMARK(BM_MissionNominalTsg)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+}  // namespace ltsg::bench
