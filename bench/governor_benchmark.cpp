@@ -54,7 +54,7 @@ void BM_BisectionUpdate(benchmark::State& state) {
   const double t_back = governor::FindInitialShift(model, 0, x, sc.tsg).t_back_s;
   const long k = sc.mission.update_every_steps;
   for (long j = 0; j < k; ++j) x = model.Propagate(x, model.Control(j, x, t_back));
-  const governor::TsgBisection tsg(model, sc.tsg);
+  const governor::TsgBisection tsg(model, sc.tsg, &Certificate(name));
   governor::UpdateSummary last;
   for (auto _ : state) {
     last = tsg.Update(k, x, t_back);

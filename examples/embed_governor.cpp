@@ -16,8 +16,10 @@ int main(int argc, char** argv) {
   const ltsg::io::Scenario sc = ltsg::io::LoadScenario(argv[1]);
   // 2. The immutable model: Chief ephemeris and DTLQ gain table (share it between threads).
   const ltsg::governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
-  // 3. Your governor instance holds t_back; one per vehicle.
-  ltsg::governor::TsgGovernor governor(model, sc.tsg);
+  // 3. The terminal certificate lets accepted shifts verify early (same verdicts as a full
+  //    one-orbit simulation); then your governor instance, which holds t_back (one per vehicle).
+  const ltsg::governor::TerminalCertificate certificate(model, sc.certificate);
+  ltsg::governor::TsgGovernor governor(model, sc.tsg, &certificate);
 
   ltsg::State deputy = ltsg::sim::NominalStart(model, 0, sc.deputy_mean);  // your navigation
   if (!governor.Initialize(0, deputy).feasible) return 1;

@@ -54,6 +54,14 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const sim::MissionResul
                static_cast<double>(r.predictions) / r.active_updates,
                r.predictions ? static_cast<double>(r.prediction_steps) / static_cast<double>(r.predictions)
                              : 0.0);
+    const long rejected = r.predictions - r.accepted_predictions;
+    fmt::print("  verification     {}: {} accepted ({:.0f} steps each, {} certified early), "
+               "{} rejected ({:.0f} steps each)\n",
+               sc.tsg.verification == governor::Verification::kFull ? "full" : "certified",
+               r.accepted_predictions,
+               r.accepted_predictions ? static_cast<double>(r.accepted_steps) / static_cast<double>(r.accepted_predictions) : 0.0,
+               r.certified_predictions, rejected,
+               rejected ? static_cast<double>(r.rejected_steps) / static_cast<double>(rejected) : 0.0);
     fmt::print("  update time      mean {:.3f} ms, max {:.3f} ms\n", 1e3 * r.update_time_mean_s,
                1e3 * r.update_time_max_s);
   }
@@ -103,7 +111,10 @@ Runner AddSimulateCommand(CLI::App& app) {
       }
     }
 
-    governor::TsgGovernor tsg(model, sc.tsg);
+    std::unique_ptr<governor::TerminalCertificate> cert;
+    if (sc.tsg.verification == governor::Verification::kCertified)
+      cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+    governor::TsgGovernor tsg(model, sc.tsg, cert.get());
     governor::ShiftGovernor* gov = a->governor == "tsg" ? &tsg : nullptr;
     const sim::MissionResult r = sim::RunMission(model, gov, deputy0, sc.mission);
     if (r.status == sim::MissionStatus::kInfeasibleStart) {

@@ -4,11 +4,17 @@
 namespace ltsg::governor {
 
 PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const State& deputy,
-                                   double t_back_s, int horizon_steps) {
+                                   double t_back_s, int horizon_steps,
+                                   const TerminalCertificate* certificate) {
   using constraints::Violation;
   const constraints::ConstraintSet& cs = model.constraints();
   PredictionResult result;
   State x = deputy;
+  // Certified terminal level for this shift (0: none) and how often it is tested.
+  const double r_cert = certificate != nullptr ? certificate->Radius(t_back_s) : 0.0;
+  const double r2_cert = r_cert * r_cert;
+  const int every = certificate != nullptr ? certificate->options().check_every_steps : 1;
+  State e;
   for (int j = 0;; ++j) {
     const long k = k0 + j;
     const Violation v = cs.CheckState(model.ChiefAt(k), x);
@@ -19,7 +25,13 @@ PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const 
       return result;
     }
     if (j == horizon_steps) break;
-    const Vector3 u = model.Control(k, x, t_back_s);
+    const Vector3 u = model.Control(k, x, t_back_s, nullptr, &e);
+    if (r2_cert > 0.0 && j % every == 0 && certificate->SquaredNorm(e) <= r2_cert) {
+      result.feasible = true;  // states j .. horizon stay in the certified tube
+      result.certified = true;
+      result.steps = j;
+      return result;
+    }
     if (!cs.ThrustOk(u)) {  // saturation makes this unreachable unless u is NaN
       result.violation = Violation::kThrust;
       result.violation_step = j;

@@ -41,8 +41,24 @@ const char* ToString(UpdateSummary::Termination t) {
   return "unknown";
 }
 
+bool Verify(const ClosedLoopModel& model, long k, const State& deputy, double t_back_s,
+            const TerminalCertificate* certificate, UpdateSummary* summary) {
+  const PredictionResult p = PredictClosedLoop(model, k, deputy, t_back_s, certificate);
+  ++summary->predictions;
+  summary->steps += p.steps;
+  if (p.feasible) {
+    ++summary->accepted;
+    summary->accepted_steps += p.steps;
+    if (p.certified) ++summary->certified;
+  } else {
+    summary->rejected_steps += p.steps;
+  }
+  return p.feasible;
+}
+
 InitialShiftSummary FindInitialShift(const ClosedLoopModel& model, long k0, const State& deputy,
-                                     const TsgOptions& options) {
+                                     const TsgOptions& options,
+                                     const TerminalCertificate* certificate) {
   options.Validate();
   const auto start = Clock::now();
   InitialShiftSummary out;
@@ -97,7 +113,7 @@ InitialShiftSummary FindInitialShift(const ClosedLoopModel& model, long k0, cons
   for (long j = 0;; ++j) {
     const double s = out.closest_shift_s - static_cast<double>(j) * options.initial_search_step_s;
     if (s < -period) break;
-    const PredictionResult p = PredictClosedLoop(model, k0, deputy, s);
+    const PredictionResult p = PredictClosedLoop(model, k0, deputy, s, certificate);
     ++out.predictions;
     out.steps += p.steps;
     if (p.feasible) {
@@ -114,9 +130,14 @@ InitialShiftSummary FindInitialShift(const ClosedLoopModel& model, long k0, cons
   return out;
 }
 
-TsgBisection::TsgBisection(const ClosedLoopModel& model, const TsgOptions& options)
-    : model_(&model), options_(options) {
+TsgBisection::TsgBisection(const ClosedLoopModel& model, const TsgOptions& options,
+                           const TerminalCertificate* certificate)
+    : model_(&model),
+      options_(options),
+      certificate_(options.verification == Verification::kCertified ? certificate : nullptr) {
   options.Validate();
+  LTSG_CHECK_ARG(options.verification == Verification::kFull || certificate != nullptr,
+                 "certified verification needs a TerminalCertificate");
 }
 
 double TsgBisection::Bisect(long k, const State& deputy, double lo_s,
@@ -126,11 +147,8 @@ double TsgBisection::Bisect(long k, const State& deputy, double lo_s,
   summary->ran_bisection = true;
   while (hi - lo > options_.tolerance_s && summary->iterations < options_.max_iterations) {
     const double mid = 0.5 * (lo + hi);
-    const PredictionResult p = PredictClosedLoop(*model_, k, deputy, mid);
     ++summary->iterations;
-    ++summary->predictions;
-    summary->steps += p.steps;
-    if (p.feasible) {
+    if (Verify(*model_, k, deputy, mid, certificate_, summary)) {
       lo = mid;
     } else {
       hi = mid;
@@ -148,19 +166,13 @@ UpdateSummary TsgBisection::Update(long k, const State& deputy, double t_back_pr
   s.t_back_s = t_back_prev_s;
   bool zero_feasible = t_back_prev_s == 0.0;
   if (!zero_feasible && options_.test_zero_first) {
-    const PredictionResult p = PredictClosedLoop(*model_, k, deputy, 0.0);
-    ++s.predictions;
-    s.steps += p.steps;
-    zero_feasible = p.feasible;
+    zero_feasible = Verify(*model_, k, deputy, 0.0, certificate_, &s);
   }
   if (!zero_feasible) {
     s.t_back_s = Bisect(k, deputy, t_back_prev_s, &s);
     if (!options_.test_zero_first && 0.0 - s.t_back_s <= options_.tolerance_s) {
       // Without the zero test the bracket's upper end was never verified.
-      const PredictionResult p = PredictClosedLoop(*model_, k, deputy, 0.0);
-      ++s.predictions;
-      s.steps += p.steps;
-      zero_feasible = p.feasible;
+      zero_feasible = Verify(*model_, k, deputy, 0.0, certificate_, &s);
     }
   }
   if (zero_feasible) s.t_back_s = 0.0;

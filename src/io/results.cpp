@@ -87,6 +87,11 @@ std::string MissionSummaryJson(const Scenario& scenario, const MissionLabel& lab
   j["update_time_max_s"] = r.update_time_max_s;
   j["predictions"] = r.predictions;
   j["prediction_steps"] = r.prediction_steps;
+  j["accepted_predictions"] = r.accepted_predictions;
+  j["accepted_steps"] = r.accepted_steps;
+  j["certified_predictions"] = r.certified_predictions;
+  j["rejected_predictions"] = r.predictions - r.accepted_predictions;
+  j["rejected_steps"] = r.rejected_steps;
   j["bisection_updates"] = r.bisection_updates;
   j["bisections_avoided"] = r.bisections_avoided();
   j["steps"] = r.steps;

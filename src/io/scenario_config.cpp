@@ -185,6 +185,13 @@ const std::vector<KeySpec>& Specs() {
       {"governor.test_zero_first", Kind::kBool, Value(true), Any(), "try t_back = 0 first"},
       {"governor.initial_search_step_s", Kind::kDouble, Value(0.1), Gt(0),
        "backward step of the initial-shift search, s"},
+      {"governor.verification", Kind::kString, Value(std::string("certified")),
+       OneOf({"full", "certified"}),
+       "full: simulate the whole horizon to accept; certified: accept early (same verdicts)"},
+      {"governor.certificate_check_every_steps", Kind::kInt, Value(std::int64_t{4}), Ge(1),
+       "test the terminal certificate every this many steps"},
+      {"governor.certificate_max_shift_s", Kind::kDouble, Value(100.0), Gt(0),
+       "largest |t_back| covered by the certificate's shift table, s"},
       {"mission.duration_periods", Kind::kDouble, Value(2.0), Gt(0),
        "mission length, Chief periods"},
       {"mission.success_distance_km", Kind::kDouble, Value(1e-3), Gt(0),
@@ -456,6 +463,11 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   s.tsg.max_iterations = i("governor.max_iterations");
   s.tsg.test_zero_first = std::get<bool>(v.at("governor.test_zero_first"));
   s.tsg.initial_search_step_s = d("governor.initial_search_step_s");
+  s.tsg.verification = std::get<std::string>(v.at("governor.verification")) == "full"
+                           ? governor::Verification::kFull
+                           : governor::Verification::kCertified;
+  s.certificate.check_every_steps = i("governor.certificate_check_every_steps");
+  s.certificate.max_shift_s = d("governor.certificate_max_shift_s");
   s.update_period_s = d("governor.update_period_s");
   const double ratio = s.update_period_s / cl.dt_s;
   const double rounded = std::round(ratio);

@@ -70,6 +70,10 @@ MissionResult RunMission(const governor::ClosedLoopModel& model, governor::Shift
       if (u.ran_bisection) ++r.bisection_updates;
       r.predictions += u.predictions;
       r.prediction_steps += u.steps;
+      r.accepted_predictions += u.accepted;
+      r.accepted_steps += u.accepted_steps;
+      r.certified_predictions += u.certified;
+      r.rejected_steps += u.rejected_steps;
       time_sum += u.time_s;
       r.update_time_max_s = std::max(r.update_time_max_s, u.time_s);
       if (t_back == 0.0 && !r.dock_time_s) r.dock_time_s = model.TimeOfStep(k);

@@ -15,7 +15,7 @@ TEST(Prediction, ReproducesTheExecutedTrajectoryBitForBit) {
   sim::MissionOptions opts;
   opts.duration_periods = 0.2;
   opts.update_every_steps = 1000000;  // never update: t_back stays at its initial value
-  TsgGovernor gov(model, testing::ShippedScenario("leo").tsg);
+  TsgGovernor gov(model, testing::ShippedScenario("leo").tsg, &testing::ShippedCertificate("leo"));
   const sim::MissionResult r = sim::RunMission(model, &gov, testing::NominalDeputy("leo"), opts);
   ASSERT_FALSE(r.trajectory.empty());
   const long k0 = 100;

@@ -42,7 +42,7 @@ TEST(TsgBisection, UpdatesAreFeasibleMonotoneAndWithinTheIterationBound) {
   // Along real trajectories: every dispersed LEO start, the first 40 updates.
   const ClosedLoopModel& model = testing::ShippedModel("leo");
   const io::Scenario& sc = testing::ShippedScenario("leo");
-  const TsgBisection tsg(model, sc.tsg);
+  const TsgBisection tsg(model, sc.tsg, &testing::ShippedCertificate("leo"));
   for (std::uint64_t run = 0; run < 3; ++run) {
     const sim::DispersedStart d =
         sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, 11, run);

@@ -35,7 +35,7 @@ TEST(Results, SummaryHasEveryDocumentedKey) {
   const auto& sc = testing::ShippedScenario("leo");
   sim::MissionOptions o = sc.mission;
   o.duration_periods = 0.05;
-  governor::TsgGovernor gov(model, sc.tsg);
+  governor::TsgGovernor gov(model, sc.tsg, &testing::ShippedCertificate("leo"));
   const sim::MissionResult r = sim::RunMission(model, &gov, testing::NominalDeputy("leo"), o);
   const auto j = nlohmann::json::parse(MissionSummaryJson(sc, {"tsg", 1, std::nullopt, 1}, r));
   for (const char* key :

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include "ltsg/common/errors.hpp"
 #include "testing/fixtures.hpp"
@@ -23,10 +22,17 @@ std::string Leo() { return ReadFile(testing::SourcePath("scenarios/leo.toml")); 
 
 // Replaces the first line that starts with `key =` by `replacement` (or deletes it if empty).
 std::string WithLine(std::string text, const std::string& key, const std::string& replacement) {
-  const std::regex line("(^|\n)" + key + " = [^\n]*");
-  EXPECT_TRUE(std::regex_search(text, line)) << key;
-  return std::regex_replace(text, line, replacement.empty() ? "$1" : "$1" + replacement,
-                            std::regex_constants::format_first_only);
+  const std::string needle = key + " = ";
+  std::size_t pos = 0;
+  while (pos < text.size() && text.compare(pos, needle.size(), needle) != 0) {
+    pos = text.find('\n', pos);
+    if (pos == std::string::npos) break;
+    ++pos;
+  }
+  EXPECT_TRUE(pos != std::string::npos && pos < text.size()) << key;
+  if (pos == std::string::npos || pos >= text.size()) return text;
+  const std::size_t end = text.find('\n', pos);
+  return text.replace(pos, end == std::string::npos ? std::string::npos : end - pos, replacement);
 }
 
 // Expects ParseScenario to throw an InputError whose message names the file and `field`.

@@ -11,7 +11,7 @@ namespace {
 MissionResult FlyNominal(const std::string& name, bool with_governor = true) {
   const auto& model = testing::ShippedModel(name);
   const auto& sc = testing::ShippedScenario(name);
-  governor::TsgGovernor gov(model, sc.tsg);
+  governor::TsgGovernor gov(model, sc.tsg, &testing::ShippedCertificate(name));
   return RunMission(model, with_governor ? &gov : nullptr, testing::NominalDeputy(name), sc.mission);
 }
 
@@ -54,7 +54,7 @@ TEST(Mission, StrictDockingStallsWithTheCoarseTolerance) {
   const auto& model = testing::ShippedModel("leo_strict_docking");
   governor::TsgOptions o = testing::ShippedScenario("leo_strict_docking").tsg;
   o.tolerance_s = 1e-3;
-  governor::TsgGovernor gov(model, o);
+  governor::TsgGovernor gov(model, o, &testing::ShippedCertificate("leo_strict_docking"));
   const MissionResult r = RunMission(model, &gov, testing::NominalDeputy("leo_strict_docking"),
                                      testing::ShippedScenario("leo_strict_docking").mission);
   EXPECT_FALSE(r.success);

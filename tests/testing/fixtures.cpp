@@ -32,6 +32,16 @@ const governor::ClosedLoopModel& ShippedModel(const std::string& name) {
   return *slot;
 }
 
+const governor::TerminalCertificate& ShippedCertificate(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<governor::TerminalCertificate>> cache;
+  const governor::ClosedLoopModel& model = ShippedModel(name);
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[name];
+  if (!slot) slot = std::make_unique<governor::TerminalCertificate>(model, ShippedScenario(name).certificate);
+  return *slot;
+}
+
 State NominalDeputy(const std::string& name) {
   return sim::NominalStart(ShippedModel(name), 0, ShippedScenario(name).deputy_mean);
 }

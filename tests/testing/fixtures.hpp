@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/io/scenario_config.hpp"
 
@@ -17,6 +18,9 @@ const io::Scenario& ShippedScenario(const std::string& name);
 
 /// Returns the closed-loop model of a shipped scenario, built once and shared.
 const governor::ClosedLoopModel& ShippedModel(const std::string& name);
+
+/// Returns the terminal certificate of a shipped scenario, built once and shared.
+const governor::TerminalCertificate& ShippedCertificate(const std::string& name);
 
 /// Nominal Deputy state of a shipped scenario at step 0.
 State NominalDeputy(const std::string& name);

@@ -54,14 +54,16 @@ class ClosedLoopModel {
     return ephemeris_->Interpolate(loc);
   }
 
-  /// Returns the saturated DTLQ control at step k (km/s^2); writes X_v into *virtual_target
-  /// when non-null.
-  Vector3 Control(long k, const State& deputy, double t_back_s,
-                  State* virtual_target = nullptr) const {
+  /// Returns the saturated DTLQ control at step k (km/s^2); writes X_v and the tracking error
+  /// X_d - X_v when the pointers are non-null.
+  Vector3 Control(long k, const State& deputy, double t_back_s, State* virtual_target = nullptr,
+                  State* error = nullptr) const {
     GainMatrix K;
     const State xv = VirtualTarget(k, t_back_s, &K);
+    const State e = deputy - xv;
     if (virtual_target != nullptr) *virtual_target = xv;
-    return control::Saturate(-(K * (deputy - xv)), options_.constraints.u_max_km_s2);
+    if (error != nullptr) *error = e;
+    return control::Saturate(-(K * e), options_.constraints.u_max_km_s2);
   }
 
   /// Advances the Deputy over one control period under the held control u.

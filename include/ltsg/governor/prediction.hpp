@@ -4,6 +4,7 @@
 #pragma once
 
 #include "ltsg/constraints/constraint_set.hpp"
+#include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 
 namespace ltsg::governor {
@@ -16,19 +17,25 @@ struct PredictionResult {
   /// Step (from the start) of the first violation, -1 if none.
   int violation_step = -1;
   constraints::Violation violation = constraints::Violation::kNone;
+  /// Accepted early by the terminal certificate (steps < horizon).
+  bool certified = false;
 };
 
 /// Simulates the closed loop from the Deputy state at step k0 for `horizon_steps` control steps
 /// with t_back_s held, checking h1 and h3 at every step (including the first and the last state)
 /// and the thrust after saturation. Feasible iff nothing is violated. Cost: up to horizon_steps
-/// RK4 propagations; returns at the first violation.
+/// RK4 propagations; returns at the first violation. With a certificate, it also returns
+/// (feasible, certified) as soon as the tracking error enters the certified terminal set: the
+/// verdict is the same as the full simulation's (docs/certificate.md), at a fraction of the cost.
 PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const State& deputy,
-                                   double t_back_s, int horizon_steps);
+                                   double t_back_s, int horizon_steps,
+                                   const TerminalCertificate* certificate = nullptr);
 
 /// Same over the model's horizon (one Chief period).
 inline PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0,
-                                          const State& deputy, double t_back_s) {
-  return PredictClosedLoop(model, k0, deputy, t_back_s, model.horizon_steps());
+                                          const State& deputy, double t_back_s,
+                                          const TerminalCertificate* certificate = nullptr) {
+  return PredictClosedLoop(model, k0, deputy, t_back_s, model.horizon_steps(), certificate);
 }
 
 }  // namespace ltsg::governor

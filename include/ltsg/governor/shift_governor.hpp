@@ -24,11 +24,14 @@ class ShiftGovernor {
 /// The conventional bisection TSG as a stateful governor.
 class TsgGovernor final : public ShiftGovernor {
  public:
-  TsgGovernor(const ClosedLoopModel& model, const TsgOptions& options)
-      : model_(&model), bisection_(model, options) {}
+  /// `certificate` is required for Verification::kCertified and must outlive the governor.
+  TsgGovernor(const ClosedLoopModel& model, const TsgOptions& options,
+              const TerminalCertificate* certificate = nullptr)
+      : model_(&model), bisection_(model, options, certificate) {}
 
   InitialShiftSummary Initialize(long k0, const State& deputy) override {
-    InitialShiftSummary s = FindInitialShift(*model_, k0, deputy, bisection_.options());
+    InitialShiftSummary s =
+        FindInitialShift(*model_, k0, deputy, bisection_.options(), bisection_.certificate());
     t_back_s_ = s.feasible ? s.t_back_s : 0.0;
     return s;
   }

@@ -5,12 +5,21 @@
 
 #include <string>
 
+#include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/governor/prediction.hpp"
 
 namespace ltsg::governor {
 
+/// How a candidate shift is verified (issue #3).
+enum class Verification {
+  kFull,       ///< simulate the whole horizon to accept (the paper's method)
+  kCertified,  ///< accept as soon as the terminal certificate holds (same verdicts)
+};
+
 struct TsgOptions {
+  /// kFull (paper) or kCertified (early acceptance); verdicts are identical.
+  Verification verification = Verification::kFull;
   /// Bisection stops when the bracket is narrower than this, s (> 0). SPEC §5: 1e-3 s; the
   /// strict-docking scenario needs 1e-5 s (README).
   double tolerance_s = 1e-3;
@@ -38,11 +47,19 @@ struct UpdateSummary {
   int iterations = 0;       ///< bisection midpoints tested
   int predictions = 0;      ///< closed-loop predictions run (zero test + midpoints + others)
   long steps = 0;           ///< control steps simulated over all predictions
+  int accepted = 0;         ///< predictions that verified (certified ones included)
+  long accepted_steps = 0;
+  int certified = 0;        ///< accepted early by the certificate
+  long rejected_steps = 0;
   double time_s = 0.0;      ///< wall time of the update
 };
 const char* ToString(UpdateSummary::Termination t);
 
 /// Result of the initial time-shift search.
+/// Runs one prediction and adds its work to *summary; returns its verdict.
+bool Verify(const ClosedLoopModel& model, long k, const State& deputy, double t_back_s,
+            const TerminalCertificate* certificate, UpdateSummary* summary);
+
 struct InitialShiftSummary {
   bool feasible = false;
   double t_back_s = 0.0;            ///< feasible initial shift (valid when feasible)
@@ -58,13 +75,16 @@ struct InitialShiftSummary {
 /// backwards in steps of initial_search_step_s until a prediction is feasible. Infeasible
 /// (feasible = false, with a message) when nothing within one period verifies.
 InitialShiftSummary FindInitialShift(const ClosedLoopModel& model, long k0, const State& deputy,
-                                     const TsgOptions& options);
+                                     const TsgOptions& options,
+                                     const TerminalCertificate* certificate = nullptr);
 
 /// Bisection TSG update. Stateless and const: safe to share between threads.
 class TsgBisection {
  public:
-  /// Throws std::invalid_argument for bad options.
-  TsgBisection(const ClosedLoopModel& model, const TsgOptions& options);
+  /// Throws std::invalid_argument for bad options, or when options.verification is kCertified
+  /// and no certificate is given. The certificate (if any) must outlive this object.
+  TsgBisection(const ClosedLoopModel& model, const TsgOptions& options,
+               const TerminalCertificate* certificate = nullptr);
 
   /// Returns the largest feasible shift in [t_back_prev_s, 0] found by bisection (0 tested
   /// first). Never returns less than t_back_prev_s. Precondition: t_back_prev_s <= 0.
@@ -76,10 +96,13 @@ class TsgBisection {
 
   const TsgOptions& options() const { return options_; }
   const ClosedLoopModel& model() const { return *model_; }
+  /// The certificate used for verification (null when kFull).
+  const TerminalCertificate* certificate() const { return certificate_; }
 
  private:
   const ClosedLoopModel* model_;
   TsgOptions options_;
+  const TerminalCertificate* certificate_;
 };
 
 }  // namespace ltsg::governor

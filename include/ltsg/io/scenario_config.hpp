@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ltsg/astro/orbital_elements.hpp"
+#include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/governor/tsg_bisection.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -25,6 +26,7 @@ struct Scenario {
   sim::RelativeStart deputy_mean;
   governor::ClosedLoopOptions closed_loop;
   governor::TsgOptions tsg;
+  governor::CertificateOptions certificate;  ///< used when tsg.verification is kCertified
   double update_period_s = 10.0;  ///< P_TSG; an integer multiple of dt_s
   sim::MissionOptions mission;
   sim::DispersionOptions dispersion;

@@ -63,6 +63,10 @@ struct MissionResult {
   int bisection_updates = 0;
   long predictions = 0;               ///< over active updates
   long prediction_steps = 0;
+  long accepted_predictions = 0;      ///< verified (certified ones included)
+  long accepted_steps = 0;
+  long certified_predictions = 0;     ///< accepted early by the certificate
+  long rejected_steps = 0;
   double update_time_mean_s = 0.0;
   double update_time_max_s = 0.0;
   long steps = 0;                     ///< control steps flown

@@ -1,0 +1,281 @@
+// SPDX-License-Identifier: MIT
+// Derivation and assumptions: docs/certificate.md.
+#include "ltsg/governor/certificate.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "ltsg/astro/two_body.hpp"
+#include "ltsg/common/check.hpp"
+#include "ltsg/control/dare.hpp"
+#include "ltsg/control/linearization.hpp"
+#include "ltsg/control/zoh.hpp"
+
+namespace ltsg::governor {
+namespace {
+
+// Central-difference steps for the Jacobian of the RK4 map: rounding ~1e-16 * 7e3 km / (2 h),
+// truncation negligible (the map is nearly affine at these scales); errors < 1e-8, covered by
+// rho_margin.
+constexpr double kFdPosition_km = 1e-3;
+constexpr double kFdVelocity_km_s = 1e-4;
+constexpr double kFdControl_km_s2 = 1e-4;
+// ||D^2 a|| <= 24 mu / r^4 for a = -mu r / |r|^3 (triangle bound on its third-order tensor):
+// the nonlinear remainder of one stage is <= 12 mu / r^4 |delta|^2.
+constexpr double kGravityHessianHalf = 12.0;
+// Slack on the stage-deviation bound (stage deviations grow by ~|G| dt^2 ~ 1e-6 per stage).
+constexpr double kStageSlack = 1.1;
+// Slack on extrema sampled at the ephemeris nodes (speed, acceleration, turn rate, jerk).
+constexpr double kExtremaSlack = 1.1;
+
+Matrix6 SolveNodeDare(const ClosedLoopModel& model, int node) {
+  const auto& g = model.gains().options();
+  const control::DiscreteSystem d = control::DiscretizeZoh(
+      control::LinearizeTwoBody(Position(model.ephemeris().NodeState(node)),
+                                model.options().mu_km3_s2),
+      model.dt_s());
+  Matrix6 S;
+  GainMatrix K;
+  const Matrix6 Q = g.q_diag.asDiagonal();
+  const Matrix3 R = g.r_diag.asDiagonal();
+  const control::DareSummary s = control::SolveDare(d.A_d, d.B_d, Q, R, g.dare, &S, &K);
+  if (!s.converged()) throw std::runtime_error("certificate: DARE failed: " + s.message);
+  return S;
+}
+
+// Jacobians of the model's own one-step map (RK4, ZOH) at state x with u = 0.
+void StepJacobians(const ClosedLoopModel& model, const State& x, Matrix6* Jx, Matrix63* Ju) {
+  for (int i = 0; i < 6; ++i) {
+    const double h = i < 3 ? kFdPosition_km : kFdVelocity_km_s;
+    State dx = State::Zero();
+    dx[i] = h;
+    Jx->col(i) = (model.Propagate(x + dx, Vector3::Zero()) - model.Propagate(x - dx, Vector3::Zero())) /
+                 (2.0 * h);
+  }
+  for (int i = 0; i < 3; ++i) {
+    Vector3 du = Vector3::Zero();
+    du[i] = kFdControl_km_s2;
+    Ju->col(i) = (model.Propagate(x, du) - model.Propagate(x, -du)) / (2.0 * kFdControl_km_s2);
+  }
+}
+
+double MaxEigenvalue(const Eigen::Ref<const Eigen::MatrixXd>& m) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m, Eigen::EigenvaluesOnly);
+  return es.eigenvalues().maxCoeff();
+}
+
+// max over nodes of the S-induced norm of J_x - beta J_u K (S = L L'). beta < 1 is the
+// direction-preserving saturation u = beta(e) (-K e) seen as a scaling of the gain.
+double ContractionFactor(const ClosedLoopModel& model, const Matrix6& S,
+                         const std::vector<Matrix6>& jx, const std::vector<Matrix63>& ju,
+                         double beta = 1.0) {
+  const Eigen::LLT<Matrix6> llt(S);
+  const Matrix6 L = llt.matrixL();
+  const Matrix6 Lt = L.transpose();
+  const Matrix6 Lt_inv = Lt.inverse();
+  double rho = 0.0;
+  for (int j = 0; j < model.ephemeris().size(); ++j) {
+    const Matrix6 acl = jx[j] - beta * (ju[j] * model.gains().NodeGain(j));
+    const Matrix6 m = Lt * acl * Lt_inv;
+    rho = std::max(rho, std::sqrt(MaxEigenvalue(m.transpose() * m)));
+  }
+  return rho;
+}
+
+}  // namespace
+
+void CertificateOptions::Validate() const {
+  LTSG_CHECK_ARG(max_shift_s > 0.0 && std::isfinite(max_shift_s), "max_shift_s must be > 0");
+  LTSG_CHECK_ARG(min_shift_s > 0.0 && min_shift_s < max_shift_s, "min_shift_s in (0, max_shift_s)");
+  LTSG_CHECK_ARG(shift_ratio > 1.0 && std::isfinite(shift_ratio), "shift_ratio must be > 1");
+  LTSG_CHECK_ARG(phase_step_s > 0.0 && std::isfinite(phase_step_s), "phase_step_s must be > 0");
+  LTSG_CHECK_ARG(floor_safety >= 1.0, "floor_safety must be >= 1");
+  LTSG_CHECK_ARG(rho_margin >= 0.0, "rho_margin must be >= 0");
+  LTSG_CHECK_ARG(check_every_steps >= 1, "check_every_steps must be >= 1");
+}
+
+TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
+                                         const CertificateOptions& options)
+    : options_(options) {
+  options.Validate();
+  const auto start = std::chrono::steady_clock::now();
+  const astro::ChiefEphemeris& eph = model.ephemeris();
+  const int n = eph.size();
+  const double dt = model.dt_s();
+  const double mu = model.options().mu_km3_s2;
+  const auto& c = model.constraints().options();
+
+  // 1. Jacobians of the closed-loop step at every node.
+  std::vector<Matrix6> jx(static_cast<std::size_t>(n));
+  std::vector<Matrix63> ju(static_cast<std::size_t>(n));
+  double r_min = std::numeric_limits<double>::infinity();
+  double v_max = 0.0, a_max = 0.0, turn_max = 0.0, jerk_max = 0.0;
+  int perigee = 0, apogee = 0;
+  double r_max = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const State x = eph.NodeState(j);
+    StepJacobians(model, x, &jx[j], &ju[j]);
+    const Vector3 r = Position(x), v = Velocity(x);
+    const Vector3 a = astro::TwoBodyAcceleration(r, mu);
+    const double rn = r.norm();
+    if (rn < r_min) {
+      r_min = rn;
+      perigee = j;
+    }
+    if (rn > r_max) {
+      r_max = rn;
+      apogee = j;
+    }
+    v_max = std::max(v_max, v.norm());
+    a_max = std::max(a_max, a.norm());
+    turn_max = std::max(turn_max, v.cross(a).norm() / v.squaredNorm());
+    jerk_max = std::max(jerk_max, (astro::GravityGradient(r, mu) * v).norm());
+  }
+  v_max *= kExtremaSlack;
+  a_max *= kExtremaSlack;
+  turn_max *= kExtremaSlack;
+  jerk_max *= kExtremaSlack;
+
+  // 2. Common Lyapunov matrix: the DARE solution at a few characteristic nodes; keep the one
+  //    whose worst-case contraction over the whole orbit is smallest.
+  summary_.rho = std::numeric_limits<double>::infinity();
+  for (int node : {0, perigee, apogee, n / 4, n / 2, 3 * n / 4}) {
+    const Matrix6 S = SolveNodeDare(model, node);
+    const double rho = ContractionFactor(model, S, jx, ju);
+    if (rho < summary_.rho) {
+      summary_.rho = rho;
+      S_ = S;
+    }
+  }
+  summary_.rho += options.rho_margin;
+  const Matrix6 S_inv = S_.inverse();
+  summary_.kappa_r = std::sqrt(MaxEigenvalue(S_inv.topLeftCorner<3, 3>()));
+  summary_.kappa_v = std::sqrt(MaxEigenvalue(S_inv.bottomRightCorner<3, 3>()));
+  summary_.sigma = std::sqrt(MaxEigenvalue(S_));
+  for (int j = 0; j < n; ++j) {
+    const GainMatrix& K = model.gains().NodeGain(j);
+    const Matrix3 m = K * S_inv * K.transpose();
+    summary_.kappa_u = std::max(summary_.kappa_u, std::sqrt(MaxEigenvalue(m)));
+  }
+  summary_.r_saturation = c.u_max_km_s2 / summary_.kappa_u;
+
+  // 3. Per-step floor: one RK4 step from the tabulated virtual target against the table one
+  //    step later (RK4 truncation + Hermite interpolation), at mid-node phases where the
+  //    interpolation error peaks, times a safety factor.
+  double floor = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double t = (j + 0.5) * eph.step_s();
+    const State xv = eph.StateAt(t);
+    floor = std::max(floor, (model.Propagate(xv, Vector3::Zero()) - eph.StateAt(t + dt)).norm());
+  }
+  summary_.floor_km = options.floor_safety * floor;
+
+  // 4. Invariance: rho r + sigma (floor + c2 (a r)^2) <= r, where a r bounds the stage
+  //    deviation from the virtual target and c2 the second-order remainder per step.
+  const double a_dev =
+      kStageSlack * (summary_.kappa_r + dt * summary_.kappa_v + dt * dt * summary_.kappa_u);
+  const double e_max = a_dev * summary_.r_saturation;
+  const double r_low = r_min - e_max;
+  const double c2 = (dt + dt * dt) * kGravityHessianHalf * mu / std::pow(r_low, 4);
+  const double qa = summary_.sigma * c2 * a_dev * a_dev;
+  const double qb = -(1.0 - summary_.rho);
+  const double qc = summary_.sigma * summary_.floor_km;
+  const double disc = qb * qb - 4.0 * qa * qc;
+  if (summary_.rho >= 1.0 || disc <= 0.0) {
+    summary_.available = false;
+    summary_.message = "no invariant Lyapunov level: rho = " + std::to_string(summary_.rho);
+    summary_.build_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return;
+  }
+  summary_.r_invariant_lo = (-qb - std::sqrt(disc)) / (2.0 * qa);
+  summary_.r_invariant_hi = (-qb + std::sqrt(disc)) / (2.0 * qa);
+  // Guard against cancellation in the small root.
+  summary_.r_invariant_lo = std::max(summary_.r_invariant_lo, qc / (-qb));
+  r_cap_ = std::min(summary_.r_saturation, summary_.r_invariant_hi);
+
+  // 5. Geometry of the tube around the shifted Chief orbit, tabulated over |s|.
+  const double axis_sign = c.approach == constraints::ApproachSide::kMinusVbar ? -1.0 : 1.0;
+  const double kr = summary_.kappa_r, kv = summary_.kappa_v;
+  const double h3_scale = kv + c.g2_1_s * kr;
+  const double tube_r_km = kr * r_cap_;  // largest position deviation the tube can have
+  const int n_phase = static_cast<int>(std::ceil(eph.period_s() / options.phase_step_s));
+  const double dphase = eph.period_s() / n_phase;
+  // Each cell [m_i, m_i * ratio] of |s| gets a radius valid for every shift in it and every
+  // phase: each term is evaluated at the cell's midpoint and phase samples, then lowered by its
+  // own Lipschitz bound over half the cell width (in s) and half the phase gap (in t).
+  radius_at_zero_ = std::max(0.0, (c.r_contact_km - v_max * options.min_shift_s) / kr);
+  log_ratio_ = std::log(options.shift_ratio);
+  const int nodes =
+      static_cast<int>(std::floor(std::log(options.max_shift_s / options.min_shift_s) / log_ratio_)) + 1;
+  radius_.resize(static_cast<std::size_t>(nodes));
+  const double cos_a = std::cos(c.cone_half_angle_rad);
+  for (int i = 0; i < nodes; ++i) {
+    const double m_lo = options.min_shift_s * std::pow(options.shift_ratio, i);
+    const double m_hi = m_lo * options.shift_ratio;
+    const double s = -0.5 * (m_lo + m_hi);
+    const double ds = 0.5 * (m_hi - m_lo);  // half width in s
+    const double dp = 0.5 * dphase;          // half gap in phase
+    // Lipschitz corrections (radius units) of each term over the cell and the phase gap.
+    const double dock_corr = (v_max * ds + a_max * m_hi * dp) / kr;
+    const double cone_corr = (v_max * ds + (2.0 * a_max + v_max * turn_max) * m_hi * dp) / kr;
+    const double h3_corr =
+        ((c.g2_1_s * v_max + a_max) * ds + (c.g2_1_s * a_max + jerk_max) * m_hi * dp) / h3_scale;
+    const double reach = tube_r_km + v_max * ds + a_max * m_hi * dp;
+    double worst = std::numeric_limits<double>::infinity();
+    for (int p = 0; p < n_phase && worst > 0.0; ++p) {
+      const double t = p * dphase;
+      const State xc = eph.StateAt(t);
+      const State xv = eph.StateAt(t + s);
+      const Vector3 g = Position(xv) - Position(xc);
+      const Vector3 gv = Velocity(xv) - Velocity(xc);
+      const double gn = g.norm();
+      const double dock = (c.r_contact_km - gn) / kr - dock_corr;
+      double inside = -std::numeric_limits<double>::infinity();
+      if (gn > 0.0) {
+        const Vector3 d = axis_sign * Velocity(xc).normalized();
+        const double cos_t = std::clamp(d.dot(g) / gn, -1.0, 1.0);
+        if (cos_t > cos_a) {
+          const double theta = std::acos(cos_t);
+          inside = gn * std::sin(c.cone_half_angle_rad - theta) / kr - cone_corr;
+          if (gn - reach <= c.g1_km) {  // h3 may apply somewhere in the tube, cell or gap
+            const double h3 = (c.g2_1_s * gn + c.g3_km_s - gv.norm()) / h3_scale - h3_corr;
+            inside = std::min(inside, h3);
+          }
+        }
+      }
+      worst = std::min(worst, std::max(dock, inside));
+    }
+    radius_[static_cast<std::size_t>(i)] = std::max(0.0, worst);
+  }
+  summary_.shift_nodes = nodes;
+  summary_.available = true;
+  summary_.message = "available";
+  summary_.build_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double TerminalCertificate::TableRadius(double t_back_s) const {
+  const double m = -t_back_s;  // |s| >= 0
+  const double m0 = options_.min_shift_s;
+  if (m < m0) return radius_at_zero_;  // cell [0, m0): the tube stays in the contact radius
+  int i = static_cast<int>(std::floor(std::log(m / m0) / log_ratio_));
+  // Rounding of log/pow at a cell boundary: step to the cell that really contains m.
+  while (i > 0 && m < m0 * std::pow(options_.shift_ratio, i)) --i;
+  while (i + 1 < static_cast<int>(radius_.size()) && m >= m0 * std::pow(options_.shift_ratio, i + 1)) ++i;
+  if (i < 0 || i >= static_cast<int>(radius_.size())) return 0.0;  // beyond the table
+  const double hi = m0 * std::pow(options_.shift_ratio, i + 1);
+  if (m > hi) return 0.0;
+  return radius_[static_cast<std::size_t>(i)];
+}
+
+double TerminalCertificate::Radius(double t_back_s) const {
+  if (!summary_.available || !(t_back_s <= 0.0)) return 0.0;
+  const double r = std::min(TableRadius(t_back_s), r_cap_);
+  return r >= summary_.r_invariant_lo ? r : 0.0;
+}
+
+}  // namespace ltsg::governor
