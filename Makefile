@@ -27,13 +27,16 @@ demo: build
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --parallel $(JOBS) --timeout 900
 
-# Same suite under AddressSanitizer + UndefinedBehaviorSanitizer (benchmarks not built).
+# Same suite under AddressSanitizer + UndefinedBehaviorSanitizer (benchmarks not built), with
+# the property tests at 1/10 of their samples (LTSG_TEST_SCALE) and without the mpirun test
+# (Open MPI's own allocations trip LeakSanitizer).
 test-sanitize: deps
 	cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLTSG_WARNINGS_AS_ERRORS=$(WERROR) \
 	  -DLTSG_SANITIZE="address;undefined" -DLTSG_BUILD_BENCHMARKS=OFF
 	cmake --build $(SAN_DIR) --parallel $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --test-dir $(SAN_DIR) --output-on-failure --parallel $(JOBS) --timeout 1800 -LE install
+	  LTSG_TEST_SCALE=0.1 ctest --test-dir $(SAN_DIR) --output-on-failure --parallel $(JOBS) \
+	  --timeout 1800 -LE install -E Mpirun
 
 bench: build
 	mkdir -p bench/results

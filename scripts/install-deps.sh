@@ -7,6 +7,7 @@ packages=(
   g++ cmake make git pkg-config
   libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin libhdf5-dev
 )
 
 missing=()

@@ -26,9 +26,15 @@ ltsg_add_test(sim mission)
 ltsg_add_test(io sha256)
 ltsg_add_test(io scenario_config)
 ltsg_add_test(io results)
+ltsg_add_test(io campaign)
 if(TARGET ltsg_cli)
   ltsg_add_test(apps cli)
   target_compile_definitions(apps_cli_test PRIVATE LTSG_CLI_PATH="$<TARGET_FILE:ltsg_cli>")
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+    target_compile_definitions(apps_cli_test PRIVATE LTSG_TEST_MPI=1
+                               LTSG_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
 endif()
 
 # examples/ built against the installed package (find_package(ltsg)), as a user would.

@@ -14,6 +14,9 @@ using Runner = std::function<int()>;
 Runner AddSimulateCommand(CLI::App& app);
 Runner AddGainsCommand(CLI::App& app);
 Runner AddKeysCommand(CLI::App& app);
+Runner AddCampaignCommand(CLI::App& app);
+Runner AddMergeCommand(CLI::App& app);
+Runner AddRerunCommand(CLI::App& app);
 
 /// The command line as typed, for manifests.
 const std::string& CommandLine();

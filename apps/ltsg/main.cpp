@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
   add("simulate", "Fly one mission and write its summary and time histories",
       ltsg::apps::AddSimulateCommand);
   add("gains", "Write the precomputed DTLQ gain schedule as CSV", ltsg::apps::AddGainsCommand);
+  add("campaign", "Fly a Monte Carlo campaign of dispersed runs (parallel, resumable, shardable)",
+      ltsg::apps::AddCampaignCommand);
+  add("merge", "Join the shard directories of one campaign", ltsg::apps::AddMergeCommand);
+  add("rerun", "Re-fly one run of a campaign and check it bit for bit", ltsg::apps::AddRerunCommand);
   add("keys", "List every scenario-file key with its type and default",
       ltsg::apps::AddKeysCommand);
   try {

@@ -154,3 +154,92 @@ TEST_F(CliTest, BadFlagsAreInputErrors) {
 
 }  // namespace
 }  // namespace ltsg
+
+namespace ltsg {
+namespace {
+
+std::string SummaryHash(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return "missing";
+  return nlohmann::json::parse(in)["results_sha256"].get<std::string>();
+}
+
+class CampaignCliTest : public CliTest {
+ protected:
+  std::string Args(const std::string& out) const {
+    return "campaign " + Leo() + " --runs 8 --jobs 1 --seed 3 --quiet --governor tsg " +
+           "--set mission.duration_periods=0.5 --out " + (dir_ / out).string();
+  }
+  // Starts the campaign, sends `signal` after `delay_s`, returns the exit status seen by wait.
+  int Interrupt(const std::string& out, const char* signal, double delay_s) const {
+    const CliRun r = RunCliShell(fmt(std::string(LTSG_CLI_PATH) + " " + Args(out) + " & pid=$!; sleep " +
+                                     std::to_string(delay_s) + "; kill -" + signal +
+                                     " $pid; wait $pid; echo rc=$?"));
+    const auto pos = r.output.rfind("rc=");
+    return pos == std::string::npos ? -1 : std::stoi(r.output.substr(pos + 3));
+  }
+  static std::string fmt(const std::string& s) { return s; }
+  static CliRun RunCliShell(const std::string& script) {
+    const std::string cmd = "sh -c '" + script + "' 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+    const int status = pipe ? pclose(pipe) : -1;
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  }
+};
+
+TEST_F(CampaignCliTest, SigintThenResumeGivesTheUninterruptedResults) {
+  ASSERT_EQ(RunCli(Args("ref")).exit_code, 0);
+  const int rc = Interrupt("cut", "INT", 0.6);
+  EXPECT_EQ(rc, 130);  // stopped by SIGINT part-way (8 runs take ~2 s)
+  EXPECT_EQ(RunCli(Args("cut") + " --resume").exit_code, 0);
+  EXPECT_EQ(SummaryHash(dir_ / "cut"), SummaryHash(dir_ / "ref"));
+}
+
+TEST_F(CampaignCliTest, KillNineThenResumeGivesTheUninterruptedResults) {
+  ASSERT_EQ(RunCli(Args("ref")).exit_code, 0);
+  const int rc = Interrupt("cut", "KILL", 0.6);
+  EXPECT_EQ(rc, 137);  // 128 + SIGKILL
+  EXPECT_EQ(RunCli(Args("cut") + " --resume").exit_code, 0);
+  EXPECT_EQ(SummaryHash(dir_ / "cut"), SummaryHash(dir_ / "ref"));
+}
+
+TEST_F(CampaignCliTest, RerunReproducesACase) {
+  ASSERT_EQ(RunCli(Args("ref")).exit_code, 0);
+  const CliRun r = RunCli("rerun " + (dir_ / "ref").string() + " --case 5");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("reproduced bit for bit"), std::string::npos) << r.output;
+  EXPECT_EQ(RunCli("rerun " + (dir_ / "ref").string() + " --case 99").exit_code, 2);
+}
+
+TEST_F(CampaignCliTest, BadCampaignFlagsAreInputErrors) {
+  EXPECT_EQ(RunCli(Args("a") + " --shard 3/2").exit_code, 2);
+  EXPECT_EQ(RunCli(Args("b") + " --governor magic").exit_code, 2);
+  ASSERT_EQ(RunCli(Args("c")).exit_code, 0);
+  const CliRun again = RunCli(Args("c"));
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.output.find("--resume"), std::string::npos) << again.output;
+}
+
+#ifdef LTSG_TEST_MPI
+TEST_F(CampaignCliTest, MpirunTwoRanksGivesTheSingleProcessResults) {
+  ASSERT_EQ(RunCli(Args("ref")).exit_code, 0);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string cmd = std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " + LTSG_CLI_PATH +
+                          " " + Args("mpi") + " --mpi 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  EXPECT_EQ(SummaryHash(dir_ / "mpi"), SummaryHash(dir_ / "ref"));
+  EXPECT_TRUE(fs::exists(dir_ / "mpi" / "shard-1-of-2" / "summary.json"));
+}
+#endif
+
+}  // namespace
+}  // namespace ltsg

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 
@@ -54,6 +56,13 @@ TEST(Certificate, UnsaturatedInsideTheTerminalSet) {
   }
 }
 
+// LTSG_TEST_SCALE (default 1) shrinks the sample counts for the sanitizer pass, which runs the
+// same code paths ~20x slower; the normal suite always runs the full 10,000 pairs.
+double TestScale() {
+  const char* s = std::getenv("LTSG_TEST_SCALE");
+  return s != nullptr ? std::clamp(std::atof(s), 0.01, 1.0) : 1.0;
+}
+
 // No false acceptance: the certified verdict equals the full-horizon verdict on (state, shift)
 // pairs drawn from real trajectories: nominal and dispersed, around the TSG's own shifts (where
 // the verdict flips) and at random shifts.
@@ -66,6 +75,7 @@ int CompareVerdicts(const std::string& name, int pairs, std::uint64_t seed, int*
   sim::MissionOptions mo = sc.mission;
   mo.duration_periods = 0.5;
   sim::Random rng(seed, 99);
+  pairs = static_cast<int>(pairs * TestScale());
   int compared = 0, disagreements = 0, certified = 0;
   for (std::uint64_t run = 0; compared < pairs; ++run) {
     State x0 = testing::NominalDeputy(name);
@@ -104,19 +114,19 @@ int CompareVerdicts(const std::string& name, int pairs, std::uint64_t seed, int*
 TEST(Certificate, VerdictsEqualTheFullHorizonOnLeoTrajectories) {
   int certified = 0;
   EXPECT_EQ(CompareVerdicts("leo", 4000, 21, &certified), 0);
-  EXPECT_GT(certified, 200);  // the property is exercised, not vacuous
+  EXPECT_GT(certified, 200 * TestScale());  // the property is exercised, not vacuous
 }
 
 TEST(Certificate, VerdictsEqualTheFullHorizonOnStrictDockingTrajectories) {
   int certified = 0;
   EXPECT_EQ(CompareVerdicts("leo_strict_docking", 4000, 22, &certified), 0);
-  EXPECT_GT(certified, 200);
+  EXPECT_GT(certified, 200 * TestScale());
 }
 
 TEST(Certificate, VerdictsEqualTheFullHorizonOnMolniyaTrajectories) {
   int certified = 0;
   EXPECT_EQ(CompareVerdicts("molniya", 2000, 23, &certified), 0);
-  EXPECT_GT(certified, 200);
+  EXPECT_GT(certified, 200 * TestScale());
 }
 
 TEST(Certificate, MissionsFlyTheSameTimeShiftsWithEitherVerification) {

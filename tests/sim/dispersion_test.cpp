@@ -65,3 +65,38 @@ TEST(Dispersion, UnfilteredDrawsHaveTheSpecMeanAndSpread) {
 
 }  // namespace
 }  // namespace ltsg::sim
+
+namespace ltsg::sim {
+namespace {
+
+TEST(Dispersion, AcceptedDrawsHaveTheSpecMeanAndSpreadWithinSamplingError) {
+  // Through the real filter: in LEO almost no draw is rejected, so the accepted set keeps the
+  // SPEC distribution: mean = nominal, sigma_p = 0.1 |dr|, sigma_v = 0.01 |dv|.
+  const auto& model = testing::ShippedModel("leo");
+  const auto& sc = testing::ShippedScenario("leo");
+  const int n = 200;
+  const double s_p = 0.1 * sc.deputy_mean.dr_eci_km.norm();
+  const double s_v = 0.01 * sc.deputy_mean.dv_eci_km_s.norm();
+  State mean;
+  mean << sc.deputy_mean.dr_eci_km, sc.deputy_mean.dv_eci_km_s;
+  State sum = State::Zero(), sum2 = State::Zero();
+  int rejected = 0;
+  for (int i = 0; i < n; ++i) {
+    const DispersedStart d = DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, 2024,
+                                               static_cast<std::uint64_t>(i));
+    ASSERT_TRUE(d.accepted);
+    rejected += d.rejected;
+    const State dev = d.relative_eci - mean;
+    sum += dev;
+    sum2 += dev.cwiseProduct(dev);
+  }
+  for (int k = 0; k < 6; ++k) {
+    const double sigma = k < 3 ? s_p : s_v;
+    EXPECT_NEAR(sum[k] / n, 0.0, 4.0 * sigma / std::sqrt(n)) << k;
+    EXPECT_NEAR(std::sqrt(sum2[k] / n), sigma, 4.0 * sigma / std::sqrt(2.0 * n)) << k;
+  }
+  EXPECT_LT(rejected, n / 10);
+}
+
+}  // namespace
+}  // namespace ltsg::sim

@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: MIT
+// ltsg campaign / merge / rerun: Monte Carlo campaigns, sharded across processes (--shard I/M,
+// SLURM arrays, GNU parallel) or Open MPI ranks (--mpi), resumable after any interruption.
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "commands.hpp"
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/campaign.hpp"
+#include "ltsg/io/scenario_config.hpp"
+
+#ifdef LTSG_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace ltsg::apps {
+namespace {
+
+std::atomic<bool> g_cancel{false};
+extern "C" void OnSignal(int) { g_cancel.store(true); }
+
+// A bar with rate and ETA on a terminal; one plain line every ~5 % otherwise (logs, SLURM).
+class Progress {
+ public:
+  Progress(std::string label, bool quiet) : label_(std::move(label)), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
+  void operator()(const io::CampaignProgress& p) {
+    if (quiet_ || p.total == 0) return;
+    const int fresh = p.done - p.resumed;
+    const double rate = p.elapsed_s > 0 ? fresh / p.elapsed_s : 0.0;
+    const double eta = rate > 0 ? (p.total - p.done) / rate : 0.0;
+    if (tty_) {
+      const int width = 30;
+      const int filled = width * p.done / p.total;
+      fmt::print(stderr, "\r{} [{}{}] {}/{} runs  {:.2f} runs/s  ETA {:.0f} s   ", label_,
+                 std::string(static_cast<std::size_t>(filled), '#'),
+                 std::string(static_cast<std::size_t>(width - filled), '.'), p.done, p.total, rate, eta);
+      if (p.done == p.total) fmt::print(stderr, "\n");
+    } else {
+      const int every = std::max(1, p.total / 20);
+      if (p.done == p.total || p.done % every == 0 || p.done == p.resumed) {
+        fmt::print(stderr, "{}: {}/{} runs ({} resumed), {:.2f} runs/s, ETA {:.0f} s\n", label_,
+                   p.done, p.total, p.resumed, rate, eta);
+      }
+    }
+  }
+
+ private:
+  std::string label_;
+  bool quiet_;
+  bool tty_;
+};
+
+std::vector<std::string> SplitComma(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (std::size_t c = s.find(','); ; c = s.find(',', start)) {
+    out.push_back(s.substr(start, c == std::string::npos ? std::string::npos : c - start));
+    if (c == std::string::npos) break;
+    start = c + 1;
+  }
+  return out;
+}
+
+void PrintSummary(const std::string& dir) {
+  std::ifstream in(std::filesystem::path(dir) / "summary.json");
+  fmt::print("{}", std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  fmt::print("campaign written to {}/ (runs.csv, failures.csv, summary.json, manifest.json)\n", dir);
+}
+
+}  // namespace
+
+Runner AddCampaignCommand(CLI::App& app) {
+  struct Args {
+    std::string scenario, governors = "tsg", shard = "0/1", out, retain = "summary";
+    int runs = 100, jobs = 0;
+    std::uint64_t seed = 1;
+    bool resume = false, quiet = false, mpi = false;
+    std::vector<std::string> sets;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
+  app.add_option("--runs", a->runs, "Number of dispersed runs")->capture_default_str();
+  app.add_option("--governor", a->governors, "Comma-separated governors: tsg, none")->capture_default_str();
+  app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")->capture_default_str();
+  app.add_option("--seed", a->seed, "Master seed")->capture_default_str();
+  app.add_option("--shard", a->shard, "Run shard I of M (indices r with r % M == I)")->capture_default_str();
+  app.add_option("--out", a->out, "Campaign directory (default out/campaign-<scenario>)");
+  app.add_flag("--resume", a->resume, "Continue an interrupted campaign in --out");
+  app.add_option("--retain", a->retain, "Per-run files kept: none, summary, full (trajectories)")
+      ->check(CLI::IsMember({"none", "summary", "full"}))
+      ->capture_default_str();
+  app.add_flag("--mpi", a->mpi, "Under mpirun: rank r runs shard r/P, rank 0 merges");
+  app.add_flag("--quiet", a->quiet, "No progress output");
+  app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  return [a]() -> int {
+    const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
+    io::CampaignOptions o;
+    o.runs = a->runs;
+    o.governors = SplitComma(a->governors);
+    o.jobs = a->jobs;
+    o.seed = a->seed;
+    o.resume = a->resume;
+    o.retain = a->retain == "none" ? io::Retain::kNone : a->retain == "full" ? io::Retain::kFull : io::Retain::kSummary;
+    o.command = CommandLine();
+    io::ParseShard(a->shard, &o.shard_index, &o.shard_count);
+    const std::string out = a->out.empty() ? "out/campaign-" + sc.name : a->out;
+    o.out_dir = out;
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    int rank = 0, size = 1;
+    if (a->mpi) {
+#ifdef LTSG_HAVE_MPI
+      MPI_Init(nullptr, nullptr);
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+      o.shard_index = rank;
+      o.shard_count = size;
+      o.out_dir = fmt::format("{}/shard-{}-of-{}", out, rank, size);
+#else
+      throw InputError("--mpi", "", "this ltsg was built without Open MPI (install libopenmpi-dev and rebuild)");
+#endif
+    }
+    std::filesystem::create_directories(o.out_dir);
+    Progress progress(a->mpi ? fmt::format("{} rank {}", sc.name, rank) : sc.name, a->quiet);
+    const io::CampaignResult r = io::RunCampaign(sc, o, std::ref(progress), &g_cancel);
+    int code = 0;
+    if (r.interrupted) {
+      fmt::print(stderr, "ltsg campaign: interrupted after {}/{} runs; records are safe: rerun with --resume\n",
+                 r.done, r.total);
+      code = 130;
+    }
+#ifdef LTSG_HAVE_MPI
+    if (a->mpi) {
+      int local_ok = r.complete ? 1 : 0, all_ok = 0;
+      MPI_Allreduce(&local_ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+      if (rank == 0 && all_ok) {
+        std::vector<std::string> dirs;
+        for (int i = 0; i < size; ++i) dirs.push_back(fmt::format("{}/shard-{}-of-{}", out, i, size));
+        io::MergeCampaigns(dirs, out);
+        if (!a->quiet) PrintSummary(out);
+      }
+      MPI_Finalize();
+      return code;
+    }
+#endif
+    if (r.complete && !a->quiet) PrintSummary(o.out_dir);
+    return code;
+  };
+}
+
+Runner AddMergeCommand(CLI::App& app) {
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  app.add_option("dirs", *dirs, "Shard directories of one campaign")->required();
+  app.add_option("--out", *out, "Merged campaign directory")->required();
+  return [dirs, out]() {
+    io::MergeCampaigns(*dirs, *out);
+    PrintSummary(*out);
+    return 0;
+  };
+}
+
+Runner AddRerunCommand(CLI::App& app) {
+  auto dir = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto k = std::make_shared<std::uint64_t>(0);
+  app.add_option("dir", *dir, "Campaign directory")->required();
+  app.add_option("--case", *k, "Run index to reproduce")->required();
+  app.add_option("--out", *out, "Write the re-flown trajectories and records here");
+  return [dir, out, k]() {
+    bool identical = false;
+    const auto records = io::RerunCase(*dir, *k, *out, &identical);
+    for (const auto& r : records) {
+      fmt::print("run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, dock {}, trajectory {}\n",
+                 r.run_index, r.governor, r.success ? "success" : "failure", r.status, r.violations,
+                 r.delta_v_km_s, r.dock_time_s ? fmt::format("{:.1f} s", *r.dock_time_s) : "never",
+                 r.trajectory_sha256.substr(0, 16));
+    }
+    fmt::print("{}\n", identical ? "reproduced bit for bit (timings excluded)"
+                                 : "DIFFERS from the stored record");
+    return identical ? 0 : 1;
+  };
+}
+
+}  // namespace ltsg::apps

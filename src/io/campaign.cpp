@@ -1,0 +1,565 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/campaign.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "ltsg/build_info.hpp"
+#include "ltsg/common/errors.hpp"
+#include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/results.hpp"
+#include "ltsg/io/sha256.hpp"
+#include "ltsg/sim/dispersion.hpp"
+
+namespace ltsg::io {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+constexpr int kRecordSchemaVersion = 1;
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw IoError(p.string() + ": cannot be opened for reading");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+std::optional<double> MaxOrNull(double v) {
+  return v > -1e299 ? std::optional<double>(v) : std::nullopt;
+}
+
+json StateJson(const State& x) {
+  json a = json::array();
+  for (int i = 0; i < 6; ++i) a.push_back(x[i]);
+  return a;
+}
+
+fs::path RecordPath(const fs::path& dir, const std::string& gov, std::uint64_t k) {
+  return dir / "runs" / gov / fmt::format("run_{:06d}.json", k);
+}
+fs::path TrajectoryPath(const fs::path& dir, const std::string& gov, std::uint64_t k) {
+  return dir / "runs" / gov / fmt::format("run_{:06d}.trajectory.csv", k);
+}
+
+json RecordJson(const RunRecord& r, bool with_timings) {
+  json j;
+  j["schema_version"] = kRecordSchemaVersion;
+  j["run_index"] = r.run_index;
+  j["seed"] = r.seed;
+  j["governor"] = r.governor;
+  j["draws"] = r.draws;
+  j["rejected"] = r.rejected;
+  j["relative_state_eci"] = StateJson(r.relative_eci);
+  j["deputy_state_eci"] = StateJson(r.deputy_eci);
+  j["status"] = r.status;
+  j["message"] = r.message;
+  j["success"] = r.success;
+  j["violations"] = r.violations;
+  j["max_h1"] = Opt(r.max_h1);
+  j["max_h2_km_s2"] = Opt(r.max_h2_km_s2);
+  j["max_h3_km_s"] = Opt(r.max_h3_km_s);
+  j["delta_v_km_s"] = r.delta_v_km_s;
+  j["dock_time_s"] = Opt(r.dock_time_s);
+  j["t_back_initial_s"] = r.t_back_initial_s;
+  j["final_distance_km"] = r.final_distance_km;
+  j["final_rel_speed_km_s"] = r.final_rel_speed_km_s;
+  j["active_updates"] = r.active_updates;
+  j["bisection_updates"] = r.bisection_updates;
+  j["predictions"] = r.predictions;
+  j["prediction_steps"] = r.prediction_steps;
+  j["trajectory_sha256"] = r.trajectory_sha256;
+  if (with_timings) {
+    j["update_time_sum_s"] = r.update_time_sum_s;
+    j["update_time_mean_s"] = r.update_time_mean_s;
+    j["update_time_max_s"] = r.update_time_max_s;
+  }
+  return j;
+}
+
+std::string Csv(double v) { return fmt::format("{}", v); }
+std::string Csv(const std::optional<double>& v) { return v ? Csv(*v) : ""; }
+
+// Aggregates and writes runs.csv, failures.csv and summary.json for the given records.
+void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed, int runs,
+                     const std::vector<std::string>& governors, std::vector<RunRecord> records) {
+  std::sort(records.begin(), records.end(), [&](const RunRecord& a, const RunRecord& b) {
+    if (a.run_index != b.run_index) return a.run_index < b.run_index;
+    const auto ia = std::find(governors.begin(), governors.end(), a.governor);
+    const auto ib = std::find(governors.begin(), governors.end(), b.governor);
+    return ia < ib;
+  });
+  std::string csv =
+      "run_index,seed,governor,success,status,violations,max_h1,max_h2_km_s2,max_h3_km_s,"
+      "delta_v_km_s,dock_time_s,t_back_initial_s,final_distance_km,final_rel_speed_km_s,"
+      "active_updates,bisection_updates,predictions,draws,"
+      "rel_x_km,rel_y_km,rel_z_km,rel_vx_km_s,rel_vy_km_s,rel_vz_km_s,trajectory_sha256,"
+      "update_time_mean_s,update_time_max_s\n";
+  std::string failures = "run_index,governor,status,message\n";
+  long drawn = 0, rejected = 0;
+  std::set<std::uint64_t> counted;
+  for (const auto& r : records) {
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.run_index, r.seed,
+                       r.governor, r.success ? 1 : 0, r.status, r.violations, Csv(r.max_h1),
+                       Csv(r.max_h2_km_s2), Csv(r.max_h3_km_s), Csv(r.delta_v_km_s),
+                       Csv(r.dock_time_s), Csv(r.t_back_initial_s), Csv(r.final_distance_km),
+                       Csv(r.final_rel_speed_km_s), r.active_updates, r.bisection_updates,
+                       r.predictions, r.draws);
+    for (int i = 0; i < 6; ++i) csv += fmt::format(",{}", r.relative_eci[i]);
+    csv += fmt::format(",{},{},{}\n", r.trajectory_sha256, Csv(r.update_time_mean_s),
+                       Csv(r.update_time_max_s));
+    if (!r.success) {
+      std::string msg = r.message;
+      std::replace(msg.begin(), msg.end(), '"', '\'');
+      failures += fmt::format("{},{},{},\"{}\"\n", r.run_index, r.governor, r.status, msg);
+    }
+    if (counted.insert(r.run_index).second) {  // the dispersion is per run, not per governor
+      drawn += r.draws;
+      rejected += r.rejected;
+    }
+  }
+  json summary;
+  summary["scenario"] = sc.name;
+  summary["scenario_hash"] = sc.hash;
+  summary["seed"] = seed;
+  summary["runs"] = runs;
+  summary["drawn"] = drawn;
+  summary["rejected"] = rejected;
+  json govs = json::object();
+  std::string identity;
+  for (const auto& g : governors) {
+    int n = 0, ok = 0, viol = 0, active = 0, bisect = 0;
+    double dv = 0.0, tsum = 0.0, tmax = 0.0;
+    for (const auto& r : records) {
+      if (r.governor != g) continue;
+      ++n;
+      ok += r.success ? 1 : 0;
+      viol += r.violations;
+      dv += r.delta_v_km_s;
+      active += r.active_updates;
+      bisect += r.bisection_updates;
+      tsum += r.update_time_sum_s;
+      tmax = std::max(tmax, r.update_time_max_s);
+      identity += DeterministicJson(r);
+    }
+    govs[g] = {{"runs", n},
+               {"success_rate", n ? static_cast<double>(ok) / n : 0.0},
+               {"violations_total", viol},
+               {"delta_v_mean_km_s", n ? dv / n : 0.0},
+               {"update_time_mean_s", active ? tsum / active : 0.0},
+               {"update_time_max_s", tmax},
+               {"bisections_avoided", active ? 1.0 - static_cast<double>(bisect) / active : 0.0},
+               {"active_updates", active},
+               {"failures", n - ok}};
+  }
+  summary["governors"] = govs;
+  summary["results_sha256"] = Sha256Hex(identity);  // timings excluded: bit-reproducibility check
+  WriteFileAtomic((dir / "runs.csv").string(), csv);
+  WriteFileAtomic((dir / "failures.csv").string(), failures);
+  WriteFileAtomic((dir / "summary.json").string(), summary.dump(2) + "\n");
+}
+
+json Manifest(const Scenario& sc, const CampaignOptions& o) {
+  json m;
+  m["program"] = "ltsg";
+  m["version"] = kVersion;
+  m["git_commit"] = kGitCommit;
+  m["compiler"] = kCompiler;
+  m["build_type"] = kBuildType;
+  m["kind"] = "campaign";
+  m["scenario"] = sc.name;
+  m["scenario_hash"] = sc.hash;
+  m["seed"] = o.seed;
+  m["runs"] = o.runs;
+  m["governors"] = o.governors;
+  m["shard"] = fmt::format("{}/{}", o.shard_index, o.shard_count);
+  m["retain"] = o.retain == Retain::kNone ? "none" : o.retain == Retain::kFull ? "full" : "summary";
+  m["command"] = o.command;
+  return m;
+}
+
+json ReadJsonFile(const fs::path& p) {
+  try {
+    return json::parse(ReadText(p));
+  } catch (const json::exception& e) {
+    throw InputError(p.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+// Checks that an existing directory belongs to the same campaign.
+void CheckCompatible(const fs::path& dir, const json& want) {
+  const json have = ReadJsonFile(dir / "manifest.json");
+  for (const char* key : {"scenario_hash", "seed", "runs", "governors", "shard"}) {
+    if (!have.contains(key) || have[key] != want[key]) {
+      throw InputError((dir / "manifest.json").string(), key,
+                       fmt::format("the directory holds another campaign ({} = {}, this one {}); "
+                                   "use a new --out",
+                                   key, have.contains(key) ? have[key].dump() : "missing",
+                                   want[key].dump()));
+    }
+  }
+}
+
+void RemoveStaleTemporaries(const fs::path& dir) {
+  if (!fs::exists(dir)) return;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
+      fs::remove(e.path());
+  }
+}
+
+std::vector<RunRecord> ReadAllRecords(const fs::path& dir, const std::vector<std::string>& governors) {
+  std::vector<RunRecord> out;
+  for (const auto& g : governors) {
+    const fs::path gdir = dir / "runs" / g;
+    if (!fs::exists(gdir)) continue;
+    for (const auto& e : fs::directory_iterator(gdir)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("run_", 0) == 0 && e.path().extension() == ".json")
+        out.push_back(ReadRunRecord(e.path().string()));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void ParseShard(const std::string& text, int* index, int* count) {
+  const std::size_t slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t used_i = 0, used_m = 0;
+    *index = std::stoi(text.substr(0, slash), &used_i);
+    *count = std::stoi(text.substr(slash + 1), &used_m);
+    if (used_i != slash || used_m != text.size() - slash - 1) throw std::invalid_argument("junk");
+  } catch (const std::exception&) {
+    throw InputError("--shard", text, "expected I/M with integers, e.g. 0/4");
+  }
+  if (*count < 1 || *index < 0 || *index >= *count)
+    throw InputError("--shard", text, "expected 0 <= I < M");
+}
+
+std::string DeterministicJson(const RunRecord& r) { return RecordJson(r, false).dump(); }
+
+RunRecord ReadRunRecord(const std::string& path) {
+  const json j = ReadJsonFile(path);
+  RunRecord r;
+  auto field = [&](const char* key) -> const json& {
+    if (!j.contains(key)) throw InputError(path, key, "missing field");
+    return j[key];
+  };
+  try {
+    if (field("schema_version").get<int>() != kRecordSchemaVersion)
+      throw InputError(path, "schema_version", "unsupported version " + field("schema_version").dump());
+    r.run_index = field("run_index").get<std::uint64_t>();
+    r.seed = field("seed").get<std::uint64_t>();
+    r.governor = field("governor").get<std::string>();
+    r.draws = field("draws").get<int>();
+    r.rejected = field("rejected").get<int>();
+    for (int i = 0; i < 6; ++i) {
+      r.relative_eci[i] = field("relative_state_eci").at(static_cast<std::size_t>(i)).get<double>();
+      r.deputy_eci[i] = field("deputy_state_eci").at(static_cast<std::size_t>(i)).get<double>();
+    }
+    r.status = field("status").get<std::string>();
+    r.message = field("message").get<std::string>();
+    r.success = field("success").get<bool>();
+    r.violations = field("violations").get<int>();
+    auto opt = [&](const char* key) -> std::optional<double> {
+      return field(key).is_null() ? std::nullopt : std::optional<double>(field(key).get<double>());
+    };
+    r.max_h1 = opt("max_h1");
+    r.max_h2_km_s2 = opt("max_h2_km_s2");
+    r.max_h3_km_s = opt("max_h3_km_s");
+    r.delta_v_km_s = field("delta_v_km_s").get<double>();
+    r.dock_time_s = opt("dock_time_s");
+    r.t_back_initial_s = field("t_back_initial_s").get<double>();
+    r.final_distance_km = field("final_distance_km").get<double>();
+    r.final_rel_speed_km_s = field("final_rel_speed_km_s").get<double>();
+    r.active_updates = field("active_updates").get<int>();
+    r.bisection_updates = field("bisection_updates").get<int>();
+    r.predictions = field("predictions").get<long>();
+    r.prediction_steps = field("prediction_steps").get<long>();
+    r.trajectory_sha256 = field("trajectory_sha256").get<std::string>();
+    r.update_time_sum_s = field("update_time_sum_s").get<double>();
+    r.update_time_mean_s = field("update_time_mean_s").get<double>();
+    r.update_time_max_s = field("update_time_max_s").get<double>();
+  } catch (const json::exception& e) {
+    throw InputError(path, "", std::string("malformed run record: ") + e.what());
+  }
+  return r;
+}
+
+RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
+                  const governor::TerminalCertificate* certificate, const std::string& gov_name,
+                  std::uint64_t seed, std::uint64_t run_index, std::string* trajectory_csv) {
+  const sim::DispersedStart d = sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion,
+                                                       sc.tsg, seed, run_index);
+  if (!d.accepted) {
+    throw InputError(sc.source, "dispersion.max_draws",
+                     fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
+                                 run_index, seed, d.draws));
+  }
+  governor::TsgGovernor tsg(model, sc.tsg, certificate);
+  governor::ShiftGovernor* gov = nullptr;
+  if (gov_name == "tsg") {
+    gov = &tsg;
+  } else if (gov_name != "none") {
+    throw InputError("--governor", gov_name, "unknown governor (available: tsg, none)");
+  }
+  const sim::MissionResult m = sim::RunMission(model, gov, d.deputy_eci, sc.mission);
+  RunRecord r;
+  r.run_index = run_index;
+  r.seed = seed;
+  r.governor = gov_name;
+  r.draws = d.draws;
+  r.rejected = d.rejected;
+  r.relative_eci = d.relative_eci;
+  r.deputy_eci = m.initial_deputy;
+  r.status = sim::ToString(m.status);
+  r.message = m.message;
+  r.success = m.success;
+  r.violations = m.violations;
+  r.max_h1 = MaxOrNull(m.max_h1);
+  r.max_h2_km_s2 = MaxOrNull(m.max_h2_km_s2);
+  r.max_h3_km_s = MaxOrNull(m.max_h3_km_s);
+  r.delta_v_km_s = m.delta_v_km_s;
+  r.dock_time_s = m.dock_time_s;
+  r.t_back_initial_s = m.t_back_initial_s;
+  r.final_distance_km = m.final_distance_km;
+  r.final_rel_speed_km_s = m.final_rel_speed_km_s;
+  r.active_updates = m.active_updates;
+  r.bisection_updates = m.bisection_updates;
+  r.predictions = m.predictions;
+  r.prediction_steps = m.prediction_steps;
+  const std::string csv = TrajectoryCsv(m);
+  r.trajectory_sha256 = Sha256Hex(csv);
+  for (const auto& u : m.updates) r.update_time_sum_s += u.time_s;
+  r.update_time_mean_s = m.update_time_mean_s;
+  r.update_time_max_s = m.update_time_max_s;
+  if (trajectory_csv != nullptr) *trajectory_csv = csv;
+  return r;
+}
+
+CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
+                           const std::function<void(const CampaignProgress&)>& progress,
+                           const std::atomic<bool>* cancel) {
+  if (o.runs < 1) throw InputError("--runs", std::to_string(o.runs), "must be >= 1");
+  if (o.governors.empty()) throw InputError("--governor", "", "at least one governor");
+  for (const auto& g : o.governors)
+    if (g != "tsg" && g != "none")
+      throw InputError("--governor", g,
+                       g == "ltsg" ? "the learned governor is not available yet (issue #7)"
+                                   : "unknown governor (available: tsg, none)");
+  const fs::path dir(o.out_dir);
+  const json manifest = Manifest(sc, o);
+  if (fs::exists(dir / "manifest.json")) {
+    if (!o.resume)
+      throw InputError(o.out_dir, "--out",
+                       "already holds a campaign; pass --resume to continue it, or a new --out");
+    CheckCompatible(dir, manifest);
+    RemoveStaleTemporaries(dir);
+  }
+  for (const auto& g : o.governors) fs::create_directories(dir / "runs" / g);
+  WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
+  WriteFileAtomic((dir / "config.resolved.toml").string(), sc.resolved_toml);
+
+  struct Task {
+    std::uint64_t run;
+    std::string gov;
+  };
+  std::vector<Task> todo;
+  int total = 0, resumed = 0;
+  for (int k = o.shard_index; k < o.runs; k += o.shard_count) {
+    for (const auto& g : o.governors) {
+      ++total;
+      if (fs::exists(RecordPath(dir, g, static_cast<std::uint64_t>(k)))) {
+        ++resumed;
+      } else {
+        todo.push_back({static_cast<std::uint64_t>(k), g});
+      }
+    }
+  }
+
+  const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+  std::unique_ptr<governor::TerminalCertificate> cert;
+  if (sc.tsg.verification == governor::Verification::kCertified)
+    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+
+  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  int done = resumed;
+  std::exception_ptr error;
+  const auto start = std::chrono::steady_clock::now();
+  auto report = [&]() {
+    if (progress)
+      progress({done, total, resumed,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  };
+  report();
+  auto worker = [&]() {
+    for (;;) {
+      if (cancel != nullptr && cancel->load()) return;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (error) return;
+      }
+      const std::size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      try {
+        std::string traj;
+        const RunRecord r = FlyCase(sc, model, cert.get(), todo[i].gov, o.seed, todo[i].run,
+                                    o.retain == Retain::kFull ? &traj : nullptr);
+        if (o.retain == Retain::kFull)
+          WriteFileAtomic(TrajectoryPath(dir, r.governor, r.run_index).string(), traj);
+        // The record is written last: its presence means the run is complete.
+        WriteFileAtomic(RecordPath(dir, r.governor, r.run_index).string(),
+                        RecordJson(r, true).dump(2) + "\n");
+        std::lock_guard<std::mutex> lock(mutex);
+        ++done;
+        report();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(todo.size())); ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+
+  CampaignResult result;
+  result.out_dir = o.out_dir;
+  result.done = done;
+  result.total = total;
+  result.interrupted = done < total;
+  if (result.interrupted) return result;
+  std::vector<RunRecord> records = ReadAllRecords(dir, o.governors);
+  // Keep only this shard's records (a shared directory may hold other ranks' runs).
+  records.erase(std::remove_if(records.begin(), records.end(),
+                               [&](const RunRecord& r) {
+                                 return static_cast<int>(r.run_index % static_cast<std::uint64_t>(o.shard_count)) != o.shard_index ||
+                                        r.run_index >= static_cast<std::uint64_t>(o.runs);
+                               }),
+                records.end());
+  WriteAggregates(dir, sc, o.seed, o.runs, o.governors, records);
+  if (o.retain == Retain::kNone) {
+    for (const auto& g : o.governors) fs::remove_all(dir / "runs" / g);
+  }
+  result.complete = true;
+  return result;
+}
+
+void MergeCampaigns(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw InputError("merge", "", "no campaign directories given");
+  json first;
+  std::string first_dir;
+  std::vector<RunRecord> all;
+  std::set<std::pair<std::uint64_t, std::string>> seen;
+  std::set<std::string> shards;
+  const fs::path out(out_dir);
+  for (const auto& d : dirs) {
+    const json m = ReadJsonFile(fs::path(d) / "manifest.json");
+    if (first.is_null()) {
+      first = m;
+      first_dir = d;
+    }
+    for (const char* key : {"scenario_hash", "seed", "runs", "governors"}) {
+      if (!m.contains(key) || m[key] != first[key])
+        throw InputError((fs::path(d) / "manifest.json").string(), key,
+                         fmt::format("differs from {} ({} vs {})", first_dir,
+                                     m.contains(key) ? m[key].dump() : "missing", first[key].dump()));
+    }
+    shards.insert(m.value("shard", std::string("?")));
+    const auto govs = m["governors"].get<std::vector<std::string>>();
+    for (auto& r : ReadAllRecords(d, govs)) {
+      if (!seen.insert({r.run_index, r.governor}).second)
+        throw InputError(d, fmt::format("run {} ({})", r.run_index, r.governor),
+                         "appears in more than one shard");
+      fs::create_directories(out / "runs" / r.governor);
+      const fs::path src = RecordPath(d, r.governor, r.run_index);
+      if (fs::absolute(src) != fs::absolute(RecordPath(out, r.governor, r.run_index))) {
+        WriteFileAtomic(RecordPath(out, r.governor, r.run_index).string(), ReadText(src));
+        const fs::path traj = TrajectoryPath(d, r.governor, r.run_index);
+        if (fs::exists(traj))
+          WriteFileAtomic(TrajectoryPath(out, r.governor, r.run_index).string(), ReadText(traj));
+      }
+      all.push_back(std::move(r));
+    }
+  }
+  const int runs = first["runs"].get<int>();
+  const auto governors = first["governors"].get<std::vector<std::string>>();
+  for (int k = 0; k < runs; ++k)
+    for (const auto& g : governors)
+      if (!seen.count({static_cast<std::uint64_t>(k), g}))
+        throw InputError(out_dir, fmt::format("run {} ({})", k, g),
+                         "missing from every shard: run the missing shard (or --resume it) first");
+  const Scenario sc = ParseScenario(ReadText(fs::path(first_dir) / "config.resolved.toml"),
+                                    (fs::path(first_dir) / "config.resolved.toml").string());
+  fs::create_directories(out);
+  json m = first;
+  m["shard"] = "0/1";
+  m["merged_from"] = dirs;
+  WriteFileAtomic((out / "manifest.json").string(), m.dump(2) + "\n");
+  WriteFileAtomic((out / "config.resolved.toml").string(), sc.resolved_toml);
+  WriteAggregates(out, sc, first["seed"].get<std::uint64_t>(), runs, governors, all);
+}
+
+std::vector<RunRecord> RerunCase(const std::string& dir_s, std::uint64_t k,
+                                 const std::string& out_dir, bool* identical) {
+  const fs::path dir(dir_s);
+  const json m = ReadJsonFile(dir / "manifest.json");
+  const Scenario sc = ParseScenario(ReadText(dir / "config.resolved.toml"),
+                                    (dir / "config.resolved.toml").string());
+  if (m.value("scenario_hash", std::string()) != sc.hash)
+    throw InputError((dir / "config.resolved.toml").string(), "scenario_hash",
+                     "does not match manifest.json: the directory was modified");
+  if (k >= m["runs"].get<std::uint64_t>())
+    throw InputError("--case", std::to_string(k),
+                     fmt::format("the campaign has runs 0 .. {}", m["runs"].get<int>() - 1));
+  const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+  std::unique_ptr<governor::TerminalCertificate> cert;
+  if (sc.tsg.verification == governor::Verification::kCertified)
+    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+  *identical = true;
+  std::vector<RunRecord> out;
+  for (const auto& g : m["governors"].get<std::vector<std::string>>()) {
+    std::string traj;
+    RunRecord fresh = FlyCase(sc, model, cert.get(), g, m["seed"].get<std::uint64_t>(), k, &traj);
+    const fs::path stored = RecordPath(dir, g, k);
+    if (fs::exists(stored)) {
+      *identical = *identical && DeterministicJson(ReadRunRecord(stored.string())) == DeterministicJson(fresh);
+    } else {
+      // --retain none: compare with the aggregate row instead (trajectory hash identifies it).
+      const std::string csv = ReadText(dir / "runs.csv");
+      *identical = *identical &&
+                   csv.find(fmt::format(",{},", fresh.trajectory_sha256)) != std::string::npos;
+    }
+    if (!out_dir.empty()) {
+      fs::create_directories(out_dir);
+      WriteFileAtomic((fs::path(out_dir) / fmt::format("run_{:06d}_{}.trajectory.csv", k, g)).string(), traj);
+      WriteFileAtomic((fs::path(out_dir) / fmt::format("run_{:06d}_{}.json", k, g)).string(),
+                      RecordJson(fresh, true).dump(2) + "\n");
+    }
+    out.push_back(std::move(fresh));
+  }
+  return out;
+}
+
+}  // namespace ltsg::io

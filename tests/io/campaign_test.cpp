@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/campaign.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <nlohmann/json.hpp>
+
+#include "ltsg/common/errors.hpp"
+#include "ltsg/sim/dispersion.hpp"
+#include "testing/fixtures.hpp"
+
+namespace ltsg::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Short missions keep the test fast; determinism does not depend on the length.
+Scenario ShortLeo() {
+  return LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"mission.duration_periods=0.25"});
+}
+
+std::string ResultsHash(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / "summary.json");
+  return nlohmann::json::parse(in)["results_sha256"].get<std::string>();
+}
+
+class CampaignTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("ltsg_campaign_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  CampaignOptions Options(const std::string& sub, int jobs) const {
+    CampaignOptions o;
+    o.runs = 5;
+    o.governors = {"tsg", "none"};
+    o.jobs = jobs;
+    o.seed = 77;
+    o.out_dir = (root_ / sub).string();
+    return o;
+  }
+  fs::path root_;
+};
+
+TEST_F(CampaignTest, ResultsAreIdenticalWhateverTheThreadsAndShards) {
+  const Scenario sc = ShortLeo();
+  ASSERT_TRUE(RunCampaign(sc, Options("j1", 1)).complete);
+  ASSERT_TRUE(RunCampaign(sc, Options("j2", 2)).complete);
+  CampaignOptions s0 = Options("s0", 2), s1 = Options("s1", 1);
+  s0.shard_count = s1.shard_count = 2;
+  s1.shard_index = 1;
+  ASSERT_TRUE(RunCampaign(sc, s0).complete);
+  ASSERT_TRUE(RunCampaign(sc, s1).complete);
+  MergeCampaigns({s0.out_dir, s1.out_dir}, (root_ / "merged").string());
+  const std::string h = ResultsHash((root_ / "j1").string());
+  EXPECT_EQ(ResultsHash((root_ / "j2").string()), h);
+  EXPECT_EQ(ResultsHash((root_ / "merged").string()), h);
+  EXPECT_NE(ResultsHash(s0.out_dir), h);  // a shard alone is a different result set
+}
+
+TEST_F(CampaignTest, ResumeAfterAnInterruptionLosesAndDuplicatesNothing) {
+  const Scenario sc = ShortLeo();
+  ASSERT_TRUE(RunCampaign(sc, Options("ref", 2)).complete);
+  std::atomic<bool> cancel{false};
+  CampaignOptions o = Options("cut", 1);
+  const CampaignResult first = RunCampaign(
+      sc, o, [&](const CampaignProgress& p) { if (p.done >= 3) cancel = true; }, &cancel);
+  EXPECT_TRUE(first.interrupted);
+  EXPECT_FALSE(first.complete);
+  EXPECT_FALSE(fs::exists(fs::path(o.out_dir) / "summary.json"));
+  // A half-written temporary (as a kill -9 would leave) must not confuse the resume.
+  std::ofstream(fs::path(o.out_dir) / "runs" / "tsg" / ".run_000004.json.tmp.999") << "{";
+  o.resume = true;
+  int resumed = -1;
+  const CampaignResult second =
+      RunCampaign(sc, o, [&](const CampaignProgress& p) { resumed = p.resumed; });
+  EXPECT_TRUE(second.complete);
+  EXPECT_GE(resumed, 3);
+  EXPECT_EQ(ResultsHash(o.out_dir), ResultsHash((root_ / "ref").string()));
+}
+
+TEST_F(CampaignTest, IncompatibleDirectoriesAreRejected) {
+  const Scenario sc = ShortLeo();
+  CampaignOptions o = Options("a", 2);
+  o.runs = 2;
+  ASSERT_TRUE(RunCampaign(sc, o).complete);
+  EXPECT_THROW(RunCampaign(sc, o), InputError);  // exists, no --resume
+  o.resume = true;
+  o.seed = 78;
+  try {
+    RunCampaign(sc, o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("manifest.json: seed"), std::string::npos) << e.what();
+  }
+  // Merging a shard with itself is an overlap; one shard of two leaves runs missing.
+  EXPECT_THROW(MergeCampaigns({o.out_dir, o.out_dir}, (root_ / "m").string()), InputError);
+  CampaignOptions half = Options("half", 1);
+  half.runs = 2;
+  half.shard_count = 2;
+  ASSERT_TRUE(RunCampaign(sc, half).complete);
+  try {
+    MergeCampaigns({half.out_dir}, (root_ / "m2").string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
+  const Scenario sc = ShortLeo();
+  CampaignOptions o = Options("full", 2);
+  o.runs = 3;
+  o.retain = Retain::kFull;
+  ASSERT_TRUE(RunCampaign(sc, o).complete);
+  const RunRecord r = ReadRunRecord((fs::path(o.out_dir) / "runs/tsg/run_000002.json").string());
+  // The first trajectory row holds the Deputy state actually integrated.
+  std::ifstream traj(fs::path(o.out_dir) / "runs/tsg/run_000002.trajectory.csv");
+  std::string header, row;
+  std::getline(traj, header);
+  std::getline(traj, row);
+  std::vector<double> cols;
+  std::stringstream ss(row);
+  for (std::string c; std::getline(ss, c, ',');) cols.push_back(std::stod(c));
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(cols[static_cast<std::size_t>(7 + i)], r.deputy_eci[i]) << i;
+  // And it is the dispersed draw of (seed, run index).
+  const auto& model = testing::ShippedModel("leo");
+  const sim::DispersedStart d =
+      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, o.seed, 2);
+  EXPECT_EQ(d.deputy_eci, r.deputy_eci);
+  EXPECT_EQ(d.relative_eci, r.relative_eci);
+  bool identical = false;
+  const auto fresh = RerunCase(o.out_dir, 2, "", &identical);
+  EXPECT_TRUE(identical);
+  EXPECT_EQ(fresh.front().trajectory_sha256, r.trajectory_sha256);
+}
+
+TEST(CampaignShard, ParsesAndRejects) {
+  int i = 0, m = 0;
+  ParseShard("2/5", &i, &m);
+  EXPECT_EQ(i, 2);
+  EXPECT_EQ(m, 5);
+  for (const char* bad : {"5/5", "-1/2", "1", "a/b", "1/0", "1/2x"}) {
+    EXPECT_THROW(ParseShard(bad, &i, &m), InputError) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace ltsg::io
