@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.22)
-project(ltsg VERSION 0.1.0 LANGUAGES CXX DESCRIPTION "Learning-based Time Shift Governor for spacecraft rendezvous")
+project(ltsg VERSION 0.1.0 LANGUAGES C CXX DESCRIPTION "Learning-based Time Shift Governor for spacecraft rendezvous")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,6 +25,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 # Version and commit recorded in every manifest.
 execute_process(COMMAND git describe --always --dirty --abbrev=12

@@ -1,6 +1,6 @@
 # Built against the *installed* ltsg package, as a user's project would be.
 cmake_minimum_required(VERSION 3.22)
-project(ltsg_examples LANGUAGES CXX)
+project(ltsg_examples LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(ltsg 0.1 REQUIRED)

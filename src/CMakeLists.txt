@@ -17,9 +17,9 @@ ltsg_add_module(sim
   SOURCES sim/random.cpp sim/dispersion.cpp sim/mission.cpp
   DEPENDS ltsg::governor)
 ltsg_add_module(io
-  SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign.cpp
+  SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign.cpp io/dataset.cpp
   DEPENDS ltsg::sim
-  PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+  PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
 
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)

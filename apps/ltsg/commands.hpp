@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <functional>
 #include <string>
 
@@ -17,6 +18,25 @@ Runner AddKeysCommand(CLI::App& app);
 Runner AddCampaignCommand(CLI::App& app);
 Runner AddMergeCommand(CLI::App& app);
 Runner AddRerunCommand(CLI::App& app);
+Runner AddDatasetCommand(CLI::App& app);
+
+/// Set by SIGINT/SIGTERM: long jobs stop scheduling work and exit 130.
+extern std::atomic<bool> g_cancel;
+extern "C" void OnSignal(int);
+
+/// Progress of a long job: a bar with rate and ETA on a terminal, a plain line every ~5 % else.
+class Progress {
+ public:
+  Progress(std::string label, bool quiet);
+  template <typename P>
+  void operator()(const P& p) { Report(p.done, p.total, p.resumed, p.elapsed_s); }
+  void Report(int done, int total, int resumed, double elapsed_s);
+
+ private:
+  std::string label_;
+  bool quiet_;
+  bool tty_;
+};
 
 /// The command line as typed, for manifests.
 const std::string& CommandLine();

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
       ltsg::apps::AddCampaignCommand);
   add("merge", "Join the shard directories of one campaign", ltsg::apps::AddMergeCommand);
   add("rerun", "Re-fly one run of a campaign and check it bit for bit", ltsg::apps::AddRerunCommand);
+  add("dataset", "Generate a training dataset (HDF5) of TSG trajectories",
+      ltsg::apps::AddDatasetCommand);
   add("keys", "List every scenario-file key with its type and default",
       ltsg::apps::AddKeysCommand);
   try {

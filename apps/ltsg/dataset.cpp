@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+// ltsg dataset: TSG trajectories from dispersed starts as an HDF5 training set (docs/dataset.md).
+#include <fmt/core.h>
+
+#include <csignal>
+#include <filesystem>
+#include <memory>
+
+#include "commands.hpp"
+#include "ltsg/io/dataset.hpp"
+#include "ltsg/io/scenario_config.hpp"
+
+namespace ltsg::apps {
+
+Runner AddDatasetCommand(CLI::App& app) {
+  struct Args {
+    std::string scenario, shard = "0/1", out;
+    int trajectories = 500, jobs = 0;
+    std::uint64_t seed = 1;
+    bool resume = false, quiet = false, keep_parts = false;
+    std::vector<std::string> sets;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
+  app.add_option("--trajectories", a->trajectories, "Dispersed trajectories")->capture_default_str();
+  app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")->capture_default_str();
+  app.add_option("--seed", a->seed, "Master seed (dispersion and split)")->capture_default_str();
+  app.add_option("--shard", a->shard, "Generate shard I of M; the last shard to finish assembles")
+      ->capture_default_str();
+  app.add_option("--out", a->out, "Output HDF5 file")->required();
+  app.add_flag("--resume", a->resume, "Continue an interrupted generation");
+  app.add_flag("--keep-parts", a->keep_parts, "Keep <out>.parts/ after assembling");
+  app.add_flag("--quiet", a->quiet, "No progress output");
+  app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  return [a]() -> int {
+    const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
+    io::DatasetOptions o;
+    o.trajectories = a->trajectories;
+    o.jobs = a->jobs;
+    o.seed = a->seed;
+    o.out_path = a->out;
+    o.resume = a->resume;
+    o.keep_parts = a->keep_parts;
+    o.command = CommandLine();
+    io::ParseShard(a->shard, &o.shard_index, &o.shard_count);
+    const auto parent = std::filesystem::path(a->out).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    Progress progress(sc.name + " dataset", a->quiet);
+    const io::DatasetResult r = io::GenerateDataset(sc, o, std::ref(progress), &g_cancel);
+    if (r.interrupted) {
+      fmt::print(stderr, "ltsg dataset: interrupted after {}/{} trajectories; rerun with --resume\n",
+                 r.parts_done, r.parts_total);
+      return 130;
+    }
+    if (!r.assembled) {
+      fmt::print("shard {} done; {} of {} trajectories present: the last shard assembles {}\n",
+                 a->shard, r.parts_present, a->trajectories, a->out);
+      return 0;
+    }
+    const io::Dataset d = io::ReadDataset(a->out);  // validate what was written
+    std::size_t per_split[3] = {0, 0, 0};
+    for (auto s : d.split) ++per_split[s];
+    if (!a->quiet) {
+      fmt::print("{}: {} trajectories ({} train, {} validation, {} test), {} samples, content {}\n",
+                 a->out, d.trajectories(), per_split[0], per_split[1], per_split[2], d.samples(),
+                 d.content_sha256.substr(0, 16));
+    }
+    return 0;
+  };
+}
+
+}  // namespace ltsg::apps

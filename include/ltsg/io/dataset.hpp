@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: MIT
+// Training datasets for the learned governor (issue #4, SPEC §6): trajectories flown under the
+// bisection TSG from dispersed starts, one sample per TSG update, in an HDF5 file with a
+// validated schema (docs/dataset.md). Generation is parallel, shardable, resumable and
+// bit-reproducible like a campaign.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ltsg/common/types.hpp"
+#include "ltsg/governor/certificate.hpp"
+#include "ltsg/governor/closed_loop_model.hpp"
+#include "ltsg/io/campaign.hpp"
+#include "ltsg/io/scenario_config.hpp"
+
+namespace ltsg::io {
+
+inline constexpr int kDatasetSchemaVersion = 1;
+
+/// Trajectory-level split (SPEC §6): never by sample.
+enum class Split : std::uint8_t { kTrain = 0, kValidation = 1, kTest = 2 };
+
+/// One trajectory's samples: at t = 0 and at every TSG update until t_back first reaches 0.
+struct TrajectorySamples {
+  std::uint64_t index = 0;
+  bool success = false;
+  State initial_deputy_eci = State::Zero();
+  std::vector<double> time_s;
+  std::vector<State> chief_eci;
+  std::vector<State> deputy_eci;
+  std::vector<double> t_back_s;  ///< the label: the shift the TSG chose at that update
+};
+
+/// A dataset in memory (what the HDF5 file holds).
+struct Dataset {
+  std::string path;
+  int schema_version = kDatasetSchemaVersion;
+  std::string scenario_name;
+  std::string scenario_hash;
+  std::uint64_t seed = 0;
+  double p_tsg_s = 0.0;
+  double period_s = 0.0;
+  std::vector<std::uint64_t> trajectory_index;  ///< per trajectory
+  std::vector<std::uint8_t> split;              ///< per trajectory: Split
+  std::vector<std::uint8_t> success;            ///< per trajectory
+  std::vector<State> initial_deputy_eci;        ///< per trajectory
+  std::vector<std::int64_t> offset;             ///< trajectories + 1; samples of t are [offset[t], offset[t+1])
+  std::vector<double> time_s, t_back_s, distance_km, phase_s;  ///< per sample
+  std::vector<State> chief_eci, deputy_eci;                    ///< per sample
+  std::string content_sha256;  ///< over every array, in file order
+  std::size_t samples() const { return time_s.size(); }
+  std::size_t trajectories() const { return trajectory_index.size(); }
+};
+
+struct DatasetOptions {
+  int trajectories = 500;
+  int jobs = 0;
+  std::uint64_t seed = 1;
+  int shard_index = 0;
+  int shard_count = 1;
+  std::string out_path;  ///< data.h5; parts go to <out_path>.parts/
+  bool resume = false;
+  bool keep_parts = false;
+  std::string command;
+};
+
+struct DatasetResult {
+  bool assembled = false;  ///< every part existed and the HDF5 file was written
+  bool interrupted = false;
+  int parts_done = 0;      ///< parts of this shard present
+  int parts_total = 0;
+  int parts_present = 0;   ///< parts of all shards present
+  std::string path;
+};
+
+/// Returns the split of each of `n` trajectories: 60/20/20, a permutation seeded by `seed`.
+std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed);
+
+/// Flies trajectory `index` of `seed` under the TSG and returns its samples.
+TrajectorySamples SampleTrajectory(const Scenario& scenario, const governor::ClosedLoopModel& model,
+                                   const governor::TerminalCertificate* certificate,
+                                   std::uint64_t seed, std::uint64_t index);
+
+/// Generates (or resumes) this shard's parts, then assembles the file if every part exists.
+DatasetResult GenerateDataset(const Scenario& scenario, const DatasetOptions& options,
+                              const std::function<void(const CampaignProgress&)>& progress = {},
+                              const std::atomic<bool>* cancel = nullptr);
+
+/// Assembles `<path>.parts/` into the HDF5 file (atomically). Throws InputError when parts are
+/// missing or inconsistent.
+DatasetResult AssembleDataset(const std::string& path, bool keep_parts = false);
+
+/// Writes a dataset to `path` atomically (temporary file + rename).
+void WriteDataset(const Dataset& dataset, const std::string& path);
+
+/// Reads and validates a dataset: schema version, attributes, array shapes and types, offsets,
+/// split values, finite values, labels in [-period, 0], non-empty. Throws InputError with
+/// ExitCode::kDataset naming the file and the field.
+Dataset ReadDataset(const std::string& path);
+
+}  // namespace ltsg::io

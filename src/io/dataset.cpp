@@ -1,0 +1,548 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/dataset.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
+#include <thread>
+
+#include "ltsg/build_info.hpp"
+#include "ltsg/common/errors.hpp"
+#include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/results.hpp"
+#include "ltsg/io/sha256.hpp"
+#include "ltsg/sim/dispersion.hpp"
+#include "ltsg/sim/random.hpp"
+
+namespace ltsg::io {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+constexpr char kPartMagic[8] = {'L', 'T', 'S', 'G', 'P', 'R', 'T', '1'};
+constexpr int kValuesPerSample = 14;  // t, chief (6), deputy (6), t_back
+// Split stream: a fixed run index far from any trajectory's, so the split never shares draws.
+constexpr std::uint64_t kSplitStream = 0xffffffff00000001ULL;
+
+fs::path PartsDir(const std::string& out) { return fs::path(out + ".parts"); }
+fs::path PartPath(const std::string& out, std::uint64_t k) {
+  return PartsDir(out) / fmt::format("traj_{:06d}.bin", k);
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw IoError(p.string() + ": cannot be opened for reading");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+[[noreturn]] void Bad(const std::string& file, const std::string& field, const std::string& why) {
+  throw InputError(file, field, why, ExitCode::kDataset);
+}
+
+// ---- part files: header, then samples x 14 doubles, native byte order ----
+std::string EncodePart(const TrajectorySamples& s) {
+  std::string out(kPartMagic, sizeof(kPartMagic));
+  auto put = [&](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
+  const std::uint64_t n = s.time_s.size();
+  const std::uint8_t ok = s.success ? 1 : 0;
+  put(&s.index, 8);
+  put(&n, 8);
+  put(&ok, 1);
+  put(s.initial_deputy_eci.data(), 48);
+  for (std::size_t i = 0; i < n; ++i) {
+    put(&s.time_s[i], 8);
+    put(s.chief_eci[i].data(), 48);
+    put(s.deputy_eci[i].data(), 48);
+    put(&s.t_back_s[i], 8);
+  }
+  return out;
+}
+
+TrajectorySamples DecodePart(const fs::path& p) {
+  const std::string b = ReadText(p);
+  const std::size_t head = sizeof(kPartMagic) + 8 + 8 + 1 + 48;
+  if (b.size() < head || std::memcmp(b.data(), kPartMagic, sizeof(kPartMagic)) != 0)
+    Bad(p.string(), "", "not an ltsg trajectory part (bad magic or truncated header)");
+  TrajectorySamples s;
+  std::size_t at = sizeof(kPartMagic);
+  auto get = [&](void* dst, std::size_t n) {
+    std::memcpy(dst, b.data() + at, n);
+    at += n;
+  };
+  std::uint64_t n = 0;
+  std::uint8_t ok = 0;
+  get(&s.index, 8);
+  get(&n, 8);
+  get(&ok, 1);
+  get(s.initial_deputy_eci.data(), 48);
+  if (b.size() != head + n * kValuesPerSample * 8)
+    Bad(p.string(), "", fmt::format("truncated: {} bytes for {} samples", b.size(), n));
+  s.success = ok != 0;
+  s.time_s.resize(n);
+  s.chief_eci.resize(n);
+  s.deputy_eci.resize(n);
+  s.t_back_s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    get(&s.time_s[i], 8);
+    get(s.chief_eci[i].data(), 48);
+    get(s.deputy_eci[i].data(), 48);
+    get(&s.t_back_s[i], 8);
+  }
+  return s;
+}
+
+// ---- HDF5 helpers ----
+struct H5Handle {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~H5Handle() {
+    if (id >= 0) close(id);
+  }
+};
+
+void Check(herr_t status, const std::string& what) {
+  if (status < 0) throw IoError("HDF5: " + what + " failed");
+}
+
+void WriteArray(hid_t group, const char* name, hid_t type, const std::vector<hsize_t>& dims,
+                const void* data) {
+  H5Handle space{H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose};
+  H5Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+  Check(H5Pset_obj_track_times(dcpl.id, false), "track times");  // deterministic bytes
+  H5Handle ds{H5Dcreate2(group, name, type, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) throw IoError(std::string("HDF5: cannot create dataset ") + name);
+  const bool empty = std::any_of(dims.begin(), dims.end(), [](hsize_t d) { return d == 0; });
+  if (!empty) Check(H5Dwrite(ds.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
+}
+
+void WriteAttr(hid_t obj, const char* name, hid_t type, const void* data) {
+  H5Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  H5Handle a{H5Acreate2(obj, name, type, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
+  Check(H5Awrite(a.id, type, data), name);
+}
+
+void WriteStringAttr(hid_t obj, const char* name, const std::string& value) {
+  H5Handle t{H5Tcopy(H5T_C_S1), H5Tclose};
+  Check(H5Tset_size(t.id, std::max<std::size_t>(1, value.size())), "string size");
+  WriteAttr(obj, name, t.id, value.c_str());
+}
+
+hid_t CreateGroup(hid_t file, const char* name) {
+  H5Handle gcpl{H5Pcreate(H5P_GROUP_CREATE), H5Pclose};
+  Check(H5Pset_obj_track_times(gcpl.id, false), "track times");
+  return H5Gcreate2(file, name, H5P_DEFAULT, gcpl.id, H5P_DEFAULT);
+}
+
+std::vector<double> Flatten(const std::vector<State>& v) {
+  std::vector<double> out(v.size() * 6);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 6; ++k) out[6 * i + static_cast<std::size_t>(k)] = v[i][k];
+  return out;
+}
+
+std::string ContentHash(const Dataset& d) {
+  std::string buf;
+  auto add = [&](const void* p, std::size_t n) { buf.append(static_cast<const char*>(p), n); };
+  const auto chief = Flatten(d.chief_eci), deputy = Flatten(d.deputy_eci), init = Flatten(d.initial_deputy_eci);
+  add(d.trajectory_index.data(), d.trajectory_index.size() * 8);
+  add(d.split.data(), d.split.size());
+  add(d.success.data(), d.success.size());
+  add(init.data(), init.size() * 8);
+  add(d.offset.data(), d.offset.size() * 8);
+  for (const auto* v : {&d.time_s, &d.t_back_s, &d.distance_km, &d.phase_s}) add(v->data(), v->size() * 8);
+  add(chief.data(), chief.size() * 8);
+  add(deputy.data(), deputy.size() * 8);
+  add(d.scenario_hash.data(), d.scenario_hash.size());
+  return Sha256Hex(buf);
+}
+
+// ---- reading ----
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+  bool HasAttr(hid_t obj, const char* name) const { return H5Aexists(obj, name) > 0; }
+
+  template <typename T>
+  T NumberAttr(hid_t obj, const char* name, hid_t mem_type, H5T_class_t cls) const {
+    if (!HasAttr(obj, name)) Bad(path_, std::string("attribute ") + name, "missing");
+    H5Handle a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
+    H5Handle t{H5Aget_type(a.id), H5Tclose};
+    if (H5Tget_class(t.id) != cls) Bad(path_, std::string("attribute ") + name, "wrong type");
+    T v{};
+    Check(H5Aread(a.id, mem_type, &v), name);
+    return v;
+  }
+
+  std::string StringAttr(hid_t obj, const char* name) const {
+    if (!HasAttr(obj, name)) Bad(path_, std::string("attribute ") + name, "missing");
+    H5Handle a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
+    H5Handle t{H5Aget_type(a.id), H5Tclose};
+    if (H5Tget_class(t.id) != H5T_STRING || H5Tis_variable_str(t.id) > 0)
+      Bad(path_, std::string("attribute ") + name, "expected a fixed-length string");
+    const std::size_t n = H5Tget_size(t.id);
+    std::string s(n, '\0');
+    Check(H5Aread(a.id, t.id, s.data()), name);
+    return s.substr(0, std::strlen(s.c_str()));
+  }
+
+  // Reads dataset `name` of the given class and element size with the expected shape
+  // (a 0 entry in `shape` means "any", returned through *rows).
+  template <typename T>
+  std::vector<T> Array(hid_t file, const std::string& name, hid_t mem_type, H5T_class_t cls,
+                       std::vector<hsize_t> shape, hsize_t* rows = nullptr) const {
+    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) Bad(path_, name, "missing dataset");
+    H5Handle ds{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
+    if (ds.id < 0) Bad(path_, name, "not a dataset");
+    H5Handle t{H5Dget_type(ds.id), H5Tclose};
+    if (H5Tget_class(t.id) != cls || H5Tget_size(t.id) != sizeof(T))
+      Bad(path_, name, fmt::format("wrong element type (expected {}-byte {})", sizeof(T),
+                                   cls == H5T_FLOAT ? "float" : "integer"));
+    H5Handle sp{H5Dget_space(ds.id), H5Sclose};
+    const int rank = H5Sget_simple_extent_ndims(sp.id);
+    if (rank != static_cast<int>(shape.size()))
+      Bad(path_, name, fmt::format("expected rank {}, got {}", shape.size(), rank));
+    std::vector<hsize_t> dims(shape.size());
+    H5Sget_simple_extent_dims(sp.id, dims.data(), nullptr);
+    hsize_t total = 1;
+    for (std::size_t i = 0; i < dims.size(); ++i) {
+      if (shape[i] != 0 && dims[i] != shape[i])
+        Bad(path_, name, fmt::format("dimension {}: expected {}, got {}", i, shape[i], dims[i]));
+      total *= dims[i];
+    }
+    if (rows != nullptr) *rows = dims.empty() ? 0 : dims[0];
+    std::vector<T> out(total);
+    if (total > 0) Check(H5Dread(ds.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), name);
+    return out;
+  }
+
+ private:
+  std::string path_;
+};
+
+std::vector<State> Unflatten(const std::vector<double>& v) {
+  std::vector<State> out(v.size() / 6);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (int k = 0; k < 6; ++k) out[i][k] = v[6 * i + static_cast<std::size_t>(k)];
+  return out;
+}
+
+json PartsManifest(const Scenario& sc, const DatasetOptions& o) {
+  json m;
+  m["program"] = "ltsg";
+  m["version"] = kVersion;
+  m["git_commit"] = kGitCommit;
+  m["kind"] = "dataset";
+  m["scenario"] = sc.name;
+  m["scenario_hash"] = sc.hash;
+  m["seed"] = o.seed;
+  m["trajectories"] = o.trajectories;
+  m["p_tsg_s"] = sc.update_period_s;
+  return m;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed) {
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  sim::Random rng(seed, kSplitStream);
+  for (std::size_t i = n; i > 1; --i) {  // Fisher-Yates with our own generator (portable)
+    const std::size_t j = static_cast<std::size_t>(rng.NextU64() % i);
+    std::swap(order[i - 1], order[j]);
+  }
+  const std::size_t n_train = (n * 6 + 5) / 10, n_val = (n * 2 + 5) / 10;
+  std::vector<std::uint8_t> split(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    split[order[r]] = static_cast<std::uint8_t>(r < n_train ? Split::kTrain
+                                                : r < n_train + n_val ? Split::kValidation
+                                                                      : Split::kTest);
+  }
+  return split;
+}
+
+TrajectorySamples SampleTrajectory(const Scenario& sc, const governor::ClosedLoopModel& model,
+                                   const governor::TerminalCertificate* cert, std::uint64_t seed,
+                                   std::uint64_t index) {
+  const sim::DispersedStart d =
+      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
+  if (!d.accepted)
+    throw InputError(sc.source, "dispersion.max_draws",
+                     fmt::format("no feasible dispersed start for trajectory {} of seed {}", index, seed));
+  governor::TsgGovernor tsg(model, sc.tsg, cert);
+  sim::MissionOptions mo = sc.mission;
+  mo.record_trajectory = true;
+  const sim::MissionResult m = sim::RunMission(model, &tsg, d.deputy_eci, mo);
+  TrajectorySamples s;
+  s.index = index;
+  s.success = m.success;
+  s.initial_deputy_eci = d.deputy_eci;
+  // Samples: t = 0 (the initial shift) and every update, i.e. steps j * U for j <= updates.
+  const std::size_t every = static_cast<std::size_t>(mo.update_every_steps);
+  for (std::size_t j = 0; j <= m.updates.size(); ++j) {
+    const std::size_t k = j * every;
+    if (k >= m.trajectory.size()) break;
+    const sim::TrajectorySample& row = m.trajectory[k];
+    s.time_s.push_back(row.t_s);
+    s.chief_eci.push_back(row.chief);
+    s.deputy_eci.push_back(row.deputy);
+    s.t_back_s.push_back(row.t_back_s);
+  }
+  return s;
+}
+
+void WriteDataset(const Dataset& d, const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const fs::path target(path);
+  const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
+  {
+    H5Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+    if (file.id < 0) throw IoError(tmp.string() + ": cannot create HDF5 file");
+    const int version = d.schema_version;
+    WriteAttr(file.id, "schema_version", H5T_NATIVE_INT, &version);
+    WriteStringAttr(file.id, "scenario", d.scenario_name);
+    WriteStringAttr(file.id, "scenario_hash", d.scenario_hash);
+    WriteAttr(file.id, "seed", H5T_NATIVE_UINT64, &d.seed);
+    WriteAttr(file.id, "p_tsg_s", H5T_NATIVE_DOUBLE, &d.p_tsg_s);
+    WriteAttr(file.id, "period_s", H5T_NATIVE_DOUBLE, &d.period_s);
+    WriteStringAttr(file.id, "split", "trajectory-level 60/20/20 (0 train, 1 validation, 2 test)");
+    WriteStringAttr(file.id, "content_sha256", d.content_sha256);
+    WriteStringAttr(file.id, "program", fmt::format("ltsg {} ({})", kVersion, kGitCommit));
+    const hsize_t m = d.trajectories(), n = d.samples();
+    H5Handle tg{CreateGroup(file.id, "trajectories"), H5Gclose};
+    WriteArray(tg.id, "index", H5T_NATIVE_UINT64, {m}, d.trajectory_index.data());
+    WriteArray(tg.id, "split", H5T_NATIVE_UINT8, {m}, d.split.data());
+    WriteArray(tg.id, "success", H5T_NATIVE_UINT8, {m}, d.success.data());
+    const auto init = Flatten(d.initial_deputy_eci);
+    WriteArray(tg.id, "initial_deputy_eci", H5T_NATIVE_DOUBLE, {m, 6}, init.data());
+    WriteArray(tg.id, "offset", H5T_NATIVE_INT64, {m + 1}, d.offset.data());
+    H5Handle sg{CreateGroup(file.id, "samples"), H5Gclose};
+    WriteArray(sg.id, "time_s", H5T_NATIVE_DOUBLE, {n}, d.time_s.data());
+    const auto chief = Flatten(d.chief_eci), deputy = Flatten(d.deputy_eci);
+    WriteArray(sg.id, "chief_eci", H5T_NATIVE_DOUBLE, {n, 6}, chief.data());
+    WriteArray(sg.id, "deputy_eci", H5T_NATIVE_DOUBLE, {n, 6}, deputy.data());
+    WriteArray(sg.id, "t_back_s", H5T_NATIVE_DOUBLE, {n}, d.t_back_s.data());
+    WriteArray(sg.id, "distance_km", H5T_NATIVE_DOUBLE, {n}, d.distance_km.data());
+    WriteArray(sg.id, "phase_s", H5T_NATIVE_DOUBLE, {n}, d.phase_s.data());
+    Check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), "flush");
+  }
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+    fs::remove(tmp);
+    throw IoError(path + ": rename failed: " + std::strerror(errno));
+  }
+}
+
+Dataset ReadDataset(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) Bad(path, "", "no such file");
+  if (fs::is_directory(path, ec)) Bad(path, "", "is a directory, expected an HDF5 file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file");
+  H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (file.id < 0) Bad(path, "", "cannot be opened as HDF5 (truncated or corrupt?)");
+  const Reader r(path);
+  Dataset d;
+  d.path = path;
+  d.schema_version = r.NumberAttr<int>(file.id, "schema_version", H5T_NATIVE_INT, H5T_INTEGER);
+  if (d.schema_version != kDatasetSchemaVersion)
+    Bad(path, "attribute schema_version",
+        fmt::format("{} is not supported; this ltsg reads version {}", d.schema_version,
+                    kDatasetSchemaVersion));
+  d.scenario_name = r.StringAttr(file.id, "scenario");
+  d.scenario_hash = r.StringAttr(file.id, "scenario_hash");
+  d.seed = r.NumberAttr<std::uint64_t>(file.id, "seed", H5T_NATIVE_UINT64, H5T_INTEGER);
+  d.p_tsg_s = r.NumberAttr<double>(file.id, "p_tsg_s", H5T_NATIVE_DOUBLE, H5T_FLOAT);
+  d.period_s = r.NumberAttr<double>(file.id, "period_s", H5T_NATIVE_DOUBLE, H5T_FLOAT);
+  d.content_sha256 = r.StringAttr(file.id, "content_sha256");
+  hsize_t m = 0, n = 0;
+  d.trajectory_index = r.Array<std::uint64_t>(file.id, "/trajectories/index", H5T_NATIVE_UINT64, H5T_INTEGER, {0}, &m);
+  if (m == 0) Bad(path, "/trajectories/index", "the dataset is empty (no trajectories)");
+  d.split = r.Array<std::uint8_t>(file.id, "/trajectories/split", H5T_NATIVE_UINT8, H5T_INTEGER, {m});
+  d.success = r.Array<std::uint8_t>(file.id, "/trajectories/success", H5T_NATIVE_UINT8, H5T_INTEGER, {m});
+  d.initial_deputy_eci = Unflatten(r.Array<double>(file.id, "/trajectories/initial_deputy_eci", H5T_NATIVE_DOUBLE, H5T_FLOAT, {m, 6}));
+  d.offset = r.Array<std::int64_t>(file.id, "/trajectories/offset", H5T_NATIVE_INT64, H5T_INTEGER, {m + 1});
+  d.time_s = r.Array<double>(file.id, "/samples/time_s", H5T_NATIVE_DOUBLE, H5T_FLOAT, {0}, &n);
+  if (n == 0) Bad(path, "/samples/time_s", "the dataset is empty (no samples)");
+  d.chief_eci = Unflatten(r.Array<double>(file.id, "/samples/chief_eci", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n, 6}));
+  d.deputy_eci = Unflatten(r.Array<double>(file.id, "/samples/deputy_eci", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n, 6}));
+  d.t_back_s = r.Array<double>(file.id, "/samples/t_back_s", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
+  d.distance_km = r.Array<double>(file.id, "/samples/distance_km", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
+  d.phase_s = r.Array<double>(file.id, "/samples/phase_s", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
+  // Structure and values.
+  if (d.offset.front() != 0 || d.offset.back() != static_cast<std::int64_t>(n))
+    Bad(path, "/trajectories/offset", fmt::format("must run from 0 to {} (the sample count)", n));
+  for (std::size_t t = 0; t < m; ++t) {
+    if (d.offset[t + 1] < d.offset[t]) Bad(path, "/trajectories/offset", fmt::format("decreases at {}", t));
+    if (d.split[t] > 2) Bad(path, "/trajectories/split", fmt::format("value {} at {} (expected 0, 1, 2)", d.split[t], t));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(d.time_s[i]) || !d.chief_eci[i].allFinite() || !d.deputy_eci[i].allFinite() ||
+        !std::isfinite(d.distance_km[i]) || !std::isfinite(d.phase_s[i]))
+      Bad(path, "/samples", fmt::format("row {} holds a NaN or infinite value", i));
+    if (!(d.t_back_s[i] <= 0.0 && d.t_back_s[i] >= -d.period_s))
+      Bad(path, "/samples/t_back_s", fmt::format("row {}: label {} outside [-period, 0]", i, d.t_back_s[i]));
+  }
+  if (ContentHash(d) != d.content_sha256)
+    Bad(path, "attribute content_sha256", "does not match the data: the file was modified or corrupted");
+  return d;
+}
+
+DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
+  const fs::path parts = PartsDir(path);
+  const json m = json::parse(ReadText(parts / "manifest.json"));
+  const int total = m["trajectories"].get<int>();
+  DatasetResult res;
+  res.path = path;
+  res.parts_total = total;
+  std::vector<TrajectorySamples> trajs;
+  for (int k = 0; k < total; ++k) {
+    const fs::path p = PartPath(path, static_cast<std::uint64_t>(k));
+    if (!fs::exists(p)) continue;
+    trajs.push_back(DecodePart(p));
+  }
+  res.parts_present = static_cast<int>(trajs.size());
+  if (res.parts_present < total) return res;  // other shards still running
+  const Scenario sc = ParseScenario(ReadText(parts / "config.resolved.toml"),
+                                    (parts / "config.resolved.toml").string());
+  Dataset d;
+  d.scenario_name = sc.name;
+  d.scenario_hash = sc.hash;
+  d.seed = m["seed"].get<std::uint64_t>();
+  d.p_tsg_s = sc.update_period_s;
+  const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+  d.period_s = model.period_s();
+  d.split = SplitTrajectories(trajs.size(), d.seed);
+  d.offset.push_back(0);
+  for (const auto& t : trajs) {
+    d.trajectory_index.push_back(t.index);
+    d.success.push_back(t.success ? 1 : 0);
+    d.initial_deputy_eci.push_back(t.initial_deputy_eci);
+    for (std::size_t i = 0; i < t.time_s.size(); ++i) {
+      d.time_s.push_back(t.time_s[i]);
+      d.chief_eci.push_back(t.chief_eci[i]);
+      d.deputy_eci.push_back(t.deputy_eci[i]);
+      d.t_back_s.push_back(t.t_back_s[i]);
+      d.distance_km.push_back((Position(t.deputy_eci[i]) - Position(t.chief_eci[i])).norm());
+      d.phase_s.push_back(std::fmod(t.time_s[i], d.period_s));
+    }
+    d.offset.push_back(static_cast<std::int64_t>(d.time_s.size()));
+  }
+  d.content_sha256 = ContentHash(d);
+  WriteDataset(d, path);
+  if (!keep_parts) fs::remove_all(parts);
+  res.assembled = true;
+  return res;
+}
+
+DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
+                              const std::function<void(const CampaignProgress&)>& progress,
+                              const std::atomic<bool>* cancel) {
+  if (o.trajectories < 1) throw InputError("--trajectories", std::to_string(o.trajectories), "must be >= 1");
+  if (o.out_path.empty()) throw InputError("--out", "", "an output file is required");
+  const fs::path parts = PartsDir(o.out_path);
+  const json manifest = PartsManifest(sc, o);
+  if (fs::exists(parts / "manifest.json")) {
+    const json have = json::parse(ReadText(parts / "manifest.json"));
+    for (const char* key : {"scenario_hash", "seed", "trajectories"})
+      if (have[key] != manifest[key])
+        throw InputError((parts / "manifest.json").string(), key,
+                         "the parts belong to another dataset; remove them or use a new --out");
+    if (!o.resume) {
+      // Parts of an interrupted single-process run are reused only on request (shards share
+      // the parts directory and find each other's parts there).
+      bool any = false;
+      for (const auto& e : fs::directory_iterator(parts)) any = any || e.path().extension() == ".bin";
+      if (any && o.shard_count == 1)
+        throw InputError(parts.string(), "--resume", "holds parts of an interrupted run; pass --resume");
+    }
+  }
+  if (fs::exists(o.out_path) && !o.resume)
+    throw InputError(o.out_path, "--out", "exists; remove it or choose another --out");
+  fs::create_directories(parts);
+  for (const auto& e : fs::directory_iterator(parts)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path());
+  }
+  WriteFileAtomic((parts / "manifest.json").string(), manifest.dump(2) + "\n");
+  WriteFileAtomic((parts / "config.resolved.toml").string(), sc.resolved_toml);
+
+  std::vector<std::uint64_t> todo;
+  int total = 0, resumed = 0;
+  for (int k = o.shard_index; k < o.trajectories; k += o.shard_count) {
+    ++total;
+    if (fs::exists(PartPath(o.out_path, static_cast<std::uint64_t>(k)))) {
+      ++resumed;
+    } else {
+      todo.push_back(static_cast<std::uint64_t>(k));
+    }
+  }
+  const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+  std::unique_ptr<governor::TerminalCertificate> cert;
+  if (sc.tsg.verification == governor::Verification::kCertified)
+    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  int done = resumed;
+  std::exception_ptr error;
+  const auto start = std::chrono::steady_clock::now();
+  auto report = [&]() {
+    if (progress)
+      progress({done, total, resumed,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  };
+  report();
+  auto worker = [&]() {
+    for (;;) {
+      if (cancel != nullptr && cancel->load()) return;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (error) return;
+      }
+      const std::size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      try {
+        const TrajectorySamples s = SampleTrajectory(sc, model, cert.get(), o.seed, todo[i]);
+        WriteFileAtomic(PartPath(o.out_path, todo[i]).string(), EncodePart(s));
+        std::lock_guard<std::mutex> lock(mutex);
+        ++done;
+        report();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(todo.size())); ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  DatasetResult res;
+  res.path = o.out_path;
+  res.parts_done = done;
+  res.parts_total = total;
+  res.interrupted = done < total;
+  if (res.interrupted) return res;
+  DatasetResult a = AssembleDataset(o.out_path, o.keep_parts);
+  a.parts_done = done;
+  a.parts_total = total;
+  return a;
+}
+
+}  // namespace ltsg::io

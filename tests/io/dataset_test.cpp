@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/dataset.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/sha256.hpp"
+#include "testing/fixtures.hpp"
+
+namespace ltsg::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class DatasetTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("ltsg_dataset_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    sc_ = LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"mission.duration_periods=0.5"});
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  DatasetOptions Options(const std::string& name, int jobs) const {
+    DatasetOptions o;
+    o.trajectories = 5;
+    o.jobs = jobs;
+    o.seed = 9;
+    o.out_path = (root_ / name).string();
+    return o;
+  }
+  // Expects ReadDataset to fail with a dataset error naming the file and `field`.
+  void ExpectRejected(const std::string& path, const std::string& field) const {
+    try {
+      ReadDataset(path);
+      FAIL() << "accepted " << path;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.code(), ExitCode::kDataset);
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
+  fs::path root_;
+  Scenario sc_;
+};
+
+TEST_F(DatasetTest, FilesAreByteIdenticalWhateverTheThreadsShardsAndInterruptions) {
+  ASSERT_TRUE(GenerateDataset(sc_, Options("j1.h5", 1)).assembled);
+  ASSERT_TRUE(GenerateDataset(sc_, Options("j2.h5", 2)).assembled);
+  DatasetOptions s0 = Options("sh.h5", 1), s1 = s0;
+  s0.shard_count = s1.shard_count = 2;
+  s1.shard_index = 1;
+  EXPECT_FALSE(GenerateDataset(sc_, s0).assembled);  // waits for the other shard
+  EXPECT_TRUE(GenerateDataset(sc_, s1).assembled);
+  std::atomic<bool> cancel{false};
+  DatasetOptions cut = Options("cut.h5", 1);
+  const DatasetResult first = GenerateDataset(
+      sc_, cut, [&](const CampaignProgress& p) { if (p.done >= 2) cancel = true; }, &cancel);
+  EXPECT_TRUE(first.interrupted);
+  EXPECT_FALSE(fs::exists(cut.out_path));
+  EXPECT_THROW(GenerateDataset(sc_, cut), InputError);  // parts exist: needs --resume
+  cut.resume = true;
+  EXPECT_TRUE(GenerateDataset(sc_, cut).assembled);
+  const std::string ref = Bytes(root_ / "j1.h5");
+  EXPECT_EQ(Bytes(root_ / "j2.h5"), ref);
+  EXPECT_EQ(Bytes(root_ / "sh.h5"), ref);
+  EXPECT_EQ(Bytes(root_ / "cut.h5"), ref);
+  EXPECT_FALSE(fs::exists(root_ / "j1.h5.parts"));
+}
+
+TEST_F(DatasetTest, SamplesAreTheTsgUpdatesOfEachTrajectory) {
+  ASSERT_TRUE(GenerateDataset(sc_, Options("d.h5", 2)).assembled);
+  const Dataset d = ReadDataset((root_ / "d.h5").string());
+  EXPECT_EQ(d.trajectories(), 5u);
+  EXPECT_EQ(d.scenario_hash, sc_.hash);
+  EXPECT_DOUBLE_EQ(d.p_tsg_s, 10.0);
+  for (std::size_t t = 0; t < d.trajectories(); ++t) {
+    const auto b = static_cast<std::size_t>(d.offset[t]), e = static_cast<std::size_t>(d.offset[t + 1]);
+    ASSERT_GT(e, b);
+    EXPECT_EQ(d.time_s[b], 0.0);
+    EXPECT_EQ(d.deputy_eci[b], d.initial_deputy_eci[t]);
+    for (std::size_t i = b + 1; i < e; ++i) {
+      EXPECT_DOUBLE_EQ(d.time_s[i] - d.time_s[i - 1], 10.0);
+      EXPECT_GE(d.t_back_s[i], d.t_back_s[i - 1]);  // t_back never decreases
+      EXPECT_NEAR(d.distance_km[i], (Position(d.deputy_eci[i]) - Position(d.chief_eci[i])).norm(), 1e-12);
+    }
+    if (d.success[t]) {
+      EXPECT_EQ(d.t_back_s[e - 1], 0.0);
+    }
+  }
+}
+
+TEST(DatasetSplit, IsSixtyTwentyTwentyDisjointAndSeeded) {
+  const auto a = SplitTrajectories(500, 3), b = SplitTrajectories(500, 3), c = SplitTrajectories(500, 4);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  std::set<std::size_t> sets[3];
+  for (std::size_t i = 0; i < a.size(); ++i) sets[a[i]].insert(i);
+  EXPECT_EQ(sets[0].size(), 300u);
+  EXPECT_EQ(sets[1].size(), 100u);
+  EXPECT_EQ(sets[2].size(), 100u);
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      for (std::size_t t : sets[i]) EXPECT_EQ(sets[j].count(t), 0u);
+}
+
+TEST_F(DatasetTest, BadFilesAreRejectedNamingTheField) {
+  ASSERT_TRUE(GenerateDataset(sc_, Options("good.h5", 2)).assembled);
+  const Dataset good = ReadDataset((root_ / "good.h5").string());
+  auto write = [&](const std::string& name, Dataset d) {
+    const std::string p = (root_ / name).string();
+    WriteDataset(d, p);
+    return p;
+  };
+  Dataset v = good;
+  v.schema_version = 2;
+  ExpectRejected(write("newer.h5", v), "schema_version");
+  Dataset nan = good;
+  nan.chief_eci[3][1] = std::nan("");
+  ExpectRejected(write("nan.h5", nan), "/samples");
+  Dataset label = good;
+  label.t_back_s[4] = 5.0;
+  ExpectRejected(write("label.h5", label), "/samples/t_back_s");
+  Dataset tampered = good;
+  tampered.time_s[2] += 1.0;
+  ExpectRejected(write("tampered.h5", tampered), "content_sha256");
+  Dataset empty = good;
+  empty.trajectory_index.clear();
+  empty.split.clear();
+  empty.success.clear();
+  empty.initial_deputy_eci.clear();
+  empty.offset = {0};
+  empty.time_s.clear();
+  empty.chief_eci.clear();
+  empty.deputy_eci.clear();
+  empty.t_back_s.clear();
+  empty.distance_km.clear();
+  empty.phase_s.clear();
+  ExpectRejected(write("empty.h5", empty), "empty");
+  const std::string random = (root_ / "random.h5").string();
+  std::ofstream(random) << std::string(4096, 'x');
+  ExpectRejected(random, "not an HDF5 file");
+  const std::string bytes = Bytes(root_ / "good.h5");
+  const std::string truncated = (root_ / "truncated.h5").string();
+  std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  EXPECT_THROW(ReadDataset(truncated), InputError);
+  ExpectRejected((root_ / "missing.h5").string(), "no such file");
+  ExpectRejected(root_.string(), "directory");
+}
+
+}  // namespace
+}  // namespace ltsg::io
