@@ -10,6 +10,10 @@
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/scenario_config.hpp"
 
+#ifdef LTSG_HAVE_MPI
+#include <mpi.h>
+#endif
+
 namespace ltsg::apps {
 
 Runner AddDatasetCommand(CLI::App& app) {
@@ -17,7 +21,7 @@ Runner AddDatasetCommand(CLI::App& app) {
     std::string scenario, shard = "0/1", out;
     int trajectories = 500, jobs = 0;
     std::uint64_t seed = 1;
-    bool resume = false, quiet = false, keep_parts = false;
+    bool resume = false, quiet = false, keep_parts = false, mpi = false;
     std::vector<std::string> sets;
   };
   auto a = std::make_shared<Args>();
@@ -31,6 +35,7 @@ Runner AddDatasetCommand(CLI::App& app) {
   app.add_flag("--resume", a->resume, "Continue an interrupted generation");
   app.add_flag("--keep-parts", a->keep_parts, "Keep <out>.parts/ after assembling");
   app.add_flag("--quiet", a->quiet, "No progress output");
+  app.add_flag("--mpi", a->mpi, "Under mpirun: rank r generates shard r/P, rank 0 assembles");
   app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -49,8 +54,33 @@ Runner AddDatasetCommand(CLI::App& app) {
     if (!parent.empty()) std::filesystem::create_directories(parent);
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
-    Progress progress(sc.name + " dataset", a->quiet);
-    const io::DatasetResult r = io::GenerateDataset(sc, o, std::ref(progress), &g_cancel);
+    int rank = 0, size = 1;
+    if (a->mpi) {
+#ifdef LTSG_HAVE_MPI
+      MPI_Init(nullptr, nullptr);
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+      o.shard_index = rank;
+      o.shard_count = size;
+      o.resume = true;  // ranks share the parts directory
+#else
+      throw InputError("--mpi", "", "this ltsg was built without Open MPI (install libopenmpi-dev and rebuild)");
+#endif
+    }
+    Progress progress(a->mpi ? fmt::format("{} dataset rank {}", sc.name, rank) : sc.name + " dataset",
+                      a->quiet);
+    if (a->mpi) o.assemble = false;  // rank 0 assembles once every rank is done
+    io::DatasetResult r = io::GenerateDataset(sc, o, std::ref(progress), &g_cancel);
+#ifdef LTSG_HAVE_MPI
+    if (a->mpi) {
+      int ok = r.interrupted ? 0 : 1, all = 0;
+      MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+      if (rank == 0 && all && !r.assembled) r = io::AssembleDataset(a->out, a->keep_parts);
+      MPI_Barrier(MPI_COMM_WORLD);
+      MPI_Finalize();
+      if (rank != 0) return r.interrupted ? 130 : 0;
+    }
+#endif
     if (r.interrupted) {
       fmt::print(stderr, "ltsg dataset: interrupted after {}/{} trajectories; rerun with --resume\n",
                  r.parts_done, r.parts_total);

@@ -417,6 +417,30 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
   }
   res.parts_present = static_cast<int>(trajs.size());
   if (res.parts_present < total) return res;  // other shards still running
+  const fs::path lock = parts / "assemble.lock";
+  const int fd = ::open(lock.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    if (fs::exists(path)) return res;  // another shard assembled it meanwhile
+    throw InputError(lock.string(), "",
+                     "another process is assembling this dataset, or a previous assembly died; "
+                     "if no ltsg dataset is running, remove the lock and rerun with --resume",
+                     ExitCode::kDataset);
+  }
+  const std::string owner = fmt::format("{}\n", ::getpid());
+  if (::write(fd, owner.data(), owner.size()) < 0) { /* informational only */ }
+  ::close(fd);
+  struct Unlock {  // releases the lock; then removes the parts directory if it is empty
+    fs::path lock, dir;
+    ~Unlock() {
+      std::error_code ec;
+      fs::remove(lock, ec);
+      fs::remove(dir, ec);  // fails harmlessly when parts are kept
+    }
+  } unlock{lock, parts};
+  for (const auto& e : fs::directory_iterator(parts)) {  // every writer is done: drop temporaries
+    const std::string name = e.path().filename().string();
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path());
+  }
   const Scenario sc = ParseScenario(ReadText(parts / "config.resolved.toml"),
                                     (parts / "config.resolved.toml").string());
   Dataset d;
@@ -444,7 +468,11 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
   }
   d.content_sha256 = ContentHash(d);
   WriteDataset(d, path);
-  if (!keep_parts) fs::remove_all(parts);
+  if (!keep_parts) {
+    for (const auto& t : trajs) fs::remove(PartPath(path, t.index));
+    fs::remove(parts / "manifest.json");
+    fs::remove(parts / "config.resolved.toml");
+  }
   res.assembled = true;
   return res;
 }
@@ -473,11 +501,9 @@ DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
   }
   if (fs::exists(o.out_path) && !o.resume)
     throw InputError(o.out_path, "--out", "exists; remove it or choose another --out");
+  // Shards may share the parts directory: temporaries of a killed writer are harmless (readers
+  // open exact part names) and are removed at assembly, under the lock, never here.
   fs::create_directories(parts);
-  for (const auto& e : fs::directory_iterator(parts)) {
-    const std::string name = e.path().filename().string();
-    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path());
-  }
   WriteFileAtomic((parts / "manifest.json").string(), manifest.dump(2) + "\n");
   WriteFileAtomic((parts / "config.resolved.toml").string(), sc.resolved_toml);
 
@@ -538,7 +564,7 @@ DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
   res.parts_done = done;
   res.parts_total = total;
   res.interrupted = done < total;
-  if (res.interrupted) return res;
+  if (res.interrupted || !o.assemble) return res;
   DatasetResult a = AssembleDataset(o.out_path, o.keep_parts);
   a.parts_done = done;
   a.parts_total = total;

@@ -239,6 +239,28 @@ TEST_F(CampaignCliTest, MpirunTwoRanksGivesTheSingleProcessResults) {
   EXPECT_EQ(SummaryHash(dir_ / "mpi"), SummaryHash(dir_ / "ref"));
   EXPECT_TRUE(fs::exists(dir_ / "mpi" / "shard-1-of-2" / "summary.json"));
 }
+
+TEST_F(CampaignCliTest, MpirunDatasetIsByteIdenticalToOneProcess) {
+  const std::string args = "dataset " + Leo() + " --trajectories 4 --quiet --seed 2 " +
+                           "--set mission.duration_periods=0.5 --out ";
+  ASSERT_EQ(RunCli(args + (dir_ / "one.h5").string()).exit_code, 0);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string cmd = std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " + LTSG_CLI_PATH +
+                          " " + args + (dir_ / "mpi.h5").string() + " --mpi 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(bytes(dir_ / "mpi.h5"), bytes(dir_ / "one.h5"));
+  EXPECT_FALSE(fs::exists(dir_ / "mpi.h5.parts"));
+}
 #endif
 
 }  // namespace

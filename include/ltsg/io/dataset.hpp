@@ -65,6 +65,7 @@ struct DatasetOptions {
   std::string out_path;  ///< data.h5; parts go to <out_path>.parts/
   bool resume = false;
   bool keep_parts = false;
+  bool assemble = true;  ///< assemble when every part exists (false: leave it to a coordinator)
   std::string command;
 };
 
@@ -90,8 +91,10 @@ DatasetResult GenerateDataset(const Scenario& scenario, const DatasetOptions& op
                               const std::function<void(const CampaignProgress&)>& progress = {},
                               const std::atomic<bool>* cancel = nullptr);
 
-/// Assembles `<path>.parts/` into the HDF5 file (atomically). Throws InputError when parts are
-/// missing or inconsistent.
+/// Assembles `<path>.parts/` into the HDF5 file (atomically) under an exclusive lock file, so
+/// that of several shards finishing together exactly one assembles. Returns assembled = false
+/// while parts are missing or another process holds the lock; throws InputError when a previous
+/// assembly died holding it (remove `<path>.parts/assemble.lock`).
 DatasetResult AssembleDataset(const std::string& path, bool keep_parts = false);
 
 /// Writes a dataset to `path` atomically (temporary file + rename).
