@@ -1,4 +1,4 @@
-add_executable(ltsg_cli main.cpp simulate.cpp gains.cpp keys.cpp campaign.cpp dataset.cpp)
+add_executable(ltsg_cli main.cpp simulate.cpp gains.cpp keys.cpp campaign.cpp dataset.cpp inspect.cpp)
 find_package(MPI COMPONENTS CXX QUIET)
 find_package(Threads REQUIRED)
 target_link_libraries(ltsg_cli PRIVATE Threads::Threads)

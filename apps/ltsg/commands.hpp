@@ -19,6 +19,7 @@ Runner AddCampaignCommand(CLI::App& app);
 Runner AddMergeCommand(CLI::App& app);
 Runner AddRerunCommand(CLI::App& app);
 Runner AddDatasetCommand(CLI::App& app);
+Runner AddInspectCommand(CLI::App& app);
 
 /// Set by SIGINT/SIGTERM: long jobs stop scheduling work and exit 130.
 extern std::atomic<bool> g_cancel;

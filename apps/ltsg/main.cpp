@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   add("rerun", "Re-fly one run of a campaign and check it bit for bit", ltsg::apps::AddRerunCommand);
   add("dataset", "Generate a training dataset (HDF5) of TSG trajectories",
       ltsg::apps::AddDatasetCommand);
+  add("inspect", "Validate a dataset or a run record and print what it holds",
+      ltsg::apps::AddInspectCommand);
   add("keys", "List every scenario-file key with its type and default",
       ltsg::apps::AddKeysCommand);
   try {

@@ -145,6 +145,28 @@ TEST_F(CliTest, InfeasibleInitialStateIsAnInputError) {
                    "leo.toml", "violates h1");
 }
 
+TEST_F(CliTest, BadDatasetsExitWithTheDatasetCode) {
+  const std::string junk = Write("junk.h5", std::string(2048, 'j'));
+  const CliRun r = RunCli("inspect " + junk);
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("junk.h5: not an HDF5 file"), std::string::npos) << r.output;
+  const CliRun m = RunCli("inspect " + (dir_ / "missing.h5").string());
+  EXPECT_EQ(m.exit_code, 4) << m.output;
+  const std::string rec = Write("run.json", "{\"schema_version\": 1, \"run_index\": 0}");
+  const CliRun j = RunCli("inspect " + rec);
+  EXPECT_EQ(j.exit_code, 2) << j.output;
+  EXPECT_NE(j.output.find("run.json: seed: missing field"), std::string::npos) << j.output;
+}
+
+TEST_F(CliTest, UnwritableOutputIsAnIoError) {
+  const std::string file = Write("plain_file", "x");
+  const CliRun r = RunCli("simulate " + Leo() + " --quiet --out " + file + "/sub");
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_NE(r.output.find("I/O error"), std::string::npos) << r.output;
+  const CliRun g = RunCli("gains " + Leo() + " --out /proc/ltsg_cannot_write.csv");
+  EXPECT_EQ(g.exit_code, 5) << g.output;
+}
+
 TEST_F(CliTest, BadFlagsAreInputErrors) {
   const CliRun r = RunCli("simulate " + Leo() + " --governor magic");
   EXPECT_EQ(r.exit_code, 2) << r.output;
