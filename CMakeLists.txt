@@ -14,6 +14,7 @@ endif()
 option(LTSG_BUILD_TESTS "Build the unit tests" ON)
 option(LTSG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(LTSG_BUILD_APPS "Build the ltsg command-line program" ON)
+option(LTSG_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(LTSG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (ON in CI)" OFF)
 set(LTSG_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address;undefined")
 
@@ -48,6 +49,9 @@ if(LTSG_BUILD_TESTS)
 endif()
 if(LTSG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(LTSG_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Package config: find_package(ltsg) -> ltsg::ltsg.

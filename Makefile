@@ -7,7 +7,7 @@ BUILD_TYPE ?= Release
 WERROR := $(if $(filter true,$(CI)),ON,OFF)
 LTSG := $(BUILD_DIR)/apps/ltsg/ltsg
 
-.PHONY: all deps configure build demo test test-sanitize bench format clean
+.PHONY: all deps configure build demo test test-sanitize fuzz bench format clean
 
 all: build
 
@@ -37,6 +37,20 @@ test-sanitize: deps
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LTSG_TEST_SCALE=0.1 ctest --test-dir $(SAN_DIR) --output-on-failure --parallel $(JOBS) \
 	  --timeout 1800 -LE install -E Mpirun
+
+# libFuzzer smoke run (clang 14): each target for FUZZ_SECONDS on a copy of the seed corpus.
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 30
+fuzz: deps
+	CC=clang-14 CXX=clang++-14 cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DLTSG_FUZZ=ON -DLTSG_SANITIZE="address;undefined;fuzzer-no-link" -DLTSG_BUILD_TESTS=OFF \
+	  -DLTSG_BUILD_BENCHMARKS=OFF -DLTSG_BUILD_APPS=OFF
+	cmake --build $(FUZZ_DIR) --parallel $(JOBS) --target scenario_fuzzer record_fuzzer
+	for t in scenario record; do \
+	  rm -rf $(FUZZ_DIR)/corpus-$$t && cp -r fuzz/corpus/$$t $(FUZZ_DIR)/corpus-$$t && \
+	  $(FUZZ_DIR)/fuzz/$${t}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 \
+	    -artifact_prefix=$(FUZZ_DIR)/crash-$$t- $(FUZZ_DIR)/corpus-$$t || exit 1; \
+	done
 
 bench: build
 	mkdir -p bench/results

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -255,51 +256,88 @@ void ParseShard(const std::string& text, int* index, int* count) {
 
 std::string DeterministicJson(const RunRecord& r) { return RecordJson(r, false).dump(); }
 
-RunRecord ReadRunRecord(const std::string& path) {
-  const json j = ReadJsonFile(path);
+RunRecord ReadRunRecord(const std::string& path) { return ParseRunRecord(ReadText(path), path); }
+
+RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw InputError(path, "", "expected a JSON object");
   RunRecord r;
+  // Every field is type- and range-checked before conversion: nlohmann's get<> of a float into
+  // an integer is undefined behaviour (found by record_fuzzer).
   auto field = [&](const char* key) -> const json& {
     if (!j.contains(key)) throw InputError(path, key, "missing field");
     return j[key];
   };
-  try {
-    if (field("schema_version").get<int>() != kRecordSchemaVersion)
-      throw InputError(path, "schema_version", "unsupported version " + field("schema_version").dump());
-    r.run_index = field("run_index").get<std::uint64_t>();
-    r.seed = field("seed").get<std::uint64_t>();
-    r.governor = field("governor").get<std::string>();
-    r.draws = field("draws").get<int>();
-    r.rejected = field("rejected").get<int>();
-    for (int i = 0; i < 6; ++i) {
-      r.relative_eci[i] = field("relative_state_eci").at(static_cast<std::size_t>(i)).get<double>();
-      r.deputy_eci[i] = field("deputy_state_eci").at(static_cast<std::size_t>(i)).get<double>();
-    }
-    r.status = field("status").get<std::string>();
-    r.message = field("message").get<std::string>();
-    r.success = field("success").get<bool>();
-    r.violations = field("violations").get<int>();
-    auto opt = [&](const char* key) -> std::optional<double> {
-      return field(key).is_null() ? std::nullopt : std::optional<double>(field(key).get<double>());
-    };
-    r.max_h1 = opt("max_h1");
-    r.max_h2_km_s2 = opt("max_h2_km_s2");
-    r.max_h3_km_s = opt("max_h3_km_s");
-    r.delta_v_km_s = field("delta_v_km_s").get<double>();
-    r.dock_time_s = opt("dock_time_s");
-    r.t_back_initial_s = field("t_back_initial_s").get<double>();
-    r.final_distance_km = field("final_distance_km").get<double>();
-    r.final_rel_speed_km_s = field("final_rel_speed_km_s").get<double>();
-    r.active_updates = field("active_updates").get<int>();
-    r.bisection_updates = field("bisection_updates").get<int>();
-    r.predictions = field("predictions").get<long>();
-    r.prediction_steps = field("prediction_steps").get<long>();
-    r.trajectory_sha256 = field("trajectory_sha256").get<std::string>();
-    r.update_time_sum_s = field("update_time_sum_s").get<double>();
-    r.update_time_mean_s = field("update_time_mean_s").get<double>();
-    r.update_time_max_s = field("update_time_max_s").get<double>();
-  } catch (const json::exception& e) {
-    throw InputError(path, "", std::string("malformed run record: ") + e.what());
-  }
+  auto integer = [&](const char* key, long long lo, long long hi) -> long long {
+    const json& v = field(key);
+    if (!v.is_number_integer()) throw InputError(path, key, "expected an integer, got " + v.dump());
+    if (v.is_number_unsigned() ? v.get<unsigned long long>() > static_cast<unsigned long long>(hi)
+                               : (v.get<long long>() < lo || v.get<long long>() > hi))
+      throw InputError(path, key, fmt::format("{} is outside [{}, {}]", v.dump(), lo, hi));
+    return v.is_number_unsigned() ? static_cast<long long>(v.get<unsigned long long>()) : v.get<long long>();
+  };
+  auto index = [&](const char* key) -> std::uint64_t {
+    const json& v = field(key);
+    if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0))
+      throw InputError(path, key, "expected a non-negative integer, got " + v.dump());
+    return v.get<std::uint64_t>();
+  };
+  auto number = [&](const json& v, const char* key) -> double {
+    if (!v.is_number()) throw InputError(path, key, "expected a number, got " + v.dump());
+    return v.get<double>();
+  };
+  auto real = [&](const char* key) { return number(field(key), key); };
+  auto opt = [&](const char* key) -> std::optional<double> {
+    return field(key).is_null() ? std::nullopt : std::optional<double>(real(key));
+  };
+  auto text_field = [&](const char* key) -> std::string {
+    if (!field(key).is_string()) throw InputError(path, key, "expected a string");
+    return field(key).get<std::string>();
+  };
+  auto state = [&](const char* key) -> State {
+    const json& v = field(key);
+    if (!v.is_array() || v.size() != 6) throw InputError(path, key, "expected an array of 6 numbers");
+    State x;
+    for (std::size_t i = 0; i < 6; ++i) x[static_cast<int>(i)] = number(v[i], key);
+    return x;
+  };
+  constexpr long long kIntMax = std::numeric_limits<int>::max();
+  constexpr long long kLongMax = std::numeric_limits<long>::max();
+  if (integer("schema_version", 0, kIntMax) != kRecordSchemaVersion)
+    throw InputError(path, "schema_version", "unsupported version " + field("schema_version").dump());
+  r.run_index = index("run_index");
+  r.seed = index("seed");
+  r.governor = text_field("governor");
+  r.draws = static_cast<int>(integer("draws", 0, kIntMax));
+  r.rejected = static_cast<int>(integer("rejected", 0, kIntMax));
+  r.relative_eci = state("relative_state_eci");
+  r.deputy_eci = state("deputy_state_eci");
+  r.status = text_field("status");
+  r.message = text_field("message");
+  if (!field("success").is_boolean()) throw InputError(path, "success", "expected a boolean");
+  r.success = field("success").get<bool>();
+  r.violations = static_cast<int>(integer("violations", 0, kIntMax));
+  r.max_h1 = opt("max_h1");
+  r.max_h2_km_s2 = opt("max_h2_km_s2");
+  r.max_h3_km_s = opt("max_h3_km_s");
+  r.delta_v_km_s = real("delta_v_km_s");
+  r.dock_time_s = opt("dock_time_s");
+  r.t_back_initial_s = real("t_back_initial_s");
+  r.final_distance_km = real("final_distance_km");
+  r.final_rel_speed_km_s = real("final_rel_speed_km_s");
+  r.active_updates = static_cast<int>(integer("active_updates", 0, kIntMax));
+  r.bisection_updates = static_cast<int>(integer("bisection_updates", 0, kIntMax));
+  r.predictions = static_cast<long>(integer("predictions", 0, kLongMax));
+  r.prediction_steps = static_cast<long>(integer("prediction_steps", 0, kLongMax));
+  r.trajectory_sha256 = text_field("trajectory_sha256");
+  r.update_time_sum_s = real("update_time_sum_s");
+  r.update_time_mean_s = real("update_time_mean_s");
+  r.update_time_max_s = real("update_time_max_s");
   return r;
 }
 

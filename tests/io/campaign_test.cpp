@@ -152,3 +152,21 @@ TEST(CampaignShard, ParsesAndRejects) {
 
 }  // namespace
 }  // namespace ltsg::io
+
+namespace ltsg::io {
+namespace {
+
+// Inputs found by the fuzzers (fuzz/): each must give an InputError, never a crash or UB.
+TEST(CampaignRecord, FuzzerFindingsAreRejectedCleanly) {
+  for (const char* name : {"record_float_index.json"}) {
+    const std::string path = testing::SourcePath(std::string("tests/io/regressions/") + name);
+    EXPECT_THROW(ReadRunRecord(path), InputError) << name;
+  }
+  EXPECT_THROW(ParseRunRecord(R"({"schema_version": 1, "run_index": 6.6e92})", "x.json"), InputError);
+  EXPECT_THROW(ParseRunRecord(R"({"schema_version": 1e300})", "x.json"), InputError);
+  EXPECT_THROW(ParseRunRecord("[1, 2]", "x.json"), InputError);
+  EXPECT_THROW(ParseRunRecord("", "x.json"), InputError);
+}
+
+}  // namespace
+}  // namespace ltsg::io

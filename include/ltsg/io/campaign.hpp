@@ -114,6 +114,8 @@ void ParseShard(const std::string& text, int* index, int* count);
 
 /// Reads a record file. Throws InputError naming the file and the field on a bad record.
 RunRecord ReadRunRecord(const std::string& path);
+/// Same from text; `source` names it in error messages.
+RunRecord ParseRunRecord(const std::string& text, const std::string& source);
 
 /// Returns the deterministic fields of a record as canonical JSON text (for identity checks).
 std::string DeterministicJson(const RunRecord& record);
