@@ -7,7 +7,7 @@ BUILD_TYPE ?= Release
 WERROR := $(if $(filter true,$(CI)),ON,OFF)
 LTSG := $(BUILD_DIR)/apps/ltsg/ltsg
 
-.PHONY: all deps configure build demo test test-sanitize fuzz bench format clean
+.PHONY: all deps configure build demo test test-sanitize fuzz lint bench format clean
 
 all: build
 
@@ -51,6 +51,15 @@ fuzz: deps
 	  $(FUZZ_DIR)/fuzz/$${t}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 \
 	    -artifact_prefix=$(FUZZ_DIR)/crash-$$t- $(FUZZ_DIR)/corpus-$$t || exit 1; \
 	done
+
+# Static analysis: clang-tidy (.clang-tidy, each disabled check explained there) and cppcheck.
+# Fails on any finding.
+lint: configure
+	@out=$$(ls src/*/*.cpp apps/ltsg/*.cpp | xargs -P $(JOBS) -n 4 clang-tidy-14 -p $(BUILD_DIR) --quiet 2>/dev/null; \
+	  cppcheck --enable=warning,performance,portability --std=c++20 --inline-suppr --quiet \
+	    --suppress=missingIncludeSystem --suppress=missingInclude -I include -I $(BUILD_DIR)/generated \
+	    src apps 2>&1); \
+	if echo "$$out" | grep -q "warning\|error"; then echo "$$out"; exit 1; else echo "lint: clean"; fi
 
 bench: build
 	mkdir -p bench/results

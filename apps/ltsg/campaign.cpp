@@ -141,6 +141,7 @@ Runner AddCampaignCommand(CLI::App& app) {
       MPI_Allreduce(&local_ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
       if (rank == 0 && all_ok) {
         std::vector<std::string> dirs;
+        dirs.reserve(static_cast<std::size_t>(size));
         for (int i = 0; i < size; ++i) dirs.push_back(fmt::format("{}/shard-{}-of-{}", out, i, size));
         io::MergeCampaigns(dirs, out);
         if (!a->quiet) PrintSummary(out);

@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <vector>
@@ -19,7 +20,9 @@ std::string g_command_line;
 const std::string& CommandLine() { return g_command_line; }
 }  // namespace ltsg::apps
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   using ltsg::ExitCode;
   for (int i = 0; i < argc; ++i) ltsg::apps::g_command_line += (i ? " " : "") + std::string(argv[i]);
   CLI::App app{"ltsg: constraint-enforcing rendezvous and docking with the Time Shift Governor"};
@@ -72,5 +75,16 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     fmt::print(stderr, "ltsg: internal error: {}\n", e.what());
     return static_cast<int>(ExitCode::kRuntime);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (...) {  // nothing may escape main: report and exit with the runtime code
+    std::fputs("ltsg: internal error: unexpected exception\n", stderr);
+    return static_cast<int>(ltsg::ExitCode::kRuntime);
   }
 }

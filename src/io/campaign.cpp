@@ -499,6 +499,8 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
   WriteAggregates(dir, sc, o.seed, o.runs, o.governors, records);
   if (o.retain == Retain::kNone) {
     for (const auto& g : o.governors) fs::remove_all(dir / "runs" / g);
+    std::error_code ec;
+    fs::remove(dir / "runs", ec);  // only if no other governor's records remain
   }
   result.complete = true;
   return result;

@@ -122,7 +122,7 @@ Check AllGt(double lo) {
   };
 }
 Check OneOf(std::vector<std::string> options) {
-  return [options](const Value& v) -> std::string {
+  return [options = std::move(options)](const Value& v) -> std::string {
     const auto& s = std::get<std::string>(v);
     for (const auto& o : options)
       if (s == o) return "";
@@ -375,7 +375,7 @@ std::string ApplyOverride(toml::table& root, const std::string& assignment,
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError(source + " (--set)", assignment, "expected KEY=VALUE");
-  const std::string key = assignment.substr(0, eq);
+  std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   if (!std::any_of(Specs().begin(), Specs().end(), [&](const KeySpec& s) { return key == s.path; }))
     throw InputError(source + " (--set)", key, "unknown key" + Suggestion(key));
@@ -412,7 +412,7 @@ std::string ResolvedToml(const std::map<std::string, Value>& values) {
     const std::string path = spec.path;
     const std::string sec = path.substr(0, path.find('.'));
     if (sec != section) {
-      out += (section.empty() ? "\n[" : "\n[") + sec + "]\n";
+      out += "\n[" + sec + "]\n";
       section = sec;
     }
     out += path.substr(path.find('.') + 1) + " = " + FormatValue(values.at(path)) + "\n";

@@ -20,7 +20,7 @@ class Random {
   double Normal();
 
  private:
-  std::uint64_t s_[4];
+  std::uint64_t s_[4] = {};
   bool has_spare_ = false;
   double spare_ = 0.0;
 };
