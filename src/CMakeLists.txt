@@ -18,6 +18,7 @@ ltsg_add_module(sim
   DEPENDS ltsg::governor)
 ltsg_add_module(io
   SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign.cpp io/dataset.cpp
+          io/parallel.cpp
   DEPENDS ltsg::sim
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
 

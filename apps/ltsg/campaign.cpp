@@ -15,9 +15,7 @@
 #include "ltsg/io/campaign.hpp"
 #include "ltsg/io/scenario_config.hpp"
 
-#ifdef LTSG_HAVE_MPI
-#include <mpi.h>
-#endif
+#include "mpi_session.hpp"
 
 namespace ltsg::apps {
 
@@ -113,18 +111,12 @@ Runner AddCampaignCommand(CLI::App& app) {
     o.out_dir = out;
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
-    int rank = 0, size = 1;
-    if (a->mpi) {
-#ifdef LTSG_HAVE_MPI
-      MPI_Init(nullptr, nullptr);
-      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-      MPI_Comm_size(MPI_COMM_WORLD, &size);
+    const MpiSession mpi(a->mpi);
+    const int rank = mpi.rank(), size = mpi.size();
+    if (mpi.active()) {
       o.shard_index = rank;
       o.shard_count = size;
       o.out_dir = fmt::format("{}/shard-{}-of-{}", out, rank, size);
-#else
-      throw InputError("--mpi", "", "this ltsg was built without Open MPI (install libopenmpi-dev and rebuild)");
-#endif
     }
     std::filesystem::create_directories(o.out_dir);
     Progress progress(a->mpi ? fmt::format("{} rank {}", sc.name, rank) : sc.name, a->quiet);
@@ -135,21 +127,16 @@ Runner AddCampaignCommand(CLI::App& app) {
                  r.done, r.total);
       code = 130;
     }
-#ifdef LTSG_HAVE_MPI
-    if (a->mpi) {
-      int local_ok = r.complete ? 1 : 0, all_ok = 0;
-      MPI_Allreduce(&local_ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-      if (rank == 0 && all_ok) {
+    if (mpi.active()) {
+      if (mpi.AllTrue(r.complete) && rank == 0) {
         std::vector<std::string> dirs;
         dirs.reserve(static_cast<std::size_t>(size));
         for (int i = 0; i < size; ++i) dirs.push_back(fmt::format("{}/shard-{}-of-{}", out, i, size));
         io::MergeCampaigns(dirs, out);
         if (!a->quiet) PrintSummary(out);
       }
-      MPI_Finalize();
       return code;
     }
-#endif
     if (r.complete && !a->quiet) PrintSummary(o.out_dir);
     return code;
   };

@@ -10,9 +10,7 @@
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/scenario_config.hpp"
 
-#ifdef LTSG_HAVE_MPI
-#include <mpi.h>
-#endif
+#include "mpi_session.hpp"
 
 namespace ltsg::apps {
 
@@ -54,33 +52,22 @@ Runner AddDatasetCommand(CLI::App& app) {
     if (!parent.empty()) std::filesystem::create_directories(parent);
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
-    int rank = 0, size = 1;
-    if (a->mpi) {
-#ifdef LTSG_HAVE_MPI
-      MPI_Init(nullptr, nullptr);
-      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-      MPI_Comm_size(MPI_COMM_WORLD, &size);
+    const MpiSession mpi(a->mpi);
+    const int rank = mpi.rank();
+    if (mpi.active()) {
       o.shard_index = rank;
-      o.shard_count = size;
+      o.shard_count = mpi.size();
       o.resume = true;  // ranks share the parts directory
-#else
-      throw InputError("--mpi", "", "this ltsg was built without Open MPI (install libopenmpi-dev and rebuild)");
-#endif
     }
     Progress progress(a->mpi ? fmt::format("{} dataset rank {}", sc.name, rank) : sc.name + " dataset",
                       a->quiet);
     if (a->mpi) o.assemble = false;  // rank 0 assembles once every rank is done
     io::DatasetResult r = io::GenerateDataset(sc, o, std::ref(progress), &g_cancel);
-#ifdef LTSG_HAVE_MPI
-    if (a->mpi) {
-      int ok = r.interrupted ? 0 : 1, all = 0;
-      MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-      if (rank == 0 && all && !r.assembled) r = io::AssembleDataset(a->out, a->keep_parts);
-      MPI_Barrier(MPI_COMM_WORLD);
-      MPI_Finalize();
+    if (mpi.active()) {
+      if (mpi.AllTrue(!r.interrupted) && rank == 0) r = io::AssembleDataset(a->out, a->keep_parts);
+      mpi.AllTrue(true);  // the others wait for the assembly before finalizing
       if (rank != 0) return r.interrupted ? 130 : 0;
     }
-#endif
     if (r.interrupted) {
       fmt::print(stderr, "ltsg dataset: interrupted after {}/{} trajectories; rerun with --resume\n",
                  r.parts_done, r.parts_total);

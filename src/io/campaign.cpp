@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "io/parallel_internal.hpp"
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/shift_governor.hpp"
@@ -30,13 +31,7 @@ using json = nlohmann::ordered_json;
 
 constexpr int kRecordSchemaVersion = 1;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw IoError(p.string() + ": cannot be opened for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
+std::string ReadText(const fs::path& p) { return internal::ReadTextFile(p.string()); }
 
 json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 std::optional<double> MaxOrNull(double v) {
@@ -437,28 +432,9 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
   if (sc.tsg.verification == governor::Verification::kCertified)
     cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
 
-  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;
-  int done = resumed;
-  std::exception_ptr error;
-  const auto start = std::chrono::steady_clock::now();
-  auto report = [&]() {
-    if (progress)
-      progress({done, total, resumed,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
-  };
-  report();
-  auto worker = [&]() {
-    for (;;) {
-      if (cancel != nullptr && cancel->load()) return;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (error) return;
-      }
-      const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size()) return;
-      try {
+  const std::size_t finished = internal::RunTasks(
+      todo.size(), o.jobs, cancel, resumed, total,
+      [&](std::size_t i) {
         std::string traj;
         const RunRecord r = FlyCase(sc, model, cert.get(), todo[i].gov, o.seed, todo[i].run,
                                     o.retain == Retain::kFull ? &traj : nullptr);
@@ -467,20 +443,9 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
         // The record is written last: its presence means the run is complete.
         WriteFileAtomic(RecordPath(dir, r.governor, r.run_index).string(),
                         RecordJson(r, true).dump(2) + "\n");
-        std::lock_guard<std::mutex> lock(mutex);
-        ++done;
-        report();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(todo.size())); ++t) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+      },
+      progress);
+  const int done = resumed + static_cast<int>(finished);
 
   CampaignResult result;
   result.out_dir = o.out_dir;

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "io/parallel_internal.hpp"
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/shift_governor.hpp"
@@ -41,13 +42,7 @@ fs::path PartPath(const std::string& out, std::uint64_t k) {
   return PartsDir(out) / fmt::format("traj_{:06d}.bin", k);
 }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw IoError(p.string() + ": cannot be opened for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
+std::string ReadText(const fs::path& p) { return internal::ReadTextFile(p.string()); }
 
 [[noreturn]] void Bad(const std::string& file, const std::string& field, const std::string& why) {
   throw InputError(file, field, why, ExitCode::kDataset);
@@ -521,44 +516,14 @@ DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
   std::unique_ptr<governor::TerminalCertificate> cert;
   if (sc.tsg.verification == governor::Verification::kCertified)
     cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
-  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;
-  int done = resumed;
-  std::exception_ptr error;
-  const auto start = std::chrono::steady_clock::now();
-  auto report = [&]() {
-    if (progress)
-      progress({done, total, resumed,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
-  };
-  report();
-  auto worker = [&]() {
-    for (;;) {
-      if (cancel != nullptr && cancel->load()) return;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (error) return;
-      }
-      const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size()) return;
-      try {
+  const std::size_t finished = internal::RunTasks(
+      todo.size(), o.jobs, cancel, resumed, total,
+      [&](std::size_t i) {
         const TrajectorySamples s = SampleTrajectory(sc, model, cert.get(), o.seed, todo[i]);
         WriteFileAtomic(PartPath(o.out_path, todo[i]).string(), EncodePart(s));
-        std::lock_guard<std::mutex> lock(mutex);
-        ++done;
-        report();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < std::min<int>(jobs, static_cast<int>(todo.size())); ++t) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+      },
+      progress);
+  const int done = resumed + static_cast<int>(finished);
   DatasetResult res;
   res.path = o.out_path;
   res.parts_done = done;

@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 #include <variant>
 
+#include "io/parallel_internal.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/sha256.hpp"
 
@@ -507,11 +508,13 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) throw InputError(path, "", "no such file");
   if (fs::is_directory(st)) throw InputError(path, "", "is a directory, expected a TOML file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot be opened for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return ParseScenario(buf.str(), path, overrides);
+  std::string text;
+  try {
+    text = internal::ReadTextFile(path);
+  } catch (const IoError&) {
+    throw InputError(path, "", "cannot be opened for reading");
+  }
+  return ParseScenario(text, path, overrides);
 }
 
 std::vector<ScenarioKey> ScenarioKeys() {

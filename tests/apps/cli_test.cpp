@@ -21,15 +21,17 @@ struct CliRun {
   std::string output;  // stdout and stderr
 };
 
-CliRun RunCli(const std::string& args) {
-  const std::string cmd = std::string(LTSG_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
+// Runs a shell command line, capturing stdout and stderr.
+CliRun RunCommand(const std::string& cmd) {
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
   while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
   const int status = pipe ? pclose(pipe) : -1;
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+CliRun RunCli(const std::string& args) { return RunCommand(std::string(LTSG_CLI_PATH) + " " + args); }
 
 class CliTest : public ::testing::Test {
  protected:
@@ -194,22 +196,13 @@ class CampaignCliTest : public CliTest {
   }
   // Starts the campaign, sends `signal` after `delay_s`, returns the exit status seen by wait.
   int Interrupt(const std::string& out, const char* signal, double delay_s) const {
-    const CliRun r = RunCliShell(fmt(std::string(LTSG_CLI_PATH) + " " + Args(out) + " & pid=$!; sleep " +
-                                     std::to_string(delay_s) + "; kill -" + signal +
-                                     " $pid; wait $pid; echo rc=$?"));
+    const CliRun r = RunCliShell(std::string(LTSG_CLI_PATH) + " " + Args(out) + " & pid=$!; sleep " +
+                                 std::to_string(delay_s) + "; kill -" + signal +
+                                 " $pid; wait $pid; echo rc=$?");
     const auto pos = r.output.rfind("rc=");
     return pos == std::string::npos ? -1 : std::stoi(r.output.substr(pos + 3));
   }
-  static std::string fmt(const std::string& s) { return s; }
-  static CliRun RunCliShell(const std::string& script) {
-    const std::string cmd = "sh -c '" + script + "' 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-    const int status = pipe ? pclose(pipe) : -1;
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-  }
+  static CliRun RunCliShell(const std::string& script) { return RunCommand("sh -c '" + script + "'"); }
 };
 
 TEST_F(CampaignCliTest, SigintThenResumeGivesTheUninterruptedResults) {
@@ -250,14 +243,9 @@ TEST_F(CampaignCliTest, MpirunTwoRanksGivesTheSingleProcessResults) {
   ASSERT_EQ(RunCli(Args("ref")).exit_code, 0);
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  const std::string cmd = std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " + LTSG_CLI_PATH +
-                          " " + Args("mpi") + " --mpi 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  const CliRun r = RunCommand(std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " + LTSG_CLI_PATH +
+                              " " + Args("mpi") + " --mpi");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(SummaryHash(dir_ / "mpi"), SummaryHash(dir_ / "ref"));
   EXPECT_TRUE(fs::exists(dir_ / "mpi" / "shard-1-of-2" / "summary.json"));
 }
@@ -268,14 +256,9 @@ TEST_F(CampaignCliTest, MpirunDatasetIsByteIdenticalToOneProcess) {
   ASSERT_EQ(RunCli(args + (dir_ / "one.h5").string()).exit_code, 0);
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  const std::string cmd = std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " + LTSG_CLI_PATH +
-                          " " + args + (dir_ / "mpi.h5").string() + " --mpi 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  const CliRun r = RunCommand(std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " + LTSG_CLI_PATH +
+                              " " + args + (dir_ / "mpi.h5").string() + " --mpi");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   auto bytes = [](const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
