@@ -16,7 +16,6 @@
 #include <thread>
 
 #include "io/parallel_internal.hpp"
-#include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/results.hpp"
@@ -169,12 +168,7 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
 }
 
 json Manifest(const Scenario& sc, const CampaignOptions& o) {
-  json m;
-  m["program"] = "ltsg";
-  m["version"] = kVersion;
-  m["git_commit"] = kGitCommit;
-  m["compiler"] = kCompiler;
-  m["build_type"] = kBuildType;
+  json m = internal::ProgramIdentity();
   m["kind"] = "campaign";
   m["scenario"] = sc.name;
   m["scenario_hash"] = sc.hash;

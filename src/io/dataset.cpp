@@ -238,10 +238,7 @@ std::vector<State> Unflatten(const std::vector<double>& v) {
 }
 
 json PartsManifest(const Scenario& sc, const DatasetOptions& o) {
-  json m;
-  m["program"] = "ltsg";
-  m["version"] = kVersion;
-  m["git_commit"] = kGitCommit;
+  json m = internal::ProgramIdentity();
   m["kind"] = "dataset";
   m["scenario"] = sc.name;
   m["scenario_hash"] = sc.hash;

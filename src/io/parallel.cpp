@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/parallel_internal.hpp"
+#include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
 
 namespace ltsg::io::internal {
@@ -56,6 +57,16 @@ std::size_t RunTasks(std::size_t n, int jobs, const std::atomic<bool>* cancel, i
   for (auto& t : threads) t.join();
   if (error) std::rethrow_exception(error);
   return finished;
+}
+
+nlohmann::ordered_json ProgramIdentity() {
+  nlohmann::ordered_json j;
+  j["program"] = "ltsg";
+  j["version"] = kVersion;
+  j["git_commit"] = kGitCommit;
+  j["compiler"] = kCompiler;
+  j["build_type"] = kBuildType;
+  return j;
 }
 
 std::string ReadTextFile(const std::string& path) {

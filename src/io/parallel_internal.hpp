@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstddef>
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "ltsg/io/campaign.hpp"
 
@@ -20,6 +21,9 @@ namespace ltsg::io::internal {
 std::size_t RunTasks(std::size_t n, int jobs, const std::atomic<bool>* cancel, int already_done,
                      int total, const std::function<void(std::size_t)>& task,
                      const std::function<void(const CampaignProgress&)>& progress);
+
+/// Returns the program's identity for manifests: program, version, git commit, compiler, build.
+nlohmann::ordered_json ProgramIdentity();
 
 /// Reads a whole file. Throws IoError when it cannot be opened.
 std::string ReadTextFile(const std::string& path);

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "ltsg/build_info.hpp"
+#include "io/parallel_internal.hpp"
 #include "ltsg/common/errors.hpp"
 
 namespace ltsg::io {
@@ -143,12 +143,7 @@ std::string TrajectoryCsv(const sim::MissionResult& r) {
 }
 
 std::string ManifestJson(const Scenario& scenario, std::uint64_t seed, const std::string& command) {
-  json j;
-  j["program"] = "ltsg";
-  j["version"] = kVersion;
-  j["git_commit"] = kGitCommit;
-  j["compiler"] = kCompiler;
-  j["build_type"] = kBuildType;
+  json j = internal::ProgramIdentity();
   j["scenario"] = scenario.name;
   j["scenario_source"] = scenario.source;
   j["scenario_hash"] = scenario.hash;
