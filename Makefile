@@ -29,7 +29,8 @@ test: build
 
 # Same suite under AddressSanitizer + UndefinedBehaviorSanitizer (benchmarks not built), with
 # the property tests at 1/10 of their samples (LTSG_TEST_SCALE) and without the mpirun test
-# (Open MPI's own allocations trip LeakSanitizer).
+# (Open MPI's own allocations trip LeakSanitizer). Tests labelled torch run with leak checks off
+# (LibTorch's static allocations), set per test in cmake/LtsgHelpers.cmake.
 test-sanitize: deps
 	cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLTSG_WARNINGS_AS_ERRORS=$(WERROR) \
 	  -DLTSG_SANITIZE="address;undefined" -DLTSG_BUILD_BENCHMARKS=OFF
@@ -44,7 +45,7 @@ FUZZ_SECONDS ?= 30
 fuzz: deps
 	CC=clang-14 CXX=clang++-14 cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DLTSG_FUZZ=ON -DLTSG_SANITIZE="address;undefined;fuzzer-no-link" -DLTSG_BUILD_TESTS=OFF \
-	  -DLTSG_BUILD_BENCHMARKS=OFF -DLTSG_BUILD_APPS=OFF
+	  -DLTSG_BUILD_BENCHMARKS=OFF -DLTSG_BUILD_APPS=OFF -DLTSG_WITH_TORCH=OFF
 	cmake --build $(FUZZ_DIR) --parallel $(JOBS) --target scenario_fuzzer record_fuzzer
 	for t in scenario record; do \
 	  rm -rf $(FUZZ_DIR)/corpus-$$t && cp -r fuzz/corpus/$$t $(FUZZ_DIR)/corpus-$$t && \

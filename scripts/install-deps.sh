@@ -9,6 +9,8 @@ packages=(
   libgtest-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin libhdf5-dev
   clang-14 libclang-rt-14-dev clang-tidy-14 cppcheck
+  libtorch-dev                      # training only (ltsg train); 1.13.1, CPU
+  python3-matplotlib python3-numpy  # ltsg report plots through /usr/bin/python3
 )
 
 missing=()

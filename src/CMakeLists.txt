@@ -1,4 +1,4 @@
-# Modules depend downward only: astro <- control, constraints <- governor <- sim <- io.
+# Modules depend downward only: astro <- control, constraints <- governor <- sim, learn <- io.
 ltsg_add_module(astro
   SOURCES common/check.cpp astro/two_body.cpp astro/kepler.cpp astro/orbital_elements.cpp
           astro/frames.cpp astro/ephemeris.cpp
@@ -11,19 +11,39 @@ ltsg_add_module(constraints
   DEPENDS ltsg::astro)
 ltsg_add_module(governor
   SOURCES governor/closed_loop_model.cpp governor/prediction.cpp governor/tsg_bisection.cpp
-          governor/certificate.cpp
+          governor/certificate.cpp governor/hybrid_governor.cpp
   DEPENDS ltsg::control ltsg::constraints)
 ltsg_add_module(sim
   SOURCES sim/random.cpp sim/dispersion.cpp sim/mission.cpp
   DEPENDS ltsg::governor)
+# learn: features, windows, the Eigen network and the predictor (no LibTorch).
+ltsg_add_module(learn
+  SOURCES learn/features.cpp learn/lstm_network.cpp learn/lstm_predictor.cpp
+          learn/training_set.cpp
+  DEPENDS ltsg::sim
+  PRIVATE_DEPENDS fmt::fmt)
 ltsg_add_module(io
   SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign.cpp io/dataset.cpp
-          io/parallel.cpp
-  DEPENDS ltsg::sim
+          io/parallel.cpp io/model_file.cpp io/train_config.cpp
+  DEPENDS ltsg::sim ltsg::learn
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
 
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)
 target_link_libraries(ltsg INTERFACE ltsg::astro ltsg::control ltsg::constraints ltsg::governor
-                                     ltsg::sim ltsg::io)
+                                     ltsg::sim ltsg::learn ltsg::io)
 install(TARGETS ltsg EXPORT ltsgTargets)
+
+# learn_torch: training with LibTorch, the only target that includes it. Not installed: embedding
+# code runs the Eigen network (ltsg::learn) and needs no LibTorch.
+if(NOT LTSG_WITH_TORCH)
+  return()
+endif()
+find_package(Torch REQUIRED)
+add_library(ltsg_learn_torch STATIC learn/trainer.cpp learn/evaluate.cpp)
+add_library(ltsg::learn_torch ALIAS ltsg_learn_torch)
+target_include_directories(ltsg_learn_torch PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(ltsg_learn_torch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_link_libraries(ltsg_learn_torch PUBLIC ltsg::learn PRIVATE ${TORCH_LIBRARIES})
+ltsg_set_warnings(ltsg_learn_torch)
+ltsg_apply_sanitizers(ltsg_learn_torch)

@@ -1,4 +1,5 @@
-add_executable(ltsg_cli main.cpp simulate.cpp gains.cpp keys.cpp campaign.cpp dataset.cpp inspect.cpp)
+add_executable(ltsg_cli main.cpp simulate.cpp gains.cpp keys.cpp campaign.cpp dataset.cpp inspect.cpp
+               train.cpp)
 find_package(MPI COMPONENTS CXX QUIET)
 find_package(Threads REQUIRED)
 target_link_libraries(ltsg_cli PRIVATE Threads::Threads)
@@ -7,7 +8,8 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(ltsg_cli PRIVATE LTSG_HAVE_MPI=1)
 endif()
 set_target_properties(ltsg_cli PROPERTIES OUTPUT_NAME ltsg)
-target_link_libraries(ltsg_cli PRIVATE ltsg::ltsg CLI11::CLI11 fmt::fmt)
+target_link_libraries(ltsg_cli PRIVATE ltsg::ltsg ltsg::learn_torch CLI11::CLI11 fmt::fmt
+                                       nlohmann_json::nlohmann_json)
 ltsg_set_warnings(ltsg_cli)
 ltsg_apply_sanitizers(ltsg_cli)
 install(TARGETS ltsg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -73,7 +73,7 @@ void PrintSummary(const std::string& dir) {
 
 Runner AddCampaignCommand(CLI::App& app) {
   struct Args {
-    std::string scenario, governors = "tsg", shard = "0/1", out, retain = "summary";
+    std::string scenario, governors = "tsg", shard = "0/1", out, retain = "summary", models;
     int runs = 100, jobs = 0;
     std::uint64_t seed = 1;
     bool resume = false, quiet = false, mpi = false;
@@ -82,7 +82,10 @@ Runner AddCampaignCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
   app.add_option("--runs", a->runs, "Number of dispersed runs")->capture_default_str();
-  app.add_option("--governor", a->governors, "Comma-separated governors: tsg, none")->capture_default_str();
+  app.add_option("--governor", a->governors, "Comma-separated governors: tsg, ltsg, none")
+      ->capture_default_str();
+  app.add_option("--models", a->models,
+                 "Model directory of ltsg (default: learning.models_dir, else models/<scenario>)");
   app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")->capture_default_str();
   app.add_option("--seed", a->seed, "Master seed")->capture_default_str();
   app.add_option("--shard", a->shard, "Run shard I of M (indices r with r % M == I)")->capture_default_str();
@@ -101,6 +104,7 @@ Runner AddCampaignCommand(CLI::App& app) {
     io::CampaignOptions o;
     o.runs = a->runs;
     o.governors = SplitComma(a->governors);
+    o.models_dir = a->models;
     o.jobs = a->jobs;
     o.seed = a->seed;
     o.resume = a->resume;

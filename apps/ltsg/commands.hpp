@@ -20,6 +20,7 @@ Runner AddMergeCommand(CLI::App& app);
 Runner AddRerunCommand(CLI::App& app);
 Runner AddDatasetCommand(CLI::App& app);
 Runner AddInspectCommand(CLI::App& app);
+Runner AddTrainCommand(CLI::App& app);
 
 /// Set by SIGINT/SIGTERM: long jobs stop scheduling work and exit 130.
 extern std::atomic<bool> g_cancel;

@@ -42,6 +42,8 @@ int Run(int argc, char** argv) {
   add("rerun", "Re-fly one run of a campaign and check it bit for bit", ltsg::apps::AddRerunCommand);
   add("dataset", "Generate a training dataset (HDF5) of TSG trajectories",
       ltsg::apps::AddDatasetCommand);
+  add("train", "Train the time-shift predictor on a dataset (LibTorch; grid search optional)",
+      ltsg::apps::AddTrainCommand);
   add("inspect", "Validate a dataset or a run record and print what it holds",
       ltsg::apps::AddInspectCommand);
   add("keys", "List every scenario-file key with its type and default",

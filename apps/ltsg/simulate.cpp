@@ -4,13 +4,17 @@
 // and only once the mission has run, so bad input never leaves a partial directory).
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/governor/hybrid_governor.hpp"
+#include "ltsg/io/model_file.hpp"
 #include "ltsg/io/results.hpp"
+#include "ltsg/learn/lstm_predictor.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
@@ -20,7 +24,9 @@ namespace {
 
 struct Args {
   std::string scenario;
-  std::string governor = "tsg";
+  std::string governor = "tsg";  // as given: "tsg", "ltsg", "none" or a comma list
+  std::vector<std::string> governors;
+  std::string models;
   std::uint64_t seed = 1;
   std::optional<std::uint64_t> run_index;
   std::string out;
@@ -28,13 +34,13 @@ struct Args {
   bool quiet = false;
 };
 
-void PrintSummary(const io::Scenario& sc, const Args& a, const sim::MissionResult& r,
-                  const std::string& out_dir) {
+void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
+                  const sim::MissionResult& r, const std::string& out_dir) {
   const std::string start =
       a.run_index ? fmt::format("dispersed draw {} of seed {}", *a.run_index, a.seed) : "nominal";
-  fmt::print("ltsg simulate: {} (governor {}, {} start)\n", sc.name, a.governor, start);
+  fmt::print("ltsg simulate: {} (governor {}, {} start)\n", sc.name, gov, start);
   fmt::print("  status           {} ({})\n", sim::ToString(r.status), r.message);
-  if (a.governor != "none") {
+  if (gov != "none") {
     fmt::print("  initial shift    {:.4f} s (closest point {:.4f} s at {:.3f} km)\n",
                r.t_back_initial_s, r.initial_shift.closest_shift_s,
                r.initial_shift.closest_distance_km);
@@ -64,8 +70,42 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const sim::MissionResul
                rejected ? static_cast<double>(r.rejected_steps) / static_cast<double>(rejected) : 0.0);
     fmt::print("  update time      mean {:.3f} ms, max {:.3f} ms\n", 1e3 * r.update_time_mean_s,
                1e3 * r.update_time_max_s);
+    if (gov == "ltsg") {
+      fmt::print("  learned shifts   {} verified, {} rejected, {} unchanged, {} held (window "
+                 "filling); initial shift {}\n",
+                 r.learned_verified, r.learned_rejected, r.learned_unchanged, r.learned_held,
+                 r.initial_shift.learned ? "predicted" : "searched");
+      const double n = r.active_updates;
+      fmt::print("  time per update  inference {:.3f} ms, verification {:.3f} ms, bisection "
+                 "{:.3f} ms\n",
+                 1e3 * r.inference_time_s / n, 1e3 * r.verification_time_s / n,
+                 1e3 * r.bisection_time_s / n);
+    }
   }
   fmt::print("  outputs          {}/\n", out_dir);
+}
+
+// Side-by-side table of the governors flown from the same start.
+void PrintComparison(const std::vector<std::pair<std::string, sim::MissionResult>>& flown) {
+  fmt::print("\ncomparison (same initial state)\n  {:<26}", "");
+  for (const auto& [g, r] : flown) fmt::print("{:>14}", g);
+  fmt::print("\n");
+  auto row = [&](const char* name, auto value) {
+    fmt::print("  {:<26}", name);
+    for (const auto& [g, r] : flown) fmt::print("{:>14}", value(r));
+    fmt::print("\n");
+  };
+  using R = sim::MissionResult;
+  row("status", [](const R& r) { return std::string(sim::ToString(r.status)); });
+  row("violations", [](const R& r) { return std::to_string(r.violations); });
+  row("dock time (s)", [](const R& r) { return r.dock_time_s ? fmt::format("{:.1f}", *r.dock_time_s) : "never"; });
+  row("delta-V (km/s)", [](const R& r) { return fmt::format("{:.4f}", r.delta_v_km_s); });
+  row("active updates", [](const R& r) { return std::to_string(r.active_updates); });
+  row("bisection updates", [](const R& r) { return std::to_string(r.bisection_updates); });
+  row("bisections avoided (%)", [](const R& r) { return fmt::format("{:.1f}", 100.0 * r.bisections_avoided()); });
+  row("predictions", [](const R& r) { return std::to_string(r.predictions); });
+  row("update mean (ms)", [](const R& r) { return fmt::format("{:.3f}", 1e3 * r.update_time_mean_s); });
+  row("update max (ms)", [](const R& r) { return fmt::format("{:.3f}", 1e3 * r.update_time_max_s); });
 }
 
 }  // namespace
@@ -73,9 +113,12 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const sim::MissionResul
 Runner AddSimulateCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
-  app.add_option("--governor", a->governor, "Time-shift governor: tsg, or none (t_back = 0)")
-      ->check(CLI::IsMember({"tsg", "none"}))
+  app.add_option("--governor", a->governor,
+                 "Time-shift governor: tsg, ltsg (learned, hybrid), none (t_back = 0), or a "
+                 "comma list (e.g. ltsg,tsg) to fly each from the same start and compare")
       ->capture_default_str();
+  app.add_option("--models", a->models,
+                 "Model directory of ltsg (default: learning.models_dir, else models/<scenario>)");
   app.add_option("--seed", a->seed, "Master seed of the dispersion")->capture_default_str();
   app.add_option("--run-index", a->run_index,
                  "Fly dispersed draw K of the seed instead of the nominal state");
@@ -85,6 +128,17 @@ Runner AddSimulateCommand(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--quiet", a->quiet, "Print nothing on success");
   return [a]() {
+    a->governors.clear();
+    for (std::size_t p = 0; p <= a->governor.size();) {
+      const std::size_t q = std::min(a->governor.find(',', p), a->governor.size());
+      const std::string g = a->governor.substr(p, q - p);
+      if (g != "tsg" && g != "ltsg" && g != "none")
+        throw InputError("--governor", g, "unknown governor (available: tsg, ltsg, none)");
+      if (std::find(a->governors.begin(), a->governors.end(), g) != a->governors.end())
+        throw InputError("--governor", g, "given twice");
+      a->governors.push_back(g);
+      p = q + 1;
+    }
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
 
@@ -114,22 +168,45 @@ Runner AddSimulateCommand(CLI::App& app) {
     std::unique_ptr<governor::TerminalCertificate> cert;
     if (sc.tsg.verification == governor::Verification::kCertified)
       cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
-    governor::TsgGovernor tsg(model, sc.tsg, cert.get());
-    governor::ShiftGovernor* gov = a->governor == "tsg" ? &tsg : nullptr;
-    const sim::MissionResult r = sim::RunMission(model, gov, deputy0, sc.mission);
-    if (r.status == sim::MissionStatus::kInfeasibleStart) {
-      throw InputError(sc.source, a->run_index ? "dispersion" : "deputy.dr_eci_km", r.message);
+    std::optional<learn::PredictorModel> pm;
+    if (std::find(a->governors.begin(), a->governors.end(), "ltsg") != a->governors.end())
+      pm = io::ReadModel(a->models.empty() ? io::DefaultModelDir(sc) : a->models, &sc);
+
+    std::vector<std::pair<std::string, sim::MissionResult>> flown;
+    for (const std::string& g : a->governors) {
+      governor::TsgGovernor tsg(model, sc.tsg, cert.get());
+      std::unique_ptr<learn::LstmPredictor> predictor;
+      std::unique_ptr<governor::HybridGovernor> hybrid;
+      governor::ShiftGovernor* gov = nullptr;
+      if (g == "tsg") {
+        gov = &tsg;
+      } else if (g == "ltsg") {
+        predictor = std::make_unique<learn::LstmPredictor>(*pm);
+        governor::HybridOptions ho = sc.hybrid;
+        ho.tsg = sc.tsg;
+        hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor, ho, cert.get());
+        gov = hybrid.get();
+      }
+      sim::MissionResult r = sim::RunMission(model, gov, deputy0, sc.mission);
+      if (r.status == sim::MissionStatus::kInfeasibleStart) {
+        throw InputError(sc.source, a->run_index ? "dispersion" : "deputy.dr_eci_km", r.message);
+      }
+      flown.emplace_back(g, std::move(r));
     }
 
-    const std::string out_dir =
+    const std::string base =
         a->out.empty() ? fmt::format("out/{}-{}", sc.name, a->governor) : a->out;
-    std::filesystem::create_directories(out_dir);
-    const io::MissionLabel label{a->governor, a->seed, a->run_index, draws};
-    io::WriteFileAtomic(out_dir + "/trajectory.csv", io::TrajectoryCsv(r));
-    io::WriteFileAtomic(out_dir + "/config.resolved.toml", sc.resolved_toml);
-    io::WriteFileAtomic(out_dir + "/manifest.json", io::ManifestJson(sc, a->seed, CommandLine()));
-    io::WriteFileAtomic(out_dir + "/summary.json", io::MissionSummaryJson(sc, label, r));
-    if (!a->quiet) PrintSummary(sc, *a, r, out_dir);
+    for (const auto& [g, r] : flown) {
+      const std::string out_dir = flown.size() == 1 ? base : base + "/" + g;
+      std::filesystem::create_directories(out_dir);
+      const io::MissionLabel label{g, a->seed, a->run_index, draws};
+      io::WriteFileAtomic(out_dir + "/trajectory.csv", io::TrajectoryCsv(r));
+      io::WriteFileAtomic(out_dir + "/config.resolved.toml", sc.resolved_toml);
+      io::WriteFileAtomic(out_dir + "/manifest.json", io::ManifestJson(sc, a->seed, CommandLine()));
+      io::WriteFileAtomic(out_dir + "/summary.json", io::MissionSummaryJson(sc, label, r));
+      if (!a->quiet) PrintSummary(sc, *a, g, r, out_dir);
+    }
+    if (!a->quiet && flown.size() > 1) PrintComparison(flown);
     return 0;
   };
 }

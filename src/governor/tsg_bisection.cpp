@@ -41,6 +41,17 @@ const char* ToString(UpdateSummary::Termination t) {
   return "unknown";
 }
 
+const char* ToString(UpdateSummary::Learned l) {
+  switch (l) {
+    case UpdateSummary::Learned::kNotUsed: return "not_used";
+    case UpdateSummary::Learned::kHeld: return "held";
+    case UpdateSummary::Learned::kUnchanged: return "unchanged";
+    case UpdateSummary::Learned::kVerified: return "verified";
+    case UpdateSummary::Learned::kRejected: return "rejected";
+  }
+  return "unknown";
+}
+
 bool Verify(const ClosedLoopModel& model, long k, const State& deputy, double t_back_s,
             const TerminalCertificate* certificate, UpdateSummary* summary) {
   const PredictionResult p = PredictClosedLoop(model, k, deputy, t_back_s, certificate);

@@ -17,7 +17,10 @@
 
 #include "io/parallel_internal.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/model_file.hpp"
+#include "ltsg/learn/lstm_predictor.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -76,11 +79,18 @@ json RecordJson(const RunRecord& r, bool with_timings) {
   j["bisection_updates"] = r.bisection_updates;
   j["predictions"] = r.predictions;
   j["prediction_steps"] = r.prediction_steps;
+  j["learned_verified"] = r.learned_verified;
+  j["learned_rejected"] = r.learned_rejected;
+  j["learned_unchanged"] = r.learned_unchanged;
+  j["learned_held"] = r.learned_held;
   j["trajectory_sha256"] = r.trajectory_sha256;
   if (with_timings) {
     j["update_time_sum_s"] = r.update_time_sum_s;
     j["update_time_mean_s"] = r.update_time_mean_s;
     j["update_time_max_s"] = r.update_time_max_s;
+    j["inference_time_sum_s"] = r.inference_time_sum_s;
+    j["verification_time_sum_s"] = r.verification_time_sum_s;
+    j["bisection_time_sum_s"] = r.bisection_time_sum_s;
   }
   return j;
 }
@@ -137,7 +147,8 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
   std::string identity;
   for (const auto& g : governors) {
     int n = 0, ok = 0, viol = 0, active = 0, bisect = 0;
-    double dv = 0.0, tsum = 0.0, tmax = 0.0;
+    long verified = 0, rejected_l = 0, unchanged = 0, held = 0;
+    double dv = 0.0, tsum = 0.0, tmax = 0.0, tinf = 0.0, tver = 0.0, tbis = 0.0;
     for (const auto& r : records) {
       if (r.governor != g) continue;
       ++n;
@@ -148,6 +159,13 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
       bisect += r.bisection_updates;
       tsum += r.update_time_sum_s;
       tmax = std::max(tmax, r.update_time_max_s);
+      verified += r.learned_verified;
+      rejected_l += r.learned_rejected;
+      unchanged += r.learned_unchanged;
+      held += r.learned_held;
+      tinf += r.inference_time_sum_s;
+      tver += r.verification_time_sum_s;
+      tbis += r.bisection_time_sum_s;
       identity += DeterministicJson(r);
     }
     govs[g] = {{"runs", n},
@@ -158,6 +176,14 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
                {"update_time_max_s", tmax},
                {"bisections_avoided", active ? 1.0 - static_cast<double>(bisect) / active : 0.0},
                {"active_updates", active},
+               {"bisection_updates", bisect},
+               {"learned_verified", verified},
+               {"learned_rejected", rejected_l},
+               {"learned_unchanged", unchanged},
+               {"learned_held", held},
+               {"inference_time_mean_s", active ? tinf / active : 0.0},
+               {"verification_time_mean_s", active ? tver / active : 0.0},
+               {"bisection_time_mean_s", active ? tbis / active : 0.0},
                {"failures", n - ok}};
   }
   summary["governors"] = govs;
@@ -177,6 +203,12 @@ json Manifest(const Scenario& sc, const CampaignOptions& o) {
   m["governors"] = o.governors;
   m["shard"] = fmt::format("{}/{}", o.shard_index, o.shard_count);
   m["retain"] = o.retain == Retain::kNone ? "none" : o.retain == Retain::kFull ? "full" : "summary";
+  if (std::find(o.governors.begin(), o.governors.end(), "ltsg") != o.governors.end()) {
+    const fs::path models = fs::absolute(o.models_dir.empty() ? DefaultModelDir(sc) : o.models_dir);
+    m["models"] = models.lexically_normal().string();
+    std::error_code ec;
+    m["models_sha256"] = fs::exists(models / "model.json", ec) ? Sha256Hex(ReadText(models / "model.json")) : "";
+  }
   m["command"] = o.command;
   return m;
 }
@@ -192,13 +224,14 @@ json ReadJsonFile(const fs::path& p) {
 // Checks that an existing directory belongs to the same campaign.
 void CheckCompatible(const fs::path& dir, const json& want) {
   const json have = ReadJsonFile(dir / "manifest.json");
-  for (const char* key : {"scenario_hash", "seed", "runs", "governors", "shard"}) {
-    if (!have.contains(key) || have[key] != want[key]) {
+  for (const char* key : {"scenario_hash", "seed", "runs", "governors", "shard", "models_sha256"}) {
+    if (!have.contains(key) && !want.contains(key)) continue;
+    if (!have.contains(key) || !want.contains(key) || have[key] != want[key]) {
       throw InputError((dir / "manifest.json").string(), key,
                        fmt::format("the directory holds another campaign ({} = {}, this one {}); "
                                    "use a new --out",
                                    key, have.contains(key) ? have[key].dump() : "missing",
-                                   want[key].dump()));
+                                   want.contains(key) ? want[key].dump() : "missing"));
     }
   }
 }
@@ -327,12 +360,25 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   r.update_time_sum_s = real("update_time_sum_s");
   r.update_time_mean_s = real("update_time_mean_s");
   r.update_time_max_s = real("update_time_max_s");
+  // Hybrid-governor fields (absent in records of the bisection TSG written before them).
+  auto count_or_zero = [&](const char* key) {
+    return j.contains(key) ? static_cast<long>(integer(key, 0, kLongMax)) : 0L;
+  };
+  auto real_or_zero = [&](const char* key) { return j.contains(key) ? real(key) : 0.0; };
+  r.learned_verified = count_or_zero("learned_verified");
+  r.learned_rejected = count_or_zero("learned_rejected");
+  r.learned_unchanged = count_or_zero("learned_unchanged");
+  r.learned_held = count_or_zero("learned_held");
+  r.inference_time_sum_s = real_or_zero("inference_time_sum_s");
+  r.verification_time_sum_s = real_or_zero("verification_time_sum_s");
+  r.bisection_time_sum_s = real_or_zero("bisection_time_sum_s");
   return r;
 }
 
 RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
                   const governor::TerminalCertificate* certificate, const std::string& gov_name,
-                  std::uint64_t seed, std::uint64_t run_index, std::string* trajectory_csv) {
+                  std::uint64_t seed, std::uint64_t run_index, std::string* trajectory_csv,
+                  const learn::PredictorModel* predictor_model) {
   const sim::DispersedStart d = sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion,
                                                        sc.tsg, seed, run_index);
   if (!d.accepted) {
@@ -341,11 +387,20 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
                                  run_index, seed, d.draws));
   }
   governor::TsgGovernor tsg(model, sc.tsg, certificate);
+  std::unique_ptr<learn::LstmPredictor> predictor;
+  std::unique_ptr<governor::HybridGovernor> hybrid;
   governor::ShiftGovernor* gov = nullptr;
   if (gov_name == "tsg") {
     gov = &tsg;
+  } else if (gov_name == "ltsg") {
+    if (predictor_model == nullptr) throw std::invalid_argument("FlyCase: ltsg needs a predictor model");
+    predictor = std::make_unique<learn::LstmPredictor>(*predictor_model);
+    governor::HybridOptions ho = sc.hybrid;
+    ho.tsg = sc.tsg;
+    hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor, ho, certificate);
+    gov = hybrid.get();
   } else if (gov_name != "none") {
-    throw InputError("--governor", gov_name, "unknown governor (available: tsg, none)");
+    throw InputError("--governor", gov_name, "unknown governor (available: tsg, ltsg, none)");
   }
   const sim::MissionResult m = sim::RunMission(model, gov, d.deputy_eci, sc.mission);
   RunRecord r;
@@ -372,6 +427,13 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
   r.bisection_updates = m.bisection_updates;
   r.predictions = m.predictions;
   r.prediction_steps = m.prediction_steps;
+  r.learned_verified = m.learned_verified;
+  r.learned_rejected = m.learned_rejected;
+  r.learned_unchanged = m.learned_unchanged;
+  r.learned_held = m.learned_held;
+  r.inference_time_sum_s = m.inference_time_s;
+  r.verification_time_sum_s = m.verification_time_s;
+  r.bisection_time_sum_s = m.bisection_time_s;
   const std::string csv = TrajectoryCsv(m);
   r.trajectory_sha256 = Sha256Hex(csv);
   for (const auto& u : m.updates) r.update_time_sum_s += u.time_s;
@@ -387,10 +449,11 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
   if (o.runs < 1) throw InputError("--runs", std::to_string(o.runs), "must be >= 1");
   if (o.governors.empty()) throw InputError("--governor", "", "at least one governor");
   for (const auto& g : o.governors)
-    if (g != "tsg" && g != "none")
-      throw InputError("--governor", g,
-                       g == "ltsg" ? "the learned governor is not available yet (issue #7)"
-                                   : "unknown governor (available: tsg, none)");
+    if (g != "tsg" && g != "ltsg" && g != "none")
+      throw InputError("--governor", g, "unknown governor (available: tsg, ltsg, none)");
+  std::optional<learn::PredictorModel> predictor_model;
+  if (std::find(o.governors.begin(), o.governors.end(), "ltsg") != o.governors.end())
+    predictor_model = ReadModel(o.models_dir.empty() ? DefaultModelDir(sc) : o.models_dir, &sc);
   const fs::path dir(o.out_dir);
   const json manifest = Manifest(sc, o);
   if (fs::exists(dir / "manifest.json")) {
@@ -431,7 +494,8 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
       [&](std::size_t i) {
         std::string traj;
         const RunRecord r = FlyCase(sc, model, cert.get(), todo[i].gov, o.seed, todo[i].run,
-                                    o.retain == Retain::kFull ? &traj : nullptr);
+                                    o.retain == Retain::kFull ? &traj : nullptr,
+                                    predictor_model ? &*predictor_model : nullptr);
         if (o.retain == Retain::kFull)
           WriteFileAtomic(TrajectoryPath(dir, r.governor, r.run_index).string(), traj);
         // The record is written last: its presence means the run is complete.
@@ -537,10 +601,20 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s, std::uint64_t k,
   if (sc.tsg.verification == governor::Verification::kCertified)
     cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
   *identical = true;
+  std::optional<learn::PredictorModel> predictor_model;
+  if (m.contains("models")) {
+    predictor_model = ReadModel(m["models"].get<std::string>(), &sc);
+    if (m.value("models_sha256", std::string()) !=
+        Sha256Hex(ReadText(fs::path(m["models"].get<std::string>()) / "model.json")))
+      throw InputError(m["models"].get<std::string>(), "model.json",
+                       "differs from the model the campaign was flown with (models_sha256)",
+                       ExitCode::kModel);
+  }
   std::vector<RunRecord> out;
   for (const auto& g : m["governors"].get<std::vector<std::string>>()) {
     std::string traj;
-    RunRecord fresh = FlyCase(sc, model, cert.get(), g, m["seed"].get<std::uint64_t>(), k, &traj);
+    RunRecord fresh = FlyCase(sc, model, cert.get(), g, m["seed"].get<std::uint64_t>(), k, &traj,
+                              predictor_model ? &*predictor_model : nullptr);
     const fs::path stored = RecordPath(dir, g, k);
     if (fs::exists(stored)) {
       *identical = *identical && DeterministicJson(ReadRunRecord(stored.string())) == DeterministicJson(fresh);

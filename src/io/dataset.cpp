@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "io/hdf5_internal.hpp"
 #include "io/parallel_internal.hpp"
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
@@ -28,6 +29,13 @@
 
 namespace ltsg::io {
 namespace {
+
+using internal::Check;
+using internal::CreateGroup;
+using internal::H5Handle;
+using internal::WriteArray;
+using internal::WriteAttr;
+using internal::WriteStringAttr;
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
@@ -100,48 +108,6 @@ TrajectorySamples DecodePart(const fs::path& p) {
   return s;
 }
 
-// ---- HDF5 helpers ----
-struct H5Handle {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  ~H5Handle() {
-    if (id >= 0) close(id);
-  }
-};
-
-void Check(herr_t status, const std::string& what) {
-  if (status < 0) throw IoError("HDF5: " + what + " failed");
-}
-
-void WriteArray(hid_t group, const char* name, hid_t type, const std::vector<hsize_t>& dims,
-                const void* data) {
-  H5Handle space{H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose};
-  H5Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
-  Check(H5Pset_obj_track_times(dcpl.id, false), "track times");  // deterministic bytes
-  H5Handle ds{H5Dcreate2(group, name, type, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), H5Dclose};
-  if (ds.id < 0) throw IoError(std::string("HDF5: cannot create dataset ") + name);
-  const bool empty = std::any_of(dims.begin(), dims.end(), [](hsize_t d) { return d == 0; });
-  if (!empty) Check(H5Dwrite(ds.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
-}
-
-void WriteAttr(hid_t obj, const char* name, hid_t type, const void* data) {
-  H5Handle space{H5Screate(H5S_SCALAR), H5Sclose};
-  H5Handle a{H5Acreate2(obj, name, type, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
-  Check(H5Awrite(a.id, type, data), name);
-}
-
-void WriteStringAttr(hid_t obj, const char* name, const std::string& value) {
-  H5Handle t{H5Tcopy(H5T_C_S1), H5Tclose};
-  Check(H5Tset_size(t.id, std::max<std::size_t>(1, value.size())), "string size");
-  WriteAttr(obj, name, t.id, value.c_str());
-}
-
-hid_t CreateGroup(hid_t file, const char* name) {
-  H5Handle gcpl{H5Pcreate(H5P_GROUP_CREATE), H5Pclose};
-  Check(H5Pset_obj_track_times(gcpl.id, false), "track times");
-  return H5Gcreate2(file, name, H5P_DEFAULT, gcpl.id, H5P_DEFAULT);
-}
-
 std::vector<double> Flatten(const std::vector<State>& v) {
   std::vector<double> out(v.size() * 6);
   for (std::size_t i = 0; i < v.size(); ++i)
@@ -164,71 +130,6 @@ std::string ContentHash(const Dataset& d) {
   add(d.scenario_hash.data(), d.scenario_hash.size());
   return Sha256Hex(buf);
 }
-
-// ---- reading ----
-class Reader {
- public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-  const std::string& path() const { return path_; }
-
-  bool HasAttr(hid_t obj, const char* name) const { return H5Aexists(obj, name) > 0; }
-
-  template <typename T>
-  T NumberAttr(hid_t obj, const char* name, hid_t mem_type, H5T_class_t cls) const {
-    if (!HasAttr(obj, name)) Bad(path_, std::string("attribute ") + name, "missing");
-    H5Handle a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
-    H5Handle t{H5Aget_type(a.id), H5Tclose};
-    if (H5Tget_class(t.id) != cls) Bad(path_, std::string("attribute ") + name, "wrong type");
-    T v{};
-    Check(H5Aread(a.id, mem_type, &v), name);
-    return v;
-  }
-
-  std::string StringAttr(hid_t obj, const char* name) const {
-    if (!HasAttr(obj, name)) Bad(path_, std::string("attribute ") + name, "missing");
-    H5Handle a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
-    H5Handle t{H5Aget_type(a.id), H5Tclose};
-    if (H5Tget_class(t.id) != H5T_STRING || H5Tis_variable_str(t.id) > 0)
-      Bad(path_, std::string("attribute ") + name, "expected a fixed-length string");
-    const std::size_t n = H5Tget_size(t.id);
-    std::string s(n, '\0');
-    Check(H5Aread(a.id, t.id, s.data()), name);
-    return s.substr(0, std::strlen(s.c_str()));
-  }
-
-  // Reads dataset `name` of the given class and element size with the expected shape
-  // (a 0 entry in `shape` means "any", returned through *rows).
-  template <typename T>
-  std::vector<T> Array(hid_t file, const std::string& name, hid_t mem_type, H5T_class_t cls,
-                       std::vector<hsize_t> shape, hsize_t* rows = nullptr) const {
-    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) Bad(path_, name, "missing dataset");
-    H5Handle ds{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
-    if (ds.id < 0) Bad(path_, name, "not a dataset");
-    H5Handle t{H5Dget_type(ds.id), H5Tclose};
-    if (H5Tget_class(t.id) != cls || H5Tget_size(t.id) != sizeof(T))
-      Bad(path_, name, fmt::format("wrong element type (expected {}-byte {})", sizeof(T),
-                                   cls == H5T_FLOAT ? "float" : "integer"));
-    H5Handle sp{H5Dget_space(ds.id), H5Sclose};
-    const int rank = H5Sget_simple_extent_ndims(sp.id);
-    if (rank != static_cast<int>(shape.size()))
-      Bad(path_, name, fmt::format("expected rank {}, got {}", shape.size(), rank));
-    std::vector<hsize_t> dims(shape.size());
-    H5Sget_simple_extent_dims(sp.id, dims.data(), nullptr);
-    hsize_t total = 1;
-    for (std::size_t i = 0; i < dims.size(); ++i) {
-      if (shape[i] != 0 && dims[i] != shape[i])
-        Bad(path_, name, fmt::format("dimension {}: expected {}, got {}", i, shape[i], dims[i]));
-      total *= dims[i];
-    }
-    if (rows != nullptr) *rows = dims.empty() ? 0 : dims[0];
-    std::vector<T> out(total);
-    if (total > 0) Check(H5Dread(ds.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), name);
-    return out;
-  }
-
- private:
-  std::string path_;
-};
 
 std::vector<State> Unflatten(const std::vector<double>& v) {
   std::vector<State> out(v.size() / 6);
@@ -347,7 +248,7 @@ Dataset ReadDataset(const std::string& path) {
   if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file");
   H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) Bad(path, "", "cannot be opened as HDF5 (truncated or corrupt?)");
-  const Reader r(path);
+  const internal::H5Reader r(path, ExitCode::kDataset);
   Dataset d;
   d.path = path;
   d.schema_version = r.NumberAttr<int>(file.id, "schema_version", H5T_NATIVE_INT, H5T_INTEGER);

@@ -94,6 +94,14 @@ std::string MissionSummaryJson(const Scenario& scenario, const MissionLabel& lab
   j["rejected_steps"] = r.rejected_steps;
   j["bisection_updates"] = r.bisection_updates;
   j["bisections_avoided"] = r.bisections_avoided();
+  j["learned"] = {{"verified", r.learned_verified},
+                  {"rejected", r.learned_rejected},
+                  {"unchanged", r.learned_unchanged},
+                  {"held", r.learned_held},
+                  {"initial_shift_predicted", r.initial_shift.learned}};
+  j["time_breakdown_s"] = {{"inference", r.inference_time_s},
+                           {"verification", r.verification_time_s},
+                           {"bisection", r.bisection_time_s}};
   j["steps"] = r.steps;
   j["dispersion_draws"] = label.draws;
   j["initial_state_eci"] = StateJson(r.initial_deputy);

@@ -205,6 +205,22 @@ const std::vector<KeySpec>& Specs() {
        "velocity sigma / |dv_mean|"},
       {"dispersion.max_draws", Kind::kInt, Value(std::int64_t{1000}), Ge(1),
        "draws allowed per run before giving up"},
+      {"learning.models_dir", Kind::kString, Value(std::string()), Any(),
+       "model directory of --governor ltsg; empty: models/<scenario.name> beside scenarios/"},
+      {"learning.window_initial", Kind::kInt, Value(std::int64_t{0}), Ge(0),
+       "window of the model used at t = 0 (0: no initial model)"},
+      {"learning.window_far", Kind::kInt, Value(std::int64_t{1}), Ge(1),
+       "window of the model used while |p_rel| > near_distance_km, samples"},
+      {"learning.window_near", Kind::kInt, Value(std::int64_t{1}), Ge(1),
+       "window of the model used within near_distance_km, samples"},
+      {"learning.near_distance_km", Kind::kDouble, Value(1.0), Gt(0),
+       "distance at which the near model takes over, km"},
+      {"learning.hybrid_n1", Kind::kInt, Value(std::int64_t{5}), Ge(1),
+       "consecutive unchanged predictions before a bisection"},
+      {"learning.hybrid_n2", Kind::kInt, Value(std::int64_t{3}), Ge(1),
+       "consecutive rejected predictions before a bisection"},
+      {"learning.hybrid_eps_s", Kind::kDouble, Value(1e-10), Ge(0),
+       "a prediction within this of the held shift is unchanged, s"},
   };
   return specs;
 }
@@ -406,12 +422,15 @@ std::string ApplyOverride(toml::table& root, const std::string& assignment,
   return key;
 }
 
-std::string ResolvedToml(const std::map<std::string, Value>& values) {
+// with_learning = false leaves out [learning]: the hash then identifies what datasets and
+// models depend on, so hybrid parameters can change without invalidating them.
+std::string ResolvedToml(const std::map<std::string, Value>& values, bool with_learning) {
   std::string out = "# Resolved ltsg scenario: every key, defaults filled in.\n";
   std::string section;
   for (const auto& spec : Specs()) {
     const std::string path = spec.path;
     const std::string sec = path.substr(0, path.find('.'));
+    if (!with_learning && sec == "learning") continue;
     if (sec != section) {
       out += "\n[" + sec + "]\n";
       section = sec;
@@ -484,8 +503,18 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   s.dispersion.position_sigma_frac = d("dispersion.position_sigma_frac");
   s.dispersion.velocity_sigma_frac = d("dispersion.velocity_sigma_frac");
   s.dispersion.max_draws = i("dispersion.max_draws");
-  s.resolved_toml = ResolvedToml(v);
-  s.hash = Sha256Hex(s.resolved_toml);
+  s.models_dir = std::get<std::string>(v.at("learning.models_dir"));
+  s.phases.near_distance_km = d("learning.near_distance_km");
+  if (i("learning.window_initial") > 0)
+    s.phases.phases.push_back({learn::PhaseKind::kInitial, i("learning.window_initial")});
+  s.phases.phases.push_back({learn::PhaseKind::kFar, i("learning.window_far")});
+  s.phases.phases.push_back({learn::PhaseKind::kNear, i("learning.window_near")});
+  s.hybrid.tsg = s.tsg;
+  s.hybrid.n1 = i("learning.hybrid_n1");
+  s.hybrid.n2 = i("learning.hybrid_n2");
+  s.hybrid.eps_s = d("learning.hybrid_eps_s");
+  s.resolved_toml = ResolvedToml(v, true);
+  s.hash = Sha256Hex(ResolvedToml(v, false));
   return s;
 }
 

@@ -74,6 +74,18 @@ MissionResult RunMission(const governor::ClosedLoopModel& model, governor::Shift
       r.accepted_steps += u.accepted_steps;
       r.certified_predictions += u.certified;
       r.rejected_steps += u.rejected_steps;
+      switch (u.learned) {
+        case governor::UpdateSummary::Learned::kVerified: ++r.learned_verified; break;
+        case governor::UpdateSummary::Learned::kRejected: ++r.learned_rejected; break;
+        case governor::UpdateSummary::Learned::kUnchanged: ++r.learned_unchanged; break;
+        case governor::UpdateSummary::Learned::kHeld: ++r.learned_held; break;
+        case governor::UpdateSummary::Learned::kNotUsed: break;
+      }
+      r.inference_time_s += u.inference_time_s;
+      r.verification_time_s += u.verification_time_s;
+      r.bisection_time_s += u.ran_bisection && u.learned == governor::UpdateSummary::Learned::kNotUsed
+                                ? u.time_s
+                                : u.bisection_time_s;
       time_sum += u.time_s;
       r.update_time_max_s = std::max(r.update_time_max_s, u.time_s);
       if (t_back == 0.0 && !r.dock_time_s) r.dock_time_s = model.TimeOfStep(k);

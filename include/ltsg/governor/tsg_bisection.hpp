@@ -3,6 +3,7 @@
 // point of the Chief's orbit, then bisection on [t_back_prev, 0] at every update.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "ltsg/governor/certificate.hpp"
@@ -52,7 +53,20 @@ struct UpdateSummary {
   int certified = 0;        ///< accepted early by the certificate
   long rejected_steps = 0;
   double time_s = 0.0;      ///< wall time of the update
+  /// What a learned predictor contributed (hybrid governor only).
+  enum class Learned : std::uint8_t {
+    kNotUsed,    ///< no predictor (bisection TSG)
+    kHeld,       ///< no prediction available (window not full): the shift was held
+    kUnchanged,  ///< the prediction clipped to the previous shift
+    kVerified,   ///< a new shift predicted and verified
+    kRejected,   ///< predicted shift failed verification (or was not finite)
+  };
+  Learned learned = Learned::kNotUsed;
+  double inference_time_s = 0.0;     ///< wall time in the predictor
+  double verification_time_s = 0.0;  ///< wall time verifying the predicted shift
+  double bisection_time_s = 0.0;     ///< wall time in the bisection fallback
 };
+const char* ToString(UpdateSummary::Learned l);
 const char* ToString(UpdateSummary::Termination t);
 
 /// Result of the initial time-shift search.
@@ -68,6 +82,7 @@ struct InitialShiftSummary {
   int predictions = 0;
   long steps = 0;
   double time_s = 0.0;
+  bool learned = false;  ///< the shift came from a verified prediction
   std::string message;
 };
 

@@ -21,6 +21,7 @@
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/io/scenario_config.hpp"
+#include "ltsg/learn/predictor_model.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::io {
@@ -29,7 +30,8 @@ enum class Retain { kNone, kSummary, kFull };
 
 struct CampaignOptions {
   int runs = 100;                                ///< run indices 0 .. runs-1
-  std::vector<std::string> governors = {"tsg"};  ///< "tsg", "none"
+  std::vector<std::string> governors = {"tsg"};  ///< "tsg", "ltsg", "none"
+  std::string models_dir;  ///< model directory of "ltsg" ("" = DefaultModelDir(scenario))
   int jobs = 0;                                  ///< worker threads; 0: all cores
   std::uint64_t seed = 1;
   int shard_index = 0;  ///< this process runs indices r with r % shard_count == shard_index
@@ -63,11 +65,18 @@ struct RunRecord {
   int bisection_updates = 0;
   long predictions = 0;
   long prediction_steps = 0;
+  long learned_verified = 0;   ///< hybrid governor: see sim::MissionResult
+  long learned_rejected = 0;
+  long learned_unchanged = 0;
+  long learned_held = 0;
   std::string trajectory_sha256;  ///< of the trajectory CSV: bit-for-bit identity of the run
   // Wall-clock measurements: not reproducible, excluded from every identity check.
   double update_time_sum_s = 0.0;
   double update_time_mean_s = 0.0;
   double update_time_max_s = 0.0;
+  double inference_time_sum_s = 0.0;     ///< hybrid: in the predictor
+  double verification_time_sum_s = 0.0;  ///< hybrid: verifying predicted shifts
+  double bisection_time_sum_s = 0.0;     ///< in bisections (every update of "tsg")
 };
 
 struct CampaignProgress {
@@ -87,9 +96,11 @@ struct CampaignResult {
 
 /// Flies run `run_index` of `seed` with one governor; fills *trajectory_csv when non-null.
 /// Throws InputError when no feasible dispersed start exists within dispersion.max_draws.
+/// "ltsg" needs `predictor_model` (ReadModel).
 RunRecord FlyCase(const Scenario& scenario, const governor::ClosedLoopModel& model,
                   const governor::TerminalCertificate* certificate, const std::string& governor,
-                  std::uint64_t seed, std::uint64_t run_index, std::string* trajectory_csv);
+                  std::uint64_t seed, std::uint64_t run_index, std::string* trajectory_csv,
+                  const learn::PredictorModel* predictor_model = nullptr);
 
 /// Runs (or, with resume, continues) a campaign. Calls `progress` after every record (from
 /// worker threads, serialized). Stops scheduling new runs when *cancel becomes true; records

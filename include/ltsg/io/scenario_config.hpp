@@ -11,7 +11,9 @@
 #include "ltsg/astro/orbital_elements.hpp"
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
+#include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/tsg_bisection.hpp"
+#include "ltsg/learn/features.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -30,8 +32,12 @@ struct Scenario {
   double update_period_s = 10.0;  ///< P_TSG; an integer multiple of dt_s
   sim::MissionOptions mission;
   sim::DispersionOptions dispersion;
+  learn::PhaseLayout phases;          ///< PA-SW: the phase models and when each is used
+  governor::HybridOptions hybrid;     ///< L-TSG parameters (tsg = the fields above)
+  std::string models_dir;             ///< learning.models_dir as written ("" = default)
   std::string resolved_toml;  ///< canonical TOML of every key, defaults included
-  std::string hash;           ///< SHA-256 (hex) of resolved_toml
+  /// SHA-256 (hex) of resolved_toml without [learning]: what datasets and models depend on.
+  std::string hash;
 };
 
 /// Loads and validates a scenario file, then applies `overrides` ("dotted.key=VALUE", VALUE in

@@ -67,6 +67,13 @@ struct MissionResult {
   long accepted_steps = 0;
   long certified_predictions = 0;     ///< accepted early by the certificate
   long rejected_steps = 0;
+  long learned_verified = 0;          ///< hybrid: predicted shifts verified and used
+  long learned_rejected = 0;          ///< hybrid: predicted shifts that failed verification
+  long learned_unchanged = 0;         ///< hybrid: predictions that clipped to the held shift
+  long learned_held = 0;              ///< hybrid: updates without a prediction (window not full)
+  double inference_time_s = 0.0;      ///< sums over active updates
+  double verification_time_s = 0.0;
+  double bisection_time_s = 0.0;
   double update_time_mean_s = 0.0;
   double update_time_max_s = 0.0;
   long steps = 0;                     ///< control steps flown

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+// The hybrid learning-based TSG (paper Algorithm 1, SPEC §6): a learned predictor proposes the
+// shift, one closed-loop prediction verifies it, and the bisection TSG is the fallback after
+// N1 consecutive unchanged or N2 consecutive rejected proposals.
+#pragma once
+
+#include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/governor/shift_predictor.hpp"
+
+namespace ltsg::governor {
+
+struct HybridOptions {
+  TsgOptions tsg;  ///< verification mode, tolerance and the bisection fallback
+  /// Consecutive unchanged proposals before a bisection (>= 1). SPEC §6 [D]: 5.
+  int n1 = 5;
+  /// Consecutive rejected proposals before a bisection (>= 1). SPEC §6 [D]: 3.
+  int n2 = 3;
+  /// A proposal within eps_s of the previous shift counts as unchanged, s (>= 0). Paper: 1e-10.
+  double eps_s = 1e-10;
+  void Validate() const;
+};
+
+/// Not thread-safe; one per mission. The predictor and certificate must outlive it.
+class HybridGovernor final : public ShiftGovernor {
+ public:
+  HybridGovernor(const ClosedLoopModel& model, ShiftPredictor& predictor,
+                 const HybridOptions& options, const TerminalCertificate* certificate = nullptr);
+
+  /// Tries the predicted initial shift (one verification), else FindInitialShift.
+  InitialShiftSummary Initialize(long k0, const State& deputy) override;
+  UpdateSummary Update(long k, const State& deputy) override;
+  double t_back_s() const override { return t_back_s_; }
+
+ private:
+  const ClosedLoopModel* model_;
+  ShiftPredictor* predictor_;
+  HybridOptions options_;
+  TsgBisection bisection_;
+  double t_back_s_ = 0.0;
+  int unchanged_ = 0;  // consecutive unchanged proposals
+  int rejected_ = 0;   // consecutive rejected proposals
+};
+
+}  // namespace ltsg::governor

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// Feature rows of a dataset's trajectories and the windows of each phase model: the inputs of
+// training and evaluation. Windows use the trajectory's own past samples only (SPEC §6).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ltsg/common/types.hpp"
+#include "ltsg/learn/features.hpp"
+
+namespace ltsg::learn {
+
+/// Samples of many trajectories, grouped by trajectory (dim: samples x F for x).
+struct TrajectoryTable {
+  FeatureSet features = FeatureSet::kPhysics;
+  int feature_count = 0;
+  double period_s = 0.0;
+  std::vector<std::int64_t> offset;  ///< trajectories + 1
+  std::vector<std::uint8_t> split;   ///< per trajectory: 0 train, 1 validation, 2 test
+  std::vector<double> x;             ///< feature rows, samples x F
+  std::vector<double> t_back_s;      ///< labels
+  std::vector<double> t_back_prev_s; ///< shift in force before each update (-period first)
+  std::vector<double> time_s, distance_km;
+  std::vector<State> chief_eci, deputy_eci;
+  std::size_t trajectories() const { return split.size(); }
+  std::size_t samples() const { return t_back_s.size(); }
+};
+
+/// Builds the table; `offset` has trajectories + 1 entries over the per-sample vectors.
+TrajectoryTable MakeTrajectoryTable(FeatureSet features, double period_s,
+                                    const std::vector<std::int64_t>& offset,
+                                    const std::vector<std::uint8_t>& split,
+                                    const std::vector<double>& time_s,
+                                    const std::vector<State>& chief_eci,
+                                    const std::vector<State>& deputy_eci,
+                                    const std::vector<double>& t_back_s);
+
+/// Trajectory indices whose split is `split`, ascending.
+std::vector<int> TrajectoriesOfSplit(const TrajectoryTable& table, std::uint8_t split);
+
+/// End samples j of the windows of phase `phase` in the given trajectories: the layout selects
+/// that phase at j and the window [j - w + 1, j] lies inside j's trajectory. Ascending.
+std::vector<std::int64_t> PhaseWindows(const TrajectoryTable& table, const PhaseLayout& layout,
+                                       int phase, const std::vector<int>& trajectories);
+
+/// Splits `trajectories` into `folds` groups by a permutation seeded by `seed`; returns fold
+/// membership (same order as the input). Grouped by trajectory: no trajectory in two folds.
+std::vector<int> AssignFolds(const std::vector<int>& trajectories, int folds, std::uint64_t seed);
+
+}  // namespace ltsg::learn

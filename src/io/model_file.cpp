@@ -1,0 +1,326 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/model_file.hpp"
+
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "io/hdf5_internal.hpp"
+#include "io/parallel_internal.hpp"
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/results.hpp"
+#include "ltsg/io/sha256.hpp"
+
+namespace ltsg::io {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+using internal::H5Handle;
+
+[[noreturn]] void Bad(const std::string& file, const std::string& field, const std::string& why) {
+  throw InputError(file, field, why, ExitCode::kModel);
+}
+
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+void WriteMatrix(hid_t file, const char* name, const Eigen::MatrixXd& m, bool vector) {
+  const RowMajor rm = m;
+  if (vector) {
+    internal::WriteArray(file, name, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(m.size())}, rm.data());
+  } else {
+    internal::WriteArray(file, name, H5T_NATIVE_DOUBLE,
+                         {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())}, rm.data());
+  }
+}
+
+void WriteWeights(const learn::PhaseModel& p, const fs::path& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  H5Handle f{H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
+  if (f.id < 0) throw IoError(path.string() + ": cannot create HDF5 file");
+  const int version = learn::kModelSchemaVersion;
+  internal::WriteAttr(f.id, "schema_version", H5T_NATIVE_INT, &version);
+  internal::WriteStringAttr(f.id, "phase", learn::ToString(p.spec.kind));
+  const learn::LstmWeights& w = p.weights;
+  internal::WriteAttr(f.id, "features", H5T_NATIVE_INT, &w.features);
+  internal::WriteAttr(f.id, "hidden", H5T_NATIVE_INT, &w.hidden);
+  internal::WriteAttr(f.id, "bn_eps", H5T_NATIVE_DOUBLE, &w.bn_eps);
+  WriteMatrix(f.id, "bn.weight", w.bn_weight, true);
+  WriteMatrix(f.id, "bn.bias", w.bn_bias, true);
+  WriteMatrix(f.id, "bn.running_mean", w.bn_running_mean, true);
+  WriteMatrix(f.id, "bn.running_var", w.bn_running_var, true);
+  WriteMatrix(f.id, "lstm.weight_ih_l0", w.weight_ih, false);
+  WriteMatrix(f.id, "lstm.weight_hh_l0", w.weight_hh, false);
+  WriteMatrix(f.id, "lstm.bias_ih_l0", w.bias_ih, true);
+  WriteMatrix(f.id, "lstm.bias_hh_l0", w.bias_hh, true);
+  WriteMatrix(f.id, "fc.weight", w.fc_weight, false);
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Constant(1, 1, w.fc_bias);
+  WriteMatrix(f.id, "fc.bias", b, true);
+  internal::Check(H5Fflush(f.id, H5F_SCOPE_GLOBAL), "flush");
+}
+
+learn::LstmWeights ReadWeights(const std::string& path, int features, int hidden) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) Bad(path, "", "no such file (listed in model.json)");
+  if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file (truncated or foreign?)");
+  H5Handle f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (f.id < 0) Bad(path, "", "cannot be opened as HDF5 (truncated or corrupt?)");
+  const internal::H5Reader r(path, ExitCode::kModel);
+  const int version = r.NumberAttr<int>(f.id, "schema_version", H5T_NATIVE_INT, H5T_INTEGER);
+  if (version != learn::kModelSchemaVersion)
+    Bad(path, "attribute schema_version", fmt::format("{} is not supported (expected {})", version, learn::kModelSchemaVersion));
+  const int fa = r.NumberAttr<int>(f.id, "features", H5T_NATIVE_INT, H5T_INTEGER);
+  const int ha = r.NumberAttr<int>(f.id, "hidden", H5T_NATIVE_INT, H5T_INTEGER);
+  if (fa != features) Bad(path, "attribute features", fmt::format("expected {} (model.json), got {}", features, fa));
+  if (ha != hidden) Bad(path, "attribute hidden", fmt::format("expected {} (model.json), got {}", hidden, ha));
+  const hsize_t f1 = static_cast<hsize_t>(features), h4 = 4 * static_cast<hsize_t>(hidden), h = static_cast<hsize_t>(hidden);
+  auto vec = [&](const char* name, hsize_t n) {
+    const std::vector<double> v = r.Array<double>(f.id, name, H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(n)));
+  };
+  auto mat = [&](const char* name, hsize_t rows, hsize_t cols) {
+    const std::vector<double> v = r.Array<double>(f.id, name, H5T_NATIVE_DOUBLE, H5T_FLOAT, {rows, cols});
+    return Eigen::MatrixXd(Eigen::Map<const RowMajor>(v.data(), static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols)));
+  };
+  learn::LstmWeights w;
+  w.features = features;
+  w.hidden = hidden;
+  w.bn_eps = r.NumberAttr<double>(f.id, "bn_eps", H5T_NATIVE_DOUBLE, H5T_FLOAT);
+  w.bn_weight = vec("bn.weight", f1);
+  w.bn_bias = vec("bn.bias", f1);
+  w.bn_running_mean = vec("bn.running_mean", f1);
+  w.bn_running_var = vec("bn.running_var", f1);
+  w.weight_ih = mat("lstm.weight_ih_l0", h4, f1);
+  w.weight_hh = mat("lstm.weight_hh_l0", h4, h);
+  w.bias_ih = vec("lstm.bias_ih_l0", h4);
+  w.bias_hh = vec("lstm.bias_hh_l0", h4);
+  w.fc_weight = mat("fc.weight", 1, h);
+  w.fc_bias = vec("fc.bias", 1)[0];
+  const std::string e = w.Check();
+  if (!e.empty()) Bad(path, e.substr(0, e.find(':')), e.substr(e.find(':') + 2));
+  return w;
+}
+
+json MetricsJson(const learn::PhaseMetrics& m) {
+  return json{{"best_epoch", m.best_epoch},          {"epochs_run", m.epochs_run},
+              {"train_windows", m.train_windows},    {"validation_windows", m.validation_windows},
+              {"test_windows", m.test_windows},      {"train_loss", m.train_loss},
+              {"validation_loss", m.validation_loss}, {"test_loss", m.test_loss},
+              {"test_mse_s2", m.test_mse_s2},        {"test_mae_s", m.test_mae_s},
+              {"test_unsafe_share", m.test_unsafe_share}, {"verified_windows", m.verified_windows},
+              {"test_verified_share", m.test_verified_share}};
+}
+
+// Typed access to model.json fields, each error naming the field.
+class Fields {
+ public:
+  Fields(std::string file, const json& j, std::string prefix)
+      : file_(std::move(file)), j_(j), prefix_(std::move(prefix)) {}
+  const json& At(const std::string& k) const {
+    if (!j_.is_object() || !j_.contains(k)) Bad(file_, prefix_ + k, "missing");
+    return j_.at(k);
+  }
+  std::string Str(const std::string& k) const {
+    const json& v = At(k);
+    if (!v.is_string()) Bad(file_, prefix_ + k, "expected a string");
+    return v.get<std::string>();
+  }
+  double Num(const std::string& k) const {
+    const json& v = At(k);
+    if (!v.is_number() || !std::isfinite(v.get<double>())) Bad(file_, prefix_ + k, "expected a finite number");
+    return v.get<double>();
+  }
+  long Int(const std::string& k, long lo) const {
+    const json& v = At(k);
+    if (!v.is_number_integer()) Bad(file_, prefix_ + k, "expected an integer");
+    const long x = v.get<long>();
+    if (x < lo) Bad(file_, prefix_ + k, fmt::format("= {}: must be >= {}", x, lo));
+    return x;
+  }
+
+ private:
+  std::string file_;
+  const json& j_;
+  std::string prefix_;
+};
+
+}  // namespace
+
+void WriteModel(const learn::PredictorModel& m, const std::string& dir,
+                const std::vector<std::pair<std::string, std::string>>& extra_files) {
+  const fs::path target(dir);
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  fs::create_directories(parent);
+  const fs::path tmp = parent / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  json phases = json::array();
+  for (const learn::PhaseModel& p : m.phases) {
+    const std::string file = p.weights_file.empty() ? std::string(learn::ToString(p.spec.kind)) + ".h5" : p.weights_file;
+    WriteWeights(p, tmp / file);
+    phases.push_back(json{{"phase", learn::ToString(p.spec.kind)},
+                          {"window", p.spec.window},
+                          {"weights_file", file},
+                          {"weights_sha256", Sha256Hex(internal::ReadTextFile((tmp / file).string()))},
+                          {"architecture", {{"layers", "BatchNorm1d -> LSTM(1 layer) -> Dropout -> Linear -> sigmoid"},
+                                            {"features", p.weights.features},
+                                            {"hidden", p.weights.hidden}}},
+                          {"normalization", {{"label", "t_back_s"}, {"min_s", p.label_min_s}, {"max_s", p.label_max_s}}},
+                          {"hyperparameters", {{"hidden", p.hyper.hidden}, {"dropout", p.hyper.dropout},
+                                               {"batch", p.hyper.batch}, {"learning_rate", p.hyper.learning_rate},
+                                               {"eta", p.hyper.eta}}},
+                          {"metrics", MetricsJson(p.metrics)}});
+  }
+  json j{{"schema_version", m.schema_version},
+         {"name", m.name},
+         {"scenario", m.scenario_name},
+         {"scenario_hash", m.scenario_hash},
+         {"dataset_sha256", m.dataset_sha256},
+         {"seed", m.seed},
+         {"libtorch_version", m.libtorch_version},
+         {"features", learn::ToString(m.features)},
+         {"feature_names", learn::FeatureNames(m.features)},
+         {"period_s", m.period_s},
+         {"near_distance_km", m.near_distance_km},
+         {"phases", phases},
+         {"program", internal::ProgramIdentity()}};
+  WriteFileAtomic((tmp / "model.json").string(), j.dump(2) + "\n");
+  for (const auto& [name, content] : extra_files) WriteFileAtomic((tmp / name).string(), content);
+  // Replace the directory: rename the old one away first (rename cannot replace a directory).
+  const fs::path old = parent / fmt::format(".{}.old.{}", target.filename().string(), ::getpid());
+  const bool had = fs::exists(target);
+  if (had) fs::rename(target, old);
+  fs::rename(tmp, target);
+  if (had) fs::remove_all(old);
+}
+
+learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) Bad(dir, "", "no such model directory");
+  if (!fs::is_directory(dir, ec)) Bad(dir, "", "expected a model directory holding model.json");
+  const std::string file = (fs::path(dir) / "model.json").string();
+  if (!fs::exists(file, ec)) Bad(file, "", "no such file: not a model directory");
+  json j;
+  try {
+    j = json::parse(internal::ReadTextFile(file));
+  } catch (const json::exception& e) {
+    Bad(file, "", std::string("not valid JSON (truncated?): ") + e.what());
+  }
+  const Fields top(file, j, "");
+  learn::PredictorModel m;
+  m.schema_version = static_cast<int>(top.Int("schema_version", 1));
+  if (m.schema_version > learn::kModelSchemaVersion)
+    Bad(file, "schema_version", fmt::format("{} was written by a newer ltsg; this one reads version {}",
+                                            m.schema_version, learn::kModelSchemaVersion));
+  if (m.schema_version != learn::kModelSchemaVersion)
+    Bad(file, "schema_version", fmt::format("{} is not supported (expected {})", m.schema_version, learn::kModelSchemaVersion));
+  m.name = top.Str("name");
+  m.scenario_name = top.Str("scenario");
+  m.scenario_hash = top.Str("scenario_hash");
+  m.dataset_sha256 = top.Str("dataset_sha256");
+  m.seed = static_cast<std::uint64_t>(top.Int("seed", 0));
+  m.libtorch_version = top.Str("libtorch_version");
+  const std::string fs_name = top.Str("features");
+  if (!learn::ParseFeatureSet(fs_name, &m.features))
+    Bad(file, "features", "\"" + fs_name + "\" is not a feature set (raw_eci, physics)");
+  const json& names = top.At("feature_names");
+  if (!names.is_array() || names.get<std::vector<std::string>>() != learn::FeatureNames(m.features))
+    Bad(file, "feature_names", "do not match the feature set " + fs_name + " (order matters)");
+  m.period_s = top.Num("period_s");
+  m.near_distance_km = top.Num("near_distance_km");
+  const json& phases = top.At("phases");
+  if (!phases.is_array() || phases.empty()) Bad(file, "phases", "expected a non-empty array");
+  const int features = learn::FeatureCount(m.features);
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const std::string pre = fmt::format("phases[{}].", i);
+    const Fields pf(file, phases[i], pre);
+    learn::PhaseModel p;
+    const std::string kind = pf.Str("phase");
+    if (!learn::ParsePhaseKind(kind, &p.spec.kind)) Bad(file, pre + "phase", "\"" + kind + "\" (expected initial, far, near)");
+    for (std::size_t k = 0; k < m.phases.size(); ++k)
+      if (m.phases[k].spec.kind == p.spec.kind) Bad(file, pre + "phase", kind + " appears twice");
+    p.spec.window = static_cast<int>(pf.Int("window", 1));
+    const Fields arch(file, pf.At("architecture"), pre + "architecture.");
+    const int feat = static_cast<int>(arch.Int("features", 1));
+    if (feat != features) Bad(file, pre + "architecture.features", fmt::format("expected {} for {}, got {}", features, fs_name, feat));
+    const int hidden = static_cast<int>(arch.Int("hidden", 1));
+    if (!phases[i].contains("normalization")) Bad(file, pre + "normalization", "missing (label min-max statistics)");
+    const Fields norm(file, pf.At("normalization"), pre + "normalization.");
+    p.label_min_s = norm.Num("min_s");
+    p.label_max_s = norm.Num("max_s");
+    if (!(p.label_max_s > p.label_min_s)) Bad(file, pre + "normalization", "max_s must exceed min_s");
+    const Fields hy(file, pf.At("hyperparameters"), pre + "hyperparameters.");
+    p.hyper.hidden = static_cast<int>(hy.Int("hidden", 1));
+    p.hyper.dropout = hy.Num("dropout");
+    p.hyper.batch = static_cast<int>(hy.Int("batch", 1));
+    p.hyper.learning_rate = hy.Num("learning_rate");
+    p.hyper.eta = hy.Num("eta");
+    if (p.hyper.hidden != hidden) Bad(file, pre + "hyperparameters.hidden", "differs from architecture.hidden");
+    if (phases[i].contains("metrics")) {
+      const json& mj = phases[i].at("metrics");
+      p.metrics.best_epoch = mj.value("best_epoch", 0);
+      p.metrics.epochs_run = mj.value("epochs_run", 0);
+      p.metrics.train_windows = mj.value("train_windows", 0L);
+      p.metrics.validation_windows = mj.value("validation_windows", 0L);
+      p.metrics.test_windows = mj.value("test_windows", 0L);
+      p.metrics.train_loss = mj.value("train_loss", 0.0);
+      p.metrics.validation_loss = mj.value("validation_loss", 0.0);
+      p.metrics.test_loss = mj.value("test_loss", 0.0);
+      p.metrics.test_mse_s2 = mj.value("test_mse_s2", 0.0);
+      p.metrics.test_mae_s = mj.value("test_mae_s", 0.0);
+      p.metrics.test_unsafe_share = mj.value("test_unsafe_share", 0.0);
+      p.metrics.verified_windows = mj.value("verified_windows", 0L);
+      p.metrics.test_verified_share = mj.value("test_verified_share", 0.0);
+    }
+    p.weights_file = pf.Str("weights_file");
+    if (p.weights_file.find('/') != std::string::npos || p.weights_file.empty() || p.weights_file[0] == '.')
+      Bad(file, pre + "weights_file", "must be a plain file name inside the model directory");
+    const std::string wpath = (fs::path(dir) / p.weights_file).string();
+    if (!fs::exists(wpath, ec)) Bad(wpath, "", "no such file (listed in model.json " + pre + "weights_file)");
+    const std::string sha = pf.Str("weights_sha256");
+    if (Sha256Hex(internal::ReadTextFile(wpath)) != sha)
+      Bad(wpath, "", "SHA-256 differs from model.json " + pre + "weights_sha256: the file was modified, truncated or replaced");
+    p.weights = ReadWeights(wpath, features, hidden);
+    m.phases.push_back(std::move(p));
+  }
+  if (scenario != nullptr) {
+    if (m.scenario_hash != scenario->hash)
+      Bad(file, "scenario_hash",
+          fmt::format("model trained for scenario \"{}\" ({}), not for {} \"{}\" ({}): retrain or pass --models",
+                      m.scenario_name, m.scenario_hash.substr(0, 12), scenario->source, scenario->name,
+                      scenario->hash.substr(0, 12)));
+    if (std::abs(m.near_distance_km - scenario->phases.near_distance_km) > 1e-12)
+      Bad(file, "near_distance_km", fmt::format("{} differs from the scenario's learning.near_distance_km = {}",
+                                                m.near_distance_km, scenario->phases.near_distance_km));
+    for (const learn::PhaseSpec& want : scenario->phases.phases) {
+      const learn::PhaseModel* got = nullptr;
+      for (const auto& p : m.phases)
+        if (p.spec.kind == want.kind) got = &p;
+      const std::string name = learn::ToString(want.kind);
+      if (got == nullptr) Bad(file, "phases", "no " + name + " model, which the scenario uses");
+      if (got->spec.window != want.window)
+        Bad(file, "phases." + name + ".window",
+            fmt::format("= {}, the scenario's learning.window_{} = {}", got->spec.window, name, want.window));
+    }
+    if (m.phases.size() != scenario->phases.phases.size())
+      Bad(file, "phases", fmt::format("{} phase models, the scenario uses {}", m.phases.size(), scenario->phases.phases.size()));
+  }
+  return m;
+}
+
+std::string DefaultModelDir(const Scenario& sc) {
+  const fs::path scen_dir = fs::path(sc.source).parent_path();
+  if (!sc.models_dir.empty()) {
+    const fs::path p(sc.models_dir);
+    return (p.is_absolute() ? p : scen_dir / p).lexically_normal().string();
+  }
+  return ((scen_dir.empty() ? fs::path(".") : scen_dir) / ".." / "models" / sc.name).lexically_normal().string();
+}
+
+}  // namespace ltsg::io

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/learn/lstm_network.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ltsg::learn {
+namespace {
+
+template <typename M>
+std::string CheckMatrix(const char* name, const M& m, Eigen::Index rows, Eigen::Index cols) {
+  if (m.rows() != rows || m.cols() != cols)
+    return fmt::format("{}: expected {} x {}, got {} x {}", name, rows, cols, m.rows(), m.cols());
+  if (!m.allFinite()) return fmt::format("{}: holds a NaN or infinite value", name);
+  return "";
+}
+
+}  // namespace
+
+std::string LstmWeights::Check() const {
+  if (features < 1) return fmt::format("features: expected >= 1, got {}", features);
+  if (hidden < 1) return fmt::format("hidden: expected >= 1, got {}", hidden);
+  const Eigen::Index f = features, h4 = 4 * static_cast<Eigen::Index>(hidden);
+  std::string e;
+  auto check = [&](const char* name, const auto& m, Eigen::Index r, Eigen::Index c) {
+    if (e.empty()) e = CheckMatrix(name, m, r, c);
+  };
+  check("bn.weight", bn_weight, f, 1);
+  check("bn.bias", bn_bias, f, 1);
+  check("bn.running_mean", bn_running_mean, f, 1);
+  check("bn.running_var", bn_running_var, f, 1);
+  check("lstm.weight_ih_l0", weight_ih, h4, f);
+  check("lstm.weight_hh_l0", weight_hh, h4, hidden);
+  check("lstm.bias_ih_l0", bias_ih, h4, 1);
+  check("lstm.bias_hh_l0", bias_hh, h4, 1);
+  check("fc.weight", fc_weight, 1, hidden);
+  if (!e.empty()) return e;
+  if ((bn_running_var.array() <= 0.0).any()) return "bn.running_var: must be > 0";
+  if (!std::isfinite(fc_bias)) return "fc.bias: not finite";
+  if (!(bn_eps >= 0.0) || !std::isfinite(bn_eps)) return "bn.eps: must be finite and >= 0";
+  return "";
+}
+
+EigenLstm::EigenLstm(const LstmWeights& w) : w_(w) {
+  const std::string e = w.Check();
+  if (!e.empty()) throw std::invalid_argument("EigenLstm: " + e);
+  bn_scale_ = w_.bn_weight.array() / (w_.bn_running_var.array() + w_.bn_eps).sqrt();
+  bn_shift_ = w_.bn_bias.array() - w_.bn_running_mean.array() * bn_scale_.array();
+  bias_ = w_.bias_ih + w_.bias_hh;
+  xn_.resize(w_.features);
+  gates_.resize(4 * w_.hidden);
+  h_.resize(w_.hidden);
+  c_.resize(w_.hidden);
+}
+
+double EigenLstm::Forward(const double* x, int steps) {
+  const Eigen::Index h = w_.hidden;
+  h_.setZero();
+  c_.setZero();
+  for (int t = 0; t < steps; ++t) {
+    const Eigen::Map<const Eigen::VectorXd> xt(x + static_cast<std::ptrdiff_t>(t) * w_.features,
+                                               w_.features);
+    xn_ = xt.cwiseProduct(bn_scale_) + bn_shift_;
+    gates_ = bias_;
+    gates_.noalias() += w_.weight_ih * xn_;
+    gates_.noalias() += w_.weight_hh * h_;
+    for (Eigen::Index j = 0; j < h; ++j) {
+      const double i = 1.0 / (1.0 + std::exp(-gates_[j]));
+      const double f = 1.0 / (1.0 + std::exp(-gates_[h + j]));
+      const double g = std::tanh(gates_[2 * h + j]);
+      const double o = 1.0 / (1.0 + std::exp(-gates_[3 * h + j]));
+      c_[j] = f * c_[j] + i * g;
+      h_[j] = o * std::tanh(c_[j]);
+    }
+  }
+  const double z = w_.fc_weight.row(0).dot(h_) + w_.fc_bias;
+  return 1.0 / (1.0 + std::exp(-z));
+}
+
+}  // namespace ltsg::learn

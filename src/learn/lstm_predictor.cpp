@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/learn/lstm_predictor.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace ltsg::learn {
+
+void HyperParams::Validate() const {
+  auto bad = [](const std::string& f, const std::string& why) {
+    throw std::invalid_argument("HyperParams." + f + ": " + why);
+  };
+  if (hidden < 1) bad("hidden", "must be >= 1");
+  if (!(dropout >= 0.0 && dropout < 1.0)) bad("dropout", "must be in [0, 1)");
+  if (batch < 1) bad("batch", "must be >= 1");
+  if (!(learning_rate > 0.0)) bad("learning_rate", "must be > 0");
+  if (!(eta >= 0.0)) bad("eta", "must be >= 0");
+}
+
+PhaseLayout PredictorModel::Layout() const {
+  PhaseLayout l;
+  l.near_distance_km = near_distance_km;
+  for (const PhaseModel& p : phases) l.phases.push_back(p.spec);
+  return l;
+}
+
+int PredictorModel::max_window() const {
+  int w = 0;
+  for (const PhaseModel& p : phases) w = std::max(w, p.spec.window);
+  return w;
+}
+
+LstmPredictor::LstmPredictor(const PredictorModel& model)
+    : model_(model), layout_(model.Layout()), features_(FeatureCount(model.features)),
+      max_window_(model.max_window()) {
+  for (const PhaseModel& p : model_.phases) {
+    if (p.weights.features != features_)
+      throw std::invalid_argument("LstmPredictor: phase " + std::string(ToString(p.spec.kind)) +
+                                  " has " + std::to_string(p.weights.features) +
+                                  " input features, the feature set has " +
+                                  std::to_string(features_));
+    nets_.emplace_back(p.weights);
+  }
+  history_.assign(static_cast<std::size_t>(max_window_ * features_), 0.0);
+}
+
+void LstmPredictor::Reset() {
+  observed_ = 0;
+  std::fill(history_.begin(), history_.end(), 0.0);
+}
+
+void LstmPredictor::Observe(double time_s, const State& chief_eci, const State& deputy_eci,
+                            double t_back_prev_s) {
+  const std::size_t f = static_cast<std::size_t>(features_);
+  if (max_window_ > 1) std::copy(history_.begin() + static_cast<std::ptrdiff_t>(f), history_.end(), history_.begin());
+  ComputeFeatures(model_.features, time_s, chief_eci, deputy_eci, t_back_prev_s, model_.period_s,
+                  history_.data() + history_.size() - f);
+  last_distance_km_ = (Position(deputy_eci) - Position(chief_eci)).norm();
+  ++observed_;
+}
+
+governor::ShiftPrediction LstmPredictor::Predict() {
+  governor::ShiftPrediction out;
+  if (observed_ == 0) return out;
+  const int phase = layout_.Select(observed_ == 1, last_distance_km_);
+  if (phase < 0) return out;
+  const int w = model_.phases[static_cast<std::size_t>(phase)].spec.window;
+  if (observed_ < w) return out;  // the window is not full yet: the governor holds
+  const double* x = history_.data() + static_cast<std::ptrdiff_t>((max_window_ - w) * features_);
+  const double y = nets_[static_cast<std::size_t>(phase)].Forward(x, w);
+  out.available = true;
+  out.phase = phase;
+  out.t_back_s = model_.phases[static_cast<std::size_t>(phase)].Denormalize(y);
+  return out;
+}
+
+}  // namespace ltsg::learn

@@ -1,0 +1,440 @@
+// SPDX-License-Identifier: MIT
+// The only translation unit that includes LibTorch.
+#include "ltsg/learn/trainer.hpp"
+
+#include <torch/torch.h>
+#include <torch/version.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include "ltsg/sim/random.hpp"
+
+namespace ltsg::learn {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct NetImpl : torch::nn::Module {
+  NetImpl(int f, int h, double dropout)
+      : bn(register_module("bn", torch::nn::BatchNorm1d(f))),
+        lstm(register_module("lstm", torch::nn::LSTM(torch::nn::LSTMOptions(f, h).batch_first(true)))),
+        fc(register_module("fc", torch::nn::Linear(h, 1))),
+        features(f),
+        p(dropout) {}
+
+  // x: (batch, window, F) -> (batch) in (0, 1). Dropout draws from `gen` (training only).
+  torch::Tensor forward(const torch::Tensor& x, at::Generator* gen) {
+    const std::int64_t b = x.size(0), w = x.size(1);
+    torch::Tensor z = bn->forward(x.reshape({b * w, features})).reshape({b, w, features});
+    torch::Tensor last = std::get<0>(lstm->forward(z)).select(1, w - 1);
+    if (is_training() && p > 0.0 && gen != nullptr) {
+      torch::Tensor mask = torch::empty_like(last).bernoulli_(1.0 - p, *gen).div_(1.0 - p);
+      last = last * mask;
+    }
+    return torch::sigmoid(fc->forward(last)).squeeze(1);
+  }
+
+  torch::nn::BatchNorm1d bn;
+  torch::nn::LSTM lstm;
+  torch::nn::Linear fc;
+  std::int64_t features;
+  double p;
+};
+TORCH_MODULE(Net);
+
+Net MakeNet(int features, int hidden, double dropout) {
+  Net net(features, hidden, dropout);
+  net->to(torch::kDouble);
+  return net;
+}
+
+// PyTorch's default initialization, drawn from our generator instead of the global one.
+void InitParameters(Net& net, at::Generator& gen, int hidden) {
+  torch::NoGradGuard no_grad;
+  const double k = 1.0 / std::sqrt(static_cast<double>(hidden));
+  for (torch::Tensor& p : net->lstm->parameters()) p.uniform_(-k, k, gen);
+  net->fc->weight.uniform_(-k, k, gen);
+  net->fc->bias.uniform_(-k, k, gen);
+}
+
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+Eigen::MatrixXd ToEigen(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kDouble).contiguous();
+  const std::int64_t rows = c.dim() == 1 ? c.size(0) : c.size(0);
+  const std::int64_t cols = c.dim() == 1 ? 1 : c.size(1);
+  return Eigen::Map<const RowMajor>(c.data_ptr<double>(), rows, cols);
+}
+
+LstmWeights ExportWeights(Net& net) {
+  LstmWeights w;
+  w.features = static_cast<int>(net->features);
+  w.hidden = static_cast<int>(net->lstm->options.hidden_size());
+  w.bn_eps = net->bn->options.eps();
+  w.bn_weight = ToEigen(net->bn->weight);
+  w.bn_bias = ToEigen(net->bn->bias);
+  w.bn_running_mean = ToEigen(net->bn->running_mean);
+  w.bn_running_var = ToEigen(net->bn->running_var);
+  const auto& p = net->lstm->named_parameters();
+  w.weight_ih = ToEigen(p["weight_ih_l0"]);
+  w.weight_hh = ToEigen(p["weight_hh_l0"]);
+  w.bias_ih = ToEigen(p["bias_ih_l0"]);
+  w.bias_hh = ToEigen(p["bias_hh_l0"]);
+  w.fc_weight = ToEigen(net->fc->weight);
+  w.fc_bias = net->fc->bias.item<double>();
+  return w;
+}
+
+// Copies `src` into `dst` after checking the shape: LibTorch's own loading does not.
+void CopyChecked(torch::Tensor dst, const Eigen::MatrixXd& src, const char* name) {
+  const bool vector = dst.dim() == 1;
+  const std::int64_t rows = dst.size(0), cols = vector ? 1 : dst.size(1);
+  if (src.rows() != rows || src.cols() != cols)
+    throw std::invalid_argument(std::string(name) + ": expected " + std::to_string(rows) + " x " +
+                                std::to_string(cols) + ", got " + std::to_string(src.rows()) +
+                                " x " + std::to_string(src.cols()));
+  const RowMajor rm = src;
+  torch::NoGradGuard no_grad;
+  dst.copy_(torch::from_blob(const_cast<double*>(rm.data()), dst.sizes(), torch::kDouble));
+}
+
+void ImportWeights(Net& net, const LstmWeights& w) {
+  const std::string e = w.Check();
+  if (!e.empty()) throw std::invalid_argument(e);
+  CopyChecked(net->bn->weight, w.bn_weight, "bn.weight");
+  CopyChecked(net->bn->bias, w.bn_bias, "bn.bias");
+  CopyChecked(net->bn->running_mean, w.bn_running_mean, "bn.running_mean");
+  CopyChecked(net->bn->running_var, w.bn_running_var, "bn.running_var");
+  auto p = net->lstm->named_parameters();
+  CopyChecked(p["weight_ih_l0"], w.weight_ih, "lstm.weight_ih_l0");
+  CopyChecked(p["weight_hh_l0"], w.weight_hh, "lstm.weight_hh_l0");
+  CopyChecked(p["bias_ih_l0"], w.bias_ih, "lstm.bias_ih_l0");
+  CopyChecked(p["bias_hh_l0"], w.bias_hh, "lstm.bias_hh_l0");
+  CopyChecked(net->fc->weight, w.fc_weight, "fc.weight");
+  torch::NoGradGuard no_grad;
+  net->fc->bias.fill_(w.fc_bias);
+}
+
+torch::Tensor Loss(const torch::Tensor& y_hat, const torch::Tensor& y, double eta, PenaltySide side) {
+  const torch::Tensor d = y_hat - y;
+  const torch::Tensor pen = torch::relu(side == PenaltySide::kOver ? d : -d);
+  return d.pow(2).mean() + eta * pen.pow(2).mean();
+}
+
+// Windows ends[begin, begin + count) as a (count, w, F) tensor.
+torch::Tensor Gather(const TrajectoryTable& t, const std::vector<std::int64_t>& ends,
+                     const std::int64_t* order, std::size_t count, int w) {
+  const std::int64_t f = t.feature_count;
+  torch::Tensor x = torch::empty({static_cast<std::int64_t>(count), w, f}, torch::kDouble);
+  double* out = x.data_ptr<double>();
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::int64_t j = ends[static_cast<std::size_t>(order[i])];
+    const double* src = t.x.data() + (j - w + 1) * f;
+    std::copy(src, src + w * f, out + static_cast<std::int64_t>(i) * w * f);
+  }
+  return x;
+}
+
+torch::Tensor Labels(const TrajectoryTable& t, const std::vector<std::int64_t>& ends,
+                     const std::int64_t* order, std::size_t count, const PhaseModel& m) {
+  torch::Tensor y = torch::empty({static_cast<std::int64_t>(count)}, torch::kDouble);
+  double* out = y.data_ptr<double>();
+  for (std::size_t i = 0; i < count; ++i)
+    out[i] = m.Normalize(t.t_back_s[static_cast<std::size_t>(ends[static_cast<std::size_t>(order[i])])]);
+  return y;
+}
+
+double EvalLoss(Net& net, const TrajectoryTable& t, const std::vector<std::int64_t>& ends, int w,
+                const PhaseModel& m, PenaltySide side) {
+  torch::NoGradGuard no_grad;
+  net->eval();
+  std::vector<std::int64_t> order(ends.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
+  std::vector<torch::Tensor> yh, ys;
+  constexpr std::size_t kChunk = 4096;
+  for (std::size_t b = 0; b < ends.size(); b += kChunk) {
+    const std::size_t n = std::min(kChunk, ends.size() - b);
+    yh.push_back(net->forward(Gather(t, ends, order.data() + b, n, w), nullptr));
+    ys.push_back(Labels(t, ends, order.data() + b, n, m));
+  }
+  return Loss(torch::cat(yh), torch::cat(ys), m.hyper.eta, side).item<double>();
+}
+
+std::uint64_t EpochSeed(std::uint64_t seed, int epoch) {
+  sim::Random r(seed, 0x65706f6368ULL + static_cast<std::uint64_t>(epoch));  // "epoch"
+  return r.NextU64();
+}
+
+std::vector<torch::Tensor> StateOf(Net& net) {
+  std::vector<torch::Tensor> s;
+  for (const auto& p : net->named_parameters()) s.push_back(p.value().detach().clone());
+  for (const auto& b : net->named_buffers()) s.push_back(b.value().detach().clone());
+  return s;
+}
+
+void Restore(Net& net, const std::vector<torch::Tensor>& s) {
+  torch::NoGradGuard no_grad;
+  std::size_t i = 0;
+  for (auto& p : net->named_parameters()) p.value().copy_(s.at(i++));
+  for (auto& b : net->named_buffers()) b.value().copy_(s.at(i++));
+}
+
+std::string Fingerprint(const TrajectoryTable& t, int phase, const HyperParams& h,
+                        const std::vector<std::int64_t>& train_ends, const TrainOptions& o) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "v1 phase=%d F=%d h=%d p=%.17g b=%d lr=%.17g eta=%.17g n=%zu seed=%llu stride=%d/%d",
+                phase, t.feature_count, h.hidden, h.dropout, h.batch, h.learning_rate, h.eta,
+                train_ends.size(), static_cast<unsigned long long>(o.seed), o.train_stride, o.validation_stride);
+  return buf;
+}
+
+}  // namespace
+
+void TrainOptions::Validate() const {
+  auto bad = [](const std::string& f, const std::string& why) {
+    throw std::invalid_argument("TrainOptions." + f + ": " + why);
+  };
+  if (max_epochs < 1) bad("max_epochs", "must be >= 1");
+  if (patience < 1) bad("patience", "must be >= 1");
+  if (threads < 1) bad("threads", "must be >= 1");
+  if (train_stride < 1) bad("train_stride", "must be >= 1");
+  if (validation_stride < 1) bad("validation_stride", "must be >= 1");
+}
+
+std::string LibTorchVersion() { return TORCH_VERSION; }
+
+double CustomLoss(const std::vector<double>& y_hat, const std::vector<double>& y, double eta,
+                  PenaltySide penalty) {
+  if (y_hat.size() != y.size() || y.empty()) throw std::invalid_argument("CustomLoss: sizes");
+  double mse = 0.0, pen = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const double d = y_hat[i] - y[i];
+    const double r = std::max(0.0, penalty == PenaltySide::kOver ? d : -d);
+    mse += d * d;
+    pen += r * r;
+  }
+  const double n = static_cast<double>(y.size());
+  return mse / n + eta * pen / n;
+}
+
+TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, int phase,
+                       const HyperParams& hyper, const std::vector<int>& train,
+                       const std::vector<int>& validation, const TrainOptions& options,
+                       const std::function<void(const EpochReport&)>& progress) {
+  hyper.Validate();
+  options.Validate();
+  if (at::get_num_threads() != options.threads) at::set_num_threads(options.threads);
+  const PhaseSpec spec = layout.phases.at(static_cast<std::size_t>(phase));
+  const int w = spec.window;
+  const std::vector<std::int64_t> train_ends = PhaseWindows(table, layout, phase, train);
+  std::vector<std::int64_t> val_ends = PhaseWindows(table, layout, phase, validation);
+  if (options.validation_stride > 1) {
+    std::vector<std::int64_t> kept;
+    for (std::size_t i = 0; i < val_ends.size(); i += static_cast<std::size_t>(options.validation_stride))
+      kept.push_back(val_ends[i]);
+    val_ends.swap(kept);
+  }
+  const std::string phase_name = ToString(spec.kind);
+  if (train_ends.size() < 2)
+    throw std::invalid_argument("phase " + phase_name + ": fewer than 2 training windows");
+  if (val_ends.empty()) throw std::invalid_argument("phase " + phase_name + ": no validation window");
+
+  TrainResult result;
+  PhaseModel& m = result.model;
+  m.spec = spec;
+  m.hyper = hyper;
+  m.label_min_s = std::numeric_limits<double>::infinity();
+  m.label_max_s = -std::numeric_limits<double>::infinity();
+  for (std::int64_t j : train_ends) {
+    m.label_min_s = std::min(m.label_min_s, table.t_back_s[static_cast<std::size_t>(j)]);
+    m.label_max_s = std::max(m.label_max_s, table.t_back_s[static_cast<std::size_t>(j)]);
+  }
+  if (m.label_max_s - m.label_min_s < 1e-9) m.label_max_s = m.label_min_s + 1.0;  // one label
+
+  Net net = MakeNet(table.feature_count, hyper.hidden, hyper.dropout);
+  at::Generator init_gen = at::make_generator<at::CPUGeneratorImpl>(EpochSeed(options.seed, 0));
+  InitParameters(net, init_gen, hyper.hidden);
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(hyper.learning_rate));
+
+  int start_epoch = 1, best_epoch = 0, bad_epochs = 0;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<torch::Tensor> best_state = StateOf(net);
+  const std::string fingerprint = Fingerprint(table, phase, hyper, train_ends, options);
+  const fs::path ckpt(options.checkpoint_path);
+  if (options.resume && !ckpt.empty() && fs::exists(ckpt)) {
+    torch::serialize::InputArchive a;
+    a.load_from(ckpt.string());
+    c10::IValue fp;
+    a.read("fingerprint", fp);
+    if (!fp.isString() || fp.toStringRef() != fingerprint)
+      throw std::invalid_argument(ckpt.string() + ": checkpoint of a different training (" +
+                                  (fp.isString() ? fp.toStringRef() : std::string("?")) +
+                                  "), expected " + fingerprint);
+    torch::serialize::InputArchive am, ao, ab;
+    a.read("model", am);
+    net->load(am);
+    a.read("optimizer", ao);
+    opt.load(ao);
+    a.read("best", ab);
+    std::size_t i = 0;
+    for (torch::Tensor& t : best_state) ab.read(std::to_string(i++), t);
+    // A fresh tensor per key: reading into a defined tensor keeps its dtype.
+    auto get = [&](const char* key) {
+      torch::Tensor t;
+      a.read(key, t);
+      return t;
+    };
+    start_epoch = static_cast<int>(get("epoch").item<std::int64_t>()) + 1;
+    best_epoch = static_cast<int>(get("best_epoch").item<std::int64_t>());
+    bad_epochs = static_cast<int>(get("bad_epochs").item<std::int64_t>());
+    best = get("best_loss").item<double>();
+    const torch::Tensor th = get("train_history"), vh = get("validation_history");
+    result.train_history.assign(th.data_ptr<double>(), th.data_ptr<double>() + th.numel());
+    result.validation_history.assign(vh.data_ptr<double>(), vh.data_ptr<double>() + vh.numel());
+  }
+
+  std::vector<std::int64_t> epoch_ends;
+  bool stopped = bad_epochs >= options.patience;
+  for (int epoch = start_epoch; epoch <= options.max_epochs && !stopped; ++epoch) {
+    if (options.cancel != nullptr && options.cancel->load()) {
+      result.interrupted = true;
+      break;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    // The epoch's generator is a function of (seed, epoch): a resumed run draws the same.
+    at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(EpochSeed(options.seed, epoch));
+    epoch_ends.clear();
+    const std::size_t s = static_cast<std::size_t>(options.train_stride);
+    for (std::size_t i = static_cast<std::size_t>(epoch) % s; i < train_ends.size(); i += s)
+      epoch_ends.push_back(train_ends[i]);
+    const std::int64_t n = static_cast<std::int64_t>(epoch_ends.size());
+    const torch::Tensor perm = torch::randperm(n, gen, torch::TensorOptions().dtype(torch::kLong));
+    const std::int64_t* order = perm.data_ptr<std::int64_t>();
+    net->train();
+    double sum = 0.0;
+    std::int64_t counted = 0;
+    for (std::int64_t b = 0; b < n; b += hyper.batch) {
+      const std::int64_t count = std::min<std::int64_t>(hyper.batch, n - b);
+      if (count * w < 2) continue;  // BatchNorm needs two values per feature
+      const torch::Tensor x = Gather(table, epoch_ends, order + b, static_cast<std::size_t>(count), w);
+      const torch::Tensor y = Labels(table, epoch_ends, order + b, static_cast<std::size_t>(count), m);
+      opt.zero_grad();
+      torch::Tensor loss = Loss(net->forward(x, &gen), y, hyper.eta, options.penalty);
+      loss.backward();
+      opt.step();
+      sum += loss.item<double>() * static_cast<double>(count);
+      counted += count;
+    }
+    const double train_loss = counted > 0 ? sum / static_cast<double>(counted) : 0.0;
+    const double val_loss = EvalLoss(net, table, val_ends, w, m, options.penalty);
+    result.train_history.push_back(train_loss);
+    result.validation_history.push_back(val_loss);
+    if (!std::isfinite(val_loss)) {
+      stopped = true;  // diverged: keep the best epoch so far
+    } else if (val_loss < best) {
+      best = val_loss;
+      best_epoch = epoch;
+      best_state = StateOf(net);
+      bad_epochs = 0;
+    } else if (++bad_epochs >= options.patience) {
+      stopped = true;
+    }
+    if (!ckpt.empty()) {
+      torch::serialize::OutputArchive a, am, ao, ab;
+      net->save(am);
+      opt.save(ao);
+      for (std::size_t i = 0; i < best_state.size(); ++i) ab.write(std::to_string(i), best_state[i]);
+      a.write("fingerprint", c10::IValue(fingerprint));
+      a.write("model", am);
+      a.write("optimizer", ao);
+      a.write("best", ab);
+      a.write("epoch", torch::tensor(static_cast<std::int64_t>(epoch)));
+      a.write("best_epoch", torch::tensor(static_cast<std::int64_t>(best_epoch)));
+      a.write("bad_epochs", torch::tensor(static_cast<std::int64_t>(stopped ? options.patience : bad_epochs)));
+      a.write("best_loss", torch::tensor(best, torch::kDouble));
+      a.write("train_history", torch::tensor(result.train_history, torch::kDouble));
+      a.write("validation_history", torch::tensor(result.validation_history, torch::kDouble));
+      const fs::path tmp = ckpt.string() + ".tmp";
+      a.save_to(tmp.string());
+      fs::rename(tmp, ckpt);
+    }
+    if (progress) {
+      EpochReport r;
+      r.epoch = epoch;
+      r.max_epochs = options.max_epochs;
+      r.train_loss = train_loss;
+      r.validation_loss = val_loss;
+      r.best_validation_loss = best;
+      r.best_epoch = best_epoch;
+      r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      progress(r);
+    }
+  }
+  Restore(net, best_state);
+  net->eval();
+  m.weights = ExportWeights(net);
+  m.metrics.best_epoch = best_epoch;
+  m.metrics.epochs_run = static_cast<int>(result.validation_history.size());
+  m.metrics.train_windows = static_cast<long>(train_ends.size());
+  m.metrics.validation_windows = static_cast<long>(val_ends.size());
+  m.metrics.validation_loss = best;
+  m.metrics.train_loss = EvalLoss(net, table, train_ends, w, m, options.penalty);
+  return result;
+}
+
+CrossValidationResult CrossValidate(const TrajectoryTable& table, const PhaseLayout& layout,
+                                    int phase, const HyperParams& hyper,
+                                    const std::vector<int>& trajectories, int folds,
+                                    const TrainOptions& options) {
+  const std::vector<int> fold = AssignFolds(trajectories, folds, options.seed);
+  CrossValidationResult r;
+  for (int f = 0; f < folds; ++f) {
+    std::vector<int> tr, va;
+    for (std::size_t i = 0; i < trajectories.size(); ++i)
+      (fold[i] == f ? va : tr).push_back(trajectories[i]);
+    TrainOptions o = options;
+    o.seed = options.seed + static_cast<std::uint64_t>(f);
+    o.checkpoint_path.clear();
+    o.resume = false;
+    const TrainResult t = TrainPhase(table, layout, phase, hyper, tr, va, o);
+    if (t.interrupted) {
+      r.interrupted = true;
+      return r;
+    }
+    r.fold_validation_loss.push_back(t.model.metrics.validation_loss);
+    r.fold_best_epoch.push_back(t.model.metrics.best_epoch);
+  }
+  double s = 0.0;
+  for (double v : r.fold_validation_loss) s += v;
+  r.mean_validation_loss = s / static_cast<double>(folds);
+  return r;
+}
+
+struct TorchLstm::Impl {
+  Net net;
+};
+
+TorchLstm::TorchLstm(const LstmWeights& weights)
+    : impl_(std::make_unique<Impl>(Impl{MakeNet(weights.features, weights.hidden, 0.0)})) {
+  ImportWeights(impl_->net, weights);
+  impl_->net->bn->options.eps(weights.bn_eps);
+  impl_->net->eval();
+}
+TorchLstm::~TorchLstm() = default;
+TorchLstm::TorchLstm(TorchLstm&&) noexcept = default;
+
+double TorchLstm::Forward(const double* x, int steps) const {
+  torch::NoGradGuard no_grad;
+  const std::int64_t f = impl_->net->features;
+  const torch::Tensor t =
+      torch::from_blob(const_cast<double*>(x), {1, steps, f}, torch::kDouble).clone();
+  return impl_->net->forward(t, nullptr).item<double>();
+}
+
+}  // namespace ltsg::learn

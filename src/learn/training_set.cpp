@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/learn/training_set.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+#include "ltsg/sim/random.hpp"
+
+namespace ltsg::learn {
+
+TrajectoryTable MakeTrajectoryTable(FeatureSet features, double period_s,
+                                    const std::vector<std::int64_t>& offset,
+                                    const std::vector<std::uint8_t>& split,
+                                    const std::vector<double>& time_s,
+                                    const std::vector<State>& chief_eci,
+                                    const std::vector<State>& deputy_eci,
+                                    const std::vector<double>& t_back_s) {
+  const std::size_t n = t_back_s.size();
+  if (offset.size() != split.size() + 1 || time_s.size() != n || chief_eci.size() != n ||
+      deputy_eci.size() != n || offset.back() != static_cast<std::int64_t>(n))
+    throw std::invalid_argument("MakeTrajectoryTable: inconsistent array sizes");
+  TrajectoryTable t;
+  t.features = features;
+  t.feature_count = FeatureCount(features);
+  t.period_s = period_s;
+  t.offset = offset;
+  t.split = split;
+  t.t_back_s = t_back_s;
+  t.time_s = time_s;
+  t.chief_eci = chief_eci;
+  t.deputy_eci = deputy_eci;
+  t.x.resize(n * static_cast<std::size_t>(t.feature_count));
+  t.t_back_prev_s.resize(n);
+  t.distance_km.resize(n);
+  for (std::size_t tr = 0; tr < split.size(); ++tr) {
+    for (std::int64_t j = offset[tr]; j < offset[tr + 1]; ++j) {
+      const std::size_t s = static_cast<std::size_t>(j);
+      t.t_back_prev_s[s] = j == offset[tr] ? -period_s : t_back_s[s - 1];
+      t.distance_km[s] = (Position(deputy_eci[s]) - Position(chief_eci[s])).norm();
+      ComputeFeatures(features, time_s[s], chief_eci[s], deputy_eci[s], t.t_back_prev_s[s],
+                      period_s, t.x.data() + s * static_cast<std::size_t>(t.feature_count));
+    }
+  }
+  return t;
+}
+
+std::vector<int> TrajectoriesOfSplit(const TrajectoryTable& table, std::uint8_t split) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < table.split.size(); ++i)
+    if (table.split[i] == split) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+std::vector<std::int64_t> PhaseWindows(const TrajectoryTable& table, const PhaseLayout& layout,
+                                       int phase, const std::vector<int>& trajectories) {
+  const int w = layout.phases.at(static_cast<std::size_t>(phase)).window;
+  std::vector<std::int64_t> out;
+  for (int tr : trajectories) {
+    const std::int64_t begin = table.offset[static_cast<std::size_t>(tr)];
+    const std::int64_t end = table.offset[static_cast<std::size_t>(tr) + 1];
+    for (std::int64_t j = begin; j < end; ++j) {
+      if (j - begin + 1 < w) continue;
+      if (layout.Select(j == begin, table.distance_km[static_cast<std::size_t>(j)]) == phase)
+        out.push_back(j);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<int> AssignFolds(const std::vector<int>& trajectories, int folds, std::uint64_t seed) {
+  if (folds < 2) throw std::invalid_argument("AssignFolds: folds must be >= 2");
+  std::vector<std::size_t> perm(trajectories.size());
+  std::iota(perm.begin(), perm.end(), std::size_t{0});
+  sim::Random rng(seed, 0x6b666f6c64ULL);  // "kfold"
+  for (std::size_t i = perm.size(); i > 1; --i) std::swap(perm[i - 1], perm[static_cast<std::size_t>(rng.NextU64() % i)]);
+  std::vector<int> fold(trajectories.size());
+  for (std::size_t r = 0; r < perm.size(); ++r) fold[perm[r]] = static_cast<int>(r % static_cast<std::size_t>(folds));
+  return fold;
+}
+
+}  // namespace ltsg::learn

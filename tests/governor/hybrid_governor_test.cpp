@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/governor/hybrid_governor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "ltsg/sim/mission.hpp"
+#include "testing/fixtures.hpp"
+
+namespace ltsg::governor {
+namespace {
+
+// A scripted predictor: the proposal is a function of (update number, shift in force).
+class ScriptedPredictor final : public ShiftPredictor {
+ public:
+  explicit ScriptedPredictor(std::function<ShiftPrediction(int, double)> f) : f_(std::move(f)) {}
+  void Reset() override { n_ = 0; }
+  void Observe(double, const State&, const State&, double t_back_prev_s) override {
+    prev_ = t_back_prev_s;
+    ++n_;
+  }
+  ShiftPrediction Predict() override { return f_(n_, prev_); }
+
+ private:
+  std::function<ShiftPrediction(int, double)> f_;
+  int n_ = 0;
+  double prev_ = 0.0;
+};
+
+ShiftPrediction Propose(double s) { return {true, s, 0}; }
+
+sim::MissionResult Fly(ShiftPredictor& p, const std::string& name = "leo", int n1 = 5, int n2 = 3,
+                       double tolerance_s = 0.0) {
+  const auto& sc = testing::ShippedScenario(name);
+  HybridOptions o = sc.hybrid;
+  o.tsg = sc.tsg;
+  if (tolerance_s > 0.0) o.tsg.tolerance_s = tolerance_s;
+  o.n1 = n1;
+  o.n2 = n2;
+  HybridGovernor gov(testing::ShippedModel(name), p, o, &testing::ShippedCertificate(name));
+  return sim::RunMission(testing::ShippedModel(name), &gov, testing::NominalDeputy(name), sc.mission);
+}
+
+void ExpectSafe(const sim::MissionResult& r) {
+  EXPECT_EQ(r.violations, 0);
+  for (const auto& s : r.trajectory) ASSERT_TRUE(s.u_km_s2.allFinite()) << "t = " << s.t_s;
+  for (std::size_t i = 1; i < r.trajectory.size(); ++i)
+    ASSERT_GE(r.trajectory[i].t_back_s, r.trajectory[i - 1].t_back_s);
+}
+
+TEST(HybridGovernor, NanPredictionsAreNeverCommandedAndFallBackEveryN2Updates) {
+  ScriptedPredictor p([](int, double) { return Propose(std::numeric_limits<double>::quiet_NaN()); });
+  const sim::MissionResult r = Fly(p, "leo", 5, 3);
+  ExpectSafe(r);
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_FALSE(r.initial_shift.learned);  // the NaN initial proposal fell back to the search
+  EXPECT_EQ(r.learned_verified, 0);
+  EXPECT_EQ(r.learned_rejected, r.active_updates);
+  // Bisections exactly on updates 3, 6, 9, ... (the counter restarts after each).
+  EXPECT_EQ(r.bisection_updates, r.active_updates / 3);
+}
+
+TEST(HybridGovernor, AlwaysZeroIsRejectedUntilItVerifiesAndNeverViolates) {
+  ScriptedPredictor p([](int, double) { return Propose(0.0); });
+  const sim::MissionResult r = Fly(p);
+  ExpectSafe(r);
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_GT(r.learned_rejected, 0);
+  EXPECT_GT(r.bisection_updates, 0);
+}
+
+TEST(HybridGovernor, ProposalsBelowThePreviousShiftClipAndTriggerBisectionEveryN1) {
+  ScriptedPredictor p([](int n, double prev) {
+    return n == 1 ? ShiftPrediction{} : Propose(prev - 5.0);  // no initial proposal
+  });
+  const sim::MissionResult r = Fly(p, "leo", 4, 3);
+  ExpectSafe(r);
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.learned_verified, 0);
+  EXPECT_EQ(r.learned_unchanged, r.active_updates);
+  EXPECT_EQ(r.bisection_updates, r.active_updates / 4);
+}
+
+TEST(HybridGovernor, HeldUpdatesDoNotCountTowardTheFallback) {
+  ScriptedPredictor p([](int, double) { return ShiftPrediction{}; });  // window never full
+  const auto& sc = testing::ShippedScenario("leo");
+  HybridOptions o = sc.hybrid;
+  o.tsg = sc.tsg;
+  HybridGovernor gov(testing::ShippedModel("leo"), p, o, &testing::ShippedCertificate("leo"));
+  const InitialShiftSummary init = gov.Initialize(0, testing::NominalDeputy("leo"));
+  ASSERT_TRUE(init.feasible);
+  for (int j = 1; j <= 20; ++j) {
+    const UpdateSummary u = gov.Update(10L * j, testing::NominalDeputy("leo"));
+    EXPECT_EQ(u.learned, UpdateSummary::Learned::kHeld);
+    EXPECT_FALSE(u.ran_bisection);
+    EXPECT_EQ(u.predictions, 0);
+    EXPECT_EQ(u.t_back_s, init.t_back_s);
+  }
+}
+
+TEST(HybridGovernor, AnOracleOfTheTsgReproducesItsShiftsWithOneVerificationEach) {
+  // Fly the TSG, then propose exactly its shifts: each verifies (the same prediction the TSG
+  // accepted), so no bisection runs. The zero rule (a proposal within the tolerance of 0 is tried
+  // as 0) is narrowed to 1e-12 s: the TSG's own last shift can lie within 1e-3 s of 0.
+  const auto& sc = testing::ShippedScenario("leo");
+  TsgGovernor tsg(testing::ShippedModel("leo"), sc.tsg, &testing::ShippedCertificate("leo"));
+  const sim::MissionResult ref =
+      sim::RunMission(testing::ShippedModel("leo"), &tsg, testing::NominalDeputy("leo"), sc.mission);
+  ASSERT_TRUE(ref.success);
+  std::vector<double> shifts{ref.t_back_initial_s};
+  for (const auto& u : ref.updates) shifts.push_back(u.t_back_s);
+  ScriptedPredictor p([&](int n, double) {
+    return Propose(shifts[static_cast<std::size_t>(std::min<int>(n - 1, static_cast<int>(shifts.size()) - 1))]);
+  });
+  const sim::MissionResult r = Fly(p, "leo", 1000, 3, 1e-12);
+  ExpectSafe(r);
+  ASSERT_TRUE(r.success);
+  EXPECT_TRUE(r.initial_shift.learned);
+  EXPECT_EQ(r.bisection_updates, 0);
+  EXPECT_EQ(r.learned_rejected, 0);
+  ASSERT_EQ(r.dock_time_s, ref.dock_time_s);
+  EXPECT_DOUBLE_EQ(r.delta_v_km_s, ref.delta_v_km_s);  // the same commanded shifts
+}
+
+TEST(HybridGovernor, RejectsBadOptions) {
+  ScriptedPredictor p([](int, double) { return ShiftPrediction{}; });
+  HybridOptions o = testing::ShippedScenario("leo").hybrid;
+  o.n1 = 0;
+  EXPECT_THROW(HybridGovernor(testing::ShippedModel("leo"), p, o, &testing::ShippedCertificate("leo")),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ltsg::governor

@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/model_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "ltsg/common/errors.hpp"
+#include "ltsg/learn/lstm_predictor.hpp"
+#include "testing/fixtures.hpp"
+
+namespace ltsg::io {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+learn::LstmWeights Weights(int f, int h) {
+  std::mt19937_64 g(1);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  auto fill = [&](Eigen::Index r, Eigen::Index c) {
+    Eigen::MatrixXd m(r, c);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
+    return m;
+  };
+  learn::LstmWeights w;
+  w.features = f;
+  w.hidden = h;
+  w.bn_weight = fill(f, 1);
+  w.bn_bias = fill(f, 1);
+  w.bn_running_mean = fill(f, 1);
+  w.bn_running_var = Eigen::VectorXd::Constant(f, 2.0);
+  w.weight_ih = fill(4 * h, f);
+  w.weight_hh = fill(4 * h, h);
+  w.bias_ih = fill(4 * h, 1);
+  w.bias_hh = fill(4 * h, 1);
+  w.fc_weight = fill(1, h);
+  w.fc_bias = -0.2;
+  return w;
+}
+
+learn::PredictorModel LeoModel() {
+  const Scenario& sc = testing::ShippedScenario("leo");
+  learn::PredictorModel m;
+  m.name = "test";
+  m.scenario_name = sc.name;
+  m.scenario_hash = sc.hash;
+  m.dataset_sha256 = "00";
+  m.libtorch_version = "none";
+  m.period_s = testing::ShippedModel("leo").period_s();
+  m.near_distance_km = sc.phases.near_distance_km;
+  for (const learn::PhaseSpec& s : sc.phases.phases) {
+    learn::PhaseModel p;
+    p.spec = s;
+    p.hyper.hidden = 6;
+    p.label_min_s = -300.0;
+    p.label_max_s = 0.0;
+    p.weights = Weights(learn::FeatureCount(m.features), 6);
+    m.phases.push_back(p);
+  }
+  return m;
+}
+
+class ModelFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ltsg_model_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    WriteModel(LeoModel(), dir_.string(), {{"training.md", "# report\n"}});
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  json Manifest() const {
+    std::ifstream f(dir_ / "model.json");
+    return json::parse(f);
+  }
+  void SetManifest(const json& j) const { std::ofstream(dir_ / "model.json") << j.dump(2); }
+  // Expects ReadModel to fail with the model exit code and a message containing each part.
+  void ExpectError(const std::vector<std::string>& parts, const Scenario* sc = nullptr) const {
+    try {
+      ReadModel(dir_.string(), sc);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.code(), ExitCode::kModel) << e.what();
+      for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    }
+  }
+  fs::path dir_;
+};
+
+TEST_F(ModelFileTest, RoundTripsEveryParameterExactly) {
+  const learn::PredictorModel in = LeoModel();
+  const learn::PredictorModel out = ReadModel(dir_.string(), &testing::ShippedScenario("leo"));
+  ASSERT_EQ(out.phases.size(), in.phases.size());
+  for (std::size_t i = 0; i < in.phases.size(); ++i) {
+    EXPECT_EQ(out.phases[i].weights.weight_ih, in.phases[i].weights.weight_ih);
+    EXPECT_EQ(out.phases[i].weights.weight_hh, in.phases[i].weights.weight_hh);
+    EXPECT_EQ(out.phases[i].weights.fc_bias, in.phases[i].weights.fc_bias);
+    EXPECT_EQ(out.phases[i].label_min_s, in.phases[i].label_min_s);
+    EXPECT_EQ(out.phases[i].spec.window, in.phases[i].spec.window);
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "training.md"));
+  // The loaded model runs.
+  learn::LstmPredictor p(out);
+  p.Observe(0.0, testing::ShippedModel("leo").ChiefAt(0), testing::NominalDeputy("leo"), -100.0);
+  const governor::ShiftPrediction s = p.Predict();
+  EXPECT_TRUE(s.available);
+  EXPECT_EQ(s.phase, 0);
+  EXPECT_GE(s.t_back_s, -300.0);
+  EXPECT_LE(s.t_back_s, 0.0);
+}
+
+TEST_F(ModelFileTest, RewritingReplacesTheDirectoryAtomically) {
+  learn::PredictorModel m = LeoModel();
+  m.name = "second";
+  WriteModel(m, dir_.string());
+  EXPECT_EQ(ReadModel(dir_.string()).name, "second");
+  EXPECT_FALSE(fs::exists(dir_ / "training.md"));  // the old directory is gone, not merged
+  for (const auto& e : fs::directory_iterator(dir_.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".ltsg_model_test_"), std::string::npos);
+}
+
+TEST_F(ModelFileTest, TruncatedWeightsAreRejected) {
+  const fs::path w = dir_ / "far.h5";
+  fs::resize_file(w, fs::file_size(w) / 2);
+  ExpectError({"far.h5", "SHA-256"});
+}
+
+TEST_F(ModelFileTest, RandomBytesAreRejected) {
+  std::ofstream(dir_ / "model.json") << "\x89\x01garbage{";
+  ExpectError({"model.json", "not valid JSON"});
+}
+
+TEST_F(ModelFileTest, ForeignWeightsWithAMatchingChecksumStillFailOnShapes) {
+  // Replace far.h5 by near.h5's twin of another size and fix the checksum: the shape check
+  // must catch what LibTorch would silently load.
+  learn::PredictorModel other = LeoModel();
+  for (auto& p : other.phases) {
+    p.hyper.hidden = 5;
+    p.weights = Weights(9, 5);
+  }
+  const fs::path tmp = dir_.string() + ".other";
+  WriteModel(other, tmp.string());
+  fs::copy_file(tmp / "far.h5", dir_ / "far.h5", fs::copy_options::overwrite_existing);
+  json j = Manifest();
+  json o = json::parse(std::ifstream(tmp / "model.json"));
+  j["phases"][1]["weights_sha256"] = o["phases"][1]["weights_sha256"];
+  SetManifest(j);
+  fs::remove_all(tmp);
+  ExpectError({"far.h5", "hidden", "expected 6", "got 5"});
+}
+
+TEST_F(ModelFileTest, WrongArchitectureIsRejected) {
+  json j = Manifest();
+  j["phases"][0]["architecture"]["features"] = 12;
+  SetManifest(j);
+  ExpectError({"phases[0].architecture.features", "expected 9"});
+}
+
+TEST_F(ModelFileTest, MissingNormalizationIsRejected) {
+  json j = Manifest();
+  j["phases"][2].erase("normalization");
+  SetManifest(j);
+  ExpectError({"phases[2].normalization", "missing"});
+}
+
+TEST_F(ModelFileTest, NewerSchemaIsRejected) {
+  json j = Manifest();
+  j["schema_version"] = 99;
+  SetManifest(j);
+  ExpectError({"schema_version", "newer"});
+}
+
+TEST_F(ModelFileTest, AModelOfAnotherScenarioIsRejected) {
+  ExpectError({"scenario_hash", "molniya"}, &testing::ShippedScenario("molniya"));
+}
+
+TEST_F(ModelFileTest, AModelWithOtherWindowsThanTheScenarioIsRejected) {
+  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.window_near=4"});
+  ExpectError({"phases.near.window", "window_near = 4"}, &sc);
+}
+
+TEST_F(ModelFileTest, HybridParametersDoNotChangeTheScenarioHash) {
+  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.hybrid_n1=9"});
+  EXPECT_EQ(sc.hash, testing::ShippedScenario("leo").hash);
+  EXPECT_NE(sc.resolved_toml, testing::ShippedScenario("leo").resolved_toml);
+  EXPECT_NO_THROW(ReadModel(dir_.string(), &sc));
+}
+
+TEST(ModelFile, MissingDirectoryIsAModelError) {
+  try {
+    ReadModel("/nonexistent/model");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kModel);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/model"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ltsg::io

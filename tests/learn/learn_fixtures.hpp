@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// Small real datasets for the learning tests: a few LEO trajectories flown under the TSG.
+#pragma once
+
+#include <cstdint>
+#include <map>
+
+#include "ltsg/io/dataset.hpp"
+#include "ltsg/learn/training_set.hpp"
+#include "testing/fixtures.hpp"
+
+namespace ltsg::testing {
+
+/// `n` dispersed LEO trajectories of seed 7 as a dataset (split 60/20/20), built once per n.
+inline const io::Dataset& SmallLeoDataset(int n = 10) {
+  static std::map<int, io::Dataset> cache;
+  auto it = cache.find(n);
+  if (it != cache.end()) return it->second;
+  const io::Scenario& sc = ShippedScenario("leo");
+  io::Dataset d;
+  d.scenario_name = sc.name;
+  d.scenario_hash = sc.hash;
+  d.seed = 7;
+  d.period_s = ShippedModel("leo").period_s();
+  d.p_tsg_s = sc.update_period_s;
+  d.split = io::SplitTrajectories(static_cast<std::size_t>(n), 7);
+  d.offset.push_back(0);
+  for (int k = 0; k < n; ++k) {
+    const io::TrajectorySamples s = io::SampleTrajectory(sc, ShippedModel("leo"), &ShippedCertificate("leo"),
+                                                         7, static_cast<std::uint64_t>(k));
+    d.trajectory_index.push_back(static_cast<std::uint64_t>(k));
+    d.success.push_back(s.success ? 1 : 0);
+    d.initial_deputy_eci.push_back(s.initial_deputy_eci);
+    for (std::size_t j = 0; j < s.time_s.size(); ++j) {
+      d.time_s.push_back(s.time_s[j]);
+      d.chief_eci.push_back(s.chief_eci[j]);
+      d.deputy_eci.push_back(s.deputy_eci[j]);
+      d.t_back_s.push_back(s.t_back_s[j]);
+    }
+    d.offset.push_back(static_cast<std::int64_t>(d.time_s.size()));
+  }
+  return cache.emplace(n, std::move(d)).first->second;
+}
+
+inline learn::TrajectoryTable SmallLeoTable(learn::FeatureSet f, int n = 10) {
+  const io::Dataset& d = SmallLeoDataset(n);
+  return learn::MakeTrajectoryTable(f, d.period_s, d.offset, d.split, d.time_s, d.chief_eci,
+                                    d.deputy_eci, d.t_back_s);
+}
+
+}  // namespace ltsg::testing
