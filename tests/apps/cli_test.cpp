@@ -270,3 +270,85 @@ TEST_F(CampaignCliTest, MpirunDatasetIsByteIdenticalToOneProcess) {
 
 }  // namespace
 }  // namespace ltsg
+
+namespace ltsg {
+namespace {
+
+// The learning pipeline end to end at toy size: dataset -> sharded grid search with 2-fold CV ->
+// final training (2 epochs) -> the hybrid governor flying with the result.
+class LearnCliTest : public CliTest {
+ protected:
+  std::string Model() {
+    const std::string data = (dir_ / "data.h5").string();
+    const std::string model = (dir_ / "models" / "leo").string();
+    CliRun r = RunCli("dataset " + Leo() + " --trajectories 6 --jobs 2 --seed 4 --quiet --out " + data);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const std::string cfg = Write("train.toml",
+                                  "[training]\nmax_epochs = 2\nverify_windows = 20\n"
+                                  "[far]\nhidden = 8\n[near]\nhidden = 8\n[initial]\nhidden = 8\n");
+    const std::string grid = Write("grid.toml",
+                                   "hidden = [4, 8]\ndropout = [0.1]\nbatch = [256]\n"
+                                   "learning_rate = [1e-2]\neta = [1.0]\n");
+    const std::string args = "train --data " + data + " --scenario " + Leo() + " --config " + cfg +
+                             " --grid " + grid + " --folds 2 --jobs 2 --out " + model;
+    r = RunCli(args + " --shard 0/2");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("grid records present"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(model + "/model.json"));
+    r = RunCli(args + " --shard 1/2 --resume");  // the last shard trains the final models
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("selects"), std::string::npos) << r.output;
+    return model;
+  }
+};
+
+TEST_F(LearnCliTest, TrainThenFlyTheHybridGovernorNextToTheTsg) {
+  const std::string model = Model();
+  for (const char* f : {"model.json", "initial.h5", "far.h5", "near.h5", "training.md", "history.json"})
+    EXPECT_TRUE(fs::exists(model + "/" + f)) << f;
+  std::ifstream in(model + "/model.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["scenario"], "leo");
+  EXPECT_EQ(j["features"], "physics");
+  EXPECT_EQ(j["phases"].size(), 3u);
+  EXPECT_EQ(j["phases"][1]["window"], 2);
+  const std::string out = (dir_ / "fly").string();
+  const CliRun r = RunCli("simulate " + Leo() + " --governor ltsg,tsg --models " + model + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("comparison (same initial state)"), std::string::npos) << r.output;
+  std::ifstream s(out + "/ltsg/summary.json");
+  const auto sj = nlohmann::json::parse(s);
+  EXPECT_EQ(sj["governor"], "ltsg");
+  EXPECT_EQ(sj["violations"], 0);  // whatever the toy network predicts, verification keeps it safe
+  EXPECT_TRUE(fs::exists(out + "/tsg/summary.json"));
+
+  // A model of another scenario, a missing one and a truncated one: exit 3 naming the file.
+  CliRun bad = RunCli("simulate " + testing::SourcePath("scenarios/molniya.toml") +
+                      " --governor ltsg --models " + model + " --out " + out + "2");
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_NE(bad.output.find("scenario_hash"), std::string::npos) << bad.output;
+  bad = RunCli("simulate " + Leo() + " --governor ltsg --models " + (dir_ / "nope").string());
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  fs::resize_file(model + "/near.h5", 100);
+  bad = RunCli("simulate " + Leo() + " --governor ltsg --models " + model);
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_NE(bad.output.find("near.h5"), std::string::npos) << bad.output;
+}
+
+TEST_F(LearnCliTest, TrainingOnTheDatasetOfAnotherScenarioIsADatasetError) {
+  const std::string data = (dir_ / "m.h5").string();
+  const std::string molniya = testing::SourcePath("scenarios/molniya.toml");
+  CliRun r = RunCli("dataset " + molniya + " --trajectories 2 --quiet --set mission.duration_periods=0.2 --out " + data);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunCli("train --data " + data + " --scenario " + Leo() + " --out " + (dir_ / "x").string());
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("scenario_hash"), std::string::npos) << r.output;
+  const std::string cfg = Write("bad.toml", "[training]\nmax_epoch = 3\n");
+  r = RunCli("train --data " + data + " --scenario " + molniya + " --config " + cfg +
+             " --set mission.duration_periods=0.2 --out " + (dir_ / "x").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("training.max_epoch"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace ltsg
