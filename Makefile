@@ -7,7 +7,7 @@ BUILD_TYPE ?= Release
 WERROR := $(if $(filter true,$(CI)),ON,OFF)
 LTSG := $(BUILD_DIR)/apps/ltsg/ltsg
 
-.PHONY: all deps configure build demo test test-sanitize fuzz lint bench format clean
+.PHONY: all deps configure build demo models test test-sanitize fuzz lint bench format clean
 
 all: build
 
@@ -21,8 +21,24 @@ configure: deps
 build: configure
 	cmake --build $(BUILD_DIR) --parallel $(JOBS)
 
+# The LEO mission with the L-TSG (shipped models/leo) next to the TSG from the same start, then
+# the figures and report: out/demo-leo/{ltsg,tsg}/, out/demo-leo/report.md, out/demo-leo/figures/.
 demo: build
-	$(LTSG) simulate scenarios/leo.toml --governor tsg --out out/demo-leo
+	$(LTSG) simulate scenarios/leo.toml --governor ltsg,tsg --out out/demo-leo
+	$(LTSG) report out/demo-leo
+
+# Regenerates the shipped models from scratch: 500-trajectory datasets (data/, not tracked), then
+# training with configs/<scenario>.toml. Resumable: rerun after an interruption. Wall time on the
+# 2-core machine: docs/learning.md.
+models: build
+	test -f data/leo-500.h5 || $(LTSG) dataset scenarios/leo.toml --trajectories 500 --seed 1 \
+	  --out data/leo-500.h5 --resume
+	$(LTSG) train --data data/leo-500.h5 --scenario scenarios/leo.toml --config configs/leo.toml \
+	  --out models/leo --jobs $(JOBS) --resume
+	test -f data/molniya-500.h5 || $(LTSG) dataset scenarios/molniya.toml --trajectories 500 \
+	  --seed 1 --out data/molniya-500.h5 --resume
+	$(LTSG) train --data data/molniya-500.h5 --scenario scenarios/molniya.toml \
+	  --config configs/molniya.toml --out models/molniya --jobs $(JOBS) --resume
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --parallel $(JOBS) --timeout 900

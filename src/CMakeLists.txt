@@ -24,7 +24,7 @@ ltsg_add_module(learn
   PRIVATE_DEPENDS fmt::fmt)
 ltsg_add_module(io
   SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign.cpp io/dataset.cpp
-          io/parallel.cpp io/model_file.cpp io/train_config.cpp
+          io/parallel.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
   DEPENDS ltsg::sim ltsg::learn
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
 

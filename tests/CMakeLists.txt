@@ -31,6 +31,7 @@ ltsg_add_test(io campaign)
 ltsg_add_test(io dataset)
 ltsg_add_test(io model_file)
 ltsg_add_test(learn features)
+ltsg_add_test(learn lstm_predictor)
 # Targets linking LibTorch: LeakSanitizer reports LibTorch's own static allocations, so leak
 # checks are off for them only (ASan and UBSan stay on).
 if(LTSG_WITH_TORCH)

@@ -1,5 +1,5 @@
 add_executable(ltsg_cli main.cpp simulate.cpp gains.cpp keys.cpp campaign.cpp dataset.cpp inspect.cpp
-               train.cpp)
+               train.cpp report.cpp)
 find_package(MPI COMPONENTS CXX QUIET)
 find_package(Threads REQUIRED)
 target_link_libraries(ltsg_cli PRIVATE Threads::Threads)
@@ -13,3 +13,4 @@ target_link_libraries(ltsg_cli PRIVATE ltsg::ltsg ltsg::learn_torch CLI11::CLI11
 ltsg_set_warnings(ltsg_cli)
 ltsg_apply_sanitizers(ltsg_cli)
 install(TARGETS ltsg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_compile_definitions(ltsg_cli PRIVATE LTSG_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

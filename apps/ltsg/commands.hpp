@@ -21,6 +21,7 @@ Runner AddRerunCommand(CLI::App& app);
 Runner AddDatasetCommand(CLI::App& app);
 Runner AddInspectCommand(CLI::App& app);
 Runner AddTrainCommand(CLI::App& app);
+Runner AddReportCommand(CLI::App& app);
 
 /// Set by SIGINT/SIGTERM: long jobs stop scheduling work and exit 130.
 extern std::atomic<bool> g_cancel;

@@ -44,6 +44,8 @@ int Run(int argc, char** argv) {
       ltsg::apps::AddDatasetCommand);
   add("train", "Train the time-shift predictor on a dataset (LibTorch; grid search optional)",
       ltsg::apps::AddTrainCommand);
+  add("report", "Figures and report.md of a campaign (--retain full) or a simulate comparison",
+      ltsg::apps::AddReportCommand);
   add("inspect", "Validate a dataset or a run record and print what it holds",
       ltsg::apps::AddInspectCommand);
   add("keys", "List every scenario-file key with its type and default",

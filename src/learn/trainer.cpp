@@ -384,7 +384,10 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
   m.metrics.train_windows = static_cast<long>(train_ends.size());
   m.metrics.validation_windows = static_cast<long>(val_ends.size());
   m.metrics.validation_loss = best;
-  m.metrics.train_loss = EvalLoss(net, table, train_ends, w, m, options.penalty);
+  std::vector<std::int64_t> train_sample;  // the loss over every stride-th training window
+  for (std::size_t i = 0; i < train_ends.size(); i += static_cast<std::size_t>(options.train_stride))
+    train_sample.push_back(train_ends[i]);
+  m.metrics.train_loss = EvalLoss(net, table, train_sample, w, m, options.penalty);
   return result;
 }
 

@@ -1,0 +1,228 @@
+// SPDX-License-Identifier: MIT
+// ltsg report: figures (paper figures 6 to 13) and report.md (Table 3 beside the paper's) of a
+// campaign flown with --retain full, or of a `simulate --governor ltsg,tsg` output directory.
+#include <fmt/core.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/report_data.hpp"
+#include "ltsg/io/results.hpp"
+#include "ltsg/io/scenario_config.hpp"
+
+namespace ltsg::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  if (!f) throw InputError(p.string(), "", "cannot be opened");
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+json ReadJson(const fs::path& p) {
+  try {
+    return json::parse(ReadText(p));
+  } catch (const json::exception& e) {
+    throw InputError(p.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+// SPEC §7, paper Table 3: mean and worst update time (s), mean delta-V (km/s).
+struct PaperRow {
+  double mean_s, worst_s, dv;
+};
+bool PaperRows(const std::string& scenario, PaperRow* tsg, PaperRow* ltsg) {
+  if (scenario == "leo") {
+    *tsg = {0.1476, 0.2057, 1.2939};
+    *ltsg = {0.0233, 0.0328, 2.2477};
+    return true;
+  }
+  if (scenario == "molniya") {
+    *tsg = {0.0852, 0.1665, 0.3558};
+    *ltsg = {0.0256, 0.0323, 0.9889};
+    return true;
+  }
+  return false;
+}
+
+struct Row {
+  std::string governor;
+  int runs = 0, successes = 0, violations = 0;
+  double mean_s = 0, worst_s = 0, dv = 0, avoided = 0, inference_s = 0, verification_s = 0,
+         bisection_s = 0;
+  long active = 0, bisections = 0, verified = 0, rejected = 0, unchanged = 0, held = 0;
+};
+
+std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
+  std::string s =
+      "| governor | runs | successes | violations | mean update (ms) | worst update (ms) | "
+      "mean delta-V (km/s) | bisections avoided |\n|---|---|---|---|---|---|---|---|\n";
+  for (const Row& r : rows)
+    s += fmt::format("| {} (ours) | {} | {} | {} | {:.3f} | {:.3f} | {:.4f} | {:.1f} % |\n",
+                     r.governor, r.runs, r.successes, r.violations, 1e3 * r.mean_s,
+                     1e3 * r.worst_s, r.dv, 100.0 * r.avoided);
+  PaperRow pt{}, pl{};
+  if (PaperRows(scenario, &pt, &pl)) {
+    s += fmt::format("| TSG (paper) | 100 | 100 | 0 | {:.1f} | {:.1f} | {:.4f} | 0 % |\n",
+                     1e3 * pt.mean_s, 1e3 * pt.worst_s, pt.dv);
+    s += fmt::format("| L-TSG (paper) | 100 | 100 | 0 | {:.1f} | {:.1f} | {:.4f} | {} |\n",
+                     1e3 * pl.mean_s, 1e3 * pl.worst_s, pl.dv,
+                     scenario == "leo" ? "95.4 %" : "95.1 %");
+  }
+  const Row* t = nullptr;
+  const Row* l = nullptr;
+  for (const Row& r : rows) {
+    if (r.governor == "tsg") t = &r;
+    if (r.governor == "ltsg") l = &r;
+  }
+  if (t != nullptr && l != nullptr && l->mean_s > 0) {
+    s += fmt::format("\nTSG / L-TSG mean update time: **{:.2f}x** here", t->mean_s / l->mean_s);
+    if (PaperRows(scenario, &pt, &pl)) s += fmt::format(" (paper {:.1f}x)", pt.mean_s / pl.mean_s);
+    s += fmt::format("; worst case {:.2f}x. L-TSG delta-V is {:+.0f} % of the TSG's",
+                     t->worst_s / l->worst_s, 100.0 * (l->dv / t->dv - 1.0));
+    if (PaperRows(scenario, &pt, &pl)) s += fmt::format(" (paper {:+.0f} %)", 100.0 * (pl.dv / pt.dv - 1.0));
+    s += ".\n\nL-TSG time per active update: ";
+    s += fmt::format("inference {:.3f} ms, verification of predicted shifts {:.3f} ms, bisection "
+                     "fallbacks {:.3f} ms. Predicted shifts: {} verified, {} rejected, {} "
+                     "unchanged, {} held (window filling) over {} active updates, {} bisections.\n",
+                     1e3 * l->inference_s, 1e3 * l->verification_s, 1e3 * l->bisection_s,
+                     l->verified, l->rejected, l->unchanged, l->held, l->active, l->bisections);
+  }
+  return s;
+}
+
+}  // namespace
+
+Runner AddReportCommand(CLI::App& app) {
+  struct Args {
+    std::string dir;
+    int max_rows = 2000;
+    int max_runs = 100;
+  };
+  auto a = std::make_shared<Args>();
+  app.add_option("dir", a->dir, "Campaign directory (--retain full) or simulate output directory")
+      ->required();
+  app.add_option("--max-rows", a->max_rows, "Rows kept per run for plotting")->capture_default_str();
+  app.add_option("--max-runs", a->max_runs, "Runs plotted per governor")->capture_default_str();
+  return [a]() -> int {
+    const fs::path dir(a->dir);
+    if (!fs::is_directory(dir)) throw InputError(a->dir, "", "no such directory");
+    std::vector<io::ReportInput> inputs;
+    std::vector<Row> rows;
+    std::string scenario_toml;
+    std::string kind;
+    if (fs::exists(dir / "manifest.json") && ReadJson(dir / "manifest.json").value("kind", "") == "campaign") {
+      kind = "campaign";
+      const json m = ReadJson(dir / "manifest.json");
+      const json s = ReadJson(dir / "summary.json");
+      scenario_toml = (dir / "config.resolved.toml").string();
+      const std::vector<std::string> governors = m.at("governors").get<std::vector<std::string>>();
+      for (const std::string& g : governors) {
+        io::ReportInput in{g, {}, {}};
+        const int runs = m.at("runs").get<int>();
+        for (int k = 0; k < runs && static_cast<int>(in.trajectory_csv.size()) < a->max_runs; ++k) {
+          const fs::path p = dir / "runs" / g / fmt::format("run_{:06d}.trajectory.csv", k);
+          if (!fs::exists(p))
+            throw InputError(p.string(), "", "missing: run the campaign with --retain full");
+          in.trajectory_csv.push_back(p.string());
+          in.run_index.push_back(k);
+        }
+        inputs.push_back(in);
+        const json& gj = s.at("governors").at(g);
+        Row r;
+        r.governor = g;
+        r.runs = gj.value("runs", 0);
+        r.successes = r.runs - gj.value("failures", 0);
+        r.violations = gj.value("violations_total", 0);
+        r.mean_s = gj.value("update_time_mean_s", 0.0);
+        r.worst_s = gj.value("update_time_max_s", 0.0);
+        r.dv = gj.value("delta_v_mean_km_s", 0.0);
+        r.avoided = gj.value("bisections_avoided", 0.0);
+        r.active = gj.value("active_updates", 0L);
+        r.bisections = gj.value("bisection_updates", 0L);
+        r.verified = gj.value("learned_verified", 0L);
+        r.rejected = gj.value("learned_rejected", 0L);
+        r.unchanged = gj.value("learned_unchanged", 0L);
+        r.held = gj.value("learned_held", 0L);
+        r.inference_s = gj.value("inference_time_mean_s", 0.0);
+        r.verification_s = gj.value("verification_time_mean_s", 0.0);
+        r.bisection_s = gj.value("bisection_time_mean_s", 0.0);
+        rows.push_back(r);
+      }
+    } else {
+      kind = "mission";
+      std::vector<fs::path> subdirs;
+      if (fs::exists(dir / "trajectory.csv")) subdirs.push_back(dir);
+      for (const auto& e : fs::directory_iterator(dir))
+        if (e.is_directory() && fs::exists(e.path() / "trajectory.csv")) subdirs.push_back(e.path());
+      std::sort(subdirs.begin(), subdirs.end());
+      if (subdirs.empty())
+        throw InputError(a->dir, "", "neither a campaign (manifest.json) nor a simulate output (trajectory.csv)");
+      for (const fs::path& sd : subdirs) {
+        const json s = ReadJson(sd / "summary.json");
+        const std::string g = s.at("governor").get<std::string>();
+        inputs.push_back({g, {(sd / "trajectory.csv").string()}, {0}});
+        scenario_toml = (sd / "config.resolved.toml").string();
+        Row r;
+        r.governor = g;
+        r.runs = 1;
+        r.successes = s.value("success", false) ? 1 : 0;
+        r.violations = s.value("violations", 0);
+        r.mean_s = s.value("update_time_mean_s", 0.0);
+        r.worst_s = s.value("update_time_max_s", 0.0);
+        r.dv = s.value("delta_v_km_s", 0.0);
+        r.avoided = s.value("bisections_avoided", 0.0);
+        r.active = s.value("active_updates", 0L);
+        r.bisections = s.value("bisection_updates", 0L);
+        if (s.contains("learned")) {
+          r.verified = s["learned"].value("verified", 0L);
+          r.rejected = s["learned"].value("rejected", 0L);
+          r.unchanged = s["learned"].value("unchanged", 0L);
+          r.held = s["learned"].value("held", 0L);
+        }
+        if (s.contains("time_breakdown_s") && r.active > 0) {
+          r.inference_s = s["time_breakdown_s"].value("inference", 0.0) / static_cast<double>(r.active);
+          r.verification_s = s["time_breakdown_s"].value("verification", 0.0) / static_cast<double>(r.active);
+          r.bisection_s = s["time_breakdown_s"].value("bisection", 0.0) / static_cast<double>(r.active);
+        }
+        rows.push_back(r);
+      }
+    }
+    const io::Scenario sc = io::ParseScenario(ReadText(scenario_toml), scenario_toml);
+    const fs::path figures = dir / "figures";
+    io::WriteReportData(inputs, (figures / "data").string(), a->max_rows);
+    const char* env = std::getenv("LTSG_SCRIPTS_DIR");
+    const std::string script = (fs::path(env != nullptr ? env : LTSG_SCRIPTS_DIR) / "report_figures.py").string();
+    std::string cmd = fmt::format("MPLBACKEND=Agg /usr/bin/python3 '{}' '{}' '{}' '{}' {} {}", script,
+                                  (figures / "data").string(), figures.string(), sc.name,
+                                  sc.closed_loop.constraints.cone_half_angle_rad * 180.0 / 3.141592653589793,
+                                  sc.closed_loop.constraints.approach == constraints::ApproachSide::kPlusVbar ? "+vbar" : "-vbar");
+    for (const auto& in : inputs) cmd += " " + in.governor;
+    if (std::system(cmd.c_str()) != 0)
+      throw std::runtime_error("plotting failed: " + cmd +
+                               " (needs /usr/bin/python3 with python3-matplotlib: make deps)");
+    std::string md = fmt::format("# ltsg report: {} ({})\n\nSource: `{}` ({} {}), scenario hash `{}`.\n\n",
+                                 sc.name, kind, a->dir, kind == "campaign" ? "campaign" : "mission",
+                                 kind == "campaign" ? fmt::format("of {} runs", rows.empty() ? 0 : rows[0].runs) : "",
+                                 sc.hash.substr(0, 16));
+    md += "## Table 3\n\n" + Table(sc.name, rows) + "\n";
+    md += "Times are wall-clock per active governor update on this machine (single thread per run); "
+          "the paper's were measured on its own hardware with its own implementation.\n\n";
+    md += "## Figures\n\n";
+    for (const char* f : {"trajectories_vnb", "relative_state", "constraints", "control_and_time_shift"})
+      md += fmt::format("![{}](figures/{}.png)\n\n", f, f);
+    io::WriteFileAtomic((dir / "report.md").string(), md);
+    fmt::print("{}/report.md and {}/*.png written\n", a->dir, figures.string());
+    return 0;
+  };
+}
+
+}  // namespace ltsg::apps
