@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "mpi_session.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/prediction.hpp"
 #include "ltsg/io/campaign.hpp"
@@ -34,7 +35,7 @@ using json = nlohmann::ordered_json;
 struct Args {
   std::string data, scenario, out, config, grid, shard = "0/1";
   int folds = 0, jobs = 1;
-  bool resume = false, quiet = false;
+  bool resume = false, quiet = false, mpi = false;
   std::vector<std::string> sets;
 };
 
@@ -80,7 +81,7 @@ void VerifyShare(const io::Scenario& sc, const governor::ClosedLoopModel& model,
     const std::int64_t j = ends[r * ends.size() / n];
     const std::size_t s = static_cast<std::size_t>(j);
     const double y = net.Forward(table.x.data() + (j - w + 1) * table.feature_count, w);
-    double cand = std::clamp(pm->Denormalize(y), table.t_back_prev_s[s], 0.0);
+    double cand = std::clamp(pm->Shift(y, table.t_back_prev_s[s]), table.t_back_prev_s[s], 0.0);
     if (-cand <= sc.tsg.tolerance_s) cand = 0.0;
     const long k = std::lround(table.time_s[s] / sc.closed_loop.dt_s);
     if (governor::PredictClosedLoop(model, k, table.deputy_eci[s], cand, cert).feasible) ++ok;
@@ -134,6 +135,8 @@ Runner AddTrainCommand(CLI::App& app) {
   app.add_option("--shard", a->shard, "Grid search: run configurations with index mod M = I")
       ->capture_default_str();
   app.add_flag("--resume", a->resume, "Continue from the checkpoints and grid records");
+  app.add_flag("--mpi", a->mpi,
+               "Under mpirun: rank r searches grid shard r/P, rank 0 trains the final models");
   app.add_flag("--quiet", a->quiet, "No progress output");
   app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
       ->expected(1)
@@ -149,6 +152,12 @@ Runner AddTrainCommand(CLI::App& app) {
     if (a->jobs < 1) throw InputError("--jobs", "", "must be >= 1");
     int shard_index = 0, shard_count = 1;
     io::ParseShard(a->shard, &shard_index, &shard_count);
+    const MpiSession mpi(a->mpi);
+    if (mpi.active()) {
+      shard_index = mpi.rank();
+      shard_count = mpi.size();
+      a->resume = true;  // ranks share the grid records
+    }
     const io::Dataset d = io::ReadDataset(a->data);
     if (d.scenario_hash != sc.hash)
       throw InputError(a->data, "attribute scenario_hash",
@@ -165,6 +174,7 @@ Runner AddTrainCommand(CLI::App& app) {
       throw InputError(a->data, "/trajectories/split", "needs training and validation trajectories",
                        ExitCode::kDataset);
     learn::TrainOptions opt = cfg.options;
+    opt.label = cfg.label;
     opt.penalty = sc.closed_loop.constraints.approach == constraints::ApproachSide::kPlusVbar
                       ? learn::PenaltySide::kUnder
                       : learn::PenaltySide::kOver;
@@ -182,6 +192,7 @@ Runner AddTrainCommand(CLI::App& app) {
       std::fflush(stdout);
     };
     const std::size_t phases = layout.phases.size();
+    if (mpi.active() && a->grid.empty() && mpi.rank() != 0) return 0;  // nothing to share
     std::vector<learn::HyperParams> chosen(phases);
     for (std::size_t p = 0; p < phases; ++p)
       chosen[p] = cfg.hyper[static_cast<std::size_t>(layout.phases[p].kind)];
@@ -224,10 +235,11 @@ Runner AddTrainCommand(CLI::App& app) {
         say(fmt::format("  [{}/{}] {} config {}: mean validation loss {:.4e}", ++done, mine.size(),
                         j["phase"].get<std::string>(), t % g, cv.mean_validation_loss));
       });
-      if (g_cancel.load()) {
+      if (!mpi.AllTrue(!g_cancel.load())) {
         fmt::print(stderr, "ltsg train: interrupted during the grid search; rerun with --resume\n");
         return 130;
       }
+      if (mpi.active() && mpi.rank() != 0) return 0;  // rank 0 selects and trains
       std::size_t present = 0;
       for (std::size_t t = 0; t < total; ++t) present += fs::exists(record(t)) ? 1 : 0;
       if (present < total) {

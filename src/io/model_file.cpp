@@ -171,7 +171,7 @@ void WriteModel(const learn::PredictorModel& m, const std::string& dir,
                           {"architecture", {{"layers", "BatchNorm1d -> LSTM(1 layer) -> Dropout -> Linear -> sigmoid"},
                                             {"features", p.weights.features},
                                             {"hidden", p.weights.hidden}}},
-                          {"normalization", {{"label", "t_back_s"}, {"min_s", p.label_min_s}, {"max_s", p.label_max_s}}},
+                          {"normalization", {{"label", learn::ToString(p.label)}, {"min_s", p.label_min_s}, {"max_s", p.label_max_s}}},
                           {"hyperparameters", {{"hidden", p.hyper.hidden}, {"dropout", p.hyper.dropout},
                                                {"batch", p.hyper.batch}, {"learning_rate", p.hyper.learning_rate},
                                                {"eta", p.hyper.eta}}},
@@ -252,6 +252,9 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
     const int hidden = static_cast<int>(arch.Int("hidden", 1));
     if (!phases[i].contains("normalization")) Bad(file, pre + "normalization", "missing (label min-max statistics)");
     const Fields norm(file, pf.At("normalization"), pre + "normalization.");
+    const std::string label = norm.Str("label");
+    if (!learn::ParseLabelKind(label, &p.label))
+      Bad(file, pre + "normalization.label", "\"" + label + "\" (expected t_back_s or increment_s)");
     p.label_min_s = norm.Num("min_s");
     p.label_max_s = norm.Num("max_s");
     if (!(p.label_max_s > p.label_min_s)) Bad(file, pre + "normalization", "max_s must exceed min_s");

@@ -210,7 +210,7 @@ const std::vector<KeySpec>& Specs() {
       {"learning.window_initial", Kind::kInt, Value(std::int64_t{0}), Ge(0),
        "window of the model used at t = 0 (0: no initial model)"},
       {"learning.window_far", Kind::kInt, Value(std::int64_t{1}), Ge(1),
-       "window of the model used while |p_rel| > near_distance_km, samples"},
+       "window of the model used beyond near_distance_km of the Chief, samples"},
       {"learning.window_near", Kind::kInt, Value(std::int64_t{1}), Ge(1),
        "window of the model used within near_distance_km, samples"},
       {"learning.near_distance_km", Kind::kDouble, Value(1.0), Gt(0),

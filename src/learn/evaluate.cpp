@@ -21,10 +21,11 @@ PhaseMetrics EvaluatePhase(const TrajectoryTable& table, const PhaseLayout& layo
   long unsafe = 0;
   for (std::int64_t j : ends) {
     const double yh = net.Forward(table.x.data() + (j - w + 1) * f, w);
-    const double label = table.t_back_s[static_cast<std::size_t>(j)];
-    const double t_hat = model.Denormalize(yh);
+    const std::size_t s = static_cast<std::size_t>(j);
+    const double label = table.t_back_s[s];
+    const double t_hat = model.Shift(yh, table.t_back_prev_s[s]);
     y_hat.push_back(yh);
-    y.push_back(model.Normalize(label));
+    y.push_back(model.Normalize(model.Target(label, table.t_back_prev_s[s])));
     se += (t_hat - label) * (t_hat - label);
     ae += std::abs(t_hat - label);
     if (t_hat > label) ++unsafe;

@@ -7,6 +7,15 @@
 
 namespace ltsg::learn {
 
+const char* ToString(LabelKind k) { return k == LabelKind::kIncrement ? "increment_s" : "t_back_s"; }
+
+bool ParseLabelKind(std::string_view name, LabelKind* out) {
+  if (name == "t_back_s") *out = LabelKind::kTBack;
+  else if (name == "increment_s") *out = LabelKind::kIncrement;
+  else return false;
+  return true;
+}
+
 void HyperParams::Validate() const {
   auto bad = [](const std::string& f, const std::string& why) {
     throw std::invalid_argument("HyperParams." + f + ": " + why);
@@ -57,6 +66,7 @@ void LstmPredictor::Observe(double time_s, const State& chief_eci, const State& 
   ComputeFeatures(model_.features, time_s, chief_eci, deputy_eci, t_back_prev_s, model_.period_s,
                   history_.data() + history_.size() - f);
   last_distance_km_ = (Position(deputy_eci) - Position(chief_eci)).norm();
+  last_t_back_prev_s_ = t_back_prev_s;
   ++observed_;
 }
 
@@ -71,7 +81,7 @@ governor::ShiftPrediction LstmPredictor::Predict() {
   const double y = nets_[static_cast<std::size_t>(phase)].Forward(x, w);
   out.available = true;
   out.phase = phase;
-  out.t_back_s = model_.phases[static_cast<std::size_t>(phase)].Denormalize(y);
+  out.t_back_s = model_.phases[static_cast<std::size_t>(phase)].Shift(y, last_t_back_prev_s_);
   return out;
 }
 

@@ -145,8 +145,10 @@ torch::Tensor Labels(const TrajectoryTable& t, const std::vector<std::int64_t>& 
                      const std::int64_t* order, std::size_t count, const PhaseModel& m) {
   torch::Tensor y = torch::empty({static_cast<std::int64_t>(count)}, torch::kDouble);
   double* out = y.data_ptr<double>();
-  for (std::size_t i = 0; i < count; ++i)
-    out[i] = m.Normalize(t.t_back_s[static_cast<std::size_t>(ends[static_cast<std::size_t>(order[i])])]);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t s = static_cast<std::size_t>(ends[static_cast<std::size_t>(order[i])]);
+    out[i] = m.Normalize(m.Target(t.t_back_s[s], t.t_back_prev_s[s]));
+  }
   return y;
 }
 
@@ -188,9 +190,10 @@ void Restore(Net& net, const std::vector<torch::Tensor>& s) {
 std::string Fingerprint(const TrajectoryTable& t, int phase, const HyperParams& h,
                         const std::vector<std::int64_t>& train_ends, const TrainOptions& o) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "v1 phase=%d F=%d h=%d p=%.17g b=%d lr=%.17g eta=%.17g n=%zu seed=%llu stride=%d/%d",
+  std::snprintf(buf, sizeof buf, "v1 phase=%d F=%d h=%d p=%.17g b=%d lr=%.17g eta=%.17g n=%zu seed=%llu stride=%d/%d label=%d",
                 phase, t.feature_count, h.hidden, h.dropout, h.batch, h.learning_rate, h.eta,
-                train_ends.size(), static_cast<unsigned long long>(o.seed), o.train_stride, o.validation_stride);
+                train_ends.size(), static_cast<unsigned long long>(o.seed), o.train_stride, o.validation_stride,
+                static_cast<int>(o.label));
   return buf;
 }
 
@@ -249,11 +252,14 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
   PhaseModel& m = result.model;
   m.spec = spec;
   m.hyper = hyper;
+  m.label = options.label;
   m.label_min_s = std::numeric_limits<double>::infinity();
   m.label_max_s = -std::numeric_limits<double>::infinity();
   for (std::int64_t j : train_ends) {
-    m.label_min_s = std::min(m.label_min_s, table.t_back_s[static_cast<std::size_t>(j)]);
-    m.label_max_s = std::max(m.label_max_s, table.t_back_s[static_cast<std::size_t>(j)]);
+    const std::size_t s = static_cast<std::size_t>(j);
+    const double target = m.Target(table.t_back_s[s], table.t_back_prev_s[s]);
+    m.label_min_s = std::min(m.label_min_s, target);
+    m.label_max_s = std::max(m.label_max_s, target);
   }
   if (m.label_max_s - m.label_min_s < 1e-9) m.label_max_s = m.label_min_s + 1.0;  // one label
 

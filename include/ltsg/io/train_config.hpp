@@ -14,6 +14,7 @@ namespace ltsg::io {
 
 struct TrainConfig {
   learn::FeatureSet features = learn::FeatureSet::kPhysics;
+  learn::LabelKind label = learn::LabelKind::kTBack;  ///< training.label: "t_back" | "increment"
   learn::TrainOptions options;  ///< max_epochs, patience, seed, train_stride
   int folds = 10;               ///< k of the cross-validation (>= 2)
   /// Hyperparameters per PhaseKind (initial, far, near). Default: SPEC §6 [D] values.

@@ -28,6 +28,7 @@ class LstmPredictor final : public governor::ShiftPredictor {
   std::vector<double> history_;  // max_window_ rows, oldest first
   long observed_ = 0;
   double last_distance_km_ = 0.0;
+  double last_t_back_prev_s_ = 0.0;
 };
 
 }  // namespace ltsg::learn

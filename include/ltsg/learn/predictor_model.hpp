@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ltsg/learn/features.hpp"
@@ -38,19 +39,36 @@ struct PhaseMetrics {
   double test_verified_share = 0.0;  ///< of those, the predicted shift (clipped) verified
 };
 
+/// What the network's output encodes (min-max normalized to [0, 1] over the training split).
+enum class LabelKind : std::uint8_t {
+  kTBack,      ///< t_back itself (the paper)
+  kIncrement,  ///< t_back - t_back_prev >= 0: the step the bisection took from the shift in force
+};
+const char* ToString(LabelKind k);  ///< "t_back_s", "increment_s" (model.json)
+bool ParseLabelKind(std::string_view name, LabelKind* out);
+
 /// One phase model.
 struct PhaseModel {
   PhaseSpec spec;
   HyperParams hyper;
-  double label_min_s = 0.0;  ///< min-max normalization of t_back over the training split
+  LabelKind label = LabelKind::kTBack;
+  double label_min_s = 0.0;  ///< min-max normalization of the label over the training split
   double label_max_s = 0.0;
   std::string weights_file;  ///< file name inside the model directory
   LstmWeights weights;
   PhaseMetrics metrics;
-  /// t_back from the network output y in [0, 1].
+  /// The label of a sample, s.
+  double Target(double t_back_s, double t_back_prev_s) const {
+    return label == LabelKind::kIncrement ? t_back_s - t_back_prev_s : t_back_s;
+  }
+  /// The shift the network output y in [0, 1] stands for, s.
+  double Shift(double y, double t_back_prev_s) const {
+    const double v = Denormalize(y);
+    return label == LabelKind::kIncrement ? t_back_prev_s + v : v;
+  }
   double Denormalize(double y) const { return label_min_s + y * (label_max_s - label_min_s); }
-  double Normalize(double t_back_s) const {
-    return (t_back_s - label_min_s) / (label_max_s - label_min_s);
+  double Normalize(double label_s) const {
+    return (label_s - label_min_s) / (label_max_s - label_min_s);
   }
 };
 

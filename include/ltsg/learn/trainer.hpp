@@ -30,6 +30,7 @@ struct TrainOptions {
   /// Use every stride-th validation window (a fixed subset; >= 1; 1 = all).
   int validation_stride = 1;
   PenaltySide penalty = PenaltySide::kOver;
+  LabelKind label = LabelKind::kTBack;  ///< what the network learns (t_back or the increment)
   std::string checkpoint_path;  ///< written atomically after every epoch; "" = none
   bool resume = false;          ///< continue from checkpoint_path if it exists
   const std::atomic<bool>* cancel = nullptr;
