@@ -240,6 +240,8 @@ void WriteDataset(const Dataset& d, const std::string& path) {
   }
 }
 
+std::string DatasetContentSha256(const Dataset& d) { return ContentHash(d); }
+
 Dataset ReadDataset(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::error_code ec;

@@ -2,7 +2,9 @@
 // Small real datasets for the learning tests: a few LEO trajectories flown under the TSG.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <map>
 
 #include "ltsg/io/dataset.hpp"
@@ -11,12 +13,21 @@
 
 namespace ltsg::testing {
 
-/// `n` dispersed LEO trajectories of seed 7 as a dataset (split 60/20/20), built once per n.
+/// `n` dispersed LEO trajectories of seed 7 as a dataset (split 60/20/20), built once per n and
+/// kept in the temporary directory (validated on read), so that the test processes share it.
 inline const io::Dataset& SmallLeoDataset(int n = 10) {
   static std::map<int, io::Dataset> cache;
   auto it = cache.find(n);
   if (it != cache.end()) return it->second;
   const io::Scenario& sc = ShippedScenario("leo");
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("ltsg_test_leo_" + std::to_string(n) + "_" + sc.hash.substr(0, 16) + ".h5"))
+                               .string();
+  try {
+    if (std::filesystem::exists(path)) return cache.emplace(n, io::ReadDataset(path)).first->second;
+  } catch (const std::exception&) {
+    // a damaged cache file: rebuild it below
+  }
   io::Dataset d;
   d.scenario_name = sc.name;
   d.scenario_hash = sc.hash;
@@ -39,6 +50,13 @@ inline const io::Dataset& SmallLeoDataset(int n = 10) {
     }
     d.offset.push_back(static_cast<std::int64_t>(d.time_s.size()));
   }
+  for (std::size_t i = 0; i < d.time_s.size(); ++i) {
+    d.distance_km.push_back((Position(d.deputy_eci[i]) - Position(d.chief_eci[i])).norm());
+    d.phase_s.push_back(std::fmod(d.time_s[i], d.period_s));
+  }
+  d.content_sha256 = io::DatasetContentSha256(d);
+  WriteDataset(d, path);        // atomic: parallel test processes may race
+  d = io::ReadDataset(path);    // fills content_sha256 and validates
   return cache.emplace(n, std::move(d)).first->second;
 }
 

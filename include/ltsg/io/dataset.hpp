@@ -97,6 +97,9 @@ DatasetResult GenerateDataset(const Scenario& scenario, const DatasetOptions& op
 /// assembly died holding it (remove `<path>.parts/assemble.lock`).
 DatasetResult AssembleDataset(const std::string& path, bool keep_parts = false);
 
+/// SHA-256 over every array of the dataset, in file order (the content_sha256 attribute).
+std::string DatasetContentSha256(const Dataset& dataset);
+
 /// Writes a dataset to `path` atomically (temporary file + rename).
 void WriteDataset(const Dataset& dataset, const std::string& path);
 
