@@ -197,7 +197,7 @@ Runner AddSimulateCommand(CLI::App& app) {
     const std::string base =
         a->out.empty() ? fmt::format("out/{}-{}", sc.name, a->governor) : a->out;
     for (const auto& [g, r] : flown) {
-      const std::string out_dir = flown.size() == 1 ? base : base + "/" + g;
+      const std::string out_dir = flown.size() == 1 ? base : fmt::format("{}/{}", base, g);
       std::filesystem::create_directories(out_dir);
       const io::MissionLabel label{g, a->seed, a->run_index, draws};
       io::WriteFileAtomic(out_dir + "/trajectory.csv", io::TrajectoryCsv(r));

@@ -31,7 +31,7 @@ toml::table ParseFile(const std::string& path) {
 // Reads keys of one table, rejecting unknown ones.
 class Table {
  public:
-  Table(std::string file, std::string prefix, const toml::table* t, std::set<std::string> known)
+  Table(std::string file, std::string prefix, const toml::table* t, const std::set<std::string>& known)
       : file_(std::move(file)), prefix_(std::move(prefix)), t_(t) {
     if (t_ == nullptr) return;
     for (const auto& [k, v] : *t_) {

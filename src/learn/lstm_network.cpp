@@ -50,7 +50,7 @@ EigenLstm::EigenLstm(const LstmWeights& w) : w_(w) {
   bn_shift_ = w_.bn_bias.array() - w_.bn_running_mean.array() * bn_scale_.array();
   bias_ = w_.bias_ih + w_.bias_hh;
   xn_.resize(w_.features);
-  gates_.resize(4 * w_.hidden);
+  gates_.resize(4 * static_cast<Eigen::Index>(w_.hidden));
   h_.resize(w_.hidden);
   c_.resize(w_.hidden);
 }

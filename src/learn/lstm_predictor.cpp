@@ -51,7 +51,7 @@ LstmPredictor::LstmPredictor(const PredictorModel& model)
                                   std::to_string(features_));
     nets_.emplace_back(p.weights);
   }
-  history_.assign(static_cast<std::size_t>(max_window_ * features_), 0.0);
+  history_.assign(static_cast<std::size_t>(max_window_) * static_cast<std::size_t>(features_), 0.0);
 }
 
 void LstmPredictor::Reset() {

@@ -67,7 +67,7 @@ using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::Ro
 
 Eigen::MatrixXd ToEigen(const torch::Tensor& t) {
   const torch::Tensor c = t.detach().to(torch::kDouble).contiguous();
-  const std::int64_t rows = c.dim() == 1 ? c.size(0) : c.size(0);
+  const std::int64_t rows = c.size(0);
   const std::int64_t cols = c.dim() == 1 ? 1 : c.size(1);
   return Eigen::Map<const RowMajor>(c.data_ptr<double>(), rows, cols);
 }
@@ -92,7 +92,7 @@ LstmWeights ExportWeights(Net& net) {
 }
 
 // Copies `src` into `dst` after checking the shape: LibTorch's own loading does not.
-void CopyChecked(torch::Tensor dst, const Eigen::MatrixXd& src, const char* name) {
+void CopyChecked(const torch::Tensor& dst, const Eigen::MatrixXd& src, const char* name) {
   const bool vector = dst.dim() == 1;
   const std::int64_t rows = dst.size(0), cols = vector ? 1 : dst.size(1);
   if (src.rows() != rows || src.cols() != cols)
@@ -341,16 +341,15 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
     const double val_loss = EvalLoss(net, table, val_ends, w, m, options.penalty);
     result.train_history.push_back(train_loss);
     result.validation_history.push_back(val_loss);
-    if (!std::isfinite(val_loss)) {
-      stopped = true;  // diverged: keep the best epoch so far
-    } else if (val_loss < best) {
+    // A non-finite loss means divergence: stop and keep the best epoch so far.
+    const bool improved = std::isfinite(val_loss) && val_loss < best;
+    if (improved) {
       best = val_loss;
       best_epoch = epoch;
       best_state = StateOf(net);
       bad_epochs = 0;
-    } else if (++bad_epochs >= options.patience) {
-      stopped = true;
     }
+    stopped = !std::isfinite(val_loss) || (!improved && ++bad_epochs >= options.patience);
     if (!ckpt.empty()) {
       torch::serialize::OutputArchive a, am, ao, ab;
       net->save(am);
