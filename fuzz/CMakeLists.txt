@@ -1,6 +1,6 @@
 # libFuzzer targets (clang only): configure with CC=clang-14 CXX=clang++-14 -DLTSG_FUZZ=ON and
 # LTSG_SANITIZE="address;undefined;fuzzer-no-link" so the library is instrumented too.
-foreach(name scenario record)
+foreach(name scenario record model)
   add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
   target_link_libraries(${name}_fuzzer PRIVATE ltsg::ltsg)
   target_compile_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)

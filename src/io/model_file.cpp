@@ -200,15 +200,11 @@ void WriteModel(const learn::PredictorModel& m, const std::string& dir,
   if (had) fs::remove_all(old);
 }
 
-learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario) {
-  std::error_code ec;
-  if (!fs::exists(dir, ec)) Bad(dir, "", "no such model directory");
-  if (!fs::is_directory(dir, ec)) Bad(dir, "", "expected a model directory holding model.json");
-  const std::string file = (fs::path(dir) / "model.json").string();
-  if (!fs::exists(file, ec)) Bad(file, "", "no such file: not a model directory");
+learn::PredictorModel ParseModelManifest(std::string_view text, const std::string& file,
+                                         std::vector<std::string>* weights_sha256) {
   json j;
   try {
-    j = json::parse(internal::ReadTextFile(file));
+    j = json::parse(text);
   } catch (const json::exception& e) {
     Bad(file, "", std::string("not valid JSON (truncated?): ") + e.what());
   }
@@ -230,7 +226,10 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
   if (!learn::ParseFeatureSet(fs_name, &m.features))
     Bad(file, "features", "\"" + fs_name + "\" is not a feature set (raw_eci, physics)");
   const json& names = top.At("feature_names");
-  if (!names.is_array() || names.get<std::vector<std::string>>() != learn::FeatureNames(m.features))
+  std::vector<std::string> name_list;
+  if (names.is_array())
+    for (const json& n : names) name_list.push_back(n.is_string() ? n.get<std::string>() : "?");
+  if (!names.is_array() || name_list != learn::FeatureNames(m.features))
     Bad(file, "feature_names", "do not match the feature set " + fs_name + " (order matters)");
   m.period_s = top.Num("period_s");
   m.near_distance_km = top.Num("near_distance_km");
@@ -265,32 +264,56 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
     p.hyper.learning_rate = hy.Num("learning_rate");
     p.hyper.eta = hy.Num("eta");
     if (p.hyper.hidden != hidden) Bad(file, pre + "hyperparameters.hidden", "differs from architecture.hidden");
-    if (phases[i].contains("metrics")) {
+    if (phases[i].contains("metrics")) {  // informative: read what is well-typed
       const json& mj = phases[i].at("metrics");
-      p.metrics.best_epoch = mj.value("best_epoch", 0);
-      p.metrics.epochs_run = mj.value("epochs_run", 0);
-      p.metrics.train_windows = mj.value("train_windows", 0L);
-      p.metrics.validation_windows = mj.value("validation_windows", 0L);
-      p.metrics.test_windows = mj.value("test_windows", 0L);
-      p.metrics.train_loss = mj.value("train_loss", 0.0);
-      p.metrics.validation_loss = mj.value("validation_loss", 0.0);
-      p.metrics.test_loss = mj.value("test_loss", 0.0);
-      p.metrics.test_mse_s2 = mj.value("test_mse_s2", 0.0);
-      p.metrics.test_mae_s = mj.value("test_mae_s", 0.0);
-      p.metrics.test_unsafe_share = mj.value("test_unsafe_share", 0.0);
-      p.metrics.verified_windows = mj.value("verified_windows", 0L);
-      p.metrics.test_verified_share = mj.value("test_verified_share", 0.0);
+      auto num = [&](const char* k) {
+        return mj.is_object() && mj.contains(k) && mj[k].is_number() ? mj[k].get<double>() : 0.0;
+      };
+      auto count = [&](const char* k) {
+        return mj.is_object() && mj.contains(k) && mj[k].is_number_integer() ? mj[k].get<long>() : 0L;
+      };
+      p.metrics.best_epoch = static_cast<int>(count("best_epoch"));
+      p.metrics.epochs_run = static_cast<int>(count("epochs_run"));
+      p.metrics.train_windows = count("train_windows");
+      p.metrics.validation_windows = count("validation_windows");
+      p.metrics.test_windows = count("test_windows");
+      p.metrics.train_loss = num("train_loss");
+      p.metrics.validation_loss = num("validation_loss");
+      p.metrics.test_loss = num("test_loss");
+      p.metrics.test_mse_s2 = num("test_mse_s2");
+      p.metrics.test_mae_s = num("test_mae_s");
+      p.metrics.test_unsafe_share = num("test_unsafe_share");
+      p.metrics.verified_windows = count("verified_windows");
+      p.metrics.test_verified_share = num("test_verified_share");
     }
     p.weights_file = pf.Str("weights_file");
     if (p.weights_file.find('/') != std::string::npos || p.weights_file.empty() || p.weights_file[0] == '.')
       Bad(file, pre + "weights_file", "must be a plain file name inside the model directory");
+    p.weights.features = features;
+    p.weights.hidden = hidden;
+    const std::string sha = pf.Str("weights_sha256");
+    if (weights_sha256 != nullptr) weights_sha256->push_back(sha);
+    m.phases.push_back(std::move(p));
+  }
+  return m;
+}
+
+learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) Bad(dir, "", "no such model directory");
+  if (!fs::is_directory(dir, ec)) Bad(dir, "", "expected a model directory holding model.json");
+  const std::string file = (fs::path(dir) / "model.json").string();
+  if (!fs::exists(file, ec)) Bad(file, "", "no such file: not a model directory");
+  std::vector<std::string> shas;
+  learn::PredictorModel m = ParseModelManifest(internal::ReadTextFile(file), file, &shas);
+  for (std::size_t i = 0; i < m.phases.size(); ++i) {
+    learn::PhaseModel& p = m.phases[i];
+    const std::string pre = fmt::format("phases[{}].", i);
     const std::string wpath = (fs::path(dir) / p.weights_file).string();
     if (!fs::exists(wpath, ec)) Bad(wpath, "", "no such file (listed in model.json " + pre + "weights_file)");
-    const std::string sha = pf.Str("weights_sha256");
-    if (Sha256Hex(internal::ReadTextFile(wpath)) != sha)
+    if (Sha256Hex(internal::ReadTextFile(wpath)) != shas[i])
       Bad(wpath, "", "SHA-256 differs from model.json " + pre + "weights_sha256: the file was modified, truncated or replaced");
-    p.weights = ReadWeights(wpath, features, hidden);
-    m.phases.push_back(std::move(p));
+    p.weights = ReadWeights(wpath, p.weights.features, p.weights.hidden);
   }
   if (scenario != nullptr) {
     if (m.scenario_hash != scenario->hash)

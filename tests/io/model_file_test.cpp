@@ -189,6 +189,26 @@ TEST_F(ModelFileTest, HybridParametersDoNotChangeTheScenarioHash) {
   EXPECT_NO_THROW(ReadModel(dir_.string(), &sc));
 }
 
+TEST_F(ModelFileTest, WrongTypesAnywhereAreModelErrorsNotCrashes) {
+  // Shapes the fuzz target explores: nlohmann's get<> of a wrong type throws its own exception,
+  // which must never escape as anything but an InputError.
+  for (const char* patch : {R"({"feature_names": [1, 2]})", R"({"phases": [{"metrics": "x"}]})",
+                            R"({"phases": 3})", R"({"seed": -1})", R"({"period_s": "1"})"}) {
+    json j = Manifest();
+    j.merge_patch(json::parse(patch));
+    try {
+      ParseModelManifest(j.dump(), "model.json");
+      ADD_FAILURE() << "accepted " << patch;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.code(), ExitCode::kModel);
+    }
+  }
+  // Metrics are informative: a wrongly typed one is ignored, not fatal.
+  json j = Manifest();
+  j["phases"][0]["metrics"]["test_mae_s"] = "fast";
+  EXPECT_EQ(ParseModelManifest(j.dump(), "model.json").phases[0].metrics.test_mae_s, 0.0);
+}
+
 TEST(ModelFile, MissingDirectoryIsAModelError) {
   try {
     ReadModel("/nonexistent/model");

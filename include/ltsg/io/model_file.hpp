@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -22,6 +23,12 @@ void WriteModel(const learn::PredictorModel& model, const std::string& dir,
 /// trained for it (hash) and has exactly its phase models (kinds, windows, near distance).
 /// Throws InputError with ExitCode::kModel naming the file and the field.
 learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario = nullptr);
+
+/// Parses and validates model.json text alone (no weights are read; each phase's weights hold
+/// only features and hidden). `source` names it in errors; the weights' SHA-256 values are
+/// appended to *weights_sha256 when non-null. What ReadModel runs first; the fuzz target.
+learn::PredictorModel ParseModelManifest(std::string_view text, const std::string& source,
+                                         std::vector<std::string>* weights_sha256 = nullptr);
 
 /// The directory --governor ltsg uses for `scenario` without --models: learning.models_dir,
 /// or models/<scenario.name> beside the scenario file's directory; relative paths are taken
