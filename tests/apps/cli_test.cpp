@@ -196,7 +196,12 @@ class CampaignCliTest : public CliTest {
   }
   // Starts the campaign, sends `signal` after `delay_s`, returns the exit status seen by wait.
   int Interrupt(const std::string& out, const char* signal, double delay_s) const {
-    const CliRun r = RunCliShell(std::string(LTSG_CLI_PATH) + " " + Args(out) + " & pid=$!; sleep " +
+    // The signal goes out only once the campaign has written its manifest, so after the handler
+    // is installed: a background job of sh starts with SIGINT ignored, and the program takes
+    // ~0.6 s to start (LibTorch's static initialization).
+    const std::string manifest = (dir_ / out / "manifest.json").string();
+    const CliRun r = RunCliShell(std::string(LTSG_CLI_PATH) + " " + Args(out) + " & pid=$!; " +
+                                 "while [ ! -f " + manifest + " ]; do sleep 0.02; done; sleep " +
                                  std::to_string(delay_s) + "; kill -" + signal +
                                  " $pid; wait $pid; echo rc=$?");
     const auto pos = r.output.rfind("rc=");
@@ -207,7 +212,7 @@ class CampaignCliTest : public CliTest {
 
 TEST_F(CampaignCliTest, SigintThenResumeGivesTheUninterruptedResults) {
   ASSERT_EQ(RunCli(Args("ref")).exit_code, 0);
-  const int rc = Interrupt("cut", "INT", 0.6);
+  const int rc = Interrupt("cut", "INT", 0.3);
   EXPECT_EQ(rc, 130);  // stopped by SIGINT part-way (8 runs take ~2 s)
   EXPECT_EQ(RunCli(Args("cut") + " --resume").exit_code, 0);
   EXPECT_EQ(SummaryHash(dir_ / "cut"), SummaryHash(dir_ / "ref"));
@@ -215,7 +220,7 @@ TEST_F(CampaignCliTest, SigintThenResumeGivesTheUninterruptedResults) {
 
 TEST_F(CampaignCliTest, KillNineThenResumeGivesTheUninterruptedResults) {
   ASSERT_EQ(RunCli(Args("ref")).exit_code, 0);
-  const int rc = Interrupt("cut", "KILL", 0.6);
+  const int rc = Interrupt("cut", "KILL", 0.3);
   EXPECT_EQ(rc, 137);  // 128 + SIGKILL
   EXPECT_EQ(RunCli(Args("cut") + " --resume").exit_code, 0);
   EXPECT_EQ(SummaryHash(dir_ / "cut"), SummaryHash(dir_ / "ref"));
