@@ -159,11 +159,14 @@ Runner AddReportCommand(CLI::App& app) {
       }
     } else {
       kind = "mission";
+      // A comparison (OUT/<governor>/) or a single mission (OUT/ itself), never both: files of
+      // an older single-governor run in OUT/ are ignored when governor subdirectories exist.
       std::vector<fs::path> subdirs;
-      if (fs::exists(dir / "trajectory.csv")) subdirs.push_back(dir);
       for (const auto& e : fs::directory_iterator(dir))
-        if (e.is_directory() && fs::exists(e.path() / "trajectory.csv")) subdirs.push_back(e.path());
+        if (e.is_directory() && fs::exists(e.path() / "trajectory.csv") && fs::exists(e.path() / "summary.json"))
+          subdirs.push_back(e.path());
       std::sort(subdirs.begin(), subdirs.end());
+      if (subdirs.empty() && fs::exists(dir / "trajectory.csv")) subdirs.push_back(dir);
       if (subdirs.empty())
         throw InputError(a->dir, "", "neither a campaign (manifest.json) nor a simulate output (trajectory.csv)");
       for (const fs::path& sd : subdirs) {

@@ -327,6 +327,17 @@ TEST_F(LearnCliTest, TrainThenFlyTheHybridGovernorNextToTheTsg) {
   EXPECT_EQ(sj["violations"], 0);  // whatever the toy network predicts, verification keeps it safe
   EXPECT_TRUE(fs::exists(out + "/tsg/summary.json"));
 
+  // The report of that comparison: report.md with both governors and the paper's rows, figures.
+  CliRun rep = RunCli("report " + out);
+  ASSERT_EQ(rep.exit_code, 0) << rep.output;
+  std::ifstream md(out + "/report.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  for (const char* row : {"| ltsg (ours) | 1 |", "| tsg (ours) | 1 |", "| L-TSG (paper) |"})
+    EXPECT_NE(report.find(row), std::string::npos) << row << "\n" << report;
+  for (const char* f : {"trajectories_vnb", "relative_state", "constraints", "control_and_time_shift"})
+    EXPECT_GT(fs::file_size(out + "/figures/" + f + ".png"), 10000u) << f;
+  EXPECT_EQ(RunCli("report " + (dir_ / "nothing").string()).exit_code, 2);
+
   // A model of another scenario, a missing one and a truncated one: exit 3 naming the file.
   CliRun bad = RunCli("simulate " + testing::SourcePath("scenarios/molniya.toml") +
                       " --governor ltsg --models " + model + " --out " + out + "2");
