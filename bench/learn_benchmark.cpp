@@ -85,9 +85,8 @@ void BM_MissionLtsgVsTsg(benchmark::State& state) {
   for (auto _ : state) {
     if (learned) {
       learn::LstmPredictor predictor(*m);
-      governor::HybridOptions ho = sc.hybrid;
-      ho.tsg = sc.tsg;
-      governor::HybridGovernor gov(model, predictor, ho, &Certificate(name));
+      governor::HybridGovernor gov(model, predictor, io::HybridOptionsOf(sc),
+                                   &Certificate(name));
       r = sim::RunMission(model, &gov, x0, opts);
     } else {
       governor::TsgGovernor gov(model, sc.tsg, &Certificate(name));

@@ -182,9 +182,8 @@ Runner AddSimulateCommand(CLI::App& app) {
         gov = &tsg;
       } else if (g == "ltsg") {
         predictor = std::make_unique<learn::LstmPredictor>(*pm);
-        governor::HybridOptions ho = sc.hybrid;
-        ho.tsg = sc.tsg;
-        hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor, ho, cert.get());
+        hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor,
+                                                            io::HybridOptionsOf(sc), cert.get());
         gov = hybrid.get();
       }
       sim::MissionResult r = sim::RunMission(model, gov, deputy0, sc.mission);

@@ -122,9 +122,7 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
     unchanged_ = rejected_ = 0;
   }
   t_back_s_ = s.t_back_s;
-  s.termination = s.t_back_s == 0.0  ? UpdateSummary::Termination::kReachedZero
-                  : s.t_back_s > prev ? UpdateSummary::Termination::kImproved
-                                      : UpdateSummary::Termination::kUnchanged;
+  s.termination = TerminationOf(prev, s.t_back_s);
   s.time_s = SecondsSince(start);
   return s;
 }

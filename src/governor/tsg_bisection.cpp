@@ -52,6 +52,12 @@ const char* ToString(UpdateSummary::Learned l) {
   return "unknown";
 }
 
+UpdateSummary::Termination TerminationOf(double t_back_prev_s, double t_back_s) {
+  if (t_back_s == 0.0) return UpdateSummary::Termination::kReachedZero;
+  return t_back_s > t_back_prev_s ? UpdateSummary::Termination::kImproved
+                                  : UpdateSummary::Termination::kUnchanged;
+}
+
 bool Verify(const ClosedLoopModel& model, long k, const State& deputy, double t_back_s,
             const TerminalCertificate* certificate, UpdateSummary* summary) {
   const PredictionResult p = PredictClosedLoop(model, k, deputy, t_back_s, certificate);
@@ -187,9 +193,7 @@ UpdateSummary TsgBisection::Update(long k, const State& deputy, double t_back_pr
     }
   }
   if (zero_feasible) s.t_back_s = 0.0;
-  s.termination = s.t_back_s == 0.0              ? UpdateSummary::Termination::kReachedZero
-                  : s.t_back_s > t_back_prev_s   ? UpdateSummary::Termination::kImproved
-                                                 : UpdateSummary::Termination::kUnchanged;
+  s.termination = TerminationOf(t_back_prev_s, s.t_back_s);
   s.time_s = SecondsSince(start);
   return s;
 }

@@ -395,9 +395,8 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
   } else if (gov_name == "ltsg") {
     if (predictor_model == nullptr) throw std::invalid_argument("FlyCase: ltsg needs a predictor model");
     predictor = std::make_unique<learn::LstmPredictor>(*predictor_model);
-    governor::HybridOptions ho = sc.hybrid;
-    ho.tsg = sc.tsg;
-    hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor, ho, certificate);
+    hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor, HybridOptionsOf(sc),
+                                                        certificate);
     gov = hybrid.get();
   } else if (gov_name != "none") {
     throw InputError("--governor", gov_name, "unknown governor (available: tsg, ltsg, none)");

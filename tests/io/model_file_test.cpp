@@ -6,11 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/learn/lstm_predictor.hpp"
-#include "testing/fixtures.hpp"
+#include "learn/learn_fixtures.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -18,29 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-learn::LstmWeights Weights(int f, int h) {
-  std::mt19937_64 g(1);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
-  auto fill = [&](Eigen::Index r, Eigen::Index c) {
-    Eigen::MatrixXd m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
-    return m;
-  };
-  learn::LstmWeights w;
-  w.features = f;
-  w.hidden = h;
-  w.bn_weight = fill(f, 1);
-  w.bn_bias = fill(f, 1);
-  w.bn_running_mean = fill(f, 1);
-  w.bn_running_var = Eigen::VectorXd::Constant(f, 2.0);
-  w.weight_ih = fill(4 * h, f);
-  w.weight_hh = fill(4 * h, h);
-  w.bias_ih = fill(4 * h, 1);
-  w.bias_hh = fill(4 * h, 1);
-  w.fc_weight = fill(1, h);
-  w.fc_bias = -0.2;
-  return w;
-}
+learn::LstmWeights Weights(int f, int h) { return testing::RandomLstmWeights(f, h, 1, 0.3, 2.0, -0.2); }
 
 learn::PredictorModel LeoModel() {
   const Scenario& sc = testing::ShippedScenario("leo");

@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <random>
 
 #include "ltsg/io/dataset.hpp"
+#include "ltsg/learn/lstm_network.hpp"
 #include "ltsg/learn/training_set.hpp"
 #include "testing/fixtures.hpp"
 
@@ -64,6 +66,32 @@ inline learn::TrajectoryTable SmallLeoTable(learn::FeatureSet f, int n = 10) {
   const io::Dataset& d = SmallLeoDataset(n);
   return learn::MakeTrajectoryTable(f, d.period_s, d.offset, d.split, d.time_s, d.chief_eci,
                                     d.deputy_eci, d.t_back_s);
+}
+
+/// Random weights of the right shapes (uniform in [-scale, scale]; BatchNorm variances `var`).
+inline learn::LstmWeights RandomLstmWeights(int features, int hidden, unsigned seed, double scale,
+                                           double var, double fc_bias = 0.0) {
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(-scale, scale);
+  auto fill = [&](Eigen::Index r, Eigen::Index c) {
+    Eigen::MatrixXd m(r, c);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
+    return m;
+  };
+  learn::LstmWeights w;
+  w.features = features;
+  w.hidden = hidden;
+  w.bn_weight = fill(features, 1);
+  w.bn_bias = fill(features, 1);
+  w.bn_running_mean = fill(features, 1);
+  w.bn_running_var = Eigen::VectorXd::Constant(features, var);
+  w.weight_ih = fill(4 * hidden, features);
+  w.weight_hh = fill(4 * hidden, hidden);
+  w.bias_ih = fill(4 * hidden, 1);
+  w.bias_hh = fill(4 * hidden, 1);
+  w.fc_weight = fill(1, hidden);
+  w.fc_bias = fc_bias;
+  return w;
 }
 
 }  // namespace ltsg::testing

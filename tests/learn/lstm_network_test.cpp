@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
 
 #include "learn/learn_fixtures.hpp"
 #include "ltsg/learn/trainer.hpp"
@@ -15,27 +14,7 @@ namespace {
 constexpr double kParityTolerance = 1e-9;  // issue #6; observed ~1e-16
 
 LstmWeights RandomWeights(int f, int h, unsigned seed) {
-  std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> u(-0.5, 0.5);
-  auto fill = [&](Eigen::Index r, Eigen::Index c) {
-    Eigen::MatrixXd m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
-    return m;
-  };
-  LstmWeights w;
-  w.features = f;
-  w.hidden = h;
-  w.bn_weight = fill(f, 1);
-  w.bn_bias = fill(f, 1);
-  w.bn_running_mean = fill(f, 1) * 100.0;
-  w.bn_running_var = (fill(f, 1).array() + 1.0).matrix() * 50.0;
-  w.weight_ih = fill(4 * h, f);
-  w.weight_hh = fill(4 * h, h);
-  w.bias_ih = fill(4 * h, 1);
-  w.bias_hh = fill(4 * h, 1);
-  w.fc_weight = fill(1, h);
-  w.fc_bias = 0.1;
-  return w;
+  return testing::RandomLstmWeights(f, h, seed, 0.5, 50.0, 0.1);
 }
 
 TEST(EigenLstm, MatchesLibTorchOnRealTestWindows) {

@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
 
 #include "learn/learn_fixtures.hpp"
 
@@ -11,26 +10,7 @@ namespace ltsg::learn {
 namespace {
 
 LstmWeights Random(int f, int h, unsigned seed) {
-  std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> u(-0.4, 0.4);
-  auto fill = [&](Eigen::Index r, Eigen::Index c) {
-    Eigen::MatrixXd m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
-    return m;
-  };
-  LstmWeights w;
-  w.features = f;
-  w.hidden = h;
-  w.bn_weight = fill(f, 1);
-  w.bn_bias = fill(f, 1);
-  w.bn_running_mean = fill(f, 1);
-  w.bn_running_var = Eigen::VectorXd::Constant(f, 3.0);
-  w.weight_ih = fill(4 * h, f);
-  w.weight_hh = fill(4 * h, h);
-  w.bias_ih = fill(4 * h, 1);
-  w.bias_hh = fill(4 * h, 1);
-  w.fc_weight = fill(1, h);
-  return w;
+  return testing::RandomLstmWeights(f, h, seed, 0.4, 3.0);
 }
 
 PredictorModel Model(const PhaseLayout& layout, double period) {

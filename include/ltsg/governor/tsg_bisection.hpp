@@ -68,6 +68,8 @@ struct UpdateSummary {
 };
 const char* ToString(UpdateSummary::Learned l);
 const char* ToString(UpdateSummary::Termination t);
+/// How an update that moved the shift from `t_back_prev_s` to `t_back_s` terminated.
+UpdateSummary::Termination TerminationOf(double t_back_prev_s, double t_back_s);
 
 /// Result of the initial time-shift search.
 /// Runs one prediction and adds its work to *summary; returns its verdict.

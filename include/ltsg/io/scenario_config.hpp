@@ -40,6 +40,14 @@ struct Scenario {
   std::string hash;
 };
 
+/// The L-TSG options of a scenario: its [learning] parameters with its current TSG options
+/// (so that a TSG option changed after loading reaches the hybrid governor's fallback too).
+inline governor::HybridOptions HybridOptionsOf(const Scenario& s) {
+  governor::HybridOptions o = s.hybrid;
+  o.tsg = s.tsg;
+  return o;
+}
+
 /// Loads and validates a scenario file, then applies `overrides` ("dotted.key=VALUE", VALUE in
 /// TOML syntax; a bare word is taken as a string), validated exactly like the file.
 /// Throws InputError naming the file, the key and the reason for any problem.
