@@ -14,7 +14,7 @@ ltsg_add_module(governor
           governor/certificate.cpp governor/hybrid_governor.cpp
   DEPENDS ltsg::control ltsg::constraints)
 ltsg_add_module(sim
-  SOURCES sim/random.cpp sim/dispersion.cpp sim/mission.cpp
+  SOURCES sim/random.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp
   DEPENDS ltsg::governor)
 # learn: features, windows, the Eigen network and the predictor (no LibTorch).
 ltsg_add_module(learn

@@ -82,6 +82,10 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
                  1e3 * r.bisection_time_s / n);
     }
   }
+  if (r.reanchors > 0) {
+    fmt::print("  re-anchoring     {} times, {:.3f} ms in total\n", r.reanchors,
+               1e3 * r.reanchor_time_s);
+  }
   fmt::print("  outputs          {}/\n", out_dir);
 }
 
@@ -140,7 +144,8 @@ Runner AddSimulateCommand(CLI::App& app) {
       p = q + 1;
     }
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
-    const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+    const governor::ClosedLoopModel model =
+        io::GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop));
 
     State deputy0;
     int draws = 1;
@@ -186,7 +191,8 @@ Runner AddSimulateCommand(CLI::App& app) {
                                                             io::HybridOptionsOf(sc), cert.get());
         gov = hybrid.get();
       }
-      sim::MissionResult r = sim::RunMission(model, gov, deputy0, sc.mission);
+      sim::MissionResult r = sim::RunMission(
+          model, gov, deputy0, io::MissionOptionsOf(sc, a->seed, a->run_index.value_or(0)));
       if (r.status == sim::MissionStatus::kInfeasibleStart) {
         throw InputError(sc.source, a->run_index ? "dispersion" : "deputy.dr_eci_km", r.message);
       }

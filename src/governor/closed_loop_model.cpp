@@ -28,4 +28,12 @@ ClosedLoopModel::ClosedLoopModel(const astro::OrbitalElements& chief,
   horizon_steps_ = static_cast<int>(std::ceil(ephemeris_->period_s() / dt_s_));
 }
 
+ClosedLoopModel ClosedLoopModel::WithConstraints(const constraints::ConstraintOptions& c) const {
+  c.Validate();
+  ClosedLoopModel m = *this;
+  m.options_.constraints = c;
+  m.constraints_ = constraints::ConstraintSet(c);
+  return m;
+}
+
 }  // namespace ltsg::governor

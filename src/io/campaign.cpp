@@ -139,6 +139,7 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
   json summary;
   summary["scenario"] = sc.name;
   summary["scenario_hash"] = sc.hash;
+  if (sc.has_faults()) summary["faults_hash"] = sc.faults_hash;
   summary["seed"] = seed;
   summary["runs"] = runs;
   summary["drawn"] = drawn;
@@ -149,6 +150,10 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
     int n = 0, ok = 0, viol = 0, active = 0, bisect = 0;
     long verified = 0, rejected_l = 0, unchanged = 0, held = 0;
     double dv = 0.0, tsum = 0.0, tmax = 0.0, tinf = 0.0, tver = 0.0, tbis = 0.0;
+    std::optional<double> worst_h1, worst_h3;  // largest constraint values over the runs
+    auto worst = [](std::optional<double>* w, const std::optional<double>& v) {
+      if (v && (!*w || *v > **w)) *w = v;
+    };
     for (const auto& r : records) {
       if (r.governor != g) continue;
       ++n;
@@ -166,6 +171,8 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
       tinf += r.inference_time_sum_s;
       tver += r.verification_time_sum_s;
       tbis += r.bisection_time_sum_s;
+      worst(&worst_h1, r.max_h1);
+      worst(&worst_h3, r.max_h3_km_s);
       identity += DeterministicJson(r);
     }
     govs[g] = {{"runs", n},
@@ -184,6 +191,9 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
                {"inference_time_mean_s", active ? tinf / active : 0.0},
                {"verification_time_mean_s", active ? tver / active : 0.0},
                {"bisection_time_mean_s", active ? tbis / active : 0.0},
+               {"max_h1", worst_h1 ? json(*worst_h1) : json(nullptr)},
+               {"max_h3_km_s", worst_h3 ? json(*worst_h3) : json(nullptr)},
+               {"fallback_rate", active ? static_cast<double>(bisect) / active : 0.0},
                {"failures", n - ok}};
   }
   summary["governors"] = govs;
@@ -198,6 +208,7 @@ json Manifest(const Scenario& sc, const CampaignOptions& o) {
   m["kind"] = "campaign";
   m["scenario"] = sc.name;
   m["scenario_hash"] = sc.hash;
+  if (sc.has_faults()) m["faults_hash"] = sc.faults_hash;
   m["seed"] = o.seed;
   m["runs"] = o.runs;
   m["governors"] = o.governors;
@@ -224,7 +235,8 @@ json ReadJsonFile(const fs::path& p) {
 // Checks that an existing directory belongs to the same campaign.
 void CheckCompatible(const fs::path& dir, const json& want) {
   const json have = ReadJsonFile(dir / "manifest.json");
-  for (const char* key : {"scenario_hash", "seed", "runs", "governors", "shard", "models_sha256"}) {
+  for (const char* key :
+       {"scenario_hash", "faults_hash", "seed", "runs", "governors", "shard", "models_sha256"}) {
     if (!have.contains(key) && !want.contains(key)) continue;
     if (!have.contains(key) || !want.contains(key) || have[key] != want[key]) {
       throw InputError((dir / "manifest.json").string(), key,
@@ -401,7 +413,8 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
   } else if (gov_name != "none") {
     throw InputError("--governor", gov_name, "unknown governor (available: tsg, ltsg, none)");
   }
-  const sim::MissionResult m = sim::RunMission(model, gov, d.deputy_eci, sc.mission);
+  const sim::MissionResult m =
+      sim::RunMission(model, gov, d.deputy_eci, MissionOptionsOf(sc, seed, run_index));
   RunRecord r;
   r.run_index = run_index;
   r.seed = seed;
@@ -483,7 +496,8 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
     }
   }
 
-  const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+  const governor::ClosedLoopModel model =
+      GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop));
   std::unique_ptr<governor::TerminalCertificate> cert;
   if (sc.tsg.verification == governor::Verification::kCertified)
     cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
@@ -542,11 +556,13 @@ void MergeCampaigns(const std::vector<std::string>& dirs, const std::string& out
       first = m;
       first_dir = d;
     }
-    for (const char* key : {"scenario_hash", "seed", "runs", "governors"}) {
-      if (!m.contains(key) || m[key] != first[key])
+    for (const char* key : {"scenario_hash", "faults_hash", "seed", "runs", "governors"}) {
+      if (!m.contains(key) && !first.contains(key)) continue;
+      if (!m.contains(key) || !first.contains(key) || m[key] != first[key])
         throw InputError((fs::path(d) / "manifest.json").string(), key,
                          fmt::format("differs from {} ({} vs {})", first_dir,
-                                     m.contains(key) ? m[key].dump() : "missing", first[key].dump()));
+                                     m.contains(key) ? m[key].dump() : "missing",
+                                     first.contains(key) ? first[key].dump() : "missing"));
     }
     shards.insert(m.value("shard", std::string("?")));
     const auto govs = m["governors"].get<std::vector<std::string>>();
@@ -589,13 +605,15 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s, std::uint64_t k,
   const json m = ReadJsonFile(dir / "manifest.json");
   const Scenario sc = ParseScenario(ReadText(dir / "config.resolved.toml"),
                                     (dir / "config.resolved.toml").string());
-  if (m.value("scenario_hash", std::string()) != sc.hash)
+  if (m.value("scenario_hash", std::string()) != sc.hash ||
+      m.value("faults_hash", std::string()) != sc.faults_hash)
     throw InputError((dir / "config.resolved.toml").string(), "scenario_hash",
                      "does not match manifest.json: the directory was modified");
   if (k >= m["runs"].get<std::uint64_t>())
     throw InputError("--case", std::to_string(k),
                      fmt::format("the campaign has runs 0 .. {}", m["runs"].get<int>() - 1));
-  const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+  const governor::ClosedLoopModel model =
+      GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop));
   std::unique_ptr<governor::TerminalCertificate> cert;
   if (sc.tsg.verification == governor::Verification::kCertified)
     cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);

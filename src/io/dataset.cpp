@@ -377,6 +377,10 @@ DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
                               const std::atomic<bool>* cancel) {
   if (o.trajectories < 1) throw InputError("--trajectories", std::to_string(o.trajectories), "must be >= 1");
   if (o.out_path.empty()) throw InputError("--out", "", "an output file is required");
+  if (sc.has_faults())
+    throw InputError(sc.source, "faults",
+                     "datasets are generated with the nominal plant: remove [faults] (labels "
+                     "must not depend on a fault realization)");
   const fs::path parts = PartsDir(o.out_path);
   const json manifest = PartsManifest(sc, o);
   if (fs::exists(parts / "manifest.json")) {

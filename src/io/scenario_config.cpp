@@ -98,13 +98,15 @@ Check Ge(double lo) {
 }
 Check Open(double lo, double hi) {
   return [lo, hi](const Value& v) -> std::string {
-    const double d = std::get<double>(v);
+    const double d = std::holds_alternative<double>(v) ? std::get<double>(v)
+                                                       : double(std::get<std::int64_t>(v));
     return d > lo && d < hi ? "" : fmt::format("must be in ({}, {})", lo, hi);
   };
 }
 Check Closed(double lo, double hi) {
   return [lo, hi](const Value& v) -> std::string {
-    const double d = std::get<double>(v);
+    const double d = std::holds_alternative<double>(v) ? std::get<double>(v)
+                                                       : double(std::get<std::int64_t>(v));
     return d >= lo && d <= hi ? "" : fmt::format("must be in [{}, {}]", lo, hi);
   };
 }
@@ -205,6 +207,30 @@ const std::vector<KeySpec>& Specs() {
        "velocity sigma / |dv_mean|"},
       {"dispersion.max_draws", Kind::kInt, Value(std::int64_t{1000}), Ge(1),
        "draws allowed per run before giving up"},
+      {"faults.j2", Kind::kBool, Value(false), Any(),
+       "J2 in the plant; the governor keeps its two-body model"},
+      {"faults.nav_position_sigma_km", Kind::kDouble, Value(0.0), Ge(0),
+       "navigation noise on the relative position, per axis, 1 sigma, km"},
+      {"faults.nav_velocity_sigma_km_s", Kind::kDouble, Value(0.0), Ge(0),
+       "navigation noise on the relative velocity, per axis, 1 sigma, km/s"},
+      {"faults.nav_process_sigma_km_s2", Kind::kDouble, Value(1e-6), Ge(0),
+       "process noise tuning the navigation Kalman filter, km/s^2 (0: raw measurements)"},
+      {"faults.thrust_scale", Kind::kDouble, Value(1.0), Closed(0.5, 1.5),
+       "applied / commanded thrust magnitude"},
+      {"faults.thrust_scale_sigma", Kind::kDouble, Value(0.0), Closed(0.0, 0.1),
+       "per-run spread of the thrust scale, 1 sigma"},
+      {"faults.thrust_misalignment_deg", Kind::kDouble, Value(0.0), Closed(0.0, 45.0),
+       "thrust direction error, deg, fixed direction per run"},
+      {"faults.actuation_delay_steps", Kind::kInt, Value(std::int64_t{0}), Closed(0, 1),
+       "control periods between a command and its application"},
+      {"faults.delay_compensation", Kind::kBool, Value(true), Any(),
+       "command for the state predicted one step ahead when there is a delay"},
+      {"faults.reanchor_every_s", Kind::kDouble, Value(60.0), Ge(0),
+       "re-anchor the Chief model's phase on the measured Chief every this, s (0: never)"},
+      {"faults.tighten_cone_deg", Kind::kDouble, Value(0.0), Ge(0),
+       "the governor verifies with a half-cone narrower by this, deg"},
+      {"faults.tighten_g3_km_s", Kind::kDouble, Value(0.0), Ge(0),
+       "the governor verifies with g3 lower by this, km/s"},
       {"learning.models_dir", Kind::kString, Value(std::string()), Any(),
        "model directory of --governor ltsg; empty: models/<scenario.name> beside scenarios/"},
       {"learning.window_initial", Kind::kInt, Value(std::int64_t{0}), Ge(0),
@@ -422,15 +448,22 @@ std::string ApplyOverride(toml::table& root, const std::string& assignment,
   return key;
 }
 
-// with_learning = false leaves out [learning]: the hash then identifies what datasets and
-// models depend on, so hybrid parameters can change without invalidating them.
-std::string ResolvedToml(const std::map<std::string, Value>& values, bool with_learning) {
+// Which sections ResolvedToml writes.
+enum class Sections {
+  kAll,
+  kNominal,  ///< without [learning] and [faults]: what datasets and models depend on, so
+             ///< hybrid parameters and faults can change without invalidating them
+  kFaults,   ///< [faults] only
+};
+
+std::string ResolvedToml(const std::map<std::string, Value>& values, Sections which) {
   std::string out = "# Resolved ltsg scenario: every key, defaults filled in.\n";
   std::string section;
   for (const auto& spec : Specs()) {
     const std::string path = spec.path;
     const std::string sec = path.substr(0, path.find('.'));
-    if (!with_learning && sec == "learning") continue;
+    if (which == Sections::kNominal && (sec == "learning" || sec == "faults")) continue;
+    if (which == Sections::kFaults && sec != "faults") continue;
     if (sec != section) {
       out += "\n[" + sec + "]\n";
       section = sec;
@@ -513,8 +546,32 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   s.hybrid.n1 = i("learning.hybrid_n1");
   s.hybrid.n2 = i("learning.hybrid_n2");
   s.hybrid.eps_s = d("learning.hybrid_eps_s");
-  s.resolved_toml = ResolvedToml(v, true);
-  s.hash = Sha256Hex(ResolvedToml(v, false));
+  auto& f = s.mission.faults;
+  f.j2 = std::get<bool>(v.at("faults.j2"));
+  f.nav_position_sigma_km = d("faults.nav_position_sigma_km");
+  f.nav_velocity_sigma_km_s = d("faults.nav_velocity_sigma_km_s");
+  f.nav_process_sigma_km_s2 = d("faults.nav_process_sigma_km_s2");
+  f.thrust_scale = d("faults.thrust_scale");
+  f.thrust_scale_sigma = d("faults.thrust_scale_sigma");
+  f.thrust_misalignment_deg = d("faults.thrust_misalignment_deg");
+  f.actuation_delay_steps = i("faults.actuation_delay_steps");
+  f.delay_compensation = std::get<bool>(v.at("faults.delay_compensation"));
+  f.reanchor_every_s = d("faults.reanchor_every_s");
+  f.tighten_cone_deg = d("faults.tighten_cone_deg");
+  f.tighten_g3_km_s = d("faults.tighten_g3_km_s");
+  if (f.tighten_cone_deg * std::numbers::pi / 180.0 >= c.cone_half_angle_rad) {
+    loader.Fail("faults.tighten_cone_deg",
+                fmt::format("= {}: must be below constraints.cone_half_angle_deg",
+                            FormatDouble(f.tighten_cone_deg)));
+  }
+  if (f.tighten_g3_km_s > c.g3_km_s) {
+    loader.Fail("faults.tighten_g3_km_s", fmt::format("= {}: must be at most constraints.g3_km_s",
+                                                      FormatDouble(f.tighten_g3_km_s)));
+  }
+  s.resolved_toml = ResolvedToml(v, Sections::kAll);
+  s.hash = Sha256Hex(ResolvedToml(v, Sections::kNominal));
+  if (f.PlantFaulty() || f.tighten_cone_deg > 0.0 || f.tighten_g3_km_s > 0.0)
+    s.faults_hash = Sha256Hex(ResolvedToml(v, Sections::kFaults));
   return s;
 }
 
@@ -553,6 +610,22 @@ std::vector<ScenarioKey> ScenarioKeys() {
                    s.default_value ? FormatValue(*s.default_value) : "", s.description});
   }
   return out;
+}
+
+governor::ClosedLoopModel GovernorModelOf(const Scenario& s,
+                                          const governor::ClosedLoopModel& nominal) {
+  const auto& f = s.mission.faults;
+  if (f.tighten_cone_deg == 0.0 && f.tighten_g3_km_s == 0.0) return nominal;
+  return nominal.WithConstraints(f.Tightened(s.closed_loop.constraints));
+}
+
+sim::MissionOptions MissionOptionsOf(const Scenario& s, std::uint64_t seed,
+                                     std::uint64_t run_index) {
+  sim::MissionOptions o = s.mission;
+  o.fault_seed = seed ^ 0x6661756c7473ULL;  // "faults": a stream apart from the dispersion's
+  o.fault_stream = run_index;
+  o.judge_constraints = s.closed_loop.constraints;
+  return o;
 }
 
 }  // namespace ltsg::io

@@ -1,10 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/sim/mission.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
+#include <numbers>
 
+#include "ltsg/astro/frames.hpp"
+#include "ltsg/astro/j2.hpp"
 #include "ltsg/common/check.hpp"
+#include "ltsg/sim/random.hpp"
 
 namespace ltsg::sim {
 
@@ -14,6 +21,8 @@ void MissionOptions::Validate() const {
   LTSG_CHECK_ARG(update_every_steps >= 1, "governor update period must be >= 1 control step");
   LTSG_CHECK_ARG(success_distance_km > 0.0, "mission.success_distance_km must be > 0");
   LTSG_CHECK_ARG(success_speed_km_s > 0.0, "mission.success_speed_km_s must be > 0");
+  faults.Validate();
+  if (judge_constraints) judge_constraints->Validate();
 }
 
 const char* ToString(MissionStatus s) {
@@ -32,28 +41,120 @@ const char* ToString(MissionStatus s) {
   return "unknown";
 }
 
-MissionResult RunMission(const governor::ClosedLoopModel& model, governor::ShiftGovernor* gov,
-                         const State& deputy0, const MissionOptions& options) {
-  options.Validate();
-  const constraints::ConstraintSet& cs = model.constraints();
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Adds one active update to the mission totals.
+void RecordUpdate(const governor::UpdateSummary& u, MissionResult* r, double* time_sum) {
+  ++r->active_updates;
+  if (u.ran_bisection) ++r->bisection_updates;
+  r->predictions += u.predictions;
+  r->prediction_steps += u.steps;
+  r->accepted_predictions += u.accepted;
+  r->accepted_steps += u.accepted_steps;
+  r->certified_predictions += u.certified;
+  r->rejected_steps += u.rejected_steps;
+  switch (u.learned) {
+    case governor::UpdateSummary::Learned::kVerified: ++r->learned_verified; break;
+    case governor::UpdateSummary::Learned::kRejected: ++r->learned_rejected; break;
+    case governor::UpdateSummary::Learned::kUnchanged: ++r->learned_unchanged; break;
+    case governor::UpdateSummary::Learned::kHeld: ++r->learned_held; break;
+    case governor::UpdateSummary::Learned::kNotUsed: break;
+  }
+  r->inference_time_s += u.inference_time_s;
+  r->verification_time_s += u.verification_time_s;
+  r->bisection_time_s += u.ran_bisection && u.learned == governor::UpdateSummary::Learned::kNotUsed
+                             ? u.time_s
+                             : u.bisection_time_s;
+  *time_sum += u.time_s;
+  r->update_time_max_s = std::max(r->update_time_max_s, u.time_s);
+  r->updates.push_back(u);
+}
+
+// Judges one executed control step; returns its constraint values. After capture only the
+// thrust limit applies (h1, h3 are undefined once docked).
+constraints::ConstraintValues RecordStep(const constraints::ConstraintSet& cs, const State& chief,
+                                         const State& x, const Vector3& u, MissionResult* r,
+                                         bool captured = false) {
+  constraints::ConstraintValues h = cs.Evaluate(chief, x, u);
+  if (captured) {
+    h.h1 = std::numeric_limits<double>::quiet_NaN();
+    h.h3 = std::numeric_limits<double>::quiet_NaN();
+    h.docked = true;
+  }
+  const bool violated =
+      (!captured && cs.CheckState(chief, x) != constraints::Violation::kNone) || !cs.ThrustOk(u);
+  if (violated) ++r->violations;
+  if (!std::isnan(h.h1)) r->max_h1 = std::max(r->max_h1, h.h1);
+  if (!std::isnan(h.h2)) r->max_h2_km_s2 = std::max(r->max_h2_km_s2, h.h2);
+  if (!std::isnan(h.h3)) r->max_h3_km_s = std::max(r->max_h3_km_s, h.h3);
+  return h;
+}
+
+// Final state check, success thresholds and status.
+void Conclude(const constraints::ConstraintSet& cs, const State& chief_end, const State& x,
+              const MissionOptions& options, double time_sum, MissionResult* r,
+              bool captured = false) {
+  if (!x.allFinite()) {
+    r->status = MissionStatus::kNonFinite;
+    r->message = "deputy state is not finite at the end";
+    return;
+  }
+  if (!captured && cs.CheckState(chief_end, x) != constraints::Violation::kNone) ++r->violations;
+  r->final_distance_km = (Position(x) - Position(chief_end)).norm();
+  r->final_rel_speed_km_s = (Velocity(x) - Velocity(chief_end)).norm();
+  if (r->active_updates > 0) r->update_time_mean_s = time_sum / r->active_updates;
+
+  const bool docked = r->dock_time_s.has_value();
+  const bool close = r->final_distance_km <= options.success_distance_km &&
+                     r->final_rel_speed_km_s <= options.success_speed_km_s;
+  if (r->violations > 0) {
+    r->status = MissionStatus::kViolation;
+    r->message = std::to_string(r->violations) + " control steps violated a constraint";
+  } else if (!docked) {
+    r->status = MissionStatus::kNotDocked;
+    r->message = "t_back never reached 0";
+  } else if (!close) {
+    r->status = MissionStatus::kNotDocked;
+    r->message = "end state outside the success thresholds";
+  } else {
+    r->status = MissionStatus::kSuccess;
+    r->message = "docked";
+  }
+  r->success = r->status == MissionStatus::kSuccess;
+}
+
+// Initializes the governor; returns false (status set) when no initial shift is feasible.
+bool StartGovernor(governor::ShiftGovernor* gov, long k0, const State& x0, MissionResult* r,
+                   double* t_back) {
+  *t_back = 0.0;
+  if (gov != nullptr) {
+    r->initial_shift = gov->Initialize(k0, x0);
+    if (!r->initial_shift.feasible) {
+      r->status = MissionStatus::kInfeasibleStart;
+      r->message = r->initial_shift.message;
+      return false;
+    }
+    *t_back = gov->t_back_s();
+  }
+  r->t_back_initial_s = *t_back;
+  if (*t_back == 0.0) r->dock_time_s = 0.0;
+  return true;
+}
+
+// The plant is the model: the executed trajectory is the governor's own prediction with t_back
+// held between updates, bit for bit.
+MissionResult RunNominal(const governor::ClosedLoopModel& model, governor::ShiftGovernor* gov,
+                         const State& deputy0, const MissionOptions& options,
+                         const constraints::ConstraintSet& cs) {
   const double dt = model.dt_s();
   const long total = static_cast<long>(std::ceil(options.duration_periods * model.period_s() / dt));
   MissionResult r;
   r.initial_deputy = deputy0;
   if (options.record_trajectory) r.trajectory.reserve(static_cast<std::size_t>(total));
-
   double t_back = 0.0;
-  if (gov != nullptr) {
-    r.initial_shift = gov->Initialize(0, deputy0);
-    if (!r.initial_shift.feasible) {
-      r.status = MissionStatus::kInfeasibleStart;
-      r.message = r.initial_shift.message;
-      return r;
-    }
-    t_back = gov->t_back_s();
-  }
-  r.t_back_initial_s = t_back;
-  if (t_back == 0.0) r.dock_time_s = 0.0;
+  if (!StartGovernor(gov, 0, deputy0, &r, &t_back)) return r;
 
   double time_sum = 0.0;
   State x = deputy0;
@@ -64,77 +165,176 @@ MissionResult RunMission(const governor::ClosedLoopModel& model, governor::Shift
       return r;
     }
     if (gov != nullptr && k > 0 && k % options.update_every_steps == 0 && !gov->finished()) {
-      governor::UpdateSummary u = gov->Update(k, x);
+      const governor::UpdateSummary u = gov->Update(k, x);
       t_back = u.t_back_s;
-      ++r.active_updates;
-      if (u.ran_bisection) ++r.bisection_updates;
-      r.predictions += u.predictions;
-      r.prediction_steps += u.steps;
-      r.accepted_predictions += u.accepted;
-      r.accepted_steps += u.accepted_steps;
-      r.certified_predictions += u.certified;
-      r.rejected_steps += u.rejected_steps;
-      switch (u.learned) {
-        case governor::UpdateSummary::Learned::kVerified: ++r.learned_verified; break;
-        case governor::UpdateSummary::Learned::kRejected: ++r.learned_rejected; break;
-        case governor::UpdateSummary::Learned::kUnchanged: ++r.learned_unchanged; break;
-        case governor::UpdateSummary::Learned::kHeld: ++r.learned_held; break;
-        case governor::UpdateSummary::Learned::kNotUsed: break;
-      }
-      r.inference_time_s += u.inference_time_s;
-      r.verification_time_s += u.verification_time_s;
-      r.bisection_time_s += u.ran_bisection && u.learned == governor::UpdateSummary::Learned::kNotUsed
-                                ? u.time_s
-                                : u.bisection_time_s;
-      time_sum += u.time_s;
-      r.update_time_max_s = std::max(r.update_time_max_s, u.time_s);
+      RecordUpdate(u, &r, &time_sum);
       if (t_back == 0.0 && !r.dock_time_s) r.dock_time_s = model.TimeOfStep(k);
-      r.updates.push_back(u);
     }
     const State chief = model.ChiefAt(k);
     State xv;
     const Vector3 u = model.Control(k, x, t_back, &xv);
-    const constraints::ConstraintValues h = cs.Evaluate(chief, x, u);
-    const bool violated = cs.CheckState(chief, x) != constraints::Violation::kNone ||
-                          !cs.ThrustOk(u);
-    if (violated) ++r.violations;
-    if (!std::isnan(h.h1)) r.max_h1 = std::max(r.max_h1, h.h1);
-    if (!std::isnan(h.h2)) r.max_h2_km_s2 = std::max(r.max_h2_km_s2, h.h2);
-    if (!std::isnan(h.h3)) r.max_h3_km_s = std::max(r.max_h3_km_s, h.h3);
+    const constraints::ConstraintValues h = RecordStep(cs, chief, x, u, &r);
     if (options.record_trajectory) r.trajectory.push_back({model.TimeOfStep(k), chief, x, xv, u, t_back, h});
     r.delta_v_km_s += u.norm() * dt;
     x = model.Propagate(x, u);
     r.steps = k + 1;
   }
-  if (!x.allFinite()) {
-    r.status = MissionStatus::kNonFinite;
-    r.message = "deputy state is not finite at the end";
-    return r;
-  }
-  const State chief_end = model.ChiefAt(total);
-  if (cs.CheckState(chief_end, x) != constraints::Violation::kNone) ++r.violations;
-  r.final_distance_km = (Position(x) - Position(chief_end)).norm();
-  r.final_rel_speed_km_s = (Velocity(x) - Velocity(chief_end)).norm();
-  if (r.active_updates > 0) r.update_time_mean_s = time_sum / r.active_updates;
-
-  const bool docked = r.dock_time_s.has_value();
-  const bool close = r.final_distance_km <= options.success_distance_km &&
-                     r.final_rel_speed_km_s <= options.success_speed_km_s;
-  if (r.violations > 0) {
-    r.status = MissionStatus::kViolation;
-    r.message = std::to_string(r.violations) + " control steps violated a constraint";
-  } else if (!docked) {
-    r.status = MissionStatus::kNotDocked;
-    r.message = "t_back never reached 0";
-  } else if (!close) {
-    r.status = MissionStatus::kNotDocked;
-    r.message = "end state outside the success thresholds";
-  } else {
-    r.status = MissionStatus::kSuccess;
-    r.message = "docked";
-  }
-  r.success = r.status == MissionStatus::kSuccess;
+  Conclude(cs, model.ChiefAt(total), x, options, time_sum, &r);
   return r;
+}
+
+// The fault plant: true Chief and Deputy integrated apart (two-body or J2), the relative state
+// measured with noise and filtered, mapped into the model's frame at the anchored model step,
+// the command mapped back and applied with scale, misalignment and delay.
+MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftGovernor* gov,
+                        const State& deputy0, const MissionOptions& options,
+                        const constraints::ConstraintSet& cs) {
+  const FaultOptions& f = options.faults;
+  const double dt = model.dt_s();
+  const double mu = model.options().mu_km3_s2;
+  const int substeps = model.options().substeps;
+  const astro::J2Gravity gravity{mu, f.j2 ? f.j2_coefficient : 0.0, f.earth_radius_km};
+  const long total = static_cast<long>(std::ceil(options.duration_periods * model.period_s() / dt));
+  const long anchor_every =
+      f.reanchor_every_s > 0.0 ? std::max(1L, std::lround(f.reanchor_every_s / dt)) : 0L;
+  MissionResult r;
+  r.initial_deputy = deputy0;
+  if (options.record_trajectory) r.trajectory.reserve(static_cast<std::size_t>(total));
+
+  // Per-run draws, in a fixed order: thrust scale, misalignment direction, then the noise.
+  Random rng(options.fault_seed, options.fault_stream);
+  const double scale = f.thrust_scale * (1.0 + f.thrust_scale_sigma * rng.Normal());
+  Vector3 tilt_dir(rng.Normal(), rng.Normal(), rng.Normal());
+  tilt_dir.normalize();
+  const double tilt = f.thrust_misalignment_deg * std::numbers::pi / 180.0;
+  const bool noisy = f.nav_position_sigma_km > 0.0 || f.nav_velocity_sigma_km_s > 0.0;
+  const bool filtered = noisy && f.nav_process_sigma_km_s2 > 0.0;
+  Eigen::Matrix2d L = Eigen::Matrix2d::Identity();
+  if (filtered) {
+    L = SteadyStateNavGain(dt, std::max(f.nav_position_sigma_km, 1e-12),
+                           std::max(f.nav_velocity_sigma_km_s, 1e-15), f.nav_process_sigma_km_s2);
+  }
+  auto measure = [&](const State& deputy) {  // the Chief's own state is known exactly
+    State z = deputy;
+    if (noisy) {
+      for (int i = 0; i < 3; ++i) z[i] += f.nav_position_sigma_km * rng.Normal();
+      for (int i = 3; i < 6; ++i) z[i] += f.nav_velocity_sigma_km_s * rng.Normal();
+    }
+    return z;
+  };
+  // Maps an ECI state relative to `from` onto the Chief `to` through the rotating VNB frame.
+  auto remap = [&](const State& from, const State& to, const State& x) {
+    return FromRotatingVnb(to, ToRotatingVnb(from, x, mu), mu);
+  };
+
+  State xc = model.ChiefAt(0);  // true Chief
+  State xd = deputy0;           // true Deputy
+  long offset = 0;              // model step = k + offset
+  // The filter runs on the relative state X_d - X_c (ECI), predicted with two-body gravity from
+  // the measured Chief; the controller and governor see the estimate mapped into the model.
+  State rel_est = measure(xd) - xc;
+  State rel_prior = rel_est;
+  State est = remap(xc, model.ChiefAt(0), xc + rel_est);  // estimate in the model frame
+  // A known one-step latency is compensated by commanding for the predicted next state.
+  const bool compensate = f.actuation_delay_steps > 0 && f.delay_compensation;
+  double t_back = 0.0;
+  const bool started = compensate
+                           ? StartGovernor(gov, 1, model.Propagate(est, Vector3::Zero()), &r, &t_back)
+                           : StartGovernor(gov, 0, est, &r, &t_back);
+  if (!started) return r;
+
+  double time_sum = 0.0;
+  Vector3 pending_vnb = Vector3::Zero();  // delayed command, VNB components
+  bool captured = false;
+  for (long k = 0; k < total; ++k) {
+    if (!xd.allFinite() || !xc.allFinite()) {
+      r.status = MissionStatus::kNonFinite;
+      r.message = "state is not finite at t = " + std::to_string(model.TimeOfStep(k)) + " s";
+      return r;
+    }
+    if (k > 0) {
+      if (anchor_every > 0 && k % anchor_every == 0) {
+        const auto start = Clock::now();
+        offset = AnchorStep(model, xc, k + offset) - k;
+        ++r.reanchors;
+        r.reanchor_time_s += std::chrono::duration<double>(Clock::now() - start).count();
+      }
+      const State z = measure(xd) - xc;
+      if (filtered) {
+        const State res = z - rel_prior;
+        rel_est = rel_prior;
+        rel_est.head<3>() += L(0, 0) * res.head<3>() + L(0, 1) * res.tail<3>();
+        rel_est.tail<3>() += L(1, 0) * res.head<3>() + L(1, 1) * res.tail<3>();
+      } else {
+        rel_est = z;
+      }
+      est = remap(xc, model.ChiefAt(k + offset), xc + rel_est);
+    }
+    if (!est.allFinite()) {
+      r.status = MissionStatus::kNonFinite;
+      r.message = "navigation estimate is not finite at t = " + std::to_string(model.TimeOfStep(k)) + " s";
+      return r;
+    }
+    const long m = k + offset;
+    const State chief_m = model.ChiefAt(m);
+    const Matrix3 vnb_m = astro::VnbRotationFromEci(chief_m);
+    const Matrix3 vnb_true = astro::VnbRotationFromEci(xc);
+    // The command computed now acts on x_cmd at model step m_cmd: the present state, or with a
+    // compensated delay the state predicted one step ahead under the pending command.
+    long m_cmd = m;
+    State x_cmd = est;
+    if (compensate) {
+      m_cmd = m + 1;
+      x_cmd = model.Propagate(est, vnb_m.transpose() * pending_vnb);
+    }
+    if (gov != nullptr && k > 0 && k % options.update_every_steps == 0 && !gov->finished()) {
+      const governor::UpdateSummary u = gov->Update(m_cmd, x_cmd);
+      t_back = u.t_back_s;
+      RecordUpdate(u, &r, &time_sum);
+      if (t_back == 0.0 && !r.dock_time_s) r.dock_time_s = model.TimeOfStep(k);
+    }
+    State xv_m;
+    const Vector3 u_new_vnb = astro::VnbRotationFromEci(model.ChiefAt(m_cmd)) *
+                              model.Control(m_cmd, x_cmd, t_back, &xv_m);
+    // The command executed in this period, as VNB components, and in the true frame.
+    Vector3 u_vnb = u_new_vnb;
+    if (f.actuation_delay_steps > 0) std::swap(u_vnb, pending_vnb);
+    const Vector3 u_cmd = vnb_true.transpose() * u_vnb;
+    Vector3 u_act = u_cmd;
+    if (tilt > 0.0 && u_act.squaredNorm() > 0.0) {  // turn by `tilt` toward tilt_dir
+      const Vector3 axis = u_act.cross(tilt_dir);
+      if (axis.squaredNorm() > 0.0)
+        u_act = Eigen::AngleAxisd(tilt, axis.normalized()).toRotationMatrix() * u_act;
+    }
+    u_act *= scale;
+    // Capture: once the Deputy is inside the contact radius with t_back = 0 it stays docked.
+    captured = captured || (t_back == 0.0 && (Position(xd) - Position(xc)).norm() <=
+                                                 cs.options().r_contact_km);
+    const constraints::ConstraintValues h = RecordStep(cs, xc, xd, u_cmd, &r, captured);
+    if (options.record_trajectory) {
+      const State xv = remap(model.ChiefAt(m_cmd), xc, xv_m);
+      r.trajectory.push_back({model.TimeOfStep(k), xc, xd, xv, u_act, t_back, h});
+    }
+    r.delta_v_km_s += u_act.norm() * dt;
+    if (filtered) rel_prior = model.Propagate(xc + rel_est, u_cmd) - model.Propagate(xc, Vector3::Zero());
+    xc = astro::PropagateZohJ2(xc, Vector3::Zero(), dt, substeps, gravity);
+    xd = astro::PropagateZohJ2(xd, u_act, dt, substeps, gravity);
+    r.steps = k + 1;
+  }
+  Conclude(cs, xc, xd, options, time_sum, &r, captured);
+  return r;
+}
+
+}  // namespace
+
+MissionResult RunMission(const governor::ClosedLoopModel& model, governor::ShiftGovernor* gov,
+                         const State& deputy0, const MissionOptions& options) {
+  options.Validate();
+  const constraints::ConstraintSet judge = options.judge_constraints
+                                               ? constraints::ConstraintSet(*options.judge_constraints)
+                                               : model.constraints();
+  if (options.faults.PlantFaulty()) return RunFaulty(model, gov, deputy0, options, judge);
+  return RunNominal(model, gov, deputy0, options, judge);
 }
 
 }  // namespace ltsg::sim

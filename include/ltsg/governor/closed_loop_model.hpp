@@ -42,6 +42,10 @@ class ClosedLoopModel {
   /// Throws std::invalid_argument for bad options, std::runtime_error if a DARE fails.
   ClosedLoopModel(const astro::OrbitalElements& chief, const ClosedLoopOptions& options);
 
+  /// Returns the same model (tables shared, no recomputation) under other constraints, e.g.
+  /// tightened ones for the governor's verification. Throws std::invalid_argument if invalid.
+  ClosedLoopModel WithConstraints(const constraints::ConstraintOptions& c) const;
+
   double TimeOfStep(long k) const { return static_cast<double>(k) * dt_s_; }
 
   /// Returns the Chief's ECI state at step k.

@@ -36,12 +36,24 @@ struct Scenario {
   governor::HybridOptions hybrid;     ///< L-TSG parameters (tsg = the fields above)
   std::string models_dir;             ///< learning.models_dir as written ("" = default)
   std::string resolved_toml;  ///< canonical TOML of every key, defaults included
-  /// SHA-256 (hex) of resolved_toml without [learning]: what datasets and models depend on.
+  /// SHA-256 (hex) of resolved_toml without [learning] and [faults]: what datasets and models
+  /// depend on.
   std::string hash;
+  /// SHA-256 (hex) of the resolved [faults] section; empty when no fault or tightening is on.
+  std::string faults_hash;
+  bool has_faults() const { return !faults_hash.empty(); }
 };
 
 /// The L-TSG options of a scenario: its [learning] parameters with its current TSG options
 /// (so that a TSG option changed after loading reaches the hybrid governor's fallback too).
+/// The governor's model: the scenario's model under the tightened constraints of [faults]
+/// (the same model when no tightening is set).
+governor::ClosedLoopModel GovernorModelOf(const Scenario& s, const governor::ClosedLoopModel& nominal);
+
+/// The mission options of a run: the scenario's, the faults' random stream set for the run and
+/// the executed trajectory judged with the scenario's (untightened) constraints.
+sim::MissionOptions MissionOptionsOf(const Scenario& s, std::uint64_t seed, std::uint64_t run_index);
+
 inline governor::HybridOptions HybridOptionsOf(const Scenario& s) {
   governor::HybridOptions o = s.hybrid;
   o.tsg = s.tsg;

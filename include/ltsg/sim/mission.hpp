@@ -3,6 +3,7 @@
 // predicts, the governor updates every P_TSG, and the full time histories are recorded.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "ltsg/constraints/constraint_set.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/sim/faults.hpp"
 
 namespace ltsg::sim {
 
@@ -23,6 +25,13 @@ struct MissionOptions {
   double success_speed_km_s = 1e-5;
   /// Keep one TrajectorySample per control step.
   bool record_trajectory = true;
+  /// Plant faults; when faults.PlantFaulty() the mission flies the fault plant (faults.hpp).
+  FaultOptions faults;
+  /// Random stream of the faults: (fault_seed, fault_stream), one per run.
+  std::uint64_t fault_seed = 0;
+  std::uint64_t fault_stream = 0;
+  /// Constraints that judge the executed trajectory; unset: the model's (the governor's) own.
+  std::optional<constraints::ConstraintOptions> judge_constraints;
   void Validate() const;
 };
 
@@ -77,6 +86,8 @@ struct MissionResult {
   double update_time_mean_s = 0.0;
   double update_time_max_s = 0.0;
   long steps = 0;                     ///< control steps flown
+  int reanchors = 0;                  ///< fault plant: phase re-anchorings of the Chief model
+  double reanchor_time_s = 0.0;       ///< and their total cost
   State initial_deputy;
   governor::InitialShiftSummary initial_shift;
   std::vector<governor::UpdateSummary> updates;   ///< active updates, in order
@@ -88,7 +99,9 @@ struct MissionResult {
 
 /// Flies one mission from the Deputy state `deputy0` at step 0. `governor` may be null: then
 /// t_back = 0 throughout (the LQR flies straight at the Chief). Never throws for a failed or
-/// infeasible mission: the status says what happened.
+/// infeasible mission: the status says what happened. Without plant faults the plant is the
+/// model itself; with them, the true Chief and Deputy are integrated separately and the
+/// controller and governor see the navigation estimate mapped into the model (faults.hpp).
 MissionResult RunMission(const governor::ClosedLoopModel& model, governor::ShiftGovernor* governor,
                          const State& deputy0, const MissionOptions& options);
 
