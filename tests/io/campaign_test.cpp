@@ -140,6 +140,46 @@ TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
   EXPECT_EQ(fresh.front().trajectory_sha256, r.trajectory_sha256);
 }
 
+TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {
+  const Scenario sc = LoadScenario(
+      testing::SourcePath("scenarios/leo.toml"),
+      {"mission.duration_periods=0.25", "faults.j2=true", "faults.nav_position_sigma_km=1e-3",
+       "faults.nav_velocity_sigma_km_s=1e-6", "faults.thrust_misalignment_deg=1.0",
+       "faults.tighten_cone_deg=1.0"});
+  CampaignOptions o = Options("f1", 1);
+  o.runs = 3;
+  o.governors = {"tsg"};
+  ASSERT_TRUE(RunCampaign(sc, o).complete);
+  CampaignOptions o2 = o;
+  o2.jobs = 2;
+  o2.out_dir = (root_ / "f2").string();
+  ASSERT_TRUE(RunCampaign(sc, o2).complete);
+  EXPECT_EQ(ResultsHash(o.out_dir), ResultsHash(o2.out_dir));
+  // The faults change the flown runs.
+  CampaignOptions nominal = o;
+  nominal.out_dir = (root_ / "nominal").string();
+  ASSERT_TRUE(RunCampaign(ShortLeo(), nominal).complete);
+  EXPECT_NE(ResultsHash(o.out_dir), ResultsHash(nominal.out_dir));
+  std::ifstream in(fs::path(o.out_dir) / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["faults_hash"], sc.faults_hash);
+  EXPECT_TRUE(summary["governors"]["tsg"].contains("max_h1"));
+  EXPECT_DOUBLE_EQ(summary["governors"]["tsg"]["fallback_rate"].get<double>(), 1.0);
+  // Resuming with other faults is refused, and so is a dataset under faults.
+  const Scenario other = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                                      {"mission.duration_periods=0.25", "faults.j2=true"});
+  o.resume = true;
+  try {
+    RunCampaign(other, o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("faults_hash"), std::string::npos) << e.what();
+  }
+  bool identical = false;
+  RerunCase(o.out_dir, 1, "", &identical);
+  EXPECT_TRUE(identical);
+}
+
 TEST(CampaignShard, ParsesAndRejects) {
   int i = 0, m = 0;
   ParseShard("2/5", &i, &m);

@@ -115,6 +115,19 @@ TEST(DatasetSplit, IsSixtyTwentyTwentyDisjointAndSeeded) {
       for (std::size_t t : sets[i]) EXPECT_EQ(sets[j].count(t), 0u);
 }
 
+TEST_F(DatasetTest, AScenarioWithFaultsIsRefused) {
+  const Scenario faulty = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                                       {"mission.duration_periods=0.5", "faults.j2=true"});
+  try {
+    GenerateDataset(faulty, Options("f.h5", 1));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kInput);
+    EXPECT_NE(std::string(e.what()).find("faults"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(root_ / "f.h5"));
+}
+
 TEST_F(DatasetTest, BadFilesAreRejectedNamingTheField) {
   ASSERT_TRUE(GenerateDataset(sc_, Options("good.h5", 2)).assembled);
   const Dataset good = ReadDataset((root_ / "good.h5").string());

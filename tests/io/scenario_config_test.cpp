@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "ltsg/common/errors.hpp"
 #include "testing/fixtures.hpp"
@@ -157,6 +158,39 @@ TEST(ScenarioConfig, EveryKeyIsDocumented) {
     EXPECT_FALSE(k.description.empty()) << k.path;
     EXPECT_EQ(k.required, k.default_value.empty()) << k.path;
   }
+}
+
+TEST(ScenarioConfig, FaultsAreParsedValidatedAndKeptOutOfTheModelHash) {
+  const Scenario nominal = ParseScenario(Leo(), "test.toml");
+  EXPECT_FALSE(nominal.has_faults());
+  EXPECT_FALSE(nominal.mission.faults.PlantFaulty());
+  const Scenario s = ParseScenario(
+      Leo(), "test.toml",
+      {"faults.j2=true", "faults.nav_position_sigma_km=1e-3", "faults.thrust_misalignment_deg=1.0",
+       "faults.actuation_delay_steps=1", "faults.tighten_cone_deg=1.0"});
+  EXPECT_TRUE(s.mission.faults.j2);
+  EXPECT_DOUBLE_EQ(s.mission.faults.nav_position_sigma_km, 1e-3);
+  EXPECT_EQ(s.mission.faults.actuation_delay_steps, 1);
+  EXPECT_TRUE(s.has_faults());
+  EXPECT_EQ(s.hash, nominal.hash);  // models and datasets stay valid under faults
+  EXPECT_NE(s.faults_hash, ParseScenario(Leo(), "test.toml", {"faults.j2=true"}).faults_hash);
+  // The governor verifies with the tightened cone; the scenario keeps its own.
+  const governor::ClosedLoopModel& base = testing::ShippedModel("leo");
+  const governor::ClosedLoopModel gm = GovernorModelOf(s, base);
+  EXPECT_NEAR(gm.options().constraints.cone_half_angle_rad,
+              base.options().constraints.cone_half_angle_rad - std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(MissionOptionsOf(s, 1, 3).judge_constraints->cone_half_angle_rad,
+            s.closed_loop.constraints.cone_half_angle_rad);
+  ExpectInputError(Leo(), "faults.thrust_scale", "must be in [0.5, 1.5]", {"faults.thrust_scale=2.0"});
+  ExpectInputError(Leo(), "faults.actuation_delay_steps", "must be in [0, 1]",
+                   {"faults.actuation_delay_steps=2"});
+  ExpectInputError(Leo(), "faults.nav_position_sigma_km", "must be >= 0",
+                   {"faults.nav_position_sigma_km=-1e-3"});
+  ExpectInputError(Leo(), "faults.tighten_cone_deg", "below constraints.cone_half_angle_deg",
+                   {"faults.tighten_cone_deg=20.0"});
+  ExpectInputError(Leo(), "faults.j2", "expected a boolean", {"faults.j2=3"});
+  ExpectInputError(Leo(), "faults.nav_velocity_sigma_km_s", "finite",
+                   {"faults.nav_velocity_sigma_km_s=nan"});
 }
 
 }  // namespace
