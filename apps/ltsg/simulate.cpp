@@ -82,9 +82,14 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
                  1e3 * r.bisection_time_s / n);
     }
   }
+  if (r.post_capture_violations > 0) {
+    fmt::print("  after capture    {} steps would violate h1/h3 (the vehicles are docked)\n",
+               r.post_capture_violations);
+  }
   if (r.reanchors > 0) {
-    fmt::print("  re-anchoring     {} times, {:.3f} ms in total\n", r.reanchors,
-               1e3 * r.reanchor_time_s);
+    fmt::print("  re-anchoring     {} times, {:.3f} ms in total, model phase moved by up to {} s\n",
+               r.reanchors, 1e3 * r.reanchor_time_s,
+               static_cast<double>(r.reanchor_max_offset_steps) * sc.closed_loop.dt_s);
   }
   fmt::print("  outputs          {}/\n", out_dir);
 }

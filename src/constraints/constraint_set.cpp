@@ -15,6 +15,8 @@ void ConstraintOptions::Validate() const {
   LTSG_CHECK_ARG(g2_1_s >= 0.0 && std::isfinite(g2_1_s), "g2_1_s must be >= 0");
   LTSG_CHECK_ARG(g3_km_s >= 0.0 && std::isfinite(g3_km_s), "g3_km_s must be >= 0");
   LTSG_CHECK_ARG(r_contact_km >= 0.0 && std::isfinite(r_contact_km), "r_contact_km must be >= 0");
+  LTSG_CHECK_ARG(cone_margin_km >= 0.0 && std::isfinite(cone_margin_km),
+                 "cone_margin_km must be >= 0");
   LTSG_CHECK_ARG(violation_tol >= 0.0, "violation_tol must be >= 0");
   LTSG_CHECK_ARG(thrust_rel_tol >= 0.0, "thrust_rel_tol must be >= 0");
 }
@@ -46,6 +48,7 @@ ConstraintSet::ConstraintSet(const ConstraintOptions& options) : options_(option
   axis_sign_ = options.approach == ApproachSide::kMinusVbar ? -1.0 : 1.0;
   cos_alpha_ = std::cos(options.cone_half_angle_rad);
   cos_minus_tol_ = cos_alpha_ - options.violation_tol;
+  apex_km_ = options.cone_margin_km / std::sin(options.cone_half_angle_rad);
   r_contact2_ = options.r_contact_km * options.r_contact_km;
   g1_2_ = options.g1_km * options.g1_km;
   const double u_limit = options.u_max_km_s2 * (1.0 + options.thrust_rel_tol);

@@ -240,7 +240,8 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
         const double cos_t = std::clamp(d.dot(g) / gn, -1.0, 1.0);
         if (cos_t > cos_a) {
           const double theta = std::acos(cos_t);
-          inside = gn * std::sin(c.cone_half_angle_rad - theta) / kr - cone_corr;
+          // Distance to the cone's surface, less the verification's own margin (eroded cone).
+          inside = (gn * std::sin(c.cone_half_angle_rad - theta) - c.cone_margin_km) / kr - cone_corr;
           if (gn - reach <= c.g1_km) {  // h3 may apply somewhere in the tube, cell or gap
             const double h3 = (c.g2_1_s * gn + c.g3_km_s - gv.norm()) / h3_scale - h3_corr;
             inside = std::min(inside, h3);

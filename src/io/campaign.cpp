@@ -83,6 +83,7 @@ json RecordJson(const RunRecord& r, bool with_timings) {
   j["learned_rejected"] = r.learned_rejected;
   j["learned_unchanged"] = r.learned_unchanged;
   j["learned_held"] = r.learned_held;
+  if (r.post_capture_violations > 0) j["post_capture_violations"] = r.post_capture_violations;
   j["trajectory_sha256"] = r.trajectory_sha256;
   if (with_timings) {
     j["update_time_sum_s"] = r.update_time_sum_s;
@@ -148,7 +149,7 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
   std::string identity;
   for (const auto& g : governors) {
     int n = 0, ok = 0, viol = 0, active = 0, bisect = 0;
-    long verified = 0, rejected_l = 0, unchanged = 0, held = 0;
+    long verified = 0, rejected_l = 0, unchanged = 0, held = 0, post_capture = 0;
     double dv = 0.0, tsum = 0.0, tmax = 0.0, tinf = 0.0, tver = 0.0, tbis = 0.0;
     std::optional<double> worst_h1, worst_h3;  // largest constraint values over the runs
     auto worst = [](std::optional<double>* w, const std::optional<double>& v) {
@@ -168,6 +169,7 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
       rejected_l += r.learned_rejected;
       unchanged += r.learned_unchanged;
       held += r.learned_held;
+      post_capture += r.post_capture_violations;
       tinf += r.inference_time_sum_s;
       tver += r.verification_time_sum_s;
       tbis += r.bisection_time_sum_s;
@@ -194,6 +196,7 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
                {"max_h1", worst_h1 ? json(*worst_h1) : json(nullptr)},
                {"max_h3_km_s", worst_h3 ? json(*worst_h3) : json(nullptr)},
                {"fallback_rate", active ? static_cast<double>(bisect) / active : 0.0},
+               {"post_capture_violations", post_capture},
                {"failures", n - ok}};
   }
   summary["governors"] = govs;
@@ -381,6 +384,9 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   r.learned_rejected = count_or_zero("learned_rejected");
   r.learned_unchanged = count_or_zero("learned_unchanged");
   r.learned_held = count_or_zero("learned_held");
+  r.post_capture_violations = j.contains("post_capture_violations")
+                                  ? static_cast<int>(integer("post_capture_violations", 0, kIntMax))
+                                  : 0;
   r.inference_time_sum_s = real_or_zero("inference_time_sum_s");
   r.verification_time_sum_s = real_or_zero("verification_time_sum_s");
   r.bisection_time_sum_s = real_or_zero("bisection_time_sum_s");
@@ -443,6 +449,7 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
   r.learned_rejected = m.learned_rejected;
   r.learned_unchanged = m.learned_unchanged;
   r.learned_held = m.learned_held;
+  r.post_capture_violations = m.post_capture_violations;
   r.inference_time_sum_s = m.inference_time_s;
   r.verification_time_sum_s = m.verification_time_s;
   r.bisection_time_sum_s = m.bisection_time_s;

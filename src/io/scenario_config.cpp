@@ -231,6 +231,8 @@ const std::vector<KeySpec>& Specs() {
        "the governor verifies with a half-cone narrower by this, deg"},
       {"faults.tighten_g3_km_s", Kind::kDouble, Value(0.0), Ge(0),
        "the governor verifies with g3 lower by this, km/s"},
+      {"faults.tighten_position_km", Kind::kDouble, Value(0.0), Ge(0),
+       "the governor keeps a ball of this radius in the cone and docks this far inside r_contact, km"},
       {"learning.models_dir", Kind::kString, Value(std::string()), Any(),
        "model directory of --governor ltsg; empty: models/<scenario.name> beside scenarios/"},
       {"learning.window_initial", Kind::kInt, Value(std::int64_t{0}), Ge(0),
@@ -559,6 +561,7 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   f.reanchor_every_s = d("faults.reanchor_every_s");
   f.tighten_cone_deg = d("faults.tighten_cone_deg");
   f.tighten_g3_km_s = d("faults.tighten_g3_km_s");
+  f.tighten_position_km = d("faults.tighten_position_km");
   if (f.tighten_cone_deg * std::numbers::pi / 180.0 >= c.cone_half_angle_rad) {
     loader.Fail("faults.tighten_cone_deg",
                 fmt::format("= {}: must be below constraints.cone_half_angle_deg",
@@ -570,7 +573,12 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   }
   s.resolved_toml = ResolvedToml(v, Sections::kAll);
   s.hash = Sha256Hex(ResolvedToml(v, Sections::kNominal));
-  if (f.PlantFaulty() || f.tighten_cone_deg > 0.0 || f.tighten_g3_km_s > 0.0)
+  if (f.tighten_position_km > c.r_contact_km) {
+    loader.Fail("faults.tighten_position_km",
+                fmt::format("= {}: must be at most constraints.r_contact_km",
+                            FormatDouble(f.tighten_position_km)));
+  }
+  if (f.PlantFaulty() || f.Tightens())
     s.faults_hash = Sha256Hex(ResolvedToml(v, Sections::kFaults));
   return s;
 }
@@ -615,7 +623,7 @@ std::vector<ScenarioKey> ScenarioKeys() {
 governor::ClosedLoopModel GovernorModelOf(const Scenario& s,
                                           const governor::ClosedLoopModel& nominal) {
   const auto& f = s.mission.faults;
-  if (f.tighten_cone_deg == 0.0 && f.tighten_g3_km_s == 0.0) return nominal;
+  if (!f.Tightens()) return nominal;
   return nominal.WithConstraints(f.Tightened(s.closed_loop.constraints));
 }
 

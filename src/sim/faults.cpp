@@ -36,6 +36,7 @@ void FaultOptions::Validate() const {
   LTSG_CHECK_ARG(finite_ge0(reanchor_every_s), "faults.reanchor_every_s must be >= 0");
   LTSG_CHECK_ARG(finite_ge0(tighten_cone_deg), "faults.tighten_cone_deg must be >= 0");
   LTSG_CHECK_ARG(finite_ge0(tighten_g3_km_s), "faults.tighten_g3_km_s must be >= 0");
+  LTSG_CHECK_ARG(finite_ge0(tighten_position_km), "faults.tighten_position_km must be >= 0");
 }
 
 constraints::ConstraintOptions FaultOptions::Tightened(
@@ -43,9 +44,13 @@ constraints::ConstraintOptions FaultOptions::Tightened(
   constraints::ConstraintOptions c = nominal;
   c.cone_half_angle_rad -= tighten_cone_deg * std::numbers::pi / 180.0;
   c.g3_km_s -= tighten_g3_km_s;
+  c.cone_margin_km = nominal.cone_margin_km + tighten_position_km;
+  c.r_contact_km -= tighten_position_km;
   LTSG_CHECK_ARG(c.cone_half_angle_rad > 0.0,
                  "faults.tighten_cone_deg must be below constraints.cone_half_angle_deg");
   LTSG_CHECK_ARG(c.g3_km_s >= 0.0, "faults.tighten_g3_km_s must be at most constraints.g3_km_s");
+  LTSG_CHECK_ARG(c.r_contact_km >= 0.0,
+                 "faults.tighten_position_km must be at most constraints.r_contact_km");
   return c;
 }
 

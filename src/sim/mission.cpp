@@ -79,6 +79,7 @@ constraints::ConstraintValues RecordStep(const constraints::ConstraintSet& cs, c
                                          bool captured = false) {
   constraints::ConstraintValues h = cs.Evaluate(chief, x, u);
   if (captured) {
+    if (cs.CheckState(chief, x) != constraints::Violation::kNone) ++r->post_capture_violations;
     h.h1 = std::numeric_limits<double>::quiet_NaN();
     h.h3 = std::numeric_limits<double>::quiet_NaN();
     h.docked = true;
@@ -256,6 +257,7 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
       if (anchor_every > 0 && k % anchor_every == 0) {
         const auto start = Clock::now();
         offset = AnchorStep(model, xc, k + offset) - k;
+        r.reanchor_max_offset_steps = std::max(r.reanchor_max_offset_steps, std::abs(offset));
         ++r.reanchors;
         r.reanchor_time_s += std::chrono::duration<double>(Clock::now() - start).count();
       }
@@ -307,9 +309,9 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
         u_act = Eigen::AngleAxisd(tilt, axis.normalized()).toRotationMatrix() * u_act;
     }
     u_act *= scale;
-    // Capture: once the Deputy is inside the contact radius with t_back = 0 it stays docked.
-    captured = captured || (t_back == 0.0 && (Position(xd) - Position(xc)).norm() <=
-                                                 cs.options().r_contact_km);
+    // Capture: the first contact docks the vehicles; the free-flying loop that follows is not
+    // judged by h1, h3 (what it would violate is counted apart).
+    captured = captured || (Position(xd) - Position(xc)).norm() <= cs.options().r_contact_km;
     const constraints::ConstraintValues h = RecordStep(cs, xc, xd, u_cmd, &r, captured);
     if (options.record_trajectory) {
       const State xv = remap(model.ChiefAt(m_cmd), xc, xv_m);

@@ -45,6 +45,30 @@ TEST(ConstraintSet, ConeBoundaryIsAtTheHalfAngle) {
   EXPECT_EQ(cs.CheckState(Chief(), Deputy(p_out)), Violation::kLosCone);
 }
 
+TEST(ConstraintSet, ConeMarginKeepsABallOfThatRadiusInsideTheCone) {
+  ConstraintOptions o;
+  o.cone_margin_km = 0.5;
+  o.r_contact_km = 0.0;
+  const ConstraintSet eroded(o);
+  const ConstraintSet plain({});
+  // At 10 km and angle theta the distance to the surface is 10 sin(alpha - theta).
+  for (double theta : {0.0, 0.05, 0.1, 0.15, 0.2, 0.3}) {
+    const Vector3 p(-10 * std::cos(theta), 10 * std::sin(theta), 0);
+    const bool ball_inside = 10 * std::sin(kAlpha - theta) >= 0.5;
+    EXPECT_EQ(eroded.CheckState(Chief(), Deputy(p)) == Violation::kNone, ball_inside) << theta;
+    EXPECT_EQ(plain.CheckState(Chief(), Deputy(p)) == Violation::kNone, theta < kAlpha) << theta;
+  }
+  // On the axis the eroded cone starts margin / sin(alpha) behind the Chief.
+  const double apex = 0.5 / std::sin(kAlpha);
+  EXPECT_EQ(eroded.CheckState(Chief(), Deputy({-(apex + 1e-6), 0, 0})), Violation::kNone);
+  EXPECT_EQ(eroded.CheckState(Chief(), Deputy({-(apex - 1e-6), 0, 0})), Violation::kLosCone);
+  // Recorded values ignore the margin.
+  EXPECT_EQ(eroded.Evaluate(Chief(), Deputy({-1, 0, 0}), Vector3::Zero()).h1,
+            plain.Evaluate(Chief(), Deputy({-1, 0, 0}), Vector3::Zero()).h1);
+  o.cone_margin_km = -1.0;
+  EXPECT_THROW(ConstraintSet{o}, std::invalid_argument);
+}
+
 TEST(ConstraintSet, PlusVbarApproachFlipsTheDockingAxis) {
   ConstraintOptions o;
   o.approach = ApproachSide::kPlusVbar;

@@ -116,7 +116,7 @@ MissionResult FlyLeo(const FaultOptions& f, std::uint64_t stream = 0) {
   const auto& sc = testing::ShippedScenario("leo");
   const auto& nominal = testing::ShippedModel("leo");
   const governor::ClosedLoopModel model =
-      f.tighten_cone_deg > 0.0 ? nominal.WithConstraints(f.Tightened(sc.closed_loop.constraints))
+      f.Tightens() ? nominal.WithConstraints(f.Tightened(sc.closed_loop.constraints))
                                : nominal;
   const governor::TerminalCertificate cert(model, sc.certificate);
   governor::TsgGovernor gov(model, sc.tsg, &cert);
@@ -164,6 +164,7 @@ TEST(FaultPlant, TighteningKeepsTheCombinedFaultsFeasible) {
   const MissionResult loose = FlyLeo(f);
   EXPECT_GT(loose.violations, 0);  // the TSG rides the cone: any mismatch crosses it
   f.tighten_cone_deg = 1.0;
+  f.tighten_position_km = 1e-3;
   const MissionResult tight = FlyLeo(f);
   EXPECT_TRUE(tight.success) << tight.message;
   EXPECT_EQ(tight.violations, 0);

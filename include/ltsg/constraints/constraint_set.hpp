@@ -28,6 +28,10 @@ struct ConstraintOptions {
   double g3_km_s = 1e-3;
   /// Docked inside this distance, km, >= 0 (SPEC §4: 0.01 km).
   double r_contact_km = 0.01;
+  /// Tightening for a governor's verification, km (>= 0): the ball of this radius around the
+  /// Deputy must lie inside the cone (the cone eroded by it: its apex moves margin / sin(alpha)
+  /// along the docking axis). Recorded values (Evaluate) ignore it. Scenario constraints: 0.
+  double cone_margin_km = 0.0;
   /// A constraint value above this counts as a violation (SPEC §4: 1e-9).
   double violation_tol = 1e-9;
   /// |u| above u_max (1 + this) counts as a thrust violation (SPEC §4: 1e-12).
@@ -77,9 +81,16 @@ class ConstraintSet {
     const double d2 = p.squaredNorm();
     if (d2 <= r_contact2_) return Violation::kNone;
     const Vector3 vc = chief.tail<3>();
-    const double dot = axis_sign_ * vc.dot(p);
-    // h1 <= tol  <=>  dot >= (cos a - tol) |v_c| |p|
-    if (!(dot >= cos_minus_tol_ * std::sqrt(vc.squaredNorm() * d2))) return Violation::kLosCone;
+    if (apex_km_ > 0.0) {  // eroded cone: the same test about the moved apex
+      const double vn2 = vc.squaredNorm();
+      const Vector3 q = p - (axis_sign_ * apex_km_ / std::sqrt(vn2)) * vc;
+      if (!(axis_sign_ * vc.dot(q) >= cos_minus_tol_ * std::sqrt(vn2 * q.squaredNorm())))
+        return Violation::kLosCone;
+    } else {
+      const double dot = axis_sign_ * vc.dot(p);
+      // h1 <= tol  <=>  dot >= (cos a - tol) |v_c| |p|
+      if (!(dot >= cos_minus_tol_ * std::sqrt(vc.squaredNorm() * d2))) return Violation::kLosCone;
+    }
     if (d2 <= g1_2_) {
       const Vector3 vr = deputy.tail<3>() - chief.tail<3>();
       if (!(vr.norm() - options_.g2_1_s * std::sqrt(d2) - options_.g3_km_s <=
@@ -99,6 +110,7 @@ class ConstraintSet {
   double axis_sign_;      // -1 for -V-bar (d = -v_c), +1 for +V-bar
   double cos_alpha_;
   double cos_minus_tol_;  // cos(alpha) - violation_tol
+  double apex_km_;        // cone_margin_km / sin(alpha): apex offset of the eroded cone
   double r_contact2_;
   double g1_2_;
   double u_limit2_;

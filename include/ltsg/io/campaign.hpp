@@ -69,6 +69,7 @@ struct RunRecord {
   long learned_rejected = 0;
   long learned_unchanged = 0;
   long learned_held = 0;
+  int post_capture_violations = 0;  ///< fault plant only; absent from records when 0
   std::string trajectory_sha256;  ///< of the trajectory CSV: bit-for-bit identity of the run
   // Wall-clock measurements: not reproducible, excluded from every identity check.
   double update_time_sum_s = 0.0;

@@ -40,9 +40,16 @@ struct FaultOptions {
   /// (km/s); the executed trajectory is judged with the scenario's constraints.
   double tighten_cone_deg = 0.0;
   double tighten_g3_km_s = 0.0;
+  /// The governor keeps a ball of this radius (km) around the predicted Deputy inside the cone,
+  /// and counts it docked only this far inside the contact radius.
+  double tighten_position_km = 0.0;
 
   /// True when the plant differs from the governor's model (J2, noise, thrust errors, delay).
   bool PlantFaulty() const;
+  /// True when the governor verifies with tightened constraints.
+  bool Tightens() const {
+    return tighten_cone_deg > 0.0 || tighten_g3_km_s > 0.0 || tighten_position_km > 0.0;
+  }
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void Validate() const;
   /// Returns the governor's constraints: `nominal` tightened as above.

@@ -60,6 +60,8 @@ struct MissionResult {
   bool success = false;
   std::string message;
   int violations = 0;          ///< control steps with any violation
+  /// Fault plant: steps after the first contact (capture) that would violate h1 or h3.
+  int post_capture_violations = 0;
   double max_h1 = -1e300;      ///< maxima over evaluated steps (NaN-free); -1e300 if never
   double max_h2_km_s2 = -1e300;
   double max_h3_km_s = -1e300;
@@ -88,6 +90,7 @@ struct MissionResult {
   long steps = 0;                     ///< control steps flown
   int reanchors = 0;                  ///< fault plant: phase re-anchorings of the Chief model
   double reanchor_time_s = 0.0;       ///< and their total cost
+  long reanchor_max_offset_steps = 0; ///< largest |model step - plant step| they set
   State initial_deputy;
   governor::InitialShiftSummary initial_shift;
   std::vector<governor::UpdateSummary> updates;   ///< active updates, in order
