@@ -66,10 +66,10 @@ double TestScale() {
 // No false acceptance: the certified verdict equals the full-horizon verdict on (state, shift)
 // pairs drawn from real trajectories: nominal and dispersed, around the TSG's own shifts (where
 // the verdict flips) and at random shifts.
-int CompareVerdicts(const std::string& name, int pairs, std::uint64_t seed, int* certified_out) {
-  const auto& model = testing::ShippedModel(name);
+int CompareVerdicts(const std::string& name, const ClosedLoopModel& model,
+                    const TerminalCertificate& cert, int pairs, std::uint64_t seed,
+                    int* certified_out) {
   const auto& sc = testing::ShippedScenario(name);
-  const TerminalCertificate& cert = Certificate(name);
   TsgOptions full = sc.tsg;
   full.verification = Verification::kFull;
   sim::MissionOptions mo = sc.mission;
@@ -113,20 +113,43 @@ int CompareVerdicts(const std::string& name, int pairs, std::uint64_t seed, int*
 
 TEST(Certificate, VerdictsEqualTheFullHorizonOnLeoTrajectories) {
   int certified = 0;
-  EXPECT_EQ(CompareVerdicts("leo", 4000, 21, &certified), 0);
+  EXPECT_EQ(CompareVerdicts("leo", testing::ShippedModel("leo"), Certificate("leo"), 4000, 21,
+                            &certified),
+            0);
   EXPECT_GT(certified, 200 * TestScale());  // the property is exercised, not vacuous
 }
 
 TEST(Certificate, VerdictsEqualTheFullHorizonOnStrictDockingTrajectories) {
   int certified = 0;
-  EXPECT_EQ(CompareVerdicts("leo_strict_docking", 4000, 22, &certified), 0);
+  EXPECT_EQ(CompareVerdicts("leo_strict_docking", testing::ShippedModel("leo_strict_docking"),
+                            Certificate("leo_strict_docking"), 4000, 22, &certified),
+            0);
   EXPECT_GT(certified, 200 * TestScale());
 }
 
 TEST(Certificate, VerdictsEqualTheFullHorizonOnMolniyaTrajectories) {
   int certified = 0;
-  EXPECT_EQ(CompareVerdicts("molniya", 2000, 23, &certified), 0);
+  EXPECT_EQ(CompareVerdicts("molniya", testing::ShippedModel("molniya"), Certificate("molniya"),
+                            2000, 23, &certified),
+            0);
   EXPECT_GT(certified, 200 * TestScale());
+}
+
+TEST(Certificate, VerdictsEqualTheFullHorizonUnderTightenedConstraints) {
+  // The fault campaigns' tightening: cone 1 deg narrower, a 1 m ball kept inside it, contact
+  // radius 1 m smaller (sim::FaultOptions::Tightened).
+  sim::FaultOptions f;
+  f.tighten_cone_deg = 1.0;
+  f.tighten_position_km = 1e-3;
+  const auto& sc = testing::ShippedScenario("leo");
+  const ClosedLoopModel model =
+      testing::ShippedModel("leo").WithConstraints(f.Tightened(sc.closed_loop.constraints));
+  const TerminalCertificate cert(model, sc.certificate);
+  ASSERT_TRUE(cert.summary().available);
+  EXPECT_LE(cert.Radius(-1.0), Certificate("leo").Radius(-1.0));  // the margin never adds radius
+  int certified = 0;
+  EXPECT_EQ(CompareVerdicts("leo", model, cert, 2000, 24, &certified), 0);
+  EXPECT_GT(certified, 100 * TestScale());
 }
 
 TEST(Certificate, MissionsFlyTheSameTimeShiftsWithEitherVerification) {
