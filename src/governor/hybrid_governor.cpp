@@ -106,7 +106,14 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
       }
     }
   }
-  if (unchanged_ >= options_.n1 || rejected_ >= options_.n2) {
+  bool fallback = unchanged_ >= options_.n1 || rejected_ >= options_.n2;
+  if (!fallback && options_.tsg.recover_held && s.t_back_s == prev) {
+    // The kept shift is re-verified; if the plant has left it behind, the bisection recovers.
+    const auto t_ver = Clock::now();
+    fallback = !Verify(*model_, k, deputy, prev, bisection_.certificate(), &s);
+    s.verification_time_s += SecondsSince(t_ver);
+  }
+  if (fallback) {
     const auto t_bis = Clock::now();
     const UpdateSummary b = bisection_.Update(k, deputy, prev);
     s.bisection_time_s = SecondsSince(t_bis);

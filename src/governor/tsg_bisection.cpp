@@ -37,6 +37,8 @@ const char* ToString(UpdateSummary::Termination t) {
       return "improved";
     case UpdateSummary::Termination::kUnchanged:
       return "unchanged";
+    case UpdateSummary::Termination::kRecovered:
+      return "recovered";
   }
   return "unknown";
 }
@@ -54,6 +56,7 @@ const char* ToString(UpdateSummary::Learned l) {
 
 UpdateSummary::Termination TerminationOf(double t_back_prev_s, double t_back_s) {
   if (t_back_s == 0.0) return UpdateSummary::Termination::kReachedZero;
+  if (t_back_s < t_back_prev_s) return UpdateSummary::Termination::kRecovered;
   return t_back_s > t_back_prev_s ? UpdateSummary::Termination::kImproved
                                   : UpdateSummary::Termination::kUnchanged;
 }
@@ -181,21 +184,37 @@ UpdateSummary TsgBisection::Update(long k, const State& deputy, double t_back_pr
   s.ran_bisection = true;  // the zero test is part of the bisection update (SPEC §5)
   s.t_back_prev_s = t_back_prev_s;
   s.t_back_s = t_back_prev_s;
-  bool zero_feasible = t_back_prev_s == 0.0;
-  if (!zero_feasible && options_.test_zero_first) {
+  // A held 0 is feasible by construction unless the plant differs from the model.
+  bool zero_feasible = t_back_prev_s == 0.0 && !options_.recover_held;
+  bool zero_tested = false;
+  if (!zero_feasible && (options_.test_zero_first || t_back_prev_s == 0.0)) {
     zero_feasible = Verify(*model_, k, deputy, 0.0, certificate_, &s);
+    zero_tested = true;
   }
-  if (!zero_feasible) {
+  if (!zero_feasible && t_back_prev_s < 0.0) {
     s.t_back_s = Bisect(k, deputy, t_back_prev_s, &s);
     if (!options_.test_zero_first && 0.0 - s.t_back_s <= options_.tolerance_s) {
       // Without the zero test the bracket's upper end was never verified.
       zero_feasible = Verify(*model_, k, deputy, 0.0, certificate_, &s);
     }
   }
+  if (!zero_feasible && options_.recover_held && s.t_back_s == t_back_prev_s) {
+    s.t_back_s = Recover(k, deputy, t_back_prev_s, zero_tested && t_back_prev_s == 0.0, &s);
+  }
   if (zero_feasible) s.t_back_s = 0.0;
   s.termination = TerminationOf(t_back_prev_s, s.t_back_s);
   s.time_s = SecondsSince(start);
   return s;
+}
+
+double TsgBisection::Recover(long k, const State& deputy, double held_s, bool held_failed,
+                             UpdateSummary* summary) const {
+  if (!held_failed && Verify(*model_, k, deputy, held_s, certificate_, summary)) return held_s;
+  const double period = model_->period_s();
+  for (double back = options_.tolerance_s; held_s - back >= -period; back *= 2.0) {
+    if (Verify(*model_, k, deputy, held_s - back, certificate_, summary)) return held_s - back;
+  }
+  return held_s;  // nothing verifies within one period: keep the shift (the plant will tell)
 }
 
 }  // namespace ltsg::governor

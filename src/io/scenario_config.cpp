@@ -225,6 +225,8 @@ const std::vector<KeySpec>& Specs() {
        "control periods between a command and its application"},
       {"faults.delay_compensation", Kind::kBool, Value(true), Any(),
        "command for the state predicted one step ahead when there is a delay"},
+      {"faults.recover_held_shift", Kind::kBool, Value(true), Any(),
+       "under plant faults the governor re-verifies its kept shift and backs off when it fails"},
       {"faults.reanchor_every_s", Kind::kDouble, Value(60.0), Ge(0),
        "re-anchor the Chief model's phase on the measured Chief every this, s (0: never)"},
       {"faults.tighten_cone_deg", Kind::kDouble, Value(0.0), Ge(0),
@@ -559,6 +561,9 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   f.actuation_delay_steps = i("faults.actuation_delay_steps");
   f.delay_compensation = std::get<bool>(v.at("faults.delay_compensation"));
   f.reanchor_every_s = d("faults.reanchor_every_s");
+  f.recover_held = std::get<bool>(v.at("faults.recover_held_shift"));
+  s.tsg.recover_held = f.PlantFaulty() && f.recover_held;
+  s.hybrid.tsg = s.tsg;
   f.tighten_cone_deg = d("faults.tighten_cone_deg");
   f.tighten_g3_km_s = d("faults.tighten_g3_km_s");
   f.tighten_position_km = d("faults.tighten_position_km");

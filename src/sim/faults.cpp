@@ -54,8 +54,10 @@ constraints::ConstraintOptions FaultOptions::Tightened(
   return c;
 }
 
-Eigen::Matrix2d SteadyStateNavGain(double dt_s, double position_sigma_km,
-                                   double velocity_sigma_km_s, double process_sigma_km_s2) {
+Eigen::Matrix2d SteadyStateNavGain(double dt_s,
+                                   double position_sigma_km,
+                                   double velocity_sigma_km_s,
+                                   double process_sigma_km_s2) {
   LTSG_CHECK_ARG(dt_s > 0.0 && position_sigma_km > 0.0 && velocity_sigma_km_s > 0.0,
                  "navigation filter: dt and measurement sigmas must be > 0");
   Eigen::Matrix2d F;
@@ -107,8 +109,8 @@ State FromRotatingVnb(const State& chief, const State& rel, double mu_km3_s2) {
   const Vector3 rho = C.transpose() * rel.head<3>();
   State x;
   x.head<3>() = Position(chief) + rho;
-  x.tail<3>() = Velocity(chief) + C.transpose() * rel.tail<3>() +
-                VnbRate(chief, mu_km3_s2).cross(rho);
+  x.tail<3>() =
+      Velocity(chief) + C.transpose() * rel.tail<3>() + VnbRate(chief, mu_km3_s2).cross(rho);
   return x;
 }
 

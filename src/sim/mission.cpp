@@ -289,7 +289,9 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
       m_cmd = m + 1;
       x_cmd = model.Propagate(est, vnb_m.transpose() * pending_vnb);
     }
-    if (gov != nullptr && k > 0 && k % options.update_every_steps == 0 && !gov->finished()) {
+    // With recovery the governor keeps checking its shift until capture, even at t_back = 0.
+    const bool needed = gov != nullptr && (!gov->finished() || (f.recover_held && !captured));
+    if (needed && k > 0 && k % options.update_every_steps == 0) {
       const governor::UpdateSummary u = gov->Update(m_cmd, x_cmd);
       t_back = u.t_back_s;
       RecordUpdate(u, &r, &time_sum);

@@ -65,7 +65,8 @@ TEST(Faults, RotatingVnbMapRoundTripsAndKeepsTheConeGeometry) {
   const double cos_a = std::cos(model.options().constraints.cone_half_angle_rad);
   const auto side = model.options().constraints.approach;
   EXPECT_NEAR(constraints::LosConeValue(Velocity(b), Position(moved) - Position(b), side, cos_a),
-              constraints::LosConeValue(Velocity(a), Position(x) - Position(a), side, cos_a), 1e-12);
+              constraints::LosConeValue(Velocity(a), Position(x) - Position(a), side, cos_a),
+              1e-12);
 }
 
 TEST(Faults, AnchorStepFindsTheModelStepOfAChiefState) {
@@ -109,17 +110,19 @@ TEST(Faults, OptionsAreValidated) {
   EXPECT_THROW(f.Validate(), std::invalid_argument);
   f = FaultOptions();
   f.tighten_cone_deg = 25.0;
-  EXPECT_THROW(f.Tightened(testing::ShippedModel("leo").options().constraints), std::invalid_argument);
+  EXPECT_THROW(f.Tightened(testing::ShippedModel("leo").options().constraints),
+               std::invalid_argument);
 }
 
 MissionResult FlyLeo(const FaultOptions& f, std::uint64_t stream = 0) {
   const auto& sc = testing::ShippedScenario("leo");
   const auto& nominal = testing::ShippedModel("leo");
   const governor::ClosedLoopModel model =
-      f.Tightens() ? nominal.WithConstraints(f.Tightened(sc.closed_loop.constraints))
-                               : nominal;
+      f.Tightens() ? nominal.WithConstraints(f.Tightened(sc.closed_loop.constraints)) : nominal;
   const governor::TerminalCertificate cert(model, sc.certificate);
-  governor::TsgGovernor gov(model, sc.tsg, &cert);
+  governor::TsgOptions tsg = sc.tsg;
+  tsg.recover_held = f.PlantFaulty() && f.recover_held;  // as io::ParseScenario sets it
+  governor::TsgGovernor gov(model, tsg, &cert);
   MissionOptions o = sc.mission;
   o.faults = f;
   o.fault_seed = 1;

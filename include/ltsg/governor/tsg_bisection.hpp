@@ -30,6 +30,10 @@ struct TsgOptions {
   bool test_zero_first = true;
   /// Backward step of the initial-shift search when the closest point is infeasible, s (> 0).
   double initial_search_step_s = 0.1;
+  /// Re-verify a shift that would be kept unverified and, when it fails, back off from it by
+  /// tolerance_s, 2 tolerance_s, 4 ... until one verifies. Off for the nominal plant, where the
+  /// kept shift is feasible by construction; on for plants that differ from the model.
+  bool recover_held = false;
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void Validate() const;
 };
@@ -40,6 +44,7 @@ struct UpdateSummary {
     kReachedZero,  ///< t_back = 0 verified: the governor is finished
     kImproved,     ///< a shift closer to 0 than the previous one verified
     kUnchanged,    ///< nothing closer to 0 verified; the previous shift is kept
+    kRecovered,    ///< the previous shift failed re-verification; a more negative one verified
   };
   Termination termination = Termination::kUnchanged;
   double t_back_prev_s = 0.0;
@@ -110,6 +115,10 @@ class TsgBisection {
   /// Runs the bisection only (no zero test) on [lo_s, 0], adding its work to *summary.
   /// Returns the best verified shift (lo_s if none). Used by hybrid governors.
   double Bisect(long k, const State& deputy, double lo_s, UpdateSummary* summary) const;
+  /// Verifies `held_s` (unless `held_failed`) and, if it fails, returns the first shift of
+  /// held_s - tolerance_s 2^j (j = 0, 1, ...) within one period that verifies; held_s if none.
+  double Recover(long k, const State& deputy, double held_s, bool held_failed,
+                 UpdateSummary* summary) const;
 
   const TsgOptions& options() const { return options_; }
   const ClosedLoopModel& model() const { return *model_; }

@@ -34,6 +34,9 @@ struct FaultOptions {
   int actuation_delay_steps = 0;
   /// The onboard loop knows its latency and commands for the state predicted one step ahead.
   bool delay_compensation = true;
+  /// The governor re-verifies the shift it keeps, backs off when it fails, and keeps checking
+  /// until capture (governor::TsgOptions::recover_held). Used only when the plant is faulty.
+  bool recover_held = true;
   /// Re-anchor the Chief model's phase on the measured Chief every this many seconds (0: never).
   double reanchor_every_s = 0.0;
   /// The governor verifies with the half-cone narrowed by this (deg) and g3 reduced by this
@@ -59,7 +62,9 @@ struct FaultOptions {
 /// Steady-state Kalman gain of one axis of a double integrator over dt_s, measuring position
 /// and velocity: L = [[Lpp, Lpv], [Lvp, Lvv]], applied as x += L (z - x) per axis.
 /// Precondition: sigmas > 0.
-Eigen::Matrix2d SteadyStateNavGain(double dt_s, double position_sigma_km, double velocity_sigma_km_s,
+Eigen::Matrix2d SteadyStateNavGain(double dt_s,
+                                   double position_sigma_km,
+                                   double velocity_sigma_km_s,
                                    double process_sigma_km_s2);
 
 /// Relative state of x with respect to `chief`, expressed in the Chief's rotating VNB frame
