@@ -83,6 +83,48 @@ TEST(TsgBisection, ZeroIsAcceptedInOnePredictionWhenFeasible) {
   EXPECT_EQ(u.termination, UpdateSummary::Termination::kReachedZero);
 }
 
+TEST(TsgBisection, RecoveryBacksOffToTheFirstVerifiedShift) {
+  const ClosedLoopModel& model = testing::ShippedModel("leo");
+  const State x0 = testing::NominalDeputy("leo");
+  TsgOptions o;
+  o.recover_held = true;
+  const TsgBisection tsg(model, o);
+  ASSERT_FALSE(PredictClosedLoop(model, 0, x0, 0.0).feasible);  // far from the Chief
+  UpdateSummary s;
+  const double r = tsg.Recover(0, x0, 0.0, true, &s);
+  ASSERT_LT(r, 0.0);
+  EXPECT_TRUE(PredictClosedLoop(model, 0, x0, r).feasible);
+  const double j = std::log2(-r / o.tolerance_s);
+  EXPECT_NEAR(j, std::round(j), 1e-9);                                   // r = -tol 2^j
+  if (j >= 1.0) EXPECT_FALSE(PredictClosedLoop(model, 0, x0, 0.5 * r).feasible);  // the one before
+  EXPECT_EQ(s.predictions, static_cast<int>(std::round(j)) + 1);
+  // A feasible held shift is kept after one verification.
+  UpdateSummary kept;
+  EXPECT_EQ(tsg.Recover(0, x0, r, false, &kept), r);
+  EXPECT_EQ(kept.predictions, 1);
+}
+
+TEST(TsgBisection, RecoveryNeverTriggersOnTheNominalPlant) {
+  // The plant is the model: a kept shift stays feasible, so re-verifying it changes no shift.
+  const auto& sc = testing::ShippedScenario("leo");
+  const ClosedLoopModel& model = testing::ShippedModel("leo");
+  TsgOptions plain = sc.tsg, recovering = sc.tsg;
+  recovering.recover_held = true;
+  TsgGovernor a(model, plain, &testing::ShippedCertificate("leo"));
+  TsgGovernor b(model, recovering, &testing::ShippedCertificate("leo"));
+  sim::MissionOptions mo = sc.mission;
+  mo.record_trajectory = false;
+  const sim::MissionResult ra = sim::RunMission(model, &a, testing::NominalDeputy("leo"), mo);
+  const sim::MissionResult rb = sim::RunMission(model, &b, testing::NominalDeputy("leo"), mo);
+  ASSERT_EQ(ra.updates.size(), rb.updates.size());
+  for (std::size_t i = 0; i < ra.updates.size(); ++i) {
+    EXPECT_EQ(ra.updates[i].t_back_s, rb.updates[i].t_back_s) << i;
+    EXPECT_NE(rb.updates[i].termination, UpdateSummary::Termination::kRecovered) << i;
+  }
+  EXPECT_EQ(ra.delta_v_km_s, rb.delta_v_km_s);
+  EXPECT_GT(rb.predictions, ra.predictions);  // the re-verifications
+}
+
 TEST(TsgBisection, RejectsBadOptions) {
   const ClosedLoopModel& model = testing::ShippedModel("leo");
   TsgOptions o;

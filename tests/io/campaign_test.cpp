@@ -141,14 +141,16 @@ TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
 }
 
 TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {
+  // Full-length missions: the shipped models are tied to the scenario hash, which the mission
+  // length is part of (the faults are not).
   const Scenario sc = LoadScenario(
       testing::SourcePath("scenarios/leo.toml"),
-      {"mission.duration_periods=0.25", "faults.j2=true", "faults.nav_position_sigma_km=1e-3",
+      {"faults.j2=true", "faults.nav_position_sigma_km=1e-3",
        "faults.nav_velocity_sigma_km_s=1e-6", "faults.thrust_misalignment_deg=1.0",
        "faults.tighten_cone_deg=1.0"});
   CampaignOptions o = Options("f1", 1);
-  o.runs = 3;
-  o.governors = {"tsg"};
+  o.runs = 2;
+  o.governors = {"tsg", "ltsg"};  // the shipped models load: [faults] is not in their hash
   ASSERT_TRUE(RunCampaign(sc, o).complete);
   CampaignOptions o2 = o;
   o2.jobs = 2;
@@ -158,16 +160,17 @@ TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {
   // The faults change the flown runs.
   CampaignOptions nominal = o;
   nominal.out_dir = (root_ / "nominal").string();
-  ASSERT_TRUE(RunCampaign(ShortLeo(), nominal).complete);
+  ASSERT_TRUE(RunCampaign(LoadScenario(testing::SourcePath("scenarios/leo.toml")), nominal).complete);
   EXPECT_NE(ResultsHash(o.out_dir), ResultsHash(nominal.out_dir));
   std::ifstream in(fs::path(o.out_dir) / "summary.json");
   const auto summary = nlohmann::json::parse(in);
   EXPECT_EQ(summary["faults_hash"], sc.faults_hash);
   EXPECT_TRUE(summary["governors"]["tsg"].contains("max_h1"));
   EXPECT_DOUBLE_EQ(summary["governors"]["tsg"]["fallback_rate"].get<double>(), 1.0);
+  EXPECT_LT(summary["governors"]["ltsg"]["fallback_rate"].get<double>(), 1.0);
   // Resuming with other faults is refused, and so is a dataset under faults.
-  const Scenario other = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
-                                      {"mission.duration_periods=0.25", "faults.j2=true"});
+  const Scenario other =
+      LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"faults.j2=true"});
   o.resume = true;
   try {
     RunCampaign(other, o);
