@@ -213,7 +213,7 @@ const std::vector<KeySpec>& Specs() {
        "navigation noise on the relative position, per axis, 1 sigma, km"},
       {"faults.nav_velocity_sigma_km_s", Kind::kDouble, Value(0.0), Ge(0),
        "navigation noise on the relative velocity, per axis, 1 sigma, km/s"},
-      {"faults.nav_process_sigma_km_s2", Kind::kDouble, Value(1e-6), Ge(0),
+      {"faults.nav_process_sigma_km_s2", Kind::kDouble, Value(1e-5), Ge(0),
        "process noise tuning the navigation Kalman filter, km/s^2 (0: raw measurements)"},
       {"faults.thrust_scale", Kind::kDouble, Value(1.0), Closed(0.5, 1.5),
        "applied / commanded thrust magnitude"},

@@ -22,8 +22,10 @@ struct FaultOptions {
   double nav_position_sigma_km = 0.0;
   double nav_velocity_sigma_km_s = 0.0;
   /// Process noise (km/s^2, 1 sigma per axis) that tunes the steady-state Kalman filter of the
-  /// relative state; 0 feeds the raw measurements to the controller and the governor.
-  double nav_process_sigma_km_s2 = 1e-6;
+  /// relative state; 0 feeds the raw measurements to the controller and the governor. Default:
+  /// the size of the thrust errors (1 deg of the 5e-4 km/s^2 limit is 8.7e-6 km/s^2), the largest
+  /// acceleration the filter's two-body prediction does not know.
+  double nav_process_sigma_km_s2 = 1e-5;
   /// Applied thrust = scale (1 + scale_sigma N(0,1), drawn once per run) x commanded.
   double thrust_scale = 1.0;
   double thrust_scale_sigma = 0.0;
