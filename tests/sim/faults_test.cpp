@@ -114,7 +114,7 @@ TEST(Faults, OptionsAreValidated) {
                std::invalid_argument);
 }
 
-MissionResult FlyLeo(const FaultOptions& f, std::uint64_t stream = 0) {
+MissionResult FlyLeo(const FaultOptions& f) {
   const auto& sc = testing::ShippedScenario("leo");
   const auto& nominal = testing::ShippedModel("leo");
   const governor::ClosedLoopModel model =
@@ -126,7 +126,7 @@ MissionResult FlyLeo(const FaultOptions& f, std::uint64_t stream = 0) {
   MissionOptions o = sc.mission;
   o.faults = f;
   o.fault_seed = 1;
-  o.fault_stream = stream;
+  o.fault_stream = 0;
   o.judge_constraints = sc.closed_loop.constraints;
   o.record_trajectory = false;
   return RunMission(model, &gov, testing::NominalDeputy("leo"), o);
@@ -173,10 +173,7 @@ TEST(FaultPlant, TighteningKeepsTheCombinedFaultsFeasible) {
   EXPECT_EQ(tight.violations, 0);
   EXPECT_LT(tight.max_h1, 0.0);
   EXPECT_EQ(tight.reanchors, static_cast<int>((tight.steps - 1) / 60));
-  // The fault realization is reproducible and depends on the stream.
-  const MissionResult again = FlyLeo(f);
-  EXPECT_EQ(again.delta_v_km_s, tight.delta_v_km_s);
-  EXPECT_NE(FlyLeo(f, 1).delta_v_km_s, tight.delta_v_km_s);
+  // Reproducibility across threads and the effect of the faults: CampaignTest.FaultCampaigns...
 }
 
 }  // namespace
