@@ -96,7 +96,9 @@ TEST(TsgBisection, RecoveryBacksOffToTheFirstVerifiedShift) {
   EXPECT_TRUE(PredictClosedLoop(model, 0, x0, r).feasible);
   const double j = std::log2(-r / o.tolerance_s);
   EXPECT_NEAR(j, std::round(j), 1e-9);                                   // r = -tol 2^j
-  if (j >= 1.0) EXPECT_FALSE(PredictClosedLoop(model, 0, x0, 0.5 * r).feasible);  // the one before
+  if (j >= 1.0) {
+    EXPECT_FALSE(PredictClosedLoop(model, 0, x0, 0.5 * r).feasible);  // the one before
+  }
   EXPECT_EQ(s.predictions, static_cast<int>(std::round(j)) + 1);
   // A feasible held shift is kept after one verification.
   UpdateSummary kept;
