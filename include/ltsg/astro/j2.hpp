@@ -3,6 +3,7 @@
 // governor's Keplerian model does not.
 #pragma once
 
+#include "ltsg/astro/integrators.hpp"
 #include "ltsg/astro/two_body.hpp"
 #include "ltsg/common/types.hpp"
 
@@ -32,28 +33,12 @@ inline Vector3 J2Acceleration(const Vector3& r_km, const J2Gravity& g) {
 }
 
 /// Advances x over dt_s in `substeps` RK4 steps under J2 gravity and the held control u.
-inline State PropagateZohJ2(
-    const State& x, const Vector3& u_km_s2, double dt_s, int substeps, const J2Gravity& g) {
+inline State PropagateZohJ2(const State& x, const Vector3& u_km_s2, double dt_s, int substeps,
+                            const J2Gravity& g) {
+  const auto j2 = [&g](const Vector3& r) { return J2Acceleration(r, g); };
   State y = x;
   const double h = dt_s / substeps;
-  for (int i = 0; i < substeps; ++i) {
-    const auto r0 = y.head<3>();
-    const auto v0 = y.tail<3>();
-    const Vector3 a1 = J2Acceleration(r0, g) + u_km_s2;
-    const Vector3 r1 = r0 + (0.5 * h) * v0;
-    const Vector3 v1 = v0 + (0.5 * h) * a1;
-    const Vector3 a2 = J2Acceleration(r1, g) + u_km_s2;
-    const Vector3 r2 = r0 + (0.5 * h) * v1;
-    const Vector3 v2 = v0 + (0.5 * h) * a2;
-    const Vector3 a3 = J2Acceleration(r2, g) + u_km_s2;
-    const Vector3 r3 = r0 + h * v2;
-    const Vector3 v3 = v0 + h * a3;
-    const Vector3 a4 = J2Acceleration(r3, g) + u_km_s2;
-    State out;
-    out.head<3>() = r0 + (h / 6.0) * (v0 + 2.0 * v1 + 2.0 * v2 + v3);
-    out.tail<3>() = v0 + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
-    y = out;
-  }
+  for (int i = 0; i < substeps; ++i) y = Rk4StepIn(j2, y, u_km_s2, h);
   return y;
 }
 
