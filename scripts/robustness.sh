@@ -38,6 +38,11 @@ cases=(
   "molniya-combined-tight|molniya|tsg,ltsg|${combo[*]} ${tight[*]}"
 )
 
+# The table was measured with the paper's Algorithm 1 rule (N1 = 5, N2 = 3, no extrapolation);
+# docs/robustness.md gives the goal cases with the shipped rule too (RULE=shipped here).
+paper_rule=(learning.hybrid_n1=5 learning.hybrid_n2=3 learning.hybrid_extrapolate=false)
+[[ ${RULE:-paper} == shipped ]] && paper_rule=()
+
 for c in "${cases[@]}"; do
   IFS='|' read -r name scenario governors keys <<<"$c"
   dir="$out/$name"
@@ -46,7 +51,7 @@ for c in "${cases[@]}"; do
     continue
   fi
   sets=()
-  for kv in $keys; do sets+=(--set "$kv"); done
+  for kv in $keys "${paper_rule[@]}"; do sets+=(--set "$kv"); done
   resume=()
   [[ -f "$dir/manifest.json" ]] && resume=(--resume)
   echo "== $name"

@@ -75,6 +75,10 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
                  "filling); initial shift {}\n",
                  r.learned_verified, r.learned_rejected, r.learned_unchanged, r.learned_held,
                  r.initial_shift.learned ? "predicted" : "searched");
+      if (r.extrapolated_verified + r.extrapolated_rejected > 0) {
+        fmt::print("  extrapolated     {} verified, {} rejected\n", r.extrapolated_verified,
+                   r.extrapolated_rejected);
+      }
       const double n = r.active_updates;
       fmt::print("  time per update  inference {:.3f} ms, verification {:.3f} ms, bisection "
                  "{:.3f} ms\n",

@@ -54,6 +54,8 @@ InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
         out.message = "feasible (predicted)";
         out.time_s = SecondsSince(start);
         t_back_s_ = s;
+        k_change_ = k0;
+        rate_ = 0.0;
         return out;
       }
     }
@@ -64,6 +66,8 @@ InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
   search.steps += out.steps;
   search.time_s = SecondsSince(start);
   t_back_s_ = search.feasible ? search.t_back_s : 0.0;
+  k_change_ = k0;
+  rate_ = 0.0;
   return search;
 }
 
@@ -106,6 +110,9 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
       }
     }
   }
+  if (options_.extrapolate && p.available && s.t_back_s == prev) {
+    TryExtrapolation(k, deputy, prev, &s);
+  }
   bool fallback = unchanged_ >= options_.n1 || rejected_ >= options_.n2;
   if (!fallback && options_.tsg.recover_held && s.t_back_s == prev) {
     // The kept shift is re-verified; if the plant has left it behind, the bisection recovers.
@@ -128,10 +135,35 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
     s.t_back_s = b.t_back_s;
     unchanged_ = rejected_ = 0;
   }
+  if (s.t_back_s != prev && k > k_change_) {
+    // A verified extrapolation doubles the trend, so a slow one cannot crawl: the candidates
+    // grow until one fails, and each failure halves them.
+    const double gain = s.extrapolation == UpdateSummary::Extrapolation::kVerified ? 2.0 : 1.0;
+    rate_ = gain * (s.t_back_s - prev) / static_cast<double>(k - k_change_);
+    k_change_ = k;
+  }
   t_back_s_ = s.t_back_s;
   s.termination = TerminationOf(prev, s.t_back_s);
   s.time_s = SecondsSince(start);
   return s;
+}
+
+void HybridGovernor::TryExtrapolation(long k, const State& deputy, double prev, UpdateSummary* s) {
+  if (!(rate_ > 0.0)) return;  // a shift that has not grown (or was recovered) gives no trend
+  double cand = std::min(0.0, prev + rate_ * static_cast<double>(k - k_change_));
+  if (-cand <= options_.tsg.tolerance_s) cand = 0.0;
+  if (cand - prev < options_.eps_s) return;
+  const auto t_ver = Clock::now();
+  const bool ok = Verify(*model_, k, deputy, cand, bisection_.certificate(), s);
+  s->verification_time_s += SecondsSince(t_ver);
+  if (!ok) {
+    s->extrapolation = UpdateSummary::Extrapolation::kRejected;
+    rate_ *= 0.5;  // the next candidate lands halfway
+    return;
+  }
+  s->extrapolation = UpdateSummary::Extrapolation::kVerified;
+  s->t_back_s = cand;
+  unchanged_ = rejected_ = 0;
 }
 
 }  // namespace ltsg::governor

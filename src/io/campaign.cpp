@@ -83,6 +83,10 @@ json RecordJson(const RunRecord& r, bool with_timings) {
   j["learned_rejected"] = r.learned_rejected;
   j["learned_unchanged"] = r.learned_unchanged;
   j["learned_held"] = r.learned_held;
+  if (r.extrapolated_verified + r.extrapolated_rejected > 0) {
+    j["extrapolated_verified"] = r.extrapolated_verified;
+    j["extrapolated_rejected"] = r.extrapolated_rejected;
+  }
   if (r.post_capture_violations > 0) j["post_capture_violations"] = r.post_capture_violations;
   j["trajectory_sha256"] = r.trajectory_sha256;
   if (with_timings) {
@@ -150,6 +154,7 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
   for (const auto& g : governors) {
     int n = 0, ok = 0, viol = 0, active = 0, bisect = 0;
     long verified = 0, rejected_l = 0, unchanged = 0, held = 0, post_capture = 0;
+    long extrap_ok = 0, extrap_rejected = 0;
     double dv = 0.0, tsum = 0.0, tmax = 0.0, tinf = 0.0, tver = 0.0, tbis = 0.0;
     std::optional<double> worst_h1, worst_h3;  // largest constraint values over the runs
     auto worst = [](std::optional<double>* w, const std::optional<double>& v) {
@@ -169,6 +174,8 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
       rejected_l += r.learned_rejected;
       unchanged += r.learned_unchanged;
       held += r.learned_held;
+      extrap_ok += r.extrapolated_verified;
+      extrap_rejected += r.extrapolated_rejected;
       post_capture += r.post_capture_violations;
       tinf += r.inference_time_sum_s;
       tver += r.verification_time_sum_s;
@@ -190,6 +197,8 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
                {"learned_rejected", rejected_l},
                {"learned_unchanged", unchanged},
                {"learned_held", held},
+               {"extrapolated_verified", extrap_ok},
+               {"extrapolated_rejected", extrap_rejected},
                {"inference_time_mean_s", active ? tinf / active : 0.0},
                {"verification_time_mean_s", active ? tver / active : 0.0},
                {"bisection_time_mean_s", active ? tbis / active : 0.0},
@@ -384,6 +393,8 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   r.learned_rejected = count_or_zero("learned_rejected");
   r.learned_unchanged = count_or_zero("learned_unchanged");
   r.learned_held = count_or_zero("learned_held");
+  r.extrapolated_verified = count_or_zero("extrapolated_verified");
+  r.extrapolated_rejected = count_or_zero("extrapolated_rejected");
   r.post_capture_violations = j.contains("post_capture_violations")
                                   ? static_cast<int>(integer("post_capture_violations", 0, kIntMax))
                                   : 0;
@@ -449,6 +460,8 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
   r.learned_rejected = m.learned_rejected;
   r.learned_unchanged = m.learned_unchanged;
   r.learned_held = m.learned_held;
+  r.extrapolated_verified = m.extrapolated_verified;
+  r.extrapolated_rejected = m.extrapolated_rejected;
   r.post_capture_violations = m.post_capture_violations;
   r.inference_time_sum_s = m.inference_time_s;
   r.verification_time_sum_s = m.verification_time_s;

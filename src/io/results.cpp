@@ -98,6 +98,8 @@ std::string MissionSummaryJson(const Scenario& scenario, const MissionLabel& lab
                   {"rejected", r.learned_rejected},
                   {"unchanged", r.learned_unchanged},
                   {"held", r.learned_held},
+                  {"extrapolated_verified", r.extrapolated_verified},
+                  {"extrapolated_rejected", r.extrapolated_rejected},
                   {"initial_shift_predicted", r.initial_shift.learned}};
   j["time_breakdown_s"] = {{"inference", r.inference_time_s},
                            {"verification", r.verification_time_s},

@@ -251,6 +251,8 @@ const std::vector<KeySpec>& Specs() {
        "consecutive rejected predictions before a bisection"},
       {"learning.hybrid_eps_s", Kind::kDouble, Value(1e-10), Ge(0),
        "a prediction within this of the held shift is unchanged, s"},
+      {"learning.hybrid_extrapolate", Kind::kBool, Value(false), Any(),
+       "when the network leaves the shift unchanged, verify its trend once (beyond the paper)"},
   };
   return specs;
 }
@@ -550,6 +552,7 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   s.hybrid.n1 = i("learning.hybrid_n1");
   s.hybrid.n2 = i("learning.hybrid_n2");
   s.hybrid.eps_s = d("learning.hybrid_eps_s");
+  s.hybrid.extrapolate = std::get<bool>(v.at("learning.hybrid_extrapolate"));
   auto& f = s.mission.faults;
   f.j2 = std::get<bool>(v.at("faults.j2"));
   f.nav_position_sigma_km = d("faults.nav_position_sigma_km");

@@ -62,6 +62,9 @@ void RecordUpdate(const governor::UpdateSummary& u, MissionResult* r, double* ti
     case governor::UpdateSummary::Learned::kHeld: ++r->learned_held; break;
     case governor::UpdateSummary::Learned::kNotUsed: break;
   }
+  using Extrapolation = governor::UpdateSummary::Extrapolation;
+  if (u.extrapolation == Extrapolation::kVerified) ++r->extrapolated_verified;
+  if (u.extrapolation == Extrapolation::kRejected) ++r->extrapolated_rejected;
   r->inference_time_s += u.inference_time_s;
   r->verification_time_s += u.verification_time_s;
   r->bisection_time_s += u.ran_bisection && u.learned == governor::UpdateSummary::Learned::kNotUsed

@@ -33,13 +33,14 @@ class ScriptedPredictor final : public ShiftPredictor {
 ShiftPrediction Propose(double s) { return {true, s, 0}; }
 
 sim::MissionResult Fly(ShiftPredictor& p, const std::string& name = "leo", int n1 = 5, int n2 = 3,
-                       double tolerance_s = 0.0) {
+                       double tolerance_s = 0.0, bool extrapolate = false) {
   const auto& sc = testing::ShippedScenario(name);
   HybridOptions o = sc.hybrid;
   o.tsg = sc.tsg;
   if (tolerance_s > 0.0) o.tsg.tolerance_s = tolerance_s;
   o.n1 = n1;
   o.n2 = n2;
+  o.extrapolate = extrapolate;
   HybridGovernor gov(testing::ShippedModel(name), p, o, &testing::ShippedCertificate(name));
   return sim::RunMission(testing::ShippedModel(name), &gov, testing::NominalDeputy(name), sc.mission);
 }
@@ -82,6 +83,39 @@ TEST(HybridGovernor, ProposalsBelowThePreviousShiftClipAndTriggerBisectionEveryN
   EXPECT_EQ(r.learned_verified, 0);
   EXPECT_EQ(r.learned_unchanged, r.active_updates);
   EXPECT_EQ(r.bisection_updates, r.active_updates / 4);
+}
+
+TEST(HybridGovernor, ExtrapolationReplacesBisectionsWhileTheNetworkIsStuck) {
+  // The network never moves the shift; the paper's rule bisects every N1 updates. The trend of
+  // those bisections, verified once per update, moves the shift in between.
+  ScriptedPredictor p([](int n, double prev) {
+    return n == 1 ? ShiftPrediction{} : Propose(prev - 5.0);
+  });
+  const sim::MissionResult paper = Fly(p, "leo", 4, 3);
+  const sim::MissionResult r = Fly(p, "leo", 4, 3, 0.0, true);
+  ExpectSafe(r);
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_EQ(paper.extrapolated_verified + paper.extrapolated_rejected, 0);
+  EXPECT_GT(r.extrapolated_verified, 0);
+  EXPECT_GT(r.extrapolated_rejected, 0);  // the trend overshoots, is rejected, and halves
+  EXPECT_LT(2 * r.bisection_updates, paper.bisection_updates);
+  // Not faster here (5670 against 4840 s): with no network at all, extrapolation defers the
+  // bisections' larger jumps. With the shipped networks it docks earlier (docs/learning.md).
+}
+
+TEST(HybridGovernor, ASlowTrendGrowsInsteadOfCrawling) {
+  // One tiny verified step (1e-4 s in 10 s), then the network is stuck and no bisection may run.
+  // Continued at that rate the shift would need ~4e5 steps to reach 0; doubling after each
+  // verified extrapolation docks within the mission.
+  ScriptedPredictor p([](int n, double prev) {
+    return n == 1 ? ShiftPrediction{} : Propose(n == 2 ? prev + 1e-4 : prev - 5.0);
+  });
+  const sim::MissionResult r = Fly(p, "leo", 1000000, 1000000, 0.0, true);
+  ExpectSafe(r);
+  ASSERT_EQ(r.learned_verified, 1);
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.bisection_updates, 0);
+  EXPECT_GT(r.extrapolated_verified, 10);
 }
 
 TEST(HybridGovernor, HeldUpdatesDoNotCountTowardTheFallback) {

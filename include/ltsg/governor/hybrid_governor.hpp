@@ -17,6 +17,9 @@ struct HybridOptions {
   int n2 = 3;
   /// A proposal within eps_s of the previous shift counts as unchanged, s (>= 0). Paper: 1e-10.
   double eps_s = 1e-10;
+  /// Beyond Algorithm 1: when the network leaves the shift where it is, verify one more
+  /// candidate that continues the shift's rate of change between its last two changes.
+  bool extrapolate = false;
   void Validate() const;
 };
 
@@ -32,6 +35,8 @@ class HybridGovernor final : public ShiftGovernor {
   double t_back_s() const override { return t_back_s_; }
 
  private:
+  void TryExtrapolation(long k, const State& deputy, double prev, UpdateSummary* s);
+
   const ClosedLoopModel* model_;
   ShiftPredictor* predictor_;
   HybridOptions options_;
@@ -39,6 +44,8 @@ class HybridGovernor final : public ShiftGovernor {
   double t_back_s_ = 0.0;
   int unchanged_ = 0;  // consecutive unchanged proposals
   int rejected_ = 0;   // consecutive rejected proposals
+  long k_change_ = 0;  // step of the last change of the shift
+  double rate_ = 0.0;  // change of the shift per step between its last two changes, s/step
 };
 
 }  // namespace ltsg::governor

@@ -67,6 +67,9 @@ struct UpdateSummary {
     kRejected,   ///< predicted shift failed verification (or was not finite)
   };
   Learned learned = Learned::kNotUsed;
+  /// The hybrid governor's extrapolated candidate (HybridOptions::extrapolate).
+  enum class Extrapolation : std::uint8_t { kNotTried, kVerified, kRejected };
+  Extrapolation extrapolation = Extrapolation::kNotTried;
   double inference_time_s = 0.0;     ///< wall time in the predictor
   double verification_time_s = 0.0;  ///< wall time verifying the predicted shift
   double bisection_time_s = 0.0;     ///< wall time in the bisection fallback

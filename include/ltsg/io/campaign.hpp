@@ -68,6 +68,8 @@ struct RunRecord {
   long learned_verified = 0;   ///< hybrid governor: see sim::MissionResult
   long learned_rejected = 0;
   long learned_unchanged = 0;
+  long extrapolated_verified = 0;  ///< recorded only when the scenario extrapolates
+  long extrapolated_rejected = 0;
   long learned_held = 0;
   int post_capture_violations = 0;  ///< fault plant only; absent from records when 0
   std::string trajectory_sha256;  ///< of the trajectory CSV: bit-for-bit identity of the run

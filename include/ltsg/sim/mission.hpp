@@ -82,6 +82,8 @@ struct MissionResult {
   long learned_rejected = 0;          ///< hybrid: predicted shifts that failed verification
   long learned_unchanged = 0;         ///< hybrid: predictions that clipped to the held shift
   long learned_held = 0;              ///< hybrid: updates without a prediction (window not full)
+  long extrapolated_verified = 0;     ///< hybrid: extrapolated shifts verified and used
+  long extrapolated_rejected = 0;     ///< hybrid: extrapolated shifts that failed verification
   double inference_time_s = 0.0;      ///< sums over active updates
   double verification_time_s = 0.0;
   double bisection_time_s = 0.0;
