@@ -59,6 +59,7 @@ struct Row {
   double mean_s = 0, worst_s = 0, dv = 0, avoided = 0, inference_s = 0, verification_s = 0,
          bisection_s = 0;
   long active = 0, bisections = 0, verified = 0, rejected = 0, unchanged = 0, held = 0;
+  long extrapolated_verified = 0, extrapolated_rejected = 0;
 };
 
 std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
@@ -90,11 +91,18 @@ std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
                      t->worst_s / l->worst_s, 100.0 * (l->dv / t->dv - 1.0));
     if (PaperRows(scenario, &pt, &pl)) s += fmt::format(" (paper {:+.0f} %)", 100.0 * (pl.dv / pt.dv - 1.0));
     s += ".\n\nL-TSG time per active update: ";
-    s += fmt::format("inference {:.3f} ms, verification of predicted shifts {:.3f} ms, bisection "
-                     "fallbacks {:.3f} ms. Predicted shifts: {} verified, {} rejected, {} "
-                     "unchanged, {} held (window filling) over {} active updates, {} bisections.\n",
+    s += fmt::format("inference {:.3f} ms, verification of predicted (and extrapolated) shifts "
+                     "{:.3f} ms, bisection fallbacks {:.3f} ms. Predicted shifts: {} verified, {} "
+                     "rejected, {} unchanged, {} held (window filling) over {} active updates, {} "
+                     "bisections.",
                      1e3 * l->inference_s, 1e3 * l->verification_s, 1e3 * l->bisection_s,
                      l->verified, l->rejected, l->unchanged, l->held, l->active, l->bisections);
+    if (l->extrapolated_verified + l->extrapolated_rejected > 0) {
+      s += fmt::format(" Extrapolated shifts (learning.hybrid_extrapolate): {} verified, {} "
+                       "rejected.",
+                       l->extrapolated_verified, l->extrapolated_rejected);
+    }
+    s += "\n";
   }
   return s;
 }
@@ -152,6 +160,8 @@ Runner AddReportCommand(CLI::App& app) {
         r.rejected = gj.value("learned_rejected", 0L);
         r.unchanged = gj.value("learned_unchanged", 0L);
         r.held = gj.value("learned_held", 0L);
+        r.extrapolated_verified = gj.value("extrapolated_verified", 0L);
+        r.extrapolated_rejected = gj.value("extrapolated_rejected", 0L);
         r.inference_s = gj.value("inference_time_mean_s", 0.0);
         r.verification_s = gj.value("verification_time_mean_s", 0.0);
         r.bisection_s = gj.value("bisection_time_mean_s", 0.0);
@@ -190,6 +200,8 @@ Runner AddReportCommand(CLI::App& app) {
           r.rejected = s["learned"].value("rejected", 0L);
           r.unchanged = s["learned"].value("unchanged", 0L);
           r.held = s["learned"].value("held", 0L);
+          r.extrapolated_verified = s["learned"].value("extrapolated_verified", 0L);
+          r.extrapolated_rejected = s["learned"].value("extrapolated_rejected", 0L);
         }
         if (s.contains("time_breakdown_s") && r.active > 0) {
           r.inference_s = s["time_breakdown_s"].value("inference", 0.0) / static_cast<double>(r.active);
