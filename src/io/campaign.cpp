@@ -231,6 +231,11 @@ json Manifest(const Scenario& sc, const CampaignOptions& o) {
     m["models"] = models.lexically_normal().string();
     std::error_code ec;
     m["models_sha256"] = fs::exists(models / "model.json", ec) ? Sha256Hex(ReadText(models / "model.json")) : "";
+    // The hybrid rule is not in the scenario hash (it does not touch datasets or models), but it
+    // decides the L-TSG's runs: resume and merge must not mix two rules.
+    m["hybrid_rule"] = fmt::format("n1={} n2={} eps_s={} extrapolate={} near_distance_km={}",
+                                   sc.hybrid.n1, sc.hybrid.n2, sc.hybrid.eps_s,
+                                   sc.hybrid.extrapolate, sc.phases.near_distance_km);
   }
   m["command"] = o.command;
   return m;
@@ -248,7 +253,8 @@ json ReadJsonFile(const fs::path& p) {
 void CheckCompatible(const fs::path& dir, const json& want) {
   const json have = ReadJsonFile(dir / "manifest.json");
   for (const char* key :
-       {"scenario_hash", "faults_hash", "seed", "runs", "governors", "shard", "models_sha256"}) {
+       {"scenario_hash", "faults_hash", "seed", "runs", "governors", "shard", "models_sha256",
+        "hybrid_rule"}) {
     if (!have.contains(key) && !want.contains(key)) continue;
     if (!have.contains(key) || !want.contains(key) || have[key] != want[key]) {
       throw InputError((dir / "manifest.json").string(), key,
@@ -576,7 +582,8 @@ void MergeCampaigns(const std::vector<std::string>& dirs, const std::string& out
       first = m;
       first_dir = d;
     }
-    for (const char* key : {"scenario_hash", "faults_hash", "seed", "runs", "governors"}) {
+    for (const char* key :
+         {"scenario_hash", "faults_hash", "seed", "runs", "governors", "hybrid_rule"}) {
       if (!m.contains(key) && !first.contains(key)) continue;
       if (!m.contains(key) || !first.contains(key) || m[key] != first[key])
         throw InputError((fs::path(d) / "manifest.json").string(), key,

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -31,7 +32,8 @@ class CampaignTest : public ::testing::Test {
  protected:
   void SetUp() override {
     root_ = fs::temp_directory_path() /
-            ("ltsg_campaign_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+            ("ltsg_campaign_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+             "_" + std::to_string(::getpid()));
     fs::remove_all(root_);
   }
   void TearDown() override { fs::remove_all(root_); }
@@ -181,6 +183,26 @@ TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {
   bool identical = false;
   RerunCase(o.out_dir, 1, "", &identical);
   EXPECT_TRUE(identical);
+}
+
+TEST_F(CampaignTest, ResumeRefusesAnotherHybridRule) {
+  // The hybrid rule is outside the scenario hash but decides the L-TSG's runs.
+  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/leo.toml"));
+  CampaignOptions o = Options("h", 1);
+  o.runs = 1;
+  o.governors = {"ltsg"};
+  ASSERT_TRUE(RunCampaign(sc, o).complete);
+  const Scenario other =
+      LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.hybrid_extrapolate=false"});
+  EXPECT_EQ(other.hash, sc.hash);
+  o.resume = true;
+  try {
+    RunCampaign(other, o);
+    FAIL() << "resumed with another hybrid rule";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("hybrid_rule"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(RunCampaign(sc, o).complete);  // the same rule resumes
 }
 
 TEST(CampaignShard, ParsesAndRejects) {

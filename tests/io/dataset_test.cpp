@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <unistd.h>
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/sha256.hpp"
@@ -26,7 +27,8 @@ class DatasetTest : public ::testing::Test {
  protected:
   void SetUp() override {
     root_ = fs::temp_directory_path() /
-            ("ltsg_dataset_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+            ("ltsg_dataset_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+             "_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
     sc_ = LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"mission.duration_periods=0.5"});

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "ltsg/common/errors.hpp"
 #include "testing/fixtures.hpp"
@@ -16,7 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Results, AtomicWriteReplacesTheFileAndLeavesNoTemporary) {
-  const fs::path dir = fs::temp_directory_path() / "ltsg_results_test";
+  const fs::path dir = fs::temp_directory_path() / ("ltsg_results_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string path = (dir / "a.txt").string();

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <unistd.h>
 
 #include "learn/learn_fixtures.hpp"
 
@@ -63,7 +64,7 @@ TEST(TrainPhase, IsBitReproducibleAndLearns) {
 
 TEST(TrainPhase, ResumingFromACheckpointGivesTheUninterruptedResult) {
   const Small& d = Data();
-  const fs::path ckpt = fs::temp_directory_path() / "ltsg_trainer_test.ckpt";
+  const fs::path ckpt = fs::temp_directory_path() / ("ltsg_trainer_test_" + std::to_string(::getpid()) + ".ckpt");
   fs::remove(ckpt);
   const TrainResult full = TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, Quick(5));
   TrainOptions o = Quick(5);
