@@ -34,6 +34,8 @@ HybridGovernor::HybridGovernor(const ClosedLoopModel& model, ShiftPredictor& pre
 InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
   const auto start = Clock::now();
   unchanged_ = rejected_ = 0;
+  k_change_ = k0;
+  rate_ = 0.0;
   predictor_->Reset();
   const double period = model_->period_s();
   InitialShiftSummary out;
@@ -41,8 +43,7 @@ InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
     predictor_->Observe(model_->TimeOfStep(k0), model_->ChiefAt(k0), deputy, -period);
     const ShiftPrediction p = predictor_->Predict();
     if (p.available && std::isfinite(p.t_back_s)) {
-      double s = std::clamp(p.t_back_s, -period, 0.0);
-      if (-s <= options_.tsg.tolerance_s) s = 0.0;
+      const double s = SnapToZero(std::clamp(p.t_back_s, -period, 0.0));
       UpdateSummary work;
       const bool ok = Verify(*model_, k0, deputy, s, bisection_.certificate(), &work);
       out.predictions = work.predictions;
@@ -54,8 +55,6 @@ InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
         out.message = "feasible (predicted)";
         out.time_s = SecondsSince(start);
         t_back_s_ = s;
-        k_change_ = k0;
-        rate_ = 0.0;
         return out;
       }
     }
@@ -66,8 +65,6 @@ InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
   search.steps += out.steps;
   search.time_s = SecondsSince(start);
   t_back_s_ = search.feasible ? search.t_back_s : 0.0;
-  k_change_ = k0;
-  rate_ = 0.0;
   return search;
 }
 
@@ -88,18 +85,14 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
     unchanged_ = 0;
     ++rejected_;
   } else {
-    double cand = std::clamp(p.t_back_s, prev, 0.0);
-    if (-cand <= options_.tsg.tolerance_s) cand = 0.0;  // a sigmoid never reaches its end
+    const double cand = SnapToZero(std::clamp(p.t_back_s, prev, 0.0));
     if (std::abs(cand - prev) < options_.eps_s) {
       // The held shift is the command either way, so it is not re-verified.
       s.learned = UpdateSummary::Learned::kUnchanged;
       rejected_ = 0;
       ++unchanged_;
     } else {
-      const auto t_ver = Clock::now();
-      const bool ok = Verify(*model_, k, deputy, cand, bisection_.certificate(), &s);
-      s.verification_time_s = SecondsSince(t_ver);
-      if (ok) {
+      if (VerifyTimed(k, deputy, cand, &s)) {
         s.learned = UpdateSummary::Learned::kVerified;
         s.t_back_s = cand;
         unchanged_ = rejected_ = 0;
@@ -116,9 +109,7 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
   bool fallback = unchanged_ >= options_.n1 || rejected_ >= options_.n2;
   if (!fallback && options_.tsg.recover_held && s.t_back_s == prev) {
     // The kept shift is re-verified; if the plant has left it behind, the bisection recovers.
-    const auto t_ver = Clock::now();
-    fallback = !Verify(*model_, k, deputy, prev, bisection_.certificate(), &s);
-    s.verification_time_s += SecondsSince(t_ver);
+    fallback = !VerifyTimed(k, deputy, prev, &s);
   }
   if (fallback) {
     const auto t_bis = Clock::now();
@@ -148,15 +139,23 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
   return s;
 }
 
+double HybridGovernor::SnapToZero(double t_back_s) const {
+  return -t_back_s <= options_.tsg.tolerance_s ? 0.0 : t_back_s;  // a sigmoid never reaches 0
+}
+
+bool HybridGovernor::VerifyTimed(long k, const State& deputy, double t_back_s, UpdateSummary* s) {
+  const auto start = Clock::now();
+  const bool ok = Verify(*model_, k, deputy, t_back_s, bisection_.certificate(), s);
+  s->verification_time_s += SecondsSince(start);
+  return ok;
+}
+
 void HybridGovernor::TryExtrapolation(long k, const State& deputy, double prev, UpdateSummary* s) {
   if (!(rate_ > 0.0)) return;  // a shift that has not grown (or was recovered) gives no trend
-  double cand = std::min(0.0, prev + rate_ * static_cast<double>(k - k_change_));
-  if (-cand <= options_.tsg.tolerance_s) cand = 0.0;
+  const double cand =
+      SnapToZero(std::min(0.0, prev + rate_ * static_cast<double>(k - k_change_)));
   if (cand - prev < options_.eps_s) return;
-  const auto t_ver = Clock::now();
-  const bool ok = Verify(*model_, k, deputy, cand, bisection_.certificate(), s);
-  s->verification_time_s += SecondsSince(t_ver);
-  if (!ok) {
+  if (!VerifyTimed(k, deputy, cand, s)) {
     s->extrapolation = UpdateSummary::Extrapolation::kRejected;
     rate_ *= 0.5;  // the next candidate lands halfway
     return;

@@ -35,6 +35,10 @@ class HybridGovernor final : public ShiftGovernor {
   double t_back_s() const override { return t_back_s_; }
 
  private:
+  /// A shift within the bisection tolerance of 0 is tried as 0.
+  double SnapToZero(double t_back_s) const;
+  /// One verification, its wall time added to s->verification_time_s.
+  bool VerifyTimed(long k, const State& deputy, double t_back_s, UpdateSummary* s);
   void TryExtrapolation(long k, const State& deputy, double prev, UpdateSummary* s);
 
   const ClosedLoopModel* model_;
