@@ -52,10 +52,10 @@ void BM_Inference(benchmark::State& state) {
   const int w = p.spec.window, f = p.weights.features, h = p.weights.hidden;
   const std::vector<double> x = Window(w, f);
   if (state.range(2) == 0) {
-    learn::EigenLstm net(p.weights);
+    learn::EigenNet net(p.weights);
     for (auto _ : state) benchmark::DoNotOptimize(net.Forward(x.data(), w));
   } else {
-    const learn::TorchLstm net(p.weights);
+    const learn::TorchNet net(p.weights);
     for (auto _ : state) benchmark::DoNotOptimize(net.Forward(x.data(), w));
   }
   state.SetLabel(fmt::format("{} {} w={} h={} {}", name, learn::ToString(p.spec.kind), w, h,

@@ -73,7 +73,7 @@ void VerifyShare(const io::Scenario& sc, const governor::ClosedLoopModel& model,
                  int max_windows, learn::PhaseModel* pm) {
   const std::vector<std::int64_t> ends = learn::PhaseWindows(table, layout, phase, test);
   if (ends.empty() || max_windows <= 0) return;
-  learn::EigenLstm net(pm->weights);
+  learn::EigenNet net(pm->weights);
   const std::size_t n = std::min<std::size_t>(ends.size(), static_cast<std::size_t>(max_windows));
   long ok = 0;
   const int w = pm->spec.window;
@@ -92,11 +92,11 @@ void VerifyShare(const io::Scenario& sc, const governor::ClosedLoopModel& model,
 
 std::string Report(const learn::PredictorModel& m, const io::TrainConfig& c, double seconds) {
   std::string s = fmt::format(
-      "# Training report: {}\n\nScenario `{}` ({}), dataset SHA-256 `{}`, features `{}`, seed {}, "
-      "LibTorch {}, wall time {:.0f} s. Config: {}.\n\n",
+      "# Training report: {}\n\nScenario `{}` ({}), dataset SHA-256 `{}`, features `{}`, "
+      "network `{}`, seed {}, LibTorch {}, wall time {:.0f} s. Config: {}.\n\n",
       m.name, m.scenario_name, m.scenario_hash.substr(0, 12), m.dataset_sha256.substr(0, 16),
-      learn::ToString(m.features), m.seed, m.libtorch_version, seconds,
-      c.source.empty() ? "built-in defaults" : c.source);
+      learn::ToString(m.features), learn::ToString(c.options.architecture), m.seed,
+      m.libtorch_version, seconds, c.source.empty() ? "built-in defaults" : c.source);
   s += "| phase | window | h / dropout / batch / lr / eta | epochs (best) | windows train/val/test | "
        "val loss | test loss | test MSE (s^2) | test MAE (s) | unsafe | verified |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -225,8 +225,13 @@ Runner AddTrainCommand(CLI::App& app) {
         if (cv.interrupted) return;
         json j{{"phase", learn::ToString(layout.phases[static_cast<std::size_t>(phase)].kind)},
                {"config", t % g},
-               {"hyperparameters", {{"hidden", h.hidden}, {"dropout", h.dropout}, {"batch", h.batch},
-                                    {"learning_rate", h.learning_rate}, {"eta", h.eta}}},
+               {"hyperparameters",
+                {{"hidden", h.hidden},
+                 {"dropout", h.dropout},
+                 {"batch", h.batch},
+                 {"learning_rate", h.learning_rate},
+                 {"eta", h.eta}}},
+               {"architecture", learn::ToString(opt.architecture)},
                {"folds", cfg.folds},
                {"mean_validation_loss", cv.mean_validation_loss},
                {"fold_validation_loss", cv.fold_validation_loss},

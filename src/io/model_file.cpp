@@ -46,7 +46,9 @@ void WriteWeights(const learn::PhaseModel& p, const fs::path& path) {
   const int version = learn::kModelSchemaVersion;
   internal::WriteAttr(f.id, "schema_version", H5T_NATIVE_INT, &version);
   internal::WriteStringAttr(f.id, "phase", learn::ToString(p.spec.kind));
-  const learn::LstmWeights& w = p.weights;
+  const learn::NetWeights& w = p.weights;
+  const bool mlp = w.architecture == learn::Architecture::kMlp;
+  internal::WriteStringAttr(f.id, "architecture", learn::ToString(w.architecture));
   internal::WriteAttr(f.id, "features", H5T_NATIVE_INT, &w.features);
   internal::WriteAttr(f.id, "hidden", H5T_NATIVE_INT, &w.hidden);
   internal::WriteAttr(f.id, "bn_eps", H5T_NATIVE_DOUBLE, &w.bn_eps);
@@ -54,17 +56,27 @@ void WriteWeights(const learn::PhaseModel& p, const fs::path& path) {
   WriteMatrix(f.id, "bn.bias", w.bn_bias, true);
   WriteMatrix(f.id, "bn.running_mean", w.bn_running_mean, true);
   WriteMatrix(f.id, "bn.running_var", w.bn_running_var, true);
-  WriteMatrix(f.id, "lstm.weight_ih_l0", w.weight_ih, false);
-  WriteMatrix(f.id, "lstm.weight_hh_l0", w.weight_hh, false);
-  WriteMatrix(f.id, "lstm.bias_ih_l0", w.bias_ih, true);
-  WriteMatrix(f.id, "lstm.bias_hh_l0", w.bias_hh, true);
+  if (mlp) {
+    internal::WriteAttr(f.id, "window", H5T_NATIVE_INT, &w.window);
+    WriteMatrix(f.id, "mlp.l1.weight", w.l1_weight, false);
+    WriteMatrix(f.id, "mlp.l1.bias", w.l1_bias, true);
+    WriteMatrix(f.id, "mlp.l2.weight", w.l2_weight, false);
+    WriteMatrix(f.id, "mlp.l2.bias", w.l2_bias, true);
+  } else {
+    WriteMatrix(f.id, "lstm.weight_ih_l0", w.weight_ih, false);
+    WriteMatrix(f.id, "lstm.weight_hh_l0", w.weight_hh, false);
+    WriteMatrix(f.id, "lstm.bias_ih_l0", w.bias_ih, true);
+    WriteMatrix(f.id, "lstm.bias_hh_l0", w.bias_hh, true);
+  }
   WriteMatrix(f.id, "fc.weight", w.fc_weight, false);
   const Eigen::MatrixXd b = Eigen::MatrixXd::Constant(1, 1, w.fc_bias);
   WriteMatrix(f.id, "fc.bias", b, true);
   internal::Check(H5Fflush(f.id, H5F_SCOPE_GLOBAL), "flush");
 }
 
-learn::LstmWeights ReadWeights(const std::string& path, int features, int hidden) {
+// `want` holds the architecture, features, hidden size and window model.json declares.
+learn::NetWeights ReadWeights(const std::string& path, const learn::NetWeights& want) {
+  const int features = want.features, hidden = want.hidden;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::error_code ec;
   if (!fs::exists(path, ec)) Bad(path, "", "no such file (listed in model.json)");
@@ -79,6 +91,19 @@ learn::LstmWeights ReadWeights(const std::string& path, int features, int hidden
   const int ha = r.NumberAttr<int>(f.id, "hidden", H5T_NATIVE_INT, H5T_INTEGER);
   if (fa != features) Bad(path, "attribute features", fmt::format("expected {} (model.json), got {}", features, fa));
   if (ha != hidden) Bad(path, "attribute hidden", fmt::format("expected {} (model.json), got {}", hidden, ha));
+  // Files written before the attribute existed hold an LSTM.
+  const std::string arch =
+      r.HasAttr(f.id, "architecture") ? r.StringAttr(f.id, "architecture") : "lstm";
+  if (arch != learn::ToString(want.architecture))
+    Bad(path, "attribute architecture",
+        fmt::format("expected {} (model.json), got {}", learn::ToString(want.architecture), arch));
+  const bool mlp = want.architecture == learn::Architecture::kMlp;
+  if (mlp) {
+    const int wa = r.NumberAttr<int>(f.id, "window", H5T_NATIVE_INT, H5T_INTEGER);
+    if (wa != want.window)
+      Bad(path, "attribute window",
+          fmt::format("expected {} (model.json), got {}", want.window, wa));
+  }
   const hsize_t f1 = static_cast<hsize_t>(features), h4 = 4 * static_cast<hsize_t>(hidden), h = static_cast<hsize_t>(hidden);
   auto vec = [&](const char* name, hsize_t n) {
     const std::vector<double> v = r.Array<double>(f.id, name, H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
@@ -88,18 +113,27 @@ learn::LstmWeights ReadWeights(const std::string& path, int features, int hidden
     const std::vector<double> v = r.Array<double>(f.id, name, H5T_NATIVE_DOUBLE, H5T_FLOAT, {rows, cols});
     return Eigen::MatrixXd(Eigen::Map<const RowMajor>(v.data(), static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols)));
   };
-  learn::LstmWeights w;
+  learn::NetWeights w;
+  w.architecture = want.architecture;
   w.features = features;
   w.hidden = hidden;
+  w.window = want.window;
   w.bn_eps = r.NumberAttr<double>(f.id, "bn_eps", H5T_NATIVE_DOUBLE, H5T_FLOAT);
   w.bn_weight = vec("bn.weight", f1);
   w.bn_bias = vec("bn.bias", f1);
   w.bn_running_mean = vec("bn.running_mean", f1);
   w.bn_running_var = vec("bn.running_var", f1);
-  w.weight_ih = mat("lstm.weight_ih_l0", h4, f1);
-  w.weight_hh = mat("lstm.weight_hh_l0", h4, h);
-  w.bias_ih = vec("lstm.bias_ih_l0", h4);
-  w.bias_hh = vec("lstm.bias_hh_l0", h4);
+  if (mlp) {
+    w.l1_weight = mat("mlp.l1.weight", h, static_cast<hsize_t>(want.window) * f1);
+    w.l1_bias = vec("mlp.l1.bias", h);
+    w.l2_weight = mat("mlp.l2.weight", h, h);
+    w.l2_bias = vec("mlp.l2.bias", h);
+  } else {
+    w.weight_ih = mat("lstm.weight_ih_l0", h4, f1);
+    w.weight_hh = mat("lstm.weight_hh_l0", h4, h);
+    w.bias_ih = vec("lstm.bias_ih_l0", h4);
+    w.bias_hh = vec("lstm.bias_hh_l0", h4);
+  }
   w.fc_weight = mat("fc.weight", 1, h);
   w.fc_bias = vec("fc.bias", 1)[0];
   const std::string e = w.Check();
@@ -164,18 +198,28 @@ void WriteModel(const learn::PredictorModel& m, const std::string& dir,
   for (const learn::PhaseModel& p : m.phases) {
     const std::string file = p.weights_file.empty() ? std::string(learn::ToString(p.spec.kind)) + ".h5" : p.weights_file;
     WriteWeights(p, tmp / file);
-    phases.push_back(json{{"phase", learn::ToString(p.spec.kind)},
-                          {"window", p.spec.window},
-                          {"weights_file", file},
-                          {"weights_sha256", Sha256Hex(internal::ReadTextFile((tmp / file).string()))},
-                          {"architecture", {{"layers", "BatchNorm1d -> LSTM(1 layer) -> Dropout -> Linear -> sigmoid"},
-                                            {"features", p.weights.features},
-                                            {"hidden", p.weights.hidden}}},
-                          {"normalization", {{"label", learn::ToString(p.label)}, {"min_s", p.label_min_s}, {"max_s", p.label_max_s}}},
-                          {"hyperparameters", {{"hidden", p.hyper.hidden}, {"dropout", p.hyper.dropout},
-                                               {"batch", p.hyper.batch}, {"learning_rate", p.hyper.learning_rate},
-                                               {"eta", p.hyper.eta}}},
-                          {"metrics", MetricsJson(p.metrics)}});
+    phases.push_back(json{
+        {"phase", learn::ToString(p.spec.kind)},
+        {"window", p.spec.window},
+        {"weights_file", file},
+        {"weights_sha256", Sha256Hex(internal::ReadTextFile((tmp / file).string()))},
+        {"architecture",
+         {{"type", learn::ToString(p.weights.architecture)},
+          {"layers", p.weights.architecture == learn::Architecture::kMlp
+                         ? "BatchNorm1d -> flatten window -> Linear -> ReLU -> Linear -> ReLU -> "
+                           "Dropout -> Linear -> sigmoid"
+                         : "BatchNorm1d -> LSTM(1 layer) -> Dropout -> Linear -> sigmoid"},
+          {"features", p.weights.features},
+          {"hidden", p.weights.hidden}}},
+        {"normalization",
+         {{"label", learn::ToString(p.label)}, {"min_s", p.label_min_s}, {"max_s", p.label_max_s}}},
+        {"hyperparameters",
+         {{"hidden", p.hyper.hidden},
+          {"dropout", p.hyper.dropout},
+          {"batch", p.hyper.batch},
+          {"learning_rate", p.hyper.learning_rate},
+          {"eta", p.hyper.eta}}},
+        {"metrics", MetricsJson(p.metrics)}});
   }
   json j{{"schema_version", m.schema_version},
          {"name", m.name},
@@ -249,6 +293,11 @@ learn::PredictorModel ParseModelManifest(std::string_view text, const std::strin
     const int feat = static_cast<int>(arch.Int("features", 1));
     if (feat != features) Bad(file, pre + "architecture.features", fmt::format("expected {} for {}, got {}", features, fs_name, feat));
     const int hidden = static_cast<int>(arch.Int("hidden", 1));
+    // Manifests written before the key existed describe an LSTM.
+    const std::string type =
+        phases[i].at("architecture").contains("type") ? arch.Str("type") : "lstm";
+    if (!learn::ParseArchitecture(type, &p.weights.architecture))
+      Bad(file, pre + "architecture.type", "\"" + type + "\" (expected lstm or mlp)");
     if (!phases[i].contains("normalization")) Bad(file, pre + "normalization", "missing (label min-max statistics)");
     const Fields norm(file, pf.At("normalization"), pre + "normalization.");
     const std::string label = norm.Str("label");
@@ -291,6 +340,7 @@ learn::PredictorModel ParseModelManifest(std::string_view text, const std::strin
       Bad(file, pre + "weights_file", "must be a plain file name inside the model directory");
     p.weights.features = features;
     p.weights.hidden = hidden;
+    p.weights.window = p.weights.architecture == learn::Architecture::kMlp ? p.spec.window : 0;
     const std::string sha = pf.Str("weights_sha256");
     if (weights_sha256 != nullptr) weights_sha256->push_back(sha);
     m.phases.push_back(std::move(p));
@@ -313,7 +363,7 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
     if (!fs::exists(wpath, ec)) Bad(wpath, "", "no such file (listed in model.json " + pre + "weights_file)");
     if (Sha256Hex(internal::ReadTextFile(wpath)) != shas[i])
       Bad(wpath, "", "SHA-256 differs from model.json " + pre + "weights_sha256: the file was modified, truncated or replaced");
-    p.weights = ReadWeights(wpath, p.weights.features, p.weights.hidden);
+    p.weights = ReadWeights(wpath, p.weights);
   }
   if (scenario != nullptr) {
     if (m.scenario_hash != scenario->hash)

@@ -108,8 +108,8 @@ TrainConfig LoadTrainConfig(const std::string& path) {
   const std::set<std::string> hyper_keys{"hidden", "dropout", "batch", "learning_rate", "eta"};
   const Table top(path, "", &root, {"training", "initial", "far", "near"});
   const Table tr(path, "training.", root["training"].as_table(),
-                 {"features", "label", "max_epochs", "patience", "seed", "train_stride", "validation_stride", "folds",
-                  "verify_windows"});
+                 {"features", "label", "architecture", "max_epochs", "patience", "seed",
+                  "train_stride", "validation_stride", "folds", "verify_windows"});
   const std::string f = tr.Str("features", learn::ToString(c.features));
   if (!learn::ParseFeatureSet(f, &c.features))
     tr.Bad("features", "\"" + f + "\": expected \"physics\" or \"raw_eci\"");
@@ -117,6 +117,9 @@ TrainConfig LoadTrainConfig(const std::string& path) {
   if (label == "t_back") c.label = learn::LabelKind::kTBack;
   else if (label == "increment") c.label = learn::LabelKind::kIncrement;
   else tr.Bad("label", "\"" + label + "\": expected \"t_back\" or \"increment\"");
+  const std::string arch = tr.Str("architecture", learn::ToString(c.options.architecture));
+  if (!learn::ParseArchitecture(arch, &c.options.architecture))
+    tr.Bad("architecture", "\"" + arch + "\": expected \"lstm\" or \"mlp\"");
   c.options.max_epochs = static_cast<int>(tr.Int("max_epochs", c.options.max_epochs, 1));
   c.options.patience = static_cast<int>(tr.Int("patience", c.options.patience, 1));
   c.options.seed = static_cast<std::uint64_t>(tr.Int("seed", static_cast<long>(c.options.seed), 0));

@@ -13,7 +13,7 @@ PhaseMetrics EvaluatePhase(const TrajectoryTable& table, const PhaseLayout& layo
   const std::vector<std::int64_t> ends = PhaseWindows(table, layout, phase, test);
   m.test_windows = static_cast<long>(ends.size());
   if (ends.empty()) return m;
-  EigenLstm net(model.weights);
+  EigenNet net(model.weights);
   const int w = model.spec.window;
   const std::int64_t f = table.feature_count;
   std::vector<double> y_hat, y;

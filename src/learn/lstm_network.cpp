@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace ltsg::learn {
@@ -17,12 +18,28 @@ std::string CheckMatrix(const char* name, const M& m, Eigen::Index rows, Eigen::
   return "";
 }
 
+double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
+
 }  // namespace
 
-std::string LstmWeights::Check() const {
+const char* ToString(Architecture a) { return a == Architecture::kMlp ? "mlp" : "lstm"; }
+
+bool ParseArchitecture(std::string_view name, Architecture* out) {
+  if (name == "lstm")
+    *out = Architecture::kLstm;
+  else if (name == "mlp")
+    *out = Architecture::kMlp;
+  else
+    return false;
+  return true;
+}
+
+std::string NetWeights::Check() const {
   if (features < 1) return fmt::format("features: expected >= 1, got {}", features);
   if (hidden < 1) return fmt::format("hidden: expected >= 1, got {}", hidden);
-  const Eigen::Index f = features, h4 = 4 * static_cast<Eigen::Index>(hidden);
+  const bool mlp = architecture == Architecture::kMlp;
+  if (mlp && window < 1) return fmt::format("window: expected >= 1 for an MLP, got {}", window);
+  const Eigen::Index f = features, h = hidden, h4 = 4 * h;
   std::string e;
   auto check = [&](const char* name, const auto& m, Eigen::Index r, Eigen::Index c) {
     if (e.empty()) e = CheckMatrix(name, m, r, c);
@@ -31,11 +48,18 @@ std::string LstmWeights::Check() const {
   check("bn.bias", bn_bias, f, 1);
   check("bn.running_mean", bn_running_mean, f, 1);
   check("bn.running_var", bn_running_var, f, 1);
-  check("lstm.weight_ih_l0", weight_ih, h4, f);
-  check("lstm.weight_hh_l0", weight_hh, h4, hidden);
-  check("lstm.bias_ih_l0", bias_ih, h4, 1);
-  check("lstm.bias_hh_l0", bias_hh, h4, 1);
-  check("fc.weight", fc_weight, 1, hidden);
+  if (mlp) {
+    check("mlp.l1.weight", l1_weight, h, window * f);
+    check("mlp.l1.bias", l1_bias, h, 1);
+    check("mlp.l2.weight", l2_weight, h, h);
+    check("mlp.l2.bias", l2_bias, h, 1);
+  } else {
+    check("lstm.weight_ih_l0", weight_ih, h4, f);
+    check("lstm.weight_hh_l0", weight_hh, h4, h);
+    check("lstm.bias_ih_l0", bias_ih, h4, 1);
+    check("lstm.bias_hh_l0", bias_hh, h4, 1);
+  }
+  check("fc.weight", fc_weight, 1, h);
   if (!e.empty()) return e;
   if ((bn_running_var.array() <= 0.0).any()) return "bn.running_var: must be > 0";
   if (!std::isfinite(fc_bias)) return "fc.bias: not finite";
@@ -43,19 +67,43 @@ std::string LstmWeights::Check() const {
   return "";
 }
 
-EigenLstm::EigenLstm(const LstmWeights& w) : w_(w) {
+EigenNet::EigenNet(const NetWeights& w) : w_(w) {
   const std::string e = w.Check();
-  if (!e.empty()) throw std::invalid_argument("EigenLstm: " + e);
+  if (!e.empty()) throw std::invalid_argument("EigenNet: " + e);
   bn_scale_ = w_.bn_weight.array() / (w_.bn_running_var.array() + w_.bn_eps).sqrt();
   bn_shift_ = w_.bn_bias.array() - w_.bn_running_mean.array() * bn_scale_.array();
-  bias_ = w_.bias_ih + w_.bias_hh;
-  xn_.resize(w_.features);
-  gates_.resize(4 * static_cast<Eigen::Index>(w_.hidden));
   h_.resize(w_.hidden);
   c_.resize(w_.hidden);
+  if (w_.architecture == Architecture::kMlp) {
+    xn_.resize(static_cast<Eigen::Index>(w_.window) * w_.features);
+  } else {
+    bias_ = w_.bias_ih + w_.bias_hh;
+    xn_.resize(w_.features);
+    gates_.resize(4 * static_cast<Eigen::Index>(w_.hidden));
+  }
 }
 
-double EigenLstm::Forward(const double* x, int steps) {
+double EigenNet::Forward(const double* x, int steps) {
+  return w_.architecture == Architecture::kMlp ? ForwardMlp(x, steps) : ForwardLstm(x, steps);
+}
+
+double EigenNet::ForwardMlp(const double* x, int steps) {
+  if (steps != w_.window) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Index f = w_.features;
+  for (int t = 0; t < steps; ++t) {
+    const Eigen::Map<const Eigen::VectorXd> xt(x + static_cast<std::ptrdiff_t>(t) * f, f);
+    xn_.segment(t * f, f) = xt.cwiseProduct(bn_scale_) + bn_shift_;
+  }
+  h_ = w_.l1_bias;
+  h_.noalias() += w_.l1_weight * xn_;
+  h_ = h_.cwiseMax(0.0);
+  c_ = w_.l2_bias;
+  c_.noalias() += w_.l2_weight * h_;
+  c_ = c_.cwiseMax(0.0);
+  return Sigmoid(w_.fc_weight.row(0).dot(c_) + w_.fc_bias);
+}
+
+double EigenNet::ForwardLstm(const double* x, int steps) {
   const Eigen::Index h = w_.hidden;
   h_.setZero();
   c_.setZero();
@@ -75,8 +123,7 @@ double EigenLstm::Forward(const double* x, int steps) {
       h_[j] = o * std::tanh(c_[j]);
     }
   }
-  const double z = w_.fc_weight.row(0).dot(h_) + w_.fc_bias;
-  return 1.0 / (1.0 + std::exp(-z));
+  return Sigmoid(w_.fc_weight.row(0).dot(h_) + w_.fc_bias);
 }
 
 }  // namespace ltsg::learn

@@ -49,6 +49,10 @@ LstmPredictor::LstmPredictor(const PredictorModel& model)
                                   " has " + std::to_string(p.weights.features) +
                                   " input features, the feature set has " +
                                   std::to_string(features_));
+    if (p.weights.architecture == Architecture::kMlp && p.weights.window != p.spec.window)
+      throw std::invalid_argument("LstmPredictor: phase " + std::string(ToString(p.spec.kind)) +
+                                  " is an MLP over " + std::to_string(p.weights.window) +
+                                  " samples, its window is " + std::to_string(p.spec.window));
     nets_.emplace_back(p.weights);
   }
   history_.assign(static_cast<std::size_t>(max_window_) * static_cast<std::size_t>(features_), 0.0);

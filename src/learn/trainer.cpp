@@ -20,19 +20,36 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The LSTM of the paper or the feed-forward ablation (lstm_network.hpp); only the chosen layers
+// are registered, so parameters() and the checkpoint hold exactly that network.
 struct NetImpl : torch::nn::Module {
-  NetImpl(int f, int h, double dropout)
+  NetImpl(Architecture a, int f, int h, int w, double dropout)
       : bn(register_module("bn", torch::nn::BatchNorm1d(f))),
-        lstm(register_module("lstm", torch::nn::LSTM(torch::nn::LSTMOptions(f, h).batch_first(true)))),
         fc(register_module("fc", torch::nn::Linear(h, 1))),
+        arch(a),
         features(f),
-        p(dropout) {}
+        hidden(h),
+        window(w),
+        p(dropout) {
+    if (arch == Architecture::kMlp) {
+      l1 = register_module("l1", torch::nn::Linear(static_cast<std::int64_t>(w) * f, h));
+      l2 = register_module("l2", torch::nn::Linear(h, h));
+    } else {
+      lstm =
+          register_module("lstm", torch::nn::LSTM(torch::nn::LSTMOptions(f, h).batch_first(true)));
+    }
+  }
 
   // x: (batch, window, F) -> (batch) in (0, 1). Dropout draws from `gen` (training only).
   torch::Tensor forward(const torch::Tensor& x, at::Generator* gen) {
     const std::int64_t b = x.size(0), w = x.size(1);
     torch::Tensor z = bn->forward(x.reshape({b * w, features})).reshape({b, w, features});
-    torch::Tensor last = std::get<0>(lstm->forward(z)).select(1, w - 1);
+    torch::Tensor last;
+    if (arch == Architecture::kMlp) {
+      last = torch::relu(l2->forward(torch::relu(l1->forward(z.reshape({b, w * features})))));
+    } else {
+      last = std::get<0>(lstm->forward(z)).select(1, w - 1);
+    }
     if (is_training() && p > 0.0 && gen != nullptr) {
       torch::Tensor mask = torch::empty_like(last).bernoulli_(1.0 - p, *gen).div_(1.0 - p);
       last = last * mask;
@@ -41,26 +58,38 @@ struct NetImpl : torch::nn::Module {
   }
 
   torch::nn::BatchNorm1d bn;
-  torch::nn::LSTM lstm;
+  torch::nn::LSTM lstm{nullptr};
+  torch::nn::Linear l1{nullptr}, l2{nullptr};
   torch::nn::Linear fc;
-  std::int64_t features;
+  Architecture arch;
+  std::int64_t features, hidden, window;
   double p;
 };
 TORCH_MODULE(Net);
 
-Net MakeNet(int features, int hidden, double dropout) {
-  Net net(features, hidden, dropout);
+Net MakeNet(Architecture arch, int features, int hidden, int window, double dropout) {
+  Net net(arch, features, hidden, window, dropout);
   net->to(torch::kDouble);
   return net;
 }
 
-// PyTorch's default initialization, drawn from our generator instead of the global one.
-void InitParameters(Net& net, at::Generator& gen, int hidden) {
+// PyTorch's default initialization (uniform in +-1/sqrt(fan_in) for Linear, +-1/sqrt(h) for the
+// LSTM), drawn from our generator instead of the global one.
+void InitParameters(Net& net, at::Generator& gen) {
   torch::NoGradGuard no_grad;
-  const double k = 1.0 / std::sqrt(static_cast<double>(hidden));
-  for (torch::Tensor& p : net->lstm->parameters()) p.uniform_(-k, k, gen);
-  net->fc->weight.uniform_(-k, k, gen);
-  net->fc->bias.uniform_(-k, k, gen);
+  auto linear = [&](torch::nn::Linear& l) {
+    const double k = 1.0 / std::sqrt(static_cast<double>(l->options.in_features()));
+    l->weight.uniform_(-k, k, gen);
+    l->bias.uniform_(-k, k, gen);
+  };
+  if (net->arch == Architecture::kMlp) {
+    linear(net->l1);
+    linear(net->l2);
+  } else {
+    const double k = 1.0 / std::sqrt(static_cast<double>(net->hidden));
+    for (torch::Tensor& p : net->lstm->parameters()) p.uniform_(-k, k, gen);
+  }
+  linear(net->fc);
 }
 
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -72,20 +101,29 @@ Eigen::MatrixXd ToEigen(const torch::Tensor& t) {
   return Eigen::Map<const RowMajor>(c.data_ptr<double>(), rows, cols);
 }
 
-LstmWeights ExportWeights(Net& net) {
-  LstmWeights w;
+NetWeights ExportWeights(Net& net) {
+  NetWeights w;
+  w.architecture = net->arch;
   w.features = static_cast<int>(net->features);
-  w.hidden = static_cast<int>(net->lstm->options.hidden_size());
+  w.hidden = static_cast<int>(net->hidden);
+  w.window = net->arch == Architecture::kMlp ? static_cast<int>(net->window) : 0;
   w.bn_eps = net->bn->options.eps();
   w.bn_weight = ToEigen(net->bn->weight);
   w.bn_bias = ToEigen(net->bn->bias);
   w.bn_running_mean = ToEigen(net->bn->running_mean);
   w.bn_running_var = ToEigen(net->bn->running_var);
-  const auto& p = net->lstm->named_parameters();
-  w.weight_ih = ToEigen(p["weight_ih_l0"]);
-  w.weight_hh = ToEigen(p["weight_hh_l0"]);
-  w.bias_ih = ToEigen(p["bias_ih_l0"]);
-  w.bias_hh = ToEigen(p["bias_hh_l0"]);
+  if (net->arch == Architecture::kMlp) {
+    w.l1_weight = ToEigen(net->l1->weight);
+    w.l1_bias = ToEigen(net->l1->bias);
+    w.l2_weight = ToEigen(net->l2->weight);
+    w.l2_bias = ToEigen(net->l2->bias);
+  } else {
+    const auto& p = net->lstm->named_parameters();
+    w.weight_ih = ToEigen(p["weight_ih_l0"]);
+    w.weight_hh = ToEigen(p["weight_hh_l0"]);
+    w.bias_ih = ToEigen(p["bias_ih_l0"]);
+    w.bias_hh = ToEigen(p["bias_hh_l0"]);
+  }
   w.fc_weight = ToEigen(net->fc->weight);
   w.fc_bias = net->fc->bias.item<double>();
   return w;
@@ -104,18 +142,28 @@ void CopyChecked(const torch::Tensor& dst, const Eigen::MatrixXd& src, const cha
   dst.copy_(torch::from_blob(const_cast<double*>(rm.data()), dst.sizes(), torch::kDouble));
 }
 
-void ImportWeights(Net& net, const LstmWeights& w) {
+void ImportWeights(Net& net, const NetWeights& w) {
   const std::string e = w.Check();
   if (!e.empty()) throw std::invalid_argument(e);
   CopyChecked(net->bn->weight, w.bn_weight, "bn.weight");
   CopyChecked(net->bn->bias, w.bn_bias, "bn.bias");
   CopyChecked(net->bn->running_mean, w.bn_running_mean, "bn.running_mean");
   CopyChecked(net->bn->running_var, w.bn_running_var, "bn.running_var");
-  auto p = net->lstm->named_parameters();
-  CopyChecked(p["weight_ih_l0"], w.weight_ih, "lstm.weight_ih_l0");
-  CopyChecked(p["weight_hh_l0"], w.weight_hh, "lstm.weight_hh_l0");
-  CopyChecked(p["bias_ih_l0"], w.bias_ih, "lstm.bias_ih_l0");
-  CopyChecked(p["bias_hh_l0"], w.bias_hh, "lstm.bias_hh_l0");
+  if (w.architecture != net->arch)
+    throw std::invalid_argument(std::string("architecture: expected ") + ToString(net->arch) +
+                                ", got " + ToString(w.architecture));
+  if (net->arch == Architecture::kMlp) {
+    CopyChecked(net->l1->weight, w.l1_weight, "mlp.l1.weight");
+    CopyChecked(net->l1->bias, w.l1_bias, "mlp.l1.bias");
+    CopyChecked(net->l2->weight, w.l2_weight, "mlp.l2.weight");
+    CopyChecked(net->l2->bias, w.l2_bias, "mlp.l2.bias");
+  } else {
+    auto p = net->lstm->named_parameters();
+    CopyChecked(p["weight_ih_l0"], w.weight_ih, "lstm.weight_ih_l0");
+    CopyChecked(p["weight_hh_l0"], w.weight_hh, "lstm.weight_hh_l0");
+    CopyChecked(p["bias_ih_l0"], w.bias_ih, "lstm.bias_ih_l0");
+    CopyChecked(p["bias_hh_l0"], w.bias_hh, "lstm.bias_hh_l0");
+  }
   CopyChecked(net->fc->weight, w.fc_weight, "fc.weight");
   torch::NoGradGuard no_grad;
   net->fc->bias.fill_(w.fc_bias);
@@ -194,7 +242,9 @@ std::string Fingerprint(const TrajectoryTable& t, int phase, const HyperParams& 
                 phase, t.feature_count, h.hidden, h.dropout, h.batch, h.learning_rate, h.eta,
                 train_ends.size(), static_cast<unsigned long long>(o.seed), o.train_stride, o.validation_stride,
                 static_cast<int>(o.label));
-  return buf;
+  std::string fp = buf;
+  if (o.architecture != Architecture::kLstm) fp += std::string(" arch=") + ToString(o.architecture);
+  return fp;
 }
 
 }  // namespace
@@ -263,9 +313,9 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
   }
   if (m.label_max_s - m.label_min_s < 1e-9) m.label_max_s = m.label_min_s + 1.0;  // one label
 
-  Net net = MakeNet(table.feature_count, hyper.hidden, hyper.dropout);
+  Net net = MakeNet(options.architecture, table.feature_count, hyper.hidden, w, hyper.dropout);
   at::Generator init_gen = at::make_generator<at::CPUGeneratorImpl>(EpochSeed(options.seed, 0));
-  InitParameters(net, init_gen, hyper.hidden);
+  InitParameters(net, init_gen);
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(hyper.learning_rate));
 
   int start_epoch = 1, best_epoch = 0, bad_epochs = 0;
@@ -424,20 +474,24 @@ CrossValidationResult CrossValidate(const TrajectoryTable& table, const PhaseLay
   return r;
 }
 
-struct TorchLstm::Impl {
+struct TorchNet::Impl {
   Net net;
 };
 
-TorchLstm::TorchLstm(const LstmWeights& weights)
-    : impl_(std::make_unique<Impl>(Impl{MakeNet(weights.features, weights.hidden, 0.0)})) {
+TorchNet::TorchNet(const NetWeights& weights)
+    : impl_(std::make_unique<Impl>(Impl{MakeNet(weights.architecture,
+                                                weights.features,
+                                                weights.hidden,
+                                                std::max(weights.window, 1),
+                                                0.0)})) {
   ImportWeights(impl_->net, weights);
   impl_->net->bn->options.eps(weights.bn_eps);
   impl_->net->eval();
 }
-TorchLstm::~TorchLstm() = default;
-TorchLstm::TorchLstm(TorchLstm&&) noexcept = default;
+TorchNet::~TorchNet() = default;
+TorchNet::TorchNet(TorchNet&&) noexcept = default;
 
-double TorchLstm::Forward(const double* x, int steps) const {
+double TorchNet::Forward(const double* x, int steps) const {
   torch::NoGradGuard no_grad;
   const std::int64_t f = impl_->net->features;
   const torch::Tensor t =

@@ -3,13 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "learn/learn_fixtures.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/learn/lstm_predictor.hpp"
-#include "learn/learn_fixtures.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -17,7 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-learn::LstmWeights Weights(int f, int h) { return testing::RandomLstmWeights(f, h, 1, 0.3, 2.0, -0.2); }
+learn::NetWeights Weights(int f, int h) {
+  return testing::RandomNetWeights(f, h, 1, 0.3, 2.0, -0.2);
+}
 
 learn::PredictorModel LeoModel() {
   const Scenario& sc = testing::ShippedScenario("leo");
@@ -87,6 +90,55 @@ TEST_F(ModelFileTest, RoundTripsEveryParameterExactly) {
   EXPECT_EQ(s.phase, 0);
   EXPECT_GE(s.t_back_s, -300.0);
   EXPECT_LE(s.t_back_s, 0.0);
+}
+
+learn::PredictorModel LeoMlpModel() {
+  learn::PredictorModel m = LeoModel();
+  for (learn::PhaseModel& p : m.phases)
+    p.weights =
+        testing::RandomMlpWeights(learn::FeatureCount(m.features), 6, p.spec.window, 2, 0.3, 2.0);
+  return m;
+}
+
+TEST_F(ModelFileTest, TheMlpAblationRoundTripsAndRuns) {
+  const learn::PredictorModel in = LeoMlpModel();
+  WriteModel(in, dir_.string());
+  EXPECT_EQ(Manifest()["phases"][1]["architecture"]["type"], "mlp");
+  const learn::PredictorModel out = ReadModel(dir_.string(), &testing::ShippedScenario("leo"));
+  for (std::size_t i = 0; i < in.phases.size(); ++i) {
+    const learn::NetWeights& a = in.phases[i].weights;
+    const learn::NetWeights& b = out.phases[i].weights;
+    EXPECT_EQ(b.architecture, learn::Architecture::kMlp);
+    EXPECT_EQ(b.window, a.window);
+    EXPECT_EQ(b.l1_weight, a.l1_weight);
+    EXPECT_EQ(b.l1_bias, a.l1_bias);
+    EXPECT_EQ(b.l2_weight, a.l2_weight);
+    EXPECT_EQ(b.l2_bias, a.l2_bias);
+    EXPECT_EQ(b.fc_weight, a.fc_weight);
+  }
+  learn::LstmPredictor p(out);
+  const State chief = testing::ShippedModel("leo").ChiefAt(0);
+  const State deputy = testing::NominalDeputy("leo");
+  for (int k = 0; k < 3; ++k) p.Observe(k, chief, deputy, -100.0);
+  const governor::ShiftPrediction s = p.Predict();  // far phase, w = 2
+  EXPECT_TRUE(s.available);
+  EXPECT_EQ(s.phase, 1);
+  EXPECT_TRUE(std::isfinite(s.t_back_s));
+}
+
+TEST_F(ModelFileTest, AnArchitectureTheWeightsFileDoesNotHoldIsRejected) {
+  const fs::path tmp = dir_.string() + ".mlp";
+  WriteModel(LeoMlpModel(), tmp.string());
+  json o = json::parse(std::ifstream(tmp / "model.json"));
+  fs::copy_file(tmp / "far.h5", dir_ / "far.h5", fs::copy_options::overwrite_existing);
+  fs::remove_all(tmp);
+  json j = Manifest();
+  j["phases"][1]["weights_sha256"] = o["phases"][1]["weights_sha256"];
+  SetManifest(j);
+  ExpectError({"far.h5", "attribute architecture", "expected lstm", "got mlp"});
+  j["phases"][1]["architecture"]["type"] = "transformer";
+  SetManifest(j);
+  ExpectError({"phases[1].architecture.type", "transformer"});
 }
 
 TEST_F(ModelFileTest, RewritingReplacesTheDirectoryAtomically) {

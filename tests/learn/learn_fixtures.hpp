@@ -69,8 +69,8 @@ inline learn::TrajectoryTable SmallLeoTable(learn::FeatureSet f, int n = 10) {
 }
 
 /// Random weights of the right shapes (uniform in [-scale, scale]; BatchNorm variances `var`).
-inline learn::LstmWeights RandomLstmWeights(int features, int hidden, unsigned seed, double scale,
-                                           double var, double fc_bias = 0.0) {
+inline learn::NetWeights RandomNetWeights(
+    int features, int hidden, unsigned seed, double scale, double var, double fc_bias = 0.0) {
   std::mt19937_64 g(seed);
   std::uniform_real_distribution<double> u(-scale, scale);
   auto fill = [&](Eigen::Index r, Eigen::Index c) {
@@ -78,7 +78,7 @@ inline learn::LstmWeights RandomLstmWeights(int features, int hidden, unsigned s
     for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
     return m;
   };
-  learn::LstmWeights w;
+  learn::NetWeights w;
   w.features = features;
   w.hidden = hidden;
   w.bn_weight = fill(features, 1);
@@ -91,6 +91,35 @@ inline learn::LstmWeights RandomLstmWeights(int features, int hidden, unsigned s
   w.bias_hh = fill(4 * hidden, 1);
   w.fc_weight = fill(1, hidden);
   w.fc_bias = fc_bias;
+  return w;
+}
+
+/// Random weights of the feed-forward ablation network over `window` samples.
+inline learn::NetWeights RandomMlpWeights(int features,
+                                          int hidden,
+                                          int window,
+                                          unsigned seed,
+                                          double scale,
+                                          double var,
+                                          double fc_bias = 0.0) {
+  learn::NetWeights w = RandomNetWeights(features, hidden, seed, scale, var, fc_bias);
+  std::mt19937_64 g(seed + 1000);
+  std::uniform_real_distribution<double> u(-scale, scale);
+  auto fill = [&](Eigen::Index r, Eigen::Index c) {
+    Eigen::MatrixXd m(r, c);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
+    return m;
+  };
+  w.architecture = learn::Architecture::kMlp;
+  w.window = window;
+  w.weight_ih.resize(0, 0);
+  w.weight_hh.resize(0, 0);
+  w.bias_ih.resize(0);
+  w.bias_hh.resize(0);
+  w.l1_weight = fill(hidden, static_cast<Eigen::Index>(window) * features);
+  w.l1_bias = fill(hidden, 1);
+  w.l2_weight = fill(hidden, hidden);
+  w.l2_bias = fill(hidden, 1);
   return w;
 }
 

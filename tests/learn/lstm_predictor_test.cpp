@@ -9,8 +9,8 @@
 namespace ltsg::learn {
 namespace {
 
-LstmWeights Random(int f, int h, unsigned seed) {
-  return testing::RandomLstmWeights(f, h, seed, 0.4, 3.0);
+NetWeights Random(int f, int h, unsigned seed) {
+  return testing::RandomNetWeights(f, h, seed, 0.4, 3.0);
 }
 
 PredictorModel Model(const PhaseLayout& layout, double period) {
@@ -36,7 +36,7 @@ TEST(LstmPredictor, RuntimeWindowsEqualTheTrainingWindowsBitForBit) {
   const PhaseLayout& layout = testing::ShippedScenario("leo").phases;
   const PredictorModel m = Model(layout, t.period_s);
   LstmPredictor p(m);
-  std::vector<EigenLstm> nets;
+  std::vector<EigenNet> nets;
   for (const auto& ph : m.phases) nets.emplace_back(ph.weights);
   int compared = 0;
   for (std::size_t tr = 0; tr < t.trajectories(); ++tr) {

@@ -34,7 +34,7 @@ TrainOptions Quick(int epochs) {
   return o;
 }
 
-bool SameWeights(const LstmWeights& a, const LstmWeights& b) {
+bool SameWeights(const NetWeights& a, const NetWeights& b) {
   return a.weight_ih == b.weight_ih && a.weight_hh == b.weight_hh && a.bias_ih == b.bias_ih &&
          a.bias_hh == b.bias_hh && a.fc_weight == b.fc_weight && a.fc_bias == b.fc_bias &&
          a.bn_running_mean == b.bn_running_mean && a.bn_running_var == b.bn_running_var;
@@ -62,6 +62,35 @@ TEST(TrainPhase, IsBitReproducibleAndLearns) {
   EXPECT_LE(a.model.label_max_s, 0.0);
 }
 
+TEST(TrainPhase, TheMlpAblationTrainsReproduciblyAndMatchesItsEigenPath) {
+  const Small& d = Data();
+  TrainOptions o = Quick(6);
+  o.architecture = Architecture::kMlp;
+  const TrainResult a = TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, o);
+  const TrainResult b = TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, o);
+  const NetWeights& w = a.model.weights;
+  ASSERT_EQ(w.architecture, Architecture::kMlp);
+  EXPECT_EQ(w.window, d.layout.phases[2].window);
+  EXPECT_EQ(w.Check(), "");
+  EXPECT_EQ(w.l1_weight, b.model.weights.l1_weight);
+  EXPECT_EQ(w.l2_weight, b.model.weights.l2_weight);
+  EXPECT_EQ(a.validation_history, b.validation_history);
+  EXPECT_LT(a.model.metrics.validation_loss, a.validation_history.front());
+  // The exported weights run the same in Eigen as in LibTorch.
+  EigenNet eigen(w);
+  const TorchNet torch(w);
+  const int win = w.window;
+  const std::vector<std::int64_t> ends = PhaseWindows(d.table, d.layout, 2, d.val);
+  ASSERT_FALSE(ends.empty());
+  for (std::size_t i = 0; i < ends.size(); i += 13) {
+    const double* x = d.table.x.data() + (ends[i] - win + 1) * d.table.feature_count;
+    EXPECT_NEAR(eigen.Forward(x, win), torch.Forward(x, win), 1e-9);
+  }
+  // The default network is still the paper's.
+  const TrainResult lstm = TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, Quick(1));
+  EXPECT_EQ(lstm.model.weights.architecture, Architecture::kLstm);
+}
+
 TEST(TrainPhase, ResumingFromACheckpointGivesTheUninterruptedResult) {
   const Small& d = Data();
   const fs::path ckpt = fs::temp_directory_path() / ("ltsg_trainer_test_" + std::to_string(::getpid()) + ".ckpt");
@@ -81,10 +110,14 @@ TEST(TrainPhase, ResumingFromACheckpointGivesTheUninterruptedResult) {
   EXPECT_FALSE(resumed.interrupted);
   EXPECT_EQ(resumed.validation_history, full.validation_history);
   EXPECT_TRUE(SameWeights(resumed.model.weights, full.model.weights));
-  // A checkpoint of another training is refused.
+  // A checkpoint of another training is refused: other hyperparameters or another network.
   HyperParams other = d.hyper;
   other.hidden = 4;
   EXPECT_THROW(TrainPhase(d.table, d.layout, 2, other, d.train, d.val, o), std::invalid_argument);
+  TrainOptions mlp = o;
+  mlp.architecture = Architecture::kMlp;
+  EXPECT_THROW(TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, mlp),
+               std::invalid_argument);
   fs::remove(ckpt);
 }
 

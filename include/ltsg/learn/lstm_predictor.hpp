@@ -13,7 +13,7 @@ namespace ltsg::learn {
 /// Not thread-safe; one per mission. Observe and Predict never allocate.
 class LstmPredictor final : public governor::ShiftPredictor {
  public:
-  /// Throws std::invalid_argument when a phase's weights fail LstmWeights::Check().
+  /// Throws std::invalid_argument when a phase's weights fail NetWeights::Check().
   explicit LstmPredictor(const PredictorModel& model);
   void Reset() override;
   void Observe(double time_s, const State& chief_eci, const State& deputy_eci,
@@ -23,7 +23,7 @@ class LstmPredictor final : public governor::ShiftPredictor {
  private:
   PredictorModel model_;
   PhaseLayout layout_;
-  std::vector<EigenLstm> nets_;
+  std::vector<EigenNet> nets_;
   int features_ = 0, max_window_ = 0;
   std::vector<double> history_;  // max_window_ rows, oldest first
   long observed_ = 0;

@@ -55,7 +55,7 @@ struct PhaseModel {
   double label_min_s = 0.0;  ///< min-max normalization of the label over the training split
   double label_max_s = 0.0;
   std::string weights_file;  ///< file name inside the model directory
-  LstmWeights weights;
+  NetWeights weights;
   PhaseMetrics metrics;
   /// The label of a sample, s.
   double Target(double t_back_s, double t_back_prev_s) const {

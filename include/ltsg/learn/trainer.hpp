@@ -31,6 +31,7 @@ struct TrainOptions {
   int validation_stride = 1;
   PenaltySide penalty = PenaltySide::kOver;
   LabelKind label = LabelKind::kTBack;  ///< what the network learns (t_back or the increment)
+  Architecture architecture = Architecture::kLstm;  ///< the paper's LSTM or the MLP ablation
   std::string checkpoint_path;  ///< written atomically after every epoch; "" = none
   bool resume = false;          ///< continue from checkpoint_path if it exists
   const std::atomic<bool>* cancel = nullptr;
@@ -79,13 +80,13 @@ PhaseMetrics EvaluatePhase(const TrajectoryTable& table, const PhaseLayout& layo
 double CustomLoss(const std::vector<double>& y_hat, const std::vector<double>& y, double eta,
                   PenaltySide penalty);
 
-/// The LibTorch inference path for the same weights (parity reference of EigenLstm). Loading
+/// The LibTorch inference path for the same weights (parity reference of EigenNet). Loading
 /// checks every parameter shape against the module first (LibTorch would accept wrong sizes).
-class TorchLstm {
+class TorchNet {
  public:
-  explicit TorchLstm(const LstmWeights& weights);
-  ~TorchLstm();
-  TorchLstm(TorchLstm&&) noexcept;
+  explicit TorchNet(const NetWeights& weights);
+  ~TorchNet();
+  TorchNet(TorchNet&&) noexcept;
   double Forward(const double* x, int steps) const;
 
  private:
