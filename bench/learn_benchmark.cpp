@@ -67,6 +67,51 @@ BENCHMARK(BM_Inference)
     ->Args({0, 0, 1})->Args({0, 1, 1})->Args({0, 2, 1})->Args({1, 0, 1})->Args({1, 1, 1})
     ->Unit(benchmark::kMicrosecond);
 
+// The feed-forward ablation network (random weights of the shipped LEO shapes, F = 9). Args:
+// window, hidden, 0 = Eigen / 1 = LibTorch.
+void BM_InferenceMlp(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1)), f = 9;
+  const std::vector<double> r = Window(1, 2 * h * (w * f + h + 1) + 4 * f + h + 1);
+  std::size_t k = 0;
+  auto fill = [&](Eigen::Index rows, Eigen::Index cols) {
+    Eigen::MatrixXd m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = 0.1 * r[k++];
+    return m;
+  };
+  learn::NetWeights net_w;
+  net_w.architecture = learn::Architecture::kMlp;
+  net_w.features = f;
+  net_w.hidden = h;
+  net_w.window = w;
+  net_w.bn_weight = fill(f, 1);
+  net_w.bn_bias = fill(f, 1);
+  net_w.bn_running_mean = fill(f, 1);
+  net_w.bn_running_var = Eigen::VectorXd::Ones(f);
+  net_w.l1_weight = fill(h, static_cast<Eigen::Index>(w) * f);
+  net_w.l1_bias = fill(h, 1);
+  net_w.l2_weight = fill(h, h);
+  net_w.l2_bias = fill(h, 1);
+  net_w.fc_weight = fill(1, h);
+  const std::vector<double> x = Window(w, f);
+  if (state.range(2) == 0) {
+    learn::EigenNet net(net_w);
+    for (auto _ : state) benchmark::DoNotOptimize(net.Forward(x.data(), w));
+  } else {
+    const learn::TorchNet net(net_w);
+    for (auto _ : state) benchmark::DoNotOptimize(net.Forward(x.data(), w));
+  }
+  state.SetLabel(fmt::format("mlp w={} h={} {}", w, h, state.range(2) ? "libtorch" : "eigen"));
+  state.counters["multiply_adds"] = static_cast<double>(h) * (w * f + h + 1);
+}
+BENCHMARK(BM_InferenceMlp)
+    ->Args({1, 64, 0})
+    ->Args({3, 64, 0})
+    ->Args({1, 128, 0})
+    ->Args({1, 64, 1})
+    ->Args({3, 64, 1})
+    ->Args({1, 128, 1})
+    ->Unit(benchmark::kMicrosecond);
+
 // The nominal mission with the TSG (arg 1 = 0) and the L-TSG (1), certified verification both.
 void BM_MissionLtsgVsTsg(benchmark::State& state) {
   const char* name = kScenarioNames[state.range(0)];

@@ -353,6 +353,43 @@ TEST_F(LearnCliTest, TrainThenFlyTheHybridGovernorNextToTheTsg) {
   EXPECT_NE(bad.output.find("near.h5"), std::string::npos) << bad.output;
 }
 
+// The ablation's current-state MLP through the same commands (scripts/ablation.sh).
+TEST_F(LearnCliTest, TheMlpAblationTrainsAndFlies) {
+  const std::string data = (dir_ / "data.h5").string();
+  const std::string model = (dir_ / "models" / "mlp").string();
+  const std::string w1 = " --set learning.window_far=1 --set learning.window_near=1";
+  CliRun r =
+      RunCli("dataset " + Leo() + " --trajectories 6 --jobs 2 --seed 4 --quiet --out " + data);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string cfg =
+      Write("mlp.toml",
+            "[training]\narchitecture = \"mlp\"\nmax_epochs = 2\nverify_windows = 20\n"
+            "[far]\nhidden = 8\n[near]\nhidden = 8\n[initial]\nhidden = 8\n");
+  r = RunCli("train --data " + data + " --scenario " + Leo() + " --config " + cfg +
+             " --jobs 2 --quiet --out " + model + w1);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(model + "/model.json");
+  const auto j = nlohmann::json::parse(in);
+  for (const auto& p : j["phases"]) {
+    EXPECT_EQ(p["architecture"]["type"], "mlp");
+    EXPECT_EQ(p["window"], 1);
+  }
+  const std::string out = (dir_ / "fly").string();
+  r = RunCli("simulate " + Leo() + " --governor ltsg --models " + model + " --out " + out + w1);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream s(out + "/summary.json");  // one governor: no subdirectory
+  EXPECT_EQ(nlohmann::json::parse(s)["violations"], 0);
+  // Without the overrides the scenario wants w = 2 / 3: a model error naming the window.
+  r = RunCli("simulate " + Leo() + " --governor ltsg --models " + model + " --out " + out + "2");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("window"), std::string::npos) << r.output;
+  const std::string bad = Write("bad_arch.toml", "[training]\narchitecture = \"gru\"\n");
+  r = RunCli("train --data " + data + " --scenario " + Leo() + " --config " + bad + " --out " +
+             model);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("training.architecture"), std::string::npos) << r.output;
+}
+
 TEST_F(LearnCliTest, TrainingOnTheDatasetOfAnotherScenarioIsADatasetError) {
   const std::string data = (dir_ / "m.h5").string();
   const std::string molniya = testing::SourcePath("scenarios/molniya.toml");
