@@ -208,11 +208,52 @@ Runner AddTrainCommand(CLI::App& app) {
       auto record = [&](std::size_t t) {
         return work / "grid" / fmt::format("{}-{:05d}.json", learn::ToString(layout.phases[t / g].kind), t % g);
       };
+      // What every record of this search shares: a record of another setup is never mixed in.
+      const std::string setup = fmt::format(
+          "dataset={} features={} label={} architecture={} max_epochs={} patience={} seed={} "
+          "train_stride={} validation_stride={} folds={}",
+          d.content_sha256, learn::ToString(cfg.features), learn::ToString(opt.label),
+          learn::ToString(opt.architecture), opt.max_epochs, opt.patience, opt.seed,
+          opt.train_stride, opt.validation_stride, cfg.folds);
+      auto hyper_json = [](const learn::HyperParams& h) {
+        return json{{"hidden", h.hidden},
+                    {"dropout", h.dropout},
+                    {"batch", h.batch},
+                    {"learning_rate", h.learning_rate},
+                    {"eta", h.eta}};
+      };
+      auto checked = [&](std::size_t t) {  // the record of task t, refused if of another search
+        const fs::path path = record(t);
+        json j;
+        try {
+          j = json::parse(ReadText(path));
+        } catch (const json::exception& e) {
+          throw InputError(path.string(), "", std::string("not valid JSON: ") + e.what());
+        }
+        const std::size_t phase_windows = static_cast<std::size_t>(layout.phases[t / g].window);
+        if (!j.contains("setup") || j["setup"] != setup || !j.contains("window") ||
+            j["window"] != phase_windows)
+          throw InputError(
+              path.string(), "setup",
+              fmt::format("grid record of another search ({}), this one is {} "
+                          "window={}: use another --out or delete {}",
+                          j.contains("setup") ? j["setup"].dump() : "no setup recorded", setup,
+                          phase_windows, (work / "grid").string()));
+        if (!j.contains("hyperparameters") || j["hyperparameters"] != hyper_json(grid.At(t % g)))
+          throw InputError(
+              path.string(), "hyperparameters",
+              fmt::format("differ from configuration {} of {}: the grid changed", t % g, a->grid));
+        return j;
+      };
       std::vector<std::size_t> mine;
-      for (std::size_t t = 0; t < total; ++t)
-        if (static_cast<int>(t % static_cast<std::size_t>(shard_count)) == shard_index &&
-            !(a->resume && fs::exists(record(t))))
-          mine.push_back(t);
+      for (std::size_t t = 0; t < total; ++t) {
+        if (static_cast<int>(t % static_cast<std::size_t>(shard_count)) != shard_index) continue;
+        if (a->resume && fs::exists(record(t))) {
+          checked(t);
+          continue;
+        }
+        mine.push_back(t);
+      }
       std::atomic<int> done{0};
       say(fmt::format("grid search: {} configurations x {} phases, {}-fold CV; shard {}: {} to run",
                       g, phases, cfg.folds, a->shard, mine.size()));
@@ -224,14 +265,10 @@ Runner AddTrainCommand(CLI::App& app) {
             learn::CrossValidate(table, layout, phase, h, cv_trajs, cfg.folds, opt);
         if (cv.interrupted) return;
         json j{{"phase", learn::ToString(layout.phases[static_cast<std::size_t>(phase)].kind)},
+               {"window", layout.phases[static_cast<std::size_t>(phase)].window},
+               {"setup", setup},
                {"config", t % g},
-               {"hyperparameters",
-                {{"hidden", h.hidden},
-                 {"dropout", h.dropout},
-                 {"batch", h.batch},
-                 {"learning_rate", h.learning_rate},
-                 {"eta", h.eta}}},
-               {"architecture", learn::ToString(opt.architecture)},
+               {"hyperparameters", hyper_json(h)},
                {"folds", cfg.folds},
                {"mean_validation_loss", cv.mean_validation_loss},
                {"fold_validation_loss", cv.fold_validation_loss},
@@ -256,7 +293,7 @@ Runner AddTrainCommand(CLI::App& app) {
       for (std::size_t p = 0; p < phases; ++p) {
         double best = std::numeric_limits<double>::infinity();
         for (std::size_t c = 0; c < g; ++c) {
-          const json j = json::parse(ReadText(record(p * g + c)));
+          const json j = checked(p * g + c);
           const double v = j.at("mean_validation_loss").get<double>();
           if (v < best) {
             best = v;

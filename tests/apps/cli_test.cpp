@@ -305,6 +305,22 @@ class LearnCliTest : public CliTest {
     r = RunCli(args + " --shard 1/2 --resume");  // the last shard trains the final models
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("selects"), std::string::npos) << r.output;
+    // Resuming the search with another network or another grid refuses the old records.
+    const std::string mlp = Write("train_mlp.toml",
+                                  "[training]\nmax_epochs = 2\narchitecture = \"mlp\"\n"
+                                  "[far]\nhidden = 8\n[near]\nhidden = 8\n[initial]\nhidden = 8\n");
+    const std::string base =
+        "train --data " + data + " --scenario " + Leo() + " --folds 2 --out " + model;
+    r = RunCli(base + " --config " + mlp + " --grid " + grid + " --resume");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("grid record of another search"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("initial-00000.json"), std::string::npos) << r.output;
+    const std::string grid2 = Write("grid2.toml",
+                                    "hidden = [4, 8]\ndropout = [0.2]\nbatch = [256]\n"
+                                    "learning_rate = [1e-2]\neta = [1.0]\n");
+    r = RunCli(base + " --config " + cfg + " --grid " + grid2 + " --resume");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("the grid changed"), std::string::npos) << r.output;
     return model;
   }
 };
