@@ -188,6 +188,12 @@ TEST(ScenarioConfig, FaultsAreParsedValidatedAndKeptOutOfTheModelHash) {
                    {"faults.nav_position_sigma_km=-1e-3"});
   ExpectInputError(Leo(), "faults.tighten_cone_deg", "below constraints.cone_half_angle_deg",
                    {"faults.tighten_cone_deg=20.0"});
+  // A position margin whose eroded cone misses the shrunk contact ball: docking impossible
+  // (LEO: 3 m at 19 deg puts the apex 9.2 m out, the contact radius is 7 m; the mission stalls).
+  ExpectInputError(Leo(), "faults.tighten_position_km", "docking is impossible",
+                   {"faults.tighten_cone_deg=1.0", "faults.tighten_position_km=3e-3"});
+  EXPECT_NO_THROW(ParseScenario(
+      Leo(), "leo.toml", {"faults.tighten_cone_deg=1.0", "faults.tighten_position_km=2e-3"}));
   ExpectInputError(Leo(), "faults.j2", "expected a boolean", {"faults.j2=3"});
   ExpectInputError(Leo(), "faults.nav_velocity_sigma_km_s", "finite",
                    {"faults.nav_velocity_sigma_km_s=nan"});
