@@ -36,6 +36,7 @@ cases=(
   "molniya-j2|molniya|tsg|faults.j2=true"
   "molniya-combined|molniya|tsg|${combo[*]}"
   "molniya-combined-tight|molniya|tsg,ltsg|${combo[*]} ${tight[*]}"
+  "molniya-combined-tight2|molniya|tsg,ltsg|${combo[*]} faults.tighten_cone_deg=1.0 faults.tighten_position_km=2e-3"
 )
 
 # The table was measured with the paper's Algorithm 1 rule (N1 = 5, N2 = 3, no extrapolation);
