@@ -39,6 +39,8 @@ models: build
 	  --seed 1 --out data/molniya-500.h5 --resume
 	$(LTSG) train --data data/molniya-500.h5 --scenario scenarios/molniya.toml \
 	  --config configs/molniya.toml --out models/molniya --jobs $(JOBS) --resume
+	$(LTSG) train --data data/molniya-500.h5 --scenario scenarios/molniya.toml \
+	  --config configs/molniya-mlp.toml --out models/molniya-mlp --jobs $(JOBS) --resume
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --parallel $(JOBS) --timeout 900

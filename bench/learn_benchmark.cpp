@@ -67,8 +67,8 @@ BENCHMARK(BM_Inference)
     ->Args({0, 0, 1})->Args({0, 1, 1})->Args({0, 2, 1})->Args({1, 0, 1})->Args({1, 1, 1})
     ->Unit(benchmark::kMicrosecond);
 
-// The feed-forward ablation network (random weights of the shipped LEO shapes, F = 9). Args:
-// window, hidden, 0 = Eigen / 1 = LibTorch.
+// The feed-forward ablation network (random weights, F = 9: the LEO shapes, and Molniya's
+// w = 100). Args: window, hidden, 0 = Eigen / 1 = LibTorch.
 void BM_InferenceMlp(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1)), f = 9;
   const std::vector<double> r = Window(1, 2 * h * (w * f + h + 1) + 4 * f + h + 1);
@@ -107,9 +107,11 @@ BENCHMARK(BM_InferenceMlp)
     ->Args({1, 64, 0})
     ->Args({3, 64, 0})
     ->Args({1, 128, 0})
+    ->Args({100, 64, 0})
     ->Args({1, 64, 1})
     ->Args({3, 64, 1})
     ->Args({1, 128, 1})
+    ->Args({100, 64, 1})
     ->Unit(benchmark::kMicrosecond);
 
 // The nominal mission with the TSG (arg 1 = 0) and the L-TSG (1), certified verification both.

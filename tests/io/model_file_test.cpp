@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "learn/learn_fixtures.hpp"
 #include "ltsg/common/errors.hpp"
@@ -245,6 +246,37 @@ TEST(ModelFile, MissingDirectoryIsAModelError) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.code(), ExitCode::kModel);
     EXPECT_NE(std::string(e.what()).find("/nonexistent/model"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ltsg::io
+
+namespace ltsg::io {
+namespace {
+
+// The committed models load against their scenarios, every check included.
+TEST(ShippedModels, LoadAgainstTheirScenarios) {
+  for (const auto& [dir, scenario, arch] :
+       {std::tuple{"leo", "leo", learn::Architecture::kLstm},
+        std::tuple{"molniya", "molniya", learn::Architecture::kLstm},
+        std::tuple{"molniya-mlp", "molniya", learn::Architecture::kMlp}}) {
+    const learn::PredictorModel m = ReadModel(testing::SourcePath(std::string("models/") + dir),
+                                              &testing::ShippedScenario(scenario));
+    for (const learn::PhaseModel& p : m.phases) {
+      EXPECT_EQ(p.weights.architecture, arch) << dir;
+      EXPECT_GT(p.metrics.test_windows, 0) << dir;
+    }
+    // It predicts a shift in [-P, 0] once its longest window is full.
+    learn::LstmPredictor pred(m);
+    const governor::ClosedLoopModel& model = testing::ShippedModel(scenario);
+    const State deputy = testing::NominalDeputy(scenario);
+    for (int k = 0; k < m.max_window(); ++k)
+      pred.Observe(10.0 * k, model.ChiefAt(10 * k), deputy, -1.0);
+    const governor::ShiftPrediction s = pred.Predict();
+    ASSERT_TRUE(s.available) << dir;
+    EXPECT_LE(s.t_back_s, 0.0 + 1e-9) << dir;
+    EXPECT_GE(s.t_back_s, -model.period_s()) << dir;
   }
 }
 
