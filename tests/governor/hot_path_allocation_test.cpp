@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// The hot path allocates nothing (architecture.md): the closed-loop prediction, a TSG and an
+// L-TSG update, and the predictor's Observe / Predict with both networks. This binary replaces
+// the global operator new to count heap allocations while the code under test runs.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <vector>
+
+#include "ltsg/governor/hybrid_governor.hpp"
+#include "ltsg/governor/prediction.hpp"
+#include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/model_file.hpp"
+#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/sim/dispersion.hpp"
+#include "testing/fixtures.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace ltsg {
+namespace {
+
+// Keeps the compiler from eliding an allocation.
+void Sink(std::unique_ptr<std::vector<double>> p) {
+  static volatile double sink = 0.0;
+  sink = sink + (*p)[0];
+}
+
+// Heap allocations made by f().
+template <typename F>
+long Allocations(F&& f) {
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations.load();
+}
+
+TEST(HotPath, TheCounterSeesAllocations) {
+  EXPECT_EQ(Allocations([] { Sink(std::make_unique<std::vector<double>>(10)); }), 2);
+}
+
+TEST(HotPath, PredictionAllocatesNothing) {
+  for (const char* name : {"leo", "molniya"}) {
+    const governor::ClosedLoopModel& model = testing::ShippedModel(name);
+    const governor::TerminalCertificate& cert = testing::ShippedCertificate(name);
+    const State x0 = testing::NominalDeputy(name);
+    long steps = 0;
+    const long n = Allocations([&] {
+      for (double s : {-1.0, -0.1, 0.0}) {
+        steps += governor::PredictClosedLoop(model, 0, x0, s, &cert).steps;
+        steps += governor::PredictClosedLoop(model, 0, x0, s, nullptr).steps;
+      }
+    });
+    EXPECT_EQ(n, 0) << name;
+    EXPECT_GT(steps, 1000) << name;  // it did run
+  }
+}
+
+TEST(HotPath, TsgUpdatesAllocateNothing) {
+  const governor::ClosedLoopModel& model = testing::ShippedModel("leo");
+  const io::Scenario& sc = testing::ShippedScenario("leo");
+  governor::TsgGovernor gov(model, sc.tsg, &testing::ShippedCertificate("leo"));
+  const State x0 = testing::NominalDeputy("leo");
+  ASSERT_TRUE(gov.Initialize(0, x0).feasible);
+  const double t0 = gov.t_back_s();
+  const long n = Allocations([&] {
+    for (long k = 10; k <= 50; k += 10) gov.Update(k, x0);
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_GE(gov.t_back_s(), t0);
+}
+
+TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
+  for (const auto& [dir, name] : {std::pair{"leo", "leo"}, std::pair{"molniya-mlp", "molniya"}}) {
+    const io::Scenario& sc = testing::ShippedScenario(name);
+    const learn::PredictorModel m =
+        io::ReadModel(testing::SourcePath(std::string("models/") + dir), &sc);
+    const governor::ClosedLoopModel& model = testing::ShippedModel(name);
+    const State x0 = testing::NominalDeputy(name);
+    learn::LstmPredictor predictor(m);
+    int available = 0;
+    long n = Allocations([&] {
+      for (int k = 0; k < m.max_window() + 3; ++k) {
+        predictor.Observe(10.0 * k, model.ChiefAt(10 * k), x0, -1.0);
+        available += predictor.Predict().available ? 1 : 0;
+      }
+    });
+    EXPECT_EQ(n, 0) << dir;
+    EXPECT_GT(available, 0) << dir;
+    learn::LstmPredictor p2(m);
+    governor::HybridGovernor gov(model, p2, io::HybridOptionsOf(sc),
+                                 &testing::ShippedCertificate(name));
+    ASSERT_TRUE(gov.Initialize(0, x0).feasible) << dir;
+    n = Allocations([&] {
+      for (long k = 10; k <= 10L * (m.max_window() + 3); k += 10) gov.Update(k, x0);
+    });
+    EXPECT_EQ(n, 0) << dir;
+  }
+}
+
+}  // namespace
+}  // namespace ltsg
