@@ -586,19 +586,18 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
                 fmt::format("= {}: must be at most constraints.r_contact_km",
                             FormatDouble(f.tighten_position_km)));
   }
-  // The eroded cone's apex lies delta / sin(alpha') behind the Chief; beyond the shrunk contact
+  // The governor's tightened constraints (the checks above keep Tightened from throwing): the
+  // eroded cone's apex lies margin / sin(alpha') behind the Chief; beyond the shrunk contact
   // radius no position is both in the cone and docked, and the approach would stall.
-  const double alpha_t = c.cone_half_angle_rad - f.tighten_cone_deg * std::numbers::pi / 180.0;
-  if (f.tighten_position_km > 0.0 && alpha_t > 0.0 &&
-      f.tighten_position_km / std::sin(alpha_t) >= c.r_contact_km - f.tighten_position_km) {
-    loader.Fail(
-        "faults.tighten_position_km",
-        fmt::format("= {}: the eroded cone's apex ({:.4g} km from the Chief) lies outside "
-                    "the shrunk contact radius ({:.4g} km), so docking is impossible; "
-                    "keep it below {:.4g} km",
-                    FormatDouble(f.tighten_position_km), f.tighten_position_km / std::sin(alpha_t),
-                    c.r_contact_km - f.tighten_position_km,
-                    c.r_contact_km / (1.0 + 1.0 / std::sin(alpha_t))));
+  const constraints::ConstraintOptions tight = f.Tightened(c);
+  const double sin_t = std::sin(tight.cone_half_angle_rad);
+  if (tight.cone_margin_km > 0.0 && tight.cone_margin_km / sin_t >= tight.r_contact_km) {
+    loader.Fail("faults.tighten_position_km",
+                fmt::format("= {}: the eroded cone's apex ({:.4g} km from the Chief) lies outside "
+                            "the shrunk contact radius ({:.4g} km), so docking is impossible; "
+                            "keep it below {:.4g} km",
+                            FormatDouble(f.tighten_position_km), tight.cone_margin_km / sin_t,
+                            tight.r_contact_km, c.r_contact_km / (1.0 + 1.0 / sin_t)));
   }
   if (f.PlantFaulty() || f.Tightens())
     s.faults_hash = Sha256Hex(ResolvedToml(v, Sections::kFaults));

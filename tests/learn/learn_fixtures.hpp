@@ -68,16 +68,25 @@ inline learn::TrajectoryTable SmallLeoTable(learn::FeatureSet f, int n = 10) {
                                     d.deputy_eci, d.t_back_s);
 }
 
+/// Matrices of values uniform in [-scale, scale], drawn in order from one seeded generator.
+class RandomFill {
+ public:
+  RandomFill(unsigned seed, double scale) : g_(seed), u_(-scale, scale) {}
+  Eigen::MatrixXd operator()(Eigen::Index rows, Eigen::Index cols) {
+    Eigen::MatrixXd m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u_(g_);
+    return m;
+  }
+
+ private:
+  std::mt19937_64 g_;
+  std::uniform_real_distribution<double> u_;
+};
+
 /// Random weights of the right shapes (uniform in [-scale, scale]; BatchNorm variances `var`).
 inline learn::NetWeights RandomNetWeights(
     int features, int hidden, unsigned seed, double scale, double var, double fc_bias = 0.0) {
-  std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> u(-scale, scale);
-  auto fill = [&](Eigen::Index r, Eigen::Index c) {
-    Eigen::MatrixXd m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
-    return m;
-  };
+  RandomFill fill(seed, scale);
   learn::NetWeights w;
   w.features = features;
   w.hidden = hidden;
@@ -103,13 +112,7 @@ inline learn::NetWeights RandomMlpWeights(int features,
                                           double var,
                                           double fc_bias = 0.0) {
   learn::NetWeights w = RandomNetWeights(features, hidden, seed, scale, var, fc_bias);
-  std::mt19937_64 g(seed + 1000);
-  std::uniform_real_distribution<double> u(-scale, scale);
-  auto fill = [&](Eigen::Index r, Eigen::Index c) {
-    Eigen::MatrixXd m(r, c);
-    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
-    return m;
-  };
+  RandomFill fill(seed + 1000, scale);
   w.architecture = learn::Architecture::kMlp;
   w.window = window;
   w.weight_ih.resize(0, 0);
