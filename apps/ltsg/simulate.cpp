@@ -61,13 +61,15 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
                r.predictions ? static_cast<double>(r.prediction_steps) / static_cast<double>(r.predictions)
                              : 0.0);
     const long rejected = r.predictions - r.accepted_predictions;
-    fmt::print("  verification     {}: {} accepted ({:.0f} steps each, {} certified early), "
-               "{} rejected ({:.0f} steps each)\n",
-               sc.tsg.verification == governor::Verification::kFull ? "full" : "certified",
-               r.accepted_predictions,
-               r.accepted_predictions ? static_cast<double>(r.accepted_steps) / static_cast<double>(r.accepted_predictions) : 0.0,
-               r.certified_predictions, rejected,
-               rejected ? static_cast<double>(r.rejected_steps) / static_cast<double>(rejected) : 0.0);
+    const double accepted = std::max<double>(1.0, static_cast<double>(r.accepted_predictions));
+    fmt::print(
+        "  verification     {}: {} accepted ({:.0f} steps each, saturated for {:.0f}, {} "
+        "certified early), {} rejected ({:.0f} steps each)\n",
+        sc.tsg.verification == governor::Verification::kFull ? "full" : "certified",
+        r.accepted_predictions, static_cast<double>(r.accepted_steps) / accepted,
+        static_cast<double>(r.accepted_saturated_steps) / accepted, r.certified_predictions,
+        rejected,
+        rejected ? static_cast<double>(r.rejected_steps) / static_cast<double>(rejected) : 0.0);
     fmt::print("  update time      mean {:.3f} ms, max {:.3f} ms\n", 1e3 * r.update_time_mean_s,
                1e3 * r.update_time_max_s);
     if (gov == "ltsg") {

@@ -121,6 +121,7 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
     s.steps += b.steps;
     s.accepted += b.accepted;
     s.accepted_steps += b.accepted_steps;
+    s.accepted_saturated_steps += b.accepted_saturated_steps;
     s.certified += b.certified;
     s.rejected_steps += b.rejected_steps;
     s.t_back_s = b.t_back_s;

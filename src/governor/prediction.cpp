@@ -15,6 +15,7 @@ PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const 
   const double r2_cert = r_cert * r_cert;
   const int every = certificate != nullptr ? certificate->options().check_every_steps : 1;
   State e;
+  bool saturated = false;
   for (int j = 0;; ++j) {
     const long k = k0 + j;
     const Violation v = cs.CheckState(model.ChiefAt(k), x);
@@ -25,7 +26,8 @@ PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const 
       return result;
     }
     if (j == horizon_steps) break;
-    const Vector3 u = model.Control(k, x, t_back_s, nullptr, &e);
+    const Vector3 u = model.Control(k, x, t_back_s, nullptr, &e, &saturated);
+    if (saturated) result.saturated_until = j + 1;
     if (r2_cert > 0.0 && j % every == 0 && certificate->SquaredNorm(e) <= r2_cert) {
       result.feasible = true;  // states j .. horizon stay in the certified tube
       result.certified = true;

@@ -69,6 +69,7 @@ bool Verify(const ClosedLoopModel& model, long k, const State& deputy, double t_
   if (p.feasible) {
     ++summary->accepted;
     summary->accepted_steps += p.steps;
+    summary->accepted_saturated_steps += p.saturated_until;
     if (p.certified) ++summary->certified;
   } else {
     summary->rejected_steps += p.steps;

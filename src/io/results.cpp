@@ -90,6 +90,7 @@ std::string MissionSummaryJson(const Scenario& scenario, const MissionLabel& lab
   j["accepted_predictions"] = r.accepted_predictions;
   j["accepted_steps"] = r.accepted_steps;
   j["certified_predictions"] = r.certified_predictions;
+  j["accepted_saturated_steps"] = r.accepted_saturated_steps;
   j["rejected_predictions"] = r.predictions - r.accepted_predictions;
   j["rejected_steps"] = r.rejected_steps;
   j["bisection_updates"] = r.bisection_updates;

@@ -53,6 +53,7 @@ void RecordUpdate(const governor::UpdateSummary& u, MissionResult* r, double* ti
   r->prediction_steps += u.steps;
   r->accepted_predictions += u.accepted;
   r->accepted_steps += u.accepted_steps;
+  r->accepted_saturated_steps += u.accepted_saturated_steps;
   r->certified_predictions += u.certified;
   r->rejected_steps += u.rejected_steps;
   switch (u.learned) {

@@ -102,6 +102,11 @@ int CompareVerdicts(const std::string& name, const ClosedLoopModel& model,
         if (!f.feasible) {
           EXPECT_EQ(f.steps, c.steps) << "rejections must be found identically";
         }
+        // Condition 1: the thrust never saturates again after a certified stop.
+        EXPECT_EQ(f.saturated_until, c.saturated_until) << name << " step " << k << " shift " << s;
+        if (c.certified) {
+          EXPECT_LE(c.saturated_until, c.steps);
+        }
       }
     }
   }

@@ -53,6 +53,32 @@ TEST(Prediction, FullHorizonCoversOnePeriod) {
   EXPECT_EQ(p.steps, model.horizon_steps());
 }
 
+TEST(Prediction, SaturatedUntilIsOnePastTheLastSaturatedStep) {
+  const ClosedLoopModel& model = testing::ShippedModel("leo");
+  const double s = -6.0;
+  const State on_target = model.ephemeris().StateAt(s);
+  EXPECT_EQ(PredictClosedLoop(model, 0, on_target, s).saturated_until, 0);
+  // 0.5 km off the virtual target: the thrust saturates first, then the loop turns linear.
+  State x0 = on_target;
+  x0[0] += 0.5;
+  const int n = 2000;
+  const PredictionResult p = PredictClosedLoop(model, 0, x0, s, n);
+  const double u_max = model.options().constraints.u_max_km_s2;
+  int expected = 0;
+  State x = x0;
+  State e;
+  for (int j = 0; j < p.steps; ++j) {
+    const Vector3 u = model.Control(j, x, s, nullptr, &e);
+    GainMatrix K;
+    model.VirtualTarget(j, s, &K);
+    if ((K * e).norm() > u_max) expected = j + 1;
+    x = model.Propagate(x, u);
+  }
+  EXPECT_GT(expected, 0);
+  EXPECT_LT(expected, p.steps);
+  EXPECT_EQ(p.saturated_until, expected);
+}
+
 TEST(Prediction, NonFiniteStateIsInfeasible) {
   const ClosedLoopModel& model = testing::ShippedModel("leo");
   State x0 = testing::NominalDeputy("leo");

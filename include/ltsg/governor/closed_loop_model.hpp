@@ -58,16 +58,23 @@ class ClosedLoopModel {
     return ephemeris_->Interpolate(loc);
   }
 
-  /// Returns the saturated DTLQ control at step k (km/s^2); writes X_v and the tracking error
-  /// X_d - X_v when the pointers are non-null.
-  Vector3 Control(long k, const State& deputy, double t_back_s, State* virtual_target = nullptr,
-                  State* error = nullptr) const {
+  /// Returns the saturated DTLQ control at step k (km/s^2); writes X_v, the tracking error
+  /// X_d - X_v and whether |K e| exceeded u_max when the pointers are non-null.
+  Vector3 Control(long k,
+                  const State& deputy,
+                  double t_back_s,
+                  State* virtual_target = nullptr,
+                  State* error = nullptr,
+                  bool* saturated = nullptr) const {
     GainMatrix K;
     const State xv = VirtualTarget(k, t_back_s, &K);
     const State e = deputy - xv;
     if (virtual_target != nullptr) *virtual_target = xv;
     if (error != nullptr) *error = e;
-    return control::Saturate(-(K * e), options_.constraints.u_max_km_s2);
+    const Vector3 u = -(K * e);
+    const double u_max = options_.constraints.u_max_km_s2;
+    if (saturated != nullptr) *saturated = u.squaredNorm() > u_max * u_max;
+    return control::Saturate(u, u_max);
   }
 
   /// Advances the Deputy over one control period under the held control u.

@@ -19,6 +19,10 @@ struct PredictionResult {
   constraints::Violation violation = constraints::Violation::kNone;
   /// Accepted early by the terminal certificate (steps < horizon).
   bool certified = false;
+  /// One past the last step whose thrust saturated (0: none). The control stays linear after
+  /// it, so no certificate whose terminal set lies in the linear region can accept earlier. For
+  /// a certified prediction it covers the whole horizon too (the certified set is unsaturated).
+  int saturated_until = 0;
 };
 
 /// Simulates the closed loop from the Deputy state at step k0 for `horizon_steps` control steps

@@ -56,6 +56,9 @@ struct UpdateSummary {
   int accepted = 0;         ///< predictions that verified (certified ones included)
   long accepted_steps = 0;
   int certified = 0;        ///< accepted early by the certificate
+  /// Sum of PredictionResult::saturated_until over accepted predictions: the accepted steps no
+  /// terminal set in the linear region of the control could save.
+  long accepted_saturated_steps = 0;
   long rejected_steps = 0;
   double time_s = 0.0;      ///< wall time of the update
   /// What a learned predictor contributed (hybrid governor only).

@@ -77,6 +77,7 @@ struct MissionResult {
   long accepted_predictions = 0;      ///< verified (certified ones included)
   long accepted_steps = 0;
   long certified_predictions = 0;     ///< accepted early by the certificate
+  long accepted_saturated_steps = 0;  ///< see UpdateSummary::accepted_saturated_steps
   long rejected_steps = 0;
   long learned_verified = 0;          ///< hybrid: predicted shifts verified and used
   long learned_rejected = 0;          ///< hybrid: predicted shifts that failed verification
