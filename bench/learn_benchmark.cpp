@@ -114,7 +114,8 @@ BENCHMARK(BM_InferenceMlp)
     ->Args({100, 64, 1})
     ->Unit(benchmark::kMicrosecond);
 
-// The nominal mission with the TSG (arg 1 = 0) and the L-TSG (1), certified verification both.
+// The nominal mission with the TSG (arg 1 = 0) and the L-TSG (1), with full (arg 2 = 0, the
+// paper's setting) or certified (1) verification, all in one run.
 void BM_MissionLtsgVsTsg(benchmark::State& state) {
   const char* name = kScenarioNames[state.range(0)];
   const auto& model = Model(name);
@@ -128,22 +129,30 @@ void BM_MissionLtsgVsTsg(benchmark::State& state) {
   sim::MissionOptions opts = sc.mission;
   opts.record_trajectory = false;
   const State x0 = sim::NominalStart(model, 0, sc.deputy_mean);
+  const bool certified = state.range(2) == 1;
+  governor::HybridOptions hybrid = io::HybridOptionsOf(sc);
+  hybrid.tsg.verification =
+      certified ? governor::Verification::kCertified : governor::Verification::kFull;
   sim::MissionResult r;
   for (auto _ : state) {
     if (learned) {
       learn::LstmPredictor predictor(*m);
-      governor::HybridGovernor gov(model, predictor, io::HybridOptionsOf(sc),
-                                   &Certificate(name));
+      governor::HybridGovernor gov(model, predictor, hybrid, &Certificate(name));
       r = sim::RunMission(model, &gov, x0, opts);
     } else {
-      governor::TsgGovernor gov(model, sc.tsg, &Certificate(name));
+      governor::TsgGovernor gov(model, hybrid.tsg, &Certificate(name));
       r = sim::RunMission(model, &gov, x0, opts);
     }
     benchmark::DoNotOptimize(r);
     if (!r.success) state.SkipWithError("nominal mission failed");
   }
-  state.SetLabel(std::string(name) + (learned ? " ltsg" : " tsg"));
+  state.SetLabel(std::string(name) + (learned ? " ltsg" : " tsg") +
+                 (certified ? " certified" : " full"));
   const double n = r.active_updates;
+  const double accepted = static_cast<double>(r.accepted_predictions) * model.horizon_steps();
+  state.counters["accepted_share_of_horizon"] = static_cast<double>(r.accepted_steps) / accepted;
+  state.counters["saturated_share_of_horizon"] =
+      static_cast<double>(r.accepted_saturated_steps) / accepted;
   state.counters["update_mean_ms"] = 1e3 * r.update_time_mean_s;
   state.counters["update_max_ms"] = 1e3 * r.update_time_max_s;
   state.counters["inference_ms"] = 1e3 * r.inference_time_s / n;
@@ -154,8 +163,9 @@ void BM_MissionLtsgVsTsg(benchmark::State& state) {
   state.counters["dock_time_s"] = r.dock_time_s.value_or(-1.0);
 }
 BENCHMARK(BM_MissionLtsgVsTsg)
-    ->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
-    ->Unit(benchmark::kMillisecond)->Iterations(3);
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace ltsg::bench

@@ -221,6 +221,11 @@ json Manifest(const Scenario& sc, const CampaignOptions& o) {
   m["scenario"] = sc.name;
   m["scenario_hash"] = sc.hash;
   if (sc.has_faults()) m["faults_hash"] = sc.faults_hash;
+  // Not in the scenario hash (same verdicts either way) but it sets every run's cost.
+  m["verification"] =
+      fmt::format("{} check_every_steps={} max_shift_s={}",
+                  sc.tsg.verification == governor::Verification::kFull ? "full" : "certified",
+                  sc.certificate.check_every_steps, sc.certificate.max_shift_s);
   m["seed"] = o.seed;
   m["runs"] = o.runs;
   m["governors"] = o.governors;
@@ -252,9 +257,8 @@ json ReadJsonFile(const fs::path& p) {
 // Checks that an existing directory belongs to the same campaign.
 void CheckCompatible(const fs::path& dir, const json& want) {
   const json have = ReadJsonFile(dir / "manifest.json");
-  for (const char* key :
-       {"scenario_hash", "faults_hash", "seed", "runs", "governors", "shard", "models_sha256",
-        "hybrid_rule"}) {
+  for (const char* key : {"scenario_hash", "faults_hash", "verification", "seed", "runs",
+                          "governors", "shard", "models_sha256", "hybrid_rule"}) {
     if (!have.contains(key) && !want.contains(key)) continue;
     if (!have.contains(key) || !want.contains(key) || have[key] != want[key]) {
       throw InputError((dir / "manifest.json").string(), key,
@@ -582,8 +586,8 @@ void MergeCampaigns(const std::vector<std::string>& dirs, const std::string& out
       first = m;
       first_dir = d;
     }
-    for (const char* key :
-         {"scenario_hash", "faults_hash", "seed", "runs", "governors", "hybrid_rule"}) {
+    for (const char* key : {"scenario_hash", "faults_hash", "verification", "seed", "runs",
+                            "governors", "hybrid_rule"}) {
       if (!m.contains(key) && !first.contains(key)) continue;
       if (!m.contains(key) || !first.contains(key) || m[key] != first[key])
         throw InputError((fs::path(d) / "manifest.json").string(), key,

@@ -457,10 +457,17 @@ std::string ApplyOverride(toml::table& root, const std::string& assignment,
 // Which sections ResolvedToml writes.
 enum class Sections {
   kAll,
-  kNominal,  ///< without [learning] and [faults]: what datasets and models depend on, so
-             ///< hybrid parameters and faults can change without invalidating them
+  kNominal,  ///< without [learning], [faults] and the verification keys: what datasets and
+             ///< models depend on, so hybrid parameters, faults and the verification procedure
+             ///< (same verdicts either way, docs/certificate.md) change without invalidating them
   kFaults,   ///< [faults] only
 };
+
+// Keys that choose how a verdict is reached, never the verdict: certified and full verification
+// accept and reject the same shifts (property-tested), at any check period or table extent.
+bool IsVerificationKey(const std::string& path) {
+  return path == "governor.verification" || path.rfind("governor.certificate_", 0) == 0;
+}
 
 std::string ResolvedToml(const std::map<std::string, Value>& values, Sections which) {
   std::string out = "# Resolved ltsg scenario: every key, defaults filled in.\n";
@@ -468,7 +475,9 @@ std::string ResolvedToml(const std::map<std::string, Value>& values, Sections wh
   for (const auto& spec : Specs()) {
     const std::string path = spec.path;
     const std::string sec = path.substr(0, path.find('.'));
-    if (which == Sections::kNominal && (sec == "learning" || sec == "faults")) continue;
+    if (which == Sections::kNominal &&
+        (sec == "learning" || sec == "faults" || IsVerificationKey(path)))
+      continue;
     if (which == Sections::kFaults && sec != "faults") continue;
     if (sec != section) {
       out += "\n[" + sec + "]\n";

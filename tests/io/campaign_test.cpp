@@ -114,6 +114,40 @@ TEST_F(CampaignTest, IncompatibleDirectoriesAreRejected) {
   }
 }
 
+// Issue #3: the verification procedure changes the cost of a run, never its trajectory. A
+// campaign directory still holds one procedure only, since its timings depend on it.
+TEST_F(CampaignTest, EitherVerificationFliesTheSameRuns) {
+  // Long enough to reach the phase where the certificate accepts early (~0.4 periods).
+  const std::string duration = "mission.duration_periods=0.6";
+  const Scenario certified = LoadScenario(testing::SourcePath("scenarios/leo.toml"), {duration});
+  const Scenario full = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                                     {duration, "governor.verification=full"});
+  EXPECT_EQ(full.hash, certified.hash);
+  CampaignOptions oc = Options("certified", 2), of = Options("full", 2);
+  oc.runs = of.runs = 3;
+  oc.governors = of.governors = {"tsg"};
+  ASSERT_TRUE(RunCampaign(certified, oc).complete);
+  ASSERT_TRUE(RunCampaign(full, of).complete);
+  for (int k = 0; k < 3; ++k) {
+    const std::string run = "runs/tsg/run_00000" + std::to_string(k) + ".json";
+    const RunRecord c = ReadRunRecord((fs::path(oc.out_dir) / run).string());
+    const RunRecord f = ReadRunRecord((fs::path(of.out_dir) / run).string());
+    EXPECT_FALSE(c.trajectory_sha256.empty());
+    EXPECT_EQ(c.trajectory_sha256, f.trajectory_sha256) << run;
+    EXPECT_EQ(c.delta_v_km_s, f.delta_v_km_s) << run;
+    EXPECT_EQ(c.predictions, f.predictions) << run;  // same verdicts, so the same searches
+    EXPECT_LT(c.prediction_steps, f.prediction_steps) << run;
+  }
+  oc.resume = true;
+  oc.out_dir = of.out_dir;
+  try {
+    RunCampaign(certified, oc);
+    FAIL() << "resumed a full-verification campaign with certified verification";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("verification"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
   const Scenario sc = ShortLeo();
   CampaignOptions o = Options("full", 2);

@@ -103,6 +103,20 @@ TEST_F(DatasetTest, SamplesAreTheTsgUpdatesOfEachTrajectory) {
   }
 }
 
+// Issue #3: the labels do not depend on the verification procedure, so neither does the file
+// (nor the scenario hash that models are checked against).
+TEST_F(DatasetTest, EitherVerificationWritesTheSameFile) {
+  Scenario full = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                               {"mission.duration_periods=0.5", "governor.verification=full"});
+  EXPECT_EQ(full.hash, sc_.hash);
+  DatasetOptions o = Options("c.h5", 2);
+  o.trajectories = 3;
+  ASSERT_TRUE(GenerateDataset(sc_, o).assembled);
+  o.out_path = (root_ / "f.h5").string();
+  ASSERT_TRUE(GenerateDataset(full, o).assembled);
+  EXPECT_EQ(Bytes(root_ / "f.h5"), Bytes(root_ / "c.h5"));
+}
+
 TEST(DatasetSplit, IsSixtyTwentyTwentyDisjointAndSeeded) {
   const auto a = SplitTrajectories(500, 3), b = SplitTrajectories(500, 3), c = SplitTrajectories(500, 4);
   EXPECT_EQ(a, b);

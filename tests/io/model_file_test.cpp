@@ -219,6 +219,21 @@ TEST_F(ModelFileTest, HybridParametersDoNotChangeTheScenarioHash) {
   EXPECT_NO_THROW(ReadModel(dir_.string(), &sc));
 }
 
+TEST_F(ModelFileTest, TheVerificationProcedureDoesNotChangeTheScenarioHash) {
+  // Full and certified verification give the same labels (issue #3), so one model serves both.
+  const Scenario sc =
+      LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                   {"governor.verification=full", "governor.certificate_check_every_steps=1",
+                    "governor.certificate_max_shift_s=10.0"});
+  EXPECT_EQ(sc.hash, testing::ShippedScenario("leo").hash);
+  EXPECT_NO_THROW(ReadModel(dir_.string(), &sc));
+  EXPECT_NO_THROW(ReadModel(testing::SourcePath("models/leo"), &sc));
+  // Any key that changes a verdict still does.
+  const Scenario other =
+      LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"governor.tolerance_s=1e-4"});
+  EXPECT_NE(other.hash, sc.hash);
+}
+
 TEST_F(ModelFileTest, WrongTypesAnywhereAreModelErrorsNotCrashes) {
   // Shapes the fuzz target explores: nlohmann's get<> of a wrong type throws its own exception,
   // which must never escape as anything but an InputError.
