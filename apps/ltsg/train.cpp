@@ -90,13 +90,16 @@ void VerifyShare(const io::Scenario& sc, const governor::ClosedLoopModel& model,
   pm->metrics.test_verified_share = static_cast<double>(ok) / static_cast<double>(n);
 }
 
-std::string Report(const learn::PredictorModel& m, const io::TrainConfig& c, double seconds) {
+// `timing` says how long the training took (resumed runs included, see TrainResult).
+std::string Report(const learn::PredictorModel& m,
+                   const io::TrainConfig& c,
+                   const std::string& timing) {
   std::string s = fmt::format(
       "# Training report: {}\n\nScenario `{}` ({}), dataset SHA-256 `{}`, features `{}`, "
-      "network `{}`, seed {}, LibTorch {}, wall time {:.0f} s. Config: {}.\n\n",
+      "network `{}`, seed {}, LibTorch {}, {}. Config: {}.\n\n",
       m.name, m.scenario_name, m.scenario_hash.substr(0, 12), m.dataset_sha256.substr(0, 16),
       learn::ToString(m.features), learn::ToString(c.options.architecture), m.seed,
-      m.libtorch_version, seconds, c.source.empty() ? "built-in defaults" : c.source);
+      m.libtorch_version, timing, c.source.empty() ? "built-in defaults" : c.source);
   s += "| phase | window | h / dropout / batch / lr / eta | epochs (best) | windows train/val/test | "
        "val loss | test loss | test MSE (s^2) | test MAE (s) | unsafe | verified |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -361,8 +364,19 @@ Runner AddTrainCommand(CLI::App& app) {
     }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    io::WriteModel(m, a->out, {{"training.md", Report(m, cfg, seconds)},
-                                {"history.json", history.dump(1) + "\n"}});
+    double epoch_seconds = 0.0;
+    bool resumed = false;
+    for (const auto& r : results) {
+      epoch_seconds += r.epoch_seconds;
+      resumed = resumed || r.resumed;
+    }
+    const std::string timing =
+        fmt::format("wall time {:.0f} s{}, epochs {:.0f} s summed over phases{}", seconds,
+                    resumed ? " in the last run" : "", epoch_seconds,
+                    resumed ? " and over every run since the first" : "");
+    io::WriteModel(
+        m, a->out,
+        {{"training.md", Report(m, cfg, timing)}, {"history.json", history.dump(1) + "\n"}});
     io::ReadModel(a->out, &sc);  // validate what was written
     for (std::size_t p = 0; p < phases; ++p)
       fs::remove(work / (std::string(learn::ToString(layout.phases[p].kind)) + ".ckpt"));

@@ -353,6 +353,10 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
     const torch::Tensor th = get("train_history"), vh = get("validation_history");
     result.train_history.assign(th.data_ptr<double>(), th.data_ptr<double>() + th.numel());
     result.validation_history.assign(vh.data_ptr<double>(), vh.data_ptr<double>() + vh.numel());
+    result.resumed = true;
+    c10::IValue seconds;  // absent from checkpoints written before it was recorded
+    if (a.try_read("epoch_seconds", seconds) && seconds.isDouble())
+      result.epoch_seconds = seconds.toDouble();
   }
 
   std::vector<std::int64_t> epoch_ends;
@@ -389,6 +393,9 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
     }
     const double train_loss = counted > 0 ? sum / static_cast<double>(counted) : 0.0;
     const double val_loss = EvalLoss(net, table, val_ends, w, m, options.penalty);
+    const double epoch_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.epoch_seconds += epoch_s;
     result.train_history.push_back(train_loss);
     result.validation_history.push_back(val_loss);
     // A non-finite loss means divergence: stop and keep the best epoch so far.
@@ -415,6 +422,7 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
       a.write("best_loss", torch::tensor(best, torch::kDouble));
       a.write("train_history", torch::tensor(result.train_history, torch::kDouble));
       a.write("validation_history", torch::tensor(result.validation_history, torch::kDouble));
+      a.write("epoch_seconds", c10::IValue(result.epoch_seconds));
       const fs::path tmp = ckpt.string() + ".tmp";
       a.save_to(tmp.string());
       fs::rename(tmp, ckpt);
@@ -427,7 +435,7 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
       r.validation_loss = val_loss;
       r.best_validation_loss = best;
       r.best_epoch = best_epoch;
-      r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r.seconds = epoch_s;
       progress(r);
     }
   }

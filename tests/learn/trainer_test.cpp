@@ -106,8 +106,16 @@ TEST(TrainPhase, ResumingFromACheckpointGivesTheUninterruptedResult) {
   EXPECT_EQ(first.validation_history.size(), 2u);
   cancel = false;
   o.resume = true;
-  const TrainResult resumed = TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, o);
+  double expected_seconds = first.epoch_seconds;
+  const TrainResult resumed =
+      TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, o,
+                 [&](const EpochReport& r) { expected_seconds += r.seconds; });
   EXPECT_FALSE(resumed.interrupted);
+  EXPECT_FALSE(full.resumed);
+  EXPECT_TRUE(resumed.resumed);
+  // The epoch time carries over: the interrupted run's two epochs plus the resumed three.
+  EXPECT_GT(first.epoch_seconds, 0.0);
+  EXPECT_DOUBLE_EQ(resumed.epoch_seconds, expected_seconds);
   EXPECT_EQ(resumed.validation_history, full.validation_history);
   EXPECT_TRUE(SameWeights(resumed.model.weights, full.model.weights));
   // A checkpoint of another training is refused: other hyperparameters or another network.

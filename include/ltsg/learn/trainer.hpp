@@ -50,6 +50,8 @@ struct TrainResult {
   bool interrupted = false;  ///< cancelled; the checkpoint holds the last finished epoch
   PhaseModel model;          ///< the best epoch's weights, normalization and metrics (train/val)
   std::vector<double> train_history, validation_history;
+  double epoch_seconds = 0.0;  ///< wall time of all epochs, those of resumed-from runs included
+  bool resumed = false;        ///< continued from a checkpoint
 };
 
 /// Trains phase `phase` of `layout` on the windows of `train` trajectories, stopping early on
