@@ -639,7 +639,8 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s, std::uint64_t k,
   if (m.value("scenario_hash", std::string()) != sc.hash ||
       m.value("faults_hash", std::string()) != sc.faults_hash)
     throw InputError((dir / "config.resolved.toml").string(), "scenario_hash",
-                     "does not match manifest.json: the directory was modified");
+                     "does not match manifest.json: the directory was modified, or written by "
+                     "an ltsg whose scenario hash covered other keys (see its git_commit)");
   if (k >= m["runs"].get<std::uint64_t>())
     throw InputError("--case", std::to_string(k),
                      fmt::format("the campaign has runs 0 .. {}", m["runs"].get<int>() - 1));
