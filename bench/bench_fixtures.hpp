@@ -2,6 +2,8 @@
 // Shared benchmark fixtures: shipped scenarios and their models, built once (Pinocchio-style).
 #pragma once
 
+#include <benchmark/benchmark.h>
+
 #include <map>
 #include <memory>
 #include <string>
@@ -10,6 +12,7 @@
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/sim/dispersion.hpp"
+#include "ltsg/sim/mission.hpp"
 
 namespace ltsg::bench {
 
@@ -37,5 +40,16 @@ inline const governor::TerminalCertificate& Certificate(const std::string& name)
 }
 
 inline const char* kScenarioNames[] = {"leo", "molniya"};
+
+/// Accepted verification steps as a share of the horizon, and their floor for any certificate
+/// whose terminal set lies where the control is linear (docs/certificate.md).
+inline void AcceptedShareCounters(benchmark::State& state,
+                                  const sim::MissionResult& r,
+                                  int horizon_steps) {
+  const double steps = static_cast<double>(r.accepted_predictions) * horizon_steps;
+  state.counters["accepted_share_of_horizon"] = static_cast<double>(r.accepted_steps) / steps;
+  state.counters["saturated_share_of_horizon"] =
+      static_cast<double>(r.accepted_saturated_steps) / steps;
+}
 
 }  // namespace ltsg::bench

@@ -149,10 +149,7 @@ void BM_MissionLtsgVsTsg(benchmark::State& state) {
   state.SetLabel(std::string(name) + (learned ? " ltsg" : " tsg") +
                  (certified ? " certified" : " full"));
   const double n = r.active_updates;
-  const double accepted = static_cast<double>(r.accepted_predictions) * model.horizon_steps();
-  state.counters["accepted_share_of_horizon"] = static_cast<double>(r.accepted_steps) / accepted;
-  state.counters["saturated_share_of_horizon"] =
-      static_cast<double>(r.accepted_saturated_steps) / accepted;
+  AcceptedShareCounters(state, r, model.horizon_steps());
   state.counters["update_mean_ms"] = 1e3 * r.update_time_mean_s;
   state.counters["update_max_ms"] = 1e3 * r.update_time_max_s;
   state.counters["inference_ms"] = 1e3 * r.inference_time_s / n;

@@ -42,11 +42,7 @@ void BM_MissionNominalTsg(benchmark::State& state) {
   const double rejected = static_cast<double>(r.predictions - r.accepted_predictions);
   state.counters["steps_per_accepted"] = static_cast<double>(r.accepted_steps) / accepted;
   state.counters["steps_per_rejected"] = static_cast<double>(r.rejected_steps) / rejected;
-  state.counters["accepted_share_of_horizon"] =
-      static_cast<double>(r.accepted_steps) / accepted / model.horizon_steps();
-  // Floor for any certificate whose terminal set lies where the control is linear.
-  state.counters["saturated_share_of_horizon"] =
-      static_cast<double>(r.accepted_saturated_steps) / accepted / model.horizon_steps();
+  AcceptedShareCounters(state, r, model.horizon_steps());
   state.counters["update_mean_ms"] = 1e3 * r.update_time_mean_s;
   state.counters["update_max_ms"] = 1e3 * r.update_time_max_s;
   state.counters["predictions_per_update"] =

@@ -65,8 +65,8 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
     fmt::print(
         "  verification     {}: {} accepted ({:.0f} steps each, saturated for {:.0f}, {} "
         "certified early), {} rejected ({:.0f} steps each)\n",
-        sc.tsg.verification == governor::Verification::kFull ? "full" : "certified",
-        r.accepted_predictions, static_cast<double>(r.accepted_steps) / accepted,
+        governor::ToString(sc.tsg.verification), r.accepted_predictions,
+        static_cast<double>(r.accepted_steps) / accepted,
         static_cast<double>(r.accepted_saturated_steps) / accepted, r.certified_predictions,
         rejected,
         rejected ? static_cast<double>(r.rejected_steps) / static_cast<double>(rejected) : 0.0);

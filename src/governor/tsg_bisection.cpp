@@ -29,6 +29,8 @@ void TsgOptions::Validate() const {
                  "governor.initial_search_step_s must be > 0");
 }
 
+const char* ToString(Verification v) { return v == Verification::kFull ? "full" : "certified"; }
+
 const char* ToString(UpdateSummary::Termination t) {
   switch (t) {
     case UpdateSummary::Termination::kReachedZero:

@@ -223,8 +223,7 @@ json Manifest(const Scenario& sc, const CampaignOptions& o) {
   if (sc.has_faults()) m["faults_hash"] = sc.faults_hash;
   // Not in the scenario hash (same verdicts either way) but it sets every run's cost.
   m["verification"] =
-      fmt::format("{} check_every_steps={} max_shift_s={}",
-                  sc.tsg.verification == governor::Verification::kFull ? "full" : "certified",
+      fmt::format("{} check_every_steps={} max_shift_s={}", governor::ToString(sc.tsg.verification),
                   sc.certificate.check_every_steps, sc.certificate.max_shift_s);
   m["seed"] = o.seed;
   m["runs"] = o.runs;

@@ -9,9 +9,12 @@
 namespace ltsg::control {
 
 /// Returns u scaled onto the ball of radius u_max_km_s2 when it lies outside. Direction-keeping.
-inline Vector3 Saturate(const Vector3& u_km_s2, double u_max_km_s2) {
+/// Writes whether it was outside when `saturated` is non-null.
+inline Vector3 Saturate(const Vector3& u_km_s2, double u_max_km_s2, bool* saturated = nullptr) {
   const double n2 = u_km_s2.squaredNorm();
-  if (n2 <= u_max_km_s2 * u_max_km_s2) return u_km_s2;
+  const bool outside = n2 > u_max_km_s2 * u_max_km_s2;
+  if (saturated != nullptr) *saturated = outside;
+  if (!outside) return u_km_s2;
   return (u_max_km_s2 / std::sqrt(n2)) * u_km_s2;
 }
 

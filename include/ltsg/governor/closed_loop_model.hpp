@@ -71,10 +71,7 @@ class ClosedLoopModel {
     const State e = deputy - xv;
     if (virtual_target != nullptr) *virtual_target = xv;
     if (error != nullptr) *error = e;
-    const Vector3 u = -(K * e);
-    const double u_max = options_.constraints.u_max_km_s2;
-    if (saturated != nullptr) *saturated = u.squaredNorm() > u_max * u_max;
-    return control::Saturate(u, u_max);
+    return control::Saturate(-(K * e), options_.constraints.u_max_km_s2, saturated);
   }
 
   /// Advances the Deputy over one control period under the held control u.

@@ -77,6 +77,7 @@ struct UpdateSummary {
   double verification_time_s = 0.0;  ///< wall time verifying the predicted shift
   double bisection_time_s = 0.0;     ///< wall time in the bisection fallback
 };
+const char* ToString(Verification v);  ///< "full" or "certified", as in the scenario file
 const char* ToString(UpdateSummary::Learned l);
 const char* ToString(UpdateSummary::Termination t);
 /// How an update that moved the shift from `t_back_prev_s` to `t_back_s` terminated.
