@@ -148,8 +148,10 @@ TEST_F(ModelFileTest, RewritingReplacesTheDirectoryAtomically) {
   WriteModel(m, dir_.string());
   EXPECT_EQ(ReadModel(dir_.string()).name, "second");
   EXPECT_FALSE(fs::exists(dir_ / "training.md"));  // the old directory is gone, not merged
+  // This write's temporary, not those of tests running beside it in other processes.
+  const std::string tmp = "." + dir_.filename().string() + ".tmp.";
   for (const auto& e : fs::directory_iterator(dir_.parent_path()))
-    EXPECT_EQ(e.path().filename().string().find(".ltsg_model_test_"), std::string::npos);
+    EXPECT_NE(e.path().filename().string().rfind(tmp, 0), 0u) << e.path();
 }
 
 TEST_F(ModelFileTest, TruncatedWeightsAreRejected) {
