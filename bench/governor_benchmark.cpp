@@ -50,14 +50,19 @@ void BM_BisectionUpdate(benchmark::State& state) {
   const char* name = kScenarioNames[state.range(0)];
   const auto& model = Model(name);
   const auto& sc = Scenario(name);
-  State x = sim::NominalStart(model, 0, sc.deputy_mean);
-  const double t_back = governor::FindInitialShift(model, 0, x, sc.tsg).t_back_s;
+  const State x0 = sim::NominalStart(model, 0, sc.deputy_mean);
+  const governor::InitialShiftSummary init = governor::FindInitialShift(model, 0, x0, sc.tsg);
+  const double t_back = init.t_back_s;
   const long k = sc.mission.update_every_steps;
+  State x = x0;
   for (long j = 0; j < k; ++j) x = model.Propagate(x, model.Control(j, x, t_back));
   const governor::TsgBisection tsg(model, sc.tsg, &Certificate(name));
+  governor::VerifiedShift start;
+  start.Record(0, x0, t_back, init.prediction);
   governor::UpdateSummary last;
   for (auto _ : state) {
-    last = tsg.Update(k, x, t_back);
+    governor::VerifiedShift held = start;
+    last = tsg.Update(k, x, &held);
     benchmark::DoNotOptimize(last);
   }
   state.SetLabel(name);
@@ -65,6 +70,48 @@ void BM_BisectionUpdate(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(last.steps);
 }
 BENCHMARK(BM_BisectionUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Keeping a shift verified one horizon ahead at an update, P_TSG after its acceptance: follow
+// the prediction to the update and simulate its new tail (range(1) = 0), against a full
+// re-verification from the state flown (range(1) = 1), in the paper's full verification.
+void BM_KeptShiftVerification(benchmark::State& state) {
+  const char* name = kScenarioNames[state.range(0)];
+  const bool full = state.range(1) == 1;
+  const auto& model = Model(name);
+  const auto& sc = Scenario(name);
+  const double s = -6.0;
+  const State x0 = model.ephemeris().StateAt(s);  // on its virtual target: accepted
+  const governor::PredictionResult p0 = governor::PredictClosedLoop(model, 0, x0, s);
+  if (!p0.feasible) state.SkipWithError("prediction unexpectedly infeasible");
+  const long k = sc.mission.update_every_steps;
+  State x = x0;
+  for (long j = 0; j < k; ++j) x = model.Propagate(x, model.Control(j, x, s));
+  governor::VerifiedShift start;
+  start.Record(0, x0, s, p0);
+  long steps = 0;
+  for (auto _ : state) {
+    if (full) {
+      const governor::PredictionResult p = governor::PredictClosedLoop(model, k, x, s);
+      benchmark::DoNotOptimize(p);
+      steps = p.steps;
+    } else {
+      governor::VerifiedShift held = start;
+      long n = 0;
+      if (!held.Follow(model, k, x, &n)) state.SkipWithError("the plant left the prediction");
+      n += held.Extend(model, k + model.horizon_steps(), nullptr);
+      benchmark::DoNotOptimize(held);
+      steps = n;
+    }
+  }
+  state.SetLabel(std::string(name) + (full ? " re-verify" : " extend"));
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_KeptShiftVerification)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace ltsg::bench

@@ -11,7 +11,7 @@ ltsg_add_module(constraints
   DEPENDS ltsg::astro)
 ltsg_add_module(governor
   SOURCES governor/closed_loop_model.cpp governor/prediction.cpp governor/tsg_bisection.cpp
-          governor/certificate.cpp governor/hybrid_governor.cpp
+          governor/certificate.cpp governor/hybrid_governor.cpp governor/verified_shift.cpp
   DEPENDS ltsg::control ltsg::constraints)
 ltsg_add_module(sim
   SOURCES sim/random.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp

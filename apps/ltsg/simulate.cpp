@@ -41,6 +41,12 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
   fmt::print("ltsg simulate: {} (governor {}, {} start)\n", sc.name, gov, start);
   fmt::print("  status           {} ({})\n", sim::ToString(r.status), r.message);
   if (gov != "none") {
+    fmt::print("  assurance        {}\n",
+               r.flagged()
+                   ? fmt::format("FLAGGED: {} updates had no verified shift", r.unverified_updates)
+                   : std::string("every shift flown was verified one horizon ahead"));
+  }
+  if (gov != "none") {
     fmt::print("  initial shift    {:.4f} s (closest point {:.4f} s at {:.3f} km)\n",
                r.t_back_initial_s, r.initial_shift.closest_shift_s,
                r.initial_shift.closest_distance_km);
@@ -70,8 +76,12 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
         static_cast<double>(r.accepted_saturated_steps) / accepted, r.certified_predictions,
         rejected,
         rejected ? static_cast<double>(r.rejected_steps) / static_cast<double>(rejected) : 0.0);
-    fmt::print("  update time      mean {:.3f} ms, max {:.3f} ms\n", 1e3 * r.update_time_mean_s,
-               1e3 * r.update_time_max_s);
+    fmt::print("  update time      mean {:.3f} ms, max {:.3f} ms (largest update {} steps)\n",
+               1e3 * r.update_time_mean_s, 1e3 * r.update_time_max_s, r.update_steps_max);
+    fmt::print(
+        "  kept shifts      verified one horizon ahead by {} steps of extension; {} "
+        "updates at t_back = 0 kept it verified\n",
+        r.extension_steps, r.maintenance_updates);
     if (gov == "ltsg") {
       fmt::print("  learned shifts   {} verified, {} rejected, {} unchanged, {} held (window "
                  "filling); initial shift {}\n",
@@ -87,6 +97,21 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
                  1e3 * r.inference_time_s / n, 1e3 * r.verification_time_s / n,
                  1e3 * r.bisection_time_s / n);
     }
+  }
+  if (sc.tsg.max_prediction_steps > 0) {
+    fmt::print(
+        "  budget           {} prediction steps per update: {} updates ran out and kept the "
+        "best shift verified so far\n",
+        sc.tsg.max_prediction_steps, r.budget_limited_updates);
+  }
+  if (r.unverified_updates > 0) {
+    fmt::print("  NO VERIFIED SHIFT {} updates flagged, the first at t = {:.1f} s{}\n",
+               r.unverified_updates, r.first_unverified_time_s.value_or(0.0),
+               r.predicted_violation_time_s
+                   ? fmt::format(" (violation predicted at t = {:.1f} s, {:.1f} s ahead)",
+                                 *r.predicted_violation_time_s,
+                                 *r.predicted_violation_time_s - *r.first_unverified_time_s)
+                   : std::string());
   }
   if (r.post_capture_violations > 0) {
     fmt::print("  after capture    {} steps would violate h1/h3 (the vehicles are docked)\n",
@@ -113,6 +138,7 @@ void PrintComparison(const std::vector<std::pair<std::string, sim::MissionResult
   using R = sim::MissionResult;
   row("status", [](const R& r) { return std::string(sim::ToString(r.status)); });
   row("violations", [](const R& r) { return std::to_string(r.violations); });
+  row("unverified updates", [](const R& r) { return std::to_string(r.unverified_updates); });
   row("dock time (s)", [](const R& r) { return r.dock_time_s ? fmt::format("{:.1f}", *r.dock_time_s) : "never"; });
   row("delta-V (km/s)", [](const R& r) { return fmt::format("{:.4f}", r.delta_v_km_s); });
   row("active updates", [](const R& r) { return std::to_string(r.active_updates); });

@@ -81,8 +81,9 @@ void VerifyShare(const io::Scenario& sc, const governor::ClosedLoopModel& model,
     const std::int64_t j = ends[r * ends.size() / n];
     const std::size_t s = static_cast<std::size_t>(j);
     const double y = net.Forward(table.x.data() + (j - w + 1) * table.feature_count, w);
-    double cand = std::clamp(pm->Shift(y, table.t_back_prev_s[s]), table.t_back_prev_s[s], 0.0);
-    if (-cand <= sc.tsg.tolerance_s) cand = 0.0;
+    const double prev = table.t_back_prev_s[s];
+    double cand = std::clamp(pm->Shift(y, prev), std::min(prev, 0.0), std::max(prev, 0.0));
+    if (std::abs(cand) <= sc.tsg.tolerance_s) cand = 0.0;
     const long k = std::lround(table.time_s[s] / sc.closed_loop.dt_s);
     if (governor::PredictClosedLoop(model, k, table.deputy_eci[s], cand, cert).feasible) ++ok;
   }
@@ -168,7 +169,8 @@ Runner AddTrainCommand(CLI::App& app) {
                                    d.scenario_hash.substr(0, 12), a->scenario, sc.hash.substr(0, 12)),
                        ExitCode::kDataset);
     const learn::TrajectoryTable table = learn::MakeTrajectoryTable(
-        cfg.features, d.period_s, d.offset, d.split, d.time_s, d.chief_eci, d.deputy_eci, d.t_back_s);
+        cfg.features, d.period_s, constraints::SideSign(sc.closed_loop.constraints.approach),
+        d.offset, d.split, d.time_s, d.chief_eci, d.deputy_eci, d.t_back_s);
     const learn::PhaseLayout& layout = sc.phases;
     const std::vector<int> train = learn::TrajectoriesOfSplit(table, 0);
     const std::vector<int> val = learn::TrajectoriesOfSplit(table, 1);

@@ -39,13 +39,13 @@ const char* ToString(Violation v) {
 
 double LosConeValue(const Vector3& v_chief_km_s, const Vector3& p_rel_km, ApproachSide side,
                     double cos_alpha) {
-  const double sign = side == ApproachSide::kMinusVbar ? -1.0 : 1.0;
-  return cos_alpha - sign * v_chief_km_s.dot(p_rel_km) / (v_chief_km_s.norm() * p_rel_km.norm());
+  return cos_alpha -
+         SideSign(side) * v_chief_km_s.dot(p_rel_km) / (v_chief_km_s.norm() * p_rel_km.norm());
 }
 
 ConstraintSet::ConstraintSet(const ConstraintOptions& options) : options_(options) {
   options.Validate();
-  axis_sign_ = options.approach == ApproachSide::kMinusVbar ? -1.0 : 1.0;
+  axis_sign_ = SideSign(options.approach);
   cos_alpha_ = std::cos(options.cone_half_angle_rad);
   cos_minus_tol_ = cos_alpha_ - options.violation_tol;
   apex_km_ = options.cone_margin_km / std::sin(options.cone_half_angle_rad);

@@ -198,7 +198,8 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
   r_cap_ = std::min(summary_.r_saturation, summary_.r_invariant_hi);
 
   // 5. Geometry of the tube around the shifted Chief orbit, tabulated over |s|.
-  const double axis_sign = c.approach == constraints::ApproachSide::kMinusVbar ? -1.0 : 1.0;
+  const double axis_sign = constraints::SideSign(c.approach);
+  shift_sign_ = model.shift_sign();  // the table covers shifts on the approach side
   const double kr = summary_.kappa_r, kv = summary_.kappa_v;
   const double h3_scale = kv + c.g2_1_s * kr;
   const double tube_r_km = kr * r_cap_;  // largest position deviation the tube can have
@@ -216,7 +217,7 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
   for (int i = 0; i < nodes; ++i) {
     const double m_lo = options.min_shift_s * std::pow(options.shift_ratio, i);
     const double m_hi = m_lo * options.shift_ratio;
-    const double s = -0.5 * (m_lo + m_hi);
+    const double s = shift_sign_ * (0.5 * (m_lo + m_hi));
     const double ds = 0.5 * (m_hi - m_lo);  // half width in s
     const double dp = 0.5 * dphase;          // half gap in phase
     // Lipschitz corrections (radius units) of each term over the cell and the phase gap.
@@ -260,7 +261,7 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
 }
 
 double TerminalCertificate::TableRadius(double t_back_s) const {
-  const double m = -t_back_s;  // |s| >= 0
+  const double m = shift_sign_ * t_back_s;  // |s| >= 0
   const double m0 = options_.min_shift_s;
   if (m < m0) return radius_at_zero_;  // cell [0, m0): the tube stays in the contact radius
   int i = static_cast<int>(std::floor(std::log(m / m0) / log_ratio_));
@@ -274,7 +275,7 @@ double TerminalCertificate::TableRadius(double t_back_s) const {
 }
 
 double TerminalCertificate::Radius(double t_back_s) const {
-  if (!summary_.available || !(t_back_s <= 0.0)) return 0.0;
+  if (!summary_.available || !(shift_sign_ * t_back_s >= 0.0)) return 0.0;
   const double r = std::min(TableRadius(t_back_s), r_cap_);
   return r >= summary_.r_invariant_lo ? r : 0.0;
 }

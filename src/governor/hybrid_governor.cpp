@@ -37,24 +37,34 @@ InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
   k_change_ = k0;
   rate_ = 0.0;
   predictor_->Reset();
-  const double period = model_->period_s();
+  held_.Reset(0.0);
+  const double sign = model_->shift_sign();
   InitialShiftSummary out;
-  if (deputy.allFinite()) {
-    predictor_->Observe(model_->TimeOfStep(k0), model_->ChiefAt(k0), deputy, -period);
+  const bool docked =
+      deputy.allFinite() && (Position(deputy) - Position(model_->ChiefAt(k0))).norm() <=
+                                model_->constraints().options().r_contact_km;
+  if (deputy.allFinite() && !docked) {
+    // No shift is in force yet: the feature says one period away from 0 (SPEC §6).
+    predictor_->Observe(model_->TimeOfStep(k0), model_->ChiefAt(k0), deputy,
+                        sign * model_->period_s());
     const ShiftPrediction p = predictor_->Predict();
     if (p.available && std::isfinite(p.t_back_s)) {
-      const double s = SnapToZero(std::clamp(p.t_back_s, -period, 0.0));
+      const double lo = std::min(0.0, sign * model_->max_shift_s());
+      const double hi = std::max(0.0, sign * model_->max_shift_s());
+      const double s = SnapToZero(std::clamp(p.t_back_s, lo, hi));
       UpdateSummary work;
-      const bool ok = Verify(*model_, k0, deputy, s, bisection_.certificate(), &work);
+      PredictionResult pr;
+      const bool ok = bisection_.Verify(k0, deputy, s, &work, &pr);
       out.predictions = work.predictions;
       out.steps = work.steps;
       if (ok) {
         out.feasible = true;
         out.learned = true;
         out.t_back_s = s;
+        out.prediction = pr;
         out.message = "feasible (predicted)";
         out.time_s = SecondsSince(start);
-        t_back_s_ = s;
+        held_.Record(k0, deputy, s, pr);
         return out;
       }
     }
@@ -64,18 +74,28 @@ InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
   search.predictions += out.predictions;
   search.steps += out.steps;
   search.time_s = SecondsSince(start);
-  t_back_s_ = search.feasible ? search.t_back_s : 0.0;
+  if (search.feasible) held_.Record(k0, deputy, search.t_back_s, search.prediction);
   return search;
 }
 
 UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
   const auto start = Clock::now();
-  const double prev = t_back_s_;
+  const double prev = held_.t_back_s();
   UpdateSummary s;
+  s.step = k;
   s.t_back_prev_s = prev;
   s.t_back_s = prev;
+  held_.Follow(*model_, k, deputy, &s.extension_steps);
+  PredictionResult accepted;  // of the shift adopted at this update, if any
   const auto t_inf = Clock::now();
   predictor_->Observe(model_->TimeOfStep(k), model_->ChiefAt(k), deputy, prev);
+  if (prev == 0.0) {
+    // Nothing is closer to 0: only the zero shift's verification is kept up (no inference).
+    bisection_.Keep(k, deputy, &held_, &s);
+    bisection_.Conclude(k, held_, &s);
+    s.time_s = SecondsSince(start);
+    return s;
+  }
   const ShiftPrediction p = predictor_->Predict();
   s.inference_time_s = SecondsSince(t_inf);
   if (!p.available) {
@@ -85,48 +105,49 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
     unchanged_ = 0;
     ++rejected_;
   } else {
-    const double cand = SnapToZero(std::clamp(p.t_back_s, prev, 0.0));
+    // Clip to the interval between the shift in force and 0 (SPEC §6, either side).
+    const double cand =
+        SnapToZero(std::clamp(p.t_back_s, std::min(prev, 0.0), std::max(prev, 0.0)));
     if (std::abs(cand - prev) < options_.eps_s) {
-      // The held shift is the command either way, so it is not re-verified.
+      // The held shift is the command either way; CheckHeld keeps it verified.
       s.learned = UpdateSummary::Learned::kUnchanged;
       rejected_ = 0;
       ++unchanged_;
+    } else if (VerifyTimed(k, deputy, cand, &s, &accepted)) {
+      s.learned = UpdateSummary::Learned::kVerified;
+      s.t_back_s = cand;
+      unchanged_ = rejected_ = 0;
     } else {
-      if (VerifyTimed(k, deputy, cand, &s)) {
-        s.learned = UpdateSummary::Learned::kVerified;
-        s.t_back_s = cand;
-        unchanged_ = rejected_ = 0;
-      } else {
-        s.learned = UpdateSummary::Learned::kRejected;
-        unchanged_ = 0;
-        ++rejected_;
-      }
+      s.learned = UpdateSummary::Learned::kRejected;
+      unchanged_ = 0;
+      ++rejected_;
     }
   }
   if (options_.extrapolate && p.available && s.t_back_s == prev) {
-    TryExtrapolation(k, deputy, prev, &s);
+    TryExtrapolation(k, deputy, prev, &s, &accepted);
   }
   bool fallback = unchanged_ >= options_.n1 || rejected_ >= options_.n2;
-  if (!fallback && options_.tsg.recover_held && s.t_back_s == prev) {
-    // The kept shift is re-verified; if the plant has left it behind, the bisection recovers.
-    fallback = !VerifyTimed(k, deputy, prev, &s);
+  if (!fallback && s.t_back_s == prev) {
+    // The kept shift must stay verified one horizon ahead; when it is not, the bisection
+    // looks for a better one, then backs off (Keep).
+    const auto t_check = Clock::now();
+    fallback = !bisection_.CheckHeld(k, deputy, &held_, &s) && !s.budget_limited;
+    s.verification_time_s += SecondsSince(t_check);
   }
   if (fallback) {
     const auto t_bis = Clock::now();
-    const UpdateSummary b = bisection_.Update(k, deputy, prev);
-    s.bisection_time_s = SecondsSince(t_bis);
+    const double b = bisection_.Improve(k, deputy, prev, &s, &accepted);
     s.ran_bisection = true;
-    s.iterations = b.iterations;
-    s.predictions += b.predictions;
-    s.steps += b.steps;
-    s.accepted += b.accepted;
-    s.accepted_steps += b.accepted_steps;
-    s.accepted_saturated_steps += b.accepted_saturated_steps;
-    s.certified += b.certified;
-    s.rejected_steps += b.rejected_steps;
-    s.t_back_s = b.t_back_s;
+    if (b != prev) {
+      s.t_back_s = b;
+    } else {
+      bisection_.Keep(k, deputy, &held_, &s);
+    }
+    s.bisection_time_s = SecondsSince(t_bis);
     unchanged_ = rejected_ = 0;
   }
+  if (s.t_back_s != prev) held_.Record(k, deputy, s.t_back_s, accepted);
+  bisection_.Conclude(k, held_, &s);
   if (s.t_back_s != prev && k > k_change_) {
     // A verified extrapolation doubles the trend, so a slow one cannot crawl: the candidates
     // grow until one fails, and each failure halves them.
@@ -134,35 +155,40 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
     rate_ = gain * (s.t_back_s - prev) / static_cast<double>(k - k_change_);
     k_change_ = k;
   }
-  t_back_s_ = s.t_back_s;
-  s.termination = TerminationOf(prev, s.t_back_s);
   s.time_s = SecondsSince(start);
   return s;
 }
 
 double HybridGovernor::SnapToZero(double t_back_s) const {
-  return -t_back_s <= options_.tsg.tolerance_s ? 0.0 : t_back_s;  // a sigmoid never reaches 0
+  return std::abs(t_back_s) <= options_.tsg.tolerance_s ? 0.0
+                                                        : t_back_s;  // a sigmoid never reaches 0
 }
 
-bool HybridGovernor::VerifyTimed(long k, const State& deputy, double t_back_s, UpdateSummary* s) {
+bool HybridGovernor::VerifyTimed(
+    long k, const State& deputy, double t_back_s, UpdateSummary* s, PredictionResult* p) {
   const auto start = Clock::now();
-  const bool ok = Verify(*model_, k, deputy, t_back_s, bisection_.certificate(), s);
+  const bool ok = bisection_.Verify(k, deputy, t_back_s, s, p);
   s->verification_time_s += SecondsSince(start);
   return ok;
 }
 
-void HybridGovernor::TryExtrapolation(long k, const State& deputy, double prev, UpdateSummary* s) {
-  if (!(rate_ > 0.0)) return;  // a shift that has not grown (or was recovered) gives no trend
-  const double cand =
-      SnapToZero(std::min(0.0, prev + rate_ * static_cast<double>(k - k_change_)));
-  if (cand - prev < options_.eps_s) return;
-  if (!VerifyTimed(k, deputy, cand, s)) {
+void HybridGovernor::TryExtrapolation(
+    long k, const State& deputy, double prev, UpdateSummary* s, PredictionResult* accepted) {
+  const double sign = model_->shift_sign();
+  // A shift that has not moved toward 0 (or was recovered) gives no trend.
+  if (!(sign * rate_ < 0.0)) return;
+  const double next = prev + rate_ * static_cast<double>(k - k_change_);
+  const double cand = SnapToZero(sign < 0.0 ? std::min(0.0, next) : std::max(0.0, next));
+  if (std::abs(cand - prev) < options_.eps_s) return;
+  PredictionResult p;
+  if (!VerifyTimed(k, deputy, cand, s, &p)) {
     s->extrapolation = UpdateSummary::Extrapolation::kRejected;
     rate_ *= 0.5;  // the next candidate lands halfway
     return;
   }
   s->extrapolation = UpdateSummary::Extrapolation::kVerified;
   s->t_back_s = cand;
+  *accepted = p;
   unchanged_ = rejected_ = 0;
 }
 

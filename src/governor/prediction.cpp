@@ -23,6 +23,7 @@ PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const 
       result.violation = v;
       result.violation_step = j;
       result.steps = j;
+      result.final_state = x;
       return result;
     }
     if (j == horizon_steps) break;
@@ -32,18 +33,21 @@ PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const 
       result.feasible = true;  // states j .. horizon stay in the certified tube
       result.certified = true;
       result.steps = j;
+      result.final_state = x;
       return result;
     }
     if (!cs.ThrustOk(u)) {  // saturation makes this unreachable unless u is NaN
       result.violation = Violation::kThrust;
       result.violation_step = j;
       result.steps = j;
+      result.final_state = x;
       return result;
     }
     x = model.Propagate(x, u);
   }
   result.feasible = true;
   result.steps = horizon_steps;
+  result.final_state = x;
   return result;
 }
 

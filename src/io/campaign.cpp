@@ -31,7 +31,9 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
-constexpr int kRecordSchemaVersion = 1;
+// 2: the kept shift's verification (unverified_updates, budget_limited_updates,
+// maintenance_updates, extension_steps, update_steps_max). Version 1 records read with zeros.
+constexpr int kRecordSchemaVersion = 2;
 
 std::string ReadText(const fs::path& p) { return internal::ReadTextFile(p.string()); }
 
@@ -83,6 +85,11 @@ json RecordJson(const RunRecord& r, bool with_timings) {
   j["learned_rejected"] = r.learned_rejected;
   j["learned_unchanged"] = r.learned_unchanged;
   j["learned_held"] = r.learned_held;
+  j["maintenance_updates"] = r.maintenance_updates;
+  j["extension_steps"] = r.extension_steps;
+  j["unverified_updates"] = r.unverified_updates;
+  j["budget_limited_updates"] = r.budget_limited_updates;
+  j["update_steps_max"] = r.update_steps_max;
   if (r.extrapolated_verified + r.extrapolated_rejected > 0) {
     j["extrapolated_verified"] = r.extrapolated_verified;
     j["extrapolated_rejected"] = r.extrapolated_rejected;
@@ -117,7 +124,8 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
       "delta_v_km_s,dock_time_s,t_back_initial_s,final_distance_km,final_rel_speed_km_s,"
       "active_updates,bisection_updates,predictions,draws,"
       "rel_x_km,rel_y_km,rel_z_km,rel_vx_km_s,rel_vy_km_s,rel_vz_km_s,trajectory_sha256,"
-      "update_time_mean_s,update_time_max_s\n";
+      "update_time_mean_s,update_time_max_s,unverified_updates,budget_limited_updates,"
+      "update_steps_max\n";
   std::string failures = "run_index,governor,status,message\n";
   long drawn = 0, rejected = 0;
   std::set<std::uint64_t> counted;
@@ -129,8 +137,9 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
                        Csv(r.final_rel_speed_km_s), r.active_updates, r.bisection_updates,
                        r.predictions, r.draws);
     for (int i = 0; i < 6; ++i) csv += fmt::format(",{}", r.relative_eci[i]);
-    csv += fmt::format(",{},{},{}\n", r.trajectory_sha256, Csv(r.update_time_mean_s),
-                       Csv(r.update_time_max_s));
+    csv += fmt::format(",{},{},{},{},{},{}\n", r.trajectory_sha256, Csv(r.update_time_mean_s),
+                       Csv(r.update_time_max_s), r.unverified_updates, r.budget_limited_updates,
+                       r.update_steps_max);
     if (!r.success) {
       std::string msg = r.message;
       std::replace(msg.begin(), msg.end(), '"', '\'');
@@ -154,7 +163,7 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
   for (const auto& g : governors) {
     int n = 0, ok = 0, viol = 0, active = 0, bisect = 0;
     long verified = 0, rejected_l = 0, unchanged = 0, held = 0, post_capture = 0;
-    long extrap_ok = 0, extrap_rejected = 0;
+    long extrap_ok = 0, extrap_rejected = 0, unverified = 0, budget_limited = 0, steps_max = 0;
     double dv = 0.0, tsum = 0.0, tmax = 0.0, tinf = 0.0, tver = 0.0, tbis = 0.0;
     std::optional<double> worst_h1, worst_h3;  // largest constraint values over the runs
     auto worst = [](std::optional<double>* w, const std::optional<double>& v) {
@@ -177,6 +186,9 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
       extrap_ok += r.extrapolated_verified;
       extrap_rejected += r.extrapolated_rejected;
       post_capture += r.post_capture_violations;
+      unverified += r.unverified_updates;
+      budget_limited += r.budget_limited_updates;
+      steps_max = std::max(steps_max, r.update_steps_max);
       tinf += r.inference_time_sum_s;
       tver += r.verification_time_sum_s;
       tbis += r.bisection_time_sum_s;
@@ -206,6 +218,9 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
                {"max_h3_km_s", worst_h3 ? json(*worst_h3) : json(nullptr)},
                {"fallback_rate", active ? static_cast<double>(bisect) / active : 0.0},
                {"post_capture_violations", post_capture},
+               {"unverified_updates", unverified},
+               {"budget_limited_updates", budget_limited},
+               {"update_steps_max", steps_max},
                {"failures", n - ok}};
   }
   summary["governors"] = govs;
@@ -225,6 +240,8 @@ json Manifest(const Scenario& sc, const CampaignOptions& o) {
   m["verification"] =
       fmt::format("{} check_every_steps={} max_shift_s={}", governor::ToString(sc.tsg.verification),
                   sc.certificate.check_every_steps, sc.certificate.max_shift_s);
+  // Not in the scenario hash either (a flight rule), but it decides runs: recorded and checked.
+  m["max_prediction_steps"] = sc.tsg.max_prediction_steps;
   m["seed"] = o.seed;
   m["runs"] = o.runs;
   m["governors"] = o.governors;
@@ -256,8 +273,8 @@ json ReadJsonFile(const fs::path& p) {
 // Checks that an existing directory belongs to the same campaign.
 void CheckCompatible(const fs::path& dir, const json& want) {
   const json have = ReadJsonFile(dir / "manifest.json");
-  for (const char* key : {"scenario_hash", "faults_hash", "verification", "seed", "runs",
-                          "governors", "shard", "models_sha256", "hybrid_rule"}) {
+  for (const char* key : {"scenario_hash", "faults_hash", "verification", "max_prediction_steps",
+                          "seed", "runs", "governors", "shard", "models_sha256", "hybrid_rule"}) {
     if (!have.contains(key) && !want.contains(key)) continue;
     if (!have.contains(key) || !want.contains(key) || have[key] != want[key]) {
       throw InputError((dir / "manifest.json").string(), key,
@@ -363,7 +380,8 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   };
   constexpr long long kIntMax = std::numeric_limits<int>::max();
   constexpr long long kLongMax = std::numeric_limits<long>::max();
-  if (integer("schema_version", 0, kIntMax) != kRecordSchemaVersion)
+  const long long version = integer("schema_version", 0, kIntMax);
+  if (version != 1 && version != kRecordSchemaVersion)
     throw InputError(path, "schema_version", "unsupported version " + field("schema_version").dump());
   r.run_index = index("run_index");
   r.seed = index("seed");
@@ -402,6 +420,11 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   r.learned_rejected = count_or_zero("learned_rejected");
   r.learned_unchanged = count_or_zero("learned_unchanged");
   r.learned_held = count_or_zero("learned_held");
+  r.maintenance_updates = static_cast<int>(count_or_zero("maintenance_updates"));
+  r.extension_steps = count_or_zero("extension_steps");
+  r.unverified_updates = static_cast<int>(count_or_zero("unverified_updates"));
+  r.budget_limited_updates = static_cast<int>(count_or_zero("budget_limited_updates"));
+  r.update_steps_max = count_or_zero("update_steps_max");
   r.extrapolated_verified = count_or_zero("extrapolated_verified");
   r.extrapolated_rejected = count_or_zero("extrapolated_rejected");
   r.post_capture_violations = j.contains("post_capture_violations")
@@ -472,6 +495,11 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
   r.extrapolated_verified = m.extrapolated_verified;
   r.extrapolated_rejected = m.extrapolated_rejected;
   r.post_capture_violations = m.post_capture_violations;
+  r.maintenance_updates = m.maintenance_updates;
+  r.extension_steps = m.extension_steps;
+  r.unverified_updates = m.unverified_updates;
+  r.budget_limited_updates = m.budget_limited_updates;
+  r.update_steps_max = m.update_steps_max;
   r.inference_time_sum_s = m.inference_time_s;
   r.verification_time_sum_s = m.verification_time_s;
   r.bisection_time_sum_s = m.bisection_time_s;
@@ -585,8 +613,8 @@ void MergeCampaigns(const std::vector<std::string>& dirs, const std::string& out
       first = m;
       first_dir = d;
     }
-    for (const char* key : {"scenario_hash", "faults_hash", "verification", "seed", "runs",
-                            "governors", "hybrid_rule"}) {
+    for (const char* key : {"scenario_hash", "faults_hash", "verification", "max_prediction_steps",
+                            "seed", "runs", "governors", "hybrid_rule"}) {
       if (!m.contains(key) && !first.contains(key)) continue;
       if (!m.contains(key) || !first.contains(key) || m[key] != first[key])
         throw InputError((fs::path(d) / "manifest.json").string(), key,

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -185,10 +186,10 @@ TrajectorySamples SampleTrajectory(const Scenario& sc, const governor::ClosedLoo
   s.index = index;
   s.success = m.success;
   s.initial_deputy_eci = d.deputy_eci;
-  // Samples: t = 0 (the initial shift) and every update, i.e. steps j * U for j <= updates.
-  const std::size_t every = static_cast<std::size_t>(mo.update_every_steps);
-  for (std::size_t j = 0; j <= m.updates.size(); ++j) {
-    const std::size_t k = j * every;
+  // Samples: t = 0 (the initial shift) and every active update, each at its own step.
+  std::vector<std::size_t> steps = {0};
+  for (const auto& u : m.updates) steps.push_back(static_cast<std::size_t>(u.step));
+  for (const std::size_t k : steps) {
     if (k >= m.trajectory.size()) break;
     const sim::TrajectorySample& row = m.trajectory[k];
     s.time_s.push_back(row.t_s);
@@ -289,9 +290,21 @@ Dataset ReadDataset(const std::string& path) {
     if (!std::isfinite(d.time_s[i]) || !d.chief_eci[i].allFinite() || !d.deputy_eci[i].allFinite() ||
         !std::isfinite(d.distance_km[i]) || !std::isfinite(d.phase_s[i]))
       Bad(path, "/samples", fmt::format("row {} holds a NaN or infinite value", i));
-    if (!(d.t_back_s[i] <= 0.0 && d.t_back_s[i] >= -d.period_s))
-      Bad(path, "/samples/t_back_s", fmt::format("row {}: label {} outside [-period, 0]", i, d.t_back_s[i]));
+    if (!(std::abs(d.t_back_s[i]) <= d.period_s))
+      Bad(path, "/samples/t_back_s",
+          fmt::format("row {}: label {} is more than one period ({} s) from 0", i, d.t_back_s[i],
+                      d.period_s));
   }
+  // Every label lies on the approach side of 0 (SPEC §5): all <= 0 (-V-bar) or all >= 0.
+  const auto neg =
+      std::find_if(d.t_back_s.begin(), d.t_back_s.end(), [](double t) { return t < 0.0; });
+  const auto pos =
+      std::find_if(d.t_back_s.begin(), d.t_back_s.end(), [](double t) { return t > 0.0; });
+  if (neg != d.t_back_s.end() && pos != d.t_back_s.end())
+    Bad(path, "/samples/t_back_s",
+        fmt::format("labels on both sides of 0 (row {}: {}, row {}: {}): a dataset has one "
+                    "approach side",
+                    neg - d.t_back_s.begin(), *neg, pos - d.t_back_s.begin(), *pos));
   if (ContentHash(d) != d.content_sha256)
     Bad(path, "attribute content_sha256", "does not match the data: the file was modified or corrupted");
   return d;
@@ -381,6 +394,10 @@ DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
     throw InputError(sc.source, "faults",
                      "datasets are generated with the nominal plant: remove [faults] (labels "
                      "must not depend on a fault realization)");
+  if (sc.tsg.max_prediction_steps > 0)
+    throw InputError(sc.source, "governor.max_prediction_steps",
+                     "datasets are labelled by the unbounded bisection: set it to 0 (a budget "
+                     "is a flight rule, it would change the labels)");
   const fs::path parts = PartsDir(o.out_path);
   const json manifest = PartsManifest(sc, o);
   if (fs::exists(parts / "manifest.json")) {

@@ -20,6 +20,7 @@ namespace {
 using json = nlohmann::ordered_json;
 
 json MaybeMax(double v) { return v > -1e299 ? json(v) : json(nullptr); }
+json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
 json StateJson(const State& x) {
   json a = json::array();
@@ -95,6 +96,16 @@ std::string MissionSummaryJson(const Scenario& scenario, const MissionLabel& lab
   j["rejected_steps"] = r.rejected_steps;
   j["bisection_updates"] = r.bisection_updates;
   j["bisections_avoided"] = r.bisections_avoided();
+  j["maintenance_updates"] = r.maintenance_updates;
+  j["extension_steps"] = r.extension_steps;
+  j["assurance"] = r.flagged() ? "flagged" : "verified";
+  j["unverified_updates"] = r.unverified_updates;
+  j["first_unverified_time_s"] = Opt(r.first_unverified_time_s);
+  j["predicted_violation_time_s"] = Opt(r.predicted_violation_time_s);
+  j["first_violation_time_s"] = Opt(r.first_violation_time_s);
+  j["max_prediction_steps"] = scenario.tsg.max_prediction_steps;
+  j["budget_limited_updates"] = r.budget_limited_updates;
+  j["update_steps_max"] = r.update_steps_max;
   j["learned"] = {{"verified", r.learned_verified},
                   {"rejected", r.learned_rejected},
                   {"unchanged", r.learned_unchanged},
@@ -109,6 +120,8 @@ std::string MissionSummaryJson(const Scenario& scenario, const MissionLabel& lab
   j["dispersion_draws"] = label.draws;
   j["initial_state_eci"] = StateJson(r.initial_deputy);
   j["initial_shift"] = {{"feasible", r.initial_shift.feasible},
+                        {"docked", r.initial_shift.docked},
+                        {"message", r.initial_shift.message},
                         {"t_back_s", r.initial_shift.t_back_s},
                         {"closest_shift_s", r.initial_shift.closest_shift_s},
                         {"closest_distance_km", r.initial_shift.closest_distance_km},

@@ -164,8 +164,8 @@ const std::vector<KeySpec>& Specs() {
       {"controller.dt_s", Kind::kDouble, std::nullopt, Gt(0), "control period, s"},
       {"controller.substeps", Kind::kInt, Value(std::int64_t{1}), Ge(1),
        "RK4 steps per control period"},
-      {"controller.q_diag", Kind::kVec6, Value(std::vector<double>{10, 10, 10, 1, 1, 1}),
-       AllGe(0), "diagonal of Q"},
+      {"controller.q_diag", Kind::kVec6, Value(std::vector<double>{10, 10, 10, 1, 1, 1}), AllGe(0),
+       "diagonal of Q"},
       {"controller.r_diag", Kind::kVec3, Value(std::vector<double>{1, 1, 1}), AllGt(0),
        "diagonal of R"},
       {"controller.table_step_s", Kind::kDouble, Value(1.0), Gt(0),
@@ -195,6 +195,9 @@ const std::vector<KeySpec>& Specs() {
        "test the terminal certificate every this many steps"},
       {"governor.certificate_max_shift_s", Kind::kDouble, Value(100.0), Gt(0),
        "largest |t_back| covered by the certificate's shift table, s"},
+      {"governor.max_prediction_steps", Kind::kInt, Value(std::int64_t{0}), Ge(0),
+       "control steps the predictions of one update may simulate (0: unlimited); when spent, "
+       "the update keeps the best shift verified so far"},
       {"mission.duration_periods", Kind::kDouble, Value(2.0), Gt(0),
        "mission length, Chief periods"},
       {"mission.success_distance_km", Kind::kDouble, Value(1e-3), Gt(0),
@@ -225,8 +228,6 @@ const std::vector<KeySpec>& Specs() {
        "control periods between a command and its application"},
       {"faults.delay_compensation", Kind::kBool, Value(true), Any(),
        "command for the state predicted one step ahead when there is a delay"},
-      {"faults.recover_held_shift", Kind::kBool, Value(true), Any(),
-       "under plant faults the governor re-verifies its kept shift and backs off when it fails"},
       {"faults.reanchor_every_s", Kind::kDouble, Value(60.0), Ge(0),
        "re-anchor the Chief model's phase on the measured Chief every this, s (0: never)"},
       {"faults.tighten_cone_deg", Kind::kDouble, Value(0.0), Ge(0),
@@ -234,7 +235,8 @@ const std::vector<KeySpec>& Specs() {
       {"faults.tighten_g3_km_s", Kind::kDouble, Value(0.0), Ge(0),
        "the governor verifies with g3 lower by this, km/s"},
       {"faults.tighten_position_km", Kind::kDouble, Value(0.0), Ge(0),
-       "the governor keeps a ball of this radius in the cone and docks this far inside r_contact, km"},
+       "the governor keeps a ball of this radius in the cone and docks this far inside r_contact, "
+       "km"},
       {"learning.models_dir", Kind::kString, Value(std::string()), Any(),
        "model directory of --governor ltsg; empty: models/<scenario.name> beside scenarios/"},
       {"learning.window_initial", Kind::kInt, Value(std::int64_t{0}), Ge(0),
@@ -255,6 +257,14 @@ const std::vector<KeySpec>& Specs() {
        "when the network leaves the shift unchanged, verify its trend once (beyond the paper)"},
   };
   return specs;
+}
+
+// Keys that existed once, with why they went: a file that sets one gets the reason, not a guess.
+const char* RetiredKeyReason(const std::string& path) {
+  if (path == "faults.recover_held_shift")
+    return "no longer a key: the governor always keeps a held shift verified one horizon ahead "
+           "and backs off when it cannot (SPEC §5); remove the line";
+  return nullptr;
 }
 
 std::size_t EditDistance(std::string_view a, std::string_view b) {
@@ -312,6 +322,7 @@ class Loader {
       const bool known_leaf = std::any_of(Specs().begin(), Specs().end(),
                                           [&](const KeySpec& s) { return path == s.path; });
       if (known_leaf) continue;
+      if (const char* why = RetiredKeyReason(path)) Fail(path, why);
       if (IsSection(path)) {
         if (const toml::table* sub = node.as_table()) {
           RejectUnknown(*sub, path);
@@ -426,6 +437,7 @@ std::string ApplyOverride(toml::table& root, const std::string& assignment,
     throw InputError(source + " (--set)", assignment, "expected KEY=VALUE");
   std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  if (const char* why = RetiredKeyReason(key)) throw InputError(source + " (--set)", key, why);
   if (!std::any_of(Specs().begin(), Specs().end(), [&](const KeySpec& s) { return key == s.path; }))
     throw InputError(source + " (--set)", key, "unknown key" + Suggestion(key));
   toml::table parsed;
@@ -465,8 +477,11 @@ enum class Sections {
 
 // Keys that choose how a verdict is reached, never the verdict: certified and full verification
 // accept and reject the same shifts (property-tested), at any check period or table extent.
+// The prediction budget is a flight rule like the hybrid rule: campaigns record it in their
+// manifest, and datasets refuse it (labels are the unbounded bisection's).
 bool IsVerificationKey(const std::string& path) {
-  return path == "governor.verification" || path.rfind("governor.certificate_", 0) == 0;
+  return path == "governor.verification" || path.rfind("governor.certificate_", 0) == 0 ||
+         path == "governor.max_prediction_steps";
 }
 
 std::string ResolvedToml(const std::map<std::string, Value>& values, Sections which) {
@@ -531,6 +546,8 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   s.tsg.max_iterations = i("governor.max_iterations");
   s.tsg.test_zero_first = std::get<bool>(v.at("governor.test_zero_first"));
   s.tsg.initial_search_step_s = d("governor.initial_search_step_s");
+  s.tsg.max_prediction_steps =
+      static_cast<long>(std::get<std::int64_t>(v.at("governor.max_prediction_steps")));
   s.tsg.verification = std::get<std::string>(v.at("governor.verification")) == "full"
                            ? governor::Verification::kFull
                            : governor::Verification::kCertified;
@@ -573,9 +590,6 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   f.actuation_delay_steps = i("faults.actuation_delay_steps");
   f.delay_compensation = std::get<bool>(v.at("faults.delay_compensation"));
   f.reanchor_every_s = d("faults.reanchor_every_s");
-  f.recover_held = std::get<bool>(v.at("faults.recover_held_shift"));
-  s.tsg.recover_held = f.PlantFaulty() && f.recover_held;
-  s.hybrid.tsg = s.tsg;
   f.tighten_cone_deg = d("faults.tighten_cone_deg");
   f.tighten_g3_km_s = d("faults.tighten_g3_km_s");
   f.tighten_position_km = d("faults.tighten_position_km");

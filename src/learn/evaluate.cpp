@@ -28,7 +28,8 @@ PhaseMetrics EvaluatePhase(const TrajectoryTable& table, const PhaseLayout& layo
     y.push_back(model.Normalize(model.Target(label, table.t_back_prev_s[s])));
     se += (t_hat - label) * (t_hat - label);
     ae += std::abs(t_hat - label);
-    if (t_hat > label) ++unsafe;
+    // Closer to 0 than the label: a shift the verification will reject (SPEC §6).
+    if (penalty == PenaltySide::kOver ? t_hat > label : t_hat < label) ++unsafe;
   }
   const double n = static_cast<double>(ends.size());
   m.test_mse_s2 = se / n;

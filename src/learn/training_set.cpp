@@ -9,7 +9,9 @@
 
 namespace ltsg::learn {
 
-TrajectoryTable MakeTrajectoryTable(FeatureSet features, double period_s,
+TrajectoryTable MakeTrajectoryTable(FeatureSet features,
+                                    double period_s,
+                                    double shift_sign,
                                     const std::vector<std::int64_t>& offset,
                                     const std::vector<std::uint8_t>& split,
                                     const std::vector<double>& time_s,
@@ -20,6 +22,8 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features, double period_s,
   if (offset.size() != split.size() + 1 || time_s.size() != n || chief_eci.size() != n ||
       deputy_eci.size() != n || offset.back() != static_cast<std::int64_t>(n))
     throw std::invalid_argument("MakeTrajectoryTable: inconsistent array sizes");
+  if (shift_sign != -1.0 && shift_sign != 1.0)
+    throw std::invalid_argument("MakeTrajectoryTable: shift_sign must be -1 or +1");
   TrajectoryTable t;
   t.features = features;
   t.feature_count = FeatureCount(features);
@@ -36,7 +40,8 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features, double period_s,
   for (std::size_t tr = 0; tr < split.size(); ++tr) {
     for (std::int64_t j = offset[tr]; j < offset[tr + 1]; ++j) {
       const std::size_t s = static_cast<std::size_t>(j);
-      t.t_back_prev_s[s] = j == offset[tr] ? -period_s : t_back_s[s - 1];
+      // No shift is in force before the first update: one period away from 0 (SPEC §6).
+      t.t_back_prev_s[s] = j == offset[tr] ? shift_sign * period_s : t_back_s[s - 1];
       t.distance_km[s] = (Position(deputy_eci[s]) - Position(chief_eci[s])).norm();
       ComputeFeatures(features, time_s[s], chief_eci[s], deputy_eci[s], t.t_back_prev_s[s],
                       period_s, t.x.data() + s * static_cast<std::size_t>(t.feature_count));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -45,8 +46,34 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Adds one active update to the mission totals.
-void RecordUpdate(const governor::UpdateSummary& u, MissionResult* r, double* time_sum) {
+std::string FormatSeconds(double t_s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", t_s);
+  return buf;
+}
+
+// Adds one update at model step `k_model` (mission time t_s) to the mission totals.
+void RecordUpdate(const governor::UpdateSummary& u,
+                  long k_model,
+                  double t_s,
+                  double dt,
+                  MissionResult* r,
+                  double* time_sum) {
+  r->extension_steps += u.extension_steps;
+  if (u.budget_limited) ++r->budget_limited_updates;
+  if (u.unverified) {
+    ++r->unverified_updates;
+    if (!r->first_unverified_time_s) {
+      r->first_unverified_time_s = t_s;
+      if (u.predicted_violation_step)
+        r->predicted_violation_time_s =
+            t_s + static_cast<double>(*u.predicted_violation_step - k_model) * dt;
+    }
+  }
+  if (u.t_back_prev_s == 0.0 && u.t_back_s == 0.0) {  // kept the zero shift verified
+    ++r->maintenance_updates;
+    return;
+  }
   ++r->active_updates;
   if (u.ran_bisection) ++r->bisection_updates;
   r->predictions += u.predictions;
@@ -73,13 +100,18 @@ void RecordUpdate(const governor::UpdateSummary& u, MissionResult* r, double* ti
                              : u.bisection_time_s;
   *time_sum += u.time_s;
   r->update_time_max_s = std::max(r->update_time_max_s, u.time_s);
+  r->update_steps_max = std::max(r->update_steps_max, u.steps + u.extension_steps);
   r->updates.push_back(u);
 }
 
 // Judges one executed control step; returns its constraint values. After capture only the
 // thrust limit applies (h1, h3 are undefined once docked).
-constraints::ConstraintValues RecordStep(const constraints::ConstraintSet& cs, const State& chief,
-                                         const State& x, const Vector3& u, MissionResult* r,
+constraints::ConstraintValues RecordStep(const constraints::ConstraintSet& cs,
+                                         double t_s,
+                                         const State& chief,
+                                         const State& x,
+                                         const Vector3& u,
+                                         MissionResult* r,
                                          bool captured = false) {
   constraints::ConstraintValues h = cs.Evaluate(chief, x, u);
   if (captured) {
@@ -90,7 +122,10 @@ constraints::ConstraintValues RecordStep(const constraints::ConstraintSet& cs, c
   }
   const bool violated =
       (!captured && cs.CheckState(chief, x) != constraints::Violation::kNone) || !cs.ThrustOk(u);
-  if (violated) ++r->violations;
+  if (violated) {
+    ++r->violations;
+    if (!r->first_violation_time_s) r->first_violation_time_s = t_s;
+  }
   if (!std::isnan(h.h1)) r->max_h1 = std::max(r->max_h1, h.h1);
   if (!std::isnan(h.h2)) r->max_h2_km_s2 = std::max(r->max_h2_km_s2, h.h2);
   if (!std::isnan(h.h3)) r->max_h3_km_s = std::max(r->max_h3_km_s, h.h3);
@@ -98,15 +133,23 @@ constraints::ConstraintValues RecordStep(const constraints::ConstraintSet& cs, c
 }
 
 // Final state check, success thresholds and status.
-void Conclude(const constraints::ConstraintSet& cs, const State& chief_end, const State& x,
-              const MissionOptions& options, double time_sum, MissionResult* r,
+void Conclude(const constraints::ConstraintSet& cs,
+              double t_end_s,
+              const State& chief_end,
+              const State& x,
+              const MissionOptions& options,
+              double time_sum,
+              MissionResult* r,
               bool captured = false) {
   if (!x.allFinite()) {
     r->status = MissionStatus::kNonFinite;
     r->message = "deputy state is not finite at the end";
     return;
   }
-  if (!captured && cs.CheckState(chief_end, x) != constraints::Violation::kNone) ++r->violations;
+  if (!captured && cs.CheckState(chief_end, x) != constraints::Violation::kNone) {
+    ++r->violations;
+    if (!r->first_violation_time_s) r->first_violation_time_s = t_end_s;
+  }
   r->final_distance_km = (Position(x) - Position(chief_end)).norm();
   r->final_rel_speed_km_s = (Velocity(x) - Velocity(chief_end)).norm();
   if (r->active_updates > 0) r->update_time_mean_s = time_sum / r->active_updates;
@@ -114,6 +157,16 @@ void Conclude(const constraints::ConstraintSet& cs, const State& chief_end, cons
   const bool docked = r->dock_time_s.has_value();
   const bool close = r->final_distance_km <= options.success_distance_km &&
                      r->final_rel_speed_km_s <= options.success_speed_km_s;
+  // What the governor said before it happened (SPEC §5: never an unflagged unverified shift).
+  std::string flagged;
+  if (r->first_unverified_time_s) {
+    flagged = "; " + std::to_string(r->unverified_updates) +
+              " updates flagged no verified shift, the first at t = " +
+              FormatSeconds(*r->first_unverified_time_s) + " s";
+    if (r->predicted_violation_time_s)
+      flagged +=
+          " (violation predicted at t = " + FormatSeconds(*r->predicted_violation_time_s) + " s)";
+  }
   if (r->violations > 0) {
     r->status = MissionStatus::kViolation;
     r->message = std::to_string(r->violations) + " control steps violated a constraint";
@@ -127,15 +180,26 @@ void Conclude(const constraints::ConstraintSet& cs, const State& chief_end, cons
     r->status = MissionStatus::kSuccess;
     r->message = "docked";
   }
+  r->message += flagged;
   r->success = r->status == MissionStatus::kSuccess;
 }
 
 // Initializes the governor; returns false (status set) when no initial shift is feasible.
-bool StartGovernor(governor::ShiftGovernor* gov, long k0, const State& x0, MissionResult* r,
+bool StartGovernor(governor::ShiftGovernor* gov,
+                   long k0,
+                   const State& x0,
+                   double dt,
+                   MissionResult* r,
                    double* t_back) {
   *t_back = 0.0;
   if (gov != nullptr) {
     r->initial_shift = gov->Initialize(k0, x0);
+    if (r->initial_shift.unverified) {  // a docked start whose zero shift does not verify
+      ++r->unverified_updates;
+      r->first_unverified_time_s = 0.0;
+      const governor::PredictionResult& p = r->initial_shift.prediction;
+      if (p.violation_step >= 0) r->predicted_violation_time_s = p.violation_step * dt;
+    }
     if (!r->initial_shift.feasible) {
       r->status = MissionStatus::kInfeasibleStart;
       r->message = r->initial_shift.message;
@@ -159,7 +223,7 @@ MissionResult RunNominal(const governor::ClosedLoopModel& model, governor::Shift
   r.initial_deputy = deputy0;
   if (options.record_trajectory) r.trajectory.reserve(static_cast<std::size_t>(total));
   double t_back = 0.0;
-  if (!StartGovernor(gov, 0, deputy0, &r, &t_back)) return r;
+  if (!StartGovernor(gov, 0, deputy0, dt, &r, &t_back)) return r;
 
   double time_sum = 0.0;
   State x = deputy0;
@@ -172,19 +236,19 @@ MissionResult RunNominal(const governor::ClosedLoopModel& model, governor::Shift
     if (gov != nullptr && k > 0 && k % options.update_every_steps == 0 && !gov->finished()) {
       const governor::UpdateSummary u = gov->Update(k, x);
       t_back = u.t_back_s;
-      RecordUpdate(u, &r, &time_sum);
+      RecordUpdate(u, k, model.TimeOfStep(k), dt, &r, &time_sum);
       if (t_back == 0.0 && !r.dock_time_s) r.dock_time_s = model.TimeOfStep(k);
     }
     const State chief = model.ChiefAt(k);
     State xv;
     const Vector3 u = model.Control(k, x, t_back, &xv);
-    const constraints::ConstraintValues h = RecordStep(cs, chief, x, u, &r);
+    const constraints::ConstraintValues h = RecordStep(cs, model.TimeOfStep(k), chief, x, u, &r);
     if (options.record_trajectory) r.trajectory.push_back({model.TimeOfStep(k), chief, x, xv, u, t_back, h});
     r.delta_v_km_s += u.norm() * dt;
     x = model.Propagate(x, u);
     r.steps = k + 1;
   }
-  Conclude(cs, model.ChiefAt(total), x, options, time_sum, &r);
+  Conclude(cs, model.TimeOfStep(total), model.ChiefAt(total), x, options, time_sum, &r);
   return r;
 }
 
@@ -243,9 +307,9 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
   // A known one-step latency is compensated by commanding for the predicted next state.
   const bool compensate = f.actuation_delay_steps > 0 && f.delay_compensation;
   double t_back = 0.0;
-  const bool started = compensate
-                           ? StartGovernor(gov, 1, model.Propagate(est, Vector3::Zero()), &r, &t_back)
-                           : StartGovernor(gov, 0, est, &r, &t_back);
+  const bool started =
+      compensate ? StartGovernor(gov, 1, model.Propagate(est, Vector3::Zero()), dt, &r, &t_back)
+                 : StartGovernor(gov, 0, est, dt, &r, &t_back);
   if (!started) return r;
 
   double time_sum = 0.0;
@@ -293,12 +357,13 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
       m_cmd = m + 1;
       x_cmd = model.Propagate(est, vnb_m.transpose() * pending_vnb);
     }
-    // With recovery the governor keeps checking its shift until capture, even at t_back = 0.
-    const bool needed = gov != nullptr && (!gov->finished() || (f.recover_held && !captured));
+    // The plant is not the model: the governor keeps checking its shift until capture, even at
+    // t_back = 0 (finished() describes the model's trajectory, not this one).
+    const bool needed = gov != nullptr && (gov->t_back_s() != 0.0 || !captured);
     if (needed && k > 0 && k % options.update_every_steps == 0) {
       const governor::UpdateSummary u = gov->Update(m_cmd, x_cmd);
       t_back = u.t_back_s;
-      RecordUpdate(u, &r, &time_sum);
+      RecordUpdate(u, m_cmd, model.TimeOfStep(k), dt, &r, &time_sum);
       if (t_back == 0.0 && !r.dock_time_s) r.dock_time_s = model.TimeOfStep(k);
     }
     State xv_m;
@@ -318,7 +383,8 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
     // Capture: the first contact docks the vehicles; the free-flying loop that follows is not
     // judged by h1, h3 (what it would violate is counted apart).
     captured = captured || (Position(xd) - Position(xc)).norm() <= cs.options().r_contact_km;
-    const constraints::ConstraintValues h = RecordStep(cs, xc, xd, u_cmd, &r, captured);
+    const constraints::ConstraintValues h =
+        RecordStep(cs, model.TimeOfStep(k), xc, xd, u_cmd, &r, captured);
     if (options.record_trajectory) {
       const State xv = remap(model.ChiefAt(m_cmd), xc, xv_m);
       r.trajectory.push_back({model.TimeOfStep(k), xc, xd, xv, u_act, t_back, h});
@@ -329,7 +395,7 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
     xd = astro::PropagateZohJ2(xd, u_act, dt, substeps, gravity);
     r.steps = k + 1;
   }
-  Conclude(cs, xc, xd, options, time_sum, &r, captured);
+  Conclude(cs, model.TimeOfStep(total), xc, xd, options, time_sum, &r, captured);
   return r;
 }
 

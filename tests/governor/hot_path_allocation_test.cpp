@@ -81,14 +81,19 @@ TEST(HotPath, TsgUpdatesAllocateNothing) {
   const governor::ClosedLoopModel& model = testing::ShippedModel("leo");
   const io::Scenario& sc = testing::ShippedScenario("leo");
   governor::TsgGovernor gov(model, sc.tsg, &testing::ShippedCertificate("leo"));
-  const State x0 = testing::NominalDeputy("leo");
-  ASSERT_TRUE(gov.Initialize(0, x0).feasible);
+  State x = testing::NominalDeputy("leo");
+  ASSERT_TRUE(gov.Initialize(0, x).feasible);
   const double t0 = gov.t_back_s();
+  long extension_steps = 0;
   const long n = Allocations([&] {
-    for (long k = 10; k <= 50; k += 10) gov.Update(k, x0);
+    for (long k = 0; k <= 50; ++k) {
+      if (k > 0 && k % 10 == 0) extension_steps += gov.Update(k, x).extension_steps;
+      x = model.Propagate(x, model.Control(k, x, gov.t_back_s()));
+    }
   });
   EXPECT_EQ(n, 0);
   EXPECT_GE(gov.t_back_s(), t0);
+  EXPECT_GT(extension_steps, 0);  // the kept shift's prediction was followed too
 }
 
 TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
@@ -111,9 +116,13 @@ TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
     learn::LstmPredictor p2(m);
     governor::HybridGovernor gov(model, p2, io::HybridOptionsOf(sc),
                                  &testing::ShippedCertificate(name));
-    ASSERT_TRUE(gov.Initialize(0, x0).feasible) << dir;
+    State x = x0;
+    ASSERT_TRUE(gov.Initialize(0, x).feasible) << dir;
     n = Allocations([&] {
-      for (long k = 10; k <= 10L * (m.max_window() + 3); k += 10) gov.Update(k, x0);
+      for (long k = 0; k <= 10L * (m.max_window() + 3); ++k) {
+        if (k > 0 && k % 10 == 0) gov.Update(k, x);
+        x = model.Propagate(x, model.Control(k, x, gov.t_back_s()));
+      }
     });
     EXPECT_EQ(n, 0) << dir;
   }

@@ -123,15 +123,22 @@ TEST(HybridGovernor, HeldUpdatesDoNotCountTowardTheFallback) {
   const auto& sc = testing::ShippedScenario("leo");
   HybridOptions o = sc.hybrid;
   o.tsg = sc.tsg;
-  HybridGovernor gov(testing::ShippedModel("leo"), p, o, &testing::ShippedCertificate("leo"));
-  const InitialShiftSummary init = gov.Initialize(0, testing::NominalDeputy("leo"));
+  const ClosedLoopModel& model = testing::ShippedModel("leo");
+  HybridGovernor gov(model, p, o, &testing::ShippedCertificate("leo"));
+  State x = testing::NominalDeputy("leo");
+  const InitialShiftSummary init = gov.Initialize(0, x);
   ASSERT_TRUE(init.feasible);
-  for (int j = 1; j <= 20; ++j) {
-    const UpdateSummary u = gov.Update(10L * j, testing::NominalDeputy("leo"));
-    EXPECT_EQ(u.learned, UpdateSummary::Learned::kHeld);
-    EXPECT_FALSE(u.ran_bisection);
-    EXPECT_EQ(u.predictions, 0);
-    EXPECT_EQ(u.t_back_s, init.t_back_s);
+  for (long k = 0; k < 200; ++k) {
+    if (k > 0 && k % 10 == 0) {
+      const UpdateSummary u = gov.Update(k, x);
+      EXPECT_EQ(u.learned, UpdateSummary::Learned::kHeld);
+      EXPECT_FALSE(u.ran_bisection);
+      EXPECT_EQ(u.predictions, 0);  // the held shift's prediction is followed, not re-run
+      EXPECT_GT(u.extension_steps, 0);
+      EXPECT_FALSE(u.unverified);
+      EXPECT_EQ(u.t_back_s, init.t_back_s);
+    }
+    x = model.Propagate(x, model.Control(k, x, gov.t_back_s()));
   }
 }
 

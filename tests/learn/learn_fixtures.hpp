@@ -64,7 +64,7 @@ inline const io::Dataset& SmallLeoDataset(int n = 10) {
 
 inline learn::TrajectoryTable SmallLeoTable(learn::FeatureSet f, int n = 10) {
   const io::Dataset& d = SmallLeoDataset(n);
-  return learn::MakeTrajectoryTable(f, d.period_s, d.offset, d.split, d.time_s, d.chief_eci,
+  return learn::MakeTrajectoryTable(f, d.period_s, -1.0, d.offset, d.split, d.time_s, d.chief_eci,
                                     d.deputy_eci, d.t_back_s);
 }
 

@@ -120,9 +120,7 @@ MissionResult FlyLeo(const FaultOptions& f) {
   const governor::ClosedLoopModel model =
       f.Tightens() ? nominal.WithConstraints(f.Tightened(sc.closed_loop.constraints)) : nominal;
   const governor::TerminalCertificate cert(model, sc.certificate);
-  governor::TsgOptions tsg = sc.tsg;
-  tsg.recover_held = f.PlantFaulty() && f.recover_held;  // as io::ParseScenario sets it
-  governor::TsgGovernor gov(model, tsg, &cert);
+  governor::TsgGovernor gov(model, sc.tsg, &cert);
   MissionOptions o = sc.mission;
   o.faults = f;
   o.fault_seed = 1;

@@ -16,6 +16,10 @@ namespace ltsg::constraints {
 /// d = -v_c/|v_c| for kMinusVbar (from behind, the paper's scenarios) and +v_c/|v_c| otherwise.
 enum class ApproachSide { kMinusVbar, kPlusVbar };
 
+/// Returns -1 for kMinusVbar, +1 for kPlusVbar: the sign of the docking axis along v_c and of
+/// every time shift the governor flies (SPEC §5: t_back <= 0 behind the Chief, >= 0 ahead).
+inline double SideSign(ApproachSide side) { return side == ApproachSide::kMinusVbar ? -1.0 : 1.0; }
+
 struct ConstraintOptions {
   ApproachSide approach = ApproachSide::kMinusVbar;
   /// LoS half-cone angle, rad, in (0, pi/2). Paper: 20 deg.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Certified early acceptance of a time shift (issue #3, docs/certificate.md): a terminal-set
+// Certified early acceptance of a time shift (docs/certificate.md): a terminal-set
 // argument that proves, part-way through a prediction, that the rest of the horizon satisfies
 // every constraint, so that an accepted shift stops early too.
 //
@@ -63,8 +63,8 @@ class TerminalCertificate {
   /// summary().available is false and Radius() returns 0 (predictions then run in full).
   TerminalCertificate(const ClosedLoopModel& model, const CertificateOptions& options);
 
-  /// Returns the S-norm radius r such that e' S e <= r^2 certifies the rest of the horizon for
-  /// shift t_back_s; 0 when no certificate exists for this shift.
+  /// Returns the S-norm radius r such that e' S e <= r^2 certifies every later step for shift
+  /// t_back_s held; 0 when no certificate exists for this shift (or it is on the wrong side).
   double Radius(double t_back_s) const;
 
   /// Returns e' S e for a tracking error e = X_d - X_v (km, km/s). Allocates nothing.
@@ -80,6 +80,7 @@ class TerminalCertificate {
   CertificateOptions options_;
   CertificateSummary summary_;
   Matrix6 S_;
+  double shift_sign_ = -1.0;     // ClosedLoopModel::shift_sign: the table's side of 0
   double r_cap_ = 0.0;           // min(r_saturation, r_invariant_hi)
   double radius_at_zero_ = 0.0;  // |s| < min_shift: tube inside the contact radius
   double log_ratio_ = 0.0;

@@ -81,6 +81,12 @@ class ClosedLoopModel {
 
   /// Number of control steps covering one Chief period: ceil(period / dt).
   int horizon_steps() const { return horizon_steps_; }
+  /// Sign of every admissible time shift (SPEC §5): -1 for -V-bar (t_back <= 0, the virtual
+  /// target behind the Chief), +1 for +V-bar (t_back >= 0, ahead).
+  double shift_sign() const { return constraints::SideSign(options_.constraints.approach); }
+  /// Largest |t_back| the governor searches, s: half a period (a shift never wraps round the
+  /// orbit, SPEC §5).
+  double max_shift_s() const { return 0.5 * period_s(); }
   double dt_s() const { return dt_s_; }
   double period_s() const { return ephemeris_->period_s(); }
   const astro::ChiefEphemeris& ephemeris() const { return *ephemeris_; }

@@ -32,20 +32,20 @@ class HybridGovernor final : public ShiftGovernor {
   /// Tries the predicted initial shift (one verification), else FindInitialShift.
   InitialShiftSummary Initialize(long k0, const State& deputy) override;
   UpdateSummary Update(long k, const State& deputy) override;
-  double t_back_s() const override { return t_back_s_; }
 
  private:
   /// A shift within the bisection tolerance of 0 is tried as 0.
   double SnapToZero(double t_back_s) const;
-  /// One verification, its wall time added to s->verification_time_s.
-  bool VerifyTimed(long k, const State& deputy, double t_back_s, UpdateSummary* s);
-  void TryExtrapolation(long k, const State& deputy, double prev, UpdateSummary* s);
+  /// One verification, its wall time added to s->verification_time_s; *p gets the prediction.
+  bool VerifyTimed(
+      long k, const State& deputy, double t_back_s, UpdateSummary* s, PredictionResult* p);
+  void TryExtrapolation(
+      long k, const State& deputy, double prev, UpdateSummary* s, PredictionResult* accepted);
 
   const ClosedLoopModel* model_;
   ShiftPredictor* predictor_;
   HybridOptions options_;
   TsgBisection bisection_;
-  double t_back_s_ = 0.0;
   int unchanged_ = 0;  // consecutive unchanged proposals
   int rejected_ = 0;   // consecutive rejected proposals
   long k_change_ = 0;  // step of the last change of the shift

@@ -23,6 +23,9 @@ struct PredictionResult {
   /// it, so no certificate whose terminal set lies in the linear region can accept earlier. For
   /// a certified prediction it covers the whole horizon too (the certified set is unsaturated).
   int saturated_until = 0;
+  /// Deputy state at step `steps` (the last state checked): the horizon's end when feasible and
+  /// not certified, from which a held shift's verification is extended (VerifiedShift).
+  State final_state = State::Zero();
 };
 
 /// Simulates the closed loop from the Deputy state at step k0 for `horizon_steps` control steps

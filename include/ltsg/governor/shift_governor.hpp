@@ -7,7 +7,8 @@
 
 namespace ltsg::governor {
 
-/// Stateful governor holding t_back. Not thread-safe; one instance per mission.
+/// Stateful governor holding t_back and how far ahead it is verified (VerifiedShift). Not
+/// thread-safe; one instance per mission.
 class ShiftGovernor {
  public:
   virtual ~ShiftGovernor() = default;
@@ -15,10 +16,20 @@ class ShiftGovernor {
   virtual InitialShiftSummary Initialize(long k0, const State& deputy) = 0;
   /// Runs one update at step k (call every update period while !finished()).
   virtual UpdateSummary Update(long k, const State& deputy) = 0;
-  /// Current time shift, s (<= 0).
-  virtual double t_back_s() const = 0;
-  /// True once t_back = 0: no more work is needed.
-  bool finished() const { return t_back_s() == 0.0; }
+  /// Current time shift, s (<= 0 for -V-bar, >= 0 for +V-bar).
+  double t_back_s() const { return held_.t_back_s(); }
+  /// The shift in force and its verification.
+  const VerifiedShift& held() const { return held_; }
+  /// True once t_back = 0 is verified for every later step (certified) on the trajectory the
+  /// plant flies: no more updates are needed. With full verification the zero shift's horizon
+  /// ends, so updates go on extending it (cheap: the new tail only). A plant that differs from
+  /// the model should keep calling Update until capture.
+  bool finished() const {
+    return held_.t_back_s() == 0.0 && held_.current() && !held_.verified_until();
+  }
+
+ protected:
+  VerifiedShift held_;
 };
 
 /// The conventional bisection TSG as a stateful governor.
@@ -32,22 +43,18 @@ class TsgGovernor final : public ShiftGovernor {
   InitialShiftSummary Initialize(long k0, const State& deputy) override {
     InitialShiftSummary s =
         FindInitialShift(*model_, k0, deputy, bisection_.options(), bisection_.certificate());
-    t_back_s_ = s.feasible ? s.t_back_s : 0.0;
+    held_.Reset(0.0);
+    if (s.feasible) held_.Record(k0, deputy, s.t_back_s, s.prediction);
     return s;
   }
 
   UpdateSummary Update(long k, const State& deputy) override {
-    UpdateSummary s = bisection_.Update(k, deputy, t_back_s_);
-    t_back_s_ = s.t_back_s;
-    return s;
+    return bisection_.Update(k, deputy, &held_);
   }
-
-  double t_back_s() const override { return t_back_s_; }
 
  private:
   const ClosedLoopModel* model_;
   TsgBisection bisection_;
-  double t_back_s_ = 0.0;
 };
 
 }  // namespace ltsg::governor

@@ -1,18 +1,21 @@
 // SPDX-License-Identifier: MIT
 // The conventional Time Shift Governor (paper §III, SPEC §5): initial shift from the closest
-// point of the Chief's orbit, then bisection on [t_back_prev, 0] at every update.
+// point of the Chief's orbit, then bisection between the shift in force and 0 at every update;
+// a kept shift stays verified one horizon ahead, or the governor backs off or says so.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/governor/prediction.hpp"
+#include "ltsg/governor/verified_shift.hpp"
 
 namespace ltsg::governor {
 
-/// How a candidate shift is verified (issue #3).
+/// How a candidate shift is verified (docs/certificate.md).
 enum class Verification {
   kFull,       ///< simulate the whole horizon to accept (the paper's method)
   kCertified,  ///< accept as soon as the terminal certificate holds (same verdicts)
@@ -28,12 +31,13 @@ struct TsgOptions {
   int max_iterations = 30;
   /// Try t_back = 0 before bisecting (SPEC §5); finishes the approach in one prediction.
   bool test_zero_first = true;
-  /// Backward step of the initial-shift search when the closest point is infeasible, s (> 0).
+  /// Step of the initial-shift search away from 0 when the closest point is infeasible, s (> 0).
   double initial_search_step_s = 0.1;
-  /// Re-verify a shift that would be kept unverified and, when it fails, back off from it by
-  /// tolerance_s, 2 tolerance_s, 4 ... until one verifies. Off for the nominal plant, where the
-  /// kept shift is feasible by construction; on for plants that differ from the model.
-  bool recover_held = false;
+  /// Control steps the predictions of one update may simulate in all (>= 0; 0: unlimited). When
+  /// spent, the update keeps the best shift verified so far. Counted in steps, so the bound is
+  /// deterministic; following and extending the kept shift (VerifiedShift, at most twice the
+  /// steps since the last update) is not counted: it is what keeps the flown shift verified.
+  long max_prediction_steps = 0;
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void Validate() const;
 };
@@ -44,9 +48,10 @@ struct UpdateSummary {
     kReachedZero,  ///< t_back = 0 verified: the governor is finished
     kImproved,     ///< a shift closer to 0 than the previous one verified
     kUnchanged,    ///< nothing closer to 0 verified; the previous shift is kept
-    kRecovered,    ///< the previous shift failed re-verification; a more negative one verified
+    kRecovered,    ///< the previous shift failed its verification; one farther from 0 verified
   };
   Termination termination = Termination::kUnchanged;
+  long step = 0;  ///< control step k of the update
   double t_back_prev_s = 0.0;
   double t_back_s = 0.0;
   bool ran_bisection = false;
@@ -60,6 +65,18 @@ struct UpdateSummary {
   /// terminal set in the linear region of the control could save.
   long accepted_saturated_steps = 0;
   long rejected_steps = 0;
+  /// Control steps spent following the kept shift's prediction and extending it (not in steps).
+  long extension_steps = 0;
+  /// TsgOptions::max_prediction_steps ran out: a prediction was cut or not started.
+  bool budget_limited = false;
+  /// No verified shift (SPEC §5): the shift in force is verified less than one horizon ahead
+  /// and nothing else verified. Under the nominal plant, set only when a violation is predicted.
+  bool unverified = false;
+  /// Step of the violation predicted for the shift in force, when one is known.
+  std::optional<long> predicted_violation_step;
+  /// Last step verified for the shift in force; empty: every later step (certified), or none
+  /// when `unverified` and the plant left the prediction.
+  std::optional<long> verified_until_step;
   double time_s = 0.0;      ///< wall time of the update
   /// What a learned predictor contributed (hybrid governor only).
   enum class Learned : std::uint8_t {
@@ -80,14 +97,11 @@ struct UpdateSummary {
 const char* ToString(Verification v);  ///< "full" or "certified", as in the scenario file
 const char* ToString(UpdateSummary::Learned l);
 const char* ToString(UpdateSummary::Termination t);
-/// How an update that moved the shift from `t_back_prev_s` to `t_back_s` terminated.
+/// How an update that moved the shift from `t_back_prev_s` to `t_back_s` terminated (both on
+/// the same side of 0).
 UpdateSummary::Termination TerminationOf(double t_back_prev_s, double t_back_s);
 
 /// Result of the initial time-shift search.
-/// Runs one prediction and adds its work to *summary; returns its verdict.
-bool Verify(const ClosedLoopModel& model, long k, const State& deputy, double t_back_s,
-            const TerminalCertificate* certificate, UpdateSummary* summary);
-
 struct InitialShiftSummary {
   bool feasible = false;
   double t_back_s = 0.0;            ///< feasible initial shift (valid when feasible)
@@ -97,17 +111,26 @@ struct InitialShiftSummary {
   long steps = 0;
   double time_s = 0.0;
   bool learned = false;  ///< the shift came from a verified prediction
+  /// The start is inside the contact radius: docked at t = 0 (t_back = 0, feasible).
+  bool docked = false;
+  /// Docked, but the prediction of t_back = 0 from the start finds a violation (the relative
+  /// velocity carries the Deputy out of the contact radius): flagged as for an update.
+  bool unverified = false;
+  /// The prediction of t_back_s from the start (valid when feasible).
+  PredictionResult prediction;
   std::string message;
 };
 
-/// Finds the initial shift: the closest Chief-orbit point over [-P, 0] (position distance), then
-/// backwards in steps of initial_search_step_s until a prediction is feasible. Infeasible
-/// (feasible = false, with a message) when nothing within one period verifies.
+/// Finds the initial shift (SPEC §5): the closest Chief-orbit point within half a period on
+/// the approach side (position distance), then away from 0 in steps of initial_search_step_s
+/// until a prediction is feasible. Infeasible (feasible = false, with a message) when nothing
+/// within half a period verifies. A start inside the contact radius is docked: t_back = 0.
 InitialShiftSummary FindInitialShift(const ClosedLoopModel& model, long k0, const State& deputy,
                                      const TsgOptions& options,
                                      const TerminalCertificate* certificate = nullptr);
 
-/// Bisection TSG update. Stateless and const: safe to share between threads.
+/// Bisection TSG algorithms on one model. Stateless and const: safe to share between threads;
+/// the state of one vehicle is its VerifiedShift.
 class TsgBisection {
  public:
   /// Throws std::invalid_argument for bad options, or when options.verification is kCertified
@@ -115,17 +138,52 @@ class TsgBisection {
   TsgBisection(const ClosedLoopModel& model, const TsgOptions& options,
                const TerminalCertificate* certificate = nullptr);
 
-  /// Returns the largest feasible shift in [t_back_prev_s, 0] found by bisection (0 tested
-  /// first). Never returns less than t_back_prev_s. Precondition: t_back_prev_s <= 0.
-  UpdateSummary Update(long k, const State& deputy, double t_back_prev_s) const;
+  /// One update of the bisection TSG (SPEC §5) from the shift in force `*held`: follows its
+  /// prediction to step k, tries 0, bisects toward 0, and when nothing closer verifies keeps
+  /// the shift (Keep). Updates *held. Precondition: held->t_back_s() on the approach side.
+  UpdateSummary Update(long k, const State& deputy, VerifiedShift* held) const;
 
-  /// Runs the bisection only (no zero test) on [lo_s, 0], adding its work to *summary.
-  /// Returns the best verified shift (lo_s if none). Used by hybrid governors.
-  double Bisect(long k, const State& deputy, double lo_s, UpdateSummary* summary) const;
-  /// Verifies `held_s` (unless `held_failed`) and, if it fails, returns the first shift of
-  /// held_s - tolerance_s 2^j (j = 0, 1, ...) within one period that verifies; held_s if none.
-  double Recover(long k, const State& deputy, double held_s, bool held_failed,
-                 UpdateSummary* summary) const;
+  /// Runs one prediction of t_back_s from (k, deputy) over the horizon, within what is left of
+  /// the update's budget, and adds its work to *s. Returns true when it verified the horizon
+  /// (or certified it). *p, when non-null, receives the prediction. A prediction cut by the
+  /// budget verifies nothing and sets s->budget_limited.
+  bool Verify(long k,
+              const State& deputy,
+              double t_back_s,
+              UpdateSummary* s,
+              PredictionResult* p = nullptr) const;
+
+  /// Moves toward 0 from `t_back_prev_s`: tests 0 first (test_zero_first), then bisects between
+  /// the shift in force and 0. Returns the best shift verified, t_back_prev_s when none; then
+  /// *accepted holds its prediction. Leaves the kept shift's verification to Keep.
+  double Improve(long k,
+                 const State& deputy,
+                 double t_back_prev_s,
+                 UpdateSummary* s,
+                 PredictionResult* accepted) const;
+
+  /// Runs the bisection only (no zero test) between `far_s` (the end assumed feasible) and 0,
+  /// adding its work to *s. Returns the best verified shift (far_s if none); *accepted, when
+  /// non-null, receives its prediction.
+  double Bisect(long k,
+                const State& deputy,
+                double far_s,
+                UpdateSummary* s,
+                PredictionResult* accepted = nullptr) const;
+
+  /// Makes sure the kept shift is verified one horizon ahead: extends its verification by the
+  /// new tail when the plant is on its prediction, re-verifies it from `deputy` otherwise.
+  /// Returns true when verified through k + horizon.
+  bool CheckHeld(long k, const State& deputy, VerifiedShift* held, UpdateSummary* s) const;
+
+  /// Keeps the shift in force: CheckHeld, and when that fails backs off away from 0 by
+  /// tolerance_s 2^j (j = 0, 1, ...) within half a period until a shift verifies. When none
+  /// does, the shift stays in force, verified only up to its predicted violation.
+  void Keep(long k, const State& deputy, VerifiedShift* held, UpdateSummary* s) const;
+
+  /// Fills the summary's verdict on the shift in force at step k: t_back_s, termination,
+  /// verified_until_step, unverified and predicted_violation_step.
+  void Conclude(long k, const VerifiedShift& held, UpdateSummary* s) const;
 
   const TsgOptions& options() const { return options_; }
   const ClosedLoopModel& model() const { return *model_; }

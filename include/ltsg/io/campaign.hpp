@@ -72,6 +72,11 @@ struct RunRecord {
   long extrapolated_rejected = 0;
   long learned_held = 0;
   int post_capture_violations = 0;  ///< fault plant only; absent from records when 0
+  int maintenance_updates = 0;      ///< see sim::MissionResult
+  long extension_steps = 0;
+  int unverified_updates = 0;      ///< updates flagged "no verified shift" (SPEC §5)
+  int budget_limited_updates = 0;  ///< updates whose prediction budget ran out
+  long update_steps_max = 0;       ///< steps of the largest active update
   std::string trajectory_sha256;  ///< of the trajectory CSV: bit-for-bit identity of the run
   // Wall-clock measurements: not reproducible, excluded from every identity check.
   double update_time_sum_s = 0.0;

@@ -20,7 +20,7 @@ struct TrajectoryTable {
   std::vector<std::uint8_t> split;   ///< per trajectory: 0 train, 1 validation, 2 test
   std::vector<double> x;             ///< feature rows, samples x F
   std::vector<double> t_back_s;      ///< labels
-  std::vector<double> t_back_prev_s; ///< shift in force before each update (-period first)
+  std::vector<double> t_back_prev_s;  ///< shift in force before each update (+-period first)
   std::vector<double> time_s, distance_km;
   std::vector<State> chief_eci, deputy_eci;
   std::size_t trajectories() const { return split.size(); }
@@ -28,7 +28,10 @@ struct TrajectoryTable {
 };
 
 /// Builds the table; `offset` has trajectories + 1 entries over the per-sample vectors.
-TrajectoryTable MakeTrajectoryTable(FeatureSet features, double period_s,
+/// `shift_sign` is the approach side's (governor::ClosedLoopModel::shift_sign): -1 or +1.
+TrajectoryTable MakeTrajectoryTable(FeatureSet features,
+                                    double period_s,
+                                    double shift_sign,
                                     const std::vector<std::int64_t>& offset,
                                     const std::vector<std::uint8_t>& split,
                                     const std::vector<double>& time_s,

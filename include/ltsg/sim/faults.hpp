@@ -36,9 +36,6 @@ struct FaultOptions {
   int actuation_delay_steps = 0;
   /// The onboard loop knows its latency and commands for the state predicted one step ahead.
   bool delay_compensation = true;
-  /// The governor re-verifies the shift it keeps, backs off when it fails, and keeps checking
-  /// until capture (governor::TsgOptions::recover_held). Used only when the plant is faulty.
-  bool recover_held = true;
   /// Re-anchor the Chief model's phase on the measured Chief every this many seconds (0: never).
   double reanchor_every_s = 0.0;
   /// The governor verifies with the half-cone narrowed by this (deg) and g3 reduced by this

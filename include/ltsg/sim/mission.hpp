@@ -70,8 +70,22 @@ struct MissionResult {
   double t_back_initial_s = 0.0;
   std::optional<double> dock_time_s;  ///< first time t_back = 0
   double delta_v_km_s = 0.0;          ///< sum |u_k| dt
-  int active_updates = 0;             ///< updates run while t_back < 0
+  /// Updates that started or ended off t_back = 0 (SPEC §5: the active phase; a back-off from
+  /// 0 makes the governor active again).
+  int active_updates = 0;
+  /// Updates at t_back = 0 that only kept its verification one horizon ahead (not active).
+  int maintenance_updates = 0;
   int bisection_updates = 0;
+  /// Updates (and a docked start) flagged "no verified shift" (UpdateSummary::unverified), and
+  /// the first of them: its time, and the time of the violation it predicted (when known).
+  /// The runtime-assurance status, apart from the outcome: flagged() or verified throughout.
+  int unverified_updates = 0;
+  std::optional<double> first_unverified_time_s;
+  std::optional<double> predicted_violation_time_s;
+  /// Updates whose prediction budget (TsgOptions::max_prediction_steps) ran out.
+  int budget_limited_updates = 0;
+  /// Time of the first executed step that violated a constraint.
+  std::optional<double> first_violation_time_s;
   long predictions = 0;               ///< over active updates
   long prediction_steps = 0;
   long accepted_predictions = 0;      ///< verified (certified ones included)
@@ -79,6 +93,7 @@ struct MissionResult {
   long certified_predictions = 0;     ///< accepted early by the certificate
   long accepted_saturated_steps = 0;  ///< see UpdateSummary::accepted_saturated_steps
   long rejected_steps = 0;
+  long extension_steps = 0;           ///< following and extending kept shifts, all updates
   long learned_verified = 0;          ///< hybrid: predicted shifts verified and used
   long learned_rejected = 0;          ///< hybrid: predicted shifts that failed verification
   long learned_unchanged = 0;         ///< hybrid: predictions that clipped to the held shift
@@ -90,6 +105,7 @@ struct MissionResult {
   double bisection_time_s = 0.0;
   double update_time_mean_s = 0.0;
   double update_time_max_s = 0.0;
+  long update_steps_max = 0;          ///< largest steps + extension_steps of an active update
   long steps = 0;                     ///< control steps flown
   int reanchors = 0;                  ///< fault plant: phase re-anchorings of the Chief model
   double reanchor_time_s = 0.0;       ///< and their total cost
@@ -98,6 +114,7 @@ struct MissionResult {
   governor::InitialShiftSummary initial_shift;
   std::vector<governor::UpdateSummary> updates;   ///< active updates, in order
   std::vector<TrajectorySample> trajectory;       ///< if recorded
+  bool flagged() const { return unverified_updates > 0; }
   double bisections_avoided() const {
     return active_updates == 0 ? 0.0 : 1.0 - static_cast<double>(bisection_updates) / active_updates;
   }

@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: MIT
+// SPEC §5's promise as a property over missions in no scenario file: under the nominal plant no
+// executed step violates a constraint unless an earlier update flagged "no verified shift".
+// Random orbits (e 0 .. 0.7, perigee 300 .. 2500 km altitude), both approach sides, starts 3 to
+// 60 km away with radial and cross-track offsets; the TSG on every orbit, the L-TSG with the
+// shipped models on their own orbits. LTSG_TEST_SCALE multiplies the number of cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "ltsg/astro/kepler.hpp"
+#include "ltsg/governor/hybrid_governor.hpp"
+#include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/model_file.hpp"
+#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/sim/mission.hpp"
+#include "ltsg/sim/random.hpp"
+#include "testing/fixtures.hpp"
+
+namespace ltsg::sim {
+namespace {
+
+constexpr double kEarthRadius_km = 6378.137;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+double Scale() {
+  const char* s = std::getenv("LTSG_TEST_SCALE");
+  return s != nullptr ? std::clamp(std::atof(s), 0.01, 100.0) : 1.0;
+}
+int Cases(int n) { return std::max(2, static_cast<int>(std::lround(n * Scale()))); }
+
+struct Start {
+  astro::OrbitalElements chief;
+  constraints::ApproachSide side = constraints::ApproachSide::kMinusVbar;
+  State relative = State::Zero();  // X_d(0) - X_c(0), ECI
+  double distance_km = 0.0;
+};
+
+// A start d km from the Chief on the approach side: the point of the Chief's own orbit that far
+// along the track, moved radially and across the track by up to 10 % of d each, with its
+// relative velocity perturbed by up to 2 % per axis.
+Start DrawStart(Random& rng, const astro::OrbitalElements& chief, double mu_km3_s2,
+                constraints::ApproachSide side) {
+  Start s;
+  s.chief = chief;
+  s.side = side;
+  s.distance_km = 3.0 + 57.0 * rng.Uniform();
+  const astro::KeplerOrbit orbit(chief, mu_km3_s2);
+  const State xc = orbit.StateAt(0.0);
+  const double tau = constraints::SideSign(side) * s.distance_km / Velocity(xc).norm();
+  const State xo = orbit.StateAt(tau);
+  const Vector3 radial = Position(xc).normalized();
+  const Vector3 normal = Position(xc).cross(Velocity(xc)).normalized();
+  s.relative = xo - xc;
+  s.relative.head<3>() += s.distance_km * (0.2 * rng.Uniform() - 0.1) * radial +
+                          s.distance_km * (0.2 * rng.Uniform() - 0.1) * normal;
+  const double dv = Velocity(s.relative).norm();
+  for (int i = 3; i < 6; ++i) s.relative[i] += dv * (0.04 * rng.Uniform() - 0.02);
+  return s;
+}
+
+astro::OrbitalElements DrawOrbit(Random& rng) {
+  astro::OrbitalElements o;
+  o.e = 0.7 * rng.Uniform();
+  const double perigee_km = kEarthRadius_km + 300.0 + 2200.0 * rng.Uniform();
+  o.a_km = perigee_km / (1.0 - o.e);
+  o.i_rad = std::numbers::pi * rng.Uniform();
+  o.raan_rad = kTwoPi * rng.Uniform();
+  o.argp_rad = kTwoPi * rng.Uniform();
+  o.nu_rad = kTwoPi * rng.Uniform();
+  return o;
+}
+
+struct Tally {
+  int flown = 0, docked = 0, stalled = 0, flagged = 0, infeasible = 0, violated = 0;
+  int unflagged_violations = 0;  // must stay 0
+  void Print(const char* what) const {
+    std::printf("%s: %d flown, %d docked, %d stalled (no violation, not docked), %d flagged, "
+                "%d violated after a flag, %d infeasible starts\n",
+                what, flown, docked, stalled, flagged, violated, infeasible);
+  }
+};
+
+// Judges one mission against the invariant and tallies it.
+void Judge(const MissionResult& r, const std::string& label, Tally* t) {
+  if (r.status == MissionStatus::kInfeasibleStart) {
+    ++t->infeasible;
+    return;
+  }
+  ++t->flown;
+  if (r.flagged()) ++t->flagged;
+  if (r.violations > 0) {
+    ++t->violated;
+    // Flagged strictly before the first violating step, by an update or a docked start.
+    const bool warned = r.first_unverified_time_s && r.first_violation_time_s &&
+                        *r.first_unverified_time_s < *r.first_violation_time_s;
+    if (!warned) ++t->unflagged_violations;
+    EXPECT_TRUE(warned) << label << ": " << r.message;
+  } else if (r.success) {
+    ++t->docked;
+  } else {
+    ++t->stalled;
+  }
+  EXPECT_EQ(r.status == MissionStatus::kNonFinite, false) << label << ": " << r.message;
+}
+
+governor::ClosedLoopOptions OptionsFor(const io::Scenario& base, constraints::ApproachSide side) {
+  governor::ClosedLoopOptions o = base.closed_loop;
+  o.constraints.approach = side;
+  return o;
+}
+
+TEST(RuntimeAssurance, TheTsgNeverViolatesUnflaggedOnRandomOrbitsFromEitherSide) {
+  const io::Scenario& sc = testing::ShippedScenario("leo");  // controller, constraints, P_TSG
+  Random rng(20261216, 0);
+  Tally t;
+  const int n = Cases(8);
+  for (int c = 0; c < n; ++c) {
+    const astro::OrbitalElements orbit = DrawOrbit(rng);
+    const auto side = c % 2 == 0 ? constraints::ApproachSide::kMinusVbar
+                                 : constraints::ApproachSide::kPlusVbar;
+    const Start s = DrawStart(rng, orbit, sc.closed_loop.mu_km3_s2, side);
+    const governor::ClosedLoopModel model(orbit, OptionsFor(sc, side));
+    const governor::TerminalCertificate cert(model, sc.certificate);
+    governor::TsgGovernor gov(model, sc.tsg, &cert);
+    MissionOptions mo = sc.mission;
+    mo.record_trajectory = false;
+    const MissionResult r = RunMission(model, &gov, model.ChiefAt(0) + s.relative, mo);
+    char label[160];
+    std::snprintf(label, sizeof label, "case %d: a %.0f km, e %.3f, %s, %.1f km", c, orbit.a_km,
+                  orbit.e, side == constraints::ApproachSide::kPlusVbar ? "+vbar" : "-vbar",
+                  s.distance_km);
+    Judge(r, label, &t);
+  }
+  t.Print("TSG, random orbits");
+  EXPECT_EQ(t.unflagged_violations, 0);
+  EXPECT_GT(t.flown, n / 2);  // the draws are mostly feasible: the property is not vacuous
+}
+
+TEST(RuntimeAssurance, TheLtsgNeverViolatesUnflaggedWithTheShippedModelsFromRandomStarts) {
+  for (const char* name : {"leo", "molniya"}) {
+    const io::Scenario& sc = testing::ShippedScenario(name);
+    const governor::ClosedLoopModel& model = testing::ShippedModel(name);
+    const governor::TerminalCertificate& cert = testing::ShippedCertificate(name);
+    const learn::PredictorModel pm = io::ReadModel(testing::SourcePath(std::string("models/") + name), &sc);
+    Random rng(20261216, 1);
+    Tally t;
+    const int n = Cases(name == std::string("leo") ? 6 : 2);
+    for (int c = 0; c < n; ++c) {
+      const Start s = DrawStart(rng, sc.chief, sc.closed_loop.mu_km3_s2,
+                                constraints::ApproachSide::kMinusVbar);
+      learn::LstmPredictor predictor(pm);
+      governor::HybridGovernor gov(model, predictor, io::HybridOptionsOf(sc), &cert);
+      MissionOptions mo = sc.mission;
+      mo.record_trajectory = false;
+      const MissionResult r = RunMission(model, &gov, model.ChiefAt(0) + s.relative, mo);
+      Judge(r, std::string(name) + " case " + std::to_string(c), &t);
+    }
+    t.Print((std::string("L-TSG, ") + name + " orbit, random starts").c_str());
+    EXPECT_EQ(t.unflagged_violations, 0) << name;
+    EXPECT_GT(t.flown, 0) << name;
+  }
+}
+
+}  // namespace
+}  // namespace ltsg::sim
