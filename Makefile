@@ -7,7 +7,7 @@ BUILD_TYPE ?= Release
 WERROR := $(if $(filter true,$(CI)),ON,OFF)
 LTSG := $(BUILD_DIR)/apps/ltsg/ltsg
 
-.PHONY: all deps configure build demo models test test-sanitize fuzz lint bench format clean
+.PHONY: all deps configure build demo models test test-sanitize fuzz lint bench bench-budget format clean
 
 all: build
 
@@ -85,6 +85,13 @@ bench: build
 	mkdir -p bench/results
 	$(BUILD_DIR)/bench/ltsg_benchmarks --benchmark_out=bench/results/$(shell hostname)-$(shell date +%Y%m%d).json \
 	  --benchmark_out_format=json
+
+# The update-budget table of docs/performance.md: 100-run campaigns per orbit, governor and
+# budget (0, 1, 2, 4 horizons); about 15 min on the 2-core machine.
+bench-budget: build
+	mkdir -p bench/results
+	$(BUILD_DIR)/bench/ltsg_update_budget --runs 100 --seed 1 --jobs $(JOBS) \
+	  --out bench/results/$(shell hostname)-$(shell date +%Y%m%d)-budget.json
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

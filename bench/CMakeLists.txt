@@ -4,3 +4,9 @@ target_link_libraries(ltsg_benchmarks PRIVATE ltsg::ltsg ltsg::learn_torch fmt::
                                               benchmark::benchmark_main)
 target_compile_definitions(ltsg_benchmarks PRIVATE LTSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ltsg_set_warnings(ltsg_benchmarks)
+
+# The update budget table (docs/performance.md): whole 100-run campaigns, not a microbenchmark.
+add_executable(ltsg_update_budget update_budget.cpp)
+target_link_libraries(ltsg_update_budget PRIVATE ltsg::ltsg fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(ltsg_update_budget PRIVATE LTSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ltsg_set_warnings(ltsg_update_budget)

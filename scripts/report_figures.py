@@ -154,7 +154,7 @@ def fig_control(data, fig_dir, scenario):
     axes[1].set_xlabel("time (s)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="lower right")
+        ax.legend(loc="best")  # t_back falls to 0 from above on +V-bar
     fig.tight_layout()
     fig.savefig(os.path.join(fig_dir, "control_and_time_shift.png"), dpi=130)
     plt.close(fig)

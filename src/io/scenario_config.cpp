@@ -187,7 +187,7 @@ const std::vector<KeySpec>& Specs() {
        "bisection iterations per update"},
       {"governor.test_zero_first", Kind::kBool, Value(true), Any(), "try t_back = 0 first"},
       {"governor.initial_search_step_s", Kind::kDouble, Value(0.1), Gt(0),
-       "backward step of the initial-shift search, s"},
+       "step of the initial-shift search away from 0, s"},
       {"governor.verification", Kind::kString, Value(std::string("certified")),
        OneOf({"full", "certified"}),
        "full: simulate the whole horizon to accept; certified: accept early (same verdicts)"},

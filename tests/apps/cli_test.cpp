@@ -149,6 +149,55 @@ TEST_F(CliTest, InfeasibleInitialStateIsAnInputError) {
                    "leo.toml", "violates h1");
 }
 
+TEST_F(CliTest, ThePlusVbarApproachDocksWithAPositiveShift) {
+  const std::string out = (dir_ / "pv").string();
+  const CliRun r = RunCli("simulate " + testing::SourcePath("scenarios/leo_plus_vbar.toml") +
+                          " --governor tsg --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream s(out + "/summary.json");
+  const auto j = nlohmann::json::parse(s);
+  EXPECT_EQ(j["status"], "success") << r.output;
+  EXPECT_EQ(j["violations"], 0);
+  EXPECT_EQ(j["assurance"], "verified");
+  EXPECT_GT(j["t_back_initial_s"].get<double>(), 0.0);
+  EXPECT_LT(j["t_back_initial_s"].get<double>(), 10.0);  // ~30 km ahead: a few seconds, no wrap
+  // The same start under the -V-bar constraints is outside their cone at t = 0.
+  ExpectInputError("simulate " + testing::SourcePath("scenarios/leo_plus_vbar.toml") +
+                       " --set constraints.approach=-vbar",
+                   "leo_plus_vbar.toml", "violates h1");
+}
+
+TEST_F(CliTest, AStartAtTheChiefIsDockedAtTimeZero) {
+  const std::string out = (dir_ / "at").string();
+  CliRun r =
+      RunCli("simulate " + Leo() +
+             " --set 'deputy.dr_eci_km=[0.0, 0.0, 0.0]' --set 'deputy.dv_eci_km_s=[0.0, 0.0, 0.0]'"
+             " --out " +
+             out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream s(out + "/summary.json");
+  const auto j = nlohmann::json::parse(s);
+  EXPECT_EQ(j["status"], "success") << r.output;
+  EXPECT_EQ(j["dock_time_s"], 0.0);
+  EXPECT_EQ(j["initial_shift"]["docked"], true);
+  EXPECT_EQ(j["assurance"], "verified");
+  // With the LEO start's 43 m/s the Deputy is docked at t = 0 but its zero shift does not verify
+  // (it coasts out of the contact radius): said in the printout and the summary, never hidden.
+  r = RunCli("simulate " + Leo() + " --set 'deputy.dr_eci_km=[0.0, 0.0, 0.0]' --out " + out + "2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("FLAGGED"), std::string::npos) << r.output;
+  std::ifstream s2(out + "2/summary.json");
+  const auto j2 = nlohmann::json::parse(s2);
+  EXPECT_EQ(j2["initial_shift"]["docked"], true);
+  EXPECT_EQ(j2["assurance"], "flagged");
+  EXPECT_GE(j2["unverified_updates"].get<int>(), 1);
+}
+
+TEST_F(CliTest, ARetiredKeyIsRefusedWithItsReason) {
+  ExpectInputError("simulate " + Leo() + " --set faults.recover_held_shift=false", "leo.toml",
+                   "no longer a key");
+}
+
 TEST_F(CliTest, BadDatasetsExitWithTheDatasetCode) {
   const std::string junk = Write("junk.h5", std::string(2048, 'j'));
   const CliRun r = RunCli("inspect " + junk);
@@ -404,6 +453,35 @@ TEST_F(LearnCliTest, TheMlpAblationTrainsAndFlies) {
              model);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("training.architecture"), std::string::npos) << r.output;
+}
+
+TEST_F(LearnCliTest, ThePlusVbarLearnedGovernorDocksWithAModelTrainedByTheNormalCommands) {
+  const std::string scenario = testing::SourcePath("scenarios/leo_plus_vbar.toml");
+  const std::string data = (dir_ / "pv.h5").string();
+  const std::string model = (dir_ / "models" / "pv").string();
+  CliRun r =
+      RunCli("dataset " + scenario + " --trajectories 6 --jobs 2 --seed 4 --quiet --out " + data);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string cfg = Write("pv.toml",
+                                "[training]\nmax_epochs = 20\nverify_windows = 50\n"
+                                "[far]\nhidden = 8\n[near]\nhidden = 8\n[initial]\nhidden = 8\n");
+  r = RunCli("train --data " + data + " --scenario " + scenario + " --config " + cfg +
+             " --jobs 2 --out " + model);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream m(model + "/model.json");
+  const auto mj = nlohmann::json::parse(m);
+  for (const auto& p : mj["phases"])  // the labels are +V-bar shifts: t_back >= 0
+    EXPECT_GE(p["normalization"]["min_s"].get<double>(), 0.0);
+  const std::string out = (dir_ / "fly").string();
+  r = RunCli("simulate " + scenario + " --governor ltsg,tsg --models " + model + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* g : {"ltsg", "tsg"}) {
+    std::ifstream s(out + "/" + g + "/summary.json");
+    const auto j = nlohmann::json::parse(s);
+    EXPECT_EQ(j["status"], "success") << g << r.output;
+    EXPECT_EQ(j["violations"], 0) << g;
+    EXPECT_EQ(j["assurance"], "verified") << g;
+  }
 }
 
 TEST_F(LearnCliTest, TrainingOnTheDatasetOfAnotherScenarioIsADatasetError) {

@@ -18,6 +18,7 @@
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 #include "ltsg/sim/random.hpp"
 #include "testing/fixtures.hpp"
@@ -42,10 +43,15 @@ struct Start {
 };
 
 // A start d km from the Chief on the approach side: the point of the Chief's own orbit that far
-// along the track, moved radially and across the track by up to 10 % of d each, with its
-// relative velocity perturbed by up to 2 % per axis.
-Start DrawStart(Random& rng, const astro::OrbitalElements& chief, double mu_km3_s2,
-                constraints::ApproachSide side) {
+// along the track, moved radially and across the track by up to `offset` d each, with its
+// relative velocity perturbed by up to `kick` of its size per axis. Gentle starts (0.1, 0.02)
+// dock; rough ones (0.25, 0.5) slosh, saturate and test the back-off and the flag.
+Start DrawStart(Random& rng,
+                const astro::OrbitalElements& chief,
+                double mu_km3_s2,
+                constraints::ApproachSide side,
+                double offset = 0.1,
+                double kick = 0.02) {
   Start s;
   s.chief = chief;
   s.side = side;
@@ -57,10 +63,10 @@ Start DrawStart(Random& rng, const astro::OrbitalElements& chief, double mu_km3_
   const Vector3 radial = Position(xc).normalized();
   const Vector3 normal = Position(xc).cross(Velocity(xc)).normalized();
   s.relative = xo - xc;
-  s.relative.head<3>() += s.distance_km * (0.2 * rng.Uniform() - 0.1) * radial +
-                          s.distance_km * (0.2 * rng.Uniform() - 0.1) * normal;
+  s.relative.head<3>() += s.distance_km * offset * (2.0 * rng.Uniform() - 1.0) * radial +
+                          s.distance_km * offset * (2.0 * rng.Uniform() - 1.0) * normal;
   const double dv = Velocity(s.relative).norm();
-  for (int i = 3; i < 6; ++i) s.relative[i] += dv * (0.04 * rng.Uniform() - 0.02);
+  for (int i = 3; i < 6; ++i) s.relative[i] += dv * kick * (2.0 * rng.Uniform() - 1.0);
   return s;
 }
 
@@ -106,13 +112,84 @@ void Judge(const MissionResult& r, const std::string& label, Tally* t) {
   } else {
     ++t->stalled;
   }
-  EXPECT_EQ(r.status == MissionStatus::kNonFinite, false) << label << ": " << r.message;
+  EXPECT_NE(r.status, MissionStatus::kNonFinite) << label << ": " << r.message;
 }
 
 governor::ClosedLoopOptions OptionsFor(const io::Scenario& base, constraints::ApproachSide side) {
   governor::ClosedLoopOptions o = base.closed_loop;
   o.constraints.approach = side;
   return o;
+}
+
+// A predictor that proposes `first` once, then the shift in force for ever: with N1 out of reach
+// the hybrid governor keeps that shift as long as its verification holds.
+class HoldingPredictor final : public governor::ShiftPredictor {
+ public:
+  explicit HoldingPredictor(double first) : first_(first) {}
+  void Reset() override { n_ = 0; }
+  void Observe(double, const State&, const State&, double t_back_prev_s) override {
+    prev_ = t_back_prev_s;
+    ++n_;
+  }
+  governor::ShiftPrediction Predict() override { return {true, n_ == 1 ? first_ : prev_, 0}; }
+
+ private:
+  double first_;
+  double prev_ = 0.0;
+  int n_ = 0;
+};
+
+TEST(RuntimeAssurance, AShiftKeptPastItsVerifiedHorizonIsCaughtBeforeItsViolation) {
+  // Found in a 100-run LEO campaign (seed 7, run 3): at t = 440 s the TSG accepted -2.337118 s,
+  // feasible for one period from there but leaving the cone 5628 s later (a slow along-track
+  // slosh). The paper's rule keeps such a shift unverified; here it is held on purpose.
+  const io::Scenario& sc = testing::ShippedScenario("leo");
+  const governor::ClosedLoopModel& model = testing::ShippedModel("leo");
+  const governor::TerminalCertificate& cert = testing::ShippedCertificate("leo");
+  const DispersedStart d = DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, 7, 3);
+  ASSERT_TRUE(d.accepted);
+  governor::TsgGovernor tsg(model, sc.tsg, &cert);
+  MissionOptions mo = sc.mission;
+  mo.duration_periods = 0.1;
+  const MissionResult ref = RunMission(model, &tsg, d.deputy_eci, mo);
+  const long k0 = 440;
+  ASSERT_GT(ref.trajectory.size(), static_cast<std::size_t>(k0));
+  const State x0 = ref.trajectory[k0].deputy;
+  const double held = ref.trajectory[k0].t_back_s;
+  const int horizon = model.horizon_steps();
+  ASSERT_TRUE(governor::PredictClosedLoop(model, k0, x0, held).feasible);
+  const governor::PredictionResult two =
+      governor::PredictClosedLoop(model, k0, x0, held, 2 * horizon);
+  ASSERT_FALSE(two.feasible);
+  ASSERT_GT(two.violation_step, horizon);  // the violation lies beyond the accepting horizon
+
+  HoldingPredictor predictor(held);
+  governor::HybridOptions o = io::HybridOptionsOf(sc);
+  o.n1 = 1000000;
+  o.extrapolate = false;
+  governor::HybridGovernor gov(model, predictor, o, &cert);
+  ASSERT_TRUE(gov.Initialize(k0, x0).feasible);
+  ASSERT_EQ(gov.t_back_s(), held);
+  State x = x0;
+  std::optional<long> first_flag, first_change;
+  for (long k = k0; k < k0 + 2 * horizon; ++k) {
+    if (k > k0 && k % 10 == 0) {
+      const governor::UpdateSummary u = gov.Update(k, x);
+      if (u.unverified && !first_flag) first_flag = k;
+      if (u.t_back_s != held && !first_change) first_change = k;
+    }
+    const bool ok =
+        model.constraints().CheckState(model.ChiefAt(k), x) == constraints::Violation::kNone;
+    ASSERT_TRUE(ok || (first_flag && *first_flag < k)) << "unflagged violation at step " << k;
+    x = model.Propagate(x, model.Control(k, x, gov.t_back_s()));
+  }
+  // The failing extension was seen one horizon before the violation: flagged at the first update
+  // whose horizon reached it (nothing else verified yet), and the shift changed (the fallback
+  // bisection) long before the violation at k0 + two.violation_step.
+  ASSERT_TRUE(first_flag.has_value());
+  EXPECT_LE(*first_flag, k0 + two.violation_step - horizon + 10);
+  ASSERT_TRUE(first_change.has_value());
+  EXPECT_LT(*first_change, k0 + two.violation_step - horizon / 2);
 }
 
 TEST(RuntimeAssurance, TheTsgNeverViolatesUnflaggedOnRandomOrbitsFromEitherSide) {
@@ -124,7 +201,9 @@ TEST(RuntimeAssurance, TheTsgNeverViolatesUnflaggedOnRandomOrbitsFromEitherSide)
     const astro::OrbitalElements orbit = DrawOrbit(rng);
     const auto side = c % 2 == 0 ? constraints::ApproachSide::kMinusVbar
                                  : constraints::ApproachSide::kPlusVbar;
-    const Start s = DrawStart(rng, orbit, sc.closed_loop.mu_km3_s2, side);
+    const bool rough = c % 4 >= 2;
+    const Start s = rough ? DrawStart(rng, orbit, sc.closed_loop.mu_km3_s2, side, 0.25, 0.5)
+                          : DrawStart(rng, orbit, sc.closed_loop.mu_km3_s2, side);
     const governor::ClosedLoopModel model(orbit, OptionsFor(sc, side));
     const governor::TerminalCertificate cert(model, sc.certificate);
     governor::TsgGovernor gov(model, sc.tsg, &cert);
@@ -132,14 +211,14 @@ TEST(RuntimeAssurance, TheTsgNeverViolatesUnflaggedOnRandomOrbitsFromEitherSide)
     mo.record_trajectory = false;
     const MissionResult r = RunMission(model, &gov, model.ChiefAt(0) + s.relative, mo);
     char label[160];
-    std::snprintf(label, sizeof label, "case %d: a %.0f km, e %.3f, %s, %.1f km", c, orbit.a_km,
+    std::snprintf(label, sizeof label, "case %d: a %.0f km, e %.3f, %s, %.1f km%s", c, orbit.a_km,
                   orbit.e, side == constraints::ApproachSide::kPlusVbar ? "+vbar" : "-vbar",
-                  s.distance_km);
+                  s.distance_km, rough ? ", rough" : "");
     Judge(r, label, &t);
   }
   t.Print("TSG, random orbits");
   EXPECT_EQ(t.unflagged_violations, 0);
-  EXPECT_GT(t.flown, n / 2);  // the draws are mostly feasible: the property is not vacuous
+  EXPECT_GT(t.flown, n / 3);  // the draws are mostly feasible: the property is not vacuous
 }
 
 TEST(RuntimeAssurance, TheLtsgNeverViolatesUnflaggedWithTheShippedModelsFromRandomStarts) {
@@ -152,8 +231,10 @@ TEST(RuntimeAssurance, TheLtsgNeverViolatesUnflaggedWithTheShippedModelsFromRand
     Tally t;
     const int n = Cases(name == std::string("leo") ? 6 : 2);
     for (int c = 0; c < n; ++c) {
-      const Start s = DrawStart(rng, sc.chief, sc.closed_loop.mu_km3_s2,
-                                constraints::ApproachSide::kMinusVbar);
+      const Start s = c % 2 == 0 ? DrawStart(rng, sc.chief, sc.closed_loop.mu_km3_s2,
+                                             constraints::ApproachSide::kMinusVbar)
+                                 : DrawStart(rng, sc.chief, sc.closed_loop.mu_km3_s2,
+                                             constraints::ApproachSide::kMinusVbar, 0.25, 0.5);
       learn::LstmPredictor predictor(pm);
       governor::HybridGovernor gov(model, predictor, io::HybridOptionsOf(sc), &cert);
       MissionOptions mo = sc.mission;
