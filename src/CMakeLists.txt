@@ -25,6 +25,7 @@ ltsg_add_module(learn
 ltsg_add_module(io
   SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign.cpp io/dataset.cpp
           io/parallel.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
+          io/output_lock.cpp
   DEPENDS ltsg::sim ltsg::learn
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
 
@@ -44,6 +45,6 @@ add_library(ltsg_learn_torch STATIC learn/trainer.cpp learn/evaluate.cpp)
 add_library(ltsg::learn_torch ALIAS ltsg_learn_torch)
 target_include_directories(ltsg_learn_torch PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(ltsg_learn_torch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(ltsg_learn_torch PUBLIC ltsg::learn PRIVATE ${TORCH_LIBRARIES})
+target_link_libraries(ltsg_learn_torch PUBLIC ltsg::learn PRIVATE ltsg::io ${TORCH_LIBRARIES})
 ltsg_set_warnings(ltsg_learn_torch)
 ltsg_apply_sanitizers(ltsg_learn_torch)

@@ -86,20 +86,27 @@ Runner AddCampaignCommand(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--models", a->models,
                  "Model directory of ltsg (default: learning.models_dir, else models/<scenario>)");
-  app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")->capture_default_str();
-  app.add_option("--seed", a->seed, "Master seed")->capture_default_str();
+  app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--seed", a->seed, "Master seed")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--shard", a->shard, "Run shard I of M (indices r with r % M == I)")->capture_default_str();
   app.add_option("--out", a->out, "Campaign directory (default out/campaign-<scenario>)");
   app.add_flag("--resume", a->resume, "Continue an interrupted campaign in --out");
-  app.add_option("--retain", a->retain, "Per-run files kept: none, summary, full (trajectories)")
-      ->check(CLI::IsMember({"none", "summary", "full"}))
-      ->capture_default_str();
+  CLI::Option* retain_option =
+      app.add_option("--retain", a->retain,
+                     "Per-run files kept: none, summary, full (trajectories); when resuming, the "
+                     "campaign's own")
+          ->check(CLI::IsMember({"none", "summary", "full"}))
+          ->capture_default_str();
   app.add_flag("--mpi", a->mpi, "Under mpirun: rank r runs shard r/P, rank 0 merges");
   app.add_flag("--quiet", a->quiet, "No progress output");
   app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  return [a]() -> int {
+  return [a, retain_option]() -> int {
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     io::CampaignOptions o;
     o.runs = a->runs;
@@ -108,7 +115,10 @@ Runner AddCampaignCommand(CLI::App& app) {
     o.jobs = a->jobs;
     o.seed = a->seed;
     o.resume = a->resume;
-    o.retain = a->retain == "none" ? io::Retain::kNone : a->retain == "full" ? io::Retain::kFull : io::Retain::kSummary;
+    if (retain_option->count() > 0)  // else the manifest's when resuming (never downgraded)
+      o.retain = a->retain == "none"   ? io::Retain::kNone
+                 : a->retain == "full" ? io::Retain::kFull
+                                       : io::Retain::kSummary;
     o.command = CommandLine();
     io::ParseShard(a->shard, &o.shard_index, &o.shard_count);
     const std::string out = a->out.empty() ? "out/campaign-" + sc.name : a->out;
@@ -122,7 +132,6 @@ Runner AddCampaignCommand(CLI::App& app) {
       o.shard_count = size;
       o.out_dir = fmt::format("{}/shard-{}-of-{}", out, rank, size);
     }
-    std::filesystem::create_directories(o.out_dir);
     Progress progress(a->mpi ? fmt::format("{} rank {}", sc.name, rank) : sc.name, a->quiet);
     const io::CampaignResult r = io::RunCampaign(sc, o, std::ref(progress), &g_cancel);
     int code = 0;
@@ -135,8 +144,9 @@ Runner AddCampaignCommand(CLI::App& app) {
       if (mpi.AllTrue(r.complete) && rank == 0) {
         std::vector<std::string> dirs;
         dirs.reserve(static_cast<std::size_t>(size));
-        for (int i = 0; i < size; ++i) dirs.push_back(fmt::format("{}/shard-{}-of-{}", out, i, size));
-        io::MergeCampaigns(dirs, out);
+        for (int i = 0; i < size; ++i)
+          dirs.push_back(fmt::format("{}/shard-{}-of-{}", out, i, size));
+        io::MergeCampaigns(dirs, out, /*force=*/true, CommandLine());  // this job's own directory
         if (!a->quiet) PrintSummary(out);
       }
       return code;
@@ -150,9 +160,12 @@ Runner AddMergeCommand(CLI::App& app) {
   auto dirs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
   app.add_option("dirs", *dirs, "Shard directories of one campaign")->required();
+  auto force = std::make_shared<bool>(false);
   app.add_option("--out", *out, "Merged campaign directory")->required();
-  return [dirs, out]() {
-    io::MergeCampaigns(*dirs, *out);
+  app.add_flag("--force", *force,
+               "Replace what --out holds (a campaign, a shard, other files) by the merge");
+  return [dirs, out, force]() {
+    io::MergeCampaigns(*dirs, *out, *force, CommandLine());
     PrintSummary(*out);
     return 0;
   };
@@ -163,7 +176,7 @@ Runner AddRerunCommand(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto k = std::make_shared<std::uint64_t>(0);
   app.add_option("dir", *dir, "Campaign directory")->required();
-  app.add_option("--case", *k, "Run index to reproduce")->required();
+  app.add_option("--case", *k, "Run index to reproduce")->check(CLI::NonNegativeNumber)->required();
   app.add_option("--out", *out, "Write the re-flown trajectories and records here");
   return [dir, out, k]() {
     bool identical = false;

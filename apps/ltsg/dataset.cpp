@@ -25,8 +25,12 @@ Runner AddDatasetCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
   app.add_option("--trajectories", a->trajectories, "Dispersed trajectories")->capture_default_str();
-  app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")->capture_default_str();
-  app.add_option("--seed", a->seed, "Master seed (dispersion and split)")->capture_default_str();
+  app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--seed", a->seed, "Master seed (dispersion and split)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--shard", a->shard, "Generate shard I of M; the last shard to finish assembles")
       ->capture_default_str();
   app.add_option("--out", a->out, "Output HDF5 file")->required();
@@ -78,6 +82,8 @@ Runner AddDatasetCommand(CLI::App& app) {
                  a->shard, r.parts_present, a->trajectories, a->out);
       return 0;
     }
+    if (r.already_complete && !a->quiet)
+      fmt::print("{}: already complete with these arguments; nothing was flown\n", a->out);
     const io::Dataset d = io::ReadDataset(a->out);  // validate what was written
     std::size_t per_split[3] = {0, 0, 0};
     for (auto s : d.split) ++per_split[s];

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 
@@ -13,9 +14,10 @@
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/io/model_file.hpp"
+#include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
-#include "ltsg/learn/lstm_predictor.hpp"
 #include "ltsg/io/scenario_config.hpp"
+#include "ltsg/learn/lstm_predictor.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -125,6 +127,39 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
   fmt::print("  outputs          {}/\n", out_dir);
 }
 
+// True when `dir` may be replaced by a new simulate output: absent, empty, or written by
+// `ltsg simulate` itself (one governor, or a comparison with one subdirectory per governor, and
+// the report of either). Anything else (a campaign, a user's files) is refused.
+bool IsSimulateOutput(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return true;
+  if (!fs::is_directory(dir, ec)) return false;
+  auto is_single = [](const fs::path& d) {
+    std::error_code e;
+    const fs::path m = d / "manifest.json";
+    if (!fs::is_regular_file(m, e)) return false;
+    std::ifstream in(m);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // Simulate manifests say so; older ones are the only manifests with a scenario_source.
+    return text.find("\"kind\": \"simulate\"") != std::string::npos ||
+           (text.find("\"kind\"") == std::string::npos &&
+            text.find("\"scenario_source\"") != std::string::npos);
+  };
+  if (is_single(dir)) return true;
+  bool any = false;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == "report.md" || name == "figures") continue;
+    if ((name == "tsg" || name == "ltsg" || name == "none") && is_single(e.path())) {
+      any = true;
+      continue;
+    }
+    return false;
+  }
+  return any || fs::is_empty(dir, ec);
+}
+
 // Side-by-side table of the governors flown from the same start.
 void PrintComparison(const std::vector<std::pair<std::string, sim::MissionResult>>& flown) {
   fmt::print("\ncomparison (same initial state)\n  {:<26}", "");
@@ -160,9 +195,12 @@ Runner AddSimulateCommand(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--models", a->models,
                  "Model directory of ltsg (default: learning.models_dir, else models/<scenario>)");
-  app.add_option("--seed", a->seed, "Master seed of the dispersion")->capture_default_str();
+  app.add_option("--seed", a->seed, "Master seed of the dispersion")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--run-index", a->run_index,
-                 "Fly dispersed draw K of the seed instead of the nominal state");
+                 "Fly dispersed draw K of the seed instead of the nominal state")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--out", a->out, "Output directory (default out/<scenario>-<governor>)");
   app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
       ->expected(1)
@@ -214,6 +252,16 @@ Runner AddSimulateCommand(CLI::App& app) {
     if (std::find(a->governors.begin(), a->governors.end(), "ltsg") != a->governors.end())
       pm = io::ReadModel(a->models.empty() ? io::DefaultModelDir(sc) : a->models, &sc);
 
+    // The output belongs to this job from here (a second writer is refused), and is replaced
+    // as a whole once every mission has flown: never a mix of two runs, never a stale governor.
+    const std::string base =
+        a->out.empty() ? fmt::format("out/{}-{}", sc.name, a->governor) : a->out;
+    const io::OutputLock lock(base, CommandLine());
+    if (!IsSimulateOutput(base))
+      throw InputError(base, "--out",
+                       "holds other content than an ltsg simulate output (a campaign, or files "
+                       "of yours); choose another --out");
+
     std::vector<std::pair<std::string, sim::MissionResult>> flown;
     for (const std::string& g : a->governors) {
       governor::TsgGovernor tsg(model, sc.tsg, cert.get());
@@ -236,17 +284,21 @@ Runner AddSimulateCommand(CLI::App& app) {
       flown.emplace_back(g, std::move(r));
     }
 
-    const std::string base =
-        a->out.empty() ? fmt::format("out/{}-{}", sc.name, a->governor) : a->out;
+    io::StagingDir staging(base);
     for (const auto& [g, r] : flown) {
-      const std::string out_dir = flown.size() == 1 ? base : fmt::format("{}/{}", base, g);
-      std::filesystem::create_directories(out_dir);
+      const std::string dir =
+          flown.size() == 1 ? staging.path() : fmt::format("{}/{}", staging.path(), g);
+      std::filesystem::create_directories(dir);
       const io::MissionLabel label{g, a->seed, a->run_index, draws};
-      io::WriteFileAtomic(out_dir + "/trajectory.csv", io::TrajectoryCsv(r));
-      io::WriteFileAtomic(out_dir + "/config.resolved.toml", sc.resolved_toml);
-      io::WriteFileAtomic(out_dir + "/manifest.json", io::ManifestJson(sc, a->seed, CommandLine()));
-      io::WriteFileAtomic(out_dir + "/summary.json", io::MissionSummaryJson(sc, label, r));
-      if (!a->quiet) PrintSummary(sc, *a, g, r, out_dir);
+      io::WriteFileAtomic(dir + "/trajectory.csv", io::TrajectoryCsv(r));
+      io::WriteFileAtomic(dir + "/config.resolved.toml", sc.resolved_toml);
+      io::WriteFileAtomic(dir + "/manifest.json", io::ManifestJson(sc, a->seed, CommandLine()));
+      io::WriteFileAtomic(dir + "/summary.json", io::MissionSummaryJson(sc, label, r));
+    }
+    staging.Commit();
+    for (const auto& [g, r] : flown) {
+      if (!a->quiet)
+        PrintSummary(sc, *a, g, r, flown.size() == 1 ? base : fmt::format("{}/{}", base, g));
     }
     if (!a->quiet && flown.size() > 1) PrintComparison(flown);
     return 0;

@@ -163,11 +163,7 @@ Runner AddTrainCommand(CLI::App& app) {
       a->resume = true;  // ranks share the grid records
     }
     const io::Dataset d = io::ReadDataset(a->data);
-    if (d.scenario_hash != sc.hash)
-      throw InputError(a->data, "attribute scenario_hash",
-                       fmt::format("dataset flown with scenario \"{}\" ({}), not {} ({})", d.scenario_name,
-                                   d.scenario_hash.substr(0, 12), a->scenario, sc.hash.substr(0, 12)),
-                       ExitCode::kDataset);
+    io::CheckDatasetMatchesScenario(d, sc);
     const learn::TrajectoryTable table = learn::MakeTrajectoryTable(
         cfg.features, d.period_s, constraints::SideSign(sc.closed_loop.constraints.approach),
         d.offset, d.split, d.time_s, d.chief_eci, d.deputy_eci, d.t_back_s);

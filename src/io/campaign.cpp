@@ -4,10 +4,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -20,9 +20,10 @@
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
+#include "ltsg/learn/lstm_predictor.hpp"
 #include "ltsg/sim/dispersion.hpp"
 
 namespace ltsg::io {
@@ -61,6 +62,7 @@ json RecordJson(const RunRecord& r, bool with_timings) {
   j["run_index"] = r.run_index;
   j["seed"] = r.seed;
   j["governor"] = r.governor;
+  j["scenario_hash"] = r.scenario_hash;
   j["draws"] = r.draws;
   j["rejected"] = r.rejected;
   j["relative_state_eci"] = StateJson(r.relative_eci);
@@ -230,7 +232,11 @@ void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed
   WriteFileAtomic((dir / "summary.json").string(), summary.dump(2) + "\n");
 }
 
-json Manifest(const Scenario& sc, const CampaignOptions& o) {
+const char* RetainName(Retain r) {
+  return r == Retain::kNone ? "none" : r == Retain::kFull ? "full" : "summary";
+}
+
+json Manifest(const Scenario& sc, const CampaignOptions& o, Retain retain) {
   json m = internal::ProgramIdentity();
   m["kind"] = "campaign";
   m["scenario"] = sc.name;
@@ -246,7 +252,7 @@ json Manifest(const Scenario& sc, const CampaignOptions& o) {
   m["runs"] = o.runs;
   m["governors"] = o.governors;
   m["shard"] = fmt::format("{}/{}", o.shard_index, o.shard_count);
-  m["retain"] = o.retain == Retain::kNone ? "none" : o.retain == Retain::kFull ? "full" : "summary";
+  m["retain"] = RetainName(retain);
   if (std::find(o.governors.begin(), o.governors.end(), "ltsg") != o.governors.end()) {
     const fs::path models = fs::absolute(o.models_dir.empty() ? DefaultModelDir(sc) : o.models_dir);
     m["models"] = models.lexically_normal().string();
@@ -386,6 +392,7 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   r.run_index = index("run_index");
   r.seed = index("seed");
   r.governor = text_field("governor");
+  if (version >= 2) r.scenario_hash = text_field("scenario_hash");
   r.draws = static_cast<int>(integer("draws", 0, kIntMax));
   r.rejected = static_cast<int>(integer("rejected", 0, kIntMax));
   r.relative_eci = state("relative_state_eci");
@@ -468,6 +475,7 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
   r.run_index = run_index;
   r.seed = seed;
   r.governor = gov_name;
+  r.scenario_hash = sc.hash;
   r.draws = d.draws;
   r.rejected = d.rejected;
   r.relative_eci = d.relative_eci;
@@ -524,14 +532,35 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
   if (std::find(o.governors.begin(), o.governors.end(), "ltsg") != o.governors.end())
     predictor_model = ReadModel(o.models_dir.empty() ? DefaultModelDir(sc) : o.models_dir, &sc);
   const fs::path dir(o.out_dir);
-  const json manifest = Manifest(sc, o);
+  // The directory belongs to this job until it returns: a second campaign is refused, never
+  // mixed in (README, "Outputs").
+  const OutputLock lock(o.out_dir, o.command.empty() ? "ltsg campaign" : o.command);
+  Retain retain = o.retain.value_or(Retain::kSummary);
   if (fs::exists(dir / "manifest.json")) {
     if (!o.resume)
       throw InputError(o.out_dir, "--out",
                        "already holds a campaign; pass --resume to continue it, or a new --out");
-    CheckCompatible(dir, manifest);
+    const json have = ReadJsonFile(dir / "manifest.json");
+    const std::string kept = have.value("retain", std::string("summary"));
+    if (o.retain && kept != RetainName(*o.retain))
+      throw InputError((dir / "manifest.json").string(), "--retain",
+                       fmt::format("the campaign keeps \"{}\" and its runs so far were kept that "
+                                   "way; resume without --retain (or with --retain {})",
+                                   kept, kept));
+    retain = kept == "none" ? Retain::kNone : kept == "full" ? Retain::kFull : Retain::kSummary;
+    CheckCompatible(dir, Manifest(sc, o, retain));
     RemoveStaleTemporaries(dir);
+    if (fs::exists(dir / "summary.json")) {  // written last: the campaign is complete
+      CampaignResult done;
+      done.complete = true;
+      done.out_dir = o.out_dir;
+      return done;
+    }
+  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw InputError(o.out_dir, "--out",
+                     "holds other files and no campaign manifest; choose an empty or new --out");
   }
+  const json manifest = Manifest(sc, o, retain);
   for (const auto& g : o.governors) fs::create_directories(dir / "runs" / g);
   WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
   WriteFileAtomic((dir / "config.resolved.toml").string(), sc.resolved_toml);
@@ -545,7 +574,26 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
   for (int k = o.shard_index; k < o.runs; k += o.shard_count) {
     for (const auto& g : o.governors) {
       ++total;
-      if (fs::exists(RecordPath(dir, g, static_cast<std::uint64_t>(k)))) {
+      const fs::path rec = RecordPath(dir, g, static_cast<std::uint64_t>(k));
+      if (fs::exists(rec)) {
+        // Every record kept must be one of this campaign's: same seed, scenario, governor and
+        // run index as its path says (a record of another campaign is never aggregated).
+        const RunRecord r = ReadRunRecord(rec.string());
+        const char* bad = r.seed != o.seed                               ? "seed"
+                          : r.scenario_hash != sc.hash                   ? "scenario_hash"
+                          : r.governor != g                              ? "governor"
+                          : r.run_index != static_cast<std::uint64_t>(k) ? "run_index"
+                                                                         : nullptr;
+        if (bad != nullptr)
+          throw InputError(rec.string(), bad,
+                           fmt::format("the record belongs to another campaign (seed {}, scenario "
+                                       "{}, governor {}, run {}; this one: seed {}, scenario {}); "
+                                       "the directory was mixed: use a new --out",
+                                       r.seed, r.scenario_hash.substr(0, 12), r.governor,
+                                       r.run_index, o.seed, sc.hash.substr(0, 12)));
+        if (retain == Retain::kFull && !fs::exists(TrajectoryPath(dir, g, r.run_index)))
+          throw InputError(rec.string(), "--retain",
+                           "the campaign keeps full trajectories but this run's is missing");
         ++resumed;
       } else {
         todo.push_back({static_cast<std::uint64_t>(k), g});
@@ -564,9 +612,9 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
       [&](std::size_t i) {
         std::string traj;
         const RunRecord r = FlyCase(sc, model, cert.get(), todo[i].gov, o.seed, todo[i].run,
-                                    o.retain == Retain::kFull ? &traj : nullptr,
+                                    retain == Retain::kFull ? &traj : nullptr,
                                     predictor_model ? &*predictor_model : nullptr);
-        if (o.retain == Retain::kFull)
+        if (retain == Retain::kFull)
           WriteFileAtomic(TrajectoryPath(dir, r.governor, r.run_index).string(), traj);
         // The record is written last: its presence means the run is complete.
         WriteFileAtomic(RecordPath(dir, r.governor, r.run_index).string(),
@@ -590,7 +638,7 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
                                }),
                 records.end());
   WriteAggregates(dir, sc, o.seed, o.runs, o.governors, records);
-  if (o.retain == Retain::kNone) {
+  if (retain == Retain::kNone) {
     for (const auto& g : o.governors) fs::remove_all(dir / "runs" / g);
     std::error_code ec;
     fs::remove(dir / "runs", ec);  // only if no other governor's records remain
@@ -599,14 +647,47 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
   return result;
 }
 
-void MergeCampaigns(const std::vector<std::string>& dirs, const std::string& out_dir) {
+void MergeCampaigns(const std::vector<std::string>& dirs,
+                    const std::string& out_dir,
+                    bool force,
+                    const std::string& command) {
   if (dirs.empty()) throw InputError("merge", "", "no campaign directories given");
+  const fs::path out(out_dir);
+  const OutputLock lock(out_dir, command);
+  // Where the merge is written: beside out_dir, to replace it in one step, unless the shards
+  // live inside it (the --mpi layout), which only this job writes.
+  std::error_code ec;
+  const fs::path out_abs = fs::weakly_canonical(out, ec);
+  bool in_place = false, out_is_shard = false;
+  for (const auto& d : dirs) {
+    const fs::path d_abs = fs::weakly_canonical(d, ec);
+    if (d_abs == out_abs) out_is_shard = true;
+    if (d_abs.parent_path() == out_abs) in_place = true;
+  }
+  if (!force) {
+    if (out_is_shard)
+      throw InputError(out_dir, "--out",
+                       "is one of the shards being merged; merge into a new directory (or pass "
+                       "--force to replace the shard by the merge)");
+    if (!in_place && fs::exists(out) && !fs::is_empty(out))
+      throw InputError(out_dir, "--out",
+                       fs::exists(out / "manifest.json")
+                           ? "already holds a campaign; merge into a new directory, or pass "
+                             "--force to replace it"
+                           : "is not empty; merge into a new directory, or pass --force to "
+                             "replace its content");
+    if (in_place && fs::exists(out / "summary.json"))
+      throw InputError(out_dir, "--out",
+                       "already holds a merged campaign; pass --force to merge again");
+  }
+  std::optional<StagingDir> staging;
+  if (!in_place) staging.emplace(out_dir);
+  const fs::path target = in_place ? out : fs::path(staging->path());
   json first;
   std::string first_dir;
   std::vector<RunRecord> all;
   std::set<std::pair<std::uint64_t, std::string>> seen;
   std::set<std::string> shards;
-  const fs::path out(out_dir);
   for (const auto& d : dirs) {
     const json m = ReadJsonFile(fs::path(d) / "manifest.json");
     if (first.is_null()) {
@@ -625,16 +706,24 @@ void MergeCampaigns(const std::vector<std::string>& dirs, const std::string& out
     shards.insert(m.value("shard", std::string("?")));
     const auto govs = m["governors"].get<std::vector<std::string>>();
     for (auto& r : ReadAllRecords(d, govs)) {
+      // A record that is not the shard's own (another seed or scenario) is never merged.
+      const std::string rec = RecordPath(d, r.governor, r.run_index).string();
+      if (r.seed != m["seed"].get<std::uint64_t>())
+        throw InputError(rec, "seed",
+                         fmt::format("{} in a campaign of seed {}", r.seed, m["seed"].dump()));
+      if (r.scenario_hash != m.value("scenario_hash", std::string()))
+        throw InputError(rec, "scenario_hash",
+                         "differs from the shard's manifest: the directory was mixed");
       if (!seen.insert({r.run_index, r.governor}).second)
         throw InputError(d, fmt::format("run {} ({})", r.run_index, r.governor),
                          "appears in more than one shard");
-      fs::create_directories(out / "runs" / r.governor);
+      fs::create_directories(target / "runs" / r.governor);
       const fs::path src = RecordPath(d, r.governor, r.run_index);
-      if (fs::absolute(src) != fs::absolute(RecordPath(out, r.governor, r.run_index))) {
-        WriteFileAtomic(RecordPath(out, r.governor, r.run_index).string(), ReadText(src));
+      if (fs::absolute(src) != fs::absolute(RecordPath(target, r.governor, r.run_index))) {
+        WriteFileAtomic(RecordPath(target, r.governor, r.run_index).string(), ReadText(src));
         const fs::path traj = TrajectoryPath(d, r.governor, r.run_index);
         if (fs::exists(traj))
-          WriteFileAtomic(TrajectoryPath(out, r.governor, r.run_index).string(), ReadText(traj));
+          WriteFileAtomic(TrajectoryPath(target, r.governor, r.run_index).string(), ReadText(traj));
       }
       all.push_back(std::move(r));
     }
@@ -648,13 +737,14 @@ void MergeCampaigns(const std::vector<std::string>& dirs, const std::string& out
                          "missing from every shard: run the missing shard (or --resume it) first");
   const Scenario sc = ParseScenario(ReadText(fs::path(first_dir) / "config.resolved.toml"),
                                     (fs::path(first_dir) / "config.resolved.toml").string());
-  fs::create_directories(out);
+  fs::create_directories(target);
   json m = first;
   m["shard"] = "0/1";
   m["merged_from"] = dirs;
-  WriteFileAtomic((out / "manifest.json").string(), m.dump(2) + "\n");
-  WriteFileAtomic((out / "config.resolved.toml").string(), sc.resolved_toml);
-  WriteAggregates(out, sc, first["seed"].get<std::uint64_t>(), runs, governors, all);
+  WriteFileAtomic((target / "manifest.json").string(), m.dump(2) + "\n");
+  WriteFileAtomic((target / "config.resolved.toml").string(), sc.resolved_toml);
+  WriteAggregates(target, sc, first["seed"].get<std::uint64_t>(), runs, governors, all);
+  if (staging) staging->Commit();
 }
 
 std::vector<RunRecord> RerunCase(const std::string& dir_s, std::uint64_t k,

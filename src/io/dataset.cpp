@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -20,9 +21,11 @@
 
 #include "io/hdf5_internal.hpp"
 #include "io/parallel_internal.hpp"
+#include "ltsg/astro/kepler.hpp"
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -248,6 +251,7 @@ Dataset ReadDataset(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) Bad(path, "", "no such file");
   if (fs::is_directory(path, ec)) Bad(path, "", "is a directory, expected an HDF5 file");
+  internal::CheckRegularFile(path, ExitCode::kDataset, std::numeric_limits<std::uintmax_t>::max());
   if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file");
   H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) Bad(path, "", "cannot be opened as HDF5 (truncated or corrupt?)");
@@ -308,6 +312,30 @@ Dataset ReadDataset(const std::string& path) {
   if (ContentHash(d) != d.content_sha256)
     Bad(path, "attribute content_sha256", "does not match the data: the file was modified or corrupted");
   return d;
+}
+
+void CheckDatasetMatchesScenario(const Dataset& d, const Scenario& sc) {
+  if (d.scenario_hash != sc.hash)
+    Bad(d.path, "attribute scenario_hash",
+        fmt::format("dataset flown with scenario \"{}\" ({}), not {} ({})", d.scenario_name,
+                    d.scenario_hash.substr(0, 12), sc.source, sc.hash.substr(0, 12)));
+  const double period = astro::KeplerOrbit(sc.chief, sc.closed_loop.mu_km3_s2).period_s();
+  if (!(std::abs(d.period_s - period) <= 1e-9 * period))
+    Bad(d.path, "attribute period_s",
+        fmt::format("= {} s, but the scenario's Chief period is {} s: the file was edited",
+                    d.period_s, period));
+  if (d.p_tsg_s != sc.update_period_s)
+    Bad(d.path, "attribute p_tsg_s",
+        fmt::format(
+            "= {} s, but the scenario's governor.update_period_s is {} s: the file was edited",
+            d.p_tsg_s, sc.update_period_s));
+  const double sign = constraints::SideSign(sc.closed_loop.constraints.approach);
+  for (std::size_t i = 0; i < d.t_back_s.size(); ++i)
+    if (sign * d.t_back_s[i] < 0.0)
+      Bad(d.path, "/samples/t_back_s",
+          fmt::format("row {}: label {} is on the other side of 0 than the scenario's approach "
+                      "({})",
+                      i, d.t_back_s[i], sign < 0.0 ? "-vbar" : "+vbar"));
 }
 
 DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
@@ -398,6 +426,33 @@ DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
     throw InputError(sc.source, "governor.max_prediction_steps",
                      "datasets are labelled by the unbounded bisection: set it to 0 (a budget "
                      "is a flight rule, it would change the labels)");
+  // One job per output and shard (shards of one dataset share the parts directory).
+  const OutputLock lock(o.out_path, o.command.empty() ? "ltsg dataset" : o.command,
+                        fmt::format("shard-{}-of-{}", o.shard_index, o.shard_count));
+  if (fs::exists(o.out_path)) {
+    if (!o.resume)
+      throw InputError(o.out_path, "--out", "exists; remove it or choose another --out");
+    // A finished file: resuming the same dataset does nothing, another one is refused.
+    const Dataset have = ReadDataset(o.out_path);
+    const auto differs = [&](const char* key, const std::string& was, const std::string& now) {
+      throw InputError(o.out_path, key,
+                       fmt::format("the finished dataset was made with {} = {}, this command asks "
+                                   "for {}; choose another --out (nothing was changed)",
+                                   key, was, now));
+    };
+    if (have.scenario_hash != sc.hash)
+      differs("scenario_hash", have.scenario_hash.substr(0, 12), sc.hash.substr(0, 12));
+    if (have.seed != o.seed) differs("--seed", std::to_string(have.seed), std::to_string(o.seed));
+    if (have.trajectory_index.size() != static_cast<std::size_t>(o.trajectories))
+      differs("--trajectories", std::to_string(have.trajectory_index.size()),
+              std::to_string(o.trajectories));
+    DatasetResult res;
+    res.path = o.out_path;
+    res.assembled = true;
+    res.already_complete = true;
+    res.parts_done = res.parts_total = res.parts_present = o.trajectories;
+    return res;
+  }
   const fs::path parts = PartsDir(o.out_path);
   const json manifest = PartsManifest(sc, o);
   if (fs::exists(parts / "manifest.json")) {
@@ -415,8 +470,6 @@ DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
         throw InputError(parts.string(), "--resume", "holds parts of an interrupted run; pass --resume");
     }
   }
-  if (fs::exists(o.out_path) && !o.resume)
-    throw InputError(o.out_path, "--out", "exists; remove it or choose another --out");
   // Shards may share the parts directory: temporaries of a killed writer are harmless (readers
   // open exact part names) and are removed at assembly, under the lock, never here.
   fs::create_directories(parts);

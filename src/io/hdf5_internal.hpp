@@ -112,6 +112,18 @@ class H5Reader {
       total *= dims[i];
     }
     if (rows != nullptr) *rows = dims.empty() ? 0 : dims[0];
+    // The declared size is checked against what the file stores before anything is allocated:
+    // an 8 KB file declaring 4e9 samples is refused, not answered with bad_alloc.
+    const double bytes = static_cast<double>(total) * static_cast<double>(sizeof(T));
+    H5Handle dcpl{H5Dget_create_plist(ds.id), H5Pclose};
+    const bool filtered = dcpl.id >= 0 && H5Pget_nfilters(dcpl.id) > 0;
+    const double stored = static_cast<double>(H5Dget_storage_size(ds.id));
+    // Compressed data may expand; by more than this it is not ours (or not sane).
+    constexpr double kMaxExpansion = 1000.0;
+    if (bytes > 0 && (filtered ? bytes > kMaxExpansion * stored : bytes > stored))
+      Bad(name, fmt::format("declares {} elements ({:.3g} bytes) but the file stores {:.3g} bytes "
+                            "for it: truncated, or its dimensions were edited",
+                            total, bytes, stored));
     std::vector<T> out(total);
     if (total > 0) Check(H5Dread(ds.id, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), name);
     return out;

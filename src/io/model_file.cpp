@@ -8,10 +8,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "io/hdf5_internal.hpp"
 #include "io/parallel_internal.hpp"
+#include "ltsg/astro/kepler.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
@@ -75,11 +77,14 @@ void WriteWeights(const learn::PhaseModel& p, const fs::path& path) {
 }
 
 // `want` holds the architecture, features, hidden size and window model.json declares.
-learn::NetWeights ReadWeights(const std::string& path, const learn::NetWeights& want) {
+learn::NetWeights ReadWeights(const std::string& path,
+                              const learn::NetWeights& want,
+                              const std::string& phase) {
   const int features = want.features, hidden = want.hidden;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::error_code ec;
   if (!fs::exists(path, ec)) Bad(path, "", "no such file (listed in model.json)");
+  internal::CheckRegularFile(path, ExitCode::kModel);
   if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file (truncated or foreign?)");
   H5Handle f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (f.id < 0) Bad(path, "", "cannot be opened as HDF5 (truncated or corrupt?)");
@@ -87,6 +92,11 @@ learn::NetWeights ReadWeights(const std::string& path, const learn::NetWeights& 
   const int version = r.NumberAttr<int>(f.id, "schema_version", H5T_NATIVE_INT, H5T_INTEGER);
   if (version != learn::kModelSchemaVersion)
     Bad(path, "attribute schema_version", fmt::format("{} is not supported (expected {})", version, learn::kModelSchemaVersion));
+  // The file says which phase it holds: a far.h5 copied over near.h5 is refused.
+  if (!phase.empty() && r.HasAttr(f.id, "phase") && r.StringAttr(f.id, "phase") != phase)
+    Bad(path, "attribute phase",
+        fmt::format("holds the {} model, model.json lists it as the {} model",
+                    r.StringAttr(f.id, "phase"), phase));
   const int fa = r.NumberAttr<int>(f.id, "features", H5T_NATIVE_INT, H5T_INTEGER);
   const int ha = r.NumberAttr<int>(f.id, "hidden", H5T_NATIVE_INT, H5T_INTEGER);
   if (fa != features) Bad(path, "attribute features", fmt::format("expected {} (model.json), got {}", features, fa));
@@ -170,11 +180,15 @@ class Fields {
     if (!v.is_number() || !std::isfinite(v.get<double>())) Bad(file_, prefix_ + k, "expected a finite number");
     return v.get<double>();
   }
-  long Int(const std::string& k, long lo) const {
+  // Checked in 64 bits against the destination's range (an int unless said otherwise).
+  long Int(const std::string& k, long lo, long hi = std::numeric_limits<int>::max()) const {
     const json& v = At(k);
     if (!v.is_number_integer()) Bad(file_, prefix_ + k, "expected an integer");
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
+      Bad(file_, prefix_ + k, fmt::format("= {}: must be in [{}, {}]", v.dump(), lo, hi));
     const long x = v.get<long>();
-    if (x < lo) Bad(file_, prefix_ + k, fmt::format("= {}: must be >= {}", x, lo));
+    if (x < lo || x > hi)
+      Bad(file_, prefix_ + k, fmt::format("= {}: must be in [{}, {}]", x, lo, hi));
     return x;
   }
 
@@ -264,7 +278,7 @@ learn::PredictorModel ParseModelManifest(std::string_view text, const std::strin
   m.scenario_name = top.Str("scenario");
   m.scenario_hash = top.Str("scenario_hash");
   m.dataset_sha256 = top.Str("dataset_sha256");
-  m.seed = static_cast<std::uint64_t>(top.Int("seed", 0));
+  m.seed = static_cast<std::uint64_t>(top.Int("seed", 0, std::numeric_limits<long>::max()));
   m.libtorch_version = top.Str("libtorch_version");
   const std::string fs_name = top.Str("features");
   if (!learn::ParseFeatureSet(fs_name, &m.features))
@@ -355,15 +369,16 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
   const std::string file = (fs::path(dir) / "model.json").string();
   if (!fs::exists(file, ec)) Bad(file, "", "no such file: not a model directory");
   std::vector<std::string> shas;
-  learn::PredictorModel m = ParseModelManifest(internal::ReadTextFile(file), file, &shas);
+  learn::PredictorModel m =
+      ParseModelManifest(internal::ReadTextFile(file, ExitCode::kModel), file, &shas);
   for (std::size_t i = 0; i < m.phases.size(); ++i) {
     learn::PhaseModel& p = m.phases[i];
     const std::string pre = fmt::format("phases[{}].", i);
     const std::string wpath = (fs::path(dir) / p.weights_file).string();
     if (!fs::exists(wpath, ec)) Bad(wpath, "", "no such file (listed in model.json " + pre + "weights_file)");
-    if (Sha256Hex(internal::ReadTextFile(wpath)) != shas[i])
+    if (Sha256Hex(internal::ReadTextFile(wpath, ExitCode::kModel)) != shas[i])
       Bad(wpath, "", "SHA-256 differs from model.json " + pre + "weights_sha256: the file was modified, truncated or replaced");
-    p.weights = ReadWeights(wpath, p.weights);
+    p.weights = ReadWeights(wpath, p.weights, learn::ToString(p.spec.kind));
   }
   if (scenario != nullptr) {
     if (m.scenario_hash != scenario->hash)
@@ -371,6 +386,14 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
           fmt::format("model trained for scenario \"{}\" ({}), not for {} \"{}\" ({}): retrain or pass --models",
                       m.scenario_name, m.scenario_hash.substr(0, 12), scenario->source, scenario->name,
                       scenario->hash.substr(0, 12)));
+    // The period sets the phase features: outside the hashes, so checked against the orbit.
+    const double period =
+        astro::KeplerOrbit(scenario->chief, scenario->closed_loop.mu_km3_s2).period_s();
+    if (!(std::abs(m.period_s - period) <= 1e-9 * period))
+      Bad(file, "period_s",
+          fmt::format("= {} s, but the scenario's Chief period is {} s: the file was edited, or "
+                      "trained for another orbit",
+                      m.period_s, period));
     if (std::abs(m.near_distance_km - scenario->phases.near_distance_km) > 1e-12)
       Bad(file, "near_distance_km", fmt::format("{} differs from the scenario's learning.near_distance_km = {}",
                                                 m.near_distance_km, scenario->phases.near_distance_km));

@@ -7,9 +7,11 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "ltsg/common/errors.hpp"
 #include "ltsg/io/campaign.hpp"
 
 namespace ltsg::io::internal {
@@ -25,7 +27,18 @@ std::size_t RunTasks(std::size_t n, int jobs, const std::atomic<bool>* cancel, i
 /// Returns the program's identity for manifests: program, version, git commit, compiler, build.
 nlohmann::ordered_json ProgramIdentity();
 
-/// Reads a whole file. Throws IoError when it cannot be opened.
-std::string ReadTextFile(const std::string& path);
+/// Largest scenario, configuration, manifest or record file read whole, bytes (the shipped ones
+/// are under 10 KB; a model's weights are read in full too, hence the margin).
+inline constexpr std::uintmax_t kMaxTextFileBytes = 64u << 20;
+
+/// Throws InputError (with `code`) unless `path` is a regular file of at most max_bytes: a FIFO,
+/// a device or a directory is refused at once, before anything opens it (an open would block or
+/// read for ever).
+void CheckRegularFile(const std::string& path,
+                      ExitCode code,
+                      std::uintmax_t max_bytes = kMaxTextFileBytes);
+
+/// Reads a whole regular file (CheckRegularFile first). Throws IoError when it cannot be opened.
+std::string ReadTextFile(const std::string& path, ExitCode code = ExitCode::kInput);
 
 }  // namespace ltsg::io::internal

@@ -168,6 +168,7 @@ std::string TrajectoryCsv(const sim::MissionResult& r) {
 
 std::string ManifestJson(const Scenario& scenario, std::uint64_t seed, const std::string& command) {
   json j = internal::ProgramIdentity();
+  j["kind"] = "simulate";
   j["scenario"] = scenario.name;
   j["scenario_source"] = scenario.source;
   j["scenario_hash"] = scenario.hash;

@@ -2,17 +2,18 @@
 #include "ltsg/io/scenario_config.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 #include <variant>
 
 #include "io/parallel_internal.hpp"
@@ -124,6 +125,17 @@ Check AllGt(double lo) {
     return "";
   };
 }
+// Integers: checked in 64 bits against the range their destination can hold and use, so that
+// nothing is narrowed (4294967297 never becomes 1).
+Check IntIn(std::int64_t lo, std::int64_t hi, const char* why = nullptr) {
+  return [lo, hi, why](const Value& v) -> std::string {
+    const std::int64_t i = std::get<std::int64_t>(v);
+    if (i >= lo && i <= hi) return "";
+    return fmt::format("must be in [{}, {}]{}{}", lo, hi, why ? ": " : "", why ? why : "");
+  };
+}
+constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+
 Check OneOf(std::vector<std::string> options) {
   return [options = std::move(options)](const Value& v) -> std::string {
     const auto& s = std::get<std::string>(v);
@@ -156,14 +168,16 @@ const std::vector<KeySpec>& Specs() {
       {"chief.nu0_rad", Kind::kDouble, std::nullopt, Any(), "true anomaly at t = 0, rad"},
       {"chief.mu_km3_s2", Kind::kDouble, Value(398600.4418), Gt(0),
        "gravitational parameter, km^3/s^2"},
+      {"chief.body_radius_km", Kind::kDouble, Value(6378.137), Gt(0),
+       "radius of the central body (Earth's equatorial); the perigee must clear it, km"},
       {"deputy.dr_eci_km", Kind::kVec3, std::nullopt, Any(),
        "mean initial position relative to the Chief, ECI, km"},
       {"deputy.dv_eci_km_s", Kind::kVec3, std::nullopt, Any(),
        "mean initial velocity relative to the Chief, ECI, km/s"},
       {"deputy.u_max_km_s2", Kind::kDouble, std::nullopt, Gt(0), "thrust limit, km/s^2"},
       {"controller.dt_s", Kind::kDouble, std::nullopt, Gt(0), "control period, s"},
-      {"controller.substeps", Kind::kInt, Value(std::int64_t{1}), Ge(1),
-       "RK4 steps per control period"},
+      {"controller.substeps", Kind::kInt, Value(std::int64_t{1}),
+       IntIn(1, 10000, "a smaller dt_s is the way to more steps"), "RK4 steps per control period"},
       {"controller.q_diag", Kind::kVec6, Value(std::vector<double>{10, 10, 10, 1, 1, 1}), AllGe(0),
        "diagonal of Q"},
       {"controller.r_diag", Kind::kVec3, Value(std::vector<double>{1, 1, 1}), AllGt(0),
@@ -183,7 +197,8 @@ const std::vector<KeySpec>& Specs() {
       {"governor.update_period_s", Kind::kDouble, std::nullopt, Gt(0),
        "TSG update period P_TSG, s (integer multiple of dt_s)"},
       {"governor.tolerance_s", Kind::kDouble, Value(1e-3), Gt(0), "bisection tolerance, s"},
-      {"governor.max_iterations", Kind::kInt, Value(std::int64_t{30}), Ge(1),
+      {"governor.max_iterations", Kind::kInt, Value(std::int64_t{30}),
+       IntIn(1, 64, "64 halvings of half a period reach below any tolerance a double can resolve"),
        "bisection iterations per update"},
       {"governor.test_zero_first", Kind::kBool, Value(true), Any(), "try t_back = 0 first"},
       {"governor.initial_search_step_s", Kind::kDouble, Value(0.1), Gt(0),
@@ -191,11 +206,12 @@ const std::vector<KeySpec>& Specs() {
       {"governor.verification", Kind::kString, Value(std::string("certified")),
        OneOf({"full", "certified"}),
        "full: simulate the whole horizon to accept; certified: accept early (same verdicts)"},
-      {"governor.certificate_check_every_steps", Kind::kInt, Value(std::int64_t{4}), Ge(1),
-       "test the terminal certificate every this many steps"},
+      {"governor.certificate_check_every_steps", Kind::kInt, Value(std::int64_t{4}),
+       IntIn(1, kIntMax), "test the terminal certificate every this many steps"},
       {"governor.certificate_max_shift_s", Kind::kDouble, Value(100.0), Gt(0),
        "largest |t_back| covered by the certificate's shift table, s"},
-      {"governor.max_prediction_steps", Kind::kInt, Value(std::int64_t{0}), Ge(0),
+      {"governor.max_prediction_steps", Kind::kInt, Value(std::int64_t{0}),
+       IntIn(0, std::int64_t{1} << 62),
        "control steps the predictions of one update may simulate (0: unlimited); when spent, "
        "the update keeps the best shift verified so far"},
       {"mission.duration_periods", Kind::kDouble, Value(2.0), Gt(0),
@@ -208,7 +224,7 @@ const std::vector<KeySpec>& Specs() {
        "position sigma / |dr_mean|"},
       {"dispersion.velocity_sigma_frac", Kind::kDouble, Value(0.01), Ge(0),
        "velocity sigma / |dv_mean|"},
-      {"dispersion.max_draws", Kind::kInt, Value(std::int64_t{1000}), Ge(1),
+      {"dispersion.max_draws", Kind::kInt, Value(std::int64_t{1000}), IntIn(1, 1000000),
        "draws allowed per run before giving up"},
       {"faults.j2", Kind::kBool, Value(false), Any(),
        "J2 in the plant; the governor keeps its two-body model"},
@@ -224,7 +240,7 @@ const std::vector<KeySpec>& Specs() {
        "per-run spread of the thrust scale, 1 sigma"},
       {"faults.thrust_misalignment_deg", Kind::kDouble, Value(0.0), Closed(0.0, 45.0),
        "thrust direction error, deg, fixed direction per run"},
-      {"faults.actuation_delay_steps", Kind::kInt, Value(std::int64_t{0}), Closed(0, 1),
+      {"faults.actuation_delay_steps", Kind::kInt, Value(std::int64_t{0}), IntIn(0, 1),
        "control periods between a command and its application"},
       {"faults.delay_compensation", Kind::kBool, Value(true), Any(),
        "command for the state predicted one step ahead when there is a delay"},
@@ -239,17 +255,17 @@ const std::vector<KeySpec>& Specs() {
        "km"},
       {"learning.models_dir", Kind::kString, Value(std::string()), Any(),
        "model directory of --governor ltsg; empty: models/<scenario.name> beside scenarios/"},
-      {"learning.window_initial", Kind::kInt, Value(std::int64_t{0}), Ge(0),
+      {"learning.window_initial", Kind::kInt, Value(std::int64_t{0}), IntIn(0, 100000),
        "window of the model used at t = 0 (0: no initial model)"},
-      {"learning.window_far", Kind::kInt, Value(std::int64_t{1}), Ge(1),
+      {"learning.window_far", Kind::kInt, Value(std::int64_t{1}), IntIn(1, 100000),
        "window of the model used beyond near_distance_km of the Chief, samples"},
-      {"learning.window_near", Kind::kInt, Value(std::int64_t{1}), Ge(1),
+      {"learning.window_near", Kind::kInt, Value(std::int64_t{1}), IntIn(1, 100000),
        "window of the model used within near_distance_km, samples"},
       {"learning.near_distance_km", Kind::kDouble, Value(1.0), Gt(0),
        "distance at which the near model takes over, km"},
-      {"learning.hybrid_n1", Kind::kInt, Value(std::int64_t{5}), Ge(1),
+      {"learning.hybrid_n1", Kind::kInt, Value(std::int64_t{5}), IntIn(1, kIntMax),
        "consecutive unchanged predictions before a bisection"},
-      {"learning.hybrid_n2", Kind::kInt, Value(std::int64_t{3}), Ge(1),
+      {"learning.hybrid_n2", Kind::kInt, Value(std::int64_t{3}), IntIn(1, kIntMax),
        "consecutive rejected predictions before a bisection"},
       {"learning.hybrid_eps_s", Kind::kDouble, Value(1e-10), Ge(0),
        "a prediction within this of the held shift is unchanged, s"},
@@ -479,9 +495,10 @@ enum class Sections {
 // accept and reject the same shifts (property-tested), at any check period or table extent.
 // The prediction budget is a flight rule like the hybrid rule: campaigns record it in their
 // manifest, and datasets refuse it (labels are the unbounded bisection's).
+// The body radius only validates the orbit: it changes no flight.
 bool IsVerificationKey(const std::string& path) {
   return path == "governor.verification" || path.rfind("governor.certificate_", 0) == 0 ||
-         path == "governor.max_prediction_steps";
+         path == "governor.max_prediction_steps" || path == "chief.body_radius_km";
 }
 
 std::string ResolvedToml(const std::map<std::string, Value>& values, Sections which) {
@@ -501,6 +518,58 @@ std::string ResolvedToml(const std::map<std::string, Value>& values, Sections wh
     out += path.substr(path.find('.') + 1) + " = " + FormatValue(values.at(path)) + "\n";
   }
   return out;
+}
+
+// Memory per table node: ephemeris (9 doubles), gain (18), and the certificate's Jacobians
+// while it is built (54); per mission step: one recorded TrajectorySample.
+constexpr double kBytesPerTableNode = 8.0 * (9 + 18 + 54);
+constexpr double kMaxModelBytes = 4.0 * (1u << 30);    // 4 GiB
+constexpr double kMaxHorizonSteps = 1e7;               // one prediction: ~1 s at 100 ns a step
+constexpr double kMaxMissionBytes = 4.0 * (1u << 30);  // the recorded time histories
+
+// Sizes derived from the input, estimated before anything is allocated or flown: a scenario
+// that would not fit in memory, or whose one prediction would take hours, is an input error
+// naming the key and the estimate.
+template <typename Loader_>
+void CheckSizes(const Scenario& s, double body_radius_km, const Loader_& loader) {
+  const auto& cl = s.closed_loop;
+  const double perigee = s.chief.a_km * (1.0 - s.chief.e);
+  if (!(perigee > body_radius_km))
+    loader.Fail("chief.a_km",
+                fmt::format("= {}: the perigee a (1 - e) = {:.6g} km is inside the central body "
+                            "(chief.body_radius_km = {})",
+                            FormatDouble(s.chief.a_km), perigee, FormatDouble(body_radius_km)));
+  const double period =
+      2.0 * std::numbers::pi * std::sqrt(std::pow(s.chief.a_km, 3) / cl.mu_km3_s2);
+  const double nodes = std::ceil(period / cl.table_step_s);
+  if (nodes * kBytesPerTableNode > kMaxModelBytes)
+    loader.Fail("controller.table_step_s",
+                fmt::format("= {}: one Chief period ({:.6g} s) would take {:.3g} table nodes, "
+                            "about {:.3g} GB (at most {:.3g} GB)",
+                            FormatDouble(cl.table_step_s), period, nodes,
+                            nodes * kBytesPerTableNode / 1e9, kMaxModelBytes / 1e9));
+  const double horizon = std::ceil(period / cl.dt_s);
+  if (horizon > kMaxHorizonSteps)
+    loader.Fail("controller.dt_s",
+                fmt::format("= {}: one prediction would take {:.3g} control steps (one Chief "
+                            "period of {:.6g} s; at most {:.3g})",
+                            FormatDouble(cl.dt_s), horizon, period, kMaxHorizonSteps));
+  const double steps = std::ceil(s.mission.duration_periods * period / cl.dt_s);
+  const double bytes = steps * static_cast<double>(sizeof(sim::TrajectorySample));
+  if (bytes > kMaxMissionBytes)
+    loader.Fail("mission.duration_periods",
+                fmt::format("= {}: {:.3g} control steps, whose time histories take about {:.3g} "
+                            "GB (at most {:.3g} GB)",
+                            FormatDouble(s.mission.duration_periods), steps, bytes / 1e9,
+                            kMaxMissionBytes / 1e9));
+  // The bisection ends when its bracket is below the tolerance: a tolerance under the
+  // resolution of a double at half a period never would.
+  const double resolution = std::ldexp(0.5 * period, -52);
+  if (s.tsg.tolerance_s < resolution)
+    loader.Fail("governor.tolerance_s",
+                fmt::format("= {}: below the resolution of a shift of half a period ({:.3g} s), "
+                            "where the bisection could not end",
+                            FormatDouble(s.tsg.tolerance_s), resolution));
 }
 
 Vector3 ToVec3(const Value& v) {
@@ -565,6 +634,7 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
   s.mission.duration_periods = d("mission.duration_periods");
   s.mission.success_distance_km = d("mission.success_distance_km");
   s.mission.success_speed_km_s = d("mission.success_speed_km_s");
+  CheckSizes(s, d("chief.body_radius_km"), loader);
   s.dispersion.position_sigma_frac = d("dispersion.position_sigma_frac");
   s.dispersion.velocity_sigma_frac = d("dispersion.velocity_sigma_frac");
   s.dispersion.max_draws = i("dispersion.max_draws");

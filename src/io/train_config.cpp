@@ -2,11 +2,12 @@
 #include "ltsg/io/train_config.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
-#include <toml++/toml.h>
 
 #include "io/parallel_internal.hpp"
 #include "ltsg/common/errors.hpp"
@@ -49,12 +50,14 @@ class Table {
       Bad(k, fmt::format("= {}: must be in {}{}, {}]", *v, lo_open ? "(" : "[", lo, hi));
     return *v;
   }
-  long Int(const char* k, long def, long lo) const {
+  // Checked in 64 bits against the destination's range (an int unless said otherwise):
+  // nothing is narrowed.
+  long Int(const char* k, long def, long lo, long hi = std::numeric_limits<int>::max()) const {
     if (t_ == nullptr || !t_->contains(k)) return def;
     const auto* n = t_->get(k);
     if (!n->is_integer()) Bad(k, "expected an integer");
     const long v = static_cast<long>(*n->value<std::int64_t>());
-    if (v < lo) Bad(k, fmt::format("= {}: must be >= {}", v, lo));
+    if (v < lo || v > hi) Bad(k, fmt::format("= {}: must be in [{}, {}]", v, lo, hi));
     return v;
   }
   std::string Str(const char* k, const std::string& def) const {
@@ -122,7 +125,8 @@ TrainConfig LoadTrainConfig(const std::string& path) {
     tr.Bad("architecture", "\"" + arch + "\": expected \"lstm\" or \"mlp\"");
   c.options.max_epochs = static_cast<int>(tr.Int("max_epochs", c.options.max_epochs, 1));
   c.options.patience = static_cast<int>(tr.Int("patience", c.options.patience, 1));
-  c.options.seed = static_cast<std::uint64_t>(tr.Int("seed", static_cast<long>(c.options.seed), 0));
+  c.options.seed = static_cast<std::uint64_t>(
+      tr.Int("seed", static_cast<long>(c.options.seed), 0, std::numeric_limits<long>::max()));
   c.options.train_stride = static_cast<int>(tr.Int("train_stride", c.options.train_stride, 1));
   c.options.validation_stride =
       static_cast<int>(tr.Int("validation_stride", c.options.validation_stride, 1));

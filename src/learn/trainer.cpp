@@ -10,15 +10,54 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/sha256.hpp"
 #include "ltsg/sim/random.hpp"
 
 namespace ltsg::learn {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Checkpoints: "LTSGCKPT", the SHA-256 of the archive (64 hex characters), then the LibTorch
+// archive; written to a temporary and renamed, verified before a resume reads a byte of it.
+constexpr char kCheckpointMagic[] = "LTSGCKPT";
+constexpr std::size_t kCheckpointHeader = 8 + 64;
+
+void WriteCheckpoint(torch::serialize::OutputArchive& a, const fs::path& path) {
+  std::ostringstream out;
+  a.save_to(out);
+  const std::string archive = out.str();
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << kCheckpointMagic << io::Sha256Hex(archive) << archive;
+    f.flush();
+    if (!f) throw IoError(tmp.string() + ": cannot write the checkpoint");
+  }
+  fs::rename(tmp, path);
+}
+
+std::string ReadCheckpoint(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw IoError(path.string() + ": cannot be opened for reading");
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (bytes.size() < kCheckpointHeader || bytes.compare(0, 8, kCheckpointMagic) != 0)
+    throw InputError(path.string(), "",
+                     "not an ltsg checkpoint with a checksum (truncated, foreign, or written by "
+                     "an older ltsg): delete it to train this phase from its start");
+  const std::string archive = bytes.substr(kCheckpointHeader);
+  if (io::Sha256Hex(archive) != bytes.substr(8, 64))
+    throw InputError(path.string(), "checksum",
+                     "the checkpoint does not match its SHA-256 (flipped bytes or a truncated "
+                     "write): delete it to train this phase from its start");
+  return archive;
+}
 
 // The LSTM of the paper or the feed-forward ablation (lstm_network.hpp); only the chosen layers
 // are registered, so parameters() and the checkpoint hold exactly that network.
@@ -324,14 +363,16 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
   const std::string fingerprint = Fingerprint(table, phase, hyper, train_ends, options);
   const fs::path ckpt(options.checkpoint_path);
   if (options.resume && !ckpt.empty() && fs::exists(ckpt)) {
+    const std::string archive = ReadCheckpoint(ckpt);
     torch::serialize::InputArchive a;
-    a.load_from(ckpt.string());
+    a.load_from(archive.data(), archive.size());
     c10::IValue fp;
     a.read("fingerprint", fp);
     if (!fp.isString() || fp.toStringRef() != fingerprint)
-      throw std::invalid_argument(ckpt.string() + ": checkpoint of a different training (" +
-                                  (fp.isString() ? fp.toStringRef() : std::string("?")) +
-                                  "), expected " + fingerprint);
+      throw InputError(ckpt.string(), "fingerprint",
+                       "checkpoint of a different training (" +
+                           (fp.isString() ? fp.toStringRef() : std::string("?")) + "), expected " +
+                           fingerprint);
     torch::serialize::InputArchive am, ao, ab;
     a.read("model", am);
     net->load(am);
@@ -423,9 +464,7 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
       a.write("train_history", torch::tensor(result.train_history, torch::kDouble));
       a.write("validation_history", torch::tensor(result.validation_history, torch::kDouble));
       a.write("epoch_seconds", c10::IValue(result.epoch_seconds));
-      const fs::path tmp = ckpt.string() + ".tmp";
-      a.save_to(tmp.string());
-      fs::rename(tmp, ckpt);
+      WriteCheckpoint(a, ckpt);
     }
     if (progress) {
       EpochReport r;

@@ -2,11 +2,13 @@
 #include "ltsg/learn/trainer.hpp"
 
 #include <gtest/gtest.h>
-
-#include <filesystem>
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "learn/learn_fixtures.hpp"
+#include "ltsg/common/errors.hpp"
 
 namespace ltsg::learn {
 namespace {
@@ -121,11 +123,29 @@ TEST(TrainPhase, ResumingFromACheckpointGivesTheUninterruptedResult) {
   // A checkpoint of another training is refused: other hyperparameters or another network.
   HyperParams other = d.hyper;
   other.hidden = 4;
-  EXPECT_THROW(TrainPhase(d.table, d.layout, 2, other, d.train, d.val, o), std::invalid_argument);
+  EXPECT_THROW(TrainPhase(d.table, d.layout, 2, other, d.train, d.val, o), InputError);
   TrainOptions mlp = o;
   mlp.architecture = Architecture::kMlp;
-  EXPECT_THROW(TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, mlp),
-               std::invalid_argument);
+  EXPECT_THROW(TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, mlp), InputError);
+  // A flipped byte or a truncated file is refused before anything is loaded, naming the file.
+  std::string bytes;
+  {
+    std::ifstream in(ckpt, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 1000u);
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x10);
+  std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << flipped;
+  try {
+    TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, o);
+    ADD_FAILURE() << "a corrupt checkpoint was resumed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), ckpt.string());
+    EXPECT_EQ(e.field(), "checksum");
+  }
+  std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << bytes.substr(0, 50);
+  EXPECT_THROW(TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, o), InputError);
   fs::remove(ckpt);
 }
 

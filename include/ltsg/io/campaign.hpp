@@ -38,7 +38,9 @@ struct CampaignOptions {
   int shard_count = 1;
   std::string out_dir;
   bool resume = false;
-  Retain retain = Retain::kSummary;
+  /// Per-run files kept; unset: the manifest's when resuming, else kSummary. Resuming with
+  /// another value than the manifest's is refused (the runs so far were kept that way).
+  std::optional<Retain> retain;
   std::string command;  ///< recorded in the manifest
 };
 
@@ -47,6 +49,7 @@ struct RunRecord {
   std::uint64_t run_index = 0;
   std::uint64_t seed = 0;
   std::string governor;
+  std::string scenario_hash;  ///< of the scenario flown: resume checks it against the manifest
   int draws = 0;
   int rejected = 0;
   State relative_eci = State::Zero();  ///< dispersed X_d(t0) - X_c(t0)
@@ -119,8 +122,13 @@ CampaignResult RunCampaign(const Scenario& scenario, const CampaignOptions& opti
 
 /// Joins shard directories of one campaign into out_dir (records copied, aggregates written).
 /// Throws InputError if the shards disagree (scenario, seed, runs, governors), overlap, or
-/// leave runs missing.
-void MergeCampaigns(const std::vector<std::string>& dirs, const std::string& out_dir);
+/// leave runs missing, and, unless `force`, when out_dir already holds anything (a campaign, a
+/// shard, other files). The merge is built beside out_dir and replaces it in one step; when
+/// the shards lie inside out_dir (the --mpi layout) it is written in place.
+void MergeCampaigns(const std::vector<std::string>& dirs,
+                    const std::string& out_dir,
+                    bool force = false,
+                    const std::string& command = "ltsg merge");
 
 /// Re-flies run K of a campaign directory with each of its governors and compares with the
 /// stored records (timings excluded). Returns the fresh records; *identical says whether all

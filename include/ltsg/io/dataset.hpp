@@ -71,6 +71,7 @@ struct DatasetOptions {
 
 struct DatasetResult {
   bool assembled = false;  ///< every part existed and the HDF5 file was written
+  bool already_complete = false;  ///< --resume found the same finished file: nothing was done
   bool interrupted = false;
   int parts_done = 0;      ///< parts of this shard present
   int parts_total = 0;
@@ -91,6 +92,11 @@ DatasetResult GenerateDataset(const Scenario& scenario, const DatasetOptions& op
                               const std::function<void(const CampaignProgress&)>& progress = {},
                               const std::atomic<bool>* cancel = nullptr);
 
+/// Checks that a dataset was flown with this scenario: its scenario hash, and the attributes
+/// outside its content hash that a model depends on (the Chief period and P_TSG, against the
+/// scenario's own) and the side of its labels. Throws InputError (exit 4) naming the attribute.
+void CheckDatasetMatchesScenario(const Dataset& d, const Scenario& sc);
+
 /// Assembles `<path>.parts/` into the HDF5 file (atomically) under an exclusive lock file, so
 /// that of several shards finishing together exactly one assembles. Returns assembled = false
 /// while parts are missing or another process holds the lock; throws InputError when a previous
@@ -104,8 +110,8 @@ std::string DatasetContentSha256(const Dataset& dataset);
 void WriteDataset(const Dataset& dataset, const std::string& path);
 
 /// Reads and validates a dataset: schema version, attributes, array shapes and types, offsets,
-/// split values, finite values, labels in [-period, 0], non-empty. Throws InputError with
-/// ExitCode::kDataset naming the file and the field.
+/// split values, finite values, labels within a period of 0 on one side, non-empty. Throws
+/// InputError with ExitCode::kDataset naming the file and the field.
 Dataset ReadDataset(const std::string& path);
 
 }  // namespace ltsg::io
