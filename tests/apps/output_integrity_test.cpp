@@ -123,10 +123,11 @@ TEST_F(IntegrityTest, TwoCampaignsIntoOneDirectoryNeverMix) {
 }
 
 TEST_F(IntegrityTest, TwoSimulationsIntoOneDirectoryNeverMix) {
-  // The first job (Molniya, ~3 s) outlasts the second's start-up (~1 s).
+  // The first job (Molniya over four periods, ~4.5 s) outlasts the second's start-up (~1 s).
   const fs::path out = dir_ / "s";
   const pid_t first = Spawn({"simulate", testing::SourcePath("scenarios/molniya.toml"), "--governor",
-                             "tsg,none", "--quiet", "--out", out.string()},
+                             "tsg,none", "--set", "mission.duration_periods=4", "--quiet", "--out",
+                             out.string()},
                             P("first.log"));
   ASSERT_GT(first, 0);
   ASSERT_TRUE(WaitForHolder(out, first)) << Read(dir_ / "first.log");

@@ -2,6 +2,7 @@
 #include "ltsg/io/dataset.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cmath>
 #include <filesystem>
@@ -186,6 +187,60 @@ TEST_F(DatasetTest, BadFilesAreRejectedNamingTheField) {
   EXPECT_THROW(ReadDataset(truncated), InputError);
   ExpectRejected((root_ / "missing.h5").string(), "no such file");
   ExpectRejected(root_.string(), "directory");
+}
+
+TEST_F(DatasetTest, DeclaredSizesAreCheckedAgainstTheFileBeforeAllocating) {
+  // A small file whose /samples/time_s declares 4e9 samples (no storage allocated): refused
+  // naming the array and both sizes, not answered with std::bad_alloc.
+  ASSERT_TRUE(GenerateDataset(sc_, Options("good.h5", 2)).assembled);
+  const fs::path path = root_ / "huge.h5";
+  fs::copy_file(root_ / "good.h5", path);
+  {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, "/samples/time_s", H5P_DEFAULT), 0);
+    const hsize_t dims[1] = {4000000000ULL};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const hid_t ds = H5Dcreate2(f, "/samples/time_s", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(ds, 0);
+    H5Dclose(ds);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  EXPECT_LT(fs::file_size(path), 1u << 20);
+  try {
+    ReadDataset(path.string());
+    ADD_FAILURE() << "a dataset declaring 4e9 samples was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDataset);
+    EXPECT_EQ(e.field(), "/samples/time_s");
+    EXPECT_NE(e.reason().find("4000000000 elements"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(DatasetTest, AttributesOutsideTheContentHashAreCheckedAgainstTheScenario) {
+  ASSERT_TRUE(GenerateDataset(sc_, Options("good.h5", 2)).assembled);
+  const Dataset good = ReadDataset((root_ / "good.h5").string());
+  EXPECT_NO_THROW(CheckDatasetMatchesScenario(good, sc_));
+  auto expect_refused = [&](Dataset d, const char* field) {
+    const std::string p = (root_ / (std::string(field).substr(10) + ".h5")).string();
+    WriteDataset(d, p);
+    const Dataset read = ReadDataset(p);  // its own hash still holds
+    try {
+      CheckDatasetMatchesScenario(read, sc_);
+      ADD_FAILURE() << field << " edited and accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.code(), ExitCode::kDataset);
+      EXPECT_EQ(e.field(), field);
+    }
+  };
+  Dataset period = good;
+  period.period_s *= 1.01;
+  expect_refused(period, "attribute period_s");
+  Dataset p_tsg = good;
+  p_tsg.p_tsg_s = 1.0;
+  expect_refused(p_tsg, "attribute p_tsg_s");
 }
 
 }  // namespace
