@@ -7,7 +7,7 @@ BUILD_TYPE ?= Release
 WERROR := $(if $(filter true,$(CI)),ON,OFF)
 LTSG := $(BUILD_DIR)/apps/ltsg/ltsg
 
-.PHONY: all deps configure build demo models test test-sanitize fuzz lint bench bench-budget format clean
+.PHONY: all deps configure build demo models test test-sanitize fuzz lint bench bench-budget format format-check clean
 
 all: build
 
@@ -95,6 +95,10 @@ bench-budget: build
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+# CI: every C++ file as clang-format (14, .clang-format) would write it.
+format-check:
+	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
 	rm -rf $(BUILD_DIR) $(SAN_DIR)

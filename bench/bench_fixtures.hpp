@@ -28,14 +28,17 @@ inline const io::Scenario& Scenario(const std::string& name) {
 inline const governor::ClosedLoopModel& Model(const std::string& name) {
   static std::map<std::string, std::unique_ptr<governor::ClosedLoopModel>> cache;
   auto& slot = cache[name];
-  if (!slot) slot = std::make_unique<governor::ClosedLoopModel>(Scenario(name).chief, Scenario(name).closed_loop);
+  if (!slot)
+    slot = std::make_unique<governor::ClosedLoopModel>(Scenario(name).chief,
+                                                       Scenario(name).closed_loop);
   return *slot;
 }
 
 inline const governor::TerminalCertificate& Certificate(const std::string& name) {
   static std::map<std::string, std::unique_ptr<governor::TerminalCertificate>> cache;
   auto& slot = cache[name];
-  if (!slot) slot = std::make_unique<governor::TerminalCertificate>(Model(name), Scenario(name).certificate);
+  if (!slot)
+    slot = std::make_unique<governor::TerminalCertificate>(Model(name), Scenario(name).certificate);
   return *slot;
 }
 

@@ -24,16 +24,16 @@ void BM_PredictionFullHorizon(benchmark::State& state) {
   }
   state.SetLabel(kScenarioNames[state.range(0)]);
   state.counters["steps"] = model.horizon_steps();
-  state.counters["ns_per_step"] = benchmark::Counter(static_cast<double>(steps) * 1e-9,
-                                                     benchmark::Counter::kIsRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["ns_per_step"] = benchmark::Counter(
+      static_cast<double>(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PredictionFullHorizon)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The nominal start with t_back = 0: the LQR heads straight for the Chief and leaves the cone.
 void BM_PredictionRejected(benchmark::State& state) {
   const auto& model = Model(kScenarioNames[state.range(0)]);
-  const State x0 = sim::NominalStart(model, 0, Scenario(kScenarioNames[state.range(0)]).deputy_mean);
+  const State x0 =
+      sim::NominalStart(model, 0, Scenario(kScenarioNames[state.range(0)]).deputy_mean);
   int steps = 0;
   for (auto _ : state) {
     const governor::PredictionResult p = governor::PredictClosedLoop(model, 0, x0, 0.0);

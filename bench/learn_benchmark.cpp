@@ -2,7 +2,6 @@
 // The learned governor (issues #6, #7): inference latency of every shipped phase model with the
 // Eigen network and with LibTorch, and L-TSG against TSG updates over the same nominal mission.
 #include <benchmark/benchmark.h>
-
 #include <fmt/format.h>
 
 #include <random>
@@ -63,8 +62,16 @@ void BM_Inference(benchmark::State& state) {
   state.counters["multiply_adds"] = static_cast<double>(w) * 4.0 * h * (h + f);
 }
 BENCHMARK(BM_Inference)
-    ->Args({0, 0, 0})->Args({0, 1, 0})->Args({0, 2, 0})->Args({1, 0, 0})->Args({1, 1, 0})
-    ->Args({0, 0, 1})->Args({0, 1, 1})->Args({0, 2, 1})->Args({1, 0, 1})->Args({1, 1, 1})
+    ->Args({0, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({0, 2, 0})
+    ->Args({1, 0, 0})
+    ->Args({1, 1, 0})
+    ->Args({0, 0, 1})
+    ->Args({0, 1, 1})
+    ->Args({0, 2, 1})
+    ->Args({1, 0, 1})
+    ->Args({1, 1, 1})
     ->Unit(benchmark::kMicrosecond);
 
 // The feed-forward ablation network (random weights, F = 9: the LEO shapes, and Molniya's

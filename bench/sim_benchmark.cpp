@@ -27,7 +27,8 @@ void BM_MissionNominalTsg(benchmark::State& state) {
   sim::MissionOptions opts = sc.mission;
   opts.record_trajectory = false;
   governor::TsgOptions tsg = sc.tsg;
-  tsg.verification = state.range(1) ? governor::Verification::kCertified : governor::Verification::kFull;
+  tsg.verification =
+      state.range(1) ? governor::Verification::kCertified : governor::Verification::kFull;
   const governor::TerminalCertificate& cert = Certificate(name);
   const State x0 = sim::NominalStart(model, 0, sc.deputy_mean);
   sim::MissionResult r;
@@ -45,14 +46,17 @@ void BM_MissionNominalTsg(benchmark::State& state) {
   AcceptedShareCounters(state, r, model.horizon_steps());
   state.counters["update_mean_ms"] = 1e3 * r.update_time_mean_s;
   state.counters["update_max_ms"] = 1e3 * r.update_time_max_s;
-  state.counters["predictions_per_update"] =
-      static_cast<double>(r.predictions) / r.active_updates;
+  state.counters["predictions_per_update"] = static_cast<double>(r.predictions) / r.active_updates;
   state.counters["steps_per_prediction"] =
       static_cast<double>(r.prediction_steps) / static_cast<double>(r.predictions);
 }
 BENCHMARK(BM_MissionNominalTsg)
-    ->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
-    ->Unit(benchmark::kMillisecond)->Iterations(2);
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 }  // namespace
 }  // namespace ltsg::bench

@@ -43,9 +43,12 @@ struct Run {
   std::vector<double> time_s;  // per active update
 };
 
-Run Fly(const io::Scenario& sc, const governor::ClosedLoopModel& model,
-        const governor::TerminalCertificate& cert, const learn::PredictorModel* pm,
-        std::uint64_t seed, std::uint64_t index) {
+Run Fly(const io::Scenario& sc,
+        const governor::ClosedLoopModel& model,
+        const governor::TerminalCertificate& cert,
+        const learn::PredictorModel* pm,
+        std::uint64_t seed,
+        std::uint64_t index) {
   const sim::DispersedStart d =
       sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
   if (!d.accepted) throw std::runtime_error(fmt::format("run {}: no feasible start", index));
@@ -80,7 +83,8 @@ template <typename T>
 T Quantile(std::vector<T> v, double q) {
   if (v.empty()) return T{};
   std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
+  const std::size_t i =
+      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
   return v[i];
 }
 
@@ -92,10 +96,14 @@ int main(int argc, char** argv) {
   std::string out = "bench/results/update_budget.json";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
-    if (flag == "--runs") runs = std::atoi(argv[i + 1]);
-    else if (flag == "--seed") seed = std::strtoull(argv[i + 1], nullptr, 10);
-    else if (flag == "--jobs") jobs = std::atoi(argv[i + 1]);
-    else if (flag == "--out") out = argv[i + 1];
+    if (flag == "--runs")
+      runs = std::atoi(argv[i + 1]);
+    else if (flag == "--seed")
+      seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (flag == "--jobs")
+      jobs = std::atoi(argv[i + 1]);
+    else if (flag == "--out")
+      out = argv[i + 1];
     else {
       fmt::print(stderr, "unknown flag {}\n", flag);
       return 2;
@@ -106,9 +114,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  fmt::print("| orbit | governor | budget (horizons) | success | violations | flagged runs | "
-             "budget-limited updates | update steps p99 / max | update ms p99 / max | dock time "
-             "mean (s) | delta-V mean (km/s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  fmt::print(
+      "| orbit | governor | budget (horizons) | success | violations | flagged runs | "
+      "budget-limited updates | update steps p99 / max | update ms p99 / max | dock time "
+      "mean (s) | delta-V mean (km/s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* name : {"leo", "molniya"}) {
     const io::Scenario base =
         io::LoadScenario(std::string(LTSG_SOURCE_DIR) + "/scenarios/" + name + ".toml");
@@ -155,11 +164,12 @@ int main(int argc, char** argv) {
         const long steps_max = steps.empty() ? 0 : *std::max_element(steps.begin(), steps.end());
         const double time_max = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
         const double dock_mean = docked ? dock_sum / docked : 0.0;
-        fmt::print("| {} | {} | {} | {} / {} | {} | {} | {} | {} / {} | {:.3f} / {:.3f} | {:.1f} | "
-                   "{:.4f} |\n",
-                   name, gov, budget == 0 ? std::string("none") : std::to_string(budget), ok, runs,
-                   viol, flagged, limited, Quantile(steps, 0.99), steps_max,
-                   1e3 * Quantile(times, 0.99), 1e3 * time_max, dock_mean, dv_sum / runs);
+        fmt::print(
+            "| {} | {} | {} | {} / {} | {} | {} | {} | {} / {} | {:.3f} / {:.3f} | {:.1f} | "
+            "{:.4f} |\n",
+            name, gov, budget == 0 ? std::string("none") : std::to_string(budget), ok, runs, viol,
+            flagged, limited, Quantile(steps, 0.99), steps_max, 1e3 * Quantile(times, 0.99),
+            1e3 * time_max, dock_mean, dv_sum / runs);
         std::fflush(stdout);
         rows.push_back({{"orbit", name},
                         {"governor", gov},

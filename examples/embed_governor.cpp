@@ -28,8 +28,9 @@ int main(int argc, char** argv) {
     // 4. Every P_TSG, the governor updates t_back from the current Deputy state.
     if (k > 0 && k % sc.mission.update_every_steps == 0 && !governor.finished()) {
       const ltsg::governor::UpdateSummary u = governor.Update(k, deputy);
-      if (k % 500 == 0) std::printf("t = %5ld s  t_back = %9.5f s  (%d predictions)\n",
-                                    k, u.t_back_s, u.predictions);
+      if (k % 500 == 0)
+        std::printf("t = %5ld s  t_back = %9.5f s  (%d predictions)\n", k, u.t_back_s,
+                    u.predictions);
     }
     // 5. Your controller tracks the virtual target X_c(t + t_back); here, the library's DTLQ.
     const ltsg::Vector3 u_km_s2 = model.Control(k, deputy, governor.t_back_s());

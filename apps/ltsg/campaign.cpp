@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // ltsg campaign / merge / rerun: Monte Carlo campaigns, sharded across processes (--shard I/M,
 // SLURM arrays, GNU parallel) or Open MPI ranks (--mpi), resumable after any interruption.
+#include "ltsg/io/campaign.hpp"
+
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -12,9 +14,7 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/io/campaign.hpp"
 #include "ltsg/io/scenario_config.hpp"
-
 #include "mpi_session.hpp"
 
 namespace ltsg::apps {
@@ -22,9 +22,7 @@ namespace ltsg::apps {
 std::atomic<bool> g_cancel{false};
 extern "C" void OnSignal(int) { g_cancel.store(true); }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 Progress::Progress(std::string label, bool quiet)
     : label_(std::move(label)), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
@@ -55,7 +53,7 @@ namespace {
 std::vector<std::string> SplitComma(const std::string& s) {
   std::vector<std::string> out;
   std::size_t start = 0;
-  for (std::size_t c = s.find(','); ; c = s.find(',', start)) {
+  for (std::size_t c = s.find(',');; c = s.find(',', start)) {
     out.push_back(s.substr(start, c == std::string::npos ? std::string::npos : c - start));
     if (c == std::string::npos) break;
     start = c + 1;
@@ -65,8 +63,10 @@ std::vector<std::string> SplitComma(const std::string& s) {
 
 void PrintSummary(const std::string& dir) {
   std::ifstream in(std::filesystem::path(dir) / "summary.json");
-  fmt::print("{}", std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
-  fmt::print("campaign written to {}/ (runs.csv, failures.csv, summary.json, manifest.json)\n", dir);
+  fmt::print("{}",
+             std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  fmt::print("campaign written to {}/ (runs.csv, failures.csv, summary.json, manifest.json)\n",
+             dir);
 }
 
 }  // namespace
@@ -92,7 +92,8 @@ Runner AddCampaignCommand(CLI::App& app) {
   app.add_option("--seed", a->seed, "Master seed")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--shard", a->shard, "Run shard I of M (indices r with r % M == I)")->capture_default_str();
+  app.add_option("--shard", a->shard, "Run shard I of M (indices r with r % M == I)")
+      ->capture_default_str();
   app.add_option("--out", a->out, "Campaign directory (default out/campaign-<scenario>)");
   app.add_flag("--resume", a->resume, "Continue an interrupted campaign in --out");
   CLI::Option* retain_option =
@@ -136,8 +137,10 @@ Runner AddCampaignCommand(CLI::App& app) {
     const io::CampaignResult r = io::RunCampaign(sc, o, std::ref(progress), &g_cancel);
     int code = 0;
     if (r.interrupted) {
-      fmt::print(stderr, "ltsg campaign: interrupted after {}/{} runs; records are safe: rerun with --resume\n",
-                 r.done, r.total);
+      fmt::print(
+          stderr,
+          "ltsg campaign: interrupted after {}/{} runs; records are safe: rerun with --resume\n",
+          r.done, r.total);
       code = 130;
     }
     if (mpi.active()) {
@@ -182,10 +185,11 @@ Runner AddRerunCommand(CLI::App& app) {
     bool identical = false;
     const auto records = io::RerunCase(*dir, *k, *out, &identical);
     for (const auto& r : records) {
-      fmt::print("run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, dock {}, trajectory {}\n",
-                 r.run_index, r.governor, r.success ? "success" : "failure", r.status, r.violations,
-                 r.delta_v_km_s, r.dock_time_s ? fmt::format("{:.1f} s", *r.dock_time_s) : "never",
-                 r.trajectory_sha256.substr(0, 16));
+      fmt::print(
+          "run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, dock {}, trajectory {}\n",
+          r.run_index, r.governor, r.success ? "success" : "failure", r.status, r.violations,
+          r.delta_v_km_s, r.dock_time_s ? fmt::format("{:.1f} s", *r.dock_time_s) : "never",
+          r.trajectory_sha256.substr(0, 16));
     }
     fmt::print("{}\n", identical ? "reproduced bit for bit (timings excluded)"
                                  : "DIFFERS from the stored record");

@@ -32,7 +32,9 @@ class Progress {
  public:
   Progress(std::string label, bool quiet);
   template <typename P>
-  void operator()(const P& p) { Report(p.done, p.total, p.resumed, p.elapsed_s); }
+  void operator()(const P& p) {
+    Report(p.done, p.total, p.resumed, p.elapsed_s);
+  }
   void Report(int done, int total, int resumed, double elapsed_s);
 
  private:

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // ltsg dataset: TSG trajectories from dispersed starts as an HDF5 training set (docs/dataset.md).
+#include "ltsg/io/dataset.hpp"
+
 #include <fmt/core.h>
 
 #include <csignal>
@@ -7,9 +9,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "ltsg/io/dataset.hpp"
 #include "ltsg/io/scenario_config.hpp"
-
 #include "mpi_session.hpp"
 
 namespace ltsg::apps {
@@ -24,7 +24,8 @@ Runner AddDatasetCommand(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
-  app.add_option("--trajectories", a->trajectories, "Dispersed trajectories")->capture_default_str();
+  app.add_option("--trajectories", a->trajectories, "Dispersed trajectories")
+      ->capture_default_str();
   app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -63,8 +64,8 @@ Runner AddDatasetCommand(CLI::App& app) {
       o.shard_count = mpi.size();
       o.resume = true;  // ranks share the parts directory
     }
-    Progress progress(a->mpi ? fmt::format("{} dataset rank {}", sc.name, rank) : sc.name + " dataset",
-                      a->quiet);
+    Progress progress(
+        a->mpi ? fmt::format("{} dataset rank {}", sc.name, rank) : sc.name + " dataset", a->quiet);
     if (a->mpi) o.assemble = false;  // rank 0 assembles once every rank is done
     io::DatasetResult r = io::GenerateDataset(sc, o, std::ref(progress), &g_cancel);
     if (mpi.active()) {
@@ -73,7 +74,8 @@ Runner AddDatasetCommand(CLI::App& app) {
       if (rank != 0) return r.interrupted ? 130 : 0;
     }
     if (r.interrupted) {
-      fmt::print(stderr, "ltsg dataset: interrupted after {}/{} trajectories; rerun with --resume\n",
+      fmt::print(stderr,
+                 "ltsg dataset: interrupted after {}/{} trajectories; rerun with --resume\n",
                  r.parts_done, r.parts_total);
       return 130;
     }

@@ -29,10 +29,11 @@ Runner AddGainsCommand(CLI::App& app) {
     if (!parent.empty()) std::filesystem::create_directories(parent);
     io::WriteFileAtomic(args->out, io::GainsCsv(model));
     const auto& s = model.gains().summary();
-    fmt::print("{}: {} nodes every {:.6f} s, max DARE residual {:.2e}, max spectral radius {:.6f}, "
-               "{:.3f} s -> {}\n",
-               scenario.name, s.nodes, model.gains().node_step_s(), s.max_relative_residual,
-               s.max_spectral_radius, s.time_s, args->out);
+    fmt::print(
+        "{}: {} nodes every {:.6f} s, max DARE residual {:.2e}, max spectral radius {:.6f}, "
+        "{:.3f} s -> {}\n",
+        scenario.name, s.nodes, model.gains().node_step_s(), s.max_relative_residual,
+        s.max_spectral_radius, s.time_s, args->out);
     return 0;
   };
 }

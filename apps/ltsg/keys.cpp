@@ -16,8 +16,8 @@ Runner AddKeysCommand(CLI::App& app) {
     for (const auto& k : keys) {
       const std::string def = k.required ? "required" : k.default_value;
       if (*markdown) {
-        fmt::print("| `{}` | {} | {} | {} |\n", k.path, k.type, k.required ? "**required**" : "`" + def + "`",
-                   k.description);
+        fmt::print("| `{}` | {} | {} | {} |\n", k.path, k.type,
+                   k.required ? "**required**" : "`" + def + "`", k.description);
       } else {
         fmt::print("{:<36} {:<18} {:<28} {}\n", k.path, k.type, def, k.description);
       }

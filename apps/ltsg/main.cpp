@@ -24,7 +24,8 @@ namespace {
 
 int Run(int argc, char** argv) {
   using ltsg::ExitCode;
-  for (int i = 0; i < argc; ++i) ltsg::apps::g_command_line += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 0; i < argc; ++i)
+    ltsg::apps::g_command_line += (i ? " " : "") + std::string(argv[i]);
   CLI::App app{"ltsg: constraint-enforcing rendezvous and docking with the Time Shift Governor"};
   app.set_version_flag("--version", fmt::format("ltsg {} ({})", ltsg::kVersion, ltsg::kGitCommit));
   app.require_subcommand(1);
@@ -39,7 +40,8 @@ int Run(int argc, char** argv) {
   add("campaign", "Fly a Monte Carlo campaign of dispersed runs (parallel, resumable, shardable)",
       ltsg::apps::AddCampaignCommand);
   add("merge", "Join the shard directories of one campaign", ltsg::apps::AddMergeCommand);
-  add("rerun", "Re-fly one run of a campaign and check it bit for bit", ltsg::apps::AddRerunCommand);
+  add("rerun", "Re-fly one run of a campaign and check it bit for bit",
+      ltsg::apps::AddRerunCommand);
   add("dataset", "Generate a training dataset (HDF5) of TSG trajectories",
       ltsg::apps::AddDatasetCommand);
   add("train", "Train the time-shift predictor on a dataset (LibTorch; grid search optional)",
@@ -48,8 +50,7 @@ int Run(int argc, char** argv) {
       ltsg::apps::AddReportCommand);
   add("inspect", "Validate a dataset or a run record and print what it holds",
       ltsg::apps::AddInspectCommand);
-  add("keys", "List every scenario-file key with its type and default",
-      ltsg::apps::AddKeysCommand);
+  add("keys", "List every scenario-file key with its type and default", ltsg::apps::AddKeysCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -20,7 +20,8 @@ class MpiSession {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
 #else
-    throw InputError("--mpi", "", "this ltsg was built without Open MPI (install libopenmpi-dev and rebuild)");
+    throw InputError("--mpi", "",
+                     "this ltsg was built without Open MPI (install libopenmpi-dev and rebuild)");
 #endif
   }
   ~MpiSession() {

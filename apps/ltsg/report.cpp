@@ -68,8 +68,8 @@ std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
       "mean delta-V (km/s) | bisections avoided |\n|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows)
     s += fmt::format("| {} (ours) | {} | {} | {} | {:.3f} | {:.3f} | {:.4f} | {:.1f} % |\n",
-                     r.governor, r.runs, r.successes, r.violations, 1e3 * r.mean_s,
-                     1e3 * r.worst_s, r.dv, 100.0 * r.avoided);
+                     r.governor, r.runs, r.successes, r.violations, 1e3 * r.mean_s, 1e3 * r.worst_s,
+                     r.dv, 100.0 * r.avoided);
   PaperRow pt{}, pl{};
   if (PaperRows(scenario, &pt, &pl)) {
     s += fmt::format("| TSG (paper) | 100 | 100 | 0 | {:.1f} | {:.1f} | {:.4f} | 0 % |\n",
@@ -89,18 +89,21 @@ std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
     if (PaperRows(scenario, &pt, &pl)) s += fmt::format(" (paper {:.1f}x)", pt.mean_s / pl.mean_s);
     s += fmt::format("; worst case {:.2f}x. L-TSG delta-V is {:+.0f} % of the TSG's",
                      t->worst_s / l->worst_s, 100.0 * (l->dv / t->dv - 1.0));
-    if (PaperRows(scenario, &pt, &pl)) s += fmt::format(" (paper {:+.0f} %)", 100.0 * (pl.dv / pt.dv - 1.0));
+    if (PaperRows(scenario, &pt, &pl))
+      s += fmt::format(" (paper {:+.0f} %)", 100.0 * (pl.dv / pt.dv - 1.0));
     s += ".\n\nL-TSG time per active update: ";
-    s += fmt::format("inference {:.3f} ms, verification of predicted (and extrapolated) shifts "
-                     "{:.3f} ms, bisection fallbacks {:.3f} ms. Predicted shifts: {} verified, {} "
-                     "rejected, {} unchanged, {} held (window filling) over {} active updates, {} "
-                     "bisections.",
-                     1e3 * l->inference_s, 1e3 * l->verification_s, 1e3 * l->bisection_s,
-                     l->verified, l->rejected, l->unchanged, l->held, l->active, l->bisections);
+    s += fmt::format(
+        "inference {:.3f} ms, verification of predicted (and extrapolated) shifts "
+        "{:.3f} ms, bisection fallbacks {:.3f} ms. Predicted shifts: {} verified, {} "
+        "rejected, {} unchanged, {} held (window filling) over {} active updates, {} "
+        "bisections.",
+        1e3 * l->inference_s, 1e3 * l->verification_s, 1e3 * l->bisection_s, l->verified,
+        l->rejected, l->unchanged, l->held, l->active, l->bisections);
     if (l->extrapolated_verified + l->extrapolated_rejected > 0) {
-      s += fmt::format(" Extrapolated shifts (learning.hybrid_extrapolate): {} verified, {} "
-                       "rejected.",
-                       l->extrapolated_verified, l->extrapolated_rejected);
+      s += fmt::format(
+          " Extrapolated shifts (learning.hybrid_extrapolate): {} verified, {} "
+          "rejected.",
+          l->extrapolated_verified, l->extrapolated_rejected);
     }
     s += "\n";
   }
@@ -118,7 +121,8 @@ Runner AddReportCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   app.add_option("dir", a->dir, "Campaign directory (--retain full) or simulate output directory")
       ->required();
-  app.add_option("--max-rows", a->max_rows, "Rows kept per run for plotting")->capture_default_str();
+  app.add_option("--max-rows", a->max_rows, "Rows kept per run for plotting")
+      ->capture_default_str();
   app.add_option("--max-runs", a->max_runs, "Runs plotted per governor")->capture_default_str();
   return [a]() -> int {
     const fs::path dir(a->dir);
@@ -127,7 +131,8 @@ Runner AddReportCommand(CLI::App& app) {
     std::vector<Row> rows;
     std::string scenario_toml;
     std::string kind;
-    if (fs::exists(dir / "manifest.json") && ReadJson(dir / "manifest.json").value("kind", "") == "campaign") {
+    if (fs::exists(dir / "manifest.json") &&
+        ReadJson(dir / "manifest.json").value("kind", "") == "campaign") {
       kind = "campaign";
       const json m = ReadJson(dir / "manifest.json");
       const json s = ReadJson(dir / "summary.json");
@@ -173,12 +178,15 @@ Runner AddReportCommand(CLI::App& app) {
       // an older single-governor run in OUT/ are ignored when governor subdirectories exist.
       std::vector<fs::path> subdirs;
       for (const auto& e : fs::directory_iterator(dir))
-        if (e.is_directory() && fs::exists(e.path() / "trajectory.csv") && fs::exists(e.path() / "summary.json"))
+        if (e.is_directory() && fs::exists(e.path() / "trajectory.csv") &&
+            fs::exists(e.path() / "summary.json"))
           subdirs.push_back(e.path());
       std::sort(subdirs.begin(), subdirs.end());
       if (subdirs.empty() && fs::exists(dir / "trajectory.csv")) subdirs.push_back(dir);
       if (subdirs.empty())
-        throw InputError(a->dir, "", "neither a campaign (manifest.json) nor a simulate output (trajectory.csv)");
+        throw InputError(
+            a->dir, "",
+            "neither a campaign (manifest.json) nor a simulate output (trajectory.csv)");
       for (const fs::path& sd : subdirs) {
         const json s = ReadJson(sd / "summary.json");
         const std::string g = s.at("governor").get<std::string>();
@@ -204,9 +212,12 @@ Runner AddReportCommand(CLI::App& app) {
           r.extrapolated_rejected = s["learned"].value("extrapolated_rejected", 0L);
         }
         if (s.contains("time_breakdown_s") && r.active > 0) {
-          r.inference_s = s["time_breakdown_s"].value("inference", 0.0) / static_cast<double>(r.active);
-          r.verification_s = s["time_breakdown_s"].value("verification", 0.0) / static_cast<double>(r.active);
-          r.bisection_s = s["time_breakdown_s"].value("bisection", 0.0) / static_cast<double>(r.active);
+          r.inference_s =
+              s["time_breakdown_s"].value("inference", 0.0) / static_cast<double>(r.active);
+          r.verification_s =
+              s["time_breakdown_s"].value("verification", 0.0) / static_cast<double>(r.active);
+          r.bisection_s =
+              s["time_breakdown_s"].value("bisection", 0.0) / static_cast<double>(r.active);
         }
         rows.push_back(r);
       }
@@ -215,24 +226,30 @@ Runner AddReportCommand(CLI::App& app) {
     const fs::path figures = dir / "figures";
     io::WriteReportData(inputs, (figures / "data").string(), a->max_rows);
     const char* env = std::getenv("LTSG_SCRIPTS_DIR");
-    const std::string script = (fs::path(env != nullptr ? env : LTSG_SCRIPTS_DIR) / "report_figures.py").string();
-    std::string cmd = fmt::format("MPLBACKEND=Agg /usr/bin/python3 '{}' '{}' '{}' '{}' {} {}", script,
-                                  (figures / "data").string(), figures.string(), sc.name,
-                                  sc.closed_loop.constraints.cone_half_angle_rad * 180.0 / 3.141592653589793,
-                                  sc.closed_loop.constraints.approach == constraints::ApproachSide::kPlusVbar ? "+vbar" : "-vbar");
+    const std::string script =
+        (fs::path(env != nullptr ? env : LTSG_SCRIPTS_DIR) / "report_figures.py").string();
+    std::string cmd = fmt::format(
+        "MPLBACKEND=Agg /usr/bin/python3 '{}' '{}' '{}' '{}' {} {}", script,
+        (figures / "data").string(), figures.string(), sc.name,
+        sc.closed_loop.constraints.cone_half_angle_rad * 180.0 / 3.141592653589793,
+        sc.closed_loop.constraints.approach == constraints::ApproachSide::kPlusVbar ? "+vbar"
+                                                                                    : "-vbar");
     for (const auto& in : inputs) cmd += " " + in.governor;
     if (std::system(cmd.c_str()) != 0)
       throw std::runtime_error("plotting failed: " + cmd +
                                " (needs /usr/bin/python3 with python3-matplotlib: make deps)");
-    std::string md = fmt::format("# ltsg report: {} ({})\n\nSource: `{}` ({} {}), scenario hash `{}`.\n\n",
-                                 sc.name, kind, a->dir, kind == "campaign" ? "campaign" : "mission",
-                                 kind == "campaign" ? fmt::format("of {} runs", rows.empty() ? 0 : rows[0].runs) : "",
-                                 sc.hash.substr(0, 16));
+    std::string md = fmt::format(
+        "# ltsg report: {} ({})\n\nSource: `{}` ({} {}), scenario hash `{}`.\n\n", sc.name, kind,
+        a->dir, kind == "campaign" ? "campaign" : "mission",
+        kind == "campaign" ? fmt::format("of {} runs", rows.empty() ? 0 : rows[0].runs) : "",
+        sc.hash.substr(0, 16));
     md += "## Table 3\n\n" + Table(sc.name, rows) + "\n";
-    md += "Times are wall-clock per active governor update on this machine (single thread per run); "
-          "the paper's were measured on its own hardware with its own implementation.\n\n";
+    md +=
+        "Times are wall-clock per active governor update on this machine (single thread per run); "
+        "the paper's were measured on its own hardware with its own implementation.\n\n";
     md += "## Figures\n\n";
-    for (const char* f : {"trajectories_vnb", "relative_state", "constraints", "control_and_time_shift"})
+    for (const char* f :
+         {"trajectories_vnb", "relative_state", "constraints", "control_and_time_shift"})
       md += fmt::format("![{}](figures/{}.png)\n\n", f, f);
     io::WriteFileAtomic((dir / "report.md").string(), md);
     fmt::print("{}/report.md and {}/*.png written\n", a->dir, figures.string());

@@ -36,8 +36,11 @@ struct Args {
   bool quiet = false;
 };
 
-void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
-                  const sim::MissionResult& r, const std::string& out_dir) {
+void PrintSummary(const io::Scenario& sc,
+                  const Args& a,
+                  const std::string& gov,
+                  const sim::MissionResult& r,
+                  const std::string& out_dir) {
   const std::string start =
       a.run_index ? fmt::format("dispersed draw {} of seed {}", *a.run_index, a.seed) : "nominal";
   fmt::print("ltsg simulate: {} (governor {}, {} start)\n", sc.name, gov, start);
@@ -66,8 +69,9 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
                r.bisection_updates, 100.0 * r.bisections_avoided());
     fmt::print("  predictions      {} ({:.2f} per update, {:.1f} steps each)\n", r.predictions,
                static_cast<double>(r.predictions) / r.active_updates,
-               r.predictions ? static_cast<double>(r.prediction_steps) / static_cast<double>(r.predictions)
-                             : 0.0);
+               r.predictions
+                   ? static_cast<double>(r.prediction_steps) / static_cast<double>(r.predictions)
+                   : 0.0);
     const long rejected = r.predictions - r.accepted_predictions;
     const double accepted = std::max<double>(1.0, static_cast<double>(r.accepted_predictions));
     fmt::print(
@@ -85,19 +89,21 @@ void PrintSummary(const io::Scenario& sc, const Args& a, const std::string& gov,
         "updates at t_back = 0 kept it verified\n",
         r.extension_steps, r.maintenance_updates);
     if (gov == "ltsg") {
-      fmt::print("  learned shifts   {} verified, {} rejected, {} unchanged, {} held (window "
-                 "filling); initial shift {}\n",
-                 r.learned_verified, r.learned_rejected, r.learned_unchanged, r.learned_held,
-                 r.initial_shift.learned ? "predicted" : "searched");
+      fmt::print(
+          "  learned shifts   {} verified, {} rejected, {} unchanged, {} held (window "
+          "filling); initial shift {}\n",
+          r.learned_verified, r.learned_rejected, r.learned_unchanged, r.learned_held,
+          r.initial_shift.learned ? "predicted" : "searched");
       if (r.extrapolated_verified + r.extrapolated_rejected > 0) {
         fmt::print("  extrapolated     {} verified, {} rejected\n", r.extrapolated_verified,
                    r.extrapolated_rejected);
       }
       const double n = r.active_updates;
-      fmt::print("  time per update  inference {:.3f} ms, verification {:.3f} ms, bisection "
-                 "{:.3f} ms\n",
-                 1e3 * r.inference_time_s / n, 1e3 * r.verification_time_s / n,
-                 1e3 * r.bisection_time_s / n);
+      fmt::print(
+          "  time per update  inference {:.3f} ms, verification {:.3f} ms, bisection "
+          "{:.3f} ms\n",
+          1e3 * r.inference_time_s / n, 1e3 * r.verification_time_s / n,
+          1e3 * r.bisection_time_s / n);
     }
   }
   if (sc.tsg.max_prediction_steps > 0) {
@@ -174,14 +180,18 @@ void PrintComparison(const std::vector<std::pair<std::string, sim::MissionResult
   row("status", [](const R& r) { return std::string(sim::ToString(r.status)); });
   row("violations", [](const R& r) { return std::to_string(r.violations); });
   row("unverified updates", [](const R& r) { return std::to_string(r.unverified_updates); });
-  row("dock time (s)", [](const R& r) { return r.dock_time_s ? fmt::format("{:.1f}", *r.dock_time_s) : "never"; });
+  row("dock time (s)",
+      [](const R& r) { return r.dock_time_s ? fmt::format("{:.1f}", *r.dock_time_s) : "never"; });
   row("delta-V (km/s)", [](const R& r) { return fmt::format("{:.4f}", r.delta_v_km_s); });
   row("active updates", [](const R& r) { return std::to_string(r.active_updates); });
   row("bisection updates", [](const R& r) { return std::to_string(r.bisection_updates); });
-  row("bisections avoided (%)", [](const R& r) { return fmt::format("{:.1f}", 100.0 * r.bisections_avoided()); });
+  row("bisections avoided (%)",
+      [](const R& r) { return fmt::format("{:.1f}", 100.0 * r.bisections_avoided()); });
   row("predictions", [](const R& r) { return std::to_string(r.predictions); });
-  row("update mean (ms)", [](const R& r) { return fmt::format("{:.3f}", 1e3 * r.update_time_mean_s); });
-  row("update max (ms)", [](const R& r) { return fmt::format("{:.3f}", 1e3 * r.update_time_max_s); });
+  row("update mean (ms)",
+      [](const R& r) { return fmt::format("{:.3f}", 1e3 * r.update_time_mean_s); });
+  row("update max (ms)",
+      [](const R& r) { return fmt::format("{:.3f}", 1e3 * r.update_time_max_s); });
 }
 
 }  // namespace
@@ -228,9 +238,10 @@ Runner AddSimulateCommand(CLI::App& app) {
       const sim::DispersedStart d = sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion,
                                                            sc.tsg, a->seed, *a->run_index);
       if (!d.accepted) {
-        throw InputError(sc.source, "dispersion.max_draws",
-                         fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
-                                     *a->run_index, a->seed, d.draws));
+        throw InputError(
+            sc.source, "dispersion.max_draws",
+            fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
+                        *a->run_index, a->seed, d.draws));
       }
       deputy0 = d.deputy_eci;
       draws = d.draws;

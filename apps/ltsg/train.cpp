@@ -15,7 +15,6 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "mpi_session.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/prediction.hpp"
 #include "ltsg/io/campaign.hpp"
@@ -25,6 +24,7 @@
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/io/train_config.hpp"
 #include "ltsg/learn/trainer.hpp"
+#include "mpi_session.hpp"
 
 namespace ltsg::apps {
 namespace {
@@ -67,10 +67,15 @@ void ParallelFor(std::size_t n, int jobs, const std::function<void(std::size_t)>
 
 // Fraction of (evenly spaced) test windows whose predicted shift, clipped like the hybrid
 // governor clips it, passes one closed-loop verification.
-void VerifyShare(const io::Scenario& sc, const governor::ClosedLoopModel& model,
-                 const governor::TerminalCertificate* cert, const learn::TrajectoryTable& table,
-                 const learn::PhaseLayout& layout, int phase, const std::vector<int>& test,
-                 int max_windows, learn::PhaseModel* pm) {
+void VerifyShare(const io::Scenario& sc,
+                 const governor::ClosedLoopModel& model,
+                 const governor::TerminalCertificate* cert,
+                 const learn::TrajectoryTable& table,
+                 const learn::PhaseLayout& layout,
+                 int phase,
+                 const std::vector<int>& test,
+                 int max_windows,
+                 learn::PhaseModel* pm) {
   const std::vector<std::int64_t> ends = learn::PhaseWindows(table, layout, phase, test);
   if (ends.empty() || max_windows <= 0) return;
   learn::EigenNet net(pm->weights);
@@ -101,18 +106,20 @@ std::string Report(const learn::PredictorModel& m,
       m.name, m.scenario_name, m.scenario_hash.substr(0, 12), m.dataset_sha256.substr(0, 16),
       learn::ToString(m.features), learn::ToString(c.options.architecture), m.seed,
       m.libtorch_version, timing, c.source.empty() ? "built-in defaults" : c.source);
-  s += "| phase | window | h / dropout / batch / lr / eta | epochs (best) | windows train/val/test | "
+  s += "| phase | window | h / dropout / batch / lr / eta | epochs (best) | windows train/val/test "
+       "| "
        "val loss | test loss | test MSE (s^2) | test MAE (s) | unsafe | verified |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : m.phases) {
     const auto& x = p.metrics;
-    s += fmt::format("| {} | {} | {} / {} / {} / {:g} / {:g} | {} ({}) | {} / {} / {} | {:.3e} | "
-                     "{:.3e} | {:.3e} | {:.3f} | {:.1f} % | {:.1f} % of {} |\n",
-                     learn::ToString(p.spec.kind), p.spec.window, p.hyper.hidden, p.hyper.dropout,
-                     p.hyper.batch, p.hyper.learning_rate, p.hyper.eta, x.epochs_run, x.best_epoch,
-                     x.train_windows, x.validation_windows, x.test_windows, x.validation_loss,
-                     x.test_loss, x.test_mse_s2, x.test_mae_s, 100.0 * x.test_unsafe_share,
-                     100.0 * x.test_verified_share, x.verified_windows);
+    s += fmt::format(
+        "| {} | {} | {} / {} / {} / {:g} / {:g} | {} ({}) | {} / {} / {} | {:.3e} | "
+        "{:.3e} | {:.3e} | {:.3f} | {:.1f} % | {:.1f} % of {} |\n",
+        learn::ToString(p.spec.kind), p.spec.window, p.hyper.hidden, p.hyper.dropout, p.hyper.batch,
+        p.hyper.learning_rate, p.hyper.eta, x.epochs_run, x.best_epoch, x.train_windows,
+        x.validation_windows, x.test_windows, x.validation_loss, x.test_loss, x.test_mse_s2,
+        x.test_mae_s, 100.0 * x.test_unsafe_share, 100.0 * x.test_verified_share,
+        x.verified_windows);
   }
   s += "\n`unsafe`: test predictions closer to 0 than the label. `verified`: test windows whose "
        "predicted shift, clipped to [t_back_prev, 0], passes one closed-loop verification.\n";
@@ -130,12 +137,14 @@ std::string ReadText(const fs::path& p) {
 Runner AddTrainCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   app.add_option("--data", a->data, "Dataset HDF5 file (ltsg dataset)")->required();
-  app.add_option("--scenario", a->scenario, "Scenario TOML file the dataset was flown with")->required();
+  app.add_option("--scenario", a->scenario, "Scenario TOML file the dataset was flown with")
+      ->required();
   app.add_option("--out", a->out, "Model directory to write (models/NAME)")->required();
   app.add_option("--config", a->config, "Training configuration TOML (default: SPEC defaults)");
   app.add_option("--grid", a->grid, "Hyperparameter grid TOML: grid search with k-fold CV first");
   app.add_option("--folds", a->folds, "Folds of the cross-validation (default: config, 10)");
-  app.add_option("--jobs", a->jobs, "Parallel trainings (each single-threaded)")->capture_default_str();
+  app.add_option("--jobs", a->jobs, "Parallel trainings (each single-threaded)")
+      ->capture_default_str();
   app.add_option("--shard", a->shard, "Grid search: run configurations with index mod M = I")
       ->capture_default_str();
   app.add_flag("--resume", a->resume, "Continue from the checkpoints and grid records");
@@ -150,7 +159,8 @@ Runner AddTrainCommand(CLI::App& app) {
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     io::TrainConfig cfg = a->config.empty() ? io::TrainConfig{} : io::LoadTrainConfig(a->config);
     if (a->folds != 0) {
-      if (a->folds < 2) throw InputError("--folds", "", fmt::format("= {}: must be >= 2", a->folds));
+      if (a->folds < 2)
+        throw InputError("--folds", "", fmt::format("= {}: must be >= 2", a->folds));
       cfg.folds = a->folds;
     }
     if (a->jobs < 1) throw InputError("--jobs", "", "must be >= 1");
@@ -207,7 +217,8 @@ Runner AddTrainCommand(CLI::App& app) {
       std::sort(cv_trajs.begin(), cv_trajs.end());
       fs::create_directories(work / "grid");
       auto record = [&](std::size_t t) {
-        return work / "grid" / fmt::format("{}-{:05d}.json", learn::ToString(layout.phases[t / g].kind), t % g);
+        return work / "grid" /
+               fmt::format("{}-{:05d}.json", learn::ToString(layout.phases[t / g].kind), t % g);
       };
       // What every record of this search shares: a record of another setup is never mixed in.
       const std::string setup = fmt::format(
@@ -286,7 +297,8 @@ Runner AddTrainCommand(CLI::App& app) {
       std::size_t present = 0;
       for (std::size_t t = 0; t < total; ++t) present += fs::exists(record(t)) ? 1 : 0;
       if (present < total) {
-        say(fmt::format("shard {} done; {} of {} grid records present: rerun with --resume (no "
+        say(
+            fmt::format("shard {} done; {} of {} grid records present: rerun with --resume (no "
                         "--shard) once every shard is done to train the final models",
                         a->shard, present, total));
         return 0;
@@ -301,7 +313,8 @@ Runner AddTrainCommand(CLI::App& app) {
             chosen[p] = grid.At(c);
           }
         }
-        say(fmt::format("grid search: {} selects h {} dropout {} batch {} lr {:g} eta {:g} (mean "
+        say(
+            fmt::format("grid search: {} selects h {} dropout {} batch {} lr {:g} eta {:g} (mean "
                         "validation loss {:.4e})",
                         learn::ToString(layout.phases[p].kind), chosen[p].hidden, chosen[p].dropout,
                         chosen[p].batch, chosen[p].learning_rate, chosen[p].eta, best));
@@ -323,19 +336,21 @@ Runner AddTrainCommand(CLI::App& app) {
       results[p] = learn::TrainPhase(
           table, layout, static_cast<int>(p), chosen[p], train, val, o,
           [&](const learn::EpochReport& r) {
-            say(fmt::format("  {:<7} epoch {:>3}/{} train {:.4e} val {:.4e} best {:.4e} @ {} ({:.1f} s)",
-                            name, r.epoch, r.max_epochs, r.train_loss, r.validation_loss,
-                            r.best_validation_loss, r.best_epoch, r.seconds));
+            say(fmt::format(
+                "  {:<7} epoch {:>3}/{} train {:.4e} val {:.4e} best {:.4e} @ {} ({:.1f} s)", name,
+                r.epoch, r.max_epochs, r.train_loss, r.validation_loss, r.best_validation_loss,
+                r.best_epoch, r.seconds));
           });
       if (results[p].interrupted) return;
       learn::PhaseModel& pm = results[p].model;
       pm.metrics = learn::EvaluatePhase(table, layout, static_cast<int>(p), pm, test, opt.penalty);
       VerifyShare(sc, model, cert.get(), table, layout, static_cast<int>(p), test,
                   cfg.verify_windows, &pm);
-      say(fmt::format("  {:<7} done: best epoch {} of {}, test MAE {:.3f} s, unsafe {:.1f} %, "
-                      "verified {:.1f} %",
-                      name, pm.metrics.best_epoch, pm.metrics.epochs_run, pm.metrics.test_mae_s,
-                      100.0 * pm.metrics.test_unsafe_share, 100.0 * pm.metrics.test_verified_share));
+      say(fmt::format(
+          "  {:<7} done: best epoch {} of {}, test MAE {:.3f} s, unsafe {:.1f} %, "
+          "verified {:.1f} %",
+          name, pm.metrics.best_epoch, pm.metrics.epochs_run, pm.metrics.test_mae_s,
+          100.0 * pm.metrics.test_unsafe_share, 100.0 * pm.metrics.test_verified_share));
     });
     for (const auto& r : results) {
       if (r.interrupted || g_cancel.load()) {
@@ -358,7 +373,8 @@ Runner AddTrainCommand(CLI::App& app) {
     for (std::size_t p = 0; p < phases; ++p) {
       m.phases.push_back(results[p].model);
       history[learn::ToString(layout.phases[p].kind)] = {
-          {"train_loss", results[p].train_history}, {"validation_loss", results[p].validation_history}};
+          {"train_loss", results[p].train_history},
+          {"validation_loss", results[p].validation_history}};
     }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

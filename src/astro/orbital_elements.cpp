@@ -52,11 +52,10 @@ State ElementsToState(const OrbitalElements& el, double mu_km3_s2) {
   const double k = std::sqrt(mu_km3_s2 / p);
   const Vector3 r_pqw(r * cn, r * sn, 0.0);
   const Vector3 v_pqw(-k * sn, k * (el.e + cn), 0.0);
-  const Matrix3 eci_R_pqw =
-      (Eigen::AngleAxisd(el.raan_rad, Vector3::UnitZ()) *
-       Eigen::AngleAxisd(el.i_rad, Vector3::UnitX()) *
-       Eigen::AngleAxisd(el.argp_rad, Vector3::UnitZ()))
-          .toRotationMatrix();
+  const Matrix3 eci_R_pqw = (Eigen::AngleAxisd(el.raan_rad, Vector3::UnitZ()) *
+                             Eigen::AngleAxisd(el.i_rad, Vector3::UnitX()) *
+                             Eigen::AngleAxisd(el.argp_rad, Vector3::UnitZ()))
+                                .toRotationMatrix();
   State x;
   x.head<3>() = eci_R_pqw * r_pqw;
   x.tail<3>() = eci_R_pqw * v_pqw;

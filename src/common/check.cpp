@@ -5,7 +5,9 @@
 
 namespace ltsg::internal {
 
-void ThrowInvalidArgument(const char* condition, const std::string& message, const char* file,
+void ThrowInvalidArgument(const char* condition,
+                          const std::string& message,
+                          const char* file,
                           int line) {
   throw std::invalid_argument(std::string(file) + ":" + std::to_string(line) + ": check '" +
                               condition + "' failed: " + message);

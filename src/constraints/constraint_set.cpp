@@ -37,7 +37,9 @@ const char* ToString(Violation v) {
   return "unknown";
 }
 
-double LosConeValue(const Vector3& v_chief_km_s, const Vector3& p_rel_km, ApproachSide side,
+double LosConeValue(const Vector3& v_chief_km_s,
+                    const Vector3& p_rel_km,
+                    ApproachSide side,
                     double cos_alpha) {
   return cos_alpha -
          SideSign(side) * v_chief_km_s.dot(p_rel_km) / (v_chief_km_s.norm() * p_rel_km.norm());
@@ -55,7 +57,8 @@ ConstraintSet::ConstraintSet(const ConstraintOptions& options) : options_(option
   u_limit2_ = u_limit * u_limit;
 }
 
-ConstraintValues ConstraintSet::Evaluate(const State& chief, const State& deputy,
+ConstraintValues ConstraintSet::Evaluate(const State& chief,
+                                         const State& deputy,
                                          const Vector3& u) const {
   ConstraintValues out;
   out.h2 = ThrustLimitValue(u, options_.u_max_km_s2);

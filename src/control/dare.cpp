@@ -11,8 +11,8 @@ namespace ltsg::control {
 namespace {
 
 // Riccati operator Ric(S) = Q + A'SA - A'SB (R + B'SB)^-1 B'SA.
-Matrix6 RiccatiOperator(const Matrix6& A, const Matrix63& B, const Matrix6& Q, const Matrix3& R,
-                        const Matrix6& S) {
+Matrix6 RiccatiOperator(
+    const Matrix6& A, const Matrix63& B, const Matrix6& Q, const Matrix3& R, const Matrix6& S) {
   const Matrix3 m = R + B.transpose() * S * B;
   const Eigen::Matrix<double, 3, 6> bsa = B.transpose() * S * A;
   return Q + A.transpose() * S * A - bsa.transpose() * m.ldlt().solve(bsa);
@@ -20,8 +20,13 @@ Matrix6 RiccatiOperator(const Matrix6& A, const Matrix63& B, const Matrix6& Q, c
 
 }  // namespace
 
-DareSummary SolveDare(const Matrix6& A, const Matrix63& B, const Matrix6& Q, const Matrix3& R,
-                      const DareOptions& options, Matrix6* S, GainMatrix* K) {
+DareSummary SolveDare(const Matrix6& A,
+                      const Matrix63& B,
+                      const Matrix6& Q,
+                      const Matrix3& R,
+                      const DareOptions& options,
+                      Matrix6* S,
+                      GainMatrix* K) {
   LTSG_CHECK_ARG(S != nullptr && K != nullptr, "outputs must be non-null");
   LTSG_CHECK_ARG(options.max_iterations >= 1, "max_iterations must be >= 1");
   DareSummary summary;

@@ -48,8 +48,7 @@ GainSchedule::GainSchedule(const astro::ChiefEphemeris& ephemeris,
     summary_.max_iterations = std::max(summary_.max_iterations, s.iterations);
   }
   gains_[static_cast<std::size_t>(n)] = gains_[0];
-  summary_.time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary_.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace ltsg::control

@@ -33,10 +33,10 @@ constexpr double kExtremaSlack = 1.1;
 
 Matrix6 SolveNodeDare(const ClosedLoopModel& model, int node) {
   const auto& g = model.gains().options();
-  const control::DiscreteSystem d = control::DiscretizeZoh(
-      control::LinearizeTwoBody(Position(model.ephemeris().NodeState(node)),
-                                model.options().mu_km3_s2),
-      model.dt_s());
+  const control::DiscreteSystem d =
+      control::DiscretizeZoh(control::LinearizeTwoBody(Position(model.ephemeris().NodeState(node)),
+                                                       model.options().mu_km3_s2),
+                             model.dt_s());
   Matrix6 S;
   GainMatrix K;
   const Matrix6 Q = g.q_diag.asDiagonal();
@@ -52,8 +52,9 @@ void StepJacobians(const ClosedLoopModel& model, const State& x, Matrix6* Jx, Ma
     const double h = i < 3 ? kFdPosition_km : kFdVelocity_km_s;
     State dx = State::Zero();
     dx[i] = h;
-    Jx->col(i) = (model.Propagate(x + dx, Vector3::Zero()) - model.Propagate(x - dx, Vector3::Zero())) /
-                 (2.0 * h);
+    Jx->col(i) =
+        (model.Propagate(x + dx, Vector3::Zero()) - model.Propagate(x - dx, Vector3::Zero())) /
+        (2.0 * h);
   }
   for (int i = 0; i < 3; ++i) {
     Vector3 du = Vector3::Zero();
@@ -69,8 +70,10 @@ double MaxEigenvalue(const Eigen::Ref<const Eigen::MatrixXd>& m) {
 
 // max over nodes of the S-induced norm of J_x - beta J_u K (S = L L'). beta < 1 is the
 // direction-preserving saturation u = beta(e) (-K e) seen as a scaling of the gain.
-double ContractionFactor(const ClosedLoopModel& model, const Matrix6& S,
-                         const std::vector<Matrix6>& jx, const std::vector<Matrix63>& ju,
+double ContractionFactor(const ClosedLoopModel& model,
+                         const Matrix6& S,
+                         const std::vector<Matrix6>& jx,
+                         const std::vector<Matrix63>& ju,
                          double beta = 1.0) {
   const Eigen::LLT<Matrix6> llt(S);
   const Matrix6 L = llt.matrixL();
@@ -210,8 +213,9 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
   // own Lipschitz bound over half the cell width (in s) and half the phase gap (in t).
   radius_at_zero_ = std::max(0.0, (c.r_contact_km - v_max * options.min_shift_s) / kr);
   log_ratio_ = std::log(options.shift_ratio);
-  const int nodes =
-      static_cast<int>(std::floor(std::log(options.max_shift_s / options.min_shift_s) / log_ratio_)) + 1;
+  const int nodes = static_cast<int>(std::floor(
+                        std::log(options.max_shift_s / options.min_shift_s) / log_ratio_)) +
+                    1;
   radius_.resize(static_cast<std::size_t>(nodes));
   const double cos_a = std::cos(c.cone_half_angle_rad);
   for (int i = 0; i < nodes; ++i) {
@@ -219,7 +223,7 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
     const double m_hi = m_lo * options.shift_ratio;
     const double s = shift_sign_ * (0.5 * (m_lo + m_hi));
     const double ds = 0.5 * (m_hi - m_lo);  // half width in s
-    const double dp = 0.5 * dphase;          // half gap in phase
+    const double dp = 0.5 * dphase;         // half gap in phase
     // Lipschitz corrections (radius units) of each term over the cell and the phase gap.
     const double dock_corr = (v_max * ds + a_max * m_hi * dp) / kr;
     const double cone_corr = (v_max * ds + (2.0 * a_max + v_max * turn_max) * m_hi * dp) / kr;
@@ -242,7 +246,8 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
         if (cos_t > cos_a) {
           const double theta = std::acos(cos_t);
           // Distance to the cone's surface, less the verification's own margin (eroded cone).
-          inside = (gn * std::sin(c.cone_half_angle_rad - theta) - c.cone_margin_km) / kr - cone_corr;
+          inside =
+              (gn * std::sin(c.cone_half_angle_rad - theta) - c.cone_margin_km) / kr - cone_corr;
           if (gn - reach <= c.g1_km) {  // h3 may apply somewhere in the tube, cell or gap
             const double h3 = (c.g2_1_s * gn + c.g3_km_s - gv.norm()) / h3_scale - h3_corr;
             inside = std::min(inside, h3);
@@ -267,7 +272,9 @@ double TerminalCertificate::TableRadius(double t_back_s) const {
   int i = static_cast<int>(std::floor(std::log(m / m0) / log_ratio_));
   // Rounding of log/pow at a cell boundary: step to the cell that really contains m.
   while (i > 0 && m < m0 * std::pow(options_.shift_ratio, i)) --i;
-  while (i + 1 < static_cast<int>(radius_.size()) && m >= m0 * std::pow(options_.shift_ratio, i + 1)) ++i;
+  while (i + 1 < static_cast<int>(radius_.size()) &&
+         m >= m0 * std::pow(options_.shift_ratio, i + 1))
+    ++i;
   if (i < 0 || i >= static_cast<int>(radius_.size())) return 0.0;  // beyond the table
   const double hi = m0 * std::pow(options_.shift_ratio, i + 1);
   if (m > hi) return 0.0;

@@ -24,9 +24,13 @@ void HybridOptions::Validate() const {
   LTSG_CHECK_ARG(eps_s >= 0.0 && std::isfinite(eps_s), "learning.hybrid_eps_s must be >= 0");
 }
 
-HybridGovernor::HybridGovernor(const ClosedLoopModel& model, ShiftPredictor& predictor,
-                               const HybridOptions& options, const TerminalCertificate* certificate)
-    : model_(&model), predictor_(&predictor), options_(options),
+HybridGovernor::HybridGovernor(const ClosedLoopModel& model,
+                               ShiftPredictor& predictor,
+                               const HybridOptions& options,
+                               const TerminalCertificate* certificate)
+    : model_(&model),
+      predictor_(&predictor),
+      options_(options),
       bisection_(model, options.tsg, certificate) {
   options.Validate();
 }

@@ -3,8 +3,11 @@
 
 namespace ltsg::governor {
 
-PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const State& deputy,
-                                   double t_back_s, int horizon_steps,
+PredictionResult PredictClosedLoop(const ClosedLoopModel& model,
+                                   long k0,
+                                   const State& deputy,
+                                   double t_back_s,
+                                   int horizon_steps,
                                    const TerminalCertificate* certificate) {
   using constraints::Violation;
   const constraints::ConstraintSet& cs = model.constraints();

@@ -61,11 +61,16 @@ const char* ToString(UpdateSummary::Termination t) {
 
 const char* ToString(UpdateSummary::Learned l) {
   switch (l) {
-    case UpdateSummary::Learned::kNotUsed: return "not_used";
-    case UpdateSummary::Learned::kHeld: return "held";
-    case UpdateSummary::Learned::kUnchanged: return "unchanged";
-    case UpdateSummary::Learned::kVerified: return "verified";
-    case UpdateSummary::Learned::kRejected: return "rejected";
+    case UpdateSummary::Learned::kNotUsed:
+      return "not_used";
+    case UpdateSummary::Learned::kHeld:
+      return "held";
+    case UpdateSummary::Learned::kUnchanged:
+      return "unchanged";
+    case UpdateSummary::Learned::kVerified:
+      return "verified";
+    case UpdateSummary::Learned::kRejected:
+      return "rejected";
   }
   return "unknown";
 }
@@ -109,7 +114,9 @@ InitialShiftSummary DockedStart(const ClosedLoopModel& model,
 
 }  // namespace
 
-InitialShiftSummary FindInitialShift(const ClosedLoopModel& model, long k0, const State& deputy,
+InitialShiftSummary FindInitialShift(const ClosedLoopModel& model,
+                                     long k0,
+                                     const State& deputy,
                                      const TsgOptions& options,
                                      const TerminalCertificate* certificate) {
   options.Validate();
@@ -206,7 +213,8 @@ InitialShiftSummary FindInitialShift(const ClosedLoopModel& model, long k0, cons
   return out;
 }
 
-TsgBisection::TsgBisection(const ClosedLoopModel& model, const TsgOptions& options,
+TsgBisection::TsgBisection(const ClosedLoopModel& model,
+                           const TsgOptions& options,
                            const TerminalCertificate* certificate)
     : model_(&model),
       options_(options),

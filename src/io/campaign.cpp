@@ -113,8 +113,12 @@ std::string Csv(double v) { return fmt::format("{}", v); }
 std::string Csv(const std::optional<double>& v) { return v ? Csv(*v) : ""; }
 
 // Aggregates and writes runs.csv, failures.csv and summary.json for the given records.
-void WriteAggregates(const fs::path& dir, const Scenario& sc, std::uint64_t seed, int runs,
-                     const std::vector<std::string>& governors, std::vector<RunRecord> records) {
+void WriteAggregates(const fs::path& dir,
+                     const Scenario& sc,
+                     std::uint64_t seed,
+                     int runs,
+                     const std::vector<std::string>& governors,
+                     std::vector<RunRecord> records) {
   std::sort(records.begin(), records.end(), [&](const RunRecord& a, const RunRecord& b) {
     if (a.run_index != b.run_index) return a.run_index < b.run_index;
     const auto ia = std::find(governors.begin(), governors.end(), a.governor);
@@ -257,7 +261,8 @@ json Manifest(const Scenario& sc, const CampaignOptions& o, Retain retain) {
     const fs::path models = fs::absolute(o.models_dir.empty() ? DefaultModelDir(sc) : o.models_dir);
     m["models"] = models.lexically_normal().string();
     std::error_code ec;
-    m["models_sha256"] = fs::exists(models / "model.json", ec) ? Sha256Hex(ReadText(models / "model.json")) : "";
+    m["models_sha256"] =
+        fs::exists(models / "model.json", ec) ? Sha256Hex(ReadText(models / "model.json")) : "";
     // The hybrid rule is not in the scenario hash (it does not touch datasets or models), but it
     // decides the L-TSG's runs: resume and merge must not mix two rules.
     m["hybrid_rule"] = fmt::format("n1={} n2={} eps_s={} extrapolate={} near_distance_km={}",
@@ -296,12 +301,14 @@ void RemoveStaleTemporaries(const fs::path& dir) {
   if (!fs::exists(dir)) return;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (e.is_regular_file() && name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
+    if (e.is_regular_file() && name.size() > 1 && name[0] == '.' &&
+        name.find(".tmp.") != std::string::npos)
       fs::remove(e.path());
   }
 }
 
-std::vector<RunRecord> ReadAllRecords(const fs::path& dir, const std::vector<std::string>& governors) {
+std::vector<RunRecord> ReadAllRecords(const fs::path& dir,
+                                      const std::vector<std::string>& governors) {
   std::vector<RunRecord> out;
   for (const auto& g : governors) {
     const fs::path gdir = dir / "runs" / g;
@@ -357,7 +364,8 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
     if (v.is_number_unsigned() ? v.get<unsigned long long>() > static_cast<unsigned long long>(hi)
                                : (v.get<long long>() < lo || v.get<long long>() > hi))
       throw InputError(path, key, fmt::format("{} is outside [{}, {}]", v.dump(), lo, hi));
-    return v.is_number_unsigned() ? static_cast<long long>(v.get<unsigned long long>()) : v.get<long long>();
+    return v.is_number_unsigned() ? static_cast<long long>(v.get<unsigned long long>())
+                                  : v.get<long long>();
   };
   auto index = [&](const char* key) -> std::uint64_t {
     const json& v = field(key);
@@ -379,7 +387,8 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   };
   auto state = [&](const char* key) -> State {
     const json& v = field(key);
-    if (!v.is_array() || v.size() != 6) throw InputError(path, key, "expected an array of 6 numbers");
+    if (!v.is_array() || v.size() != 6)
+      throw InputError(path, key, "expected an array of 6 numbers");
     State x;
     for (std::size_t i = 0; i < 6; ++i) x[static_cast<int>(i)] = number(v[i], key);
     return x;
@@ -388,7 +397,8 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   constexpr long long kLongMax = std::numeric_limits<long>::max();
   const long long version = integer("schema_version", 0, kIntMax);
   if (version != 1 && version != kRecordSchemaVersion)
-    throw InputError(path, "schema_version", "unsupported version " + field("schema_version").dump());
+    throw InputError(path, "schema_version",
+                     "unsupported version " + field("schema_version").dump());
   r.run_index = index("run_index");
   r.seed = index("seed");
   r.governor = text_field("governor");
@@ -443,12 +453,16 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   return r;
 }
 
-RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
-                  const governor::TerminalCertificate* certificate, const std::string& gov_name,
-                  std::uint64_t seed, std::uint64_t run_index, std::string* trajectory_csv,
+RunRecord FlyCase(const Scenario& sc,
+                  const governor::ClosedLoopModel& model,
+                  const governor::TerminalCertificate* certificate,
+                  const std::string& gov_name,
+                  std::uint64_t seed,
+                  std::uint64_t run_index,
+                  std::string* trajectory_csv,
                   const learn::PredictorModel* predictor_model) {
-  const sim::DispersedStart d = sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion,
-                                                       sc.tsg, seed, run_index);
+  const sim::DispersedStart d =
+      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, run_index);
   if (!d.accepted) {
     throw InputError(sc.source, "dispersion.max_draws",
                      fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
@@ -461,7 +475,8 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
   if (gov_name == "tsg") {
     gov = &tsg;
   } else if (gov_name == "ltsg") {
-    if (predictor_model == nullptr) throw std::invalid_argument("FlyCase: ltsg needs a predictor model");
+    if (predictor_model == nullptr)
+      throw std::invalid_argument("FlyCase: ltsg needs a predictor model");
     predictor = std::make_unique<learn::LstmPredictor>(*predictor_model);
     hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor, HybridOptionsOf(sc),
                                                         certificate);
@@ -520,7 +535,8 @@ RunRecord FlyCase(const Scenario& sc, const governor::ClosedLoopModel& model,
   return r;
 }
 
-CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
+CampaignResult RunCampaign(const Scenario& sc,
+                           const CampaignOptions& o,
                            const std::function<void(const CampaignProgress&)>& progress,
                            const std::atomic<bool>* cancel) {
   if (o.runs < 1) throw InputError("--runs", std::to_string(o.runs), "must be >= 1");
@@ -633,7 +649,9 @@ CampaignResult RunCampaign(const Scenario& sc, const CampaignOptions& o,
   // Keep only this shard's records (a shared directory may hold other ranks' runs).
   records.erase(std::remove_if(records.begin(), records.end(),
                                [&](const RunRecord& r) {
-                                 return static_cast<int>(r.run_index % static_cast<std::uint64_t>(o.shard_count)) != o.shard_index ||
+                                 return static_cast<int>(r.run_index % static_cast<std::uint64_t>(
+                                                                           o.shard_count)) !=
+                                            o.shard_index ||
                                         r.run_index >= static_cast<std::uint64_t>(o.runs);
                                }),
                 records.end());
@@ -747,8 +765,10 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
   if (staging) staging->Commit();
 }
 
-std::vector<RunRecord> RerunCase(const std::string& dir_s, std::uint64_t k,
-                                 const std::string& out_dir, bool* identical) {
+std::vector<RunRecord> RerunCase(const std::string& dir_s,
+                                 std::uint64_t k,
+                                 const std::string& out_dir,
+                                 bool* identical) {
   const fs::path dir(dir_s);
   const json m = ReadJsonFile(dir / "manifest.json");
   const Scenario sc = ParseScenario(ReadText(dir / "config.resolved.toml"),
@@ -783,16 +803,18 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s, std::uint64_t k,
                               predictor_model ? &*predictor_model : nullptr);
     const fs::path stored = RecordPath(dir, g, k);
     if (fs::exists(stored)) {
-      *identical = *identical && DeterministicJson(ReadRunRecord(stored.string())) == DeterministicJson(fresh);
+      *identical = *identical &&
+                   DeterministicJson(ReadRunRecord(stored.string())) == DeterministicJson(fresh);
     } else {
       // --retain none: compare with the aggregate row instead (trajectory hash identifies it).
       const std::string csv = ReadText(dir / "runs.csv");
-      *identical = *identical &&
-                   csv.find(fmt::format(",{},", fresh.trajectory_sha256)) != std::string::npos;
+      *identical =
+          *identical && csv.find(fmt::format(",{},", fresh.trajectory_sha256)) != std::string::npos;
     }
     if (!out_dir.empty()) {
       fs::create_directories(out_dir);
-      WriteFileAtomic((fs::path(out_dir) / fmt::format("run_{:06d}_{}.trajectory.csv", k, g)).string(), traj);
+      WriteFileAtomic(
+          (fs::path(out_dir) / fmt::format("run_{:06d}_{}.trajectory.csv", k, g)).string(), traj);
       WriteFileAtomic((fs::path(out_dir) / fmt::format("run_{:06d}_{}.json", k, g)).string(),
                       RecordJson(fresh, true).dump(2) + "\n");
     }

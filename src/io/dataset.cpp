@@ -122,13 +122,15 @@ std::vector<double> Flatten(const std::vector<State>& v) {
 std::string ContentHash(const Dataset& d) {
   std::string buf;
   auto add = [&](const void* p, std::size_t n) { buf.append(static_cast<const char*>(p), n); };
-  const auto chief = Flatten(d.chief_eci), deputy = Flatten(d.deputy_eci), init = Flatten(d.initial_deputy_eci);
+  const auto chief = Flatten(d.chief_eci), deputy = Flatten(d.deputy_eci),
+             init = Flatten(d.initial_deputy_eci);
   add(d.trajectory_index.data(), d.trajectory_index.size() * 8);
   add(d.split.data(), d.split.size());
   add(d.success.data(), d.success.size());
   add(init.data(), init.size() * 8);
   add(d.offset.data(), d.offset.size() * 8);
-  for (const auto* v : {&d.time_s, &d.t_back_s, &d.distance_km, &d.phase_s}) add(v->data(), v->size() * 8);
+  for (const auto* v : {&d.time_s, &d.t_back_s, &d.distance_km, &d.phase_s})
+    add(v->data(), v->size() * 8);
   add(chief.data(), chief.size() * 8);
   add(deputy.data(), deputy.size() * 8);
   add(d.scenario_hash.data(), d.scenario_hash.size());
@@ -166,21 +168,24 @@ std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed) {
   const std::size_t n_train = (n * 6 + 5) / 10, n_val = (n * 2 + 5) / 10;
   std::vector<std::uint8_t> split(n);
   for (std::size_t r = 0; r < n; ++r) {
-    split[order[r]] = static_cast<std::uint8_t>(r < n_train ? Split::kTrain
+    split[order[r]] = static_cast<std::uint8_t>(r < n_train           ? Split::kTrain
                                                 : r < n_train + n_val ? Split::kValidation
                                                                       : Split::kTest);
   }
   return split;
 }
 
-TrajectorySamples SampleTrajectory(const Scenario& sc, const governor::ClosedLoopModel& model,
-                                   const governor::TerminalCertificate* cert, std::uint64_t seed,
+TrajectorySamples SampleTrajectory(const Scenario& sc,
+                                   const governor::ClosedLoopModel& model,
+                                   const governor::TerminalCertificate* cert,
+                                   std::uint64_t seed,
                                    std::uint64_t index) {
   const sim::DispersedStart d =
       sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
   if (!d.accepted)
-    throw InputError(sc.source, "dispersion.max_draws",
-                     fmt::format("no feasible dispersed start for trajectory {} of seed {}", index, seed));
+    throw InputError(
+        sc.source, "dispersion.max_draws",
+        fmt::format("no feasible dispersed start for trajectory {} of seed {}", index, seed));
   governor::TsgGovernor tsg(model, sc.tsg, cert);
   sim::MissionOptions mo = sc.mission;
   mo.record_trajectory = true;
@@ -206,7 +211,8 @@ TrajectorySamples SampleTrajectory(const Scenario& sc, const governor::ClosedLoo
 void WriteDataset(const Dataset& d, const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const fs::path target(path);
-  const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
+  const fs::path tmp =
+      target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
   {
     H5Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     if (file.id < 0) throw IoError(tmp.string() + ": cannot create HDF5 file");
@@ -270,29 +276,41 @@ Dataset ReadDataset(const std::string& path) {
   d.period_s = r.NumberAttr<double>(file.id, "period_s", H5T_NATIVE_DOUBLE, H5T_FLOAT);
   d.content_sha256 = r.StringAttr(file.id, "content_sha256");
   hsize_t m = 0, n = 0;
-  d.trajectory_index = r.Array<std::uint64_t>(file.id, "/trajectories/index", H5T_NATIVE_UINT64, H5T_INTEGER, {0}, &m);
+  d.trajectory_index = r.Array<std::uint64_t>(file.id, "/trajectories/index", H5T_NATIVE_UINT64,
+                                              H5T_INTEGER, {0}, &m);
   if (m == 0) Bad(path, "/trajectories/index", "the dataset is empty (no trajectories)");
-  d.split = r.Array<std::uint8_t>(file.id, "/trajectories/split", H5T_NATIVE_UINT8, H5T_INTEGER, {m});
-  d.success = r.Array<std::uint8_t>(file.id, "/trajectories/success", H5T_NATIVE_UINT8, H5T_INTEGER, {m});
-  d.initial_deputy_eci = Unflatten(r.Array<double>(file.id, "/trajectories/initial_deputy_eci", H5T_NATIVE_DOUBLE, H5T_FLOAT, {m, 6}));
-  d.offset = r.Array<std::int64_t>(file.id, "/trajectories/offset", H5T_NATIVE_INT64, H5T_INTEGER, {m + 1});
+  d.split =
+      r.Array<std::uint8_t>(file.id, "/trajectories/split", H5T_NATIVE_UINT8, H5T_INTEGER, {m});
+  d.success =
+      r.Array<std::uint8_t>(file.id, "/trajectories/success", H5T_NATIVE_UINT8, H5T_INTEGER, {m});
+  d.initial_deputy_eci = Unflatten(r.Array<double>(file.id, "/trajectories/initial_deputy_eci",
+                                                   H5T_NATIVE_DOUBLE, H5T_FLOAT, {m, 6}));
+  d.offset = r.Array<std::int64_t>(file.id, "/trajectories/offset", H5T_NATIVE_INT64, H5T_INTEGER,
+                                   {m + 1});
   d.time_s = r.Array<double>(file.id, "/samples/time_s", H5T_NATIVE_DOUBLE, H5T_FLOAT, {0}, &n);
   if (n == 0) Bad(path, "/samples/time_s", "the dataset is empty (no samples)");
-  d.chief_eci = Unflatten(r.Array<double>(file.id, "/samples/chief_eci", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n, 6}));
-  d.deputy_eci = Unflatten(r.Array<double>(file.id, "/samples/deputy_eci", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n, 6}));
+  d.chief_eci = Unflatten(
+      r.Array<double>(file.id, "/samples/chief_eci", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n, 6}));
+  d.deputy_eci = Unflatten(
+      r.Array<double>(file.id, "/samples/deputy_eci", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n, 6}));
   d.t_back_s = r.Array<double>(file.id, "/samples/t_back_s", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
-  d.distance_km = r.Array<double>(file.id, "/samples/distance_km", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
+  d.distance_km =
+      r.Array<double>(file.id, "/samples/distance_km", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
   d.phase_s = r.Array<double>(file.id, "/samples/phase_s", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
   // Structure and values.
   if (d.offset.front() != 0 || d.offset.back() != static_cast<std::int64_t>(n))
     Bad(path, "/trajectories/offset", fmt::format("must run from 0 to {} (the sample count)", n));
   for (std::size_t t = 0; t < m; ++t) {
-    if (d.offset[t + 1] < d.offset[t]) Bad(path, "/trajectories/offset", fmt::format("decreases at {}", t));
-    if (d.split[t] > 2) Bad(path, "/trajectories/split", fmt::format("value {} at {} (expected 0, 1, 2)", d.split[t], t));
+    if (d.offset[t + 1] < d.offset[t])
+      Bad(path, "/trajectories/offset", fmt::format("decreases at {}", t));
+    if (d.split[t] > 2)
+      Bad(path, "/trajectories/split",
+          fmt::format("value {} at {} (expected 0, 1, 2)", d.split[t], t));
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(d.time_s[i]) || !d.chief_eci[i].allFinite() || !d.deputy_eci[i].allFinite() ||
-        !std::isfinite(d.distance_km[i]) || !std::isfinite(d.phase_s[i]))
+    if (!std::isfinite(d.time_s[i]) || !d.chief_eci[i].allFinite() ||
+        !d.deputy_eci[i].allFinite() || !std::isfinite(d.distance_km[i]) ||
+        !std::isfinite(d.phase_s[i]))
       Bad(path, "/samples", fmt::format("row {} holds a NaN or infinite value", i));
     if (!(std::abs(d.t_back_s[i]) <= d.period_s))
       Bad(path, "/samples/t_back_s",
@@ -310,7 +328,8 @@ Dataset ReadDataset(const std::string& path) {
                     "approach side",
                     neg - d.t_back_s.begin(), *neg, pos - d.t_back_s.begin(), *pos));
   if (ContentHash(d) != d.content_sha256)
-    Bad(path, "attribute content_sha256", "does not match the data: the file was modified or corrupted");
+    Bad(path, "attribute content_sha256",
+        "does not match the data: the file was modified or corrupted");
   return d;
 }
 
@@ -363,7 +382,8 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
                      ExitCode::kDataset);
   }
   const std::string owner = fmt::format("{}\n", ::getpid());
-  if (::write(fd, owner.data(), owner.size()) < 0) { /* informational only */ }
+  if (::write(fd, owner.data(), owner.size()) < 0) { /* informational only */
+  }
   ::close(fd);
   struct Unlock {  // releases the lock; then removes the parts directory if it is empty
     fs::path lock, dir;
@@ -375,7 +395,8 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
   } unlock{lock, parts};
   for (const auto& e : fs::directory_iterator(parts)) {  // every writer is done: drop temporaries
     const std::string name = e.path().filename().string();
-    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) fs::remove(e.path());
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
+      fs::remove(e.path());
   }
   const Scenario sc = ParseScenario(ReadText(parts / "config.resolved.toml"),
                                     (parts / "config.resolved.toml").string());
@@ -413,10 +434,12 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
   return res;
 }
 
-DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
+DatasetResult GenerateDataset(const Scenario& sc,
+                              const DatasetOptions& o,
                               const std::function<void(const CampaignProgress&)>& progress,
                               const std::atomic<bool>* cancel) {
-  if (o.trajectories < 1) throw InputError("--trajectories", std::to_string(o.trajectories), "must be >= 1");
+  if (o.trajectories < 1)
+    throw InputError("--trajectories", std::to_string(o.trajectories), "must be >= 1");
   if (o.out_path.empty()) throw InputError("--out", "", "an output file is required");
   if (sc.has_faults())
     throw InputError(sc.source, "faults",
@@ -465,9 +488,11 @@ DatasetResult GenerateDataset(const Scenario& sc, const DatasetOptions& o,
       // Parts of an interrupted single-process run are reused only on request (shards share
       // the parts directory and find each other's parts there).
       bool any = false;
-      for (const auto& e : fs::directory_iterator(parts)) any = any || e.path().extension() == ".bin";
+      for (const auto& e : fs::directory_iterator(parts))
+        any = any || e.path().extension() == ".bin";
       if (any && o.shard_count == 1)
-        throw InputError(parts.string(), "--resume", "holds parts of an interrupted run; pass --resume");
+        throw InputError(parts.string(), "--resume",
+                         "holds parts of an interrupted run; pass --resume");
     }
   }
   // Shards may share the parts directory: temporaries of a killed writer are harmless (readers

@@ -27,8 +27,8 @@ inline void Check(herr_t status, const std::string& what) {
   if (status < 0) throw IoError("HDF5: " + what + " failed");
 }
 
-inline void WriteArray(hid_t group, const char* name, hid_t type, const std::vector<hsize_t>& dims,
-                const void* data) {
+inline void WriteArray(
+    hid_t group, const char* name, hid_t type, const std::vector<hsize_t>& dims, const void* data) {
   H5Handle space{H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose};
   H5Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
   Check(H5Pset_obj_track_times(dcpl.id, false), "track times");  // deterministic bytes
@@ -66,21 +66,21 @@ class H5Reader {
 
   template <typename T>
   T NumberAttr(hid_t obj, const char* name, hid_t mem_type, H5T_class_t cls) const {
-    if (!HasAttr(obj, name)) Bad( std::string("attribute ") + name, "missing");
+    if (!HasAttr(obj, name)) Bad(std::string("attribute ") + name, "missing");
     H5Handle a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
     H5Handle t{H5Aget_type(a.id), H5Tclose};
-    if (H5Tget_class(t.id) != cls) Bad( std::string("attribute ") + name, "wrong type");
+    if (H5Tget_class(t.id) != cls) Bad(std::string("attribute ") + name, "wrong type");
     T v{};
     Check(H5Aread(a.id, mem_type, &v), name);
     return v;
   }
 
   std::string StringAttr(hid_t obj, const char* name) const {
-    if (!HasAttr(obj, name)) Bad( std::string("attribute ") + name, "missing");
+    if (!HasAttr(obj, name)) Bad(std::string("attribute ") + name, "missing");
     H5Handle a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
     H5Handle t{H5Aget_type(a.id), H5Tclose};
     if (H5Tget_class(t.id) != H5T_STRING || H5Tis_variable_str(t.id) > 0)
-      Bad( std::string("attribute ") + name, "expected a fixed-length string");
+      Bad(std::string("attribute ") + name, "expected a fixed-length string");
     const std::size_t n = H5Tget_size(t.id);
     std::string s(n, '\0');
     Check(H5Aread(a.id, t.id, s.data()), name);
@@ -90,25 +90,29 @@ class H5Reader {
   // Reads dataset `name` of the given class and element size with the expected shape
   // (a 0 entry in `shape` means "any", returned through *rows).
   template <typename T>
-  std::vector<T> Array(hid_t file, const std::string& name, hid_t mem_type, H5T_class_t cls,
-                       std::vector<hsize_t> shape, hsize_t* rows = nullptr) const {
-    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) Bad( name, "missing dataset");
+  std::vector<T> Array(hid_t file,
+                       const std::string& name,
+                       hid_t mem_type,
+                       H5T_class_t cls,
+                       std::vector<hsize_t> shape,
+                       hsize_t* rows = nullptr) const {
+    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) Bad(name, "missing dataset");
     H5Handle ds{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
-    if (ds.id < 0) Bad( name, "not a dataset");
+    if (ds.id < 0) Bad(name, "not a dataset");
     H5Handle t{H5Dget_type(ds.id), H5Tclose};
     if (H5Tget_class(t.id) != cls || H5Tget_size(t.id) != sizeof(T))
-      Bad( name, fmt::format("wrong element type (expected {}-byte {})", sizeof(T),
-                                   cls == H5T_FLOAT ? "float" : "integer"));
+      Bad(name, fmt::format("wrong element type (expected {}-byte {})", sizeof(T),
+                            cls == H5T_FLOAT ? "float" : "integer"));
     H5Handle sp{H5Dget_space(ds.id), H5Sclose};
     const int rank = H5Sget_simple_extent_ndims(sp.id);
     if (rank != static_cast<int>(shape.size()))
-      Bad( name, fmt::format("expected rank {}, got {}", shape.size(), rank));
+      Bad(name, fmt::format("expected rank {}, got {}", shape.size(), rank));
     std::vector<hsize_t> dims(shape.size());
     H5Sget_simple_extent_dims(sp.id, dims.data(), nullptr);
     hsize_t total = 1;
     for (std::size_t i = 0; i < dims.size(); ++i) {
       if (shape[i] != 0 && dims[i] != shape[i])
-        Bad( name, fmt::format("dimension {}: expected {}, got {}", i, shape[i], dims[i]));
+        Bad(name, fmt::format("dimension {}: expected {}, got {}", i, shape[i], dims[i]));
       total *= dims[i];
     }
     if (rows != nullptr) *rows = dims.empty() ? 0 : dims[0];
@@ -136,6 +140,5 @@ class H5Reader {
   std::string path_;
   ExitCode code_;
 };
-
 
 }  // namespace ltsg::io::internal

@@ -34,10 +34,12 @@ using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::Ro
 void WriteMatrix(hid_t file, const char* name, const Eigen::MatrixXd& m, bool vector) {
   const RowMajor rm = m;
   if (vector) {
-    internal::WriteArray(file, name, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(m.size())}, rm.data());
+    internal::WriteArray(file, name, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(m.size())},
+                         rm.data());
   } else {
     internal::WriteArray(file, name, H5T_NATIVE_DOUBLE,
-                         {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())}, rm.data());
+                         {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())},
+                         rm.data());
   }
 }
 
@@ -91,7 +93,8 @@ learn::NetWeights ReadWeights(const std::string& path,
   const internal::H5Reader r(path, ExitCode::kModel);
   const int version = r.NumberAttr<int>(f.id, "schema_version", H5T_NATIVE_INT, H5T_INTEGER);
   if (version != learn::kModelSchemaVersion)
-    Bad(path, "attribute schema_version", fmt::format("{} is not supported (expected {})", version, learn::kModelSchemaVersion));
+    Bad(path, "attribute schema_version",
+        fmt::format("{} is not supported (expected {})", version, learn::kModelSchemaVersion));
   // The file says which phase it holds: a far.h5 copied over near.h5 is refused.
   if (!phase.empty() && r.HasAttr(f.id, "phase") && r.StringAttr(f.id, "phase") != phase)
     Bad(path, "attribute phase",
@@ -99,8 +102,10 @@ learn::NetWeights ReadWeights(const std::string& path,
                     r.StringAttr(f.id, "phase"), phase));
   const int fa = r.NumberAttr<int>(f.id, "features", H5T_NATIVE_INT, H5T_INTEGER);
   const int ha = r.NumberAttr<int>(f.id, "hidden", H5T_NATIVE_INT, H5T_INTEGER);
-  if (fa != features) Bad(path, "attribute features", fmt::format("expected {} (model.json), got {}", features, fa));
-  if (ha != hidden) Bad(path, "attribute hidden", fmt::format("expected {} (model.json), got {}", hidden, ha));
+  if (fa != features)
+    Bad(path, "attribute features", fmt::format("expected {} (model.json), got {}", features, fa));
+  if (ha != hidden)
+    Bad(path, "attribute hidden", fmt::format("expected {} (model.json), got {}", hidden, ha));
   // Files written before the attribute existed hold an LSTM.
   const std::string arch =
       r.HasAttr(f.id, "architecture") ? r.StringAttr(f.id, "architecture") : "lstm";
@@ -114,14 +119,18 @@ learn::NetWeights ReadWeights(const std::string& path,
       Bad(path, "attribute window",
           fmt::format("expected {} (model.json), got {}", want.window, wa));
   }
-  const hsize_t f1 = static_cast<hsize_t>(features), h4 = 4 * static_cast<hsize_t>(hidden), h = static_cast<hsize_t>(hidden);
+  const hsize_t f1 = static_cast<hsize_t>(features), h4 = 4 * static_cast<hsize_t>(hidden),
+                h = static_cast<hsize_t>(hidden);
   auto vec = [&](const char* name, hsize_t n) {
     const std::vector<double> v = r.Array<double>(f.id, name, H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
-    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(n)));
+    return Eigen::VectorXd(
+        Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(n)));
   };
   auto mat = [&](const char* name, hsize_t rows, hsize_t cols) {
-    const std::vector<double> v = r.Array<double>(f.id, name, H5T_NATIVE_DOUBLE, H5T_FLOAT, {rows, cols});
-    return Eigen::MatrixXd(Eigen::Map<const RowMajor>(v.data(), static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols)));
+    const std::vector<double> v =
+        r.Array<double>(f.id, name, H5T_NATIVE_DOUBLE, H5T_FLOAT, {rows, cols});
+    return Eigen::MatrixXd(Eigen::Map<const RowMajor>(v.data(), static_cast<Eigen::Index>(rows),
+                                                      static_cast<Eigen::Index>(cols)));
   };
   learn::NetWeights w;
   w.architecture = want.architecture;
@@ -152,12 +161,18 @@ learn::NetWeights ReadWeights(const std::string& path,
 }
 
 json MetricsJson(const learn::PhaseMetrics& m) {
-  return json{{"best_epoch", m.best_epoch},          {"epochs_run", m.epochs_run},
-              {"train_windows", m.train_windows},    {"validation_windows", m.validation_windows},
-              {"test_windows", m.test_windows},      {"train_loss", m.train_loss},
-              {"validation_loss", m.validation_loss}, {"test_loss", m.test_loss},
-              {"test_mse_s2", m.test_mse_s2},        {"test_mae_s", m.test_mae_s},
-              {"test_unsafe_share", m.test_unsafe_share}, {"verified_windows", m.verified_windows},
+  return json{{"best_epoch", m.best_epoch},
+              {"epochs_run", m.epochs_run},
+              {"train_windows", m.train_windows},
+              {"validation_windows", m.validation_windows},
+              {"test_windows", m.test_windows},
+              {"train_loss", m.train_loss},
+              {"validation_loss", m.validation_loss},
+              {"test_loss", m.test_loss},
+              {"test_mse_s2", m.test_mse_s2},
+              {"test_mae_s", m.test_mae_s},
+              {"test_unsafe_share", m.test_unsafe_share},
+              {"verified_windows", m.verified_windows},
               {"test_verified_share", m.test_verified_share}};
 }
 
@@ -177,7 +192,8 @@ class Fields {
   }
   double Num(const std::string& k) const {
     const json& v = At(k);
-    if (!v.is_number() || !std::isfinite(v.get<double>())) Bad(file_, prefix_ + k, "expected a finite number");
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+      Bad(file_, prefix_ + k, "expected a finite number");
     return v.get<double>();
   }
   // Checked in 64 bits against the destination's range (an int unless said otherwise).
@@ -200,7 +216,8 @@ class Fields {
 
 }  // namespace
 
-void WriteModel(const learn::PredictorModel& m, const std::string& dir,
+void WriteModel(const learn::PredictorModel& m,
+                const std::string& dir,
                 const std::vector<std::pair<std::string, std::string>>& extra_files) {
   const fs::path target(dir);
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
@@ -210,7 +227,8 @@ void WriteModel(const learn::PredictorModel& m, const std::string& dir,
   fs::create_directories(tmp);
   json phases = json::array();
   for (const learn::PhaseModel& p : m.phases) {
-    const std::string file = p.weights_file.empty() ? std::string(learn::ToString(p.spec.kind)) + ".h5" : p.weights_file;
+    const std::string file =
+        p.weights_file.empty() ? std::string(learn::ToString(p.spec.kind)) + ".h5" : p.weights_file;
     WriteWeights(p, tmp / file);
     phases.push_back(json{
         {"phase", learn::ToString(p.spec.kind)},
@@ -258,7 +276,8 @@ void WriteModel(const learn::PredictorModel& m, const std::string& dir,
   if (had) fs::remove_all(old);
 }
 
-learn::PredictorModel ParseModelManifest(std::string_view text, const std::string& file,
+learn::PredictorModel ParseModelManifest(std::string_view text,
+                                         const std::string& file,
                                          std::vector<std::string>* weights_sha256) {
   json j;
   try {
@@ -270,10 +289,13 @@ learn::PredictorModel ParseModelManifest(std::string_view text, const std::strin
   learn::PredictorModel m;
   m.schema_version = static_cast<int>(top.Int("schema_version", 1));
   if (m.schema_version > learn::kModelSchemaVersion)
-    Bad(file, "schema_version", fmt::format("{} was written by a newer ltsg; this one reads version {}",
-                                            m.schema_version, learn::kModelSchemaVersion));
+    Bad(file, "schema_version",
+        fmt::format("{} was written by a newer ltsg; this one reads version {}", m.schema_version,
+                    learn::kModelSchemaVersion));
   if (m.schema_version != learn::kModelSchemaVersion)
-    Bad(file, "schema_version", fmt::format("{} is not supported (expected {})", m.schema_version, learn::kModelSchemaVersion));
+    Bad(file, "schema_version",
+        fmt::format("{} is not supported (expected {})", m.schema_version,
+                    learn::kModelSchemaVersion));
   m.name = top.Str("name");
   m.scenario_name = top.Str("scenario");
   m.scenario_hash = top.Str("scenario_hash");
@@ -299,41 +321,49 @@ learn::PredictorModel ParseModelManifest(std::string_view text, const std::strin
     const Fields pf(file, phases[i], pre);
     learn::PhaseModel p;
     const std::string kind = pf.Str("phase");
-    if (!learn::ParsePhaseKind(kind, &p.spec.kind)) Bad(file, pre + "phase", "\"" + kind + "\" (expected initial, far, near)");
+    if (!learn::ParsePhaseKind(kind, &p.spec.kind))
+      Bad(file, pre + "phase", "\"" + kind + "\" (expected initial, far, near)");
     for (std::size_t k = 0; k < m.phases.size(); ++k)
       if (m.phases[k].spec.kind == p.spec.kind) Bad(file, pre + "phase", kind + " appears twice");
     p.spec.window = static_cast<int>(pf.Int("window", 1));
     const Fields arch(file, pf.At("architecture"), pre + "architecture.");
     const int feat = static_cast<int>(arch.Int("features", 1));
-    if (feat != features) Bad(file, pre + "architecture.features", fmt::format("expected {} for {}, got {}", features, fs_name, feat));
+    if (feat != features)
+      Bad(file, pre + "architecture.features",
+          fmt::format("expected {} for {}, got {}", features, fs_name, feat));
     const int hidden = static_cast<int>(arch.Int("hidden", 1));
     // Manifests written before the key existed describe an LSTM.
     const std::string type =
         phases[i].at("architecture").contains("type") ? arch.Str("type") : "lstm";
     if (!learn::ParseArchitecture(type, &p.weights.architecture))
       Bad(file, pre + "architecture.type", "\"" + type + "\" (expected lstm or mlp)");
-    if (!phases[i].contains("normalization")) Bad(file, pre + "normalization", "missing (label min-max statistics)");
+    if (!phases[i].contains("normalization"))
+      Bad(file, pre + "normalization", "missing (label min-max statistics)");
     const Fields norm(file, pf.At("normalization"), pre + "normalization.");
     const std::string label = norm.Str("label");
     if (!learn::ParseLabelKind(label, &p.label))
-      Bad(file, pre + "normalization.label", "\"" + label + "\" (expected t_back_s or increment_s)");
+      Bad(file, pre + "normalization.label",
+          "\"" + label + "\" (expected t_back_s or increment_s)");
     p.label_min_s = norm.Num("min_s");
     p.label_max_s = norm.Num("max_s");
-    if (!(p.label_max_s > p.label_min_s)) Bad(file, pre + "normalization", "max_s must exceed min_s");
+    if (!(p.label_max_s > p.label_min_s))
+      Bad(file, pre + "normalization", "max_s must exceed min_s");
     const Fields hy(file, pf.At("hyperparameters"), pre + "hyperparameters.");
     p.hyper.hidden = static_cast<int>(hy.Int("hidden", 1));
     p.hyper.dropout = hy.Num("dropout");
     p.hyper.batch = static_cast<int>(hy.Int("batch", 1));
     p.hyper.learning_rate = hy.Num("learning_rate");
     p.hyper.eta = hy.Num("eta");
-    if (p.hyper.hidden != hidden) Bad(file, pre + "hyperparameters.hidden", "differs from architecture.hidden");
+    if (p.hyper.hidden != hidden)
+      Bad(file, pre + "hyperparameters.hidden", "differs from architecture.hidden");
     if (phases[i].contains("metrics")) {  // informative: read what is well-typed
       const json& mj = phases[i].at("metrics");
       auto num = [&](const char* k) {
         return mj.is_object() && mj.contains(k) && mj[k].is_number() ? mj[k].get<double>() : 0.0;
       };
       auto count = [&](const char* k) {
-        return mj.is_object() && mj.contains(k) && mj[k].is_number_integer() ? mj[k].get<long>() : 0L;
+        return mj.is_object() && mj.contains(k) && mj[k].is_number_integer() ? mj[k].get<long>()
+                                                                             : 0L;
       };
       p.metrics.best_epoch = static_cast<int>(count("best_epoch"));
       p.metrics.epochs_run = static_cast<int>(count("epochs_run"));
@@ -350,7 +380,8 @@ learn::PredictorModel ParseModelManifest(std::string_view text, const std::strin
       p.metrics.test_verified_share = num("test_verified_share");
     }
     p.weights_file = pf.Str("weights_file");
-    if (p.weights_file.find('/') != std::string::npos || p.weights_file.empty() || p.weights_file[0] == '.')
+    if (p.weights_file.find('/') != std::string::npos || p.weights_file.empty() ||
+        p.weights_file[0] == '.')
       Bad(file, pre + "weights_file", "must be a plain file name inside the model directory");
     p.weights.features = features;
     p.weights.hidden = hidden;
@@ -375,17 +406,21 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
     learn::PhaseModel& p = m.phases[i];
     const std::string pre = fmt::format("phases[{}].", i);
     const std::string wpath = (fs::path(dir) / p.weights_file).string();
-    if (!fs::exists(wpath, ec)) Bad(wpath, "", "no such file (listed in model.json " + pre + "weights_file)");
+    if (!fs::exists(wpath, ec))
+      Bad(wpath, "", "no such file (listed in model.json " + pre + "weights_file)");
     if (Sha256Hex(internal::ReadTextFile(wpath, ExitCode::kModel)) != shas[i])
-      Bad(wpath, "", "SHA-256 differs from model.json " + pre + "weights_sha256: the file was modified, truncated or replaced");
+      Bad(wpath, "",
+          "SHA-256 differs from model.json " + pre +
+              "weights_sha256: the file was modified, truncated or replaced");
     p.weights = ReadWeights(wpath, p.weights, learn::ToString(p.spec.kind));
   }
   if (scenario != nullptr) {
     if (m.scenario_hash != scenario->hash)
       Bad(file, "scenario_hash",
-          fmt::format("model trained for scenario \"{}\" ({}), not for {} \"{}\" ({}): retrain or pass --models",
-                      m.scenario_name, m.scenario_hash.substr(0, 12), scenario->source, scenario->name,
-                      scenario->hash.substr(0, 12)));
+          fmt::format("model trained for scenario \"{}\" ({}), not for {} \"{}\" ({}): retrain or "
+                      "pass --models",
+                      m.scenario_name, m.scenario_hash.substr(0, 12), scenario->source,
+                      scenario->name, scenario->hash.substr(0, 12)));
     // The period sets the phase features: outside the hashes, so checked against the orbit.
     const double period =
         astro::KeplerOrbit(scenario->chief, scenario->closed_loop.mu_km3_s2).period_s();
@@ -395,8 +430,9 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
                       "trained for another orbit",
                       m.period_s, period));
     if (std::abs(m.near_distance_km - scenario->phases.near_distance_km) > 1e-12)
-      Bad(file, "near_distance_km", fmt::format("{} differs from the scenario's learning.near_distance_km = {}",
-                                                m.near_distance_km, scenario->phases.near_distance_km));
+      Bad(file, "near_distance_km",
+          fmt::format("{} differs from the scenario's learning.near_distance_km = {}",
+                      m.near_distance_km, scenario->phases.near_distance_km));
     for (const learn::PhaseSpec& want : scenario->phases.phases) {
       const learn::PhaseModel* got = nullptr;
       for (const auto& p : m.phases)
@@ -405,10 +441,13 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
       if (got == nullptr) Bad(file, "phases", "no " + name + " model, which the scenario uses");
       if (got->spec.window != want.window)
         Bad(file, "phases." + name + ".window",
-            fmt::format("= {}, the scenario's learning.window_{} = {}", got->spec.window, name, want.window));
+            fmt::format("= {}, the scenario's learning.window_{} = {}", got->spec.window, name,
+                        want.window));
     }
     if (m.phases.size() != scenario->phases.phases.size())
-      Bad(file, "phases", fmt::format("{} phase models, the scenario uses {}", m.phases.size(), scenario->phases.phases.size()));
+      Bad(file, "phases",
+          fmt::format("{} phase models, the scenario uses {}", m.phases.size(),
+                      scenario->phases.phases.size()));
   }
   return m;
 }
@@ -419,7 +458,9 @@ std::string DefaultModelDir(const Scenario& sc) {
     const fs::path p(sc.models_dir);
     return (p.is_absolute() ? p : scen_dir / p).lexically_normal().string();
   }
-  return ((scen_dir.empty() ? fs::path(".") : scen_dir) / ".." / "models" / sc.name).lexically_normal().string();
+  return ((scen_dir.empty() ? fs::path(".") : scen_dir) / ".." / "models" / sc.name)
+      .lexically_normal()
+      .string();
 }
 
 }  // namespace ltsg::io

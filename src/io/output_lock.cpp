@@ -55,7 +55,8 @@ std::string ReadHolder(int fd) {
 
 }  // namespace
 
-OutputLock::OutputLock(const std::string& output, const std::string& command,
+OutputLock::OutputLock(const std::string& output,
+                       const std::string& command,
                        const std::string& role) {
   std::string suffix = role.empty() ? std::string() : fmt::format(".{}", role);
   suffix += ".lock";
@@ -64,7 +65,8 @@ OutputLock::OutputLock(const std::string& output, const std::string& command,
   fs::create_directories(lock.parent_path(), ec);
   path_ = lock.string();
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw IoError(fmt::format("{}: cannot create the lock file: {}", path_, std::strerror(errno)));
+  if (fd_ < 0)
+    throw IoError(fmt::format("{}: cannot create the lock file: {}", path_, std::strerror(errno)));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     const std::string holder = ReadHolder(fd_);
@@ -108,7 +110,8 @@ void StagingDir::Commit() {
   const fs::path target = fs::path(dir_).lexically_normal();
   if (fs::exists(target, ec)) {
     if (::renameat2(AT_FDCWD, path_.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0)
-      throw IoError(fmt::format("{}: cannot replace it by {}: {}", dir_, path_, std::strerror(errno)));
+      throw IoError(
+          fmt::format("{}: cannot replace it by {}: {}", dir_, path_, std::strerror(errno)));
     committed_ = true;
     fs::remove_all(path_, ec);  // now the old content
     return;

@@ -15,8 +15,12 @@
 
 namespace ltsg::io::internal {
 
-std::size_t RunTasks(std::size_t n, int jobs, const std::atomic<bool>* cancel, int already_done,
-                     int total, const std::function<void(std::size_t)>& task,
+std::size_t RunTasks(std::size_t n,
+                     int jobs,
+                     const std::atomic<bool>* cancel,
+                     int already_done,
+                     int total,
+                     const std::function<void(std::size_t)>& task,
                      const std::function<void(const CampaignProgress&)>& progress) {
   const int threads_wanted =
       std::max(1, jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency()));

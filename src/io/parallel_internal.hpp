@@ -20,8 +20,12 @@ namespace ltsg::io::internal {
 /// when *cancel becomes true. Calls progress with done = already_done + finished tasks after
 /// each task (serialized). Rethrows the first exception once every thread has stopped.
 /// Returns the number of tasks finished.
-std::size_t RunTasks(std::size_t n, int jobs, const std::atomic<bool>* cancel, int already_done,
-                     int total, const std::function<void(std::size_t)>& task,
+std::size_t RunTasks(std::size_t n,
+                     int jobs,
+                     const std::atomic<bool>* cancel,
+                     int already_done,
+                     int total,
+                     const std::function<void(std::size_t)>& task,
                      const std::function<void(const CampaignProgress&)>& progress);
 
 /// Returns the program's identity for manifests: program, version, git commit, compiler, build.

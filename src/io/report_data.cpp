@@ -39,7 +39,8 @@ bool ParseRow(const std::string& line, double* v) {
 
 }  // namespace
 
-void WriteReportData(const std::vector<ReportInput>& inputs, const std::string& out_dir,
+void WriteReportData(const std::vector<ReportInput>& inputs,
+                     const std::string& out_dir,
                      int max_rows) {
   std::filesystem::create_directories(out_dir);
   for (const ReportInput& in : inputs) {
@@ -50,14 +51,17 @@ void WriteReportData(const std::vector<ReportInput>& inputs, const std::string& 
     for (std::size_t f = 0; f < in.trajectory_csv.size(); ++f) {
       const std::string& path = in.trajectory_csv[f];
       std::ifstream file(path);
-      if (!file) throw InputError(path, "", "cannot be opened (was the campaign run with --retain full?)");
+      if (!file)
+        throw InputError(path, "", "cannot be opened (was the campaign run with --retain full?)");
       std::vector<std::string> lines;
       std::string line;
       std::getline(file, line);  // header
-      if (line.rfind("t_s,chief_x_km", 0) != 0) throw InputError(path, "header", "not a trajectory CSV");
+      if (line.rfind("t_s,chief_x_km", 0) != 0)
+        throw InputError(path, "header", "not a trajectory CSV");
       while (std::getline(file, line)) lines.push_back(std::move(line));
       const std::size_t n = lines.size();
-      const std::size_t k = std::max<std::size_t>(1, (n + static_cast<std::size_t>(max_rows) - 1) / static_cast<std::size_t>(max_rows));
+      const std::size_t k = std::max<std::size_t>(
+          1, (n + static_cast<std::size_t>(max_rows) - 1) / static_cast<std::size_t>(max_rows));
       double v[kColumns];
       for (std::size_t i = 0; i < n; ++i) {
         if (i % k != 0 && i + 1 != n) continue;
@@ -72,9 +76,10 @@ void WriteReportData(const std::vector<ReportInput>& inputs, const std::string& 
         const State rel = astro::RelativeStateVnb(c, d);
         const double u = std::sqrt(v[19] * v[19] + v[20] * v[20] + v[21] * v[21]);
         fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                       in.run_index[f], v[0], rel[0], rel[1], rel[2], (Position(d) - Position(c)).norm(),
-                       (Velocity(d) - Velocity(c)).norm(), (Position(d) - Position(t)).norm(),
-                       (Velocity(d) - Velocity(t)).norm(), u, v[22], v[23], v[24], v[25]);
+                       in.run_index[f], v[0], rel[0], rel[1], rel[2],
+                       (Position(d) - Position(c)).norm(), (Velocity(d) - Velocity(c)).norm(),
+                       (Position(d) - Position(t)).norm(), (Velocity(d) - Velocity(t)).norm(), u,
+                       v[22], v[23], v[24], v[25]);
       }
     }
     WriteFileAtomic((std::filesystem::path(out_dir) / (in.governor + ".csv")).string(),

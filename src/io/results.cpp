@@ -36,7 +36,8 @@ void WriteFileAtomic(const std::string& path, std::string_view content) {
   const fs::path tmp =
       target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError(fmt::format("{}: cannot create: {}", tmp.string(), std::strerror(errno)));
+  if (fd < 0)
+    throw IoError(fmt::format("{}: cannot create: {}", tmp.string(), std::strerror(errno)));
   const char* p = content.data();
   std::size_t left = content.size();
   while (left > 0) {
@@ -63,7 +64,8 @@ void WriteFileAtomic(const std::string& path, std::string_view content) {
   }
 }
 
-std::string MissionSummaryJson(const Scenario& scenario, const MissionLabel& label,
+std::string MissionSummaryJson(const Scenario& scenario,
+                               const MissionLabel& label,
                                const sim::MissionResult& r) {
   json j;
   j["scenario"] = scenario.name;

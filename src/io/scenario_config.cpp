@@ -38,12 +38,18 @@ struct KeySpec {
 
 const char* KindName(Kind k) {
   switch (k) {
-    case Kind::kDouble: return "float";
-    case Kind::kInt: return "integer";
-    case Kind::kBool: return "boolean";
-    case Kind::kString: return "string";
-    case Kind::kVec3: return "array of 3 floats";
-    case Kind::kVec6: return "array of 6 floats";
+    case Kind::kDouble:
+      return "float";
+    case Kind::kInt:
+      return "integer";
+    case Kind::kBool:
+      return "boolean";
+    case Kind::kString:
+      return "string";
+    case Kind::kVec3:
+      return "array of 3 floats";
+    case Kind::kVec6:
+      return "array of 6 floats";
   }
   return "?";
 }
@@ -85,29 +91,29 @@ std::string FormatValue(const Value& v) {
 // ---- range checks ----
 Check Gt(double lo) {
   return [lo](const Value& v) -> std::string {
-    const double d = std::holds_alternative<double>(v) ? std::get<double>(v)
-                                                       : double(std::get<std::int64_t>(v));
+    const double d =
+        std::holds_alternative<double>(v) ? std::get<double>(v) : double(std::get<std::int64_t>(v));
     return d > lo ? "" : fmt::format("must be > {}", lo);
   };
 }
 Check Ge(double lo) {
   return [lo](const Value& v) -> std::string {
-    const double d = std::holds_alternative<double>(v) ? std::get<double>(v)
-                                                       : double(std::get<std::int64_t>(v));
+    const double d =
+        std::holds_alternative<double>(v) ? std::get<double>(v) : double(std::get<std::int64_t>(v));
     return d >= lo ? "" : fmt::format("must be >= {}", lo);
   };
 }
 Check Open(double lo, double hi) {
   return [lo, hi](const Value& v) -> std::string {
-    const double d = std::holds_alternative<double>(v) ? std::get<double>(v)
-                                                       : double(std::get<std::int64_t>(v));
+    const double d =
+        std::holds_alternative<double>(v) ? std::get<double>(v) : double(std::get<std::int64_t>(v));
     return d > lo && d < hi ? "" : fmt::format("must be in ({}, {})", lo, hi);
   };
 }
 Check Closed(double lo, double hi) {
   return [lo, hi](const Value& v) -> std::string {
-    const double d = std::holds_alternative<double>(v) ? std::get<double>(v)
-                                                       : double(std::get<std::int64_t>(v));
+    const double d =
+        std::holds_alternative<double>(v) ? std::get<double>(v) : double(std::get<std::int64_t>(v));
     return d >= lo && d <= hi ? "" : fmt::format("must be in [{}, {}]", lo, hi);
   };
 }
@@ -301,7 +307,8 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
 std::string Suggestion(const std::string& path) {
   std::string best;
   std::size_t best_d = std::string::npos;
-  const std::string leaf = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+  const std::string leaf =
+      path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
   for (const auto& s : Specs()) {
     const std::string p = s.path;
     const std::string pleaf = p.substr(p.rfind('.') + 1);
@@ -334,7 +341,8 @@ class Loader {
 
   void RejectUnknown(const toml::table& table, const std::string& prefix) {
     for (auto&& [key, node] : table) {
-      const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+      const std::string path =
+          prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
       const bool known_leaf = std::any_of(Specs().begin(), Specs().end(),
                                           [&](const KeySpec& s) { return path == s.path; });
       if (known_leaf) continue;
@@ -344,8 +352,8 @@ class Loader {
           RejectUnknown(*sub, path);
           continue;
         }
-        Fail(path, fmt::format("wrong type: expected a table [{}], got a {}", path,
-                               TypeName(node)));
+        Fail(path,
+             fmt::format("wrong type: expected a table [{}], got a {}", path, TypeName(node)));
       }
       Fail(path, "unknown key" + Suggestion(path));
     }
@@ -353,16 +361,26 @@ class Loader {
 
   static std::string TypeName(const toml::node& node) {
     switch (node.type()) {
-      case toml::node_type::table: return "table";
-      case toml::node_type::array: return "array";
-      case toml::node_type::string: return "string";
-      case toml::node_type::integer: return "integer";
-      case toml::node_type::floating_point: return "float";
-      case toml::node_type::boolean: return "boolean";
-      case toml::node_type::date: return "date";
-      case toml::node_type::time: return "time";
-      case toml::node_type::date_time: return "date-time";
-      default: return "value";
+      case toml::node_type::table:
+        return "table";
+      case toml::node_type::array:
+        return "array";
+      case toml::node_type::string:
+        return "string";
+      case toml::node_type::integer:
+        return "integer";
+      case toml::node_type::floating_point:
+        return "float";
+      case toml::node_type::boolean:
+        return "boolean";
+      case toml::node_type::date:
+        return "date";
+      case toml::node_type::time:
+        return "time";
+      case toml::node_type::date_time:
+        return "date-time";
+      default:
+        return "value";
     }
   }
 
@@ -440,13 +458,15 @@ toml::table ParseToml(std::string_view text, const std::string& source) {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw InputError(source, "", fmt::format("TOML syntax error at line {}, column {}: {}",
-                                             b.line, b.column, e.description()));
+    throw InputError(source, "",
+                     fmt::format("TOML syntax error at line {}, column {}: {}", b.line, b.column,
+                                 e.description()));
   }
 }
 
 // Inserts one --set assignment into the table; returns its key.
-std::string ApplyOverride(toml::table& root, const std::string& assignment,
+std::string ApplyOverride(toml::table& root,
+                          const std::string& assignment,
                           const std::string& source) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -577,7 +597,8 @@ Vector3 ToVec3(const Value& v) {
   return Vector3(a[0], a[1], a[2]);
 }
 
-Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
+Scenario Build(const std::map<std::string, Value>& v,
+               const std::string& source,
                const Loader& loader) {
   auto d = [&](const char* k) { return std::get<double>(v.at(k)); };
   auto i = [&](const char* k) { return static_cast<int>(std::get<std::int64_t>(v.at(k))); };
@@ -699,7 +720,8 @@ Scenario Build(const std::map<std::string, Value>& v, const std::string& source,
 
 }  // namespace
 
-Scenario ParseScenario(std::string_view text, const std::string& source,
+Scenario ParseScenario(std::string_view text,
+                       const std::string& source,
                        const std::vector<std::string>& overrides) {
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
     throw InputError(source, "", "file is empty");
@@ -741,7 +763,8 @@ governor::ClosedLoopModel GovernorModelOf(const Scenario& s,
   return nominal.WithConstraints(f.Tightened(s.closed_loop.constraints));
 }
 
-sim::MissionOptions MissionOptionsOf(const Scenario& s, std::uint64_t seed,
+sim::MissionOptions MissionOptionsOf(const Scenario& s,
+                                     std::uint64_t seed,
                                      std::uint64_t run_index) {
   sim::MissionOptions o = s.mission;
   o.fault_seed = seed ^ 0x6661756c7473ULL;  // "faults": a stream apart from the dispersion's

@@ -18,21 +18,26 @@ namespace {
 toml::table ParseFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "no such file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a directory, expected a TOML file");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "", "is a directory, expected a TOML file");
   const std::string text = internal::ReadTextFile(path);
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
-    throw InputError(path, "", fmt::format("TOML syntax error at line {}, column {}: {}", b.line,
-                                           b.column, e.description()));
+    throw InputError(path, "",
+                     fmt::format("TOML syntax error at line {}, column {}: {}", b.line, b.column,
+                                 e.description()));
   }
 }
 
 // Reads keys of one table, rejecting unknown ones.
 class Table {
  public:
-  Table(std::string file, std::string prefix, const toml::table* t, const std::set<std::string>& known)
+  Table(std::string file,
+        std::string prefix,
+        const toml::table* t,
+        const std::set<std::string>& known)
       : file_(std::move(file)), prefix_(std::move(prefix)), t_(t) {
     if (t_ == nullptr) return;
     for (const auto& [k, v] : *t_) {
@@ -117,9 +122,12 @@ TrainConfig LoadTrainConfig(const std::string& path) {
   if (!learn::ParseFeatureSet(f, &c.features))
     tr.Bad("features", "\"" + f + "\": expected \"physics\" or \"raw_eci\"");
   const std::string label = tr.Str("label", "t_back");
-  if (label == "t_back") c.label = learn::LabelKind::kTBack;
-  else if (label == "increment") c.label = learn::LabelKind::kIncrement;
-  else tr.Bad("label", "\"" + label + "\": expected \"t_back\" or \"increment\"");
+  if (label == "t_back")
+    c.label = learn::LabelKind::kTBack;
+  else if (label == "increment")
+    c.label = learn::LabelKind::kIncrement;
+  else
+    tr.Bad("label", "\"" + label + "\": expected \"t_back\" or \"increment\"");
   const std::string arch = tr.Str("architecture", learn::ToString(c.options.architecture));
   if (!learn::ParseArchitecture(arch, &c.options.architecture))
     tr.Bad("architecture", "\"" + arch + "\": expected \"lstm\" or \"mlp\"");

@@ -6,8 +6,11 @@
 
 namespace ltsg::learn {
 
-PhaseMetrics EvaluatePhase(const TrajectoryTable& table, const PhaseLayout& layout, int phase,
-                           const PhaseModel& model, const std::vector<int>& test,
+PhaseMetrics EvaluatePhase(const TrajectoryTable& table,
+                           const PhaseLayout& layout,
+                           int phase,
+                           const PhaseModel& model,
+                           const std::vector<int>& test,
                            PenaltySide penalty) {
   PhaseMetrics m = model.metrics;
   const std::vector<std::int64_t> ends = PhaseWindows(table, layout, phase, test);

@@ -11,9 +11,12 @@ namespace ltsg::learn {
 const char* ToString(FeatureSet f) { return f == FeatureSet::kRawEci ? "raw_eci" : "physics"; }
 
 bool ParseFeatureSet(std::string_view name, FeatureSet* out) {
-  if (name == "raw_eci") *out = FeatureSet::kRawEci;
-  else if (name == "physics") *out = FeatureSet::kPhysics;
-  else return false;
+  if (name == "raw_eci")
+    *out = FeatureSet::kRawEci;
+  else if (name == "physics")
+    *out = FeatureSet::kPhysics;
+  else
+    return false;
   return true;
 }
 
@@ -21,15 +24,21 @@ int FeatureCount(FeatureSet f) { return f == FeatureSet::kRawEci ? 12 : 9; }
 
 std::vector<std::string> FeatureNames(FeatureSet f) {
   if (f == FeatureSet::kRawEci)
-    return {"chief_x_km", "chief_y_km", "chief_z_km", "chief_vx_km_s", "chief_vy_km_s",
-            "chief_vz_km_s", "deputy_x_km", "deputy_y_km", "deputy_z_km", "deputy_vx_km_s",
-            "deputy_vy_km_s", "deputy_vz_km_s"};
-  return {"rel_v_km", "rel_n_km", "rel_b_km", "rel_vv_km_s", "rel_vn_km_s", "rel_vb_km_s",
-          "sin_phase", "cos_phase", "t_back_prev_over_period"};
+    return {"chief_x_km",    "chief_y_km",     "chief_z_km",     "chief_vx_km_s",
+            "chief_vy_km_s", "chief_vz_km_s",  "deputy_x_km",    "deputy_y_km",
+            "deputy_z_km",   "deputy_vx_km_s", "deputy_vy_km_s", "deputy_vz_km_s"};
+  return {"rel_v_km",    "rel_n_km",    "rel_b_km",
+          "rel_vv_km_s", "rel_vn_km_s", "rel_vb_km_s",
+          "sin_phase",   "cos_phase",   "t_back_prev_over_period"};
 }
 
-void ComputeFeatures(FeatureSet f, double time_s, const State& chief_eci, const State& deputy_eci,
-                     double t_back_prev_s, double period_s, double* out) {
+void ComputeFeatures(FeatureSet f,
+                     double time_s,
+                     const State& chief_eci,
+                     const State& deputy_eci,
+                     double t_back_prev_s,
+                     double period_s,
+                     double* out) {
   if (f == FeatureSet::kRawEci) {
     for (int i = 0; i < 6; ++i) out[i] = chief_eci[i];
     for (int i = 0; i < 6; ++i) out[6 + i] = deputy_eci[i];
@@ -45,23 +54,30 @@ void ComputeFeatures(FeatureSet f, double time_s, const State& chief_eci, const 
 
 const char* ToString(PhaseKind k) {
   switch (k) {
-    case PhaseKind::kInitial: return "initial";
-    case PhaseKind::kFar: return "far";
-    case PhaseKind::kNear: return "near";
+    case PhaseKind::kInitial:
+      return "initial";
+    case PhaseKind::kFar:
+      return "far";
+    case PhaseKind::kNear:
+      return "near";
   }
   return "?";
 }
 
 bool ParsePhaseKind(std::string_view name, PhaseKind* out) {
-  if (name == "initial") *out = PhaseKind::kInitial;
-  else if (name == "far") *out = PhaseKind::kFar;
-  else if (name == "near") *out = PhaseKind::kNear;
-  else return false;
+  if (name == "initial")
+    *out = PhaseKind::kInitial;
+  else if (name == "far")
+    *out = PhaseKind::kFar;
+  else if (name == "near")
+    *out = PhaseKind::kNear;
+  else
+    return false;
   return true;
 }
 
 int PhaseLayout::Select(bool first, double distance_km) const {
-  const PhaseKind want = first ? PhaseKind::kInitial
+  const PhaseKind want = first                            ? PhaseKind::kInitial
                          : distance_km > near_distance_km ? PhaseKind::kFar
                                                           : PhaseKind::kNear;
   for (std::size_t i = 0; i < phases.size(); ++i)

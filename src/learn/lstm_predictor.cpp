@@ -7,12 +7,17 @@
 
 namespace ltsg::learn {
 
-const char* ToString(LabelKind k) { return k == LabelKind::kIncrement ? "increment_s" : "t_back_s"; }
+const char* ToString(LabelKind k) {
+  return k == LabelKind::kIncrement ? "increment_s" : "t_back_s";
+}
 
 bool ParseLabelKind(std::string_view name, LabelKind* out) {
-  if (name == "t_back_s") *out = LabelKind::kTBack;
-  else if (name == "increment_s") *out = LabelKind::kIncrement;
-  else return false;
+  if (name == "t_back_s")
+    *out = LabelKind::kTBack;
+  else if (name == "increment_s")
+    *out = LabelKind::kIncrement;
+  else
+    return false;
   return true;
 }
 
@@ -41,7 +46,9 @@ int PredictorModel::max_window() const {
 }
 
 LstmPredictor::LstmPredictor(const PredictorModel& model)
-    : model_(model), layout_(model.Layout()), features_(FeatureCount(model.features)),
+    : model_(model),
+      layout_(model.Layout()),
+      features_(FeatureCount(model.features)),
       max_window_(model.max_window()) {
   for (const PhaseModel& p : model_.phases) {
     if (p.weights.features != features_)
@@ -63,10 +70,13 @@ void LstmPredictor::Reset() {
   std::fill(history_.begin(), history_.end(), 0.0);
 }
 
-void LstmPredictor::Observe(double time_s, const State& chief_eci, const State& deputy_eci,
+void LstmPredictor::Observe(double time_s,
+                            const State& chief_eci,
+                            const State& deputy_eci,
                             double t_back_prev_s) {
   const std::size_t f = static_cast<std::size_t>(features_);
-  if (max_window_ > 1) std::copy(history_.begin() + static_cast<std::ptrdiff_t>(f), history_.end(), history_.begin());
+  if (max_window_ > 1)
+    std::copy(history_.begin() + static_cast<std::ptrdiff_t>(f), history_.end(), history_.begin());
   ComputeFeatures(model_.features, time_s, chief_eci, deputy_eci, t_back_prev_s, model_.period_s,
                   history_.data() + history_.size() - f);
   last_distance_km_ = (Position(deputy_eci) - Position(chief_eci)).norm();

@@ -208,15 +208,21 @@ void ImportWeights(Net& net, const NetWeights& w) {
   net->fc->bias.fill_(w.fc_bias);
 }
 
-torch::Tensor Loss(const torch::Tensor& y_hat, const torch::Tensor& y, double eta, PenaltySide side) {
+torch::Tensor Loss(const torch::Tensor& y_hat,
+                   const torch::Tensor& y,
+                   double eta,
+                   PenaltySide side) {
   const torch::Tensor d = y_hat - y;
   const torch::Tensor pen = torch::relu(side == PenaltySide::kOver ? d : -d);
   return d.pow(2).mean() + eta * pen.pow(2).mean();
 }
 
 // Windows ends[begin, begin + count) as a (count, w, F) tensor.
-torch::Tensor Gather(const TrajectoryTable& t, const std::vector<std::int64_t>& ends,
-                     const std::int64_t* order, std::size_t count, int w) {
+torch::Tensor Gather(const TrajectoryTable& t,
+                     const std::vector<std::int64_t>& ends,
+                     const std::int64_t* order,
+                     std::size_t count,
+                     int w) {
   const std::int64_t f = t.feature_count;
   torch::Tensor x = torch::empty({static_cast<std::int64_t>(count), w, f}, torch::kDouble);
   double* out = x.data_ptr<double>();
@@ -228,8 +234,11 @@ torch::Tensor Gather(const TrajectoryTable& t, const std::vector<std::int64_t>& 
   return x;
 }
 
-torch::Tensor Labels(const TrajectoryTable& t, const std::vector<std::int64_t>& ends,
-                     const std::int64_t* order, std::size_t count, const PhaseModel& m) {
+torch::Tensor Labels(const TrajectoryTable& t,
+                     const std::vector<std::int64_t>& ends,
+                     const std::int64_t* order,
+                     std::size_t count,
+                     const PhaseModel& m) {
   torch::Tensor y = torch::empty({static_cast<std::int64_t>(count)}, torch::kDouble);
   double* out = y.data_ptr<double>();
   for (std::size_t i = 0; i < count; ++i) {
@@ -239,8 +248,12 @@ torch::Tensor Labels(const TrajectoryTable& t, const std::vector<std::int64_t>& 
   return y;
 }
 
-double EvalLoss(Net& net, const TrajectoryTable& t, const std::vector<std::int64_t>& ends, int w,
-                const PhaseModel& m, PenaltySide side) {
+double EvalLoss(Net& net,
+                const TrajectoryTable& t,
+                const std::vector<std::int64_t>& ends,
+                int w,
+                const PhaseModel& m,
+                PenaltySide side) {
   torch::NoGradGuard no_grad;
   net->eval();
   std::vector<std::int64_t> order(ends.size());
@@ -274,13 +287,18 @@ void Restore(Net& net, const std::vector<torch::Tensor>& s) {
   for (auto& b : net->named_buffers()) b.value().copy_(s.at(i++));
 }
 
-std::string Fingerprint(const TrajectoryTable& t, int phase, const HyperParams& h,
-                        const std::vector<std::int64_t>& train_ends, const TrainOptions& o) {
+std::string Fingerprint(const TrajectoryTable& t,
+                        int phase,
+                        const HyperParams& h,
+                        const std::vector<std::int64_t>& train_ends,
+                        const TrainOptions& o) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "v1 phase=%d F=%d h=%d p=%.17g b=%d lr=%.17g eta=%.17g n=%zu seed=%llu stride=%d/%d label=%d",
-                phase, t.feature_count, h.hidden, h.dropout, h.batch, h.learning_rate, h.eta,
-                train_ends.size(), static_cast<unsigned long long>(o.seed), o.train_stride, o.validation_stride,
-                static_cast<int>(o.label));
+  std::snprintf(
+      buf, sizeof buf,
+      "v1 phase=%d F=%d h=%d p=%.17g b=%d lr=%.17g eta=%.17g n=%zu seed=%llu stride=%d/%d label=%d",
+      phase, t.feature_count, h.hidden, h.dropout, h.batch, h.learning_rate, h.eta,
+      train_ends.size(), static_cast<unsigned long long>(o.seed), o.train_stride,
+      o.validation_stride, static_cast<int>(o.label));
   std::string fp = buf;
   if (o.architecture != Architecture::kLstm) fp += std::string(" arch=") + ToString(o.architecture);
   return fp;
@@ -301,7 +319,9 @@ void TrainOptions::Validate() const {
 
 std::string LibTorchVersion() { return TORCH_VERSION; }
 
-double CustomLoss(const std::vector<double>& y_hat, const std::vector<double>& y, double eta,
+double CustomLoss(const std::vector<double>& y_hat,
+                  const std::vector<double>& y,
+                  double eta,
                   PenaltySide penalty) {
   if (y_hat.size() != y.size() || y.empty()) throw std::invalid_argument("CustomLoss: sizes");
   double mse = 0.0, pen = 0.0;
@@ -315,9 +335,13 @@ double CustomLoss(const std::vector<double>& y_hat, const std::vector<double>& y
   return mse / n + eta * pen / n;
 }
 
-TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, int phase,
-                       const HyperParams& hyper, const std::vector<int>& train,
-                       const std::vector<int>& validation, const TrainOptions& options,
+TrainResult TrainPhase(const TrajectoryTable& table,
+                       const PhaseLayout& layout,
+                       int phase,
+                       const HyperParams& hyper,
+                       const std::vector<int>& train,
+                       const std::vector<int>& validation,
+                       const TrainOptions& options,
                        const std::function<void(const EpochReport&)>& progress) {
   hyper.Validate();
   options.Validate();
@@ -328,14 +352,16 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
   std::vector<std::int64_t> val_ends = PhaseWindows(table, layout, phase, validation);
   if (options.validation_stride > 1) {
     std::vector<std::int64_t> kept;
-    for (std::size_t i = 0; i < val_ends.size(); i += static_cast<std::size_t>(options.validation_stride))
+    for (std::size_t i = 0; i < val_ends.size();
+         i += static_cast<std::size_t>(options.validation_stride))
       kept.push_back(val_ends[i]);
     val_ends.swap(kept);
   }
   const std::string phase_name = ToString(spec.kind);
   if (train_ends.size() < 2)
     throw std::invalid_argument("phase " + phase_name + ": fewer than 2 training windows");
-  if (val_ends.empty()) throw std::invalid_argument("phase " + phase_name + ": no validation window");
+  if (val_ends.empty())
+    throw std::invalid_argument("phase " + phase_name + ": no validation window");
 
   TrainResult result;
   PhaseModel& m = result.model;
@@ -423,8 +449,10 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
     for (std::int64_t b = 0; b < n; b += hyper.batch) {
       const std::int64_t count = std::min<std::int64_t>(hyper.batch, n - b);
       if (count * w < 2) continue;  // BatchNorm needs two values per feature
-      const torch::Tensor x = Gather(table, epoch_ends, order + b, static_cast<std::size_t>(count), w);
-      const torch::Tensor y = Labels(table, epoch_ends, order + b, static_cast<std::size_t>(count), m);
+      const torch::Tensor x =
+          Gather(table, epoch_ends, order + b, static_cast<std::size_t>(count), w);
+      const torch::Tensor y =
+          Labels(table, epoch_ends, order + b, static_cast<std::size_t>(count), m);
       opt.zero_grad();
       torch::Tensor loss = Loss(net->forward(x, &gen), y, hyper.eta, options.penalty);
       loss.backward();
@@ -452,14 +480,16 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
       torch::serialize::OutputArchive a, am, ao, ab;
       net->save(am);
       opt.save(ao);
-      for (std::size_t i = 0; i < best_state.size(); ++i) ab.write(std::to_string(i), best_state[i]);
+      for (std::size_t i = 0; i < best_state.size(); ++i)
+        ab.write(std::to_string(i), best_state[i]);
       a.write("fingerprint", c10::IValue(fingerprint));
       a.write("model", am);
       a.write("optimizer", ao);
       a.write("best", ab);
       a.write("epoch", torch::tensor(static_cast<std::int64_t>(epoch)));
       a.write("best_epoch", torch::tensor(static_cast<std::int64_t>(best_epoch)));
-      a.write("bad_epochs", torch::tensor(static_cast<std::int64_t>(stopped ? options.patience : bad_epochs)));
+      a.write("bad_epochs",
+              torch::tensor(static_cast<std::int64_t>(stopped ? options.patience : bad_epochs)));
       a.write("best_loss", torch::tensor(best, torch::kDouble));
       a.write("train_history", torch::tensor(result.train_history, torch::kDouble));
       a.write("validation_history", torch::tensor(result.validation_history, torch::kDouble));
@@ -487,15 +517,19 @@ TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, 
   m.metrics.validation_windows = static_cast<long>(val_ends.size());
   m.metrics.validation_loss = best;
   std::vector<std::int64_t> train_sample;  // the loss over every stride-th training window
-  for (std::size_t i = 0; i < train_ends.size(); i += static_cast<std::size_t>(options.train_stride))
+  for (std::size_t i = 0; i < train_ends.size();
+       i += static_cast<std::size_t>(options.train_stride))
     train_sample.push_back(train_ends[i]);
   m.metrics.train_loss = EvalLoss(net, table, train_sample, w, m, options.penalty);
   return result;
 }
 
-CrossValidationResult CrossValidate(const TrajectoryTable& table, const PhaseLayout& layout,
-                                    int phase, const HyperParams& hyper,
-                                    const std::vector<int>& trajectories, int folds,
+CrossValidationResult CrossValidate(const TrajectoryTable& table,
+                                    const PhaseLayout& layout,
+                                    int phase,
+                                    const HyperParams& hyper,
+                                    const std::vector<int>& trajectories,
+                                    int folds,
                                     const TrainOptions& options) {
   const std::vector<int> fold = AssignFolds(trajectories, folds, options.seed);
   CrossValidationResult r;

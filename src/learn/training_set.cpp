@@ -57,8 +57,10 @@ std::vector<int> TrajectoriesOfSplit(const TrajectoryTable& table, std::uint8_t 
   return out;
 }
 
-std::vector<std::int64_t> PhaseWindows(const TrajectoryTable& table, const PhaseLayout& layout,
-                                       int phase, const std::vector<int>& trajectories) {
+std::vector<std::int64_t> PhaseWindows(const TrajectoryTable& table,
+                                       const PhaseLayout& layout,
+                                       int phase,
+                                       const std::vector<int>& trajectories) {
   const int w = layout.phases.at(static_cast<std::size_t>(phase)).window;
   std::vector<std::int64_t> out;
   for (int tr : trajectories) {
@@ -79,9 +81,11 @@ std::vector<int> AssignFolds(const std::vector<int>& trajectories, int folds, st
   std::vector<std::size_t> perm(trajectories.size());
   std::iota(perm.begin(), perm.end(), std::size_t{0});
   sim::Random rng(seed, 0x6b666f6c64ULL);  // "kfold"
-  for (std::size_t i = perm.size(); i > 1; --i) std::swap(perm[i - 1], perm[static_cast<std::size_t>(rng.NextU64() % i)]);
+  for (std::size_t i = perm.size(); i > 1; --i)
+    std::swap(perm[i - 1], perm[static_cast<std::size_t>(rng.NextU64() % i)]);
   std::vector<int> fold(trajectories.size());
-  for (std::size_t r = 0; r < perm.size(); ++r) fold[perm[r]] = static_cast<int>(r % static_cast<std::size_t>(folds));
+  for (std::size_t r = 0; r < perm.size(); ++r)
+    fold[perm[r]] = static_cast<int>(r % static_cast<std::size_t>(folds));
   return fold;
 }
 

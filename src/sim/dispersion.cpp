@@ -21,13 +21,15 @@ State NominalStart(const governor::ClosedLoopModel& model, long k0, const Relati
 }
 
 bool SatisfiesConstraints(const governor::ClosedLoopModel& model, long k0, const State& deputy) {
-  return model.constraints().CheckState(model.ChiefAt(k0), deputy) ==
-         constraints::Violation::kNone;
+  return model.constraints().CheckState(model.ChiefAt(k0), deputy) == constraints::Violation::kNone;
 }
 
-DispersedStart DrawFeasibleStart(const governor::ClosedLoopModel& model, long k0,
-                                 const RelativeStart& mean, const DispersionOptions& options,
-                                 const governor::TsgOptions& tsg, std::uint64_t master_seed,
+DispersedStart DrawFeasibleStart(const governor::ClosedLoopModel& model,
+                                 long k0,
+                                 const RelativeStart& mean,
+                                 const DispersionOptions& options,
+                                 const governor::TsgOptions& tsg,
+                                 std::uint64_t master_seed,
                                  std::uint64_t run_index) {
   options.Validate();
   Random rng(master_seed, run_index);

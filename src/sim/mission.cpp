@@ -84,11 +84,20 @@ void RecordUpdate(const governor::UpdateSummary& u,
   r->certified_predictions += u.certified;
   r->rejected_steps += u.rejected_steps;
   switch (u.learned) {
-    case governor::UpdateSummary::Learned::kVerified: ++r->learned_verified; break;
-    case governor::UpdateSummary::Learned::kRejected: ++r->learned_rejected; break;
-    case governor::UpdateSummary::Learned::kUnchanged: ++r->learned_unchanged; break;
-    case governor::UpdateSummary::Learned::kHeld: ++r->learned_held; break;
-    case governor::UpdateSummary::Learned::kNotUsed: break;
+    case governor::UpdateSummary::Learned::kVerified:
+      ++r->learned_verified;
+      break;
+    case governor::UpdateSummary::Learned::kRejected:
+      ++r->learned_rejected;
+      break;
+    case governor::UpdateSummary::Learned::kUnchanged:
+      ++r->learned_unchanged;
+      break;
+    case governor::UpdateSummary::Learned::kHeld:
+      ++r->learned_held;
+      break;
+    case governor::UpdateSummary::Learned::kNotUsed:
+      break;
   }
   using Extrapolation = governor::UpdateSummary::Extrapolation;
   if (u.extrapolation == Extrapolation::kVerified) ++r->extrapolated_verified;
@@ -214,8 +223,10 @@ bool StartGovernor(governor::ShiftGovernor* gov,
 
 // The plant is the model: the executed trajectory is the governor's own prediction with t_back
 // held between updates, bit for bit.
-MissionResult RunNominal(const governor::ClosedLoopModel& model, governor::ShiftGovernor* gov,
-                         const State& deputy0, const MissionOptions& options,
+MissionResult RunNominal(const governor::ClosedLoopModel& model,
+                         governor::ShiftGovernor* gov,
+                         const State& deputy0,
+                         const MissionOptions& options,
                          const constraints::ConstraintSet& cs) {
   const double dt = model.dt_s();
   const long total = static_cast<long>(std::ceil(options.duration_periods * model.period_s() / dt));
@@ -243,7 +254,8 @@ MissionResult RunNominal(const governor::ClosedLoopModel& model, governor::Shift
     State xv;
     const Vector3 u = model.Control(k, x, t_back, &xv);
     const constraints::ConstraintValues h = RecordStep(cs, model.TimeOfStep(k), chief, x, u, &r);
-    if (options.record_trajectory) r.trajectory.push_back({model.TimeOfStep(k), chief, x, xv, u, t_back, h});
+    if (options.record_trajectory)
+      r.trajectory.push_back({model.TimeOfStep(k), chief, x, xv, u, t_back, h});
     r.delta_v_km_s += u.norm() * dt;
     x = model.Propagate(x, u);
     r.steps = k + 1;
@@ -255,8 +267,10 @@ MissionResult RunNominal(const governor::ClosedLoopModel& model, governor::Shift
 // The fault plant: true Chief and Deputy integrated apart (two-body or J2), the relative state
 // measured with noise and filtered, mapped into the model's frame at the anchored model step,
 // the command mapped back and applied with scale, misalignment and delay.
-MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftGovernor* gov,
-                        const State& deputy0, const MissionOptions& options,
+MissionResult RunFaulty(const governor::ClosedLoopModel& model,
+                        governor::ShiftGovernor* gov,
+                        const State& deputy0,
+                        const MissionOptions& options,
                         const constraints::ConstraintSet& cs) {
   const FaultOptions& f = options.faults;
   const double dt = model.dt_s();
@@ -342,7 +356,8 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
     }
     if (!est.allFinite()) {
       r.status = MissionStatus::kNonFinite;
-      r.message = "navigation estimate is not finite at t = " + std::to_string(model.TimeOfStep(k)) + " s";
+      r.message =
+          "navigation estimate is not finite at t = " + std::to_string(model.TimeOfStep(k)) + " s";
       return r;
     }
     const long m = k + offset;
@@ -390,7 +405,8 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
       r.trajectory.push_back({model.TimeOfStep(k), xc, xd, xv, u_act, t_back, h});
     }
     r.delta_v_km_s += u_act.norm() * dt;
-    if (filtered) rel_prior = model.Propagate(xc + rel_est, u_cmd) - model.Propagate(xc, Vector3::Zero());
+    if (filtered)
+      rel_prior = model.Propagate(xc + rel_est, u_cmd) - model.Propagate(xc, Vector3::Zero());
     xc = astro::PropagateZohJ2(xc, Vector3::Zero(), dt, substeps, gravity);
     xd = astro::PropagateZohJ2(xd, u_act, dt, substeps, gravity);
     r.steps = k + 1;
@@ -401,12 +417,14 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model, governor::ShiftG
 
 }  // namespace
 
-MissionResult RunMission(const governor::ClosedLoopModel& model, governor::ShiftGovernor* gov,
-                         const State& deputy0, const MissionOptions& options) {
+MissionResult RunMission(const governor::ClosedLoopModel& model,
+                         governor::ShiftGovernor* gov,
+                         const State& deputy0,
+                         const MissionOptions& options) {
   options.Validate();
-  const constraints::ConstraintSet judge = options.judge_constraints
-                                               ? constraints::ConstraintSet(*options.judge_constraints)
-                                               : model.constraints();
+  const constraints::ConstraintSet judge =
+      options.judge_constraints ? constraints::ConstraintSet(*options.judge_constraints)
+                                : model.constraints();
   if (options.faults.PlantFaulty()) return RunFaulty(model, gov, deputy0, options, judge);
   return RunNominal(model, gov, deputy0, options, judge);
 }

@@ -2,13 +2,13 @@
 // End-to-end tests of the ltsg program: outputs, exit codes and error messages.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "testing/fixtures.hpp"
 
@@ -32,14 +32,17 @@ CliRun RunCommand(const std::string& cmd) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-CliRun RunCli(const std::string& args) { return RunCommand(std::string(LTSG_CLI_PATH) + " " + args); }
+CliRun RunCli(const std::string& args) {
+  return RunCommand(std::string(LTSG_CLI_PATH) + " " + args);
+}
 
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("ltsg_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-            "_" + std::to_string(::getpid()));
+           ("ltsg_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -55,7 +58,9 @@ class CliTest : public ::testing::Test {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
   // Bad input: exit 2, message names the file and the field, no output directory.
-  void ExpectInputError(const std::string& args, const std::string& file, const std::string& field) {
+  void ExpectInputError(const std::string& args,
+                        const std::string& file,
+                        const std::string& field) {
     const std::string out = (dir_ / "out").string();
     const CliRun r = RunCli(args + " --out " + out);
     EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -69,7 +74,7 @@ class CliTest : public ::testing::Test {
 TEST_F(CliTest, SimulateWritesTheSummaryTrajectoryConfigAndManifest) {
   const std::string out = (dir_ / "leo").string();
   const CliRun r = RunCli("simulate " + Leo() + " --governor tsg --out " + out +
-                       " --set governor.initial_search_step_s=0.2");
+                          " --set governor.initial_search_step_s=0.2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("success"), std::string::npos);
   for (const char* f : {"summary.json", "trajectory.csv", "config.resolved.toml", "manifest.json"})
@@ -82,7 +87,8 @@ TEST_F(CliTest, SimulateWritesTheSummaryTrajectoryConfigAndManifest) {
   EXPECT_EQ(j["violations"], 0);
   EXPECT_TRUE(j["run_index"].is_null());
   std::ifstream cfg(out + "/config.resolved.toml");
-  const std::string resolved((std::istreambuf_iterator<char>(cfg)), std::istreambuf_iterator<char>());
+  const std::string resolved((std::istreambuf_iterator<char>(cfg)),
+                             std::istreambuf_iterator<char>());
   EXPECT_NE(resolved.find("initial_search_step_s = 0.2"), std::string::npos);  // --set recorded
   std::ifstream man(out + "/manifest.json");
   const auto m = nlohmann::json::parse(man);
@@ -92,7 +98,9 @@ TEST_F(CliTest, SimulateWritesTheSummaryTrajectoryConfigAndManifest) {
 
 TEST_F(CliTest, DispersedRunIsReproducible) {
   const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string();
-  const std::string args = "simulate " + Leo() + " --seed 5 --run-index 3 --quiet --set mission.duration_periods=0.1 --out ";
+  const std::string args =
+      "simulate " + Leo() +
+      " --seed 5 --run-index 3 --quiet --set mission.duration_periods=0.1 --out ";
   ASSERT_EQ(RunCli(args + a).exit_code, 0);
   ASSERT_EQ(RunCli(args + b).exit_code, 0);
   std::ifstream ia(a + "/trajectory.csv"), ib(b + "/trajectory.csv");
@@ -135,16 +143,18 @@ TEST_F(CliTest, UnknownKeyIsAnInputError) {
 
 TEST_F(CliTest, BadValuesAreInputErrors) {
   ExpectInputError("simulate " + Leo() + " --set controller.dt_s=0", "leo.toml", "controller.dt_s");
-  ExpectInputError("simulate " + Leo() + " --set controller.dt_s=nan", "leo.toml", "controller.dt_s");
+  ExpectInputError("simulate " + Leo() + " --set controller.dt_s=nan", "leo.toml",
+                   "controller.dt_s");
   ExpectInputError("simulate " + Leo() + " --set constraints.cone_half_angle_deg=95", "leo.toml",
                    "constraints.cone_half_angle_deg");
   ExpectInputError("simulate " + Leo() + " --set chief.e=true", "leo.toml", "chief.e");
 }
 
 TEST_F(CliTest, InfeasibleInitialStateIsAnInputError) {
-  ExpectInputError("simulate " + Leo() +
-                       " --set 'deputy.dv_eci_km_s=[1.0, 1.0, 1.0]' --set governor.initial_search_step_s=2",
-                   "leo.toml", "deputy.dr_eci_km");
+  ExpectInputError(
+      "simulate " + Leo() +
+          " --set 'deputy.dv_eci_km_s=[1.0, 1.0, 1.0]' --set governor.initial_search_step_s=2",
+      "leo.toml", "deputy.dr_eci_km");
   ExpectInputError("simulate " + Leo() + " --set 'deputy.dr_eci_km=[25.9809, -27.8498, -22.7715]'",
                    "leo.toml", "violates h1");
 }
@@ -251,14 +261,16 @@ class CampaignCliTest : public CliTest {
     // is installed: a background job of sh starts with SIGINT ignored, and the program takes
     // ~0.6 s to start (LibTorch's static initialization).
     const std::string manifest = (dir_ / out / "manifest.json").string();
-    const CliRun r = RunCliShell(std::string(LTSG_CLI_PATH) + " " + Args(out) + " & pid=$!; " +
-                                 "while [ ! -f " + manifest + " ]; do sleep 0.02; done; sleep " +
-                                 std::to_string(delay_s) + "; kill -" + signal +
-                                 " $pid; wait $pid; echo rc=$?");
+    const CliRun r =
+        RunCliShell(std::string(LTSG_CLI_PATH) + " " + Args(out) + " & pid=$!; " + "while [ ! -f " +
+                    manifest + " ]; do sleep 0.02; done; sleep " + std::to_string(delay_s) +
+                    "; kill -" + signal + " $pid; wait $pid; echo rc=$?");
     const auto pos = r.output.rfind("rc=");
     return pos == std::string::npos ? -1 : std::stoi(r.output.substr(pos + 3));
   }
-  static CliRun RunCliShell(const std::string& script) { return RunCommand("sh -c '" + script + "'"); }
+  static CliRun RunCliShell(const std::string& script) {
+    return RunCommand("sh -c '" + script + "'");
+  }
 };
 
 TEST_F(CampaignCliTest, SigintThenResumeGivesTheUninterruptedResults) {
@@ -299,8 +311,8 @@ TEST_F(CampaignCliTest, MpirunTwoRanksGivesTheSingleProcessResults) {
   ASSERT_EQ(RunCli(Args("ref")).exit_code, 0);
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  const CliRun r = RunCommand(std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " + LTSG_CLI_PATH +
-                              " " + Args("mpi") + " --mpi");
+  const CliRun r = RunCommand(std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " +
+                              LTSG_CLI_PATH + " " + Args("mpi") + " --mpi");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(SummaryHash(dir_ / "mpi"), SummaryHash(dir_ / "ref"));
   EXPECT_TRUE(fs::exists(dir_ / "mpi" / "shard-1-of-2" / "summary.json"));
@@ -312,8 +324,8 @@ TEST_F(CampaignCliTest, MpirunDatasetIsByteIdenticalToOneProcess) {
   ASSERT_EQ(RunCli(args + (dir_ / "one.h5").string()).exit_code, 0);
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  const CliRun r = RunCommand(std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " + LTSG_CLI_PATH +
-                              " " + args + (dir_ / "mpi.h5").string() + " --mpi");
+  const CliRun r = RunCommand(std::string(LTSG_MPIEXEC) + " -np 2 --oversubscribe " +
+                              LTSG_CLI_PATH + " " + args + (dir_ / "mpi.h5").string() + " --mpi");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto bytes = [](const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -337,7 +349,8 @@ class LearnCliTest : public CliTest {
   std::string Model() {
     const std::string data = (dir_ / "data.h5").string();
     const std::string model = (dir_ / "models" / "leo").string();
-    CliRun r = RunCli("dataset " + Leo() + " --trajectories 6 --jobs 2 --seed 4 --quiet --out " + data);
+    CliRun r =
+        RunCli("dataset " + Leo() + " --trajectories 6 --jobs 2 --seed 4 --quiet --out " + data);
     EXPECT_EQ(r.exit_code, 0) << r.output;
     const std::string cfg = Write("train.toml",
                                   "[training]\nmax_epochs = 2\nverify_windows = 20\n"
@@ -376,7 +389,8 @@ class LearnCliTest : public CliTest {
 
 TEST_F(LearnCliTest, TrainThenFlyTheHybridGovernorNextToTheTsg) {
   const std::string model = Model();
-  for (const char* f : {"model.json", "initial.h5", "far.h5", "near.h5", "training.md", "history.json"})
+  for (const char* f :
+       {"model.json", "initial.h5", "far.h5", "near.h5", "training.md", "history.json"})
     EXPECT_TRUE(fs::exists(model + "/" + f)) << f;
   std::ifstream in(model + "/model.json");
   const auto j = nlohmann::json::parse(in);
@@ -385,7 +399,8 @@ TEST_F(LearnCliTest, TrainThenFlyTheHybridGovernorNextToTheTsg) {
   EXPECT_EQ(j["phases"].size(), 3u);
   EXPECT_EQ(j["phases"][1]["window"], 2);
   const std::string out = (dir_ / "fly").string();
-  const CliRun r = RunCli("simulate " + Leo() + " --governor ltsg,tsg --models " + model + " --out " + out);
+  const CliRun r =
+      RunCli("simulate " + Leo() + " --governor ltsg,tsg --models " + model + " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("comparison (same initial state)"), std::string::npos) << r.output;
   std::ifstream s(out + "/ltsg/summary.json");
@@ -401,7 +416,8 @@ TEST_F(LearnCliTest, TrainThenFlyTheHybridGovernorNextToTheTsg) {
   const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
   for (const char* row : {"| ltsg (ours) | 1 |", "| tsg (ours) | 1 |", "| L-TSG (paper) |"})
     EXPECT_NE(report.find(row), std::string::npos) << row << "\n" << report;
-  for (const char* f : {"trajectories_vnb", "relative_state", "constraints", "control_and_time_shift"})
+  for (const char* f :
+       {"trajectories_vnb", "relative_state", "constraints", "control_and_time_shift"})
     EXPECT_GT(fs::file_size(out + "/figures/" + f + ".png"), 10000u) << f;
   EXPECT_EQ(RunCli("report " + (dir_ / "nothing").string()).exit_code, 2);
 
@@ -487,7 +503,8 @@ TEST_F(LearnCliTest, ThePlusVbarLearnedGovernorDocksWithAModelTrainedByTheNormal
 TEST_F(LearnCliTest, TrainingOnTheDatasetOfAnotherScenarioIsADatasetError) {
   const std::string data = (dir_ / "m.h5").string();
   const std::string molniya = testing::SourcePath("scenarios/molniya.toml");
-  CliRun r = RunCli("dataset " + molniya + " --trajectories 2 --quiet --set mission.duration_periods=0.2 --out " + data);
+  CliRun r = RunCli("dataset " + molniya +
+                    " --trajectories 2 --quiet --set mission.duration_periods=0.2 --out " + data);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = RunCli("train --data " + data + " --scenario " + Leo() + " --out " + (dir_ / "x").string());
   EXPECT_EQ(r.exit_code, 4) << r.output;

@@ -71,10 +71,11 @@ std::string Read(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Waits until process `pid` holds the lock of `output` (its note is in the lock file).
+// Waits until process `pid` holds the lock of `output` (its note is in the lock file); up to
+// 5 min: under the sanitizers the model and certificate builds before the lock take 20 s or more.
 bool WaitForHolder(const fs::path& output, pid_t pid) {
   const fs::path lock = output.parent_path() / ("." + output.filename().string() + ".lock");
-  for (int i = 0; i < 600; ++i) {
+  for (int i = 0; i < 30000; ++i) {
     if (Read(lock).find("pid " + std::to_string(pid) + " ") != std::string::npos) return true;
     int status = 0;
     if (waitpid(pid, &status, WNOHANG) == pid) return false;  // finished before we looked
@@ -99,7 +100,8 @@ class IntegrityTest : public ::testing::Test {
   // Exit `code`, and the message names every one of `words`.
   static void Expect(const CliRun& r, int code, std::initializer_list<const char*> words) {
     EXPECT_EQ(r.exit_code, code) << r.output;
-    for (const char* w : words) EXPECT_NE(r.output.find(w), std::string::npos) << w << ": " << r.output;
+    for (const char* w : words)
+      EXPECT_NE(r.output.find(w), std::string::npos) << w << ": " << r.output;
   }
   fs::path dir_;
 };
@@ -111,7 +113,8 @@ TEST_F(IntegrityTest, TwoCampaignsIntoOneDirectoryNeverMix) {
                             P("first.log"));
   ASSERT_GT(first, 0);
   ASSERT_TRUE(WaitForHolder(out, first)) << Read(dir_ / "first.log");
-  const CliRun second = RunCli("campaign " + Leo() + " --runs 24 --seed 2 --quiet --out " + out.string());
+  const CliRun second =
+      RunCli("campaign " + Leo() + " --runs 24 --seed 2 --quiet --out " + out.string());
   Expect(second, 2, {"being written by another job", ("pid " + std::to_string(first)).c_str()});
   ASSERT_EQ(Wait(first), 0) << Read(dir_ / "first.log");
   int records = 0;
@@ -125,13 +128,14 @@ TEST_F(IntegrityTest, TwoCampaignsIntoOneDirectoryNeverMix) {
 TEST_F(IntegrityTest, TwoSimulationsIntoOneDirectoryNeverMix) {
   // The first job (Molniya over four periods, ~4.5 s) outlasts the second's start-up (~1 s).
   const fs::path out = dir_ / "s";
-  const pid_t first = Spawn({"simulate", testing::SourcePath("scenarios/molniya.toml"), "--governor",
-                             "tsg,none", "--set", "mission.duration_periods=4", "--quiet", "--out",
-                             out.string()},
-                            P("first.log"));
+  const pid_t first =
+      Spawn({"simulate", testing::SourcePath("scenarios/molniya.toml"), "--governor", "tsg,none",
+             "--set", "mission.duration_periods=4", "--quiet", "--out", out.string()},
+            P("first.log"));
   ASSERT_GT(first, 0);
   ASSERT_TRUE(WaitForHolder(out, first)) << Read(dir_ / "first.log");
-  const CliRun second = RunCli("simulate " + Leo() + " --seed 3 --run-index 1 --out " + out.string());
+  const CliRun second =
+      RunCli("simulate " + Leo() + " --seed 3 --run-index 1 --out " + out.string());
   Expect(second, 2, {"being written by another job"});
   ASSERT_EQ(Wait(first), 0) << Read(dir_ / "first.log");
   for (const char* g : {"tsg", "none"}) {
@@ -163,29 +167,34 @@ TEST_F(IntegrityTest, MergeNeverOverwritesResultsUnlessForced) {
   const std::string base = "campaign " + Leo() + " --runs 4 --seed 1 --quiet ";
   ASSERT_EQ(RunCli(base + "--shard 0/2 --out " + P("s0")).exit_code, 0);
   ASSERT_EQ(RunCli(base + "--shard 1/2 --out " + P("s1")).exit_code, 0);
-  ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 8 --seed 5 --quiet --out " + P("done")).exit_code, 0);
+  ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 8 --seed 5 --quiet --out " + P("done")).exit_code,
+            0);
   const std::string done = Read(dir_ / "done" / "summary.json");
   Expect(RunCli("merge " + P("s0") + " " + P("s1") + " --out " + P("done")), 2,
          {"already holds a campaign", "--force"});
   EXPECT_EQ(Read(dir_ / "done" / "summary.json"), done);
-  Expect(RunCli("merge " + P("s0") + " " + P("s1") + " --out " + P("s0")), 2, {"is one of the shards"});
+  Expect(RunCli("merge " + P("s0") + " " + P("s1") + " --out " + P("s0")), 2,
+         {"is one of the shards"});
   EXPECT_EQ(json::parse(Read(dir_ / "s0" / "manifest.json"))["shard"], "0/2");
-  const CliRun forced = RunCli("merge " + P("s0") + " " + P("s1") + " --out " + P("done") + " --force");
+  const CliRun forced =
+      RunCli("merge " + P("s0") + " " + P("s1") + " --out " + P("done") + " --force");
   ASSERT_EQ(forced.exit_code, 0) << forced.output;
   const json merged = json::parse(Read(dir_ / "done" / "summary.json"));
   EXPECT_EQ(merged["runs"], 4);
   EXPECT_EQ(merged["seed"], 1);
   EXPECT_EQ(merged["governors"]["tsg"]["runs"], 4);
   int left = 0;
-  for (const auto& e : fs::directory_iterator(dir_ / "done" / "runs" / "tsg")) left += e.is_regular_file();
+  for (const auto& e : fs::directory_iterator(dir_ / "done" / "runs" / "tsg"))
+    left += e.is_regular_file();
   EXPECT_EQ(left, 4);  // none of the replaced campaign's 8 records remains
 }
 
 TEST_F(IntegrityTest, CampaignResumeKeepsItsRetainAndRefusesForeignRecords) {
   const std::string out = P("full");
-  ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 3 --retain full --quiet --out " + out).exit_code, 0);
-  Expect(RunCli("campaign " + Leo() + " --runs 3 --resume --retain summary --quiet --out " + out), 2,
-         {"--retain", "\"full\""});
+  ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 3 --retain full --quiet --out " + out).exit_code,
+            0);
+  Expect(RunCli("campaign " + Leo() + " --runs 3 --resume --retain summary --quiet --out " + out),
+         2, {"--retain", "\"full\""});
   Expect(RunCli("campaign " + Leo() + " --runs 3 --resume --retain none --quiet --out " + out), 2,
          {"--retain"});
   EXPECT_TRUE(fs::exists(out + "/runs/tsg/run_000002.trajectory.csv"));
@@ -193,10 +202,12 @@ TEST_F(IntegrityTest, CampaignResumeKeepsItsRetainAndRefusesForeignRecords) {
   EXPECT_EQ(json::parse(Read(fs::path(out) / "manifest.json"))["retain"], "full");
   // A record of another seed dropped into an unfinished campaign is refused on resume.
   const std::string part = P("part");
-  ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 3 --shard 0/1 --quiet --out " + part).exit_code, 0);
+  ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 3 --shard 0/1 --quiet --out " + part).exit_code,
+            0);
   fs::remove(fs::path(part) / "summary.json");
   fs::remove(fs::path(part) / "runs" / "tsg" / "run_000001.json");
-  ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 3 --seed 9 --quiet --out " + P("other")).exit_code, 0);
+  ASSERT_EQ(
+      RunCli("campaign " + Leo() + " --runs 3 --seed 9 --quiet --out " + P("other")).exit_code, 0);
   fs::copy_file(dir_ / "other" / "runs" / "tsg" / "run_000001.json",
                 fs::path(part) / "runs" / "tsg" / "run_000001.json");
   Expect(RunCli("campaign " + Leo() + " --runs 3 --resume --quiet --out " + part), 2,
@@ -219,12 +230,13 @@ TEST_F(IntegrityTest, ResumingAFinishedDatasetIsANoOpOrAnError) {
 TEST_F(IntegrityTest, IntegersAreCheckedNeverNarrowed) {
   Expect(RunCli("simulate " + Leo() + " --set controller.substeps=4294967297 --out " + P("o")), 2,
          {"controller.substeps", "4294967297"});
-  Expect(RunCli("simulate " + Leo() + " --set governor.max_iterations=1000000000 --out " + P("o")), 2,
-         {"governor.max_iterations"});
+  Expect(RunCli("simulate " + Leo() + " --set governor.max_iterations=1000000000 --out " + P("o")),
+         2, {"governor.max_iterations"});
   Expect(RunCli("simulate " + Leo() + " --seed -1 --out " + P("o")), 2, {"--seed"});
   Expect(RunCli("campaign " + Leo() + " --runs -3 --out " + P("o")), 2, {"--runs"});
   Expect(RunCli("campaign " + Leo() + " --runs 2 --jobs -1 --out " + P("o")), 2, {"--jobs"});
-  Expect(RunCli("dataset " + Leo() + " --trajectories -2 --out " + P("o.h5")), 2, {"--trajectories"});
+  Expect(RunCli("dataset " + Leo() + " --trajectories -2 --out " + P("o.h5")), 2,
+         {"--trajectories"});
   // A training configuration and a model file: the key named, the value as written.
   std::ofstream(P("big.toml")) << "[far]\nhidden = 4294967304\n";
   Expect(RunCli("train --data " + P("none.h5") + " --scenario " + Leo() + " --config " +
@@ -236,8 +248,9 @@ TEST_F(IntegrityTest, IntegersAreCheckedNeverNarrowed) {
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 13, "\"hidden\": 1000000000000");
   std::ofstream(dir_ / "model" / "model.json") << text;
-  Expect(RunCli("simulate " + Leo() + " --governor ltsg --models " + P("model") + " --out " + P("o")),
-         3, {"model.json", "hidden", "1000000000000"});
+  Expect(
+      RunCli("simulate " + Leo() + " --governor ltsg --models " + P("model") + " --out " + P("o")),
+      3, {"model.json", "hidden", "1000000000000"});
   EXPECT_FALSE(fs::exists(P("o")));
 }
 
@@ -262,16 +275,17 @@ TEST_F(IntegrityTest, AttributesThatChangeAFlightAreBound) {
   ASSERT_NE(text.find(period), std::string::npos);
   text.replace(text.find(period), period.size(), "\"period_s\": 5600.0");
   std::ofstream(dir_ / "a" / "model.json") << text;
-  Expect(RunCli("simulate " + Leo() + " --governor ltsg --models " + P("a") + " --out " + P("o")), 3,
-         {"period_s"});
+  Expect(RunCli("simulate " + Leo() + " --governor ltsg --models " + P("a") + " --out " + P("o")),
+         3, {"period_s"});
   fs::copy(testing::SourcePath("models/leo"), dir_ / "b", fs::copy_options::recursive);
-  fs::copy_file(dir_ / "b" / "far.h5", dir_ / "b" / "near.h5", fs::copy_options::overwrite_existing);
+  fs::copy_file(dir_ / "b" / "far.h5", dir_ / "b" / "near.h5",
+                fs::copy_options::overwrite_existing);
   json m = json::parse(Read(dir_ / "b" / "model.json"));
   for (auto& p : m["phases"])
     if (p["phase"] == "near") p["weights_sha256"] = io::Sha256Hex(Read(dir_ / "b" / "near.h5"));
   std::ofstream(dir_ / "b" / "model.json") << m.dump(2);
-  Expect(RunCli("simulate " + Leo() + " --governor ltsg --models " + P("b") + " --out " + P("o")), 3,
-         {"near.h5", "attribute phase", "far"});
+  Expect(RunCli("simulate " + Leo() + " --governor ltsg --models " + P("b") + " --out " + P("o")),
+         3, {"near.h5", "attribute phase", "far"});
   // An orbit whose perigee is inside the Earth.
   Expect(RunCli("simulate " + Leo() + " --set chief.a_km=5378 --out " + P("o")), 2,
          {"chief.a_km", "perigee"});
@@ -287,9 +301,9 @@ TEST_F(IntegrityTest, HostileFilesAndSizesAreRefusedAtOnce) {
                 " --out " + P("m")),
          2, {"not a regular file"});
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));  // no hang
-  for (const char* set : {"governor.tolerance_s=1e-300", "controller.substeps=100000000",
-                          "mission.duration_periods=1e9", "controller.dt_s=1e-6",
-                          "controller.table_step_s=1e-6"}) {
+  for (const char* set :
+       {"governor.tolerance_s=1e-300", "controller.substeps=100000000",
+        "mission.duration_periods=1e9", "controller.dt_s=1e-6", "controller.table_step_s=1e-6"}) {
     const std::string key = std::string(set).substr(0, std::string(set).find('='));
     Expect(RunCli("simulate " + Leo() + " --set " + set + " --out " + P("o")), 2, {key.c_str()});
   }

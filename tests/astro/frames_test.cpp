@@ -27,8 +27,8 @@ TEST(Frames, RelativeStateBehindTheChiefHasNegativeX) {
   const KeplerOrbit orbit({6798.281637, 0.000551, 0.900516, 5.909781, 1.872335, 2.1555},
                           kEarthMu_km3_s2);
   const State rel = RelativeStateVnb(orbit.StateAt(0.0), orbit.StateAt(-5.0));
-  EXPECT_LT(rel[0], -30.0);               // ~5 s x 7.66 km/s behind
-  EXPECT_LT(std::abs(rel[1]), 1e-9);      // same orbit plane
+  EXPECT_LT(rel[0], -30.0);           // ~5 s x 7.66 km/s behind
+  EXPECT_LT(std::abs(rel[1]), 1e-9);  // same orbit plane
 }
 
 }  // namespace

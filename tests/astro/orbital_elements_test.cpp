@@ -42,7 +42,8 @@ TEST(OrbitalElements, PaperOrbitsRoundTrip) {
   const OrbitalElements leo{6798.281637, 0.000551, 0.900516, 5.909781, 1.872335, 2.1555};
   const OrbitalElements mol{26646.680769, 0.74, 1.096067, 0.0, 4.88692, 5.9114};
   for (const auto& el : {leo, mol}) {
-    const OrbitalElements back = StateToElements(ElementsToState(el, kEarthMu_km3_s2), kEarthMu_km3_s2);
+    const OrbitalElements back =
+        StateToElements(ElementsToState(el, kEarthMu_km3_s2), kEarthMu_km3_s2);
     EXPECT_NEAR(AngleDiff(back.argp_rad, el.argp_rad), 0.0, 1e-7);
     EXPECT_NEAR(AngleDiff(back.nu_rad, el.nu_rad), 0.0, 1e-7);
   }
@@ -50,7 +51,8 @@ TEST(OrbitalElements, PaperOrbitsRoundTrip) {
 
 TEST(OrbitalElements, CircularEquatorialOrbitUsesTheConvention) {
   const OrbitalElements el{7000.0, 0.0, 0.0, 0.0, 0.0, 1.0};
-  const OrbitalElements back = StateToElements(ElementsToState(el, kEarthMu_km3_s2), kEarthMu_km3_s2);
+  const OrbitalElements back =
+      StateToElements(ElementsToState(el, kEarthMu_km3_s2), kEarthMu_km3_s2);
   EXPECT_EQ(back.e, 0.0);
   EXPECT_EQ(back.raan_rad, 0.0);
   EXPECT_EQ(back.argp_rad, 0.0);

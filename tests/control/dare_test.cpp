@@ -19,7 +19,8 @@ constexpr double kResidualTol = 1e-12;
 constexpr double kValueIterationTol = 1e-8;
 
 DiscreteSystem LeoSystem(double dt) {
-  return DiscretizeZoh(LinearizeTwoBody(Vector3(-5223.5, -1450.7, -4105.7), astro::kEarthMu_km3_s2), dt);
+  return DiscretizeZoh(LinearizeTwoBody(Vector3(-5223.5, -1450.7, -4105.7), astro::kEarthMu_km3_s2),
+                       dt);
 }
 
 TEST(Dare, SolutionHasSmallResidualAndStabilizes) {
@@ -50,7 +51,9 @@ TEST(Dare, AgreesWithRiccatiValueIteration) {
     P = Q + acl.transpose() * P * acl + Kk.transpose() * R * Kk;
     P = 0.5 * (P + P.transpose());
   }
-  EXPECT_LT((K - (R + d.B_d.transpose() * S * d.B_d).ldlt().solve(d.B_d.transpose() * S * d.A_d)).norm(), 1e-12);
+  EXPECT_LT(
+      (K - (R + d.B_d.transpose() * S * d.B_d).ldlt().solve(d.B_d.transpose() * S * d.A_d)).norm(),
+      1e-12);
   EXPECT_LT((P - S).norm(), kValueIterationTol * S.norm());
 }
 

@@ -28,14 +28,16 @@ TEST(GainSchedule, LeoGainBarelyVariesAlongTheOrbit) {
   // SPEC §3 prototype fact: ~1e-6 relative variation at dt = 1 s in LEO.
   const GainSchedule& g = testing::ShippedModel("leo").gains();
   double worst = 0.0;
-  for (int i = 0; i < g.size(); i += 37) worst = std::max(worst, (g.NodeGain(i) - g.NodeGain(0)).norm());
+  for (int i = 0; i < g.size(); i += 37)
+    worst = std::max(worst, (g.NodeGain(i) - g.NodeGain(0)).norm());
   EXPECT_LT(worst / g.NodeGain(0).norm(), 1e-4);
 }
 
 TEST(GainSchedule, MolniyaGainVariesWithTheOrbit) {
   const GainSchedule& g = testing::ShippedModel("molniya").gains();
   double worst = 0.0;
-  for (int i = 0; i < g.size(); i += 37) worst = std::max(worst, (g.NodeGain(i) - g.NodeGain(0)).norm());
+  for (int i = 0; i < g.size(); i += 37)
+    worst = std::max(worst, (g.NodeGain(i) - g.NodeGain(0)).norm());
   EXPECT_GT(worst / g.NodeGain(0).norm(), 1e-6);
 }
 

@@ -12,7 +12,8 @@ namespace {
 constexpr double kSeriesTol = 1e-14;
 
 TEST(Zoh, MatchesTheTaylorSeriesOfTheMatrixExponential) {
-  const ContinuousSystem sys = LinearizeTwoBody(Vector3(6798.0, 10.0, -20.0), astro::kEarthMu_km3_s2);
+  const ContinuousSystem sys =
+      LinearizeTwoBody(Vector3(6798.0, 10.0, -20.0), astro::kEarthMu_km3_s2);
   for (double dt : {0.5, 1.0, 10.0}) {
     const DiscreteSystem d = DiscretizeZoh(sys, dt);
     Matrix6 ad = Matrix6::Identity();
@@ -20,7 +21,7 @@ TEST(Zoh, MatchesTheTaylorSeriesOfTheMatrixExponential) {
     Matrix6 term = Matrix6::Identity();
     Matrix63 bterm = sys.B * dt;
     for (int k = 1; k < 30; ++k) {
-      term = term * sys.A * dt / k;      // (A dt)^k / k!
+      term = term * sys.A * dt / k;          // (A dt)^k / k!
       bterm = sys.A * bterm * dt / (k + 1);  // A^k dt^(k+1) / (k+1)! B
       ad += term;
       bd += bterm;

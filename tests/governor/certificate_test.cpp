@@ -66,8 +66,11 @@ double TestScale() {
 // No false acceptance: the certified verdict equals the full-horizon verdict on (state, shift)
 // pairs drawn from real trajectories: nominal and dispersed, around the TSG's own shifts (where
 // the verdict flips) and at random shifts.
-int CompareVerdicts(const std::string& name, const ClosedLoopModel& model,
-                    const TerminalCertificate& cert, int pairs, std::uint64_t seed,
+int CompareVerdicts(const std::string& name,
+                    const ClosedLoopModel& model,
+                    const TerminalCertificate& cert,
+                    int pairs,
+                    std::uint64_t seed,
                     int* certified_out) {
   const auto& sc = testing::ShippedScenario(name);
   TsgOptions full = sc.tsg;
@@ -80,14 +83,16 @@ int CompareVerdicts(const std::string& name, const ClosedLoopModel& model,
   for (std::uint64_t run = 0; compared < pairs; ++run) {
     State x0 = testing::NominalDeputy(name);
     if (run > 0) {
-      const auto d = sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, run);
+      const auto d =
+          sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, run);
       if (!d.accepted) continue;
       x0 = d.deputy_eci;
     }
     TsgGovernor gov(model, full);
     const sim::MissionResult r = sim::RunMission(model, &gov, x0, mo);
     const int stride = std::max<int>(1, static_cast<int>(r.trajectory.size()) / 150);
-    for (std::size_t k = 0; k < r.trajectory.size() && compared < pairs; k += static_cast<std::size_t>(stride)) {
+    for (std::size_t k = 0; k < r.trajectory.size() && compared < pairs;
+         k += static_cast<std::size_t>(stride)) {
       const auto& sample = r.trajectory[k];
       const double tb = sample.t_back_s;
       for (double s : {tb, tb * (1 - 0.5 * rng.Uniform()), tb * rng.Uniform(), 0.0,

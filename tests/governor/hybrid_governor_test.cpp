@@ -32,8 +32,12 @@ class ScriptedPredictor final : public ShiftPredictor {
 
 ShiftPrediction Propose(double s) { return {true, s, 0}; }
 
-sim::MissionResult Fly(ShiftPredictor& p, const std::string& name = "leo", int n1 = 5, int n2 = 3,
-                       double tolerance_s = 0.0, bool extrapolate = false) {
+sim::MissionResult Fly(ShiftPredictor& p,
+                       const std::string& name = "leo",
+                       int n1 = 5,
+                       int n2 = 3,
+                       double tolerance_s = 0.0,
+                       bool extrapolate = false) {
   const auto& sc = testing::ShippedScenario(name);
   HybridOptions o = sc.hybrid;
   o.tsg = sc.tsg;
@@ -42,7 +46,8 @@ sim::MissionResult Fly(ShiftPredictor& p, const std::string& name = "leo", int n
   o.n2 = n2;
   o.extrapolate = extrapolate;
   HybridGovernor gov(testing::ShippedModel(name), p, o, &testing::ShippedCertificate(name));
-  return sim::RunMission(testing::ShippedModel(name), &gov, testing::NominalDeputy(name), sc.mission);
+  return sim::RunMission(testing::ShippedModel(name), &gov, testing::NominalDeputy(name),
+                         sc.mission);
 }
 
 void ExpectSafe(const sim::MissionResult& r) {
@@ -53,7 +58,8 @@ void ExpectSafe(const sim::MissionResult& r) {
 }
 
 TEST(HybridGovernor, NanPredictionsAreNeverCommandedAndFallBackEveryN2Updates) {
-  ScriptedPredictor p([](int, double) { return Propose(std::numeric_limits<double>::quiet_NaN()); });
+  ScriptedPredictor p(
+      [](int, double) { return Propose(std::numeric_limits<double>::quiet_NaN()); });
   const sim::MissionResult r = Fly(p, "leo", 5, 3);
   ExpectSafe(r);
   EXPECT_TRUE(r.success) << r.message;
@@ -88,9 +94,8 @@ TEST(HybridGovernor, ProposalsBelowThePreviousShiftClipAndTriggerBisectionEveryN
 TEST(HybridGovernor, ExtrapolationReplacesBisectionsWhileTheNetworkIsStuck) {
   // The network never moves the shift; the paper's rule bisects every N1 updates. The trend of
   // those bisections, verified once per update, moves the shift in between.
-  ScriptedPredictor p([](int n, double prev) {
-    return n == 1 ? ShiftPrediction{} : Propose(prev - 5.0);
-  });
+  ScriptedPredictor p(
+      [](int n, double prev) { return n == 1 ? ShiftPrediction{} : Propose(prev - 5.0); });
   const sim::MissionResult paper = Fly(p, "leo", 4, 3);
   const sim::MissionResult r = Fly(p, "leo", 4, 3, 0.0, true);
   ExpectSafe(r);
@@ -148,13 +153,14 @@ TEST(HybridGovernor, AnOracleOfTheTsgReproducesItsShiftsWithOneVerificationEach)
   // as 0) is narrowed to 1e-12 s: the TSG's own last shift can lie within 1e-3 s of 0.
   const auto& sc = testing::ShippedScenario("leo");
   TsgGovernor tsg(testing::ShippedModel("leo"), sc.tsg, &testing::ShippedCertificate("leo"));
-  const sim::MissionResult ref =
-      sim::RunMission(testing::ShippedModel("leo"), &tsg, testing::NominalDeputy("leo"), sc.mission);
+  const sim::MissionResult ref = sim::RunMission(testing::ShippedModel("leo"), &tsg,
+                                                 testing::NominalDeputy("leo"), sc.mission);
   ASSERT_TRUE(ref.success);
   std::vector<double> shifts{ref.t_back_initial_s};
   for (const auto& u : ref.updates) shifts.push_back(u.t_back_s);
   ScriptedPredictor p([&](int n, double) {
-    return Propose(shifts[static_cast<std::size_t>(std::min<int>(n - 1, static_cast<int>(shifts.size()) - 1))]);
+    return Propose(shifts[static_cast<std::size_t>(
+        std::min<int>(n - 1, static_cast<int>(shifts.size()) - 1))]);
   });
   const sim::MissionResult r = Fly(p, "leo", 1000, 3, 1e-12);
   ExpectSafe(r);
@@ -170,8 +176,9 @@ TEST(HybridGovernor, RejectsBadOptions) {
   ScriptedPredictor p([](int, double) { return ShiftPrediction{}; });
   HybridOptions o = testing::ShippedScenario("leo").hybrid;
   o.n1 = 0;
-  EXPECT_THROW(HybridGovernor(testing::ShippedModel("leo"), p, o, &testing::ShippedCertificate("leo")),
-               std::invalid_argument);
+  EXPECT_THROW(
+      HybridGovernor(testing::ShippedModel("leo"), p, o, &testing::ShippedCertificate("leo")),
+      std::invalid_argument);
 }
 
 }  // namespace

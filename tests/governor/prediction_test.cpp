@@ -25,8 +25,8 @@ TEST(Prediction, ReproducesTheExecutedTrajectoryBitForBit) {
     x = model.Propagate(x, model.Control(k0 + j, x, r.t_back_initial_s));
   }
   EXPECT_EQ(x, r.trajectory[k0 + n].deputy);
-  const PredictionResult p = PredictClosedLoop(model, k0, r.trajectory[k0].deputy,
-                                               r.t_back_initial_s, n);
+  const PredictionResult p =
+      PredictClosedLoop(model, k0, r.trajectory[k0].deputy, r.t_back_initial_s, n);
   EXPECT_TRUE(p.feasible);
   EXPECT_EQ(p.steps, n);
 }

@@ -20,7 +20,9 @@ TEST(TsgBisection, InitialShiftIsTheClosestPointWhenFeasible) {
   EXPECT_EQ(s.t_back_s, s.closest_shift_s);
   EXPECT_LT(s.t_back_s, 0.0);
   // It is a local minimum of the distance to the Chief orbit.
-  auto dist = [&](double sh) { return (Position(model.ephemeris().StateAt(sh)) - Position(x0)).norm(); };
+  auto dist = [&](double sh) {
+    return (Position(model.ephemeris().StateAt(sh)) - Position(x0)).norm();
+  };
   EXPECT_LE(s.closest_distance_km, dist(s.closest_shift_s - 1e-3));
   EXPECT_LE(s.closest_distance_km, dist(s.closest_shift_s + 1e-3));
   EXPECT_TRUE(PredictClosedLoop(model, 0, x0, s.t_back_s).feasible);
@@ -140,9 +142,9 @@ TEST(TsgBisection, UpdatesAreFeasibleMonotoneAndWithinTheIterationBound) {
         }
         // The bisection is tight: a shift one tolerance closer to 0 does not verify.
         if (u.t_back_s < 0.0 && u.termination == UpdateSummary::Termination::kImproved) {
-          EXPECT_FALSE(PredictClosedLoop(model, k, x,
-                                         std::min(0.0, u.t_back_s + 2 * sc.tsg.tolerance_s))
-                           .feasible);
+          EXPECT_FALSE(
+              PredictClosedLoop(model, k, x, std::min(0.0, u.t_back_s + 2 * sc.tsg.tolerance_s))
+                  .feasible);
         }
         EXPECT_EQ(u.predictions, u.iterations + 1);  // zero test + midpoints
         // The plant is the model: the kept shift's prediction is followed, never re-run.

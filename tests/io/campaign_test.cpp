@@ -2,12 +2,12 @@
 #include "ltsg/io/campaign.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
+#include <sstream>
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -32,8 +32,9 @@ class CampaignTest : public ::testing::Test {
  protected:
   void SetUp() override {
     root_ = fs::temp_directory_path() /
-            ("ltsg_campaign_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-             "_" + std::to_string(::getpid()));
+            ("ltsg_campaign_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+             std::to_string(::getpid()));
     fs::remove_all(root_);
   }
   void TearDown() override { fs::remove_all(root_); }
@@ -71,7 +72,11 @@ TEST_F(CampaignTest, ResumeAfterAnInterruptionLosesAndDuplicatesNothing) {
   std::atomic<bool> cancel{false};
   CampaignOptions o = Options("cut", 1);
   const CampaignResult first = RunCampaign(
-      sc, o, [&](const CampaignProgress& p) { if (p.done >= 3) cancel = true; }, &cancel);
+      sc, o,
+      [&](const CampaignProgress& p) {
+        if (p.done >= 3) cancel = true;
+      },
+      &cancel);
   EXPECT_TRUE(first.interrupted);
   EXPECT_FALSE(first.complete);
   EXPECT_FALSE(fs::exists(fs::path(o.out_dir) / "summary.json"));
@@ -163,7 +168,8 @@ TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
   std::vector<double> cols;
   std::stringstream ss(row);
   for (std::string c; std::getline(ss, c, ',');) cols.push_back(std::stod(c));
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(cols[static_cast<std::size_t>(7 + i)], r.deputy_eci[i]) << i;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(cols[static_cast<std::size_t>(7 + i)], r.deputy_eci[i]) << i;
   // And it is the dispersed draw of (seed, run index).
   const auto& model = testing::ShippedModel("leo");
   const sim::DispersedStart d =
@@ -181,9 +187,8 @@ TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {
   // length is part of (the faults are not).
   const Scenario sc = LoadScenario(
       testing::SourcePath("scenarios/leo.toml"),
-      {"faults.j2=true", "faults.nav_position_sigma_km=1e-3",
-       "faults.nav_velocity_sigma_km_s=1e-6", "faults.thrust_misalignment_deg=1.0",
-       "faults.tighten_cone_deg=1.0"});
+      {"faults.j2=true", "faults.nav_position_sigma_km=1e-3", "faults.nav_velocity_sigma_km_s=1e-6",
+       "faults.thrust_misalignment_deg=1.0", "faults.tighten_cone_deg=1.0"});
   CampaignOptions o = Options("f1", 1);
   o.runs = 2;
   o.governors = {"tsg", "ltsg"};  // the shipped models load: [faults] is not in their hash
@@ -196,7 +201,8 @@ TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {
   // The faults change the flown runs.
   CampaignOptions nominal = o;
   nominal.out_dir = (root_ / "nominal").string();
-  ASSERT_TRUE(RunCampaign(LoadScenario(testing::SourcePath("scenarios/leo.toml")), nominal).complete);
+  ASSERT_TRUE(
+      RunCampaign(LoadScenario(testing::SourcePath("scenarios/leo.toml")), nominal).complete);
   EXPECT_NE(ResultsHash(o.out_dir), ResultsHash(nominal.out_dir));
   std::ifstream in(fs::path(o.out_dir) / "summary.json");
   const auto summary = nlohmann::json::parse(in);
@@ -226,8 +232,8 @@ TEST_F(CampaignTest, ResumeRefusesAnotherHybridRule) {
   o.runs = 1;
   o.governors = {"ltsg"};
   ASSERT_TRUE(RunCampaign(sc, o).complete);
-  const Scenario other =
-      LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.hybrid_extrapolate=false"});
+  const Scenario other = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                                      {"learning.hybrid_extrapolate=false"});
   EXPECT_EQ(other.hash, sc.hash);
   o.resume = true;
   try {
@@ -261,7 +267,8 @@ TEST(CampaignRecord, FuzzerFindingsAreRejectedCleanly) {
     const std::string path = testing::SourcePath(std::string("tests/io/regressions/") + name);
     EXPECT_THROW(ReadRunRecord(path), InputError) << name;
   }
-  EXPECT_THROW(ParseRunRecord(R"({"schema_version": 1, "run_index": 6.6e92})", "x.json"), InputError);
+  EXPECT_THROW(ParseRunRecord(R"({"schema_version": 1, "run_index": 6.6e92})", "x.json"),
+               InputError);
   EXPECT_THROW(ParseRunRecord(R"({"schema_version": 1e300})", "x.json"), InputError);
   EXPECT_THROW(ParseRunRecord("[1, 2]", "x.json"), InputError);
   EXPECT_THROW(ParseRunRecord("", "x.json"), InputError);

@@ -3,12 +3,12 @@
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <unistd.h>
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/sha256.hpp"
@@ -28,8 +28,9 @@ class DatasetTest : public ::testing::Test {
  protected:
   void SetUp() override {
     root_ = fs::temp_directory_path() /
-            ("ltsg_dataset_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-             "_" + std::to_string(::getpid()));
+            ("ltsg_dataset_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+             std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
     sc_ = LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"mission.duration_periods=0.5"});
@@ -69,7 +70,11 @@ TEST_F(DatasetTest, FilesAreByteIdenticalWhateverTheThreadsShardsAndInterruption
   std::atomic<bool> cancel{false};
   DatasetOptions cut = Options("cut.h5", 1);
   const DatasetResult first = GenerateDataset(
-      sc_, cut, [&](const CampaignProgress& p) { if (p.done >= 2) cancel = true; }, &cancel);
+      sc_, cut,
+      [&](const CampaignProgress& p) {
+        if (p.done >= 2) cancel = true;
+      },
+      &cancel);
   EXPECT_TRUE(first.interrupted);
   EXPECT_FALSE(fs::exists(cut.out_path));
   EXPECT_THROW(GenerateDataset(sc_, cut), InputError);  // parts exist: needs --resume
@@ -89,14 +94,16 @@ TEST_F(DatasetTest, SamplesAreTheTsgUpdatesOfEachTrajectory) {
   EXPECT_EQ(d.scenario_hash, sc_.hash);
   EXPECT_DOUBLE_EQ(d.p_tsg_s, 10.0);
   for (std::size_t t = 0; t < d.trajectories(); ++t) {
-    const auto b = static_cast<std::size_t>(d.offset[t]), e = static_cast<std::size_t>(d.offset[t + 1]);
+    const auto b = static_cast<std::size_t>(d.offset[t]),
+               e = static_cast<std::size_t>(d.offset[t + 1]);
     ASSERT_GT(e, b);
     EXPECT_EQ(d.time_s[b], 0.0);
     EXPECT_EQ(d.deputy_eci[b], d.initial_deputy_eci[t]);
     for (std::size_t i = b + 1; i < e; ++i) {
       EXPECT_DOUBLE_EQ(d.time_s[i] - d.time_s[i - 1], 10.0);
       EXPECT_GE(d.t_back_s[i], d.t_back_s[i - 1]);  // t_back never decreases
-      EXPECT_NEAR(d.distance_km[i], (Position(d.deputy_eci[i]) - Position(d.chief_eci[i])).norm(), 1e-12);
+      EXPECT_NEAR(d.distance_km[i], (Position(d.deputy_eci[i]) - Position(d.chief_eci[i])).norm(),
+                  1e-12);
     }
     if (d.success[t]) {
       EXPECT_EQ(d.t_back_s[e - 1], 0.0);
@@ -119,7 +126,8 @@ TEST_F(DatasetTest, EitherVerificationWritesTheSameFile) {
 }
 
 TEST(DatasetSplit, IsSixtyTwentyTwentyDisjointAndSeeded) {
-  const auto a = SplitTrajectories(500, 3), b = SplitTrajectories(500, 3), c = SplitTrajectories(500, 4);
+  const auto a = SplitTrajectories(500, 3), b = SplitTrajectories(500, 3),
+             c = SplitTrajectories(500, 4);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
   std::set<std::size_t> sets[3];

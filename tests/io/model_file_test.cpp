@@ -65,7 +65,8 @@ class ModelFileTest : public ::testing::Test {
       ADD_FAILURE() << "no error";
     } catch (const InputError& e) {
       EXPECT_EQ(e.code(), ExitCode::kModel) << e.what();
-      for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+      for (const auto& p : parts)
+        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
     }
   }
   fs::path dir_;
@@ -210,12 +211,14 @@ TEST_F(ModelFileTest, AModelOfAnotherScenarioIsRejected) {
 }
 
 TEST_F(ModelFileTest, AModelWithOtherWindowsThanTheScenarioIsRejected) {
-  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.window_near=4"});
+  const Scenario sc =
+      LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.window_near=4"});
   ExpectError({"phases.near.window", "window_near = 4"}, &sc);
 }
 
 TEST_F(ModelFileTest, HybridParametersDoNotChangeTheScenarioHash) {
-  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.hybrid_n1=9"});
+  const Scenario sc =
+      LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.hybrid_n1=9"});
   EXPECT_EQ(sc.hash, testing::ShippedScenario("leo").hash);
   EXPECT_NE(sc.resolved_toml, testing::ShippedScenario("leo").resolved_toml);
   EXPECT_NO_THROW(ReadModel(dir_.string(), &sc));

@@ -18,8 +18,9 @@ class OutputLockTest : public ::testing::Test {
  protected:
   void SetUp() override {
     root_ = fs::temp_directory_path() /
-            ("ltsg_lock_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-             "_" + std::to_string(::getpid()));
+            ("ltsg_lock_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+             std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
   }
@@ -39,7 +40,8 @@ TEST_F(OutputLockTest, ASecondWriterIsRefusedNamingTheHolder) {
       EXPECT_EQ(e.code(), ExitCode::kInput);
       EXPECT_EQ(e.file(), out);
       EXPECT_EQ(e.field(), "--out");
-      EXPECT_NE(e.reason().find("pid " + std::to_string(::getpid())), std::string::npos) << e.what();
+      EXPECT_NE(e.reason().find("pid " + std::to_string(::getpid())), std::string::npos)
+          << e.what();
       EXPECT_NE(e.reason().find("ltsg campaign first"), std::string::npos) << e.what();
     }
     // Shards of one job have locks of their own.

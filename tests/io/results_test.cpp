@@ -2,11 +2,11 @@
 #include "ltsg/io/results.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "ltsg/common/errors.hpp"
 #include "testing/fixtures.hpp"
@@ -17,7 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Results, AtomicWriteReplacesTheFileAndLeavesNoTemporary) {
-  const fs::path dir = fs::temp_directory_path() / ("ltsg_results_test_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("ltsg_results_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string path = (dir / "a.txt").string();
@@ -39,11 +40,26 @@ TEST(Results, SummaryHasEveryDocumentedKey) {
   governor::TsgGovernor gov(model, sc.tsg, &testing::ShippedCertificate("leo"));
   const sim::MissionResult r = sim::RunMission(model, &gov, testing::NominalDeputy("leo"), o);
   const auto j = nlohmann::json::parse(MissionSummaryJson(sc, {"tsg", 1, std::nullopt, 1}, r));
-  for (const char* key :
-       {"scenario", "governor", "seed", "run_index", "success", "violations", "max_h1",
-        "max_h2_km_s2", "max_h3_km_s", "final_distance_km", "final_rel_speed_km_s",
-        "t_back_initial_s", "dock_time_s", "delta_v_km_s", "active_updates", "update_time_mean_s",
-        "update_time_max_s", "predictions", "bisection_updates", "bisections_avoided"}) {
+  for (const char* key : {"scenario",
+                          "governor",
+                          "seed",
+                          "run_index",
+                          "success",
+                          "violations",
+                          "max_h1",
+                          "max_h2_km_s2",
+                          "max_h3_km_s",
+                          "final_distance_km",
+                          "final_rel_speed_km_s",
+                          "t_back_initial_s",
+                          "dock_time_s",
+                          "delta_v_km_s",
+                          "active_updates",
+                          "update_time_mean_s",
+                          "update_time_max_s",
+                          "predictions",
+                          "bisection_updates",
+                          "bisections_avoided"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_TRUE(j["dock_time_s"].is_null());  // 0.05 periods is too short to dock

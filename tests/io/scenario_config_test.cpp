@@ -37,7 +37,9 @@ std::string WithLine(std::string text, const std::string& key, const std::string
 }
 
 // Expects ParseScenario to throw an InputError whose message names the file and `field`.
-void ExpectInputError(const std::string& text, const std::string& field, const std::string& reason,
+void ExpectInputError(const std::string& text,
+                      const std::string& field,
+                      const std::string& reason,
                       const std::vector<std::string>& overrides = {}) {
   try {
     ParseScenario(text, "test.toml", overrides);
@@ -145,7 +147,8 @@ TEST(ScenarioConfig, OverridesAreValidatedLikeTheFile) {
   EXPECT_EQ(s.closed_loop.constraints.approach, constraints::ApproachSide::kPlusVbar);
   EXPECT_NE(s.resolved_toml.find("tolerance_s = 1e-05"), std::string::npos) << s.resolved_toml;
   EXPECT_NE(s.hash, ParseScenario(Leo(), "test.toml").hash);
-  ExpectInputError(Leo(), "governor.tolerance_s", "--set governor.tolerance_s", {"governor.tolerance_s=-1"});
+  ExpectInputError(Leo(), "governor.tolerance_s", "--set governor.tolerance_s",
+                   {"governor.tolerance_s=-1"});
   ExpectInputError(Leo(), "governor.tolerance_s", "expected a float", {"governor.tolerance_s=abc"});
   ExpectInputError(Leo(), "governor.tolerence_s", "did you mean", {"governor.tolerence_s=1"});
   ExpectInputError(Leo(), "governor", "expected KEY=VALUE", {"governor"});
@@ -181,7 +184,8 @@ TEST(ScenarioConfig, FaultsAreParsedValidatedAndKeptOutOfTheModelHash) {
               base.options().constraints.cone_half_angle_rad - std::numbers::pi / 180.0, 1e-15);
   EXPECT_EQ(MissionOptionsOf(s, 1, 3).judge_constraints->cone_half_angle_rad,
             s.closed_loop.constraints.cone_half_angle_rad);
-  ExpectInputError(Leo(), "faults.thrust_scale", "must be in [0.5, 1.5]", {"faults.thrust_scale=2.0"});
+  ExpectInputError(Leo(), "faults.thrust_scale", "must be in [0.5, 1.5]",
+                   {"faults.thrust_scale=2.0"});
   ExpectInputError(Leo(), "faults.actuation_delay_steps", "must be in [0, 1]",
                    {"faults.actuation_delay_steps=2"});
   ExpectInputError(Leo(), "faults.nav_position_sigma_km", "must be >= 0",

@@ -56,10 +56,12 @@ TEST(TrainingSet, WindowsStayInsideTheirTrajectoryAndMatchTheLayout) {
     total += ends.size();
     for (std::int64_t j : ends) {
       const auto tr = std::upper_bound(t.offset.begin(), t.offset.end(), j) - t.offset.begin() - 1;
-      EXPECT_GE(j - w + 1, t.offset[static_cast<std::size_t>(tr)]) << "window leaves its trajectory";
+      EXPECT_GE(j - w + 1, t.offset[static_cast<std::size_t>(tr)])
+          << "window leaves its trajectory";
     }
   }
-  EXPECT_EQ(PhaseWindows(t, layout, 0, all).size(), t.trajectories());  // one initial per trajectory
+  EXPECT_EQ(PhaseWindows(t, layout, 0, all).size(),
+            t.trajectories());  // one initial per trajectory
   EXPECT_LE(total, t.samples());
   EXPECT_GE(total + t.trajectories() * 2, t.samples());  // only windows that do not fit are lost
   // The previous shift of a sample is the label before it, -period at the first.

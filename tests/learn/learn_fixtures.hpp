@@ -22,9 +22,10 @@ inline const io::Dataset& SmallLeoDataset(int n = 10) {
   auto it = cache.find(n);
   if (it != cache.end()) return it->second;
   const io::Scenario& sc = ShippedScenario("leo");
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("ltsg_test_leo_" + std::to_string(n) + "_" + sc.hash.substr(0, 16) + ".h5"))
-                               .string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() /
+       ("ltsg_test_leo_" + std::to_string(n) + "_" + sc.hash.substr(0, 16) + ".h5"))
+          .string();
   try {
     if (std::filesystem::exists(path)) return cache.emplace(n, io::ReadDataset(path)).first->second;
   } catch (const std::exception&) {
@@ -39,8 +40,8 @@ inline const io::Dataset& SmallLeoDataset(int n = 10) {
   d.split = io::SplitTrajectories(static_cast<std::size_t>(n), 7);
   d.offset.push_back(0);
   for (int k = 0; k < n; ++k) {
-    const io::TrajectorySamples s = io::SampleTrajectory(sc, ShippedModel("leo"), &ShippedCertificate("leo"),
-                                                         7, static_cast<std::uint64_t>(k));
+    const io::TrajectorySamples s = io::SampleTrajectory(
+        sc, ShippedModel("leo"), &ShippedCertificate("leo"), 7, static_cast<std::uint64_t>(k));
     d.trajectory_index.push_back(static_cast<std::uint64_t>(k));
     d.success.push_back(s.success ? 1 : 0);
     d.initial_deputy_eci.push_back(s.initial_deputy_eci);
@@ -57,8 +58,8 @@ inline const io::Dataset& SmallLeoDataset(int n = 10) {
     d.phase_s.push_back(std::fmod(d.time_s[i], d.period_s));
   }
   d.content_sha256 = io::DatasetContentSha256(d);
-  WriteDataset(d, path);        // atomic: parallel test processes may race
-  d = io::ReadDataset(path);    // fills content_sha256 and validates
+  WriteDataset(d, path);      // atomic: parallel test processes may race
+  d = io::ReadDataset(path);  // fills content_sha256 and validates
   return cache.emplace(n, std::move(d)).first->second;
 }
 

@@ -27,7 +27,8 @@ TEST(EigenNet, MatchesLibTorchOnRealTestWindows) {
     double worst = 0.0;
     int compared = 0;
     for (std::size_t j = static_cast<std::size_t>(w) - 1; j < t.samples(); j += 7) {
-      const double* x = t.x.data() + (j + 1 - static_cast<std::size_t>(w)) * static_cast<std::size_t>(t.feature_count);
+      const double* x = t.x.data() + (j + 1 - static_cast<std::size_t>(w)) *
+                                         static_cast<std::size_t>(t.feature_count);
       worst = std::max(worst, std::abs(eigen.Forward(x, w) - torch.Forward(x, w)));
       ++compared;
     }

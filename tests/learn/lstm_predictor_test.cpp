@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-
 #include "learn/learn_fixtures.hpp"
 
 namespace ltsg::learn {
@@ -53,7 +52,8 @@ TEST(LstmPredictor, RuntimeWindowsEqualTheTrainingWindowsBitForBit) {
       }
       ASSERT_TRUE(got.available);
       EXPECT_EQ(got.phase, phase);
-      const double y = nets[static_cast<std::size_t>(phase)].Forward(t.x.data() + (j - w + 1) * t.feature_count, w);
+      const double y = nets[static_cast<std::size_t>(phase)].Forward(
+          t.x.data() + (j - w + 1) * t.feature_count, w);
       EXPECT_EQ(got.t_back_s, m.phases[static_cast<std::size_t>(phase)].Denormalize(y));
       ++compared;
     }

@@ -44,9 +44,11 @@ bool SameWeights(const NetWeights& a, const NetWeights& b) {
 
 TEST(CustomLoss, PenalizesTheUnsafeSideOnly) {
   const std::vector<double> y{0.5, 0.5};
-  EXPECT_DOUBLE_EQ(CustomLoss({0.6, 0.5}, y, 10.0, PenaltySide::kOver), 0.5 * 0.01 + 10.0 * 0.5 * 0.01);
+  EXPECT_DOUBLE_EQ(CustomLoss({0.6, 0.5}, y, 10.0, PenaltySide::kOver),
+                   0.5 * 0.01 + 10.0 * 0.5 * 0.01);
   EXPECT_DOUBLE_EQ(CustomLoss({0.4, 0.5}, y, 10.0, PenaltySide::kOver), 0.5 * 0.01);
-  EXPECT_DOUBLE_EQ(CustomLoss({0.4, 0.5}, y, 10.0, PenaltySide::kUnder), 0.5 * 0.01 + 10.0 * 0.5 * 0.01);
+  EXPECT_DOUBLE_EQ(CustomLoss({0.4, 0.5}, y, 10.0, PenaltySide::kUnder),
+                   0.5 * 0.01 + 10.0 * 0.5 * 0.01);
 }
 
 TEST(TrainPhase, IsBitReproducibleAndLearns) {
@@ -95,15 +97,18 @@ TEST(TrainPhase, TheMlpAblationTrainsReproduciblyAndMatchesItsEigenPath) {
 
 TEST(TrainPhase, ResumingFromACheckpointGivesTheUninterruptedResult) {
   const Small& d = Data();
-  const fs::path ckpt = fs::temp_directory_path() / ("ltsg_trainer_test_" + std::to_string(::getpid()) + ".ckpt");
+  const fs::path ckpt =
+      fs::temp_directory_path() / ("ltsg_trainer_test_" + std::to_string(::getpid()) + ".ckpt");
   fs::remove(ckpt);
   const TrainResult full = TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, Quick(5));
   TrainOptions o = Quick(5);
   o.checkpoint_path = ckpt.string();
   std::atomic<bool> cancel{false};
   o.cancel = &cancel;
-  const TrainResult first = TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, o,
-                                       [&](const EpochReport& r) { if (r.epoch == 2) cancel = true; });
+  const TrainResult first =
+      TrainPhase(d.table, d.layout, 2, d.hyper, d.train, d.val, o, [&](const EpochReport& r) {
+        if (r.epoch == 2) cancel = true;
+      });
   EXPECT_TRUE(first.interrupted);
   EXPECT_EQ(first.validation_history.size(), 2u);
   cancel = false;
@@ -167,15 +172,16 @@ TEST(CrossValidate, AveragesTheFoldsAndIsReproducible) {
   const CrossValidationResult a = CrossValidate(d.table, d.layout, 1, d.hyper, trajs, 2, Quick(2));
   const CrossValidationResult b = CrossValidate(d.table, d.layout, 1, d.hyper, trajs, 2, Quick(2));
   ASSERT_EQ(a.fold_validation_loss.size(), 2u);
-  EXPECT_DOUBLE_EQ(a.mean_validation_loss, 0.5 * (a.fold_validation_loss[0] + a.fold_validation_loss[1]));
+  EXPECT_DOUBLE_EQ(a.mean_validation_loss,
+                   0.5 * (a.fold_validation_loss[0] + a.fold_validation_loss[1]));
   EXPECT_EQ(a.fold_validation_loss, b.fold_validation_loss);
 }
 
 TEST(EvaluatePhase, ReportsErrorsInSeconds) {
   const Small& d = Data();
   TrainResult r = TrainPhase(d.table, d.layout, 1, d.hyper, d.train, d.val, Quick(3));
-  const PhaseMetrics m = EvaluatePhase(d.table, d.layout, 1, r.model, TrajectoriesOfSplit(d.table, 2),
-                                       PenaltySide::kOver);
+  const PhaseMetrics m = EvaluatePhase(d.table, d.layout, 1, r.model,
+                                       TrajectoriesOfSplit(d.table, 2), PenaltySide::kOver);
   EXPECT_GT(m.test_windows, 0);
   EXPECT_GE(m.test_mse_s2, m.test_mae_s * m.test_mae_s - 1e-12);  // Jensen
   EXPECT_GE(m.test_unsafe_share, 0.0);

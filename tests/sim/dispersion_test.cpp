@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/sim/dispersion.hpp"
-#include "ltsg/sim/random.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "ltsg/sim/random.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::sim {
@@ -27,11 +27,13 @@ TEST(Dispersion, AcceptedStartsSatisfyTheFilter) {
   const auto& model = testing::ShippedModel("leo");
   const auto& sc = testing::ShippedScenario("leo");
   for (std::uint64_t run = 0; run < 10; ++run) {
-    const DispersedStart d = DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, 3, run);
+    const DispersedStart d =
+        DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, 3, run);
     ASSERT_TRUE(d.accepted);
     EXPECT_TRUE(SatisfiesConstraints(model, 0, d.deputy_eci));
     EXPECT_TRUE(d.initial_shift.feasible);
-    EXPECT_TRUE(governor::PredictClosedLoop(model, 0, d.deputy_eci, d.initial_shift.t_back_s).feasible);
+    EXPECT_TRUE(
+        governor::PredictClosedLoop(model, 0, d.deputy_eci, d.initial_shift.t_back_s).feasible);
     // chief + rel - chief loses a few ulps of the 7000 km state.
     EXPECT_LT((d.relative_eci - (d.deputy_eci - model.ChiefAt(0))).norm(), 1e-11);
   }
@@ -82,8 +84,8 @@ TEST(Dispersion, AcceptedDrawsHaveTheSpecMeanAndSpreadWithinSamplingError) {
   State sum = State::Zero(), sum2 = State::Zero();
   int rejected = 0;
   for (int i = 0; i < n; ++i) {
-    const DispersedStart d = DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, 2024,
-                                               static_cast<std::uint64_t>(i));
+    const DispersedStart d = DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg,
+                                               2024, static_cast<std::uint64_t>(i));
     ASSERT_TRUE(d.accepted);
     rejected += d.rejected;
     const State dev = d.relative_eci - mean;

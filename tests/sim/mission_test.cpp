@@ -12,7 +12,8 @@ MissionResult FlyNominal(const std::string& name, bool with_governor = true) {
   const auto& model = testing::ShippedModel(name);
   const auto& sc = testing::ShippedScenario(name);
   governor::TsgGovernor gov(model, sc.tsg, &testing::ShippedCertificate(name));
-  return RunMission(model, with_governor ? &gov : nullptr, testing::NominalDeputy(name), sc.mission);
+  return RunMission(model, with_governor ? &gov : nullptr, testing::NominalDeputy(name),
+                    sc.mission);
 }
 
 void ExpectSpecSuccess(const MissionResult& r) {

@@ -86,9 +86,10 @@ struct Tally {
   int flown = 0, docked = 0, stalled = 0, flagged = 0, infeasible = 0, violated = 0;
   int unflagged_violations = 0;  // must stay 0
   void Print(const char* what) const {
-    std::printf("%s: %d flown, %d docked, %d stalled (no violation, not docked), %d flagged, "
-                "%d violated after a flag, %d infeasible starts\n",
-                what, flown, docked, stalled, flagged, violated, infeasible);
+    std::printf(
+        "%s: %d flown, %d docked, %d stalled (no violation, not docked), %d flagged, "
+        "%d violated after a flag, %d infeasible starts\n",
+        what, flown, docked, stalled, flagged, violated, infeasible);
   }
 };
 
@@ -199,8 +200,8 @@ TEST(RuntimeAssurance, TheTsgNeverViolatesUnflaggedOnRandomOrbitsFromEitherSide)
   const int n = Cases(8);
   for (int c = 0; c < n; ++c) {
     const astro::OrbitalElements orbit = DrawOrbit(rng);
-    const auto side = c % 2 == 0 ? constraints::ApproachSide::kMinusVbar
-                                 : constraints::ApproachSide::kPlusVbar;
+    const auto side =
+        c % 2 == 0 ? constraints::ApproachSide::kMinusVbar : constraints::ApproachSide::kPlusVbar;
     const bool rough = c % 4 >= 2;
     const Start s = rough ? DrawStart(rng, orbit, sc.closed_loop.mu_km3_s2, side, 0.25, 0.5)
                           : DrawStart(rng, orbit, sc.closed_loop.mu_km3_s2, side);
@@ -226,7 +227,8 @@ TEST(RuntimeAssurance, TheLtsgNeverViolatesUnflaggedWithTheShippedModelsFromRand
     const io::Scenario& sc = testing::ShippedScenario(name);
     const governor::ClosedLoopModel& model = testing::ShippedModel(name);
     const governor::TerminalCertificate& cert = testing::ShippedCertificate(name);
-    const learn::PredictorModel pm = io::ReadModel(testing::SourcePath(std::string("models/") + name), &sc);
+    const learn::PredictorModel pm =
+        io::ReadModel(testing::SourcePath(std::string("models/") + name), &sc);
     Random rng(20261216, 1);
     Tally t;
     const int n = Cases(name == std::string("leo") ? 6 : 2);

@@ -18,7 +18,9 @@ const io::Scenario& ShippedScenario(const std::string& name) {
   static std::map<std::string, std::unique_ptr<io::Scenario>> cache;
   std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[name];
-  if (!slot) slot = std::make_unique<io::Scenario>(io::LoadScenario(SourcePath("scenarios/" + name + ".toml")));
+  if (!slot)
+    slot =
+        std::make_unique<io::Scenario>(io::LoadScenario(SourcePath("scenarios/" + name + ".toml")));
   return *slot;
 }
 
@@ -38,7 +40,9 @@ const governor::TerminalCertificate& ShippedCertificate(const std::string& name)
   const governor::ClosedLoopModel& model = ShippedModel(name);
   std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[name];
-  if (!slot) slot = std::make_unique<governor::TerminalCertificate>(model, ShippedScenario(name).certificate);
+  if (!slot)
+    slot =
+        std::make_unique<governor::TerminalCertificate>(model, ShippedScenario(name).certificate);
   return *slot;
 }
 

@@ -37,8 +37,8 @@ inline State Rk4Step(const State& x, const Vector3& u_km_s2, double h_s, double 
 }
 
 /// Advances x over dt_s in `substeps` equal RK4 steps under the held control u (km/s^2).
-inline State PropagateZoh(const State& x, const Vector3& u_km_s2, double dt_s, int substeps,
-                          double mu_km3_s2) {
+inline State PropagateZoh(
+    const State& x, const Vector3& u_km_s2, double dt_s, int substeps, double mu_km3_s2) {
   State y = x;
   const double h = dt_s / substeps;
   for (int i = 0; i < substeps; ++i) y = Rk4Step(y, u_km_s2, h, mu_km3_s2);

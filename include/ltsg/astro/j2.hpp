@@ -33,8 +33,8 @@ inline Vector3 J2Acceleration(const Vector3& r_km, const J2Gravity& g) {
 }
 
 /// Advances x over dt_s in `substeps` RK4 steps under J2 gravity and the held control u.
-inline State PropagateZohJ2(const State& x, const Vector3& u_km_s2, double dt_s, int substeps,
-                            const J2Gravity& g) {
+inline State PropagateZohJ2(
+    const State& x, const Vector3& u_km_s2, double dt_s, int substeps, const J2Gravity& g) {
   const auto j2 = [&g](const Vector3& r) { return J2Acceleration(r, g); };
   State y = x;
   const double h = dt_s / substeps;

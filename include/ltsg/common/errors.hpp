@@ -21,7 +21,9 @@ enum class ExitCode : int {
 /// "scenario.toml: deputy.u_max_km_s2 = -1: must be > 0".
 class InputError : public std::runtime_error {
  public:
-  InputError(std::string file, std::string field, std::string reason,
+  InputError(std::string file,
+             std::string field,
+             std::string reason,
              ExitCode code = ExitCode::kInput)
       : std::runtime_error(Format(file, field, reason)),
         file_(std::move(file)),
@@ -35,7 +37,8 @@ class InputError : public std::runtime_error {
   ExitCode code() const { return code_; }
 
  private:
-  static std::string Format(const std::string& file, const std::string& field,
+  static std::string Format(const std::string& file,
+                            const std::string& field,
                             const std::string& reason) {
     std::string s = file;
     if (!field.empty()) s += (s.empty() ? "" : ": ") + field;

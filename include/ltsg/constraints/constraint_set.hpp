@@ -57,14 +57,18 @@ struct ConstraintValues {
 };
 
 /// h1 = cos(alpha) - d . p_rel / |p_rel| with d the docking axis. Precondition: p_rel != 0.
-double LosConeValue(const Vector3& v_chief_km_s, const Vector3& p_rel_km, ApproachSide side,
+double LosConeValue(const Vector3& v_chief_km_s,
+                    const Vector3& p_rel_km,
+                    ApproachSide side,
                     double cos_alpha);
 /// h2 = |u| - u_max (km/s^2).
 inline double ThrustLimitValue(const Vector3& u_km_s2, double u_max_km_s2) {
   return u_km_s2.norm() - u_max_km_s2;
 }
 /// h3 = |v_rel| - g2 |p_rel| - g3 (km/s), meaningful when |p_rel| <= g1.
-inline double SoftDockingValue(const Vector3& p_rel_km, const Vector3& v_rel_km_s, double g2_1_s,
+inline double SoftDockingValue(const Vector3& p_rel_km,
+                               const Vector3& v_rel_km_s,
+                               double g2_1_s,
                                double g3_km_s) {
   return v_rel_km_s.norm() - g2_1_s * p_rel_km.norm() - g3_km_s;
 }
@@ -111,7 +115,7 @@ class ConstraintSet {
 
  private:
   ConstraintOptions options_;
-  double axis_sign_;      // -1 for -V-bar (d = -v_c), +1 for +V-bar
+  double axis_sign_;  // -1 for -V-bar (d = -v_c), +1 for +V-bar
   double cos_alpha_;
   double cos_minus_tol_;  // cos(alpha) - violation_tol
   double apex_km_;        // cone_margin_km / sin(alpha): apex offset of the eroded cone

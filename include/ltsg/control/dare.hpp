@@ -23,8 +23,8 @@ enum class DareTermination { kConverged, kNoConvergence, kNotFinite };
 struct DareSummary {
   DareTermination termination = DareTermination::kNoConvergence;
   int iterations = 0;
-  double relative_residual = 0.0;   ///< ||S - Ric(S)||_F / ||S||_F
-  double spectral_radius = 0.0;     ///< of A - B K, < 1 when stabilizing
+  double relative_residual = 0.0;  ///< ||S - Ric(S)||_F / ||S||_F
+  double spectral_radius = 0.0;    ///< of A - B K, < 1 when stabilizing
   std::string message;
   bool converged() const { return termination == DareTermination::kConverged; }
 };
@@ -33,7 +33,12 @@ struct DareSummary {
 /// K = (B'SB + R)^-1 B'SA (paper eq. 5) in *K. Preconditions: Q symmetric >= 0, R > 0.
 /// Never throws on non-convergence: the summary says what happened, and callers that cannot
 /// proceed without a gain must check converged().
-DareSummary SolveDare(const Matrix6& A, const Matrix63& B, const Matrix6& Q, const Matrix3& R,
-                      const DareOptions& options, Matrix6* S, GainMatrix* K);
+DareSummary SolveDare(const Matrix6& A,
+                      const Matrix63& B,
+                      const Matrix6& Q,
+                      const Matrix3& R,
+                      const DareOptions& options,
+                      Matrix6* S,
+                      GainMatrix* K);
 
 }  // namespace ltsg::control

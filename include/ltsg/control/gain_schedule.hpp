@@ -15,7 +15,8 @@ struct GainScheduleOptions {
   /// Control (hold) period of the discretization, s. > 0. SPEC §2: 1 s.
   double dt_s = 1.0;
   /// Diagonal of Q (km^-2 for positions, (km/s)^-2 for velocities). SPEC §3: (10,10,10,1,1,1).
-  Eigen::Matrix<double, 6, 1> q_diag = (Eigen::Matrix<double, 6, 1>() << 10, 10, 10, 1, 1, 1).finished();
+  Eigen::Matrix<double, 6, 1> q_diag =
+      (Eigen::Matrix<double, 6, 1>() << 10, 10, 10, 1, 1, 1).finished();
   /// Diagonal of R ((km/s^2)^-2). SPEC §3: (1,1,1).
   Vector3 r_diag = Vector3::Ones();
   DareOptions dare;

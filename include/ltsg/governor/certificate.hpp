@@ -41,13 +41,13 @@ struct CertificateOptions {
 struct CertificateSummary {
   bool available = false;
   std::string message;
-  double rho = 1.0;          ///< max S-induced norm of the closed loop over the nodes (+ margin)
-  double kappa_r = 0.0;      ///< max |e_r| (km) per unit S-norm
-  double kappa_v = 0.0;      ///< max |e_v| (km/s) per unit S-norm
-  double kappa_u = 0.0;      ///< max |K e| (km/s^2) per unit S-norm, over the nodes
-  double sigma = 0.0;        ///< max S-norm per unit Euclidean norm
-  double floor_km = 0.0;     ///< per-step absolute remainder bound used (Euclidean)
-  double r_saturation = 0.0; ///< S-norm radius where the control stays unsaturated
+  double rho = 1.0;             ///< max S-induced norm of the closed loop over the nodes (+ margin)
+  double kappa_r = 0.0;         ///< max |e_r| (km) per unit S-norm
+  double kappa_v = 0.0;         ///< max |e_v| (km/s) per unit S-norm
+  double kappa_u = 0.0;         ///< max |K e| (km/s^2) per unit S-norm, over the nodes
+  double sigma = 0.0;           ///< max S-norm per unit Euclidean norm
+  double floor_km = 0.0;        ///< per-step absolute remainder bound used (Euclidean)
+  double r_saturation = 0.0;    ///< S-norm radius where the control stays unsaturated
   double r_invariant_lo = 0.0;  ///< invariance holds for S-norm radii in [lo, hi]
   double r_invariant_hi = 0.0;
   int shift_nodes = 0;
@@ -84,7 +84,7 @@ class TerminalCertificate {
   double r_cap_ = 0.0;           // min(r_saturation, r_invariant_hi)
   double radius_at_zero_ = 0.0;  // |s| < min_shift: tube inside the contact radius
   double log_ratio_ = 0.0;
-  std::vector<double> radius_;   // valid on the cell |s| in [min_shift r^i, min_shift r^(i+1)]
+  std::vector<double> radius_;  // valid on the cell |s| in [min_shift r^i, min_shift r^(i+1)]
 };
 
 }  // namespace ltsg::governor

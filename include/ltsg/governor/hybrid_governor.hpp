@@ -26,8 +26,10 @@ struct HybridOptions {
 /// Not thread-safe; one per mission. The predictor and certificate must outlive it.
 class HybridGovernor final : public ShiftGovernor {
  public:
-  HybridGovernor(const ClosedLoopModel& model, ShiftPredictor& predictor,
-                 const HybridOptions& options, const TerminalCertificate* certificate = nullptr);
+  HybridGovernor(const ClosedLoopModel& model,
+                 ShiftPredictor& predictor,
+                 const HybridOptions& options,
+                 const TerminalCertificate* certificate = nullptr);
 
   /// Tries the predicted initial shift (one verification), else FindInitialShift.
   InitialShiftSummary Initialize(long k0, const State& deputy) override;

@@ -34,13 +34,18 @@ struct PredictionResult {
 /// RK4 propagations; returns at the first violation. With a certificate, it also returns
 /// (feasible, certified) as soon as the tracking error enters the certified terminal set: the
 /// verdict is the same as the full simulation's (docs/certificate.md), at a fraction of the cost.
-PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0, const State& deputy,
-                                   double t_back_s, int horizon_steps,
+PredictionResult PredictClosedLoop(const ClosedLoopModel& model,
+                                   long k0,
+                                   const State& deputy,
+                                   double t_back_s,
+                                   int horizon_steps,
                                    const TerminalCertificate* certificate = nullptr);
 
 /// Same over the model's horizon (one Chief period).
-inline PredictionResult PredictClosedLoop(const ClosedLoopModel& model, long k0,
-                                          const State& deputy, double t_back_s,
+inline PredictionResult PredictClosedLoop(const ClosedLoopModel& model,
+                                          long k0,
+                                          const State& deputy,
+                                          double t_back_s,
                                           const TerminalCertificate* certificate = nullptr) {
   return PredictClosedLoop(model, k0, deputy, t_back_s, model.horizon_steps(), certificate);
 }

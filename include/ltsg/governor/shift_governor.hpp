@@ -36,7 +36,8 @@ class ShiftGovernor {
 class TsgGovernor final : public ShiftGovernor {
  public:
   /// `certificate` is required for Verification::kCertified and must outlive the governor.
-  TsgGovernor(const ClosedLoopModel& model, const TsgOptions& options,
+  TsgGovernor(const ClosedLoopModel& model,
+              const TsgOptions& options,
               const TerminalCertificate* certificate = nullptr)
       : model_(&model), bisection_(model, options, certificate) {}
 

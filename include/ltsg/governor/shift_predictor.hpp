@@ -24,7 +24,9 @@ class ShiftPredictor {
   virtual void Reset() = 0;
   /// Records the states at an update, before the governor decides. `t_back_prev_s` is the shift
   /// in force (-period at the first update, when there is none).
-  virtual void Observe(double time_s, const State& chief_eci, const State& deputy_eci,
+  virtual void Observe(double time_s,
+                       const State& chief_eci,
+                       const State& deputy_eci,
                        double t_back_prev_s) = 0;
   /// Proposes a shift for the last observed update.
   virtual ShiftPrediction Predict() = 0;

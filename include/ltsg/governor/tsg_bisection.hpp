@@ -55,12 +55,12 @@ struct UpdateSummary {
   double t_back_prev_s = 0.0;
   double t_back_s = 0.0;
   bool ran_bisection = false;
-  int iterations = 0;       ///< bisection midpoints tested
-  int predictions = 0;      ///< closed-loop predictions run (zero test + midpoints + others)
-  long steps = 0;           ///< control steps simulated over all predictions
-  int accepted = 0;         ///< predictions that verified (certified ones included)
+  int iterations = 0;   ///< bisection midpoints tested
+  int predictions = 0;  ///< closed-loop predictions run (zero test + midpoints + others)
+  long steps = 0;       ///< control steps simulated over all predictions
+  int accepted = 0;     ///< predictions that verified (certified ones included)
   long accepted_steps = 0;
-  int certified = 0;        ///< accepted early by the certificate
+  int certified = 0;  ///< accepted early by the certificate
   /// Sum of PredictionResult::saturated_until over accepted predictions: the accepted steps no
   /// terminal set in the linear region of the control could save.
   long accepted_saturated_steps = 0;
@@ -77,7 +77,7 @@ struct UpdateSummary {
   /// Last step verified for the shift in force; empty: every later step (certified), or none
   /// when `unverified` and the plant left the prediction.
   std::optional<long> verified_until_step;
-  double time_s = 0.0;      ///< wall time of the update
+  double time_s = 0.0;  ///< wall time of the update
   /// What a learned predictor contributed (hybrid governor only).
   enum class Learned : std::uint8_t {
     kNotUsed,    ///< no predictor (bisection TSG)
@@ -104,8 +104,8 @@ UpdateSummary::Termination TerminationOf(double t_back_prev_s, double t_back_s);
 /// Result of the initial time-shift search.
 struct InitialShiftSummary {
   bool feasible = false;
-  double t_back_s = 0.0;            ///< feasible initial shift (valid when feasible)
-  double closest_shift_s = 0.0;     ///< shift of the Chief orbit point closest to the Deputy
+  double t_back_s = 0.0;         ///< feasible initial shift (valid when feasible)
+  double closest_shift_s = 0.0;  ///< shift of the Chief orbit point closest to the Deputy
   double closest_distance_km = 0.0;
   int predictions = 0;
   long steps = 0;
@@ -125,7 +125,9 @@ struct InitialShiftSummary {
 /// the approach side (position distance), then away from 0 in steps of initial_search_step_s
 /// until a prediction is feasible. Infeasible (feasible = false, with a message) when nothing
 /// within half a period verifies. A start inside the contact radius is docked: t_back = 0.
-InitialShiftSummary FindInitialShift(const ClosedLoopModel& model, long k0, const State& deputy,
+InitialShiftSummary FindInitialShift(const ClosedLoopModel& model,
+                                     long k0,
+                                     const State& deputy,
                                      const TsgOptions& options,
                                      const TerminalCertificate* certificate = nullptr);
 
@@ -135,7 +137,8 @@ class TsgBisection {
  public:
   /// Throws std::invalid_argument for bad options, or when options.verification is kCertified
   /// and no certificate is given. The certificate (if any) must outlive this object.
-  TsgBisection(const ClosedLoopModel& model, const TsgOptions& options,
+  TsgBisection(const ClosedLoopModel& model,
+               const TsgOptions& options,
                const TerminalCertificate* certificate = nullptr);
 
   /// One update of the bisection TSG (SPEC §5) from the shift in force `*held`: follows its

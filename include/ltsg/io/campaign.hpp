@@ -32,7 +32,7 @@ struct CampaignOptions {
   int runs = 100;                                ///< run indices 0 .. runs-1
   std::vector<std::string> governors = {"tsg"};  ///< "tsg", "ltsg", "none"
   std::string models_dir;  ///< model directory of "ltsg" ("" = DefaultModelDir(scenario))
-  int jobs = 0;                                  ///< worker threads; 0: all cores
+  int jobs = 0;            ///< worker threads; 0: all cores
   std::uint64_t seed = 1;
   int shard_index = 0;  ///< this process runs indices r with r % shard_count == shard_index
   int shard_count = 1;
@@ -68,7 +68,7 @@ struct RunRecord {
   int bisection_updates = 0;
   long predictions = 0;
   long prediction_steps = 0;
-  long learned_verified = 0;   ///< hybrid governor: see sim::MissionResult
+  long learned_verified = 0;  ///< hybrid governor: see sim::MissionResult
   long learned_rejected = 0;
   long learned_unchanged = 0;
   long extrapolated_verified = 0;  ///< recorded only when the scenario extrapolates
@@ -80,7 +80,7 @@ struct RunRecord {
   int unverified_updates = 0;      ///< updates flagged "no verified shift" (SPEC §5)
   int budget_limited_updates = 0;  ///< updates whose prediction budget ran out
   long update_steps_max = 0;       ///< steps of the largest active update
-  std::string trajectory_sha256;  ///< of the trajectory CSV: bit-for-bit identity of the run
+  std::string trajectory_sha256;   ///< of the trajectory CSV: bit-for-bit identity of the run
   // Wall-clock measurements: not reproducible, excluded from every identity check.
   double update_time_sum_s = 0.0;
   double update_time_mean_s = 0.0;
@@ -98,7 +98,7 @@ struct CampaignProgress {
 };
 
 struct CampaignResult {
-  bool complete = false;   ///< every record of this shard exists; aggregates written
+  bool complete = false;  ///< every record of this shard exists; aggregates written
   bool interrupted = false;
   int done = 0;
   int total = 0;
@@ -108,15 +108,20 @@ struct CampaignResult {
 /// Flies run `run_index` of `seed` with one governor; fills *trajectory_csv when non-null.
 /// Throws InputError when no feasible dispersed start exists within dispersion.max_draws.
 /// "ltsg" needs `predictor_model` (ReadModel).
-RunRecord FlyCase(const Scenario& scenario, const governor::ClosedLoopModel& model,
-                  const governor::TerminalCertificate* certificate, const std::string& governor,
-                  std::uint64_t seed, std::uint64_t run_index, std::string* trajectory_csv,
+RunRecord FlyCase(const Scenario& scenario,
+                  const governor::ClosedLoopModel& model,
+                  const governor::TerminalCertificate* certificate,
+                  const std::string& governor,
+                  std::uint64_t seed,
+                  std::uint64_t run_index,
+                  std::string* trajectory_csv,
                   const learn::PredictorModel* predictor_model = nullptr);
 
 /// Runs (or, with resume, continues) a campaign. Calls `progress` after every record (from
 /// worker threads, serialized). Stops scheduling new runs when *cancel becomes true; records
 /// already written stay valid. Throws InputError for an incompatible existing directory.
-CampaignResult RunCampaign(const Scenario& scenario, const CampaignOptions& options,
+CampaignResult RunCampaign(const Scenario& scenario,
+                           const CampaignOptions& options,
                            const std::function<void(const CampaignProgress&)>& progress = {},
                            const std::atomic<bool>* cancel = nullptr);
 
@@ -133,8 +138,10 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
 /// Re-flies run K of a campaign directory with each of its governors and compares with the
 /// stored records (timings excluded). Returns the fresh records; *identical says whether all
 /// deterministic fields match bit for bit. Writes trajectories into out_dir when non-empty.
-std::vector<RunRecord> RerunCase(const std::string& dir, std::uint64_t run_index,
-                                 const std::string& out_dir, bool* identical);
+std::vector<RunRecord> RerunCase(const std::string& dir,
+                                 std::uint64_t run_index,
+                                 const std::string& out_dir,
+                                 bool* identical);
 
 /// Parses "I/M" (0 <= I < M). Throws InputError naming the flag otherwise.
 void ParseShard(const std::string& text, int* index, int* count);

@@ -48,10 +48,11 @@ struct Dataset {
   std::vector<std::uint8_t> split;              ///< per trajectory: Split
   std::vector<std::uint8_t> success;            ///< per trajectory
   std::vector<State> initial_deputy_eci;        ///< per trajectory
-  std::vector<std::int64_t> offset;             ///< trajectories + 1; samples of t are [offset[t], offset[t+1])
+  std::vector<std::int64_t>
+      offset;  ///< trajectories + 1; samples of t are [offset[t], offset[t+1])
   std::vector<double> time_s, t_back_s, distance_km, phase_s;  ///< per sample
   std::vector<State> chief_eci, deputy_eci;                    ///< per sample
-  std::string content_sha256;  ///< over every array, in file order
+  std::string content_sha256;                                  ///< over every array, in file order
   std::size_t samples() const { return time_s.size(); }
   std::size_t trajectories() const { return trajectory_index.size(); }
 };
@@ -70,12 +71,12 @@ struct DatasetOptions {
 };
 
 struct DatasetResult {
-  bool assembled = false;  ///< every part existed and the HDF5 file was written
+  bool assembled = false;         ///< every part existed and the HDF5 file was written
   bool already_complete = false;  ///< --resume found the same finished file: nothing was done
   bool interrupted = false;
-  int parts_done = 0;      ///< parts of this shard present
+  int parts_done = 0;  ///< parts of this shard present
   int parts_total = 0;
-  int parts_present = 0;   ///< parts of all shards present
+  int parts_present = 0;  ///< parts of all shards present
   std::string path;
 };
 
@@ -83,12 +84,15 @@ struct DatasetResult {
 std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed);
 
 /// Flies trajectory `index` of `seed` under the TSG and returns its samples.
-TrajectorySamples SampleTrajectory(const Scenario& scenario, const governor::ClosedLoopModel& model,
+TrajectorySamples SampleTrajectory(const Scenario& scenario,
+                                   const governor::ClosedLoopModel& model,
                                    const governor::TerminalCertificate* certificate,
-                                   std::uint64_t seed, std::uint64_t index);
+                                   std::uint64_t seed,
+                                   std::uint64_t index);
 
 /// Generates (or resumes) this shard's parts, then assembles the file if every part exists.
-DatasetResult GenerateDataset(const Scenario& scenario, const DatasetOptions& options,
+DatasetResult GenerateDataset(const Scenario& scenario,
+                              const DatasetOptions& options,
                               const std::function<void(const CampaignProgress&)>& progress = {},
                               const std::atomic<bool>* cancel = nullptr);
 

@@ -16,7 +16,8 @@ namespace ltsg::io {
 
 /// Writes `model` to directory `dir` atomically: a temporary directory renamed over `dir`.
 /// `extra_files` (name, content) are written beside model.json (training report, history).
-void WriteModel(const learn::PredictorModel& model, const std::string& dir,
+void WriteModel(const learn::PredictorModel& model,
+                const std::string& dir,
                 const std::vector<std::pair<std::string, std::string>>& extra_files = {});
 
 /// Reads and validates a model directory. With a scenario, also checks that the model was
@@ -27,7 +28,8 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
 /// Parses and validates model.json text alone (no weights are read; each phase's weights hold
 /// only features and hidden). `source` names it in errors; the weights' SHA-256 values are
 /// appended to *weights_sha256 when non-null. What ReadModel runs first; the fuzz target.
-learn::PredictorModel ParseModelManifest(std::string_view text, const std::string& source,
+learn::PredictorModel ParseModelManifest(std::string_view text,
+                                         const std::string& source,
                                          std::vector<std::string>* weights_sha256 = nullptr);
 
 /// The directory --governor ltsg uses for `scenario` without --models: learning.models_dir,

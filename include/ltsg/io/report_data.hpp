@@ -19,7 +19,8 @@ struct ReportInput {
 /// run,t_s,v_km,n_km,b_km,dist_chief_km,speed_chief_km_s,dist_target_km,speed_target_km_s,
 /// u_km_s2,t_back_s,h1,h2_km_s2,h3_km_s keeping every k-th row so that each run has at most
 /// `max_rows` rows (the last row always kept). Throws InputError naming a malformed file.
-void WriteReportData(const std::vector<ReportInput>& inputs, const std::string& out_dir,
+void WriteReportData(const std::vector<ReportInput>& inputs,
+                     const std::string& out_dir,
                      int max_rows);
 
 }  // namespace ltsg::io

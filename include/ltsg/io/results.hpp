@@ -20,14 +20,15 @@ void WriteFileAtomic(const std::string& path, std::string_view content);
 
 /// Identity of one mission for its summary.
 struct MissionLabel {
-  std::string governor;                 ///< "tsg", "none", ...
+  std::string governor;  ///< "tsg", "none", ...
   std::uint64_t seed = 0;
   std::optional<std::uint64_t> run_index;  ///< dispersed draw, or nominal when empty
-  int draws = 1;                        ///< dispersion draws made for this run (1 when nominal)
+  int draws = 1;                           ///< dispersion draws made for this run (1 when nominal)
 };
 
 /// Returns summary.json: the keys the README lists, then the initial shift and the work done.
-std::string MissionSummaryJson(const Scenario& scenario, const MissionLabel& label,
+std::string MissionSummaryJson(const Scenario& scenario,
+                               const MissionLabel& label,
                                const sim::MissionResult& result);
 
 /// Returns trajectory.csv: one row per control step, units in the header, ECI.

@@ -29,13 +29,13 @@ struct Scenario {
   governor::ClosedLoopOptions closed_loop;
   governor::TsgOptions tsg;
   governor::CertificateOptions certificate;  ///< used when tsg.verification is kCertified
-  double update_period_s = 10.0;  ///< P_TSG; an integer multiple of dt_s
+  double update_period_s = 10.0;             ///< P_TSG; an integer multiple of dt_s
   sim::MissionOptions mission;
   sim::DispersionOptions dispersion;
-  learn::PhaseLayout phases;          ///< PA-SW: the phase models and when each is used
-  governor::HybridOptions hybrid;     ///< L-TSG parameters (tsg = the fields above)
-  std::string models_dir;             ///< learning.models_dir as written ("" = default)
-  std::string resolved_toml;  ///< canonical TOML of every key, defaults included
+  learn::PhaseLayout phases;       ///< PA-SW: the phase models and when each is used
+  governor::HybridOptions hybrid;  ///< L-TSG parameters (tsg = the fields above)
+  std::string models_dir;          ///< learning.models_dir as written ("" = default)
+  std::string resolved_toml;       ///< canonical TOML of every key, defaults included
   /// SHA-256 (hex) of resolved_toml without [learning] and [faults]: what datasets and models
   /// depend on.
   std::string hash;
@@ -48,11 +48,14 @@ struct Scenario {
 /// (so that a TSG option changed after loading reaches the hybrid governor's fallback too).
 /// The governor's model: the scenario's model under the tightened constraints of [faults]
 /// (the same model when no tightening is set).
-governor::ClosedLoopModel GovernorModelOf(const Scenario& s, const governor::ClosedLoopModel& nominal);
+governor::ClosedLoopModel GovernorModelOf(const Scenario& s,
+                                          const governor::ClosedLoopModel& nominal);
 
 /// The mission options of a run: the scenario's, the faults' random stream set for the run and
 /// the executed trajectory judged with the scenario's (untightened) constraints.
-sim::MissionOptions MissionOptionsOf(const Scenario& s, std::uint64_t seed, std::uint64_t run_index);
+sim::MissionOptions MissionOptionsOf(const Scenario& s,
+                                     std::uint64_t seed,
+                                     std::uint64_t run_index);
 
 inline governor::HybridOptions HybridOptionsOf(const Scenario& s) {
   governor::HybridOptions o = s.hybrid;
@@ -66,7 +69,8 @@ inline governor::HybridOptions HybridOptionsOf(const Scenario& s) {
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// Same from text; `source` names it in error messages.
-Scenario ParseScenario(std::string_view text, const std::string& source,
+Scenario ParseScenario(std::string_view text,
+                       const std::string& source,
                        const std::vector<std::string>& overrides = {});
 
 /// One documented scenario key (for `ltsg keys` and the README table).

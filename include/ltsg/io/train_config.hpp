@@ -15,8 +15,8 @@ namespace ltsg::io {
 struct TrainConfig {
   learn::FeatureSet features = learn::FeatureSet::kPhysics;
   learn::LabelKind label = learn::LabelKind::kTBack;  ///< training.label: "t_back" | "increment"
-  learn::TrainOptions options;  ///< max_epochs, patience, seed, train_stride
-  int folds = 10;               ///< k of the cross-validation (>= 2)
+  learn::TrainOptions options;                        ///< max_epochs, patience, seed, train_stride
+  int folds = 10;                                     ///< k of the cross-validation (>= 2)
   /// Hyperparameters per PhaseKind (initial, far, near). Default: SPEC §6 [D] values.
   std::array<learn::HyperParams, 3> hyper;
   /// Test windows verified by the closed loop per phase (evenly spaced; 0 = none).

@@ -28,8 +28,13 @@ std::vector<std::string> FeatureNames(FeatureSet f);
 
 /// Writes FeatureCount(f) features of one sample to out. `t_back_prev_s` is the shift in force
 /// before the update (-period at the first one), `period_s` the Chief period.
-void ComputeFeatures(FeatureSet f, double time_s, const State& chief_eci, const State& deputy_eci,
-                     double t_back_prev_s, double period_s, double* out);
+void ComputeFeatures(FeatureSet f,
+                     double time_s,
+                     const State& chief_eci,
+                     const State& deputy_eci,
+                     double t_back_prev_s,
+                     double period_s,
+                     double* out);
 
 /// When a phase model is used (PA-SW).
 enum class PhaseKind : std::uint8_t {

@@ -16,7 +16,9 @@ class LstmPredictor final : public governor::ShiftPredictor {
   /// Throws std::invalid_argument when a phase's weights fail NetWeights::Check().
   explicit LstmPredictor(const PredictorModel& model);
   void Reset() override;
-  void Observe(double time_s, const State& chief_eci, const State& deputy_eci,
+  void Observe(double time_s,
+               const State& chief_eci,
+               const State& deputy_eci,
                double t_back_prev_s) override;
   governor::ShiftPrediction Predict() override;
 

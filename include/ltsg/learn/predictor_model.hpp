@@ -32,10 +32,10 @@ struct PhaseMetrics {
   int epochs_run = 0;
   long train_windows = 0, validation_windows = 0, test_windows = 0;
   double train_loss = 0.0, validation_loss = 0.0, test_loss = 0.0;  ///< custom loss, normalized
-  double test_mse_s2 = 0.0;   ///< in seconds squared
+  double test_mse_s2 = 0.0;                                         ///< in seconds squared
   double test_mae_s = 0.0;
-  double test_unsafe_share = 0.0;  ///< predictions closer to 0 than the label
-  long verified_windows = 0;       ///< test windows checked with the closed loop
+  double test_unsafe_share = 0.0;    ///< predictions closer to 0 than the label
+  long verified_windows = 0;         ///< test windows checked with the closed loop
   double test_verified_share = 0.0;  ///< of those, the predicted shift (clipped) verified
 };
 

@@ -24,7 +24,7 @@ struct TrainOptions {
   int max_epochs = 300;  ///< SPEC §6
   int patience = 15;     ///< epochs without a validation improvement before stopping
   std::uint64_t seed = 1;
-  int threads = 1;       ///< LibTorch intra-op threads; 1 gives bit-reproducible training
+  int threads = 1;  ///< LibTorch intra-op threads; 1 gives bit-reproducible training
   /// Use every stride-th training window per epoch (>= 1; 1 = all). Validation uses all.
   int train_stride = 1;
   /// Use every stride-th validation window (a fixed subset; >= 1; 1 = all).
@@ -56,9 +56,13 @@ struct TrainResult {
 
 /// Trains phase `phase` of `layout` on the windows of `train` trajectories, stopping early on
 /// those of `validation`. Throws std::invalid_argument when a split has no window.
-TrainResult TrainPhase(const TrajectoryTable& table, const PhaseLayout& layout, int phase,
-                       const HyperParams& hyper, const std::vector<int>& train,
-                       const std::vector<int>& validation, const TrainOptions& options,
+TrainResult TrainPhase(const TrajectoryTable& table,
+                       const PhaseLayout& layout,
+                       int phase,
+                       const HyperParams& hyper,
+                       const std::vector<int>& train,
+                       const std::vector<int>& validation,
+                       const TrainOptions& options,
                        const std::function<void(const EpochReport&)>& progress = {});
 
 /// Mean best validation loss over `folds` folds of `trajectories` (grouped by trajectory).
@@ -68,18 +72,26 @@ struct CrossValidationResult {
   std::vector<int> fold_best_epoch;
   bool interrupted = false;
 };
-CrossValidationResult CrossValidate(const TrajectoryTable& table, const PhaseLayout& layout,
-                                    int phase, const HyperParams& hyper,
-                                    const std::vector<int>& trajectories, int folds,
+CrossValidationResult CrossValidate(const TrajectoryTable& table,
+                                    const PhaseLayout& layout,
+                                    int phase,
+                                    const HyperParams& hyper,
+                                    const std::vector<int>& trajectories,
+                                    int folds,
                                     const TrainOptions& options);
 
 /// Test-split metrics of a trained phase model, computed with the Eigen network.
-PhaseMetrics EvaluatePhase(const TrajectoryTable& table, const PhaseLayout& layout, int phase,
-                           const PhaseModel& model, const std::vector<int>& test,
+PhaseMetrics EvaluatePhase(const TrajectoryTable& table,
+                           const PhaseLayout& layout,
+                           int phase,
+                           const PhaseModel& model,
+                           const std::vector<int>& test,
                            PenaltySide penalty);
 
 /// The loss of SPEC §6 on normalized values: mean (y_hat - y)^2 + eta mean ReLU(+-(y_hat - y))^2.
-double CustomLoss(const std::vector<double>& y_hat, const std::vector<double>& y, double eta,
+double CustomLoss(const std::vector<double>& y_hat,
+                  const std::vector<double>& y,
+                  double eta,
                   PenaltySide penalty);
 
 /// The LibTorch inference path for the same weights (parity reference of EigenNet). Loading

@@ -16,10 +16,10 @@ struct TrajectoryTable {
   FeatureSet features = FeatureSet::kPhysics;
   int feature_count = 0;
   double period_s = 0.0;
-  std::vector<std::int64_t> offset;  ///< trajectories + 1
-  std::vector<std::uint8_t> split;   ///< per trajectory: 0 train, 1 validation, 2 test
-  std::vector<double> x;             ///< feature rows, samples x F
-  std::vector<double> t_back_s;      ///< labels
+  std::vector<std::int64_t> offset;   ///< trajectories + 1
+  std::vector<std::uint8_t> split;    ///< per trajectory: 0 train, 1 validation, 2 test
+  std::vector<double> x;              ///< feature rows, samples x F
+  std::vector<double> t_back_s;       ///< labels
   std::vector<double> t_back_prev_s;  ///< shift in force before each update (+-period first)
   std::vector<double> time_s, distance_km;
   std::vector<State> chief_eci, deputy_eci;
@@ -44,8 +44,10 @@ std::vector<int> TrajectoriesOfSplit(const TrajectoryTable& table, std::uint8_t 
 
 /// End samples j of the windows of phase `phase` in the given trajectories: the layout selects
 /// that phase at j and the window [j - w + 1, j] lies inside j's trajectory. Ascending.
-std::vector<std::int64_t> PhaseWindows(const TrajectoryTable& table, const PhaseLayout& layout,
-                                       int phase, const std::vector<int>& trajectories);
+std::vector<std::int64_t> PhaseWindows(const TrajectoryTable& table,
+                                       const PhaseLayout& layout,
+                                       int phase,
+                                       const std::vector<int>& trajectories);
 
 /// Splits `trajectories` into `folds` groups by a permutation seeded by `seed`; returns fold
 /// membership (same order as the input). Grouped by trajectory: no trajectory in two folds.

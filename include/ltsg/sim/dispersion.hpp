@@ -31,10 +31,10 @@ struct RelativeStart {
 /// An accepted dispersed start.
 struct DispersedStart {
   bool accepted = false;
-  State deputy_eci;                  ///< X_d(t0) flown
-  State relative_eci;                ///< X_d(t0) - X_c(t0)
-  int draws = 0;                     ///< draws made, accepted one included
-  int rejected = 0;                  ///< draws - 1 when accepted
+  State deputy_eci;                             ///< X_d(t0) flown
+  State relative_eci;                           ///< X_d(t0) - X_c(t0)
+  int draws = 0;                                ///< draws made, accepted one included
+  int rejected = 0;                             ///< draws - 1 when accepted
   governor::InitialShiftSummary initial_shift;  ///< of the accepted draw
 };
 
@@ -46,9 +46,12 @@ bool SatisfiesConstraints(const governor::ClosedLoopModel& model, long k0, const
 
 /// Draws starts for run `run_index` of `master_seed` until one passes the filter (constraints at
 /// t0 and a feasible initial shift). accepted = false after max_draws failures.
-DispersedStart DrawFeasibleStart(const governor::ClosedLoopModel& model, long k0,
-                                 const RelativeStart& mean, const DispersionOptions& options,
-                                 const governor::TsgOptions& tsg, std::uint64_t master_seed,
+DispersedStart DrawFeasibleStart(const governor::ClosedLoopModel& model,
+                                 long k0,
+                                 const RelativeStart& mean,
+                                 const DispersionOptions& options,
+                                 const governor::TsgOptions& tsg,
+                                 std::uint64_t master_seed,
                                  std::uint64_t run_index);
 
 }  // namespace ltsg::sim

@@ -59,10 +59,10 @@ struct MissionResult {
   MissionStatus status = MissionStatus::kNotDocked;
   bool success = false;
   std::string message;
-  int violations = 0;          ///< control steps with any violation
+  int violations = 0;  ///< control steps with any violation
   /// Fault plant: steps after the first contact (capture) that would violate h1 or h3.
   int post_capture_violations = 0;
-  double max_h1 = -1e300;      ///< maxima over evaluated steps (NaN-free); -1e300 if never
+  double max_h1 = -1e300;  ///< maxima over evaluated steps (NaN-free); -1e300 if never
   double max_h2_km_s2 = -1e300;
   double max_h3_km_s = -1e300;
   double final_distance_km = 0.0;
@@ -86,37 +86,38 @@ struct MissionResult {
   int budget_limited_updates = 0;
   /// Time of the first executed step that violated a constraint.
   std::optional<double> first_violation_time_s;
-  long predictions = 0;               ///< over active updates
+  long predictions = 0;  ///< over active updates
   long prediction_steps = 0;
-  long accepted_predictions = 0;      ///< verified (certified ones included)
+  long accepted_predictions = 0;  ///< verified (certified ones included)
   long accepted_steps = 0;
   long certified_predictions = 0;     ///< accepted early by the certificate
   long accepted_saturated_steps = 0;  ///< see UpdateSummary::accepted_saturated_steps
   long rejected_steps = 0;
-  long extension_steps = 0;           ///< following and extending kept shifts, all updates
-  long learned_verified = 0;          ///< hybrid: predicted shifts verified and used
-  long learned_rejected = 0;          ///< hybrid: predicted shifts that failed verification
-  long learned_unchanged = 0;         ///< hybrid: predictions that clipped to the held shift
-  long learned_held = 0;              ///< hybrid: updates without a prediction (window not full)
-  long extrapolated_verified = 0;     ///< hybrid: extrapolated shifts verified and used
-  long extrapolated_rejected = 0;     ///< hybrid: extrapolated shifts that failed verification
-  double inference_time_s = 0.0;      ///< sums over active updates
+  long extension_steps = 0;        ///< following and extending kept shifts, all updates
+  long learned_verified = 0;       ///< hybrid: predicted shifts verified and used
+  long learned_rejected = 0;       ///< hybrid: predicted shifts that failed verification
+  long learned_unchanged = 0;      ///< hybrid: predictions that clipped to the held shift
+  long learned_held = 0;           ///< hybrid: updates without a prediction (window not full)
+  long extrapolated_verified = 0;  ///< hybrid: extrapolated shifts verified and used
+  long extrapolated_rejected = 0;  ///< hybrid: extrapolated shifts that failed verification
+  double inference_time_s = 0.0;   ///< sums over active updates
   double verification_time_s = 0.0;
   double bisection_time_s = 0.0;
   double update_time_mean_s = 0.0;
   double update_time_max_s = 0.0;
-  long update_steps_max = 0;          ///< largest steps + extension_steps of an active update
-  long steps = 0;                     ///< control steps flown
-  int reanchors = 0;                  ///< fault plant: phase re-anchorings of the Chief model
-  double reanchor_time_s = 0.0;       ///< and their total cost
-  long reanchor_max_offset_steps = 0; ///< largest |model step - plant step| they set
+  long update_steps_max = 0;           ///< largest steps + extension_steps of an active update
+  long steps = 0;                      ///< control steps flown
+  int reanchors = 0;                   ///< fault plant: phase re-anchorings of the Chief model
+  double reanchor_time_s = 0.0;        ///< and their total cost
+  long reanchor_max_offset_steps = 0;  ///< largest |model step - plant step| they set
   State initial_deputy;
   governor::InitialShiftSummary initial_shift;
-  std::vector<governor::UpdateSummary> updates;   ///< active updates, in order
-  std::vector<TrajectorySample> trajectory;       ///< if recorded
+  std::vector<governor::UpdateSummary> updates;  ///< active updates, in order
+  std::vector<TrajectorySample> trajectory;      ///< if recorded
   bool flagged() const { return unverified_updates > 0; }
   double bisections_avoided() const {
-    return active_updates == 0 ? 0.0 : 1.0 - static_cast<double>(bisection_updates) / active_updates;
+    return active_updates == 0 ? 0.0
+                               : 1.0 - static_cast<double>(bisection_updates) / active_updates;
   }
 };
 
@@ -125,7 +126,9 @@ struct MissionResult {
 /// infeasible mission: the status says what happened. Without plant faults the plant is the
 /// model itself; with them, the true Chief and Deputy are integrated separately and the
 /// controller and governor see the navigation estimate mapped into the model (faults.hpp).
-MissionResult RunMission(const governor::ClosedLoopModel& model, governor::ShiftGovernor* governor,
-                         const State& deputy0, const MissionOptions& options);
+MissionResult RunMission(const governor::ClosedLoopModel& model,
+                         governor::ShiftGovernor* governor,
+                         const State& deputy0,
+                         const MissionOptions& options);
 
 }  // namespace ltsg::sim
