@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The learned governor (issues #6, #7): inference latency of every shipped phase model with the
-// Eigen network and with LibTorch, and L-TSG against TSG updates over the same nominal mission.
+// The learned governor: inference latency of every shipped phase model (the kernels on each
+// instruction set and precision, the implementation they replaced, LibTorch), the L2 stream that
+// bounds them, and L-TSG against TSG updates over the same nominal mission.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
+#include <immintrin.h>
 
 #include <random>
 
@@ -38,41 +40,131 @@ std::vector<double> Window(int steps, int features) {
   return x;
 }
 
-// Args: scenario, phase index, 0 = Eigen / 1 = LibTorch.
+// The implementation the kernels replaced (kept as the benchmark's reference): per step two
+// dynamically sized Eigen products and five scalar libm calls per hidden unit.
+double ReferenceLstm(const learn::NetWeights& w, const double* x, int steps) {
+  const Eigen::VectorXd scale = w.bn_weight.array() / (w.bn_running_var.array() + w.bn_eps).sqrt();
+  const Eigen::VectorXd shift = w.bn_bias.array() - w.bn_running_mean.array() * scale.array();
+  const Eigen::VectorXd bias = w.bias_ih + w.bias_hh;
+  const Eigen::Index h = w.hidden;
+  Eigen::VectorXd hs = Eigen::VectorXd::Zero(h), c = Eigen::VectorXd::Zero(h), xn, g;
+  for (int t = 0; t < steps; ++t) {
+    const Eigen::Map<const Eigen::VectorXd> xt(x + static_cast<std::ptrdiff_t>(t) * w.features,
+                                               w.features);
+    xn = xt.cwiseProduct(scale) + shift;
+    g = bias;
+    g.noalias() += w.weight_ih * xn;
+    g.noalias() += w.weight_hh * hs;
+    for (Eigen::Index j = 0; j < h; ++j) {
+      const double i = 1.0 / (1.0 + std::exp(-g[j]));
+      const double f = 1.0 / (1.0 + std::exp(-g[h + j]));
+      const double gg = std::tanh(g[2 * h + j]);
+      const double o = 1.0 / (1.0 + std::exp(-g[3 * h + j]));
+      c[j] = f * c[j] + i * gg;
+      hs[j] = o * std::tanh(c[j]);
+    }
+  }
+  return 1.0 / (1.0 + std::exp(-(w.fc_weight.row(0).dot(hs) + w.fc_bias)));
+}
+
+// The ways one window is run: the reference above, LibTorch, and the kernels on each
+// instruction set in each precision.
+struct Impl {
+  const char* name;
+  int kind;  // 0 reference, 1 libtorch, 2 kernels
+  learn::InstructionSet isa;
+  learn::Precision precision;
+};
+constexpr Impl kImpls[] = {
+    {"reference", 0, learn::InstructionSet::kPortable, learn::Precision::kDouble},
+    {"libtorch", 1, learn::InstructionSet::kPortable, learn::Precision::kDouble},
+    {"portable double", 2, learn::InstructionSet::kPortable, learn::Precision::kDouble},
+    {"portable single", 2, learn::InstructionSet::kPortable, learn::Precision::kSingle},
+    {"avx2 double", 2, learn::InstructionSet::kAvx2, learn::Precision::kDouble},
+    {"avx2 single", 2, learn::InstructionSet::kAvx2, learn::Precision::kSingle},
+    {"avx512 double", 2, learn::InstructionSet::kAvx512, learn::Precision::kDouble},
+    {"avx512 single", 2, learn::InstructionSet::kAvx512, learn::Precision::kSingle},
+};
+
+// Args: scenario, phase index, implementation (kImpls). Counters: the multiply-adds and the
+// bytes of weights the recurrence streams per window (the kernels' limit: BM_StreamL2).
 void BM_Inference(benchmark::State& state) {
   const char* name = kScenarioNames[state.range(0)];
   const learn::PredictorModel* m = ShippedPredictor(name);
   const std::size_t phase = static_cast<std::size_t>(state.range(1));
+  const Impl& impl = kImpls[state.range(2)];
   if (m == nullptr || phase >= m->phases.size()) {
     state.SkipWithError("no such shipped model or phase (make models)");
+    return;
+  }
+  if (impl.kind == 2 && !learn::Supports(impl.isa)) {
+    state.SkipWithError("this CPU lacks the instruction set");
     return;
   }
   const learn::PhaseModel& p = m->phases[phase];
   const int w = p.spec.window, f = p.weights.features, h = p.weights.hidden;
   const std::vector<double> x = Window(w, f);
-  if (state.range(2) == 0) {
-    learn::EigenNet net(p.weights);
-    for (auto _ : state) benchmark::DoNotOptimize(net.Forward(x.data(), w));
-  } else {
+  if (impl.kind == 0) {
+    for (auto _ : state) benchmark::DoNotOptimize(ReferenceLstm(p.weights, x.data(), w));
+  } else if (impl.kind == 1) {
     const learn::TorchNet net(p.weights);
     for (auto _ : state) benchmark::DoNotOptimize(net.Forward(x.data(), w));
+  } else {
+    learn::EigenNet net(p.weights, {impl.precision, impl.isa});
+    for (auto _ : state) benchmark::DoNotOptimize(net.Forward(x.data(), w));
   }
-  state.SetLabel(fmt::format("{} {} w={} h={} {}", name, learn::ToString(p.spec.kind), w, h,
-                             state.range(2) ? "libtorch" : "eigen"));
+  const double bytes_per_value = impl.precision == learn::Precision::kSingle ? 4.0 : 8.0;
+  state.SetLabel(
+      fmt::format("{} {} w={} h={} {}", name, learn::ToString(p.spec.kind), w, h, impl.name));
   state.counters["multiply_adds"] = static_cast<double>(w) * 4.0 * h * (h + f);
+  state.counters["weight_bytes"] = static_cast<double>(w) * 4.0 * h * (h + f) * bytes_per_value;
 }
 BENCHMARK(BM_Inference)
-    ->Args({0, 0, 0})
-    ->Args({0, 1, 0})
-    ->Args({0, 2, 0})
-    ->Args({1, 0, 0})
-    ->Args({1, 1, 0})
-    ->Args({0, 0, 1})
-    ->Args({0, 1, 1})
-    ->Args({0, 2, 1})
-    ->Args({1, 0, 1})
-    ->Args({1, 1, 1})
+    ->ArgsProduct({{0}, {0, 1, 2}, {0, 1, 2, 3, 4, 5, 6, 7}})
+    ->ArgsProduct({{1}, {0, 1}, {0, 1, 2, 3, 4, 5, 6, 7}})
     ->Unit(benchmark::kMicrosecond);
+
+// The limit of the LSTM kernels: their weights stream from L2 at every step (146 KB in double,
+// 73 KB in single for F = 9, h = 64: more than L1 holds). Sums `range(0)` KB again and again with
+// 32 independent accumulators, compiled for AVX-512 like the fastest kernels (range(1) = 1; 0 is
+// the x86-64 baseline): bytes_per_second is the bandwidth one core reaches from L2 here.
+double Sum(const double* a, std::size_t n, double* acc) {
+  for (std::size_t i = 0; i + 32 <= n; i += 32)
+    for (int k = 0; k < 32; ++k) acc[k] += a[i + static_cast<std::size_t>(k)];
+  return acc[0];
+}
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// Eight independent 512-bit sums: two loads a cycle without a dependency stall.
+__attribute__((target("avx512f"))) double SumAvx512(const double* a, std::size_t n, double* acc) {
+  __m512d s[8];
+  for (auto& v : s) v = _mm512_setzero_pd();
+  for (std::size_t i = 0; i + 64 <= n; i += 64)
+    for (int k = 0; k < 8; ++k) s[k] = _mm512_add_pd(s[k], _mm512_loadu_pd(a + i + 8 * k));
+  for (int k = 1; k < 8; ++k) s[0] = _mm512_add_pd(s[0], s[k]);
+  alignas(64) double lanes[8];
+  _mm512_store_pd(lanes, s[0]);
+  for (double v : lanes) acc[0] += v;
+  return acc[0];
+}
+#else
+double SumAvx512(const double* a, std::size_t n, double* acc) { return Sum(a, n, acc); }
+#endif
+void BM_StreamL2(benchmark::State& state) {
+  const bool wide = state.range(1) == 1;
+  if (wide && !learn::Supports(learn::InstructionSet::kAvx512)) {
+    state.SkipWithError("this CPU lacks AVX-512");
+    return;
+  }
+  const std::size_t n = static_cast<std::size_t>(state.range(0)) * 1024 / sizeof(double);
+  std::vector<double> a(n, 1.0);
+  double acc[32] = {};
+  for (auto _ : state)
+    benchmark::DoNotOptimize(wide ? SumAvx512(a.data(), n, acc) : Sum(a.data(), n, acc));
+  state.SetLabel(wide ? "avx512" : "baseline");
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(n * sizeof(double)));
+}
+BENCHMARK(BM_StreamL2)->ArgsProduct({{73, 146}, {0, 1}});
 
 // The feed-forward ablation network (random weights, F = 9: the LEO shapes, and Molniya's
 // w = 100). Args: window, hidden, 0 = Eigen / 1 = LibTorch.

@@ -57,7 +57,7 @@ Run Fly(const io::Scenario& sc,
   std::unique_ptr<governor::HybridGovernor> hybrid;
   governor::ShiftGovernor* gov = &tsg;
   if (pm != nullptr) {
-    predictor = std::make_unique<learn::LstmPredictor>(*pm);
+    predictor = std::make_unique<learn::LstmPredictor>(*pm, sc.inference);
     hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor, io::HybridOptionsOf(sc),
                                                         &cert);
     gov = hybrid.get();

@@ -18,7 +18,7 @@ ltsg_add_module(sim
   DEPENDS ltsg::governor)
 # learn: features, windows, the Eigen network and the predictor (no LibTorch).
 ltsg_add_module(learn
-  SOURCES learn/features.cpp learn/lstm_network.cpp learn/lstm_predictor.cpp
+  SOURCES learn/features.cpp learn/lstm_network.cpp learn/lstm_kernel.cpp learn/lstm_predictor.cpp
           learn/training_set.cpp
   DEPENDS ltsg::sim
   PRIVATE_DEPENDS fmt::fmt)

@@ -282,7 +282,7 @@ Runner AddSimulateCommand(CLI::App& app) {
       if (g == "tsg") {
         gov = &tsg;
       } else if (g == "ltsg") {
-        predictor = std::make_unique<learn::LstmPredictor>(*pm);
+        predictor = std::make_unique<learn::LstmPredictor>(*pm, sc.inference);
         hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor,
                                                             io::HybridOptionsOf(sc), cert.get());
         gov = hybrid.get();

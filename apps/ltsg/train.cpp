@@ -102,10 +102,11 @@ std::string Report(const learn::PredictorModel& m,
                    const std::string& timing) {
   std::string s = fmt::format(
       "# Training report: {}\n\nScenario `{}` ({}), dataset SHA-256 `{}`, features `{}`, "
-      "network `{}`, seed {}, LibTorch {}, {}. Config: {}.\n\n",
+      "network `{}` trained in {} precision, seed {}, LibTorch {}, {}. Config: {}.\n\n",
       m.name, m.scenario_name, m.scenario_hash.substr(0, 12), m.dataset_sha256.substr(0, 16),
-      learn::ToString(m.features), learn::ToString(c.options.architecture), m.seed,
-      m.libtorch_version, timing, c.source.empty() ? "built-in defaults" : c.source);
+      learn::ToString(m.features), learn::ToString(c.options.architecture),
+      learn::ToString(c.options.precision), m.seed, m.libtorch_version, timing,
+      c.source.empty() ? "built-in defaults" : c.source);
   s += "| phase | window | h / dropout / batch / lr / eta | epochs (best) | windows train/val/test "
        "| "
        "val loss | test loss | test MSE (s^2) | test MAE (s) | unsafe | verified |\n"
@@ -223,10 +224,13 @@ Runner AddTrainCommand(CLI::App& app) {
       // What every record of this search shares: a record of another setup is never mixed in.
       const std::string setup = fmt::format(
           "dataset={} features={} label={} architecture={} max_epochs={} patience={} seed={} "
-          "train_stride={} validation_stride={} folds={}",
+          "train_stride={} validation_stride={} folds={}{}",
           d.content_sha256, learn::ToString(cfg.features), learn::ToString(opt.label),
           learn::ToString(opt.architecture), opt.max_epochs, opt.patience, opt.seed,
-          opt.train_stride, opt.validation_stride, cfg.folds);
+          opt.train_stride, opt.validation_stride, cfg.folds,
+          opt.precision == learn::Precision::kDouble
+              ? std::string()
+              : std::string(" precision=") + learn::ToString(opt.precision));
       auto hyper_json = [](const learn::HyperParams& h) {
         return json{{"hidden", h.hidden},
                     {"dropout", h.dropout},

@@ -268,6 +268,11 @@ json Manifest(const Scenario& sc, const CampaignOptions& o, Retain retain) {
     m["hybrid_rule"] = fmt::format("n1={} n2={} eps_s={} extrapolate={} near_distance_km={}",
                                    sc.hybrid.n1, sc.hybrid.n2, sc.hybrid.eps_s,
                                    sc.hybrid.extrapolate, sc.phases.near_distance_km);
+    // The precision decides the last bits of a prediction, so resume and merge check it; the
+    // instruction set (fused multiply-adds) is recorded, not checked: shards may run on
+    // different CPUs, at the price of bit identity across them (docs/performance.md).
+    m["inference_precision"] = learn::ToString(sc.inference.precision);
+    m["inference_isa"] = learn::ToString(sc.inference.isa);
   }
   m["command"] = o.command;
   return m;
@@ -284,8 +289,9 @@ json ReadJsonFile(const fs::path& p) {
 // Checks that an existing directory belongs to the same campaign.
 void CheckCompatible(const fs::path& dir, const json& want) {
   const json have = ReadJsonFile(dir / "manifest.json");
-  for (const char* key : {"scenario_hash", "faults_hash", "verification", "max_prediction_steps",
-                          "seed", "runs", "governors", "shard", "models_sha256", "hybrid_rule"}) {
+  for (const char* key :
+       {"scenario_hash", "faults_hash", "verification", "max_prediction_steps", "seed", "runs",
+        "governors", "shard", "models_sha256", "hybrid_rule", "inference_precision"}) {
     if (!have.contains(key) && !want.contains(key)) continue;
     if (!have.contains(key) || !want.contains(key) || have[key] != want[key]) {
       throw InputError((dir / "manifest.json").string(), key,
@@ -477,7 +483,7 @@ RunRecord FlyCase(const Scenario& sc,
   } else if (gov_name == "ltsg") {
     if (predictor_model == nullptr)
       throw std::invalid_argument("FlyCase: ltsg needs a predictor model");
-    predictor = std::make_unique<learn::LstmPredictor>(*predictor_model);
+    predictor = std::make_unique<learn::LstmPredictor>(*predictor_model, sc.inference);
     hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor, HybridOptionsOf(sc),
                                                         certificate);
     gov = hybrid.get();

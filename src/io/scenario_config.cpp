@@ -275,6 +275,10 @@ const std::vector<KeySpec>& Specs() {
        "consecutive rejected predictions before a bisection"},
       {"learning.hybrid_eps_s", Kind::kDouble, Value(1e-10), Ge(0),
        "a prediction within this of the held shift is unchanged, s"},
+      {"learning.inference_precision", Kind::kString, Value(std::string("double")),
+       OneOf({"double", "single"}),
+       "arithmetic of the LSTM at inference: double (LibTorch to 1e-12) or single (2x faster, "
+       "~1e-7 of the output)"},
       {"learning.hybrid_extrapolate", Kind::kBool, Value(false), Any(),
        "when the network leaves the shift unchanged, verify its trend once (beyond the paper)"},
   };
@@ -670,6 +674,8 @@ Scenario Build(const std::map<std::string, Value>& v,
   s.hybrid.n2 = i("learning.hybrid_n2");
   s.hybrid.eps_s = d("learning.hybrid_eps_s");
   s.hybrid.extrapolate = std::get<bool>(v.at("learning.hybrid_extrapolate"));
+  learn::ParsePrecision(std::get<std::string>(v.at("learning.inference_precision")),
+                        &s.inference.precision);
   auto& f = s.mission.faults;
   f.j2 = std::get<bool>(v.at("faults.j2"));
   f.nav_position_sigma_km = d("faults.nav_position_sigma_km");

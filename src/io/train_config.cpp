@@ -116,8 +116,8 @@ TrainConfig LoadTrainConfig(const std::string& path) {
   const std::set<std::string> hyper_keys{"hidden", "dropout", "batch", "learning_rate", "eta"};
   const Table top(path, "", &root, {"training", "initial", "far", "near"});
   const Table tr(path, "training.", root["training"].as_table(),
-                 {"features", "label", "architecture", "max_epochs", "patience", "seed",
-                  "train_stride", "validation_stride", "folds", "verify_windows"});
+                 {"features", "label", "architecture", "precision", "max_epochs", "patience",
+                  "seed", "train_stride", "validation_stride", "folds", "verify_windows"});
   const std::string f = tr.Str("features", learn::ToString(c.features));
   if (!learn::ParseFeatureSet(f, &c.features))
     tr.Bad("features", "\"" + f + "\": expected \"physics\" or \"raw_eci\"");
@@ -131,6 +131,9 @@ TrainConfig LoadTrainConfig(const std::string& path) {
   const std::string arch = tr.Str("architecture", learn::ToString(c.options.architecture));
   if (!learn::ParseArchitecture(arch, &c.options.architecture))
     tr.Bad("architecture", "\"" + arch + "\": expected \"lstm\" or \"mlp\"");
+  const std::string precision = tr.Str("precision", learn::ToString(c.options.precision));
+  if (!learn::ParsePrecision(precision, &c.options.precision))
+    tr.Bad("precision", "\"" + precision + "\": expected \"double\" or \"single\"");
   c.options.max_epochs = static_cast<int>(tr.Int("max_epochs", c.options.max_epochs, 1));
   c.options.patience = static_cast<int>(tr.Int("patience", c.options.patience, 1));
   c.options.seed = static_cast<std::uint64_t>(

@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "learn/lstm_kernel_internal.hpp"
+
 namespace ltsg::learn {
 namespace {
 
@@ -23,6 +25,18 @@ double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 }  // namespace
 
 const char* ToString(Architecture a) { return a == Architecture::kMlp ? "mlp" : "lstm"; }
+
+const char* ToString(Precision p) { return p == Precision::kSingle ? "single" : "double"; }
+
+bool ParsePrecision(std::string_view name, Precision* out) {
+  if (name == "double")
+    *out = Precision::kDouble;
+  else if (name == "single")
+    *out = Precision::kSingle;
+  else
+    return false;
+  return true;
+}
 
 bool ParseArchitecture(std::string_view name, Architecture* out) {
   if (name == "lstm")
@@ -67,7 +81,16 @@ std::string NetWeights::Check() const {
   return "";
 }
 
-EigenNet::EigenNet(const NetWeights& w) : w_(w) {
+struct EigenNet::Kernels {
+  std::unique_ptr<internal::LstmPlan<double>> d;
+  std::unique_ptr<internal::LstmPlan<float>> f;
+};
+
+EigenNet::EigenNet(const NetWeights& w, const InferenceOptions& options)
+    : w_(w), options_(options) {
+  // A set this CPU lacks falls back to the widest it has.
+  while (!Supports(options_.isa))
+    options_.isa = static_cast<InstructionSet>(static_cast<int>(options_.isa) - 1);
   const std::string e = w.Check();
   if (!e.empty()) throw std::invalid_argument("EigenNet: " + e);
   bn_scale_ = w_.bn_weight.array() / (w_.bn_running_var.array() + w_.bn_eps).sqrt();
@@ -77,11 +100,19 @@ EigenNet::EigenNet(const NetWeights& w) : w_(w) {
   if (w_.architecture == Architecture::kMlp) {
     xn_.resize(static_cast<Eigen::Index>(w_.window) * w_.features);
   } else {
-    bias_ = w_.bias_ih + w_.bias_hh;
-    xn_.resize(w_.features);
-    gates_.resize(4 * static_cast<Eigen::Index>(w_.hidden));
+    kernels_ = std::make_unique<Kernels>();
+    if (options_.precision == Precision::kSingle)
+      kernels_->f =
+          std::make_unique<internal::LstmPlan<float>>(w_, bn_scale_.data(), bn_shift_.data());
+    else
+      kernels_->d =
+          std::make_unique<internal::LstmPlan<double>>(w_, bn_scale_.data(), bn_shift_.data());
   }
 }
+
+EigenNet::~EigenNet() = default;
+EigenNet::EigenNet(EigenNet&&) noexcept = default;
+EigenNet& EigenNet::operator=(EigenNet&&) noexcept = default;
 
 double EigenNet::Forward(const double* x, int steps) {
   return w_.architecture == Architecture::kMlp ? ForwardMlp(x, steps) : ForwardLstm(x, steps);
@@ -104,25 +135,10 @@ double EigenNet::ForwardMlp(const double* x, int steps) {
 }
 
 double EigenNet::ForwardLstm(const double* x, int steps) {
-  const Eigen::Index h = w_.hidden;
-  h_.setZero();
-  c_.setZero();
-  for (int t = 0; t < steps; ++t) {
-    const Eigen::Map<const Eigen::VectorXd> xt(x + static_cast<std::ptrdiff_t>(t) * w_.features,
-                                               w_.features);
-    xn_ = xt.cwiseProduct(bn_scale_) + bn_shift_;
-    gates_ = bias_;
-    gates_.noalias() += w_.weight_ih * xn_;
-    gates_.noalias() += w_.weight_hh * h_;
-    for (Eigen::Index j = 0; j < h; ++j) {
-      const double i = 1.0 / (1.0 + std::exp(-gates_[j]));
-      const double f = 1.0 / (1.0 + std::exp(-gates_[h + j]));
-      const double g = std::tanh(gates_[2 * h + j]);
-      const double o = 1.0 / (1.0 + std::exp(-gates_[3 * h + j]));
-      c_[j] = f * c_[j] + i * g;
-      h_[j] = o * std::tanh(c_[j]);
-    }
-  }
+  if (kernels_->f)
+    internal::LstmForward(options_.isa, kernels_->f.get(), x, steps, h_.data());
+  else
+    internal::LstmForward(options_.isa, kernels_->d.get(), x, steps, h_.data());
   return Sigmoid(w_.fc_weight.row(0).dot(h_) + w_.fc_bias);
 }
 

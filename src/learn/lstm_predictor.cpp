@@ -45,7 +45,7 @@ int PredictorModel::max_window() const {
   return w;
 }
 
-LstmPredictor::LstmPredictor(const PredictorModel& model)
+LstmPredictor::LstmPredictor(const PredictorModel& model, const InferenceOptions& inference)
     : model_(model),
       layout_(model.Layout()),
       features_(FeatureCount(model.features)),
@@ -60,7 +60,7 @@ LstmPredictor::LstmPredictor(const PredictorModel& model)
       throw std::invalid_argument("LstmPredictor: phase " + std::string(ToString(p.spec.kind)) +
                                   " is an MLP over " + std::to_string(p.weights.window) +
                                   " samples, its window is " + std::to_string(p.spec.window));
-    nets_.emplace_back(p.weights);
+    nets_.emplace_back(p.weights, inference);
   }
   history_.assign(static_cast<std::size_t>(max_window_) * static_cast<std::size_t>(features_), 0.0);
 }

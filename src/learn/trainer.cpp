@@ -106,9 +106,18 @@ struct NetImpl : torch::nn::Module {
 };
 TORCH_MODULE(Net);
 
-Net MakeNet(Architecture arch, int features, int hidden, int window, double dropout) {
+torch::ScalarType DtypeOf(Precision p) {
+  return p == Precision::kSingle ? torch::kFloat : torch::kDouble;
+}
+
+Net MakeNet(Architecture arch,
+            int features,
+            int hidden,
+            int window,
+            double dropout,
+            Precision precision = Precision::kDouble) {
   Net net(arch, features, hidden, window, dropout);
-  net->to(torch::kDouble);
+  net->to(DtypeOf(precision));
   return net;
 }
 
@@ -262,8 +271,9 @@ double EvalLoss(Net& net,
   constexpr std::size_t kChunk = 4096;
   for (std::size_t b = 0; b < ends.size(); b += kChunk) {
     const std::size_t n = std::min(kChunk, ends.size() - b);
-    yh.push_back(net->forward(Gather(t, ends, order.data() + b, n, w), nullptr));
-    ys.push_back(Labels(t, ends, order.data() + b, n, m));
+    const torch::ScalarType dtype = net->fc->weight.scalar_type();  // the network's precision
+    yh.push_back(net->forward(Gather(t, ends, order.data() + b, n, w).to(dtype), nullptr));
+    ys.push_back(Labels(t, ends, order.data() + b, n, m).to(dtype));
   }
   return Loss(torch::cat(yh), torch::cat(ys), m.hyper.eta, side).item<double>();
 }
@@ -301,6 +311,7 @@ std::string Fingerprint(const TrajectoryTable& t,
       o.validation_stride, static_cast<int>(o.label));
   std::string fp = buf;
   if (o.architecture != Architecture::kLstm) fp += std::string(" arch=") + ToString(o.architecture);
+  if (o.precision != Precision::kDouble) fp += std::string(" precision=") + ToString(o.precision);
   return fp;
 }
 
@@ -378,7 +389,9 @@ TrainResult TrainPhase(const TrajectoryTable& table,
   }
   if (m.label_max_s - m.label_min_s < 1e-9) m.label_max_s = m.label_min_s + 1.0;  // one label
 
-  Net net = MakeNet(options.architecture, table.feature_count, hyper.hidden, w, hyper.dropout);
+  Net net = MakeNet(options.architecture, table.feature_count, hyper.hidden, w, hyper.dropout,
+                    options.precision);
+  const torch::ScalarType dtype = DtypeOf(options.precision);
   at::Generator init_gen = at::make_generator<at::CPUGeneratorImpl>(EpochSeed(options.seed, 0));
   InitParameters(net, init_gen);
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(hyper.learning_rate));
@@ -450,9 +463,9 @@ TrainResult TrainPhase(const TrajectoryTable& table,
       const std::int64_t count = std::min<std::int64_t>(hyper.batch, n - b);
       if (count * w < 2) continue;  // BatchNorm needs two values per feature
       const torch::Tensor x =
-          Gather(table, epoch_ends, order + b, static_cast<std::size_t>(count), w);
+          Gather(table, epoch_ends, order + b, static_cast<std::size_t>(count), w).to(dtype);
       const torch::Tensor y =
-          Labels(table, epoch_ends, order + b, static_cast<std::size_t>(count), m);
+          Labels(table, epoch_ends, order + b, static_cast<std::size_t>(count), m).to(dtype);
       opt.zero_grad();
       torch::Tensor loss = Loss(net->forward(x, &gen), y, hyper.eta, options.penalty);
       loss.backward();

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <tuple>
 #include <vector>
 
 #include "ltsg/governor/hybrid_governor.hpp"
@@ -97,13 +98,19 @@ TEST(HotPath, TsgUpdatesAllocateNothing) {
 }
 
 TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
-  for (const auto& [dir, name] : {std::pair{"leo", "leo"}, std::pair{"molniya-mlp", "molniya"}}) {
+  for (const auto& [dir, name, precision] :
+       {std::tuple{"leo", "leo", learn::Precision::kDouble},
+        std::tuple{"leo", "leo", learn::Precision::kSingle},
+        std::tuple{"molniya", "molniya", learn::Precision::kSingle},
+        std::tuple{"molniya-mlp", "molniya", learn::Precision::kDouble}}) {
     const io::Scenario& sc = testing::ShippedScenario(name);
     const learn::PredictorModel m =
         io::ReadModel(testing::SourcePath(std::string("models/") + dir), &sc);
     const governor::ClosedLoopModel& model = testing::ShippedModel(name);
     const State x0 = testing::NominalDeputy(name);
-    learn::LstmPredictor predictor(m);
+    learn::InferenceOptions inference;
+    inference.precision = precision;
+    learn::LstmPredictor predictor(m, inference);
     int available = 0;
     long n = Allocations([&] {
       for (int k = 0; k < m.max_window() + 3; ++k) {
@@ -113,7 +120,7 @@ TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
     });
     EXPECT_EQ(n, 0) << dir;
     EXPECT_GT(available, 0) << dir;
-    learn::LstmPredictor p2(m);
+    learn::LstmPredictor p2(m, inference);
     governor::HybridGovernor gov(model, p2, io::HybridOptionsOf(sc),
                                  &testing::ShippedCertificate(name));
     State x = x0;

@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: MIT
-// The Eigen network against LibTorch (parity <= 1e-9 in double), and safe loading.
+// The Eigen network against LibTorch on every instruction set this CPU has, in both precisions,
+// and safe loading.
 #include "ltsg/learn/lstm_network.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "learn/learn_fixtures.hpp"
 #include "ltsg/learn/trainer.hpp"
@@ -12,28 +17,58 @@
 namespace ltsg::learn {
 namespace {
 
-constexpr double kParityTolerance = 1e-9;  // issue #6; observed ~1e-16
+// SPEC §8: the double kernels match LibTorch to 1e-12 (measured: at most 2.2e-16, every path).
+constexpr double kParityTolerance = 1e-12;
+// The single-precision recurrence: float weights, states and activations, 24-bit mantissas
+// accumulated over up to 100 steps; measured at most 1.03e-7 of the sigmoid output.
+constexpr double kSingleParityTolerance = 1e-6;
+
+std::vector<InstructionSet> Sets() {
+  std::vector<InstructionSet> out;
+  for (InstructionSet isa :
+       {InstructionSet::kPortable, InstructionSet::kAvx2, InstructionSet::kAvx512})
+    if (Supports(isa)) out.push_back(isa);
+  return out;
+}
 
 NetWeights RandomWeights(int f, int h, unsigned seed) {
   return testing::RandomNetWeights(f, h, seed, 0.5, 50.0, 0.1);
 }
 
-TEST(EigenNet, MatchesLibTorchOnRealTestWindows) {
+TEST(EigenNet, MatchesLibTorchOnRealTestWindowsOnEveryPathAndPrecision) {
   const TrajectoryTable t = testing::SmallLeoTable(FeatureSet::kPhysics, 6);
-  for (int w : {1, 3, 100}) {
-    const NetWeights weights = RandomWeights(t.feature_count, 16, static_cast<unsigned>(w));
-    EigenNet eigen(weights);
+  // h = 16 and 64 (the shipped Molniya size), and h = 13, whose 52 gates pad the register block.
+  for (const auto& [w, h] : {std::pair{1, 16}, std::pair{3, 16}, std::pair{100, 16},
+                             std::pair{3, 64}, std::pair{100, 64}, std::pair{7, 13}}) {
+    const NetWeights weights =
+        RandomWeights(t.feature_count, h, static_cast<unsigned>(w * 1000 + h));
     const TorchNet torch(weights);
-    double worst = 0.0;
-    int compared = 0;
-    for (std::size_t j = static_cast<std::size_t>(w) - 1; j < t.samples(); j += 7) {
-      const double* x = t.x.data() + (j + 1 - static_cast<std::size_t>(w)) *
-                                         static_cast<std::size_t>(t.feature_count);
-      worst = std::max(worst, std::abs(eigen.Forward(x, w) - torch.Forward(x, w)));
-      ++compared;
+    for (InstructionSet isa : Sets()) {
+      for (Precision p : {Precision::kDouble, Precision::kSingle}) {
+        EigenNet eigen(weights, {p, isa});
+        ASSERT_EQ(eigen.isa(), isa);
+        double worst = 0.0;
+        int compared = 0;
+        for (std::size_t j = static_cast<std::size_t>(w) - 1; j < t.samples(); j += 7) {
+          const double* x = t.x.data() + (j + 1 - static_cast<std::size_t>(w)) *
+                                             static_cast<std::size_t>(t.feature_count);
+          const double a = eigen.Forward(x, w);
+          worst = std::max(worst, std::abs(a - torch.Forward(x, w)));
+          EXPECT_EQ(a, eigen.Forward(x, w));  // the same call gives the same bits
+          ++compared;
+        }
+        EXPECT_GT(compared, 10);
+        EXPECT_LE(worst, p == Precision::kDouble ? kParityTolerance : kSingleParityTolerance)
+            << "w " << w << " h " << h << " " << ToString(isa) << " " << ToString(p);
+        RecordProperty(std::string("worst_") + ToString(isa) + "_" + ToString(p) + "_w" +
+                           std::to_string(w) + "_h" + std::to_string(h),
+                       [&] {
+                         char buf[32];
+                         std::snprintf(buf, sizeof buf, "%.3e", worst);
+                         return std::string(buf);
+                       }());
+      }
     }
-    EXPECT_GT(compared, 10);
-    EXPECT_LE(worst, kParityTolerance) << "window " << w;
   }
 }
 

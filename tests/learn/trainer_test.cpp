@@ -66,6 +66,25 @@ TEST(TrainPhase, IsBitReproducibleAndLearns) {
   EXPECT_LE(a.model.label_max_s, 0.0);
 }
 
+TEST(TrainPhase, SinglePrecisionTrainsReproduciblyAndStoresDoubleWeights) {
+  const Small& d = Data();
+  TrainOptions o = Quick(6);
+  o.precision = Precision::kSingle;
+  const TrainResult a = TrainPhase(d.table, d.layout, 1, d.hyper, d.train, d.val, o);
+  const TrainResult b = TrainPhase(d.table, d.layout, 1, d.hyper, d.train, d.val, o);
+  EXPECT_TRUE(SameWeights(a.model.weights, b.model.weights));
+  EXPECT_EQ(a.validation_history, b.validation_history);
+  EXPECT_LT(a.model.metrics.validation_loss, a.validation_history.front());
+  // The weights are floats held in double: each survives a round trip through float.
+  for (Eigen::Index i = 0; i < a.model.weights.weight_hh.size(); ++i) {
+    const double v = a.model.weights.weight_hh.data()[i];
+    EXPECT_EQ(v, static_cast<double>(static_cast<float>(v)));
+  }
+  // A different network than the double-precision one, and a checkpoint that says so.
+  const TrainResult dbl = TrainPhase(d.table, d.layout, 1, d.hyper, d.train, d.val, Quick(6));
+  EXPECT_FALSE(SameWeights(a.model.weights, dbl.model.weights));
+}
+
 TEST(TrainPhase, TheMlpAblationTrainsReproduciblyAndMatchesItsEigenPath) {
   const Small& d = Data();
   TrainOptions o = Quick(6);

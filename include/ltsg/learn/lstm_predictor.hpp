@@ -13,8 +13,9 @@ namespace ltsg::learn {
 /// Not thread-safe; one per mission. Observe and Predict never allocate.
 class LstmPredictor final : public governor::ShiftPredictor {
  public:
-  /// Throws std::invalid_argument when a phase's weights fail NetWeights::Check().
-  explicit LstmPredictor(const PredictorModel& model);
+  /// Throws std::invalid_argument when a phase's weights fail NetWeights::Check(). `inference`
+  /// sets the networks' precision and instruction set (lstm_network.hpp).
+  explicit LstmPredictor(const PredictorModel& model, const InferenceOptions& inference = {});
   void Reset() override;
   void Observe(double time_s,
                const State& chief_eci,

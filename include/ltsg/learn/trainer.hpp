@@ -32,6 +32,9 @@ struct TrainOptions {
   PenaltySide penalty = PenaltySide::kOver;
   LabelKind label = LabelKind::kTBack;  ///< what the network learns (t_back or the increment)
   Architecture architecture = Architecture::kLstm;  ///< the paper's LSTM or the MLP ablation
+  /// Arithmetic of training (the weights are stored in double either way). SPEC §6 trains in
+  /// double; single is LibTorch's default and faster (docs/learning.md measures both).
+  Precision precision = Precision::kDouble;
   std::string checkpoint_path;  ///< written atomically after every epoch; "" = none
   bool resume = false;          ///< continue from checkpoint_path if it exists
   const std::atomic<bool>* cancel = nullptr;
