@@ -33,11 +33,11 @@ struct Scenario {
   double update_period_s = 10.0;             ///< P_TSG; an integer multiple of dt_s
   sim::MissionOptions mission;
   sim::DispersionOptions dispersion;
-  learn::PhaseLayout phases;       ///< PA-SW: the phase models and when each is used
-  governor::HybridOptions hybrid;  ///< L-TSG parameters (tsg = the fields above)
+  learn::PhaseLayout phases;          ///< PA-SW: the phase models and when each is used
+  governor::HybridOptions hybrid;     ///< L-TSG parameters (tsg = the fields above)
   learn::InferenceOptions inference;  ///< the networks' precision and kernels (lstm_network.hpp)
-  std::string models_dir;          ///< learning.models_dir as written ("" = default)
-  std::string resolved_toml;       ///< canonical TOML of every key, defaults included
+  std::string models_dir;             ///< learning.models_dir as written ("" = default)
+  std::string resolved_toml;          ///< canonical TOML of every key, defaults included
   /// SHA-256 (hex) of resolved_toml without [learning] and [faults]: what datasets and models
   /// depend on.
   std::string hash;
