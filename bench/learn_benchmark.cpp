@@ -113,11 +113,17 @@ void BM_Inference(benchmark::State& state) {
     learn::EigenNet net(p.weights, {impl.precision, impl.isa});
     for (auto _ : state) benchmark::DoNotOptimize(net.Forward(x.data(), w));
   }
+  // The work a window needs: the input rows at every step, the recurrent rows from the second
+  // (h_{-1} = 0). weight_bytes_per_second against BM_StreamL2 is the fraction of the limit.
   const double bytes_per_value = impl.precision == learn::Precision::kSingle ? 4.0 : 8.0;
+  const double madds = 4.0 * h * (static_cast<double>(w) * f + static_cast<double>(w - 1) * h);
   state.SetLabel(
       fmt::format("{} {} w={} h={} {}", name, learn::ToString(p.spec.kind), w, h, impl.name));
-  state.counters["multiply_adds"] = static_cast<double>(w) * 4.0 * h * (h + f);
-  state.counters["weight_bytes"] = static_cast<double>(w) * 4.0 * h * (h + f) * bytes_per_value;
+  state.counters["multiply_adds"] = madds;
+  state.counters["weight_bytes"] = madds * bytes_per_value;
+  state.counters["weight_bytes_per_second"] =
+      benchmark::Counter(madds * bytes_per_value, benchmark::Counter::kIsIterationInvariantRate,
+                         benchmark::Counter::kIs1024);
 }
 BENCHMARK(BM_Inference)
     ->ArgsProduct({{0}, {0, 1, 2}, {0, 1, 2, 3, 4, 5, 6, 7}})

@@ -37,6 +37,7 @@ ltsg_add_test(io model_file)
 ltsg_add_test(io output_lock)
 ltsg_add_test(learn features)
 ltsg_add_test(learn lstm_predictor)
+ltsg_add_test(learn inference_decisions)
 # Targets linking LibTorch: LeakSanitizer reports LibTorch's own static allocations, so leak
 # checks are off for them only (ASan and UBSan stay on).
 if(LTSG_WITH_TORCH)

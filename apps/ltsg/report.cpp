@@ -60,6 +60,7 @@ struct Row {
          bisection_s = 0;
   long active = 0, bisections = 0, verified = 0, rejected = 0, unchanged = 0, held = 0;
   long extrapolated_verified = 0, extrapolated_rejected = 0;
+  std::string inference;  ///< "single, avx512": how the network ran ("" when not recorded)
 };
 
 std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
@@ -93,12 +94,13 @@ std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
       s += fmt::format(" (paper {:+.0f} %)", 100.0 * (pl.dv / pt.dv - 1.0));
     s += ".\n\nL-TSG time per active update: ";
     s += fmt::format(
-        "inference {:.3f} ms, verification of predicted (and extrapolated) shifts "
+        "inference {:.3f} ms{}, verification of predicted (and extrapolated) shifts "
         "{:.3f} ms, bisection fallbacks {:.3f} ms. Predicted shifts: {} verified, {} "
         "rejected, {} unchanged, {} held (window filling) over {} active updates, {} "
         "bisections.",
-        1e3 * l->inference_s, 1e3 * l->verification_s, 1e3 * l->bisection_s, l->verified,
-        l->rejected, l->unchanged, l->held, l->active, l->bisections);
+        1e3 * l->inference_s, l->inference.empty() ? "" : " (" + l->inference + ")",
+        1e3 * l->verification_s, 1e3 * l->bisection_s, l->verified, l->rejected, l->unchanged,
+        l->held, l->active, l->bisections);
     if (l->extrapolated_verified + l->extrapolated_rejected > 0) {
       s += fmt::format(
           " Extrapolated shifts (learning.hybrid_extrapolate): {} verified, {} "
@@ -170,6 +172,8 @@ Runner AddReportCommand(CLI::App& app) {
         r.inference_s = gj.value("inference_time_mean_s", 0.0);
         r.verification_s = gj.value("verification_time_mean_s", 0.0);
         r.bisection_s = gj.value("bisection_time_mean_s", 0.0);
+        if (m.contains("inference_precision"))
+          r.inference = m.value("inference_precision", "") + ", " + m.value("inference_isa", "");
         rows.push_back(r);
       }
     } else {
@@ -210,6 +214,9 @@ Runner AddReportCommand(CLI::App& app) {
           r.held = s["learned"].value("held", 0L);
           r.extrapolated_verified = s["learned"].value("extrapolated_verified", 0L);
           r.extrapolated_rejected = s["learned"].value("extrapolated_rejected", 0L);
+          if (s["learned"].contains("inference_precision"))
+            r.inference = s["learned"].value("inference_precision", "") + ", " +
+                          s["learned"].value("inference_isa", "");
         }
         if (s.contains("time_breakdown_s") && r.active > 0) {
           r.inference_s =

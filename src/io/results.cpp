@@ -13,6 +13,7 @@
 
 #include "io/parallel_internal.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/learn/lstm_network.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -114,7 +115,9 @@ std::string MissionSummaryJson(const Scenario& scenario,
                   {"held", r.learned_held},
                   {"extrapolated_verified", r.extrapolated_verified},
                   {"extrapolated_rejected", r.extrapolated_rejected},
-                  {"initial_shift_predicted", r.initial_shift.learned}};
+                  {"initial_shift_predicted", r.initial_shift.learned},
+                  {"inference_precision", learn::ToString(scenario.inference.precision)},
+                  {"inference_isa", learn::ToString(scenario.inference.isa)}};
   j["time_breakdown_s"] = {{"inference", r.inference_time_s},
                            {"verification", r.verification_time_s},
                            {"bisection", r.bisection_time_s}};

@@ -89,12 +89,11 @@ LTSG_INLINE T Tanh(T z) {
   return T(1) - T(2) / (T(1) + Exp(T(2) * z));
 }
 
-// gates = bias + sum_j input[j] w[j]: one register block of kBlock gates at a time, so the
-// accumulators stay in registers while the weight rows stream.
+// gates = bias + sum_{j < n} input[j] w[j]: one register block of kBlock gates at a time, so
+// the accumulators stay in registers while the weight rows stream.
 template <typename T>
-LTSG_INLINE void Gates(const LstmPlan<T>& p, T* __restrict gates) {
+LTSG_INLINE void Gates(const LstmPlan<T>& p, int n, T* __restrict gates) {
   constexpr int kB = LstmPlan<T>::kBlock;
-  const int n = p.features + p.hidden;
   const T* __restrict in = p.input.data();
   for (int b = 0; b < p.stride; b += kB) {
     T acc[kB];
@@ -135,7 +134,8 @@ LTSG_INLINE void Forward(LstmPlan<T>* p, const double* x, int steps, double* h_o
   for (int t = 0; t < steps; ++t) {
     const double* xt = x + static_cast<std::ptrdiff_t>(t) * f;
     for (int k = 0; k < f; ++k) in[k] = static_cast<T>(xt[k] * p->bn_scale[k] + p->bn_shift[k]);
-    Gates(*p, g);
+    // h_{-1} = 0: the first step needs only the input rows (adding 0 * w changes no bit).
+    Gates(*p, t == 0 ? f : f + h, g);
     for (int j = 0; j < h; ++j) {
       const T ig = Sigmoid(g[j]);
       const T fg = Sigmoid(g[h + j]);

@@ -29,11 +29,7 @@ namespace {
 constexpr double kEarthRadius_km = 6378.137;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double Scale() {
-  const char* s = std::getenv("LTSG_TEST_SCALE");
-  return s != nullptr ? std::clamp(std::atof(s), 0.01, 100.0) : 1.0;
-}
-int Cases(int n) { return std::max(2, static_cast<int>(std::lround(n * Scale()))); }
+int Cases(int n) { return testing::ScaledCases(n); }
 
 struct Start {
   astro::OrbitalElements chief;

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "testing/fixtures.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -8,6 +11,15 @@
 #include "ltsg/sim/dispersion.hpp"
 
 namespace ltsg::testing {
+
+double TestScale() {
+  const char* s = std::getenv("LTSG_TEST_SCALE");
+  return s != nullptr ? std::clamp(std::atof(s), 0.01, 100.0) : 1.0;
+}
+
+int ScaledCases(int n, int at_least) {
+  return std::max(at_least, static_cast<int>(std::lround(n * TestScale())));
+}
 
 std::string SourcePath(const std::string& relative) {
   return std::string(LTSG_SOURCE_DIR) + "/" + relative;

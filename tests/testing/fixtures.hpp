@@ -25,4 +25,11 @@ const governor::TerminalCertificate& ShippedCertificate(const std::string& name)
 /// Nominal Deputy state of a shipped scenario at step 0.
 State NominalDeputy(const std::string& name);
 
+/// LTSG_TEST_SCALE (default 1, clamped to [0.01, 100]): the factor on the samples of the
+/// property tests (the sanitizer pass runs them at 0.1).
+double TestScale();
+
+/// n cases scaled by TestScale(), at least `at_least`.
+int ScaledCases(int n, int at_least = 2);
+
 }  // namespace ltsg::testing
