@@ -34,13 +34,13 @@ models: build
 	test -f data/leo-500.h5 || $(LTSG) dataset scenarios/leo.toml --trajectories 500 --seed 1 \
 	  --out data/leo-500.h5 --resume
 	$(LTSG) train --data data/leo-500.h5 --scenario scenarios/leo.toml --config configs/leo.toml \
-	  --out models/leo --jobs $(JOBS) --resume
+	  --out models/leo --jobs $(JOBS) --resume --force
 	test -f data/molniya-500.h5 || $(LTSG) dataset scenarios/molniya.toml --trajectories 500 \
 	  --seed 1 --out data/molniya-500.h5 --resume
 	$(LTSG) train --data data/molniya-500.h5 --scenario scenarios/molniya.toml \
-	  --config configs/molniya.toml --out models/molniya --jobs $(JOBS) --resume
+	  --config configs/molniya.toml --out models/molniya --jobs $(JOBS) --resume --force
 	$(LTSG) train --data data/molniya-500.h5 --scenario scenarios/molniya.toml \
-	  --config configs/molniya-mlp.toml --out models/molniya-mlp --jobs $(JOBS) --resume
+	  --config configs/molniya-mlp.toml --out models/molniya-mlp --jobs $(JOBS) --resume --force
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --parallel $(JOBS) --timeout 900

@@ -9,9 +9,11 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "commands.hpp"
@@ -20,8 +22,10 @@
 #include "ltsg/io/campaign.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/model_file.hpp"
+#include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/scenario_config.hpp"
+#include "ltsg/io/sha256.hpp"
 #include "ltsg/io/train_config.hpp"
 #include "ltsg/learn/trainer.hpp"
 #include "mpi_session.hpp"
@@ -35,7 +39,7 @@ using json = nlohmann::ordered_json;
 struct Args {
   std::string data, scenario, out, config, grid, shard = "0/1";
   int folds = 0, jobs = 1;
-  bool resume = false, quiet = false, mpi = false;
+  bool resume = false, quiet = false, mpi = false, force = false;
   std::vector<std::string> sets;
 };
 
@@ -127,6 +131,35 @@ std::string Report(const learn::PredictorModel& m,
   return s;
 }
 
+// The "key=value" items of two training setups that differ: "max_epochs: 1 there, 2 here".
+std::string SetupDifference(const std::string& theirs, const std::string& ours) {
+  auto items = [](const std::string& s) {
+    std::map<std::string, std::string> m;
+    std::istringstream in(s);
+    for (std::string item; in >> item;) {
+      const std::size_t eq = item.find('=');
+      const std::string key = eq == std::string::npos ? item : item.substr(0, eq);
+      m[key] = eq == std::string::npos ? "" : item.substr(eq + 1);
+    }
+    return m;
+  };
+  const auto a = items(theirs), b = items(ours);
+  std::string out;
+  auto add = [&](const std::string& k, const std::string& x, const std::string& y) {
+    out += fmt::format("{}{}: {} there, {} here", out.empty() ? "" : "; ", k, x, y);
+  };
+  for (const auto& [k, v] : a) {
+    const auto it = b.find(k);
+    if (it == b.end())
+      add(k, v, "none");
+    else if (it->second != v)
+      add(k, v, it->second);
+  }
+  for (const auto& [k, v] : b)
+    if (a.find(k) == a.end()) add(k, "none", v);
+  return out.empty() ? "the same setup, written differently" : out;
+}
+
 std::string ReadText(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
   if (!f) throw IoError(p.string() + ": cannot be opened for reading");
@@ -148,7 +181,10 @@ Runner AddTrainCommand(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--shard", a->shard, "Grid search: run configurations with index mod M = I")
       ->capture_default_str();
-  app.add_flag("--resume", a->resume, "Continue from the checkpoints and grid records");
+  app.add_flag("--resume", a->resume,
+               "Continue from the checkpoints and grid records; a finished model of this same "
+               "training is kept as it is");
+  app.add_flag("--force", a->force, "Replace a finished model of another training in --out");
   app.add_flag("--mpi", a->mpi,
                "Under mpirun: rank r searches grid shard r/P, rank 0 trains the final models");
   app.add_flag("--quiet", a->quiet, "No progress output");
@@ -193,6 +229,13 @@ Runner AddTrainCommand(CLI::App& app) {
     opt.cancel = &g_cancel;
     const fs::path out(a->out);
     const fs::path work = out.string() + ".work";
+    // The model directory and its .work belong to this job; grid shards of one search share
+    // them (one lock each), like campaign shards.
+    const io::OutputLock out_lock(
+        a->out, CommandLine(),
+        mpi.active()      ? fmt::format("rank-{}-of-{}", mpi.rank(), mpi.size())
+        : shard_count > 1 ? fmt::format("shard-{}-of-{}", shard_index, shard_count)
+                          : std::string());
     fs::create_directories(work);
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
@@ -209,6 +252,51 @@ Runner AddTrainCommand(CLI::App& app) {
     for (std::size_t p = 0; p < phases; ++p)
       chosen[p] = cfg.hyper[static_cast<std::size_t>(layout.phases[p].kind)];
 
+    // What every grid record of this training shares: a record of another setup is never mixed
+    // in. The finished model records it with the rest of what decides its weights.
+    const std::string setup = fmt::format(
+        "dataset={} features={} label={} architecture={} max_epochs={} patience={} seed={} "
+        "train_stride={} validation_stride={} folds={}{}",
+        d.content_sha256, learn::ToString(cfg.features), learn::ToString(opt.label),
+        learn::ToString(opt.architecture), opt.max_epochs, opt.patience, opt.seed, opt.train_stride,
+        opt.validation_stride, cfg.folds,
+        opt.precision == learn::Precision::kDouble
+            ? std::string()
+            : std::string(" precision=") + learn::ToString(opt.precision));
+    std::string training_setup = fmt::format("{} scenario={} verify_windows={} near_km={}", setup,
+                                             sc.hash, cfg.verify_windows, layout.near_distance_km);
+    for (std::size_t p = 0; p < phases; ++p) {
+      const learn::HyperParams& h = chosen[p];
+      training_setup += fmt::format(" {}:w={},h={},dropout={},batch={},lr={},eta={}",
+                                    learn::ToString(layout.phases[p].kind), layout.phases[p].window,
+                                    h.hidden, h.dropout, h.batch, h.learning_rate, h.eta);
+    }
+    if (!a->grid.empty()) training_setup += " grid_sha256=" + io::Sha256Hex(ReadText(a->grid));
+    // A finished model in --out: kept when it is this training's (--resume), replaced only when
+    // asked (--force), else refused (README, "Outputs").
+    if (fs::exists(out / "model.json")) {
+      std::string theirs;
+      try {
+        theirs = io::ReadModel(a->out).training_setup;
+      } catch (const std::runtime_error&) {
+        theirs = "";  // unreadable: another training's, for what follows
+      }
+      if (a->resume && theirs == training_setup) {
+        say(fmt::format("{}: already trained by this training; nothing to do", a->out));
+        return 0;
+      }
+      if (!a->force) {
+        const std::string why = theirs.empty()
+                                    ? std::string("a model trained before ltsg recorded its setup")
+                                    : fmt::format("a model of another training ({})",
+                                                  SetupDifference(theirs, training_setup));
+        throw InputError(a->out, "--out",
+                         fmt::format("holds {}. Pass --force to replace it, or choose another "
+                                     "--out",
+                                     why));
+      }
+    }
+
     // ---- grid search with k-fold cross-validation ----
     if (!a->grid.empty()) {
       const io::HyperGrid grid = io::LoadHyperGrid(a->grid);
@@ -221,16 +309,6 @@ Runner AddTrainCommand(CLI::App& app) {
         return work / "grid" /
                fmt::format("{}-{:05d}.json", learn::ToString(layout.phases[t / g].kind), t % g);
       };
-      // What every record of this search shares: a record of another setup is never mixed in.
-      const std::string setup = fmt::format(
-          "dataset={} features={} label={} architecture={} max_epochs={} patience={} seed={} "
-          "train_stride={} validation_stride={} folds={}{}",
-          d.content_sha256, learn::ToString(cfg.features), learn::ToString(opt.label),
-          learn::ToString(opt.architecture), opt.max_epochs, opt.patience, opt.seed,
-          opt.train_stride, opt.validation_stride, cfg.folds,
-          opt.precision == learn::Precision::kDouble
-              ? std::string()
-              : std::string(" precision=") + learn::ToString(opt.precision));
       auto hyper_json = [](const learn::HyperParams& h) {
         return json{{"hidden", h.hidden},
                     {"dropout", h.dropout},
@@ -370,6 +448,7 @@ Runner AddTrainCommand(CLI::App& app) {
     m.dataset_sha256 = d.content_sha256;
     m.seed = opt.seed;
     m.libtorch_version = learn::LibTorchVersion();
+    m.training_setup = training_setup;
     m.features = cfg.features;
     m.period_s = d.period_s;
     m.near_distance_km = layout.near_distance_km;

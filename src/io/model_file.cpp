@@ -15,6 +15,7 @@
 #include "io/parallel_internal.hpp"
 #include "ltsg/astro/kepler.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
 
@@ -219,12 +220,8 @@ class Fields {
 void WriteModel(const learn::PredictorModel& m,
                 const std::string& dir,
                 const std::vector<std::pair<std::string, std::string>>& extra_files) {
-  const fs::path target(dir);
-  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  fs::create_directories(parent);
-  const fs::path tmp = parent / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
+  StagingDir staging(dir);  // replaces dir in one step once complete (output_lock.hpp)
+  const fs::path tmp(staging.path());
   json phases = json::array();
   for (const learn::PhaseModel& p : m.phases) {
     const std::string file =
@@ -260,6 +257,7 @@ void WriteModel(const learn::PredictorModel& m,
          {"dataset_sha256", m.dataset_sha256},
          {"seed", m.seed},
          {"libtorch_version", m.libtorch_version},
+         {"training_setup", m.training_setup},
          {"features", learn::ToString(m.features)},
          {"feature_names", learn::FeatureNames(m.features)},
          {"period_s", m.period_s},
@@ -268,12 +266,7 @@ void WriteModel(const learn::PredictorModel& m,
          {"program", internal::ProgramIdentity()}};
   WriteFileAtomic((tmp / "model.json").string(), j.dump(2) + "\n");
   for (const auto& [name, content] : extra_files) WriteFileAtomic((tmp / name).string(), content);
-  // Replace the directory: rename the old one away first (rename cannot replace a directory).
-  const fs::path old = parent / fmt::format(".{}.old.{}", target.filename().string(), ::getpid());
-  const bool had = fs::exists(target);
-  if (had) fs::rename(target, old);
-  fs::rename(tmp, target);
-  if (had) fs::remove_all(old);
+  staging.Commit();
 }
 
 learn::PredictorModel ParseModelManifest(std::string_view text,
@@ -302,6 +295,7 @@ learn::PredictorModel ParseModelManifest(std::string_view text,
   m.dataset_sha256 = top.Str("dataset_sha256");
   m.seed = static_cast<std::uint64_t>(top.Int("seed", 0, std::numeric_limits<long>::max()));
   m.libtorch_version = top.Str("libtorch_version");
+  if (j.contains("training_setup")) m.training_setup = top.Str("training_setup");
   const std::string fs_name = top.Str("features");
   if (!learn::ParseFeatureSet(fs_name, &m.features))
     Bad(file, "features", "\"" + fs_name + "\" is not a feature set (raw_eci, physics)");

@@ -367,7 +367,8 @@ class LearnCliTest : public CliTest {
     r = RunCli(args + " --shard 1/2 --resume");  // the last shard trains the final models
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("selects"), std::string::npos) << r.output;
-    // Resuming the search with another network or another grid refuses the old records.
+    // Resuming the search with another network or another grid: the finished model is another
+    // training's (refused without --force); with --force the old grid records are refused.
     const std::string mlp = Write("train_mlp.toml",
                                   "[training]\nmax_epochs = 2\narchitecture = \"mlp\"\n"
                                   "[far]\nhidden = 8\n[near]\nhidden = 8\n[initial]\nhidden = 8\n");
@@ -375,12 +376,15 @@ class LearnCliTest : public CliTest {
         "train --data " + data + " --scenario " + Leo() + " --folds 2 --out " + model;
     r = RunCli(base + " --config " + mlp + " --grid " + grid + " --resume");
     EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("holds a model of another training"), std::string::npos) << r.output;
+    r = RunCli(base + " --config " + mlp + " --grid " + grid + " --resume --force");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find("grid record of another search"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("initial-00000.json"), std::string::npos) << r.output;
     const std::string grid2 = Write("grid2.toml",
                                     "hidden = [4, 8]\ndropout = [0.2]\nbatch = [256]\n"
                                     "learning_rate = [1e-2]\neta = [1.0]\n");
-    r = RunCli(base + " --config " + cfg + " --grid " + grid2 + " --resume");
+    r = RunCli(base + " --config " + cfg + " --grid " + grid2 + " --resume --force");
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find("the grid changed"), std::string::npos) << r.output;
     return model;

@@ -227,6 +227,37 @@ TEST_F(IntegrityTest, ResumingAFinishedDatasetIsANoOpOrAnError) {
   EXPECT_EQ(Read(data), bytes);
 }
 
+TEST_F(IntegrityTest, AFinishedModelIsKeptByItsOwnTrainingAndReplacedOnlyWhenForced) {
+  const std::string data = P("d.h5");
+  ASSERT_EQ(RunCli("dataset " + Leo() + " --trajectories 6 --jobs 2 --seed 4 --quiet --out " + data)
+                .exit_code,
+            0);
+  const std::string net =
+      "verify_windows = 5\n[far]\nhidden = 4\n[near]\nhidden = 4\n"
+      "[initial]\nhidden = 4\n";
+  const std::string one = P("one.toml"), two = P("two.toml");
+  std::ofstream(one) << "[training]\nmax_epochs = 1\n" << net;
+  std::ofstream(two) << "[training]\nmax_epochs = 2\n" << net;
+  const std::string model = P("m");
+  const std::string base =
+      "train --data " + data + " --scenario " + Leo() + " --quiet --out " + model + " --config ";
+  ASSERT_EQ(RunCli(base + one).exit_code, 0);
+  const std::string bytes = Read(fs::path(model) / "model.json");
+  EXPECT_NE(bytes.find("max_epochs=1"), std::string::npos);
+  // Again without a flag: refused, the model kept.
+  Expect(RunCli(base + one), 2, {"holds a model of another training", "--force"});
+  // The same training resumed: nothing to do.
+  Expect(RunCli(base + one + " --resume"), 0, {});
+  EXPECT_EQ(Read(fs::path(model) / "model.json"), bytes);
+  // Another training, resumed or not: refused, naming both setups.
+  Expect(RunCli(base + two + " --resume"), 2, {"max_epochs: 1 there, 2 here", "--force"});
+  EXPECT_EQ(Read(fs::path(model) / "model.json"), bytes);
+  // Asked: replaced whole.
+  ASSERT_EQ(RunCli(base + two + " --force").exit_code, 0);
+  EXPECT_NE(Read(fs::path(model) / "model.json").find("max_epochs=2"), std::string::npos);
+  EXPECT_FALSE(fs::exists(P("m.work")));
+}
+
 TEST_F(IntegrityTest, IntegersAreCheckedNeverNarrowed) {
   Expect(RunCli("simulate " + Leo() + " --set controller.substeps=4294967297 --out " + P("o")), 2,
          {"controller.substeps", "4294967297"});

@@ -80,6 +80,10 @@ struct PredictorModel {
   std::string dataset_sha256;
   std::uint64_t seed = 0;
   std::string libtorch_version;
+  /// What `ltsg train` trained it from (dataset, configuration, hyperparameters): a later
+  /// training into the same directory compares it to decide between resuming and replacing.
+  /// "" in models written before it was recorded.
+  std::string training_setup;
   FeatureSet features = FeatureSet::kPhysics;
   double period_s = 0.0;
   double near_distance_km = 1.0;
