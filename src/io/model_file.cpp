@@ -423,6 +423,15 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
           fmt::format("= {} s, but the scenario's Chief period is {} s: the file was edited, or "
                       "trained for another orbit",
                       m.period_s, period));
+    // Raw ECI features are ~7000 km where the relative state near docking is metres: after
+    // normalization that difference is below float32's resolution (docs/learning.md).
+    if (m.features == learn::FeatureSet::kRawEci &&
+        scenario->inference.precision == learn::Precision::kSingle)
+      Bad(file, "features",
+          fmt::format("raw_eci cannot run with learning.inference_precision = \"single\" in {} "
+                      "(the relative state near docking is below float32's resolution): use "
+                      "\"double\"",
+                      scenario->source));
     if (std::abs(m.near_distance_km - scenario->phases.near_distance_km) > 1e-12)
       Bad(file, "near_distance_km",
           fmt::format("{} differs from the scenario's learning.near_distance_km = {}",

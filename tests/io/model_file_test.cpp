@@ -216,6 +216,18 @@ TEST_F(ModelFileTest, AModelWithOtherWindowsThanTheScenarioIsRejected) {
   ExpectError({"phases.near.window", "window_near = 4"}, &sc);
 }
 
+TEST_F(ModelFileTest, RawEciFeaturesRefuseSinglePrecisionInference) {
+  const Scenario single = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                                       {"learning.inference_precision=single"});
+  EXPECT_NO_THROW(ReadModel(dir_.string(), &single));  // physics features: fine
+  learn::PredictorModel raw = LeoModel();
+  raw.features = learn::FeatureSet::kRawEci;
+  for (learn::PhaseModel& p : raw.phases) p.weights = Weights(learn::FeatureCount(raw.features), 6);
+  WriteModel(raw, dir_.string());
+  EXPECT_NO_THROW(ReadModel(dir_.string(), &testing::ShippedScenario("leo")));
+  ExpectError({"features", "raw_eci", "inference_precision", "float32"}, &single);
+}
+
 TEST_F(ModelFileTest, HybridParametersDoNotChangeTheScenarioHash) {
   const Scenario sc =
       LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.hybrid_n1=9"});
