@@ -50,6 +50,8 @@ for v in $VARIANTS; do
   read -r features arch label epochs stride wfar wnear rule <<<"$(spec "$v")"
   cfg=$OUT/configs/$v.toml
   edits=(-e "s/^features = .*/features = \"$features\"\narchitecture = \"$arch\"\nlabel = \"$label\"/")
+  # The table was measured in double, and raw ECI features need it (docs/learning.md).
+  edits+=(-e "s/^precision = .*/precision = \"double\"/")
   [[ $epochs == cfg ]] || edits+=(-e "s/^max_epochs = .*/max_epochs = $epochs/")
   [[ $stride == cfg ]] || edits+=(-e "s/^train_stride = .*/train_stride = $stride/")
   sed "${edits[@]}" configs/leo.toml >"$cfg.tmp"
