@@ -63,6 +63,12 @@ struct Row {
   std::string inference;  ///< "single, avx512": how the network ran ("" when not recorded)
 };
 
+// "single, avx512" from an object recording inference_precision and inference_isa ("" if not).
+std::string InferenceOf(const json& j) {
+  if (!j.is_object() || !j.contains("inference_precision")) return "";
+  return j.value("inference_precision", "") + ", " + j.value("inference_isa", "");
+}
+
 std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
   std::string s =
       "| governor | runs | successes | violations | mean update (ms) | worst update (ms) | "
@@ -172,8 +178,7 @@ Runner AddReportCommand(CLI::App& app) {
         r.inference_s = gj.value("inference_time_mean_s", 0.0);
         r.verification_s = gj.value("verification_time_mean_s", 0.0);
         r.bisection_s = gj.value("bisection_time_mean_s", 0.0);
-        if (m.contains("inference_precision"))
-          r.inference = m.value("inference_precision", "") + ", " + m.value("inference_isa", "");
+        r.inference = InferenceOf(m);
         rows.push_back(r);
       }
     } else {
@@ -214,9 +219,7 @@ Runner AddReportCommand(CLI::App& app) {
           r.held = s["learned"].value("held", 0L);
           r.extrapolated_verified = s["learned"].value("extrapolated_verified", 0L);
           r.extrapolated_rejected = s["learned"].value("extrapolated_rejected", 0L);
-          if (s["learned"].contains("inference_precision"))
-            r.inference = s["learned"].value("inference_precision", "") + ", " +
-                          s["learned"].value("inference_isa", "");
+          r.inference = InferenceOf(s["learned"]);
         }
         if (s.contains("time_breakdown_s") && r.active > 0) {
           r.inference_s =

@@ -275,11 +275,10 @@ Runner AddTrainCommand(CLI::App& app) {
     // A finished model in --out: kept when it is this training's (--resume), replaced only when
     // asked (--force), else refused (README, "Outputs").
     if (fs::exists(out / "model.json")) {
-      std::string theirs;
+      std::string theirs;  // stays "" for an unreadable model: not this training's
       try {
         theirs = io::ReadModel(a->out).training_setup;
       } catch (const std::runtime_error&) {
-        theirs = "";  // unreadable: another training's, for what follows
       }
       if (a->resume && theirs == training_setup) {
         say(fmt::format("{}: already trained by this training; nothing to do", a->out));

@@ -53,9 +53,8 @@ InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
                         sign * model_->period_s());
     const ShiftPrediction p = predictor_->Predict();
     if (p.available && std::isfinite(p.t_back_s)) {
-      const double lo = std::min(0.0, sign * model_->max_shift_s());
-      const double hi = std::max(0.0, sign * model_->max_shift_s());
-      const double s = SnapToZero(std::clamp(p.t_back_s, lo, hi));
+      const double s =
+          ClipProposal(p.t_back_s, sign * model_->max_shift_s(), options_.tsg.tolerance_s);
       UpdateSummary work;
       PredictionResult pr;
       const bool ok = bisection_.Verify(k0, deputy, s, &work, &pr);
@@ -109,9 +108,7 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
     unchanged_ = 0;
     ++rejected_;
   } else {
-    // Clip to the interval between the shift in force and 0 (SPEC §6, either side).
-    const double cand =
-        SnapToZero(std::clamp(p.t_back_s, std::min(prev, 0.0), std::max(prev, 0.0)));
+    const double cand = ClipProposal(p.t_back_s, prev, options_.tsg.tolerance_s);
     if (std::abs(cand - prev) < options_.eps_s) {
       // The held shift is the command either way; CheckHeld keeps it verified.
       s.learned = UpdateSummary::Learned::kUnchanged;
@@ -161,6 +158,11 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
   }
   s.time_s = SecondsSince(start);
   return s;
+}
+
+double ClipProposal(double t_back_s, double bound_s, double tolerance_s) {
+  const double c = std::clamp(t_back_s, std::min(bound_s, 0.0), std::max(bound_s, 0.0));
+  return std::abs(c) <= tolerance_s ? 0.0 : c;
 }
 
 double HybridGovernor::SnapToZero(double t_back_s) const {

@@ -256,10 +256,11 @@ LstmPlan<T>::LstmPlan(const NetWeights& nw, const double* scale, const double* s
 template struct LstmPlan<double>;
 template struct LstmPlan<float>;
 
+// `isa` is one this CPU supports: EigenNet settles it once, at construction.
 void LstmForward(Isa isa, LstmPlan<double>* p, const double* x, int steps, double* h_out) {
 #if LTSG_X86_DISPATCH
-  if (isa == Isa::kAvx512 && Supports(isa)) return ForwardAvx512D(p, x, steps, h_out);
-  if (isa >= Isa::kAvx2 && Supports(Isa::kAvx2)) return ForwardAvx2D(p, x, steps, h_out);
+  if (isa == Isa::kAvx512) return ForwardAvx512D(p, x, steps, h_out);
+  if (isa == Isa::kAvx2) return ForwardAvx2D(p, x, steps, h_out);
 #endif
   (void)isa;
   ForwardPortableD(p, x, steps, h_out);
@@ -267,8 +268,8 @@ void LstmForward(Isa isa, LstmPlan<double>* p, const double* x, int steps, doubl
 
 void LstmForward(Isa isa, LstmPlan<float>* p, const double* x, int steps, double* h_out) {
 #if LTSG_X86_DISPATCH
-  if (isa == Isa::kAvx512 && Supports(isa)) return ForwardAvx512F(p, x, steps, h_out);
-  if (isa >= Isa::kAvx2 && Supports(Isa::kAvx2)) return ForwardAvx2F(p, x, steps, h_out);
+  if (isa == Isa::kAvx512) return ForwardAvx512F(p, x, steps, h_out);
+  if (isa == Isa::kAvx2) return ForwardAvx2F(p, x, steps, h_out);
 #endif
   (void)isa;
   ForwardPortableF(p, x, steps, h_out);

@@ -62,7 +62,8 @@ struct LstmPlan {
 };
 
 /// Runs the recurrence over the raw samples x (row-major steps x F), normalized by the plan's
-/// BatchNorm, from a zero state; writes the last hidden state (h values) to h_out. Allocates
+/// BatchNorm, from a zero state; writes the last hidden state (h values) to h_out. `isa` must be
+/// supported (Supports()); EigenNet settles it at construction. Allocates
 /// nothing. The sum order is fixed (one run reproduces another bit for bit); the ISAs differ in
 /// fused multiply-adds, so the last bits depend on the path taken.
 void LstmForward(Isa isa, LstmPlan<double>* plan, const double* x, int steps, double* h_out);

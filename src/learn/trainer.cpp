@@ -269,9 +269,9 @@ double EvalLoss(Net& net,
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::int64_t>(i);
   std::vector<torch::Tensor> yh, ys;
   constexpr std::size_t kChunk = 4096;
+  const torch::ScalarType dtype = net->fc->weight.scalar_type();  // the network's precision
   for (std::size_t b = 0; b < ends.size(); b += kChunk) {
     const std::size_t n = std::min(kChunk, ends.size() - b);
-    const torch::ScalarType dtype = net->fc->weight.scalar_type();  // the network's precision
     yh.push_back(net->forward(Gather(t, ends, order.data() + b, n, w).to(dtype), nullptr));
     ys.push_back(Labels(t, ends, order.data() + b, n, m).to(dtype));
   }

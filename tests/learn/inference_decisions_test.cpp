@@ -32,7 +32,7 @@ struct Shadow {
 };
 
 // The flown predictor, and beside it the shadows; at each Predict it replays the governor's
-// branch (SPEC §6: clip to [t_back_prev, 0], snap, unchanged within eps, else verify) for both.
+// branch (SPEC §6: ClipProposal, unchanged within eps, else verify) for both.
 class ShadowPredictor final : public governor::ShiftPredictor {
  public:
   ShadowPredictor(const PredictorModel& pm,
@@ -80,8 +80,7 @@ class ShadowPredictor final : public governor::ShiftPredictor {
   int Branch(const governor::ShiftPrediction& p) const {
     if (!p.available) return 0;
     if (!std::isfinite(p.t_back_s)) return 3;
-    double c = std::clamp(p.t_back_s, std::min(prev_, 0.0), std::max(prev_, 0.0));
-    if (std::abs(c) <= options_.tsg.tolerance_s) c = 0.0;
+    const double c = governor::ClipProposal(p.t_back_s, prev_, options_.tsg.tolerance_s);
     if (std::abs(c - prev_) < options_.eps_s) return 1;
     governor::UpdateSummary work;
     return verifier_.Verify(k_, deputy_, c, &work) ? 2 : 3;

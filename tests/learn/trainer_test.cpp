@@ -80,7 +80,7 @@ TEST(TrainPhase, SinglePrecisionTrainsReproduciblyAndStoresDoubleWeights) {
     const double v = a.model.weights.weight_hh.data()[i];
     EXPECT_EQ(v, static_cast<double>(static_cast<float>(v)));
   }
-  // A different network than the double-precision one, and a checkpoint that says so.
+  // A different network than the double-precision one.
   const TrainResult dbl = TrainPhase(d.table, d.layout, 1, d.hyper, d.train, d.val, Quick(6));
   EXPECT_FALSE(SameWeights(a.model.weights, dbl.model.weights));
 }

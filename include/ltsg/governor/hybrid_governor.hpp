@@ -23,6 +23,11 @@ struct HybridOptions {
   void Validate() const;
 };
 
+/// The shift a proposal is tried as (SPEC §6): clamped to the interval between `bound_s` (the
+/// shift in force; at the first update, half a period on the approach side) and 0, and 0 when
+/// within `tolerance_s` of it (a sigmoid never reaches 0).
+double ClipProposal(double t_back_s, double bound_s, double tolerance_s);
+
 /// Not thread-safe; one per mission. The predictor and certificate must outlive it.
 class HybridGovernor final : public ShiftGovernor {
  public:
