@@ -11,7 +11,7 @@
 #include "bench_fixtures.hpp"
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/learn/network_predictor.hpp"
 #include "ltsg/learn/trainer.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -241,7 +241,7 @@ void BM_MissionLtsgVsTsg(benchmark::State& state) {
   sim::MissionResult r;
   for (auto _ : state) {
     if (learned) {
-      learn::LstmPredictor predictor(*m);
+      learn::NetworkPredictor predictor(*m);
       governor::HybridGovernor gov(model, predictor, hybrid, &Certificate(name));
       r = sim::RunMission(model, &gov, x0, opts);
     } else {
@@ -253,7 +253,7 @@ void BM_MissionLtsgVsTsg(benchmark::State& state) {
   }
   state.SetLabel(std::string(name) + (learned ? " ltsg" : " tsg") +
                  (certified ? " certified" : " full"));
-  const double n = r.active_updates;
+  const double n = static_cast<double>(r.active_updates);
   AcceptedShareCounters(state, r, model.horizon_steps());
   state.counters["update_mean_ms"] = 1e3 * r.update_time_mean_s;
   state.counters["update_max_ms"] = 1e3 * r.update_time_max_s;

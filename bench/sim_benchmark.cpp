@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Whole nominal missions under the TSG (issue #2 target: <= 5 s each) and the model build
+// Whole nominal missions under the TSG (docs/performance.md: <= 5 s each) and the model build
 // (ephemeris + one DARE per node).
 #include <benchmark/benchmark.h>
 
@@ -19,7 +19,8 @@ void BM_ModelBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_ModelBuild)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// Arg 0: scenario; arg 1: verification (0 full, 1 certified), compared in one run (issue #3).
+// Arg 0: scenario; arg 1: verification (0 full, 1 certified), compared in one run
+// (docs/certificate.md).
 void BM_MissionNominalTsg(benchmark::State& state) {
   const char* name = kScenarioNames[state.range(0)];
   const auto& model = Model(name);
@@ -46,7 +47,8 @@ void BM_MissionNominalTsg(benchmark::State& state) {
   AcceptedShareCounters(state, r, model.horizon_steps());
   state.counters["update_mean_ms"] = 1e3 * r.update_time_mean_s;
   state.counters["update_max_ms"] = 1e3 * r.update_time_max_s;
-  state.counters["predictions_per_update"] = static_cast<double>(r.predictions) / r.active_updates;
+  state.counters["predictions_per_update"] =
+      static_cast<double>(r.predictions) / static_cast<double>(r.active_updates);
   state.counters["steps_per_prediction"] =
       static_cast<double>(r.prediction_steps) / static_cast<double>(r.predictions);
 }

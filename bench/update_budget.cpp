@@ -24,7 +24,7 @@
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
-#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/run/governor_factory.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -34,9 +34,9 @@ using namespace ltsg;
 
 struct Run {
   bool success = false;
-  int violations = 0;
+  long violations = 0;
   bool flagged = false;
-  int budget_limited = 0;
+  long budget_limited = 0;
   std::optional<double> dock_time_s;
   double delta_v_km_s = 0.0;
   std::vector<long> steps;     // per active update: prediction + extension steps
@@ -52,19 +52,11 @@ Run Fly(const io::Scenario& sc,
   const sim::DispersedStart d =
       sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
   if (!d.accepted) throw std::runtime_error(fmt::format("run {}: no feasible start", index));
-  governor::TsgGovernor tsg(model, sc.tsg, &cert);
-  std::unique_ptr<learn::LstmPredictor> predictor;
-  std::unique_ptr<governor::HybridGovernor> hybrid;
-  governor::ShiftGovernor* gov = &tsg;
-  if (pm != nullptr) {
-    predictor = std::make_unique<learn::LstmPredictor>(*pm, sc.inference);
-    hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor, io::HybridOptionsOf(sc),
-                                                        &cert);
-    gov = hybrid.get();
-  }
+  const run::GovernorInstance gov =
+      run::MakeGovernor(pm != nullptr ? "ltsg" : "tsg", sc, model, &cert, pm);
   sim::MissionOptions mo = io::MissionOptionsOf(sc, seed, index);
   mo.record_trajectory = false;
-  const sim::MissionResult m = sim::RunMission(model, gov, d.deputy_eci, mo);
+  const sim::MissionResult m = sim::RunMission(model, gov.get(), d.deputy_eci, mo);
   Run r;
   r.success = m.success;
   r.violations = m.violations;
@@ -146,7 +138,8 @@ int main(int argc, char** argv) {
         for (auto& t : pool) t.join();
         std::vector<long> steps;
         std::vector<double> times;
-        int ok = 0, viol = 0, flagged = 0, limited = 0, docked = 0;
+        int ok = 0, flagged = 0, docked = 0;
+        long viol = 0, limited = 0;
         double dock_sum = 0.0, dv_sum = 0.0;
         for (const Run& r : results) {
           steps.insert(steps.end(), r.steps.begin(), r.steps.end());

@@ -28,6 +28,24 @@ function(ltsg_add_module name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(ltsg_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
+  # The layering check (cmake/check_layering.cmake) reads what each module links.
+  set(_deps "")
+  foreach(d IN LISTS ARG_DEPENDS ARG_PRIVATE_DEPENDS)
+    if(d MATCHES "^ltsg::(.*)$")
+      list(APPEND _deps ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  set(_files "")
+  foreach(src IN LISTS ARG_SOURCES)
+    list(APPEND _files ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+  endforeach()
+  file(GLOB _headers ${PROJECT_SOURCE_DIR}/include/ltsg/${name}/*.hpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.hpp)
+  list(APPEND _files ${_headers})
+  list(JOIN _deps " " _deps)  # no semicolons: the property is itself a list
+  list(JOIN _files " " _files)
+  set_property(GLOBAL APPEND PROPERTY LTSG_LAYERS
+    "set(LTSG_DEPS_${name} ${_deps})\nset(LTSG_FILES_${name} ${_files})\nlist(APPEND LTSG_MODULES ${name})\n")
   ltsg_set_warnings(ltsg_${name})
   ltsg_apply_sanitizers(ltsg_${name})
   install(TARGETS ltsg_${name} EXPORT ltsgTargets

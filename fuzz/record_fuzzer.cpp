@@ -5,7 +5,7 @@
 #include <string>
 
 #include "ltsg/common/errors.hpp"
-#include "ltsg/io/campaign.hpp"
+#include "ltsg/run/campaign.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -1,8 +1,12 @@
-# Modules depend downward only: astro <- control, constraints <- governor <- sim, learn <- io.
-ltsg_add_module(astro
-  SOURCES common/check.cpp astro/two_body.cpp astro/kepler.cpp astro/orbital_elements.cpp
-          astro/frames.cpp astro/ephemeris.cpp
+# Modules depend downward only (docs/architecture.md): common <- astro <- control, constraints
+# <- governor <- sim, learn <- io (file formats) <- run (orchestration) <- apps.
+ltsg_add_module(common
+  SOURCES common/check.cpp common/random.cpp
   DEPENDS Eigen3::Eigen)
+ltsg_add_module(astro
+  SOURCES astro/two_body.cpp astro/kepler.cpp astro/orbital_elements.cpp astro/frames.cpp
+          astro/ephemeris.cpp
+  DEPENDS ltsg::common)
 ltsg_add_module(control
   SOURCES control/linearization.cpp control/zoh.cpp control/dare.cpp control/gain_schedule.cpp
   DEPENDS ltsg::astro)
@@ -14,25 +18,36 @@ ltsg_add_module(governor
           governor/certificate.cpp governor/hybrid_governor.cpp governor/verified_shift.cpp
   DEPENDS ltsg::control ltsg::constraints)
 ltsg_add_module(sim
-  SOURCES sim/random.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp
+  SOURCES sim/mission_counters.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp
   DEPENDS ltsg::governor)
 # learn: features, windows, the Eigen network and the predictor (no LibTorch).
 ltsg_add_module(learn
-  SOURCES learn/features.cpp learn/lstm_network.cpp learn/lstm_kernel.cpp learn/lstm_predictor.cpp
+  SOURCES learn/features.cpp learn/eigen_net.cpp learn/lstm_kernel.cpp learn/network_predictor.cpp
           learn/training_set.cpp
-  DEPENDS ltsg::sim
+  DEPENDS ltsg::governor
   PRIVATE_DEPENDS fmt::fmt)
+# io: the file formats (scenario, records, datasets, model files, outputs), nothing flown.
 ltsg_add_module(io
-  SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign.cpp io/dataset.cpp
-          io/parallel.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
+  SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign_files.cpp
+          io/dataset.cpp io/files.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
           io/output_lock.cpp
   DEPENDS ltsg::sim ltsg::learn
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
+# run: flying missions from scenarios: governors by name, campaigns, dataset generation.
+ltsg_add_module(run
+  SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp
+          run/dataset_generation.cpp
+  DEPENDS ltsg::io
+  PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt)
+
+get_property(_layers GLOBAL PROPERTY LTSG_LAYERS)
+string(JOIN "" _layers ${_layers})
+file(WRITE ${PROJECT_BINARY_DIR}/layers.cmake "${_layers}")
 
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)
-target_link_libraries(ltsg INTERFACE ltsg::astro ltsg::control ltsg::constraints ltsg::governor
-                                     ltsg::sim ltsg::learn ltsg::io)
+target_link_libraries(ltsg INTERFACE ltsg::common ltsg::astro ltsg::control ltsg::constraints
+                                     ltsg::governor ltsg::sim ltsg::learn ltsg::io ltsg::run)
 install(TARGETS ltsg EXPORT ltsgTargets)
 
 # learn_torch: training with LibTorch, the only target that includes it. Not installed: embedding

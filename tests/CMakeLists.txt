@@ -66,3 +66,9 @@ add_test(NAME install.embed_governor_against_installed_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install.embed_governor_against_installed_package PROPERTIES
                      LABELS install TIMEOUT 600)
+
+# No module includes a header of a module it does not link (docs/architecture.md).
+add_test(NAME Layering.EveryIncludeIsWithinTheModulesDependencies
+         COMMAND ${CMAKE_COMMAND} -DLAYERS=${PROJECT_BINARY_DIR}/layers.cmake
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+set_tests_properties(Layering.EveryIncludeIsWithinTheModulesDependencies PROPERTIES LABELS layering)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // ltsg campaign / merge / rerun: Monte Carlo campaigns, sharded across processes (--shard I/M,
 // SLURM arrays, GNU parallel) or Open MPI ranks (--mpi), resumable after any interruption.
-#include "ltsg/io/campaign.hpp"
+#include "ltsg/run/campaign.hpp"
 
 #include <fmt/core.h>
 #include <unistd.h>
@@ -109,7 +109,7 @@ Runner AddCampaignCommand(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [a, retain_option]() -> int {
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
-    io::CampaignOptions o;
+    run::CampaignOptions o;
     o.runs = a->runs;
     o.governors = SplitComma(a->governors);
     o.models_dir = a->models;
@@ -121,7 +121,7 @@ Runner AddCampaignCommand(CLI::App& app) {
                  : a->retain == "full" ? io::Retain::kFull
                                        : io::Retain::kSummary;
     o.command = CommandLine();
-    io::ParseShard(a->shard, &o.shard_index, &o.shard_count);
+    run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
     const std::string out = a->out.empty() ? "out/campaign-" + sc.name : a->out;
     o.out_dir = out;
     std::signal(SIGINT, OnSignal);
@@ -134,7 +134,7 @@ Runner AddCampaignCommand(CLI::App& app) {
       o.out_dir = fmt::format("{}/shard-{}-of-{}", out, rank, size);
     }
     Progress progress(a->mpi ? fmt::format("{} rank {}", sc.name, rank) : sc.name, a->quiet);
-    const io::CampaignResult r = io::RunCampaign(sc, o, std::ref(progress), &g_cancel);
+    const run::CampaignResult r = run::RunCampaign(sc, o, std::ref(progress), &g_cancel);
     int code = 0;
     if (r.interrupted) {
       fmt::print(
@@ -149,7 +149,7 @@ Runner AddCampaignCommand(CLI::App& app) {
         dirs.reserve(static_cast<std::size_t>(size));
         for (int i = 0; i < size; ++i)
           dirs.push_back(fmt::format("{}/shard-{}-of-{}", out, i, size));
-        io::MergeCampaigns(dirs, out, /*force=*/true, CommandLine());  // this job's own directory
+        run::MergeCampaigns(dirs, out, /*force=*/true, CommandLine());  // this job's own directory
         if (!a->quiet) PrintSummary(out);
       }
       return code;
@@ -168,7 +168,7 @@ Runner AddMergeCommand(CLI::App& app) {
   app.add_flag("--force", *force,
                "Replace what --out holds (a campaign, a shard, other files) by the merge");
   return [dirs, out, force]() {
-    io::MergeCampaigns(*dirs, *out, *force, CommandLine());
+    run::MergeCampaigns(*dirs, *out, *force, CommandLine());
     PrintSummary(*out);
     return 0;
   };
@@ -183,7 +183,7 @@ Runner AddRerunCommand(CLI::App& app) {
   app.add_option("--out", *out, "Write the re-flown trajectories and records here");
   return [dir, out, k]() {
     bool identical = false;
-    const auto records = io::RerunCase(*dir, *k, *out, &identical);
+    const auto records = run::RerunCase(*dir, *k, *out, &identical);
     for (const auto& r : records) {
       fmt::print(
           "run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, dock {}, trajectory {}\n",

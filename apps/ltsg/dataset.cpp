@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "ltsg/io/scenario_config.hpp"
+#include "ltsg/run/dataset_generation.hpp"
 #include "mpi_session.hpp"
 
 namespace ltsg::apps {
@@ -44,7 +45,7 @@ Runner AddDatasetCommand(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [a]() -> int {
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
-    io::DatasetOptions o;
+    run::DatasetOptions o;
     o.trajectories = a->trajectories;
     o.jobs = a->jobs;
     o.seed = a->seed;
@@ -52,7 +53,7 @@ Runner AddDatasetCommand(CLI::App& app) {
     o.resume = a->resume;
     o.keep_parts = a->keep_parts;
     o.command = CommandLine();
-    io::ParseShard(a->shard, &o.shard_index, &o.shard_count);
+    run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
     const auto parent = std::filesystem::path(a->out).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
     std::signal(SIGINT, OnSignal);
@@ -67,7 +68,7 @@ Runner AddDatasetCommand(CLI::App& app) {
     Progress progress(
         a->mpi ? fmt::format("{} dataset rank {}", sc.name, rank) : sc.name + " dataset", a->quiet);
     if (a->mpi) o.assemble = false;  // rank 0 assembles once every rank is done
-    io::DatasetResult r = io::GenerateDataset(sc, o, std::ref(progress), &g_cancel);
+    io::DatasetResult r = run::GenerateDataset(sc, o, std::ref(progress), &g_cancel);
     if (mpi.active()) {
       if (mpi.AllTrue(!r.interrupted) && rank == 0) r = io::AssembleDataset(a->out, a->keep_parts);
       mpi.AllTrue(true);  // the others wait for the assembly before finalizing

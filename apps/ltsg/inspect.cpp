@@ -7,8 +7,8 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/io/campaign.hpp"
 #include "ltsg/io/dataset.hpp"
+#include "ltsg/run/campaign.hpp"
 
 namespace ltsg::apps {
 

@@ -55,12 +55,11 @@ bool PaperRows(const std::string& scenario, PaperRow* tsg, PaperRow* ltsg) {
 
 struct Row {
   std::string governor;
-  int runs = 0, successes = 0, violations = 0;
+  int runs = 0, successes = 0;
   double mean_s = 0, worst_s = 0, dv = 0, avoided = 0, inference_s = 0, verification_s = 0,
          bisection_s = 0;
-  long active = 0, bisections = 0, verified = 0, rejected = 0, unchanged = 0, held = 0;
-  long extrapolated_verified = 0, extrapolated_rejected = 0;
-  std::string inference;  ///< "single, avx512": how the network ran ("" when not recorded)
+  sim::MissionCounters c;  ///< summed over the runs
+  std::string inference;   ///< "single, avx512": how the network ran ("" when not recorded)
 };
 
 // "single, avx512" from an object recording inference_precision and inference_isa ("" if not).
@@ -75,8 +74,8 @@ std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
       "mean delta-V (km/s) | bisections avoided |\n|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows)
     s += fmt::format("| {} (ours) | {} | {} | {} | {:.3f} | {:.3f} | {:.4f} | {:.1f} % |\n",
-                     r.governor, r.runs, r.successes, r.violations, 1e3 * r.mean_s, 1e3 * r.worst_s,
-                     r.dv, 100.0 * r.avoided);
+                     r.governor, r.runs, r.successes, r.c.violations, 1e3 * r.mean_s,
+                     1e3 * r.worst_s, r.dv, 100.0 * r.avoided);
   PaperRow pt{}, pl{};
   if (PaperRows(scenario, &pt, &pl)) {
     s += fmt::format("| TSG (paper) | 100 | 100 | 0 | {:.1f} | {:.1f} | {:.4f} | 0 % |\n",
@@ -105,13 +104,13 @@ std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
         "rejected, {} unchanged, {} held (window filling) over {} active updates, {} "
         "bisections.",
         1e3 * l->inference_s, l->inference.empty() ? "" : " (" + l->inference + ")",
-        1e3 * l->verification_s, 1e3 * l->bisection_s, l->verified, l->rejected, l->unchanged,
-        l->held, l->active, l->bisections);
-    if (l->extrapolated_verified + l->extrapolated_rejected > 0) {
+        1e3 * l->verification_s, 1e3 * l->bisection_s, l->c.learned_verified, l->c.learned_rejected,
+        l->c.learned_unchanged, l->c.learned_held, l->c.active_updates, l->c.bisection_updates);
+    if (l->c.extrapolated_verified + l->c.extrapolated_rejected > 0) {
       s += fmt::format(
           " Extrapolated shifts (learning.hybrid_extrapolate): {} verified, {} "
           "rejected.",
-          l->extrapolated_verified, l->extrapolated_rejected);
+          l->c.extrapolated_verified, l->c.extrapolated_rejected);
     }
     s += "\n";
   }
@@ -162,19 +161,11 @@ Runner AddReportCommand(CLI::App& app) {
         r.governor = g;
         r.runs = gj.value("runs", 0);
         r.successes = r.runs - gj.value("failures", 0);
-        r.violations = gj.value("violations_total", 0);
+        r.c = io::ReadSummaryCounters((dir / "summary.json").string(), g);
         r.mean_s = gj.value("update_time_mean_s", 0.0);
         r.worst_s = gj.value("update_time_max_s", 0.0);
         r.dv = gj.value("delta_v_mean_km_s", 0.0);
         r.avoided = gj.value("bisections_avoided", 0.0);
-        r.active = gj.value("active_updates", 0L);
-        r.bisections = gj.value("bisection_updates", 0L);
-        r.verified = gj.value("learned_verified", 0L);
-        r.rejected = gj.value("learned_rejected", 0L);
-        r.unchanged = gj.value("learned_unchanged", 0L);
-        r.held = gj.value("learned_held", 0L);
-        r.extrapolated_verified = gj.value("extrapolated_verified", 0L);
-        r.extrapolated_rejected = gj.value("extrapolated_rejected", 0L);
         r.inference_s = gj.value("inference_time_mean_s", 0.0);
         r.verification_s = gj.value("verification_time_mean_s", 0.0);
         r.bisection_s = gj.value("bisection_time_mean_s", 0.0);
@@ -205,29 +196,17 @@ Runner AddReportCommand(CLI::App& app) {
         r.governor = g;
         r.runs = 1;
         r.successes = s.value("success", false) ? 1 : 0;
-        r.violations = s.value("violations", 0);
+        r.c = io::ReadSummaryCounters((sd / "summary.json").string());
         r.mean_s = s.value("update_time_mean_s", 0.0);
         r.worst_s = s.value("update_time_max_s", 0.0);
         r.dv = s.value("delta_v_km_s", 0.0);
         r.avoided = s.value("bisections_avoided", 0.0);
-        r.active = s.value("active_updates", 0L);
-        r.bisections = s.value("bisection_updates", 0L);
-        if (s.contains("learned")) {
-          r.verified = s["learned"].value("verified", 0L);
-          r.rejected = s["learned"].value("rejected", 0L);
-          r.unchanged = s["learned"].value("unchanged", 0L);
-          r.held = s["learned"].value("held", 0L);
-          r.extrapolated_verified = s["learned"].value("extrapolated_verified", 0L);
-          r.extrapolated_rejected = s["learned"].value("extrapolated_rejected", 0L);
-          r.inference = InferenceOf(s["learned"]);
-        }
-        if (s.contains("time_breakdown_s") && r.active > 0) {
-          r.inference_s =
-              s["time_breakdown_s"].value("inference", 0.0) / static_cast<double>(r.active);
-          r.verification_s =
-              s["time_breakdown_s"].value("verification", 0.0) / static_cast<double>(r.active);
-          r.bisection_s =
-              s["time_breakdown_s"].value("bisection", 0.0) / static_cast<double>(r.active);
+        if (s.contains("learned")) r.inference = InferenceOf(s["learned"]);
+        const double active = static_cast<double>(r.c.active_updates);
+        if (s.contains("time_breakdown_s") && active > 0) {
+          r.inference_s = s["time_breakdown_s"].value("inference", 0.0) / active;
+          r.verification_s = s["time_breakdown_s"].value("verification", 0.0) / active;
+          r.bisection_s = s["time_breakdown_s"].value("bisection", 0.0) / active;
         }
         rows.push_back(r);
       }

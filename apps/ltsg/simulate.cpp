@@ -12,12 +12,11 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/scenario_config.hpp"
-#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/run/governor_factory.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -60,7 +59,9 @@ void PrintSummary(const io::Scenario& sc,
              r.dock_time_s ? fmt::format("{:.1f} s (t_back = 0)", *r.dock_time_s) : "never");
   fmt::print("  final state      {:.3e} km, {:.3e} km/s from the Chief\n", r.final_distance_km,
              r.final_rel_speed_km_s);
-  auto max_or_dash = [](double v) { return v > -1e299 ? fmt::format("{:.3e}", v) : "-"; };
+  auto max_or_dash = [](const std::optional<double>& v) {
+    return v ? fmt::format("{:.3e}", *v) : std::string("-");
+  };
   fmt::print("  violations       {} (max h1 {}, h2 {} km/s^2, h3 {} km/s)\n", r.violations,
              max_or_dash(r.max_h1), max_or_dash(r.max_h2_km_s2), max_or_dash(r.max_h3_km_s));
   fmt::print("  delta-V          {:.4f} km/s\n", r.delta_v_km_s);
@@ -68,7 +69,7 @@ void PrintSummary(const io::Scenario& sc,
     fmt::print("  active updates   {} (bisection {}, avoided {:.1f} %)\n", r.active_updates,
                r.bisection_updates, 100.0 * r.bisections_avoided());
     fmt::print("  predictions      {} ({:.2f} per update, {:.1f} steps each)\n", r.predictions,
-               static_cast<double>(r.predictions) / r.active_updates,
+               static_cast<double>(r.predictions) / static_cast<double>(r.active_updates),
                r.predictions
                    ? static_cast<double>(r.prediction_steps) / static_cast<double>(r.predictions)
                    : 0.0);
@@ -98,7 +99,7 @@ void PrintSummary(const io::Scenario& sc,
         fmt::print("  extrapolated     {} verified, {} rejected\n", r.extrapolated_verified,
                    r.extrapolated_rejected);
       }
-      const double n = r.active_updates;
+      const double n = static_cast<double>(r.active_updates);
       fmt::print(
           "  time per update  inference {:.3f} ms, verification {:.3f} ms, bisection "
           "{:.3f} ms\n",
@@ -221,8 +222,7 @@ Runner AddSimulateCommand(CLI::App& app) {
     for (std::size_t p = 0; p <= a->governor.size();) {
       const std::size_t q = std::min(a->governor.find(',', p), a->governor.size());
       const std::string g = a->governor.substr(p, q - p);
-      if (g != "tsg" && g != "ltsg" && g != "none")
-        throw InputError("--governor", g, "unknown governor (available: tsg, ltsg, none)");
+      run::CheckGovernorName(g);
       if (std::find(a->governors.begin(), a->governors.end(), g) != a->governors.end())
         throw InputError("--governor", g, "given twice");
       a->governors.push_back(g);
@@ -259,9 +259,8 @@ Runner AddSimulateCommand(CLI::App& app) {
     std::unique_ptr<governor::TerminalCertificate> cert;
     if (sc.tsg.verification == governor::Verification::kCertified)
       cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
-    std::optional<learn::PredictorModel> pm;
-    if (std::find(a->governors.begin(), a->governors.end(), "ltsg") != a->governors.end())
-      pm = io::ReadModel(a->models.empty() ? io::DefaultModelDir(sc) : a->models, &sc);
+    const std::optional<learn::PredictorModel> pm =
+        run::PredictorModelFor(a->governors, sc, a->models);
 
     // The output belongs to this job from here (a second writer is refused), and is replaced
     // as a whole once every mission has flown: never a mix of two runs, never a stale governor.
@@ -275,20 +274,10 @@ Runner AddSimulateCommand(CLI::App& app) {
 
     std::vector<std::pair<std::string, sim::MissionResult>> flown;
     for (const std::string& g : a->governors) {
-      governor::TsgGovernor tsg(model, sc.tsg, cert.get());
-      std::unique_ptr<learn::LstmPredictor> predictor;
-      std::unique_ptr<governor::HybridGovernor> hybrid;
-      governor::ShiftGovernor* gov = nullptr;
-      if (g == "tsg") {
-        gov = &tsg;
-      } else if (g == "ltsg") {
-        predictor = std::make_unique<learn::LstmPredictor>(*pm, sc.inference);
-        hybrid = std::make_unique<governor::HybridGovernor>(model, *predictor,
-                                                            io::HybridOptionsOf(sc), cert.get());
-        gov = hybrid.get();
-      }
+      const run::GovernorInstance gov =
+          run::MakeGovernor(g, sc, model, cert.get(), pm ? &*pm : nullptr);
       sim::MissionResult r = sim::RunMission(
-          model, gov, deputy0, io::MissionOptionsOf(sc, a->seed, a->run_index.value_or(0)));
+          model, gov.get(), deputy0, io::MissionOptionsOf(sc, a->seed, a->run_index.value_or(0)));
       if (r.status == sim::MissionStatus::kInfeasibleStart) {
         throw InputError(sc.source, a->run_index ? "dispersion" : "deputy.dr_eci_km", r.message);
       }

@@ -19,7 +19,6 @@
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/prediction.hpp"
-#include "ltsg/io/campaign.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
@@ -28,6 +27,7 @@
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/io/train_config.hpp"
 #include "ltsg/learn/trainer.hpp"
+#include "ltsg/run/campaign.hpp"
 #include "mpi_session.hpp"
 
 namespace ltsg::apps {
@@ -202,7 +202,7 @@ Runner AddTrainCommand(CLI::App& app) {
     }
     if (a->jobs < 1) throw InputError("--jobs", "", "must be >= 1");
     int shard_index = 0, shard_count = 1;
-    io::ParseShard(a->shard, &shard_index, &shard_count);
+    run::ParseShard(a->shard, &shard_index, &shard_count);
     const MpiSession mpi(a->mpi);
     if (mpi.active()) {
       shard_index = mpi.rank();

@@ -20,16 +20,16 @@
 #include <thread>
 
 #include "io/hdf5_internal.hpp"
-#include "io/parallel_internal.hpp"
 #include "ltsg/astro/kepler.hpp"
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/common/random.hpp"
 #include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/files.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/sim/dispersion.hpp"
-#include "ltsg/sim/random.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -54,7 +54,7 @@ fs::path PartPath(const std::string& out, std::uint64_t k) {
   return PartsDir(out) / fmt::format("traj_{:06d}.bin", k);
 }
 
-std::string ReadText(const fs::path& p) { return internal::ReadTextFile(p.string()); }
+std::string ReadText(const fs::path& p) { return ReadTextFile(p.string()); }
 
 [[noreturn]] void Bad(const std::string& file, const std::string& field, const std::string& why) {
   throw InputError(file, field, why, ExitCode::kDataset);
@@ -144,13 +144,13 @@ std::vector<State> Unflatten(const std::vector<double>& v) {
   return out;
 }
 
-json PartsManifest(const Scenario& sc, const DatasetOptions& o) {
-  json m = internal::ProgramIdentity();
+json PartsManifest(const Scenario& sc, std::uint64_t seed, int trajectories) {
+  json m = json::parse(ProgramIdentityJson());
   m["kind"] = "dataset";
   m["scenario"] = sc.name;
   m["scenario_hash"] = sc.hash;
-  m["seed"] = o.seed;
-  m["trajectories"] = o.trajectories;
+  m["seed"] = seed;
+  m["trajectories"] = trajectories;
   m["p_tsg_s"] = sc.update_period_s;
   return m;
 }
@@ -160,7 +160,7 @@ json PartsManifest(const Scenario& sc, const DatasetOptions& o) {
 std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed) {
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
-  sim::Random rng(seed, kSplitStream);
+  Random rng(seed, kSplitStream);
   for (std::size_t i = n; i > 1; --i) {  // Fisher-Yates with our own generator (portable)
     const std::size_t j = static_cast<std::size_t>(rng.NextU64() % i);
     std::swap(order[i - 1], order[j]);
@@ -173,39 +173,6 @@ std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed) {
                                                                       : Split::kTest);
   }
   return split;
-}
-
-TrajectorySamples SampleTrajectory(const Scenario& sc,
-                                   const governor::ClosedLoopModel& model,
-                                   const governor::TerminalCertificate* cert,
-                                   std::uint64_t seed,
-                                   std::uint64_t index) {
-  const sim::DispersedStart d =
-      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
-  if (!d.accepted)
-    throw InputError(
-        sc.source, "dispersion.max_draws",
-        fmt::format("no feasible dispersed start for trajectory {} of seed {}", index, seed));
-  governor::TsgGovernor tsg(model, sc.tsg, cert);
-  sim::MissionOptions mo = sc.mission;
-  mo.record_trajectory = true;
-  const sim::MissionResult m = sim::RunMission(model, &tsg, d.deputy_eci, mo);
-  TrajectorySamples s;
-  s.index = index;
-  s.success = m.success;
-  s.initial_deputy_eci = d.deputy_eci;
-  // Samples: t = 0 (the initial shift) and every active update, each at its own step.
-  std::vector<std::size_t> steps = {0};
-  for (const auto& u : m.updates) steps.push_back(static_cast<std::size_t>(u.step));
-  for (const std::size_t k : steps) {
-    if (k >= m.trajectory.size()) break;
-    const sim::TrajectorySample& row = m.trajectory[k];
-    s.time_s.push_back(row.t_s);
-    s.chief_eci.push_back(row.chief);
-    s.deputy_eci.push_back(row.deputy);
-    s.t_back_s.push_back(row.t_back_s);
-  }
-  return s;
 }
 
 void WriteDataset(const Dataset& d, const std::string& path) {
@@ -257,7 +224,7 @@ Dataset ReadDataset(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) Bad(path, "", "no such file");
   if (fs::is_directory(path, ec)) Bad(path, "", "is a directory, expected an HDF5 file");
-  internal::CheckRegularFile(path, ExitCode::kDataset, std::numeric_limits<std::uintmax_t>::max());
+  CheckRegularFile(path, ExitCode::kDataset, std::numeric_limits<std::uintmax_t>::max());
   if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file");
   H5Handle file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (file.id < 0) Bad(path, "", "cannot be opened as HDF5 (truncated or corrupt?)");
@@ -434,63 +401,35 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
   return res;
 }
 
-DatasetResult GenerateDataset(const Scenario& sc,
-                              const DatasetOptions& o,
-                              const std::function<void(const CampaignProgress&)>& progress,
-                              const std::atomic<bool>* cancel) {
-  if (o.trajectories < 1)
-    throw InputError("--trajectories", std::to_string(o.trajectories), "must be >= 1");
-  if (o.out_path.empty()) throw InputError("--out", "", "an output file is required");
-  if (sc.has_faults())
-    throw InputError(sc.source, "faults",
-                     "datasets are generated with the nominal plant: remove [faults] (labels "
-                     "must not depend on a fault realization)");
-  if (sc.tsg.max_prediction_steps > 0)
-    throw InputError(sc.source, "governor.max_prediction_steps",
-                     "datasets are labelled by the unbounded bisection: set it to 0 (a budget "
-                     "is a flight rule, it would change the labels)");
-  // One job per output and shard (shards of one dataset share the parts directory).
-  const OutputLock lock(o.out_path, o.command.empty() ? "ltsg dataset" : o.command,
-                        fmt::format("shard-{}-of-{}", o.shard_index, o.shard_count));
-  if (fs::exists(o.out_path)) {
-    if (!o.resume)
-      throw InputError(o.out_path, "--out", "exists; remove it or choose another --out");
-    // A finished file: resuming the same dataset does nothing, another one is refused.
-    const Dataset have = ReadDataset(o.out_path);
-    const auto differs = [&](const char* key, const std::string& was, const std::string& now) {
-      throw InputError(o.out_path, key,
-                       fmt::format("the finished dataset was made with {} = {}, this command asks "
-                                   "for {}; choose another --out (nothing was changed)",
-                                   key, was, now));
-    };
-    if (have.scenario_hash != sc.hash)
-      differs("scenario_hash", have.scenario_hash.substr(0, 12), sc.hash.substr(0, 12));
-    if (have.seed != o.seed) differs("--seed", std::to_string(have.seed), std::to_string(o.seed));
-    if (have.trajectory_index.size() != static_cast<std::size_t>(o.trajectories))
-      differs("--trajectories", std::to_string(have.trajectory_index.size()),
-              std::to_string(o.trajectories));
-    DatasetResult res;
-    res.path = o.out_path;
-    res.assembled = true;
-    res.already_complete = true;
-    res.parts_done = res.parts_total = res.parts_present = o.trajectories;
-    return res;
-  }
-  const fs::path parts = PartsDir(o.out_path);
-  const json manifest = PartsManifest(sc, o);
+std::string DatasetPartPath(const std::string& out_path, std::uint64_t index) {
+  return PartPath(out_path, index).string();
+}
+
+void WriteDatasetPart(const std::string& out_path, const TrajectorySamples& samples) {
+  WriteFileAtomic(PartPath(out_path, samples.index).string(), EncodePart(samples));
+}
+
+void OpenDatasetParts(const Scenario& sc,
+                      const std::string& out_path,
+                      std::uint64_t seed,
+                      int trajectories,
+                      bool resume,
+                      int shard_count) {
+  const fs::path parts = PartsDir(out_path);
+  const json manifest = PartsManifest(sc, seed, trajectories);
   if (fs::exists(parts / "manifest.json")) {
     const json have = json::parse(ReadText(parts / "manifest.json"));
     for (const char* key : {"scenario_hash", "seed", "trajectories"})
       if (have[key] != manifest[key])
         throw InputError((parts / "manifest.json").string(), key,
                          "the parts belong to another dataset; remove them or use a new --out");
-    if (!o.resume) {
+    if (!resume) {
       // Parts of an interrupted single-process run are reused only on request (shards share
       // the parts directory and find each other's parts there).
       bool any = false;
       for (const auto& e : fs::directory_iterator(parts))
         any = any || e.path().extension() == ".bin";
-      if (any && o.shard_count == 1)
+      if (any && shard_count == 1)
         throw InputError(parts.string(), "--resume",
                          "holds parts of an interrupted run; pass --resume");
     }
@@ -500,39 +439,6 @@ DatasetResult GenerateDataset(const Scenario& sc,
   fs::create_directories(parts);
   WriteFileAtomic((parts / "manifest.json").string(), manifest.dump(2) + "\n");
   WriteFileAtomic((parts / "config.resolved.toml").string(), sc.resolved_toml);
-
-  std::vector<std::uint64_t> todo;
-  int total = 0, resumed = 0;
-  for (int k = o.shard_index; k < o.trajectories; k += o.shard_count) {
-    ++total;
-    if (fs::exists(PartPath(o.out_path, static_cast<std::uint64_t>(k)))) {
-      ++resumed;
-    } else {
-      todo.push_back(static_cast<std::uint64_t>(k));
-    }
-  }
-  const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
-  std::unique_ptr<governor::TerminalCertificate> cert;
-  if (sc.tsg.verification == governor::Verification::kCertified)
-    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
-  const std::size_t finished = internal::RunTasks(
-      todo.size(), o.jobs, cancel, resumed, total,
-      [&](std::size_t i) {
-        const TrajectorySamples s = SampleTrajectory(sc, model, cert.get(), o.seed, todo[i]);
-        WriteFileAtomic(PartPath(o.out_path, todo[i]).string(), EncodePart(s));
-      },
-      progress);
-  const int done = resumed + static_cast<int>(finished);
-  DatasetResult res;
-  res.path = o.out_path;
-  res.parts_done = done;
-  res.parts_total = total;
-  res.interrupted = done < total;
-  if (res.interrupted || !o.assemble) return res;
-  DatasetResult a = AssembleDataset(o.out_path, o.keep_parts);
-  a.parts_done = done;
-  a.parts_total = total;
-  return a;
 }
 
 }  // namespace ltsg::io

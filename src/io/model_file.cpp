@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include "io/hdf5_internal.hpp"
-#include "io/parallel_internal.hpp"
 #include "ltsg/astro/kepler.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
@@ -87,7 +87,7 @@ learn::NetWeights ReadWeights(const std::string& path,
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::error_code ec;
   if (!fs::exists(path, ec)) Bad(path, "", "no such file (listed in model.json)");
-  internal::CheckRegularFile(path, ExitCode::kModel);
+  CheckRegularFile(path, ExitCode::kModel);
   if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file (truncated or foreign?)");
   H5Handle f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (f.id < 0) Bad(path, "", "cannot be opened as HDF5 (truncated or corrupt?)");
@@ -231,7 +231,7 @@ void WriteModel(const learn::PredictorModel& m,
         {"phase", learn::ToString(p.spec.kind)},
         {"window", p.spec.window},
         {"weights_file", file},
-        {"weights_sha256", Sha256Hex(internal::ReadTextFile((tmp / file).string()))},
+        {"weights_sha256", Sha256Hex(ReadTextFile((tmp / file).string()))},
         {"architecture",
          {{"type", learn::ToString(p.weights.architecture)},
           {"layers", p.weights.architecture == learn::Architecture::kMlp
@@ -263,7 +263,7 @@ void WriteModel(const learn::PredictorModel& m,
          {"period_s", m.period_s},
          {"near_distance_km", m.near_distance_km},
          {"phases", phases},
-         {"program", internal::ProgramIdentity()}};
+         {"program", json::parse(ProgramIdentityJson())}};
   WriteFileAtomic((tmp / "model.json").string(), j.dump(2) + "\n");
   for (const auto& [name, content] : extra_files) WriteFileAtomic((tmp / name).string(), content);
   staging.Commit();
@@ -394,15 +394,14 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
   const std::string file = (fs::path(dir) / "model.json").string();
   if (!fs::exists(file, ec)) Bad(file, "", "no such file: not a model directory");
   std::vector<std::string> shas;
-  learn::PredictorModel m =
-      ParseModelManifest(internal::ReadTextFile(file, ExitCode::kModel), file, &shas);
+  learn::PredictorModel m = ParseModelManifest(ReadTextFile(file, ExitCode::kModel), file, &shas);
   for (std::size_t i = 0; i < m.phases.size(); ++i) {
     learn::PhaseModel& p = m.phases[i];
     const std::string pre = fmt::format("phases[{}].", i);
     const std::string wpath = (fs::path(dir) / p.weights_file).string();
     if (!fs::exists(wpath, ec))
       Bad(wpath, "", "no such file (listed in model.json " + pre + "weights_file)");
-    if (Sha256Hex(internal::ReadTextFile(wpath, ExitCode::kModel)) != shas[i])
+    if (Sha256Hex(ReadTextFile(wpath, ExitCode::kModel)) != shas[i])
       Bad(wpath, "",
           "SHA-256 differs from model.json " + pre +
               "weights_sha256: the file was modified, truncated or replaced");

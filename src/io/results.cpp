@@ -11,16 +11,15 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "io/parallel_internal.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/learn/lstm_network.hpp"
+#include "ltsg/io/files.hpp"
+#include "ltsg/learn/eigen_net.hpp"
 
 namespace ltsg::io {
 namespace {
 
 using json = nlohmann::ordered_json;
 
-json MaybeMax(double v) { return v > -1e299 ? json(v) : json(nullptr); }
 json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
 json StateJson(const State& x) {
@@ -77,45 +76,25 @@ std::string MissionSummaryJson(const Scenario& scenario,
   j["status"] = sim::ToString(r.status);
   j["message"] = r.message;
   j["success"] = r.success;
-  j["violations"] = r.violations;
-  j["max_h1"] = MaybeMax(r.max_h1);
-  j["max_h2_km_s2"] = MaybeMax(r.max_h2_km_s2);
-  j["max_h3_km_s"] = MaybeMax(r.max_h3_km_s);
+  j["max_h1"] = Opt(r.max_h1);
+  j["max_h2_km_s2"] = Opt(r.max_h2_km_s2);
+  j["max_h3_km_s"] = Opt(r.max_h3_km_s);
   j["final_distance_km"] = r.final_distance_km;
   j["final_rel_speed_km_s"] = r.final_rel_speed_km_s;
   j["t_back_initial_s"] = r.t_back_initial_s;
-  j["dock_time_s"] = r.dock_time_s ? json(*r.dock_time_s) : json(nullptr);
+  j["dock_time_s"] = Opt(r.dock_time_s);
   j["delta_v_km_s"] = r.delta_v_km_s;
-  j["active_updates"] = r.active_updates;
+  for (const sim::CounterField& f : sim::CounterFields()) j[f.name] = r.*f.member;
   j["update_time_mean_s"] = r.update_time_mean_s;
   j["update_time_max_s"] = r.update_time_max_s;
-  j["predictions"] = r.predictions;
-  j["prediction_steps"] = r.prediction_steps;
-  j["accepted_predictions"] = r.accepted_predictions;
-  j["accepted_steps"] = r.accepted_steps;
-  j["certified_predictions"] = r.certified_predictions;
-  j["accepted_saturated_steps"] = r.accepted_saturated_steps;
   j["rejected_predictions"] = r.predictions - r.accepted_predictions;
-  j["rejected_steps"] = r.rejected_steps;
-  j["bisection_updates"] = r.bisection_updates;
   j["bisections_avoided"] = r.bisections_avoided();
-  j["maintenance_updates"] = r.maintenance_updates;
-  j["extension_steps"] = r.extension_steps;
   j["assurance"] = r.flagged() ? "flagged" : "verified";
-  j["unverified_updates"] = r.unverified_updates;
   j["first_unverified_time_s"] = Opt(r.first_unverified_time_s);
   j["predicted_violation_time_s"] = Opt(r.predicted_violation_time_s);
   j["first_violation_time_s"] = Opt(r.first_violation_time_s);
   j["max_prediction_steps"] = scenario.tsg.max_prediction_steps;
-  j["budget_limited_updates"] = r.budget_limited_updates;
-  j["update_steps_max"] = r.update_steps_max;
-  j["learned"] = {{"verified", r.learned_verified},
-                  {"rejected", r.learned_rejected},
-                  {"unchanged", r.learned_unchanged},
-                  {"held", r.learned_held},
-                  {"extrapolated_verified", r.extrapolated_verified},
-                  {"extrapolated_rejected", r.extrapolated_rejected},
-                  {"initial_shift_predicted", r.initial_shift.learned},
+  j["learned"] = {{"initial_shift_predicted", r.initial_shift.learned},
                   {"inference_precision", learn::ToString(scenario.inference.precision)},
                   {"inference_isa", learn::ToString(scenario.inference.isa)}};
   j["time_breakdown_s"] = {{"inference", r.inference_time_s},
@@ -172,7 +151,7 @@ std::string TrajectoryCsv(const sim::MissionResult& r) {
 }
 
 std::string ManifestJson(const Scenario& scenario, std::uint64_t seed, const std::string& command) {
-  json j = internal::ProgramIdentity();
+  json j = json::parse(ProgramIdentityJson());
   j["kind"] = "simulate";
   j["scenario"] = scenario.name;
   j["scenario_source"] = scenario.source;
@@ -197,6 +176,30 @@ std::string GainsCsv(const governor::ClosedLoopModel& model) {
     out.push_back('\n');
   }
   return fmt::to_string(out);
+}
+
+sim::MissionCounters ReadSummaryCounters(const std::string& path, const std::string& governor) {
+  json j;
+  try {
+    j = json::parse(ReadTextFile(path));
+  } catch (const json::exception& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  const json* counters = &j;
+  if (!governor.empty()) {
+    if (!j.contains("governors") || !j["governors"].contains(governor))
+      throw InputError(path, "governors." + governor, "missing");
+    counters = &j["governors"][governor];
+  }
+  sim::MissionCounters c;
+  for (const sim::CounterField& f : sim::CounterFields()) {
+    if (!counters->contains(f.name)) continue;  // written by an ltsg without this counter
+    const json& v = (*counters)[f.name];
+    if (!v.is_number_integer())
+      throw InputError(path, f.name, "expected an integer, got " + v.dump());
+    c.*f.member = v.get<long>();
+  }
+  return c;
 }
 
 }  // namespace ltsg::io

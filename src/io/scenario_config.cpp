@@ -16,8 +16,8 @@
 #include <sstream>
 #include <variant>
 
-#include "io/parallel_internal.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
 #include "ltsg/io/sha256.hpp"
 
 namespace ltsg::io {
@@ -746,7 +746,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   if (fs::is_directory(st)) throw InputError(path, "", "is a directory, expected a TOML file");
   std::string text;
   try {
-    text = internal::ReadTextFile(path);
+    text = ReadTextFile(path);
   } catch (const IoError&) {
     throw InputError(path, "", "cannot be opened for reading");
   }

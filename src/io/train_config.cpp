@@ -9,8 +9,8 @@
 #include <limits>
 #include <set>
 
-#include "io/parallel_internal.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -20,7 +20,7 @@ toml::table ParseFile(const std::string& path) {
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "no such file");
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path, "", "is a directory, expected a TOML file");
-  const std::string text = internal::ReadTextFile(path);
+  const std::string text = ReadTextFile(path);
   try {
     return toml::parse(text, path);
   } catch (const toml::parse_error& e) {

@@ -10,7 +10,7 @@
 #include <memory>
 #include <new>
 
-#include "ltsg/learn/lstm_network.hpp"
+#include "ltsg/learn/eigen_net.hpp"
 
 namespace ltsg::learn::internal {
 

@@ -16,8 +16,8 @@
 #include <stdexcept>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/common/random.hpp"
 #include "ltsg/io/sha256.hpp"
-#include "ltsg/sim/random.hpp"
 
 namespace ltsg::learn {
 namespace {
@@ -59,7 +59,7 @@ std::string ReadCheckpoint(const fs::path& path) {
   return archive;
 }
 
-// The LSTM of the paper or the feed-forward ablation (lstm_network.hpp); only the chosen layers
+// The LSTM of the paper or the feed-forward ablation (eigen_net.hpp); only the chosen layers
 // are registered, so parameters() and the checkpoint hold exactly that network.
 struct NetImpl : torch::nn::Module {
   NetImpl(Architecture a, int f, int h, int w, double dropout)
@@ -279,7 +279,7 @@ double EvalLoss(Net& net,
 }
 
 std::uint64_t EpochSeed(std::uint64_t seed, int epoch) {
-  sim::Random r(seed, 0x65706f6368ULL + static_cast<std::uint64_t>(epoch));  // "epoch"
+  Random r(seed, 0x65706f6368ULL + static_cast<std::uint64_t>(epoch));  // "epoch"
   return r.NextU64();
 }
 

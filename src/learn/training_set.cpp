@@ -5,7 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "ltsg/sim/random.hpp"
+#include "ltsg/common/random.hpp"
 
 namespace ltsg::learn {
 
@@ -80,7 +80,7 @@ std::vector<int> AssignFolds(const std::vector<int>& trajectories, int folds, st
   if (folds < 2) throw std::invalid_argument("AssignFolds: folds must be >= 2");
   std::vector<std::size_t> perm(trajectories.size());
   std::iota(perm.begin(), perm.end(), std::size_t{0});
-  sim::Random rng(seed, 0x6b666f6c64ULL);  // "kfold"
+  Random rng(seed, 0x6b666f6c64ULL);  // "kfold"
   for (std::size_t i = perm.size(); i > 1; --i)
     std::swap(perm[i - 1], perm[static_cast<std::size_t>(rng.NextU64() % i)]);
   std::vector<int> fold(trajectories.size());

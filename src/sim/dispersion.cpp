@@ -2,7 +2,7 @@
 #include "ltsg/sim/dispersion.hpp"
 
 #include "ltsg/common/check.hpp"
-#include "ltsg/sim/random.hpp"
+#include "ltsg/common/random.hpp"
 
 namespace ltsg::sim {
 

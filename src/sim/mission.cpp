@@ -12,7 +12,7 @@
 #include "ltsg/astro/frames.hpp"
 #include "ltsg/astro/j2.hpp"
 #include "ltsg/common/check.hpp"
-#include "ltsg/sim/random.hpp"
+#include "ltsg/common/random.hpp"
 
 namespace ltsg::sim {
 
@@ -135,9 +135,9 @@ constraints::ConstraintValues RecordStep(const constraints::ConstraintSet& cs,
     ++r->violations;
     if (!r->first_violation_time_s) r->first_violation_time_s = t_s;
   }
-  if (!std::isnan(h.h1)) r->max_h1 = std::max(r->max_h1, h.h1);
-  if (!std::isnan(h.h2)) r->max_h2_km_s2 = std::max(r->max_h2_km_s2, h.h2);
-  if (!std::isnan(h.h3)) r->max_h3_km_s = std::max(r->max_h3_km_s, h.h3);
+  if (!std::isnan(h.h1)) r->max_h1 = std::max(r->max_h1.value_or(h.h1), h.h1);
+  if (!std::isnan(h.h2)) r->max_h2_km_s2 = std::max(r->max_h2_km_s2.value_or(h.h2), h.h2);
+  if (!std::isnan(h.h3)) r->max_h3_km_s = std::max(r->max_h3_km_s.value_or(h.h3), h.h3);
   return h;
 }
 
@@ -161,7 +161,8 @@ void Conclude(const constraints::ConstraintSet& cs,
   }
   r->final_distance_km = (Position(x) - Position(chief_end)).norm();
   r->final_rel_speed_km_s = (Velocity(x) - Velocity(chief_end)).norm();
-  if (r->active_updates > 0) r->update_time_mean_s = time_sum / r->active_updates;
+  if (r->active_updates > 0)
+    r->update_time_mean_s = time_sum / static_cast<double>(r->active_updates);
 
   const bool docked = r->dock_time_s.has_value();
   const bool close = r->final_distance_km <= options.success_distance_km &&

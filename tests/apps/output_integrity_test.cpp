@@ -16,9 +16,9 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "ltsg/io/campaign.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/sha256.hpp"
+#include "ltsg/run/campaign.hpp"
 #include "testing/fixtures.hpp"
 
 extern char** environ;

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "ltsg/astro/constants.hpp"
-#include "ltsg/sim/random.hpp"
+#include "ltsg/common/random.hpp"
 
 namespace ltsg::astro {
 namespace {
@@ -17,7 +17,7 @@ constexpr double kVelocityTol_km_s = 1e-11;
 void ExpectTableMatchesKepler(const OrbitalElements& el) {
   const KeplerOrbit orbit(el, kEarthMu_km3_s2);
   const ChiefEphemeris eph(orbit, 1.0);
-  sim::Random rng(3, 1);
+  Random rng(3, 1);
   double worst_r = 0.0, worst_v = 0.0;
   for (int i = 0; i < 20000; ++i) {
     const double t = (rng.Uniform() * 4.0 - 2.0) * orbit.period_s();  // both signs, wraps

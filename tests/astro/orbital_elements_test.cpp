@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "ltsg/astro/constants.hpp"
-#include "ltsg/sim/random.hpp"
+#include "ltsg/common/random.hpp"
 
 namespace ltsg::astro {
 namespace {
@@ -18,7 +18,7 @@ constexpr double kAngleTol_rad = 1e-9;
 double AngleDiff(double a, double b) { return std::remainder(a - b, kTwoPi); }
 
 TEST(OrbitalElements, StateRoundTripsThroughElementsForRandomOrbits) {
-  sim::Random rng(7, 0);
+  Random rng(7, 0);
   for (int i = 0; i < 500; ++i) {
     OrbitalElements el;
     el.a_km = 6600.0 + 40000.0 * rng.Uniform();

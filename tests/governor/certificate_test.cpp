@@ -10,11 +10,11 @@
 #include <map>
 #include <memory>
 
+#include "ltsg/common/random.hpp"
 #include "ltsg/governor/prediction.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
-#include "ltsg/sim/random.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::governor {
@@ -43,7 +43,7 @@ TEST(Certificate, UnsaturatedInsideTheTerminalSet) {
   const double r = cert.Radius(-0.5);
   ASSERT_GT(r, 0.0);
   const Eigen::LLT<Matrix6> llt(cert.S());
-  sim::Random rng(2, 2);
+  Random rng(2, 2);
   for (int i = 0; i < 2000; ++i) {
     State y;
     for (int k = 0; k < 6; ++k) y[k] = rng.Normal();
@@ -77,7 +77,7 @@ int CompareVerdicts(const std::string& name,
   full.verification = Verification::kFull;
   sim::MissionOptions mo = sc.mission;
   mo.duration_periods = 0.5;
-  sim::Random rng(seed, 99);
+  Random rng(seed, 99);
   pairs = static_cast<int>(pairs * TestScale());
   int compared = 0, disagreements = 0, certified = 0;
   for (std::uint64_t run = 0; compared < pairs; ++run) {

@@ -16,7 +16,7 @@
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
-#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/learn/network_predictor.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "testing/fixtures.hpp"
 
@@ -110,7 +110,7 @@ TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
     const State x0 = testing::NominalDeputy(name);
     learn::InferenceOptions inference;
     inference.precision = precision;
-    learn::LstmPredictor predictor(m, inference);
+    learn::NetworkPredictor predictor(m, inference);
     int available = 0;
     long n = Allocations([&] {
       for (int k = 0; k < m.max_window() + 3; ++k) {
@@ -120,7 +120,7 @@ TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
     });
     EXPECT_EQ(n, 0) << dir;
     EXPECT_GT(available, 0) << dir;
-    learn::LstmPredictor p2(m, inference);
+    learn::NetworkPredictor p2(m, inference);
     governor::HybridGovernor gov(model, p2, io::HybridOptionsOf(sc),
                                  &testing::ShippedCertificate(name));
     State x = x0;

@@ -17,3 +17,13 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/build
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=${CONFIG})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --parallel 2)
 run(${WORK_DIR}/build/embed_governor ${WORK_DIR}/prefix/share/ltsg/scenarios/leo.toml)
+run(${WORK_DIR}/build/governor_only)
+# The governor-only client links no file-format library (docs/architecture.md).
+file(GLOB_RECURSE _link_files ${WORK_DIR}/build/CMakeFiles/governor_only.dir/link.txt)
+file(READ ${_link_files} _link)
+foreach(lib hdf5 toml fmt nlohmann ltsg_io ltsg_run ltsg_sim ltsg_learn)
+  if(_link MATCHES "${lib}")
+    message(FATAL_ERROR "governor_only links ${lib}: ${_link}")
+  endif()
+endforeach()
+message(STATUS "governor_only links: ${_link}")

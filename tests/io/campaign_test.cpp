@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/io/campaign.hpp"
+#include "ltsg/run/campaign.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,6 +15,14 @@
 
 namespace ltsg::io {
 namespace {
+using run::CampaignOptions;
+using run::CampaignProgress;
+using run::CampaignResult;
+using run::FlyCase;
+using run::MergeCampaigns;
+using run::ParseShard;
+using run::RerunCase;
+using run::RunCampaign;
 
 namespace fs = std::filesystem;
 
@@ -260,6 +268,14 @@ TEST(CampaignShard, ParsesAndRejects) {
 
 namespace ltsg::io {
 namespace {
+using run::CampaignOptions;
+using run::CampaignProgress;
+using run::CampaignResult;
+using run::FlyCase;
+using run::MergeCampaigns;
+using run::ParseShard;
+using run::RerunCase;
+using run::RunCampaign;
 
 // Inputs found by the fuzzers (fuzz/): each must give an InputError, never a crash or UB.
 TEST(CampaignRecord, FuzzerFindingsAreRejectedCleanly) {

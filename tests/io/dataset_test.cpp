@@ -12,10 +12,14 @@
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/sha256.hpp"
+#include "ltsg/run/dataset_generation.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::io {
 namespace {
+using run::CampaignProgress;
+using run::DatasetOptions;
+using run::GenerateDataset;
 
 namespace fs = std::filesystem;
 

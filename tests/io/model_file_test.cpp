@@ -11,7 +11,7 @@
 
 #include "learn/learn_fixtures.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/learn/network_predictor.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -85,7 +85,7 @@ TEST_F(ModelFileTest, RoundTripsEveryParameterExactly) {
   }
   EXPECT_TRUE(fs::exists(dir_ / "training.md"));
   // The loaded model runs.
-  learn::LstmPredictor p(out);
+  learn::NetworkPredictor p(out);
   p.Observe(0.0, testing::ShippedModel("leo").ChiefAt(0), testing::NominalDeputy("leo"), -100.0);
   const governor::ShiftPrediction s = p.Predict();
   EXPECT_TRUE(s.available);
@@ -118,7 +118,7 @@ TEST_F(ModelFileTest, TheMlpAblationRoundTripsAndRuns) {
     EXPECT_EQ(b.l2_bias, a.l2_bias);
     EXPECT_EQ(b.fc_weight, a.fc_weight);
   }
-  learn::LstmPredictor p(out);
+  learn::NetworkPredictor p(out);
   const State chief = testing::ShippedModel("leo").ChiefAt(0);
   const State deputy = testing::NominalDeputy("leo");
   for (int k = 0; k < 3; ++k) p.Observe(k, chief, deputy, -100.0);
@@ -237,7 +237,8 @@ TEST_F(ModelFileTest, HybridParametersDoNotChangeTheScenarioHash) {
 }
 
 TEST_F(ModelFileTest, TheVerificationProcedureDoesNotChangeTheScenarioHash) {
-  // Full and certified verification give the same labels (issue #3), so one model serves both.
+  // Full and certified verification give the same labels (docs/certificate.md), so one model serves
+  // both.
   const Scenario sc =
       LoadScenario(testing::SourcePath("scenarios/leo.toml"),
                    {"governor.verification=full", "governor.certificate_check_every_steps=1",
@@ -300,7 +301,7 @@ TEST(ShippedModels, LoadAgainstTheirScenarios) {
       EXPECT_GT(p.metrics.test_windows, 0) << dir;
     }
     // It predicts a shift in [-P, 0] once its longest window is full.
-    learn::LstmPredictor pred(m);
+    learn::NetworkPredictor pred(m);
     const governor::ClosedLoopModel& model = testing::ShippedModel(scenario);
     const State deputy = testing::NominalDeputy(scenario);
     for (int k = 0; k < m.max_window(); ++k)

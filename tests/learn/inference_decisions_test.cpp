@@ -15,7 +15,7 @@
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/tsg_bisection.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/learn/network_predictor.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 #include "testing/fixtures.hpp"
@@ -25,7 +25,7 @@ namespace {
 
 struct Shadow {
   InferenceOptions options;
-  std::unique_ptr<LstmPredictor> predictor;
+  std::unique_ptr<NetworkPredictor> predictor;
   long compared = 0;      // updates where both proposed a shift
   long flipped = 0;       // ... and took another branch
   double max_diff_s = 0;  // largest |shadow - flown| proposal, s
@@ -45,7 +45,7 @@ class ShadowPredictor final : public governor::ShiftPredictor {
         options_(o),
         verifier_(model, o.tsg, &cert),
         shadows_(shadows) {
-    for (Shadow& s : *shadows_) s.predictor = std::make_unique<LstmPredictor>(pm, s.options);
+    for (Shadow& s : *shadows_) s.predictor = std::make_unique<NetworkPredictor>(pm, s.options);
   }
   void Reset() override {
     flown_.Reset();
@@ -86,7 +86,7 @@ class ShadowPredictor final : public governor::ShiftPredictor {
     return verifier_.Verify(k_, deputy_, c, &work) ? 2 : 3;
   }
 
-  LstmPredictor flown_;
+  NetworkPredictor flown_;
   const governor::ClosedLoopModel* model_;
   governor::HybridOptions options_;
   governor::TsgBisection verifier_;

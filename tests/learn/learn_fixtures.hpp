@@ -9,8 +9,9 @@
 #include <random>
 
 #include "ltsg/io/dataset.hpp"
-#include "ltsg/learn/lstm_network.hpp"
+#include "ltsg/learn/eigen_net.hpp"
 #include "ltsg/learn/training_set.hpp"
+#include "ltsg/run/dataset_generation.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::testing {
@@ -40,7 +41,7 @@ inline const io::Dataset& SmallLeoDataset(int n = 10) {
   d.split = io::SplitTrajectories(static_cast<std::size_t>(n), 7);
   d.offset.push_back(0);
   for (int k = 0; k < n; ++k) {
-    const io::TrajectorySamples s = io::SampleTrajectory(
+    const io::TrajectorySamples s = run::SampleTrajectory(
         sc, ShippedModel("leo"), &ShippedCertificate("leo"), 7, static_cast<std::uint64_t>(k));
     d.trajectory_index.push_back(static_cast<std::uint64_t>(k));
     d.success.push_back(s.success ? 1 : 0);

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The Eigen network against LibTorch on every instruction set this CPU has, in both precisions,
 // and safe loading.
-#include "ltsg/learn/lstm_network.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +10,7 @@
 #include <vector>
 
 #include "learn/learn_fixtures.hpp"
+#include "ltsg/learn/eigen_net.hpp"
 #include "ltsg/learn/trainer.hpp"
 
 namespace ltsg::learn {

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/learn/lstm_predictor.hpp"
-
 #include <gtest/gtest.h>
 
 #include "learn/learn_fixtures.hpp"
+#include "ltsg/learn/network_predictor.hpp"
 
 namespace ltsg::learn {
 namespace {
@@ -28,13 +27,13 @@ PredictorModel Model(const PhaseLayout& layout, double period) {
   return m;
 }
 
-TEST(LstmPredictor, RuntimeWindowsEqualTheTrainingWindowsBitForBit) {
+TEST(NetworkPredictor, RuntimeWindowsEqualTheTrainingWindowsBitForBit) {
   // The governor builds features online; training built them from the dataset. They must agree,
   // or the network sees inputs it was never trained on.
   const TrajectoryTable t = testing::SmallLeoTable(FeatureSet::kPhysics, 4);
   const PhaseLayout& layout = testing::ShippedScenario("leo").phases;
   const PredictorModel m = Model(layout, t.period_s);
-  LstmPredictor p(m);
+  NetworkPredictor p(m);
   std::vector<EigenNet> nets;
   for (const auto& ph : m.phases) nets.emplace_back(ph.weights);
   int compared = 0;
@@ -61,9 +60,9 @@ TEST(LstmPredictor, RuntimeWindowsEqualTheTrainingWindowsBitForBit) {
   EXPECT_GT(compared, 100);
 }
 
-TEST(LstmPredictor, HoldsUntilTheWindowIsFull) {
+TEST(NetworkPredictor, HoldsUntilTheWindowIsFull) {
   const PhaseLayout layout{{{PhaseKind::kFar, 100}, {PhaseKind::kNear, 100}}, 1.0};
-  LstmPredictor p(Model(layout, 5000.0));
+  NetworkPredictor p(Model(layout, 5000.0));
   const State c = testing::ShippedModel("leo").ChiefAt(0);
   const State d = testing::NominalDeputy("leo");
   for (int k = 0; k < 99; ++k) {
@@ -77,10 +76,10 @@ TEST(LstmPredictor, HoldsUntilTheWindowIsFull) {
   EXPECT_FALSE(p.Predict().available);
 }
 
-TEST(LstmPredictor, RefusesWeightsOfAnotherFeatureSet) {
+TEST(NetworkPredictor, RefusesWeightsOfAnotherFeatureSet) {
   PredictorModel m = Model({{{PhaseKind::kFar, 2}, {PhaseKind::kNear, 3}}, 1.0}, 5000.0);
   m.phases[1].weights = Random(12, 5, 9);
-  EXPECT_THROW(LstmPredictor{m}, std::invalid_argument);
+  EXPECT_THROW(NetworkPredictor{m}, std::invalid_argument);
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "ltsg/sim/random.hpp"
+#include "ltsg/common/random.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::sim {

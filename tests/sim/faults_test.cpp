@@ -7,9 +7,9 @@
 #include <numbers>
 
 #include "ltsg/astro/kepler.hpp"
+#include "ltsg/common/random.hpp"
 #include "ltsg/constraints/constraint_set.hpp"
 #include "ltsg/sim/mission.hpp"
-#include "ltsg/sim/random.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::sim {

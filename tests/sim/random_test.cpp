@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/sim/random.hpp"
+#include "ltsg/common/random.hpp"
 
 #include <gtest/gtest.h>
 

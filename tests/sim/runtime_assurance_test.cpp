@@ -14,13 +14,13 @@
 #include <string>
 
 #include "ltsg/astro/kepler.hpp"
+#include "ltsg/common/random.hpp"
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/learn/network_predictor.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
-#include "ltsg/sim/random.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::sim {
@@ -233,7 +233,7 @@ TEST(RuntimeAssurance, TheLtsgNeverViolatesUnflaggedWithTheShippedModelsFromRand
                                              constraints::ApproachSide::kMinusVbar)
                                  : DrawStart(rng, sc.chief, sc.closed_loop.mu_km3_s2,
                                              constraints::ApproachSide::kMinusVbar, 0.25, 0.5);
-      learn::LstmPredictor predictor(pm);
+      learn::NetworkPredictor predictor(pm);
       governor::HybridGovernor gov(model, predictor, io::HybridOptionsOf(sc), &cert);
       MissionOptions mo = sc.mission;
       mo.record_trajectory = false;

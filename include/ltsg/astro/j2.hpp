@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Earth oblateness (J2) for the fault plant (issue #5): the true Chief and Deputy feel it, the
-// governor's Keplerian model does not.
+// Earth oblateness (J2) for the fault plant (docs/robustness.md): the true Chief and Deputy feel
+// it, the governor's Keplerian model does not.
 #pragma once
 
 #include "ltsg/astro/integrators.hpp"

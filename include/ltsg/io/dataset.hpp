@@ -1,20 +1,15 @@
 // SPDX-License-Identifier: MIT
-// Training datasets for the learned governor (issue #4, SPEC §6): trajectories flown under the
-// bisection TSG from dispersed starts, one sample per TSG update, in an HDF5 file with a
-// validated schema (docs/dataset.md). Generation is parallel, shardable, resumable and
-// bit-reproducible like a campaign.
+// Training datasets for the learned governor (SPEC §6): trajectories flown under the bisection
+// TSG from dispersed starts, one sample per TSG update, in an HDF5 file with a validated schema
+// (docs/dataset.md), and the parts directory they are assembled from. Flying them is
+// ltsg/run/dataset_generation.hpp.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "ltsg/common/types.hpp"
-#include "ltsg/governor/certificate.hpp"
-#include "ltsg/governor/closed_loop_model.hpp"
-#include "ltsg/io/campaign.hpp"
 #include "ltsg/io/scenario_config.hpp"
 
 namespace ltsg::io {
@@ -57,19 +52,6 @@ struct Dataset {
   std::size_t trajectories() const { return trajectory_index.size(); }
 };
 
-struct DatasetOptions {
-  int trajectories = 500;
-  int jobs = 0;
-  std::uint64_t seed = 1;
-  int shard_index = 0;
-  int shard_count = 1;
-  std::string out_path;  ///< data.h5; parts go to <out_path>.parts/
-  bool resume = false;
-  bool keep_parts = false;
-  bool assemble = true;  ///< assemble when every part exists (false: leave it to a coordinator)
-  std::string command;
-};
-
 struct DatasetResult {
   bool assembled = false;         ///< every part existed and the HDF5 file was written
   bool already_complete = false;  ///< --resume found the same finished file: nothing was done
@@ -83,19 +65,6 @@ struct DatasetResult {
 /// Returns the split of each of `n` trajectories: 60/20/20, a permutation seeded by `seed`.
 std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed);
 
-/// Flies trajectory `index` of `seed` under the TSG and returns its samples.
-TrajectorySamples SampleTrajectory(const Scenario& scenario,
-                                   const governor::ClosedLoopModel& model,
-                                   const governor::TerminalCertificate* certificate,
-                                   std::uint64_t seed,
-                                   std::uint64_t index);
-
-/// Generates (or resumes) this shard's parts, then assembles the file if every part exists.
-DatasetResult GenerateDataset(const Scenario& scenario,
-                              const DatasetOptions& options,
-                              const std::function<void(const CampaignProgress&)>& progress = {},
-                              const std::atomic<bool>* cancel = nullptr);
-
 /// Checks that a dataset was flown with this scenario: its scenario hash, and the attributes
 /// outside its content hash that a model depends on (the Chief period and P_TSG, against the
 /// scenario's own) and the side of its labels. Throws InputError (exit 4) naming the attribute.
@@ -106,6 +75,21 @@ void CheckDatasetMatchesScenario(const Dataset& d, const Scenario& sc);
 /// while parts are missing or another process holds the lock; throws InputError when a previous
 /// assembly died holding it (remove `<path>.parts/assemble.lock`).
 DatasetResult AssembleDataset(const std::string& path, bool keep_parts = false);
+
+/// The parts directory of a dataset being generated: `<out_path>.parts/` holds manifest.json,
+/// config.resolved.toml and one traj_<K>.bin per trajectory (native doubles).
+std::string DatasetPartPath(const std::string& out_path, std::uint64_t index);
+/// Writes one trajectory's part atomically.
+void WriteDatasetPart(const std::string& out_path, const TrajectorySamples& samples);
+/// Creates the parts directory of (scenario, seed, trajectories), or checks that the one there
+/// is the same dataset's. Throws InputError when it belongs to another dataset, or when it holds
+/// parts of an interrupted single-process run and `resume` is false.
+void OpenDatasetParts(const Scenario& scenario,
+                      const std::string& out_path,
+                      std::uint64_t seed,
+                      int trajectories,
+                      bool resume,
+                      int shard_count);
 
 /// SHA-256 over every array of the dataset, in file order (the content_sha256 attribute).
 std::string DatasetContentSha256(const Dataset& dataset);

@@ -31,6 +31,11 @@ std::string MissionSummaryJson(const Scenario& scenario,
                                const MissionLabel& label,
                                const sim::MissionResult& result);
 
+/// The counters of a summary.json: of a mission (`governor` empty) or of one governor of a
+/// campaign. Counters the file lacks (an older ltsg) read as 0. Throws InputError naming the file
+/// and the key.
+sim::MissionCounters ReadSummaryCounters(const std::string& path, const std::string& governor = "");
+
 /// Returns trajectory.csv: one row per control step, units in the header, ECI.
 std::string TrajectoryCsv(const sim::MissionResult& result);
 

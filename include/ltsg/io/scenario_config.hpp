@@ -13,8 +13,8 @@
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/tsg_bisection.hpp"
+#include "ltsg/learn/eigen_net.hpp"
 #include "ltsg/learn/features.hpp"
-#include "ltsg/learn/lstm_network.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -35,7 +35,7 @@ struct Scenario {
   sim::DispersionOptions dispersion;
   learn::PhaseLayout phases;          ///< PA-SW: the phase models and when each is used
   governor::HybridOptions hybrid;     ///< L-TSG parameters (tsg = the fields above)
-  learn::InferenceOptions inference;  ///< the networks' precision and kernels (lstm_network.hpp)
+  learn::InferenceOptions inference;  ///< the networks' precision and kernels (eigen_net.hpp)
   std::string models_dir;             ///< learning.models_dir as written ("" = default)
   std::string resolved_toml;          ///< canonical TOML of every key, defaults included
   /// SHA-256 (hex) of resolved_toml without [learning] and [faults]: what datasets and models

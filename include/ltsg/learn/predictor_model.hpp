@@ -8,8 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "ltsg/learn/eigen_net.hpp"
 #include "ltsg/learn/features.hpp"
-#include "ltsg/learn/lstm_network.hpp"
 
 namespace ltsg::learn {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Faults and model mismatch in the plant (issue #5, docs/robustness.md): J2 gravity that the
+// Faults and model mismatch in the plant (docs/robustness.md): J2 gravity that the
 // governor's Keplerian model ignores, noisy relative navigation, thrust scale and direction
 // errors, a one-step actuation delay. The onboard loop works in the Chief-relative VNB frame and
 // re-anchors the phase of its Keplerian Chief model on the measured Chief state.

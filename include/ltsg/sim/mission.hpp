@@ -12,6 +12,7 @@
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/sim/faults.hpp"
+#include "ltsg/sim/mission_counters.hpp"
 
 namespace ltsg::sim {
 
@@ -55,57 +56,32 @@ enum class MissionStatus {
 };
 const char* ToString(MissionStatus s);
 
-struct MissionResult {
+/// What a mission did: its outcome, its counters (mission_counters.hpp), timings and histories.
+struct MissionResult : MissionCounters {
   MissionStatus status = MissionStatus::kNotDocked;
   bool success = false;
   std::string message;
-  int violations = 0;  ///< control steps with any violation
-  /// Fault plant: steps after the first contact (capture) that would violate h1 or h3.
-  int post_capture_violations = 0;
-  double max_h1 = -1e300;  ///< maxima over evaluated steps (NaN-free); -1e300 if never
-  double max_h2_km_s2 = -1e300;
-  double max_h3_km_s = -1e300;
+  /// Maxima over evaluated steps (NaN-free); empty if no step was evaluated.
+  std::optional<double> max_h1;
+  std::optional<double> max_h2_km_s2;
+  std::optional<double> max_h3_km_s;
   double final_distance_km = 0.0;
   double final_rel_speed_km_s = 0.0;
   double t_back_initial_s = 0.0;
   std::optional<double> dock_time_s;  ///< first time t_back = 0
   double delta_v_km_s = 0.0;          ///< sum |u_k| dt
-  /// Updates that started or ended off t_back = 0 (SPEC §5: the active phase; a back-off from
-  /// 0 makes the governor active again).
-  int active_updates = 0;
-  /// Updates at t_back = 0 that only kept its verification one horizon ahead (not active).
-  int maintenance_updates = 0;
-  int bisection_updates = 0;
-  /// Updates (and a docked start) flagged "no verified shift" (UpdateSummary::unverified), and
-  /// the first of them: its time, and the time of the violation it predicted (when known).
-  /// The runtime-assurance status, apart from the outcome: flagged() or verified throughout.
-  int unverified_updates = 0;
+  /// The first update (or docked start) flagged "no verified shift" (UpdateSummary::unverified):
+  /// its time, and the time of the violation it predicted (when known). The runtime-assurance
+  /// status, apart from the outcome: flagged() or verified throughout.
   std::optional<double> first_unverified_time_s;
   std::optional<double> predicted_violation_time_s;
-  /// Updates whose prediction budget (TsgOptions::max_prediction_steps) ran out.
-  int budget_limited_updates = 0;
   /// Time of the first executed step that violated a constraint.
   std::optional<double> first_violation_time_s;
-  long predictions = 0;  ///< over active updates
-  long prediction_steps = 0;
-  long accepted_predictions = 0;  ///< verified (certified ones included)
-  long accepted_steps = 0;
-  long certified_predictions = 0;     ///< accepted early by the certificate
-  long accepted_saturated_steps = 0;  ///< see UpdateSummary::accepted_saturated_steps
-  long rejected_steps = 0;
-  long extension_steps = 0;        ///< following and extending kept shifts, all updates
-  long learned_verified = 0;       ///< hybrid: predicted shifts verified and used
-  long learned_rejected = 0;       ///< hybrid: predicted shifts that failed verification
-  long learned_unchanged = 0;      ///< hybrid: predictions that clipped to the held shift
-  long learned_held = 0;           ///< hybrid: updates without a prediction (window not full)
-  long extrapolated_verified = 0;  ///< hybrid: extrapolated shifts verified and used
-  long extrapolated_rejected = 0;  ///< hybrid: extrapolated shifts that failed verification
-  double inference_time_s = 0.0;   ///< sums over active updates
+  double inference_time_s = 0.0;  ///< sums over active updates
   double verification_time_s = 0.0;
   double bisection_time_s = 0.0;
   double update_time_mean_s = 0.0;
   double update_time_max_s = 0.0;
-  long update_steps_max = 0;           ///< largest steps + extension_steps of an active update
   long steps = 0;                      ///< control steps flown
   int reanchors = 0;                   ///< fault plant: phase re-anchorings of the Chief model
   double reanchor_time_s = 0.0;        ///< and their total cost
@@ -116,8 +92,9 @@ struct MissionResult {
   std::vector<TrajectorySample> trajectory;      ///< if recorded
   bool flagged() const { return unverified_updates > 0; }
   double bisections_avoided() const {
-    return active_updates == 0 ? 0.0
-                               : 1.0 - static_cast<double>(bisection_updates) / active_updates;
+    return active_updates == 0
+               ? 0.0
+               : 1.0 - static_cast<double>(bisection_updates) / static_cast<double>(active_updates);
   }
 };
 

@@ -1,19 +1,16 @@
 // SPDX-License-Identifier: MIT
-#include <sys/stat.h>
+#include "ltsg/run/worker_pool.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <exception>
-#include <fstream>
 #include <mutex>
-#include <sstream>
 #include <thread>
 #include <vector>
 
-#include "io/parallel_internal.hpp"
-#include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
 
-namespace ltsg::io::internal {
+namespace ltsg::run {
 
 std::size_t RunTasks(std::size_t n,
                      int jobs,
@@ -21,7 +18,7 @@ std::size_t RunTasks(std::size_t n,
                      int already_done,
                      int total,
                      const std::function<void(std::size_t)>& task,
-                     const std::function<void(const CampaignProgress&)>& progress) {
+                     const std::function<void(const Progress&)>& progress) {
   const int threads_wanted =
       std::max(1, jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency()));
   std::atomic<std::size_t> next{0};
@@ -65,39 +62,19 @@ std::size_t RunTasks(std::size_t n,
   return finished;
 }
 
-nlohmann::ordered_json ProgramIdentity() {
-  nlohmann::ordered_json j;
-  j["program"] = "ltsg";
-  j["version"] = kVersion;
-  j["git_commit"] = kGitCommit;
-  j["compiler"] = kCompiler;
-  j["build_type"] = kBuildType;
-  return j;
+void ParseShard(const std::string& text, int* index, int* count) {
+  const std::size_t slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t used_i = 0, used_m = 0;
+    *index = std::stoi(text.substr(0, slash), &used_i);
+    *count = std::stoi(text.substr(slash + 1), &used_m);
+    if (used_i != slash || used_m != text.size() - slash - 1) throw std::invalid_argument("junk");
+  } catch (const std::exception&) {
+    throw InputError("--shard", text, "expected I/M with integers, e.g. 0/4");
+  }
+  if (*count < 1 || *index < 0 || *index >= *count)
+    throw InputError("--shard", text, "expected 0 <= I < M");
 }
 
-void CheckRegularFile(const std::string& path, ExitCode code, std::uintmax_t max_bytes) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return;  // the open below reports it
-  if (!S_ISREG(st.st_mode))
-    throw InputError(path, "",
-                     S_ISDIR(st.st_mode) ? "is a directory, expected a file"
-                                         : "is not a regular file (a FIFO, socket or device): "
-                                           "refused before reading, expected a file",
-                     code);
-  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
-    throw InputError(path, "",
-                     "is " + std::to_string(st.st_size) + " bytes, more than the " +
-                         std::to_string(max_bytes) + " such a file may have",
-                     code);
-}
-
-std::string ReadTextFile(const std::string& path, ExitCode code) {
-  CheckRegularFile(path, code);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot be opened for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
-}  // namespace ltsg::io::internal
+}  // namespace ltsg::run

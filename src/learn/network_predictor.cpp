@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/learn/lstm_predictor.hpp"
+#include "ltsg/learn/network_predictor.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -45,19 +45,19 @@ int PredictorModel::max_window() const {
   return w;
 }
 
-LstmPredictor::LstmPredictor(const PredictorModel& model, const InferenceOptions& inference)
+NetworkPredictor::NetworkPredictor(const PredictorModel& model, const InferenceOptions& inference)
     : model_(model),
       layout_(model.Layout()),
       features_(FeatureCount(model.features)),
       max_window_(model.max_window()) {
   for (const PhaseModel& p : model_.phases) {
     if (p.weights.features != features_)
-      throw std::invalid_argument("LstmPredictor: phase " + std::string(ToString(p.spec.kind)) +
+      throw std::invalid_argument("NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) +
                                   " has " + std::to_string(p.weights.features) +
                                   " input features, the feature set has " +
                                   std::to_string(features_));
     if (p.weights.architecture == Architecture::kMlp && p.weights.window != p.spec.window)
-      throw std::invalid_argument("LstmPredictor: phase " + std::string(ToString(p.spec.kind)) +
+      throw std::invalid_argument("NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) +
                                   " is an MLP over " + std::to_string(p.weights.window) +
                                   " samples, its window is " + std::to_string(p.spec.window));
     nets_.emplace_back(p.weights, inference);
@@ -65,15 +65,15 @@ LstmPredictor::LstmPredictor(const PredictorModel& model, const InferenceOptions
   history_.assign(static_cast<std::size_t>(max_window_) * static_cast<std::size_t>(features_), 0.0);
 }
 
-void LstmPredictor::Reset() {
+void NetworkPredictor::Reset() {
   observed_ = 0;
   std::fill(history_.begin(), history_.end(), 0.0);
 }
 
-void LstmPredictor::Observe(double time_s,
-                            const State& chief_eci,
-                            const State& deputy_eci,
-                            double t_back_prev_s) {
+void NetworkPredictor::Observe(double time_s,
+                               const State& chief_eci,
+                               const State& deputy_eci,
+                               double t_back_prev_s) {
   const std::size_t f = static_cast<std::size_t>(features_);
   if (max_window_ > 1)
     std::copy(history_.begin() + static_cast<std::ptrdiff_t>(f), history_.end(), history_.begin());
@@ -84,7 +84,7 @@ void LstmPredictor::Observe(double time_s,
   ++observed_;
 }
 
-governor::ShiftPrediction LstmPredictor::Predict() {
+governor::ShiftPrediction NetworkPredictor::Predict() {
   governor::ShiftPrediction out;
   if (observed_ == 0) return out;
   const int phase = layout_.Select(observed_ == 1, last_distance_km_);

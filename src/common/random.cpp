@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/sim/random.hpp"
+#include "ltsg/common/random.hpp"
 
 #include <cmath>
 #include <numbers>
 
-namespace ltsg::sim {
+namespace ltsg {
 namespace {
 
 std::uint64_t SplitMix64(std::uint64_t* state) {
@@ -55,4 +55,4 @@ double Random::Normal() {
   return radius * std::cos(angle);
 }
 
-}  // namespace ltsg::sim
+}  // namespace ltsg

@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-namespace ltsg::sim {
+namespace ltsg {
 
 /// xoshiro256** (Blackman, Vigna 2018). Copyable; one per run.
 class Random {
@@ -25,4 +25,4 @@ class Random {
   double spare_ = 0.0;
 };
 
-}  // namespace ltsg::sim
+}  // namespace ltsg

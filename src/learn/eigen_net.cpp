@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/learn/lstm_network.hpp"
+#include "ltsg/learn/eigen_net.hpp"
 
 #include <fmt/format.h>
 

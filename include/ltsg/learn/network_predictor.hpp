@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The trained predictor as a governor::ShiftPredictor: keeps the feature history of the mission,
-// selects the phase model (PA-SW) and runs it with the allocation-free Eigen LSTM.
+// selects the phase model (PA-SW) and runs its network (LSTM or MLP, eigen_net.hpp)
+// allocation-free.
 #pragma once
 
 #include <vector>
@@ -11,11 +12,11 @@
 namespace ltsg::learn {
 
 /// Not thread-safe; one per mission. Observe and Predict never allocate.
-class LstmPredictor final : public governor::ShiftPredictor {
+class NetworkPredictor final : public governor::ShiftPredictor {
  public:
   /// Throws std::invalid_argument when a phase's weights fail NetWeights::Check(). `inference`
-  /// sets the networks' precision and instruction set (lstm_network.hpp).
-  explicit LstmPredictor(const PredictorModel& model, const InferenceOptions& inference = {});
+  /// sets the networks' precision and instruction set (eigen_net.hpp).
+  explicit NetworkPredictor(const PredictorModel& model, const InferenceOptions& inference = {});
   void Reset() override;
   void Observe(double time_s,
                const State& chief_eci,

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+// Generating training datasets (SPEC §6): trajectories flown under the bisection TSG from
+// dispersed starts, in parallel, shardable, resumable and bit-reproducible like a campaign. The
+// file format is ltsg/io/dataset.hpp.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "ltsg/governor/certificate.hpp"
+#include "ltsg/governor/closed_loop_model.hpp"
+#include "ltsg/io/dataset.hpp"
+#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/run/worker_pool.hpp"
+
+namespace ltsg::run {
+
+struct DatasetOptions {
+  int trajectories = 500;
+  int jobs = 0;
+  std::uint64_t seed = 1;
+  int shard_index = 0;
+  int shard_count = 1;
+  std::string out_path;  ///< data.h5; parts go to <out_path>.parts/
+  bool resume = false;
+  bool keep_parts = false;
+  bool assemble = true;  ///< assemble when every part exists (false: leave it to a coordinator)
+  std::string command;
+};
+
+/// Flies trajectory `index` of `seed` under the TSG and returns its samples.
+io::TrajectorySamples SampleTrajectory(const io::Scenario& scenario,
+                                       const governor::ClosedLoopModel& model,
+                                       const governor::TerminalCertificate* certificate,
+                                       std::uint64_t seed,
+                                       std::uint64_t index);
+
+/// Generates (or resumes) this shard's parts, then assembles the file if every part exists.
+io::DatasetResult GenerateDataset(const io::Scenario& scenario,
+                                  const DatasetOptions& options,
+                                  const std::function<void(const Progress&)>& progress = {},
+                                  const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace ltsg::run

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// Governors by name, as every command and campaign names them: "tsg" (the bisection TSG,
+// SPEC §5), "ltsg" (the hybrid learned governor, SPEC §6) and "none" (t_back = 0 throughout).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ltsg/governor/certificate.hpp"
+#include "ltsg/governor/closed_loop_model.hpp"
+#include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/learn/predictor_model.hpp"
+
+namespace ltsg::run {
+
+/// A governor and what it owns (the hybrid governor's predictor). Movable, not copyable.
+class GovernorInstance {
+ public:
+  GovernorInstance();
+  GovernorInstance(GovernorInstance&&) noexcept;
+  GovernorInstance& operator=(GovernorInstance&&) noexcept;
+  ~GovernorInstance();
+  /// The governor to fly; nullptr for "none".
+  governor::ShiftGovernor* get() const { return governor_.get(); }
+
+ private:
+  friend GovernorInstance MakeGovernor(const std::string&,
+                                       const io::Scenario&,
+                                       const governor::ClosedLoopModel&,
+                                       const governor::TerminalCertificate*,
+                                       const learn::PredictorModel*);
+  std::unique_ptr<governor::ShiftPredictor> predictor_;
+  std::unique_ptr<governor::ShiftGovernor> governor_;
+};
+
+/// Throws InputError("--governor", name) unless name is "tsg", "ltsg" or "none".
+void CheckGovernorName(const std::string& name);
+
+/// Builds a governor from the scenario's options. "ltsg" needs `predictor_model` (ReadModel);
+/// `model` and `certificate` must outlive the instance.
+GovernorInstance MakeGovernor(const std::string& name,
+                              const io::Scenario& scenario,
+                              const governor::ClosedLoopModel& model,
+                              const governor::TerminalCertificate* certificate,
+                              const learn::PredictorModel* predictor_model = nullptr);
+
+/// The predictor model "ltsg" flies when `governors` name it: read from models_dir ("" =
+/// the scenario's default) and checked against the scenario; empty otherwise.
+std::optional<learn::PredictorModel> PredictorModelFor(const std::vector<std::string>& governors,
+                                                       const io::Scenario& scenario,
+                                                       const std::string& models_dir);
+
+}  // namespace ltsg::run

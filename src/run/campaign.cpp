@@ -1,0 +1,444 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/run/campaign.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
+#include "ltsg/io/model_file.hpp"
+#include "ltsg/io/output_lock.hpp"
+#include "ltsg/io/results.hpp"
+#include "ltsg/io/sha256.hpp"
+#include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/worker_pool.hpp"
+#include "ltsg/sim/dispersion.hpp"
+
+namespace ltsg::run {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+using io::DeterministicJson;
+using io::ReadAllRecords;
+using io::ReadRunRecord;
+using io::RecordPath;
+using io::RemoveStaleTemporaries;
+using io::Retain;
+using io::RetainName;
+using io::RunRecord;
+using io::Scenario;
+using io::Sha256Hex;
+using io::TrajectoryPath;
+using io::WriteFileAtomic;
+
+std::string ReadText(const fs::path& p) { return io::ReadTextFile(p.string()); }
+
+json Manifest(const Scenario& sc, const CampaignOptions& o, Retain retain) {
+  json m = json::parse(io::ProgramIdentityJson());
+  m["kind"] = "campaign";
+  m["scenario"] = sc.name;
+  m["scenario_hash"] = sc.hash;
+  if (sc.has_faults()) m["faults_hash"] = sc.faults_hash;
+  // Not in the scenario hash (same verdicts either way) but it sets every run's cost.
+  m["verification"] =
+      fmt::format("{} check_every_steps={} max_shift_s={}", governor::ToString(sc.tsg.verification),
+                  sc.certificate.check_every_steps, sc.certificate.max_shift_s);
+  // Not in the scenario hash either (a flight rule), but it decides runs: recorded and checked.
+  m["max_prediction_steps"] = sc.tsg.max_prediction_steps;
+  m["seed"] = o.seed;
+  m["runs"] = o.runs;
+  m["governors"] = o.governors;
+  m["shard"] = fmt::format("{}/{}", o.shard_index, o.shard_count);
+  m["retain"] = RetainName(retain);
+  if (std::find(o.governors.begin(), o.governors.end(), "ltsg") != o.governors.end()) {
+    const fs::path models =
+        fs::absolute(o.models_dir.empty() ? io::DefaultModelDir(sc) : o.models_dir);
+    m["models"] = models.lexically_normal().string();
+    std::error_code ec;
+    m["models_sha256"] =
+        fs::exists(models / "model.json", ec) ? Sha256Hex(ReadText(models / "model.json")) : "";
+    // The hybrid rule is not in the scenario hash (it does not touch datasets or models), but it
+    // decides the L-TSG's runs: resume and merge must not mix two rules.
+    m["hybrid_rule"] = fmt::format("n1={} n2={} eps_s={} extrapolate={} near_distance_km={}",
+                                   sc.hybrid.n1, sc.hybrid.n2, sc.hybrid.eps_s,
+                                   sc.hybrid.extrapolate, sc.phases.near_distance_km);
+    // The precision decides the last bits of a prediction, so resume and merge check it; the
+    // instruction set (fused multiply-adds) is recorded, not checked: shards may run on
+    // different CPUs, at the price of bit identity across them (docs/performance.md).
+    m["inference_precision"] = learn::ToString(sc.inference.precision);
+    m["inference_isa"] = learn::ToString(sc.inference.isa);
+  }
+  m["command"] = o.command;
+  return m;
+}
+
+json ReadJsonFile(const fs::path& p) {
+  try {
+    return json::parse(ReadText(p));
+  } catch (const json::exception& e) {
+    throw InputError(p.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+// Checks that an existing directory belongs to the same campaign.
+void CheckCompatible(const fs::path& dir, const json& want) {
+  const json have = ReadJsonFile(dir / "manifest.json");
+  for (const char* key :
+       {"scenario_hash", "faults_hash", "verification", "max_prediction_steps", "seed", "runs",
+        "governors", "shard", "models_sha256", "hybrid_rule", "inference_precision"}) {
+    if (!have.contains(key) && !want.contains(key)) continue;
+    if (!have.contains(key) || !want.contains(key) || have[key] != want[key]) {
+      throw InputError((dir / "manifest.json").string(), key,
+                       fmt::format("the directory holds another campaign ({} = {}, this one {}); "
+                                   "use a new --out",
+                                   key, have.contains(key) ? have[key].dump() : "missing",
+                                   want.contains(key) ? want[key].dump() : "missing"));
+    }
+  }
+}
+
+}  // namespace
+
+RunRecord FlyCase(const Scenario& sc,
+                  const governor::ClosedLoopModel& model,
+                  const governor::TerminalCertificate* certificate,
+                  const std::string& gov_name,
+                  std::uint64_t seed,
+                  std::uint64_t run_index,
+                  std::string* trajectory_csv,
+                  const learn::PredictorModel* predictor_model) {
+  const sim::DispersedStart d =
+      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, run_index);
+  if (!d.accepted) {
+    throw InputError(sc.source, "dispersion.max_draws",
+                     fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
+                                 run_index, seed, d.draws));
+  }
+  const GovernorInstance gov = MakeGovernor(gov_name, sc, model, certificate, predictor_model);
+  const sim::MissionResult m =
+      sim::RunMission(model, gov.get(), d.deputy_eci, io::MissionOptionsOf(sc, seed, run_index));
+  RunRecord r;
+  r.run_index = run_index;
+  r.seed = seed;
+  r.governor = gov_name;
+  r.scenario_hash = sc.hash;
+  r.draws = d.draws;
+  r.rejected = d.rejected;
+  r.relative_eci = d.relative_eci;
+  r.deputy_eci = m.initial_deputy;
+  r.status = sim::ToString(m.status);
+  r.message = m.message;
+  r.success = m.success;
+  static_cast<sim::MissionCounters&>(r) = m;
+  r.max_h1 = m.max_h1;
+  r.max_h2_km_s2 = m.max_h2_km_s2;
+  r.max_h3_km_s = m.max_h3_km_s;
+  r.delta_v_km_s = m.delta_v_km_s;
+  r.dock_time_s = m.dock_time_s;
+  r.t_back_initial_s = m.t_back_initial_s;
+  r.final_distance_km = m.final_distance_km;
+  r.final_rel_speed_km_s = m.final_rel_speed_km_s;
+  r.inference_time_sum_s = m.inference_time_s;
+  r.verification_time_sum_s = m.verification_time_s;
+  r.bisection_time_sum_s = m.bisection_time_s;
+  const std::string csv = io::TrajectoryCsv(m);
+  r.trajectory_sha256 = Sha256Hex(csv);
+  for (const auto& u : m.updates) r.update_time_sum_s += u.time_s;
+  r.update_time_mean_s = m.update_time_mean_s;
+  r.update_time_max_s = m.update_time_max_s;
+  if (trajectory_csv != nullptr) *trajectory_csv = csv;
+  return r;
+}
+
+CampaignResult RunCampaign(const Scenario& sc,
+                           const CampaignOptions& o,
+                           const std::function<void(const CampaignProgress&)>& progress,
+                           const std::atomic<bool>* cancel) {
+  if (o.runs < 1) throw InputError("--runs", std::to_string(o.runs), "must be >= 1");
+  if (o.governors.empty()) throw InputError("--governor", "", "at least one governor");
+  for (const auto& g : o.governors) CheckGovernorName(g);
+  const std::optional<learn::PredictorModel> predictor_model =
+      PredictorModelFor(o.governors, sc, o.models_dir);
+  const fs::path dir(o.out_dir);
+  // The directory belongs to this job until it returns: a second campaign is refused, never
+  // mixed in (README, "Outputs").
+  const io::OutputLock lock(o.out_dir, o.command.empty() ? "ltsg campaign" : o.command);
+  Retain retain = o.retain.value_or(Retain::kSummary);
+  if (fs::exists(dir / "manifest.json")) {
+    if (!o.resume)
+      throw InputError(o.out_dir, "--out",
+                       "already holds a campaign; pass --resume to continue it, or a new --out");
+    const json have = ReadJsonFile(dir / "manifest.json");
+    const std::string kept = have.value("retain", std::string("summary"));
+    if (o.retain && kept != RetainName(*o.retain))
+      throw InputError((dir / "manifest.json").string(), "--retain",
+                       fmt::format("the campaign keeps \"{}\" and its runs so far were kept that "
+                                   "way; resume without --retain (or with --retain {})",
+                                   kept, kept));
+    retain = io::ParseRetain(kept).value_or(Retain::kSummary);
+    CheckCompatible(dir, Manifest(sc, o, retain));
+    RemoveStaleTemporaries(dir);
+    if (fs::exists(dir / "summary.json")) {  // written last: the campaign is complete
+      CampaignResult done;
+      done.complete = true;
+      done.out_dir = o.out_dir;
+      return done;
+    }
+  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
+    throw InputError(o.out_dir, "--out",
+                     "holds other files and no campaign manifest; choose an empty or new --out");
+  }
+  const json manifest = Manifest(sc, o, retain);
+  for (const auto& g : o.governors) fs::create_directories(dir / "runs" / g);
+  WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
+  WriteFileAtomic((dir / "config.resolved.toml").string(), sc.resolved_toml);
+
+  struct Task {
+    std::uint64_t run;
+    std::string gov;
+  };
+  std::vector<Task> todo;
+  int total = 0, resumed = 0;
+  for (int k = o.shard_index; k < o.runs; k += o.shard_count) {
+    for (const auto& g : o.governors) {
+      ++total;
+      const fs::path rec = RecordPath(dir, g, static_cast<std::uint64_t>(k));
+      if (fs::exists(rec)) {
+        // Every record kept must be one of this campaign's: same seed, scenario, governor and
+        // run index as its path says (a record of another campaign is never aggregated).
+        const RunRecord r = ReadRunRecord(rec.string());
+        const char* bad = r.seed != o.seed                               ? "seed"
+                          : r.scenario_hash != sc.hash                   ? "scenario_hash"
+                          : r.governor != g                              ? "governor"
+                          : r.run_index != static_cast<std::uint64_t>(k) ? "run_index"
+                                                                         : nullptr;
+        if (bad != nullptr)
+          throw InputError(rec.string(), bad,
+                           fmt::format("the record belongs to another campaign (seed {}, scenario "
+                                       "{}, governor {}, run {}; this one: seed {}, scenario {}); "
+                                       "the directory was mixed: use a new --out",
+                                       r.seed, r.scenario_hash.substr(0, 12), r.governor,
+                                       r.run_index, o.seed, sc.hash.substr(0, 12)));
+        if (retain == Retain::kFull && !fs::exists(TrajectoryPath(dir, g, r.run_index)))
+          throw InputError(rec.string(), "--retain",
+                           "the campaign keeps full trajectories but this run's is missing");
+        ++resumed;
+      } else {
+        todo.push_back({static_cast<std::uint64_t>(k), g});
+      }
+    }
+  }
+
+  const governor::ClosedLoopModel model =
+      io::GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop));
+  std::unique_ptr<governor::TerminalCertificate> cert;
+  if (sc.tsg.verification == governor::Verification::kCertified)
+    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+
+  const std::size_t finished = RunTasks(
+      todo.size(), o.jobs, cancel, resumed, total,
+      [&](std::size_t i) {
+        std::string traj;
+        const RunRecord r = FlyCase(sc, model, cert.get(), todo[i].gov, o.seed, todo[i].run,
+                                    retain == Retain::kFull ? &traj : nullptr,
+                                    predictor_model ? &*predictor_model : nullptr);
+        if (retain == Retain::kFull)
+          WriteFileAtomic(TrajectoryPath(dir, r.governor, r.run_index).string(), traj);
+        // The record is written last: its presence means the run is complete.
+        WriteFileAtomic(RecordPath(dir, r.governor, r.run_index).string(),
+                        io::RunRecordFileText(r));
+      },
+      progress);
+  const int done = resumed + static_cast<int>(finished);
+
+  CampaignResult result;
+  result.out_dir = o.out_dir;
+  result.done = done;
+  result.total = total;
+  result.interrupted = done < total;
+  if (result.interrupted) return result;
+  std::vector<RunRecord> records = ReadAllRecords(dir, o.governors);
+  // Keep only this shard's records (a shared directory may hold other ranks' runs).
+  records.erase(std::remove_if(records.begin(), records.end(),
+                               [&](const RunRecord& r) {
+                                 return static_cast<int>(r.run_index % static_cast<std::uint64_t>(
+                                                                           o.shard_count)) !=
+                                            o.shard_index ||
+                                        r.run_index >= static_cast<std::uint64_t>(o.runs);
+                               }),
+                records.end());
+  io::WriteCampaignAggregates(dir, sc, o.seed, o.runs, o.governors, records);
+  if (retain == Retain::kNone) {
+    for (const auto& g : o.governors) fs::remove_all(dir / "runs" / g);
+    std::error_code ec;
+    fs::remove(dir / "runs", ec);  // only if no other governor's records remain
+  }
+  result.complete = true;
+  return result;
+}
+
+void MergeCampaigns(const std::vector<std::string>& dirs,
+                    const std::string& out_dir,
+                    bool force,
+                    const std::string& command) {
+  if (dirs.empty()) throw InputError("merge", "", "no campaign directories given");
+  const fs::path out(out_dir);
+  const io::OutputLock lock(out_dir, command);
+  // Where the merge is written: beside out_dir, to replace it in one step, unless the shards
+  // live inside it (the --mpi layout), which only this job writes.
+  std::error_code ec;
+  const fs::path out_abs = fs::weakly_canonical(out, ec);
+  bool in_place = false, out_is_shard = false;
+  for (const auto& d : dirs) {
+    const fs::path d_abs = fs::weakly_canonical(d, ec);
+    if (d_abs == out_abs) out_is_shard = true;
+    if (d_abs.parent_path() == out_abs) in_place = true;
+  }
+  if (!force) {
+    if (out_is_shard)
+      throw InputError(out_dir, "--out",
+                       "is one of the shards being merged; merge into a new directory (or pass "
+                       "--force to replace the shard by the merge)");
+    if (!in_place && fs::exists(out) && !fs::is_empty(out))
+      throw InputError(out_dir, "--out",
+                       fs::exists(out / "manifest.json")
+                           ? "already holds a campaign; merge into a new directory, or pass "
+                             "--force to replace it"
+                           : "is not empty; merge into a new directory, or pass --force to "
+                             "replace its content");
+    if (in_place && fs::exists(out / "summary.json"))
+      throw InputError(out_dir, "--out",
+                       "already holds a merged campaign; pass --force to merge again");
+  }
+  std::optional<io::StagingDir> staging;
+  if (!in_place) staging.emplace(out_dir);
+  const fs::path target = in_place ? out : fs::path(staging->path());
+  json first;
+  std::string first_dir;
+  std::vector<RunRecord> all;
+  std::set<std::pair<std::uint64_t, std::string>> seen;
+  std::set<std::string> shards;
+  for (const auto& d : dirs) {
+    const json m = ReadJsonFile(fs::path(d) / "manifest.json");
+    if (first.is_null()) {
+      first = m;
+      first_dir = d;
+    }
+    for (const char* key : {"scenario_hash", "faults_hash", "verification", "max_prediction_steps",
+                            "seed", "runs", "governors", "hybrid_rule"}) {
+      if (!m.contains(key) && !first.contains(key)) continue;
+      if (!m.contains(key) || !first.contains(key) || m[key] != first[key])
+        throw InputError((fs::path(d) / "manifest.json").string(), key,
+                         fmt::format("differs from {} ({} vs {})", first_dir,
+                                     m.contains(key) ? m[key].dump() : "missing",
+                                     first.contains(key) ? first[key].dump() : "missing"));
+    }
+    shards.insert(m.value("shard", std::string("?")));
+    const auto govs = m["governors"].get<std::vector<std::string>>();
+    for (auto& r : ReadAllRecords(d, govs)) {
+      // A record that is not the shard's own (another seed or scenario) is never merged.
+      const std::string rec = RecordPath(d, r.governor, r.run_index).string();
+      if (r.seed != m["seed"].get<std::uint64_t>())
+        throw InputError(rec, "seed",
+                         fmt::format("{} in a campaign of seed {}", r.seed, m["seed"].dump()));
+      if (r.scenario_hash != m.value("scenario_hash", std::string()))
+        throw InputError(rec, "scenario_hash",
+                         "differs from the shard's manifest: the directory was mixed");
+      if (!seen.insert({r.run_index, r.governor}).second)
+        throw InputError(d, fmt::format("run {} ({})", r.run_index, r.governor),
+                         "appears in more than one shard");
+      fs::create_directories(target / "runs" / r.governor);
+      const fs::path src = RecordPath(d, r.governor, r.run_index);
+      if (fs::absolute(src) != fs::absolute(RecordPath(target, r.governor, r.run_index))) {
+        WriteFileAtomic(RecordPath(target, r.governor, r.run_index).string(), ReadText(src));
+        const fs::path traj = TrajectoryPath(d, r.governor, r.run_index);
+        if (fs::exists(traj))
+          WriteFileAtomic(TrajectoryPath(target, r.governor, r.run_index).string(), ReadText(traj));
+      }
+      all.push_back(std::move(r));
+    }
+  }
+  const int runs = first["runs"].get<int>();
+  const auto governors = first["governors"].get<std::vector<std::string>>();
+  for (int k = 0; k < runs; ++k)
+    for (const auto& g : governors)
+      if (!seen.count({static_cast<std::uint64_t>(k), g}))
+        throw InputError(out_dir, fmt::format("run {} ({})", k, g),
+                         "missing from every shard: run the missing shard (or --resume it) first");
+  const Scenario sc = io::ParseScenario(ReadText(fs::path(first_dir) / "config.resolved.toml"),
+                                        (fs::path(first_dir) / "config.resolved.toml").string());
+  fs::create_directories(target);
+  json m = first;
+  m["shard"] = "0/1";
+  m["merged_from"] = dirs;
+  WriteFileAtomic((target / "manifest.json").string(), m.dump(2) + "\n");
+  WriteFileAtomic((target / "config.resolved.toml").string(), sc.resolved_toml);
+  io::WriteCampaignAggregates(target, sc, first["seed"].get<std::uint64_t>(), runs, governors, all);
+  if (staging) staging->Commit();
+}
+
+std::vector<RunRecord> RerunCase(const std::string& dir_s,
+                                 std::uint64_t k,
+                                 const std::string& out_dir,
+                                 bool* identical) {
+  const fs::path dir(dir_s);
+  const json m = ReadJsonFile(dir / "manifest.json");
+  const Scenario sc = io::ParseScenario(ReadText(dir / "config.resolved.toml"),
+                                        (dir / "config.resolved.toml").string());
+  if (m.value("scenario_hash", std::string()) != sc.hash ||
+      m.value("faults_hash", std::string()) != sc.faults_hash)
+    throw InputError((dir / "config.resolved.toml").string(), "scenario_hash",
+                     "does not match manifest.json: the directory was modified, or written by "
+                     "an ltsg whose scenario hash covered other keys (see its git_commit)");
+  if (k >= m["runs"].get<std::uint64_t>())
+    throw InputError("--case", std::to_string(k),
+                     fmt::format("the campaign has runs 0 .. {}", m["runs"].get<int>() - 1));
+  const governor::ClosedLoopModel model =
+      io::GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop));
+  std::unique_ptr<governor::TerminalCertificate> cert;
+  if (sc.tsg.verification == governor::Verification::kCertified)
+    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+  *identical = true;
+  std::optional<learn::PredictorModel> predictor_model;
+  if (m.contains("models")) {
+    predictor_model = io::ReadModel(m["models"].get<std::string>(), &sc);
+    if (m.value("models_sha256", std::string()) !=
+        Sha256Hex(ReadText(fs::path(m["models"].get<std::string>()) / "model.json")))
+      throw InputError(m["models"].get<std::string>(), "model.json",
+                       "differs from the model the campaign was flown with (models_sha256)",
+                       ExitCode::kModel);
+  }
+  std::vector<RunRecord> out;
+  for (const auto& g : m["governors"].get<std::vector<std::string>>()) {
+    std::string traj;
+    RunRecord fresh = FlyCase(sc, model, cert.get(), g, m["seed"].get<std::uint64_t>(), k, &traj,
+                              predictor_model ? &*predictor_model : nullptr);
+    const fs::path stored = RecordPath(dir, g, k);
+    if (fs::exists(stored)) {
+      *identical = *identical &&
+                   DeterministicJson(ReadRunRecord(stored.string())) == DeterministicJson(fresh);
+    } else {
+      // --retain none: compare with the aggregate row instead (trajectory hash identifies it).
+      const std::string csv = ReadText(dir / "runs.csv");
+      *identical =
+          *identical && csv.find(fmt::format(",{},", fresh.trajectory_sha256)) != std::string::npos;
+    }
+    if (!out_dir.empty()) {
+      fs::create_directories(out_dir);
+      WriteFileAtomic(
+          (fs::path(out_dir) / fmt::format("run_{:06d}_{}.trajectory.csv", k, g)).string(), traj);
+      WriteFileAtomic((fs::path(out_dir) / fmt::format("run_{:06d}_{}.json", k, g)).string(),
+                      io::RunRecordFileText(fresh));
+    }
+    out.push_back(std::move(fresh));
+  }
+  return out;
+}
+
+}  // namespace ltsg::run

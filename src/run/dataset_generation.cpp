@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/run/dataset_generation.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "ltsg/common/errors.hpp"
+#include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/output_lock.hpp"
+#include "ltsg/run/worker_pool.hpp"
+#include "ltsg/sim/dispersion.hpp"
+#include "ltsg/sim/mission.hpp"
+
+namespace ltsg::run {
+
+namespace fs = std::filesystem;
+using io::Scenario;
+
+io::TrajectorySamples SampleTrajectory(const Scenario& sc,
+                                       const governor::ClosedLoopModel& model,
+                                       const governor::TerminalCertificate* cert,
+                                       std::uint64_t seed,
+                                       std::uint64_t index) {
+  const sim::DispersedStart d =
+      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
+  if (!d.accepted)
+    throw InputError(
+        sc.source, "dispersion.max_draws",
+        fmt::format("no feasible dispersed start for trajectory {} of seed {}", index, seed));
+  governor::TsgGovernor tsg(model, sc.tsg, cert);
+  sim::MissionOptions mo = sc.mission;
+  mo.record_trajectory = true;
+  const sim::MissionResult m = sim::RunMission(model, &tsg, d.deputy_eci, mo);
+  io::TrajectorySamples s;
+  s.index = index;
+  s.success = m.success;
+  s.initial_deputy_eci = d.deputy_eci;
+  // Samples: t = 0 (the initial shift) and every active update, each at its own step.
+  std::vector<std::size_t> steps = {0};
+  for (const auto& u : m.updates) steps.push_back(static_cast<std::size_t>(u.step));
+  for (const std::size_t k : steps) {
+    if (k >= m.trajectory.size()) break;
+    const sim::TrajectorySample& row = m.trajectory[k];
+    s.time_s.push_back(row.t_s);
+    s.chief_eci.push_back(row.chief);
+    s.deputy_eci.push_back(row.deputy);
+    s.t_back_s.push_back(row.t_back_s);
+  }
+  return s;
+}
+
+io::DatasetResult GenerateDataset(const Scenario& sc,
+                                  const DatasetOptions& o,
+                                  const std::function<void(const Progress&)>& progress,
+                                  const std::atomic<bool>* cancel) {
+  if (o.trajectories < 1)
+    throw InputError("--trajectories", std::to_string(o.trajectories), "must be >= 1");
+  if (o.out_path.empty()) throw InputError("--out", "", "an output file is required");
+  if (sc.has_faults())
+    throw InputError(sc.source, "faults",
+                     "datasets are generated with the nominal plant: remove [faults] (labels "
+                     "must not depend on a fault realization)");
+  if (sc.tsg.max_prediction_steps > 0)
+    throw InputError(sc.source, "governor.max_prediction_steps",
+                     "datasets are labelled by the unbounded bisection: set it to 0 (a budget "
+                     "is a flight rule, it would change the labels)");
+  // One job per output and shard (shards of one dataset share the parts directory).
+  const io::OutputLock lock(o.out_path, o.command.empty() ? "ltsg dataset" : o.command,
+                            fmt::format("shard-{}-of-{}", o.shard_index, o.shard_count));
+  if (fs::exists(o.out_path)) {
+    if (!o.resume)
+      throw InputError(o.out_path, "--out", "exists; remove it or choose another --out");
+    // A finished file: resuming the same dataset does nothing, another one is refused.
+    const io::Dataset have = io::ReadDataset(o.out_path);
+    const auto differs = [&](const char* key, const std::string& was, const std::string& now) {
+      throw InputError(o.out_path, key,
+                       fmt::format("the finished dataset was made with {} = {}, this command asks "
+                                   "for {}; choose another --out (nothing was changed)",
+                                   key, was, now));
+    };
+    if (have.scenario_hash != sc.hash)
+      differs("scenario_hash", have.scenario_hash.substr(0, 12), sc.hash.substr(0, 12));
+    if (have.seed != o.seed) differs("--seed", std::to_string(have.seed), std::to_string(o.seed));
+    if (have.trajectory_index.size() != static_cast<std::size_t>(o.trajectories))
+      differs("--trajectories", std::to_string(have.trajectory_index.size()),
+              std::to_string(o.trajectories));
+    io::DatasetResult res;
+    res.path = o.out_path;
+    res.assembled = true;
+    res.already_complete = true;
+    res.parts_done = res.parts_total = res.parts_present = o.trajectories;
+    return res;
+  }
+  io::OpenDatasetParts(sc, o.out_path, o.seed, o.trajectories, o.resume, o.shard_count);
+
+  std::vector<std::uint64_t> todo;
+  int total = 0, resumed = 0;
+  for (int k = o.shard_index; k < o.trajectories; k += o.shard_count) {
+    ++total;
+    if (fs::exists(io::DatasetPartPath(o.out_path, static_cast<std::uint64_t>(k)))) {
+      ++resumed;
+    } else {
+      todo.push_back(static_cast<std::uint64_t>(k));
+    }
+  }
+  const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
+  std::unique_ptr<governor::TerminalCertificate> cert;
+  if (sc.tsg.verification == governor::Verification::kCertified)
+    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+  const std::size_t finished = RunTasks(
+      todo.size(), o.jobs, cancel, resumed, total,
+      [&](std::size_t i) {
+        const io::TrajectorySamples s = SampleTrajectory(sc, model, cert.get(), o.seed, todo[i]);
+        io::WriteDatasetPart(o.out_path, s);
+      },
+      progress);
+  const int done = resumed + static_cast<int>(finished);
+  io::DatasetResult res;
+  res.path = o.out_path;
+  res.parts_done = done;
+  res.parts_total = total;
+  res.interrupted = done < total;
+  if (res.interrupted || !o.assemble) return res;
+  io::DatasetResult a = io::AssembleDataset(o.out_path, o.keep_parts);
+  a.parts_done = done;
+  a.parts_total = total;
+  return a;
+}
+
+}  // namespace ltsg::run

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/run/governor_factory.hpp"
+
+#include <algorithm>
+
+#include "ltsg/common/errors.hpp"
+#include "ltsg/governor/hybrid_governor.hpp"
+#include "ltsg/io/model_file.hpp"
+#include "ltsg/learn/network_predictor.hpp"
+
+namespace ltsg::run {
+
+GovernorInstance::GovernorInstance() = default;
+GovernorInstance::GovernorInstance(GovernorInstance&&) noexcept = default;
+GovernorInstance& GovernorInstance::operator=(GovernorInstance&&) noexcept = default;
+GovernorInstance::~GovernorInstance() = default;
+
+void CheckGovernorName(const std::string& name) {
+  if (name != "tsg" && name != "ltsg" && name != "none")
+    throw InputError("--governor", name, "unknown governor (available: tsg, ltsg, none)");
+}
+
+GovernorInstance MakeGovernor(const std::string& name,
+                              const io::Scenario& sc,
+                              const governor::ClosedLoopModel& model,
+                              const governor::TerminalCertificate* certificate,
+                              const learn::PredictorModel* predictor_model) {
+  CheckGovernorName(name);
+  GovernorInstance g;
+  if (name == "tsg") {
+    g.governor_ = std::make_unique<governor::TsgGovernor>(model, sc.tsg, certificate);
+  } else if (name == "ltsg") {
+    if (predictor_model == nullptr)
+      throw std::invalid_argument("MakeGovernor: ltsg needs a predictor model");
+    g.predictor_ = std::make_unique<learn::NetworkPredictor>(*predictor_model, sc.inference);
+    g.governor_ = std::make_unique<governor::HybridGovernor>(model, *g.predictor_,
+                                                             io::HybridOptionsOf(sc), certificate);
+  }
+  return g;
+}
+
+std::optional<learn::PredictorModel> PredictorModelFor(const std::vector<std::string>& governors,
+                                                       const io::Scenario& sc,
+                                                       const std::string& models_dir) {
+  if (std::find(governors.begin(), governors.end(), "ltsg") == governors.end()) return std::nullopt;
+  return io::ReadModel(models_dir.empty() ? io::DefaultModelDir(sc) : models_dir, &sc);
+}
+
+}  // namespace ltsg::run
