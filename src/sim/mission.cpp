@@ -76,6 +76,7 @@ void RecordUpdate(const governor::UpdateSummary& u,
   }
   ++r->active_updates;
   if (u.ran_bisection) ++r->bisection_updates;
+  if (u.termination == governor::UpdateSummary::Termination::kRecovered) ++r->recovered_updates;
   r->predictions += u.predictions;
   r->prediction_steps += u.steps;
   r->accepted_predictions += u.accepted;

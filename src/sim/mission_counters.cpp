@@ -17,6 +17,7 @@ constexpr std::array kFields = {
     CounterField{"active_updates", &M::active_updates, kSum, false},
     CounterField{"maintenance_updates", &M::maintenance_updates, kSum, false},
     CounterField{"bisection_updates", &M::bisection_updates, kSum, false},
+    CounterField{"recovered_updates", &M::recovered_updates, kSum, false},
     CounterField{"unverified_updates", &M::unverified_updates, kSum, false},
     CounterField{"budget_limited_updates", &M::budget_limited_updates, kSum, false},
     CounterField{"predictions", &M::predictions, kSum, false},

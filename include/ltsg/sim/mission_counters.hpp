@@ -18,6 +18,7 @@ struct MissionCounters {
   long active_updates = 0;
   long maintenance_updates = 0;  ///< updates at t_back = 0 that only extended its verification
   long bisection_updates = 0;
+  long recovered_updates = 0;       ///< updates that backed off: the held shift failed
   long unverified_updates = 0;      ///< updates flagged "no verified shift" (SPEC §5)
   long budget_limited_updates = 0;  ///< updates whose prediction budget ran out
   long predictions = 0;             ///< closed-loop predictions over active updates
