@@ -28,13 +28,99 @@ using Value = std::variant<double, std::int64_t, bool, std::string, std::vector<
 // Returns an empty string when the value is valid, else the reason.
 using Check = std::function<std::string(const Value&)>;
 
+// Where a key's value goes in the Scenario and where its default comes from: the Scenario
+// struct's own initializers (the library's defaults, scenario_config.hpp), one source for both.
+struct Binding {
+  std::function<void(Scenario&, const Value&)> set;
+  std::function<Value(const Scenario&)> get;
+};
+
+enum class Need { kRequired, kOptional };
+constexpr Need kRequired = Need::kRequired;
+constexpr Need kOptional = Need::kOptional;
+
+struct Default {
+  Default(Need n) : need(n) {}  // NOLINT(google-explicit-constructor): the table reads better
+  Need need;
+  std::optional<Value> literal;  // keys assembled in Build (no binding): their default
+};
+Default Literal(Value v) {
+  Default d(kOptional);
+  d.literal = std::move(v);
+  return d;
+}
+
 struct KeySpec {
   const char* path;
   Kind kind;
-  std::optional<Value> default_value;  // nullopt: required
+  Default need;
   Check check;
   const char* description;
+  Binding bind = {};  // empty: Build assembles the value with others
 };
+
+void Assign(double& x, const Value& v) { x = std::get<double>(v); }
+void Assign(int& x, const Value& v) { x = static_cast<int>(std::get<std::int64_t>(v)); }
+void Assign(long& x, const Value& v) { x = static_cast<long>(std::get<std::int64_t>(v)); }
+void Assign(bool& x, const Value& v) { x = std::get<bool>(v); }
+void Assign(std::string& x, const Value& v) { x = std::get<std::string>(v); }
+template <int N>
+void Assign(Eigen::Matrix<double, N, 1>& x, const Value& v) {
+  const auto& a = std::get<std::vector<double>>(v);  // the size is checked on reading
+  for (int k = 0; k < N; ++k) x[k] = a[static_cast<std::size_t>(k)];
+}
+Value AsValue(double x) { return x; }
+Value AsValue(int x) { return std::int64_t{x}; }
+Value AsValue(long x) { return std::int64_t{x}; }
+Value AsValue(bool x) { return Value(std::in_place_type<bool>, x); }
+Value AsValue(const std::string& x) { return x; }
+template <int N>
+Value AsValue(const Eigen::Matrix<double, N, 1>& x) {
+  return std::vector<double>(x.data(), x.data() + N);
+}
+
+// A key bound to one member: `field` maps a (const) Scenario to the member.
+template <typename Field>
+Binding To(Field field) {
+  return {[field](Scenario& s, const Value& v) { Assign(field(s), v); },
+          [field](const Scenario& s) { return AsValue(field(s)); }};
+}
+// A key in degrees bound to a member in radians.
+template <typename Field>
+Binding Degrees(Field field) {
+  return {[field](Scenario& s, const Value& v) {
+            field(s) = std::get<double>(v) * std::numbers::pi / 180.0;
+          },
+          [field](const Scenario& s) { return Value(field(s) * 180.0 / std::numbers::pi); }};
+}
+Binding Approach() {
+  return {[](Scenario& s, const Value& v) {
+            s.closed_loop.constraints.approach = std::get<std::string>(v) == "+vbar"
+                                                     ? constraints::ApproachSide::kPlusVbar
+                                                     : constraints::ApproachSide::kMinusVbar;
+          },
+          [](const Scenario& s) {
+            return Value(std::string(s.closed_loop.constraints.approach ==
+                                             constraints::ApproachSide::kPlusVbar
+                                         ? "+vbar"
+                                         : "-vbar"));
+          }};
+}
+Binding VerificationKey() {
+  return {[](Scenario& s, const Value& v) {
+            s.tsg.verification = std::get<std::string>(v) == "full"
+                                     ? governor::Verification::kFull
+                                     : governor::Verification::kCertified;
+          },
+          [](const Scenario& s) { return Value(std::string(ToString(s.tsg.verification))); }};
+}
+Binding PrecisionKey() {
+  return {
+      [](Scenario& s, const Value& v) {
+        learn::ParsePrecision(std::get<std::string>(v), &s.inference.precision);
+      },
+      [](const Scenario& s) { return Value(std::string(learn::ToString(s.inference.precision))); }};
+}
 
 const char* KindName(Kind k) {
   switch (k) {
@@ -163,124 +249,175 @@ Check Any() {
 
 const std::vector<KeySpec>& Specs() {
   static const std::vector<KeySpec> specs = {
-      {"scenario.name", Kind::kString, std::nullopt, NonEmpty(), "short name used in outputs"},
-      {"scenario.description", Kind::kString, Value(std::string()), Any(), "free text"},
-      {"chief.a_km", Kind::kDouble, std::nullopt, Gt(0), "semi-major axis, km"},
-      {"chief.e", Kind::kDouble, std::nullopt, Closed(0.0, 0.99), "eccentricity"},
-      {"chief.i_rad", Kind::kDouble, std::nullopt, Closed(0.0, std::numbers::pi),
-       "inclination, rad"},
-      {"chief.raan_rad", Kind::kDouble, std::nullopt, Any(), "right ascension of the node, rad"},
-      {"chief.argp_rad", Kind::kDouble, std::nullopt, Any(), "argument of periapsis, rad"},
-      {"chief.nu0_rad", Kind::kDouble, std::nullopt, Any(), "true anomaly at t = 0, rad"},
-      {"chief.mu_km3_s2", Kind::kDouble, Value(398600.4418), Gt(0),
-       "gravitational parameter, km^3/s^2"},
-      {"chief.body_radius_km", Kind::kDouble, Value(6378.137), Gt(0),
-       "radius of the central body (Earth's equatorial); the perigee must clear it, km"},
-      {"deputy.dr_eci_km", Kind::kVec3, std::nullopt, Any(),
-       "mean initial position relative to the Chief, ECI, km"},
-      {"deputy.dv_eci_km_s", Kind::kVec3, std::nullopt, Any(),
-       "mean initial velocity relative to the Chief, ECI, km/s"},
-      {"deputy.u_max_km_s2", Kind::kDouble, std::nullopt, Gt(0), "thrust limit, km/s^2"},
-      {"controller.dt_s", Kind::kDouble, std::nullopt, Gt(0), "control period, s"},
-      {"controller.substeps", Kind::kInt, Value(std::int64_t{1}),
-       IntIn(1, 10000, "a smaller dt_s is the way to more steps"), "RK4 steps per control period"},
-      {"controller.q_diag", Kind::kVec6, Value(std::vector<double>{10, 10, 10, 1, 1, 1}), AllGe(0),
-       "diagonal of Q"},
-      {"controller.r_diag", Kind::kVec3, Value(std::vector<double>{1, 1, 1}), AllGt(0),
-       "diagonal of R"},
-      {"controller.table_step_s", Kind::kDouble, Value(1.0), Gt(0),
-       "largest node spacing of the Chief ephemeris and gain table, s"},
-      {"constraints.approach", Kind::kString, Value(std::string("-vbar")),
-       OneOf({"-vbar", "+vbar"}), "approach side; sets the docking axis"},
-      {"constraints.cone_half_angle_deg", Kind::kDouble, std::nullopt, Open(0, 90),
-       "LoS half-cone angle, deg"},
-      {"constraints.g1_km", Kind::kDouble, std::nullopt, Gt(0), "soft docking active range, km"},
-      {"constraints.g2_1_s", Kind::kDouble, std::nullopt, Ge(0), "soft docking slope, 1/s"},
-      {"constraints.g3_km_s", Kind::kDouble, std::nullopt, Ge(0), "soft docking offset, km/s"},
-      {"constraints.r_contact_km", Kind::kDouble, Value(0.01), Ge(0), "contact radius, km"},
-      {"constraints.violation_tol", Kind::kDouble, Value(1e-9), Ge(0),
-       "constraint value counted as a violation"},
-      {"governor.update_period_s", Kind::kDouble, std::nullopt, Gt(0),
-       "TSG update period P_TSG, s (integer multiple of dt_s)"},
-      {"governor.tolerance_s", Kind::kDouble, Value(1e-3), Gt(0), "bisection tolerance, s"},
-      {"governor.max_iterations", Kind::kInt, Value(std::int64_t{30}),
+      {"scenario.name", Kind::kString, kRequired, NonEmpty(), "short name used in outputs",
+       To([](auto& s) -> auto& { return s.name; })},
+      {"scenario.description", Kind::kString, kOptional, Any(), "free text",
+       To([](auto& s) -> auto& { return s.description; })},
+      {"chief.a_km", Kind::kDouble, kRequired, Gt(0), "semi-major axis, km",
+       To([](auto& s) -> auto& { return s.chief.a_km; })},
+      {"chief.e", Kind::kDouble, kRequired, Closed(0.0, 0.99), "eccentricity",
+       To([](auto& s) -> auto& { return s.chief.e; })},
+      {"chief.i_rad", Kind::kDouble, kRequired, Closed(0.0, std::numbers::pi), "inclination, rad",
+       To([](auto& s) -> auto& { return s.chief.i_rad; })},
+      {"chief.raan_rad", Kind::kDouble, kRequired, Any(), "right ascension of the node, rad",
+       To([](auto& s) -> auto& { return s.chief.raan_rad; })},
+      {"chief.argp_rad", Kind::kDouble, kRequired, Any(), "argument of periapsis, rad",
+       To([](auto& s) -> auto& { return s.chief.argp_rad; })},
+      {"chief.nu0_rad", Kind::kDouble, kRequired, Any(), "true anomaly at t = 0, rad",
+       To([](auto& s) -> auto& { return s.chief.nu_rad; })},
+      {"chief.mu_km3_s2", Kind::kDouble, kOptional, Gt(0), "gravitational parameter, km^3/s^2",
+       To([](auto& s) -> auto& { return s.closed_loop.mu_km3_s2; })},
+      {"chief.body_radius_km", Kind::kDouble, kOptional, Gt(0),
+       "radius of the central body (Earth's equatorial); the perigee must clear it, km",
+       To([](auto& s) -> auto& { return s.body_radius_km; })},
+      {"deputy.dr_eci_km", Kind::kVec3, kRequired, Any(),
+       "mean initial position relative to the Chief, ECI, km",
+       To([](auto& s) -> auto& { return s.deputy_mean.dr_eci_km; })},
+      {"deputy.dv_eci_km_s", Kind::kVec3, kRequired, Any(),
+       "mean initial velocity relative to the Chief, ECI, km/s",
+       To([](auto& s) -> auto& { return s.deputy_mean.dv_eci_km_s; })},
+      {"deputy.u_max_km_s2", Kind::kDouble, kRequired, Gt(0), "thrust limit, km/s^2",
+       To([](auto& s) -> auto& { return s.closed_loop.constraints.u_max_km_s2; })},
+      {"controller.dt_s", Kind::kDouble, kRequired, Gt(0), "control period, s",
+       To([](auto& s) -> auto& { return s.closed_loop.dt_s; })},
+      {"controller.substeps", Kind::kInt, kOptional,
+       IntIn(1, 10000, "a smaller dt_s is the way to more steps"), "RK4 steps per control period",
+       To([](auto& s) -> auto& { return s.closed_loop.substeps; })},
+      {"controller.q_diag", Kind::kVec6, kOptional, AllGe(0), "diagonal of Q",
+       To([](auto& s) -> auto& { return s.closed_loop.gains.q_diag; })},
+      {"controller.r_diag", Kind::kVec3, kOptional, AllGt(0), "diagonal of R",
+       To([](auto& s) -> auto& { return s.closed_loop.gains.r_diag; })},
+      {"controller.table_step_s", Kind::kDouble, kOptional, Gt(0),
+       "largest node spacing of the Chief ephemeris and gain table, s",
+       To([](auto& s) -> auto& { return s.closed_loop.table_step_s; })},
+      {"constraints.approach", Kind::kString, kOptional, OneOf({"-vbar", "+vbar"}),
+       "approach side; sets the docking axis", Approach()},
+      {"constraints.cone_half_angle_deg", Kind::kDouble, kRequired, Open(0, 90),
+       "LoS half-cone angle, deg",
+       Degrees([](auto& s) -> auto& { return s.closed_loop.constraints.cone_half_angle_rad; })},
+      {"constraints.g1_km", Kind::kDouble, kRequired, Gt(0), "soft docking active range, km",
+       To([](auto& s) -> auto& { return s.closed_loop.constraints.g1_km; })},
+      {"constraints.g2_1_s", Kind::kDouble, kRequired, Ge(0), "soft docking slope, 1/s",
+       To([](auto& s) -> auto& { return s.closed_loop.constraints.g2_1_s; })},
+      {"constraints.g3_km_s", Kind::kDouble, kRequired, Ge(0), "soft docking offset, km/s",
+       To([](auto& s) -> auto& { return s.closed_loop.constraints.g3_km_s; })},
+      {"constraints.r_contact_km", Kind::kDouble, kOptional, Ge(0), "contact radius, km",
+       To([](auto& s) -> auto& { return s.closed_loop.constraints.r_contact_km; })},
+      {"constraints.violation_tol", Kind::kDouble, kOptional, Ge(0),
+       "constraint value counted as a violation",
+       To([](auto& s) -> auto& { return s.closed_loop.constraints.violation_tol; })},
+      {"governor.update_period_s", Kind::kDouble, kRequired, Gt(0),
+       "TSG update period P_TSG, s (integer multiple of dt_s)",
+       To([](auto& s) -> auto& { return s.update_period_s; })},
+      {"governor.tolerance_s", Kind::kDouble, kOptional, Gt(0), "bisection tolerance, s",
+       To([](auto& s) -> auto& { return s.tsg.tolerance_s; })},
+      {"governor.max_iterations", Kind::kInt, kOptional,
        IntIn(1, 64, "64 halvings of half a period reach below any tolerance a double can resolve"),
-       "bisection iterations per update"},
-      {"governor.test_zero_first", Kind::kBool, Value(true), Any(), "try t_back = 0 first"},
-      {"governor.initial_search_step_s", Kind::kDouble, Value(0.1), Gt(0),
-       "step of the initial-shift search away from 0, s"},
-      {"governor.verification", Kind::kString, Value(std::string("certified")),
-       OneOf({"full", "certified"}),
-       "full: simulate the whole horizon to accept; certified: accept early (same verdicts)"},
-      {"governor.certificate_check_every_steps", Kind::kInt, Value(std::int64_t{4}),
-       IntIn(1, kIntMax), "test the terminal certificate every this many steps"},
-      {"governor.certificate_max_shift_s", Kind::kDouble, Value(100.0), Gt(0),
-       "largest |t_back| covered by the certificate's shift table, s"},
-      {"governor.max_prediction_steps", Kind::kInt, Value(std::int64_t{0}),
-       IntIn(0, std::int64_t{1} << 62),
+       "bisection iterations per update",
+       To([](auto& s) -> auto& { return s.tsg.max_iterations; })},
+      {"governor.test_zero_first", Kind::kBool, kOptional, Any(), "try t_back = 0 first",
+       To([](auto& s) -> auto& { return s.tsg.test_zero_first; })},
+      {"governor.initial_search_step_s", Kind::kDouble, kOptional, Gt(0),
+       "step of the initial-shift search away from 0, s",
+       To([](auto& s) -> auto& { return s.tsg.initial_search_step_s; })},
+      {"governor.verification", Kind::kString, kOptional, OneOf({"full", "certified"}),
+       "full: simulate the whole horizon to accept; certified: accept early (same verdicts)",
+       VerificationKey()},
+      {"governor.certificate_check_every_steps", Kind::kInt, kOptional, IntIn(1, kIntMax),
+       "test the terminal certificate every this many steps",
+       To([](auto& s) -> auto& { return s.certificate.check_every_steps; })},
+      {"governor.certificate_max_shift_s", Kind::kDouble, kOptional, Gt(0),
+       "largest |t_back| covered by the certificate's shift table, s",
+       To([](auto& s) -> auto& { return s.certificate.max_shift_s; })},
+      {"governor.max_prediction_steps", Kind::kInt, kOptional, IntIn(0, std::int64_t{1} << 62),
        "control steps the predictions of one update may simulate (0: unlimited); when spent, "
-       "the update keeps the best shift verified so far"},
-      {"mission.duration_periods", Kind::kDouble, Value(2.0), Gt(0),
-       "mission length, Chief periods"},
-      {"mission.success_distance_km", Kind::kDouble, Value(1e-3), Gt(0),
-       "success: final distance at most this, km"},
-      {"mission.success_speed_km_s", Kind::kDouble, Value(1e-5), Gt(0),
-       "success: final relative speed at most this, km/s"},
-      {"dispersion.position_sigma_frac", Kind::kDouble, Value(0.1), Ge(0),
-       "position sigma / |dr_mean|"},
-      {"dispersion.velocity_sigma_frac", Kind::kDouble, Value(0.01), Ge(0),
-       "velocity sigma / |dv_mean|"},
-      {"dispersion.max_draws", Kind::kInt, Value(std::int64_t{1000}), IntIn(1, 1000000),
-       "draws allowed per run before giving up"},
-      {"faults.j2", Kind::kBool, Value(false), Any(),
-       "J2 in the plant; the governor keeps its two-body model"},
-      {"faults.nav_position_sigma_km", Kind::kDouble, Value(0.0), Ge(0),
-       "navigation noise on the relative position, per axis, 1 sigma, km"},
-      {"faults.nav_velocity_sigma_km_s", Kind::kDouble, Value(0.0), Ge(0),
-       "navigation noise on the relative velocity, per axis, 1 sigma, km/s"},
-      {"faults.nav_process_sigma_km_s2", Kind::kDouble, Value(1e-5), Ge(0),
-       "process noise tuning the navigation Kalman filter, km/s^2 (0: raw measurements)"},
-      {"faults.thrust_scale", Kind::kDouble, Value(1.0), Closed(0.5, 1.5),
-       "applied / commanded thrust magnitude"},
-      {"faults.thrust_scale_sigma", Kind::kDouble, Value(0.0), Closed(0.0, 0.1),
-       "per-run spread of the thrust scale, 1 sigma"},
-      {"faults.thrust_misalignment_deg", Kind::kDouble, Value(0.0), Closed(0.0, 45.0),
-       "thrust direction error, deg, fixed direction per run"},
-      {"faults.actuation_delay_steps", Kind::kInt, Value(std::int64_t{0}), IntIn(0, 1),
-       "control periods between a command and its application"},
-      {"faults.delay_compensation", Kind::kBool, Value(true), Any(),
-       "command for the state predicted one step ahead when there is a delay"},
-      {"faults.reanchor_every_s", Kind::kDouble, Value(60.0), Ge(0),
-       "re-anchor the Chief model's phase on the measured Chief every this, s (0: never)"},
-      {"faults.tighten_cone_deg", Kind::kDouble, Value(0.0), Ge(0),
-       "the governor verifies with a half-cone narrower by this, deg"},
-      {"faults.tighten_g3_km_s", Kind::kDouble, Value(0.0), Ge(0),
-       "the governor verifies with g3 lower by this, km/s"},
-      {"faults.tighten_position_km", Kind::kDouble, Value(0.0), Ge(0),
+       "the update keeps the best shift verified so far",
+       To([](auto& s) -> auto& { return s.tsg.max_prediction_steps; })},
+      {"mission.duration_periods", Kind::kDouble, kOptional, Gt(0), "mission length, Chief periods",
+       To([](auto& s) -> auto& { return s.mission.duration_periods; })},
+      {"mission.success_distance_km", Kind::kDouble, kOptional, Gt(0),
+       "success: final distance at most this, km",
+       To([](auto& s) -> auto& { return s.mission.success_distance_km; })},
+      {"mission.success_speed_km_s", Kind::kDouble, kOptional, Gt(0),
+       "success: final relative speed at most this, km/s",
+       To([](auto& s) -> auto& { return s.mission.success_speed_km_s; })},
+      {"dispersion.position_sigma_frac", Kind::kDouble, kOptional, Ge(0),
+       "position sigma / |dr_mean|",
+       To([](auto& s) -> auto& { return s.dispersion.position_sigma_frac; })},
+      {"dispersion.velocity_sigma_frac", Kind::kDouble, kOptional, Ge(0),
+       "velocity sigma / |dv_mean|",
+       To([](auto& s) -> auto& { return s.dispersion.velocity_sigma_frac; })},
+      {"dispersion.max_draws", Kind::kInt, kOptional, IntIn(1, 1000000),
+       "draws allowed per run before giving up",
+       To([](auto& s) -> auto& { return s.dispersion.max_draws; })},
+      {"faults.j2", Kind::kBool, kOptional, Any(),
+       "J2 in the plant; the governor keeps its two-body model",
+       To([](auto& s) -> auto& { return s.mission.faults.j2; })},
+      {"faults.nav_position_sigma_km", Kind::kDouble, kOptional, Ge(0),
+       "navigation noise on the relative position, per axis, 1 sigma, km",
+       To([](auto& s) -> auto& { return s.mission.faults.nav_position_sigma_km; })},
+      {"faults.nav_velocity_sigma_km_s", Kind::kDouble, kOptional, Ge(0),
+       "navigation noise on the relative velocity, per axis, 1 sigma, km/s",
+       To([](auto& s) -> auto& { return s.mission.faults.nav_velocity_sigma_km_s; })},
+      {"faults.nav_process_sigma_km_s2", Kind::kDouble, kOptional, Ge(0),
+       "process noise tuning the navigation Kalman filter, km/s^2 (0: raw measurements)",
+       To([](auto& s) -> auto& { return s.mission.faults.nav_process_sigma_km_s2; })},
+      {"faults.thrust_scale", Kind::kDouble, kOptional, Closed(0.5, 1.5),
+       "applied / commanded thrust magnitude",
+       To([](auto& s) -> auto& { return s.mission.faults.thrust_scale; })},
+      {"faults.thrust_scale_sigma", Kind::kDouble, kOptional, Closed(0.0, 0.1),
+       "per-run spread of the thrust scale, 1 sigma",
+       To([](auto& s) -> auto& { return s.mission.faults.thrust_scale_sigma; })},
+      {"faults.thrust_misalignment_deg", Kind::kDouble, kOptional, Closed(0.0, 45.0),
+       "thrust direction error, deg, fixed direction per run",
+       To([](auto& s) -> auto& { return s.mission.faults.thrust_misalignment_deg; })},
+      {"faults.actuation_delay_steps", Kind::kInt, kOptional, IntIn(0, 1),
+       "control periods between a command and its application",
+       To([](auto& s) -> auto& { return s.mission.faults.actuation_delay_steps; })},
+      {"faults.delay_compensation", Kind::kBool, kOptional, Any(),
+       "command for the state predicted one step ahead when there is a delay",
+       To([](auto& s) -> auto& { return s.mission.faults.delay_compensation; })},
+      {"faults.reanchor_every_s", Kind::kDouble, kOptional, Ge(0),
+       "re-anchor the Chief model's phase on the measured Chief every this, s (0: never)",
+       To([](auto& s) -> auto& { return s.mission.faults.reanchor_every_s; })},
+      {"faults.tighten_cone_deg", Kind::kDouble, kOptional, Ge(0),
+       "the governor verifies with a half-cone narrower by this, deg",
+       To([](auto& s) -> auto& { return s.mission.faults.tighten_cone_deg; })},
+      {"faults.tighten_g3_km_s", Kind::kDouble, kOptional, Ge(0),
+       "the governor verifies with g3 lower by this, km/s",
+       To([](auto& s) -> auto& { return s.mission.faults.tighten_g3_km_s; })},
+      {"faults.tighten_position_km", Kind::kDouble, kOptional, Ge(0),
        "the governor keeps a ball of this radius in the cone and docks this far inside r_contact, "
-       "km"},
-      {"learning.models_dir", Kind::kString, Value(std::string()), Any(),
-       "model directory of --governor ltsg; empty: models/<scenario.name> beside scenarios/"},
-      {"learning.window_initial", Kind::kInt, Value(std::int64_t{0}), IntIn(0, 100000),
+       "km",
+       To([](auto& s) -> auto& { return s.mission.faults.tighten_position_km; })},
+      {"learning.models_dir", Kind::kString, kOptional, Any(),
+       "model directory of --governor ltsg; empty: models/<scenario.name> beside scenarios/",
+       To([](auto& s) -> auto& { return s.models_dir; })},
+      {"learning.window_initial", Kind::kInt, Literal(Value(std::int64_t{0})), IntIn(0, 100000),
        "window of the model used at t = 0 (0: no initial model)"},
-      {"learning.window_far", Kind::kInt, Value(std::int64_t{1}), IntIn(1, 100000),
+      {"learning.window_far", Kind::kInt, Literal(Value(std::int64_t{1})), IntIn(1, 100000),
        "window of the model used beyond near_distance_km of the Chief, samples"},
-      {"learning.window_near", Kind::kInt, Value(std::int64_t{1}), IntIn(1, 100000),
+      {"learning.window_near", Kind::kInt, Literal(Value(std::int64_t{1})), IntIn(1, 100000),
        "window of the model used within near_distance_km, samples"},
-      {"learning.near_distance_km", Kind::kDouble, Value(1.0), Gt(0),
-       "distance at which the near model takes over, km"},
-      {"learning.hybrid_n1", Kind::kInt, Value(std::int64_t{5}), IntIn(1, kIntMax),
-       "consecutive unchanged predictions before a bisection"},
-      {"learning.hybrid_n2", Kind::kInt, Value(std::int64_t{3}), IntIn(1, kIntMax),
-       "consecutive rejected predictions before a bisection"},
-      {"learning.hybrid_eps_s", Kind::kDouble, Value(1e-10), Ge(0),
-       "a prediction within this of the held shift is unchanged, s"},
-      {"learning.inference_precision", Kind::kString, Value(std::string("double")),
-       OneOf({"double", "single"}),
+      {"learning.near_distance_km", Kind::kDouble, kOptional, Gt(0),
+       "distance at which the near model takes over, km",
+       To([](auto& s) -> auto& { return s.phases.near_distance_km; })},
+      {"learning.hybrid_n1", Kind::kInt, kOptional, IntIn(1, kIntMax),
+       "consecutive unchanged predictions before a bisection",
+       To([](auto& s) -> auto& { return s.hybrid.n1; })},
+      {"learning.hybrid_n2", Kind::kInt, kOptional, IntIn(1, kIntMax),
+       "consecutive rejected predictions before a bisection",
+       To([](auto& s) -> auto& { return s.hybrid.n2; })},
+      {"learning.hybrid_eps_s", Kind::kDouble, kOptional, Ge(0),
+       "a prediction within this of the held shift is unchanged, s",
+       To([](auto& s) -> auto& { return s.hybrid.eps_s; })},
+      {"learning.inference_precision", Kind::kString, kOptional, OneOf({"double", "single"}),
        "arithmetic of the LSTM at inference: double (LibTorch to 1e-12) or single (2x faster, "
-       "~1e-7 of the output)"},
-      {"learning.hybrid_extrapolate", Kind::kBool, Value(false), Any(),
-       "when the network leaves the shift unchanged, verify its trend once (beyond the paper)"},
+       "~1e-7 of the output)",
+       PrecisionKey()},
+      {"learning.hybrid_extrapolate", Kind::kBool, kOptional, Any(),
+       "when the network leaves the shift unchanged, verify its trend once (beyond the paper)",
+       To([](auto& s) -> auto& { return s.hybrid.extrapolate; })},
   };
   return specs;
 }
@@ -291,6 +428,15 @@ const char* RetiredKeyReason(const std::string& path) {
     return "no longer a key: the governor always keeps a held shift verified one horizon ahead "
            "and backs off when it cannot (SPEC §5); remove the line";
   return nullptr;
+}
+
+// The default of an optional key: the default Scenario's value, or the literal of a key that
+// Build assembles; empty for a required key.
+std::optional<Value> DefaultValue(const KeySpec& spec) {
+  if (spec.need.need == kRequired) return std::nullopt;
+  if (spec.need.literal) return spec.need.literal;
+  static const Scenario defaults{};
+  return spec.bind.get(defaults);
 }
 
 std::size_t EditDistance(std::string_view a, std::string_view b) {
@@ -440,8 +586,9 @@ class Loader {
       const toml::node* node = root.at_path(spec.path).node();
       Value v;
       if (node == nullptr) {
-        if (!spec.default_value) Fail(spec.path, "missing required key");
-        v = *spec.default_value;
+        const std::optional<Value> d = DefaultValue(spec);
+        if (!d) Fail(spec.path, "missing required key");
+        v = *d;
       } else {
         v = Read(spec, *node);
       }
@@ -596,58 +743,18 @@ void CheckSizes(const Scenario& s, double body_radius_km, const Loader_& loader)
                             FormatDouble(s.tsg.tolerance_s), resolution));
 }
 
-Vector3 ToVec3(const Value& v) {
-  const auto& a = std::get<std::vector<double>>(v);
-  return Vector3(a[0], a[1], a[2]);
-}
-
+// Every bound key has been set from its binding; Build assembles what several keys make
+// together and checks what no single key can.
 Scenario Build(const std::map<std::string, Value>& v,
                const std::string& source,
                const Loader& loader) {
-  auto d = [&](const char* k) { return std::get<double>(v.at(k)); };
   auto i = [&](const char* k) { return static_cast<int>(std::get<std::int64_t>(v.at(k))); };
   Scenario s;
+  for (const KeySpec& spec : Specs())
+    if (spec.bind.set) spec.bind.set(s, v.at(spec.path));
   s.source = source;
-  s.name = std::get<std::string>(v.at("scenario.name"));
-  s.description = std::get<std::string>(v.at("scenario.description"));
-  s.chief = {d("chief.a_km"),     d("chief.e"),        d("chief.i_rad"),
-             d("chief.raan_rad"), d("chief.argp_rad"), d("chief.nu0_rad")};
-  s.deputy_mean.dr_eci_km = ToVec3(v.at("deputy.dr_eci_km"));
-  s.deputy_mean.dv_eci_km_s = ToVec3(v.at("deputy.dv_eci_km_s"));
-
   auto& cl = s.closed_loop;
-  cl.mu_km3_s2 = d("chief.mu_km3_s2");
-  cl.dt_s = d("controller.dt_s");
-  cl.substeps = i("controller.substeps");
-  cl.table_step_s = d("controller.table_step_s");
-  const auto& q = std::get<std::vector<double>>(v.at("controller.q_diag"));
-  for (int k = 0; k < 6; ++k) cl.gains.q_diag[k] = q[static_cast<std::size_t>(k)];
-  cl.gains.r_diag = ToVec3(v.at("controller.r_diag"));
   cl.gains.dt_s = cl.dt_s;
-  auto& c = cl.constraints;
-  c.approach = std::get<std::string>(v.at("constraints.approach")) == "+vbar"
-                   ? constraints::ApproachSide::kPlusVbar
-                   : constraints::ApproachSide::kMinusVbar;
-  c.cone_half_angle_rad = d("constraints.cone_half_angle_deg") * std::numbers::pi / 180.0;
-  c.u_max_km_s2 = d("deputy.u_max_km_s2");
-  c.g1_km = d("constraints.g1_km");
-  c.g2_1_s = d("constraints.g2_1_s");
-  c.g3_km_s = d("constraints.g3_km_s");
-  c.r_contact_km = d("constraints.r_contact_km");
-  c.violation_tol = d("constraints.violation_tol");
-
-  s.tsg.tolerance_s = d("governor.tolerance_s");
-  s.tsg.max_iterations = i("governor.max_iterations");
-  s.tsg.test_zero_first = std::get<bool>(v.at("governor.test_zero_first"));
-  s.tsg.initial_search_step_s = d("governor.initial_search_step_s");
-  s.tsg.max_prediction_steps =
-      static_cast<long>(std::get<std::int64_t>(v.at("governor.max_prediction_steps")));
-  s.tsg.verification = std::get<std::string>(v.at("governor.verification")) == "full"
-                           ? governor::Verification::kFull
-                           : governor::Verification::kCertified;
-  s.certificate.check_every_steps = i("governor.certificate_check_every_steps");
-  s.certificate.max_shift_s = d("governor.certificate_max_shift_s");
-  s.update_period_s = d("governor.update_period_s");
   const double ratio = s.update_period_s / cl.dt_s;
   const double rounded = std::round(ratio);
   if (std::abs(ratio - rounded) > 1e-9 * std::max(1.0, ratio) || rounded < 1.0) {
@@ -656,40 +763,14 @@ Scenario Build(const std::map<std::string, Value>& v,
                             FormatDouble(s.update_period_s), FormatDouble(cl.dt_s)));
   }
   s.mission.update_every_steps = static_cast<int>(rounded);
-  s.mission.duration_periods = d("mission.duration_periods");
-  s.mission.success_distance_km = d("mission.success_distance_km");
-  s.mission.success_speed_km_s = d("mission.success_speed_km_s");
-  CheckSizes(s, d("chief.body_radius_km"), loader);
-  s.dispersion.position_sigma_frac = d("dispersion.position_sigma_frac");
-  s.dispersion.velocity_sigma_frac = d("dispersion.velocity_sigma_frac");
-  s.dispersion.max_draws = i("dispersion.max_draws");
-  s.models_dir = std::get<std::string>(v.at("learning.models_dir"));
-  s.phases.near_distance_km = d("learning.near_distance_km");
+  CheckSizes(s, s.body_radius_km, loader);
   if (i("learning.window_initial") > 0)
     s.phases.phases.push_back({learn::PhaseKind::kInitial, i("learning.window_initial")});
   s.phases.phases.push_back({learn::PhaseKind::kFar, i("learning.window_far")});
   s.phases.phases.push_back({learn::PhaseKind::kNear, i("learning.window_near")});
-  s.hybrid.tsg = s.tsg;
-  s.hybrid.n1 = i("learning.hybrid_n1");
-  s.hybrid.n2 = i("learning.hybrid_n2");
-  s.hybrid.eps_s = d("learning.hybrid_eps_s");
-  s.hybrid.extrapolate = std::get<bool>(v.at("learning.hybrid_extrapolate"));
-  learn::ParsePrecision(std::get<std::string>(v.at("learning.inference_precision")),
-                        &s.inference.precision);
-  auto& f = s.mission.faults;
-  f.j2 = std::get<bool>(v.at("faults.j2"));
-  f.nav_position_sigma_km = d("faults.nav_position_sigma_km");
-  f.nav_velocity_sigma_km_s = d("faults.nav_velocity_sigma_km_s");
-  f.nav_process_sigma_km_s2 = d("faults.nav_process_sigma_km_s2");
-  f.thrust_scale = d("faults.thrust_scale");
-  f.thrust_scale_sigma = d("faults.thrust_scale_sigma");
-  f.thrust_misalignment_deg = d("faults.thrust_misalignment_deg");
-  f.actuation_delay_steps = i("faults.actuation_delay_steps");
-  f.delay_compensation = std::get<bool>(v.at("faults.delay_compensation"));
-  f.reanchor_every_s = d("faults.reanchor_every_s");
-  f.tighten_cone_deg = d("faults.tighten_cone_deg");
-  f.tighten_g3_km_s = d("faults.tighten_g3_km_s");
-  f.tighten_position_km = d("faults.tighten_position_km");
+  s.hybrid.tsg = s.tsg;  // the hybrid governor's fallback flies the scenario's TSG
+  const auto& c = cl.constraints;
+  const auto& f = s.mission.faults;
   if (f.tighten_cone_deg * std::numbers::pi / 180.0 >= c.cone_half_angle_rad) {
     loader.Fail("faults.tighten_cone_deg",
                 fmt::format("= {}: must be below constraints.cone_half_angle_deg",
@@ -756,8 +837,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 std::vector<ScenarioKey> ScenarioKeys() {
   std::vector<ScenarioKey> out;
   for (const auto& s : Specs()) {
-    out.push_back({s.path, KindName(s.kind), !s.default_value.has_value(),
-                   s.default_value ? FormatValue(*s.default_value) : "", s.description});
+    const std::optional<Value> d = DefaultValue(s);
+    out.push_back(
+        {s.path, KindName(s.kind), !d.has_value(), d ? FormatValue(*d) : "", s.description});
   }
   return out;
 }

@@ -20,18 +20,34 @@
 
 namespace ltsg::io {
 
-/// Everything a scenario file says, converted to SI-like project units (SPEC §1).
+/// Everything a scenario file says, converted to SI-like project units (SPEC §1). The member
+/// initializers are the defaults of the scenario keys (`ltsg keys`): the library's own, except
+/// where marked.
 struct Scenario {
   std::string source;  ///< file the scenario came from
   std::string name;
   std::string description;
   astro::OrbitalElements chief;  ///< elements at t = 0 (nu = nu0)
+  /// Radius of the central body (Earth's equatorial), km: the perigee must clear it.
+  double body_radius_km = 6378.137;
   sim::RelativeStart deputy_mean;
   governor::ClosedLoopOptions closed_loop;
-  governor::TsgOptions tsg;
+  /// Scenario default: certified verification (a scenario always builds its certificate; same
+  /// verdicts as full, docs/certificate.md).
+  governor::TsgOptions tsg = [] {
+    governor::TsgOptions o;
+    o.verification = governor::Verification::kCertified;
+    return o;
+  }();
   governor::CertificateOptions certificate;  ///< used when tsg.verification is kCertified
   double update_period_s = 10.0;             ///< P_TSG; an integer multiple of dt_s
-  sim::MissionOptions mission;
+  /// Scenario default: the fault plant re-anchors the Chief model's phase every 60 s
+  /// (docs/robustness.md); the library's FaultOptions never does unless told.
+  sim::MissionOptions mission = [] {
+    sim::MissionOptions o;
+    o.faults.reanchor_every_s = 60.0;
+    return o;
+  }();
   sim::DispersionOptions dispersion;
   learn::PhaseLayout phases;          ///< PA-SW: the phase models and when each is used
   governor::HybridOptions hybrid;     ///< L-TSG parameters (tsg = the fields above)
