@@ -63,3 +63,11 @@ target_include_directories(ltsg_learn_torch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS}
 target_link_libraries(ltsg_learn_torch PUBLIC ltsg::learn PRIVATE ltsg::io ${TORCH_LIBRARIES})
 ltsg_set_warnings(ltsg_learn_torch)
 ltsg_apply_sanitizers(ltsg_learn_torch)
+# train: TrainPredictor, the training run (grid search, final training, model directory).
+add_library(ltsg_train STATIC run/train_predictor.cpp)
+add_library(ltsg::train ALIAS ltsg_train)
+target_include_directories(ltsg_train PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(ltsg_train PUBLIC ltsg::run ltsg::learn_torch
+                      PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
+ltsg_set_warnings(ltsg_train)
+ltsg_apply_sanitizers(ltsg_train)

@@ -8,7 +8,7 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(ltsg_cli PRIVATE LTSG_HAVE_MPI=1)
 endif()
 set_target_properties(ltsg_cli PROPERTIES OUTPUT_NAME ltsg)
-target_link_libraries(ltsg_cli PRIVATE ltsg::ltsg ltsg::learn_torch CLI11::CLI11 fmt::fmt
+target_link_libraries(ltsg_cli PRIVATE ltsg::ltsg ltsg::train ltsg::learn_torch CLI11::CLI11 fmt::fmt
                                        nlohmann_json::nlohmann_json)
 ltsg_set_warnings(ltsg_cli)
 ltsg_apply_sanitizers(ltsg_cli)
