@@ -19,6 +19,7 @@ ltsg_add_module(governor
   DEPENDS ltsg::control ltsg::constraints)
 ltsg_add_module(sim
   SOURCES sim/mission_counters.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp
+          sim/fault_plant.cpp
   DEPENDS ltsg::governor)
 # learn: features, windows, the Eigen network and the predictor (no LibTorch).
 ltsg_add_module(learn

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/astro/frames.hpp"
 
+#include <cmath>
+
 #include "ltsg/common/check.hpp"
 
 namespace ltsg::astro {
@@ -27,6 +29,47 @@ State RelativeStateVnb(const State& chief, const State& x) {
   rel.head<3>() = vnb_R_eci * (Position(x) - Position(chief));
   rel.tail<3>() = vnb_R_eci * (Velocity(x) - Velocity(chief));
   return rel;
+}
+
+namespace {
+
+// Rate of the VNB frame: the velocity direction turns at v x a / |v|^2 (two-body a).
+Vector3 VnbRate(const State& chief, double mu_km3_s2) {
+  const Vector3 r = Position(chief);
+  const Vector3 v = Velocity(chief);
+  const Vector3 a = (-mu_km3_s2 / (r.squaredNorm() * r.norm())) * r;
+  return v.cross(a) / v.squaredNorm();
+}
+
+}  // namespace
+
+State ToRotatingVnb(const State& chief, const State& x, double mu_km3_s2) {
+  const Matrix3 C = VnbRotationFromEci(chief);
+  const Vector3 rho = Position(x) - Position(chief);
+  const Vector3 rho_dot = Velocity(x) - Velocity(chief) - VnbRate(chief, mu_km3_s2).cross(rho);
+  State rel;
+  rel.head<3>() = C * rho;
+  rel.tail<3>() = C * rho_dot;
+  return rel;
+}
+
+State FromRotatingVnb(const State& chief, const State& rel, double mu_km3_s2) {
+  const Matrix3 C = VnbRotationFromEci(chief);
+  const Vector3 rho = C.transpose() * rel.head<3>();
+  State x;
+  x.head<3>() = Position(chief) + rho;
+  x.tail<3>() =
+      Velocity(chief) + C.transpose() * rel.tail<3>() + VnbRate(chief, mu_km3_s2).cross(rho);
+  return x;
+}
+
+double ArgumentOfLatitude(const State& x) {
+  const Vector3 r = Position(x);
+  const Vector3 h = r.cross(Velocity(x)).normalized();
+  Vector3 node = Vector3::UnitZ().cross(h);
+  if (node.norm() < 1e-12) node = Vector3::UnitX();  // equatorial: measure from the x axis
+  node.normalize();
+  return std::atan2(h.cross(node).dot(r), node.dot(r));
 }
 
 }  // namespace ltsg::astro

@@ -82,53 +82,12 @@ Eigen::Matrix2d SteadyStateNavGain(double dt_s,
   return L;
 }
 
-namespace {
-
-// Rate of the VNB frame: the velocity direction turns at v x a / |v|^2 (two-body a).
-Vector3 VnbRate(const State& chief, double mu_km3_s2) {
-  const Vector3 r = Position(chief);
-  const Vector3 v = Velocity(chief);
-  const Vector3 a = (-mu_km3_s2 / (r.squaredNorm() * r.norm())) * r;
-  return v.cross(a) / v.squaredNorm();
-}
-
-}  // namespace
-
-State ToRotatingVnb(const State& chief, const State& x, double mu_km3_s2) {
-  const Matrix3 C = astro::VnbRotationFromEci(chief);
-  const Vector3 rho = Position(x) - Position(chief);
-  const Vector3 rho_dot = Velocity(x) - Velocity(chief) - VnbRate(chief, mu_km3_s2).cross(rho);
-  State rel;
-  rel.head<3>() = C * rho;
-  rel.tail<3>() = C * rho_dot;
-  return rel;
-}
-
-State FromRotatingVnb(const State& chief, const State& rel, double mu_km3_s2) {
-  const Matrix3 C = astro::VnbRotationFromEci(chief);
-  const Vector3 rho = C.transpose() * rel.head<3>();
-  State x;
-  x.head<3>() = Position(chief) + rho;
-  x.tail<3>() =
-      Velocity(chief) + C.transpose() * rel.tail<3>() + VnbRate(chief, mu_km3_s2).cross(rho);
-  return x;
-}
-
-double ArgumentOfLatitude(const State& x) {
-  const Vector3 r = Position(x);
-  const Vector3 h = r.cross(Velocity(x)).normalized();
-  Vector3 node = Vector3::UnitZ().cross(h);
-  if (node.norm() < 1e-12) node = Vector3::UnitX();  // equatorial: measure from the x axis
-  node.normalize();
-  return std::atan2(h.cross(node).dot(r), node.dot(r));
-}
-
 long AnchorStep(const governor::ClosedLoopModel& model, const State& measured_chief, long guess) {
-  const double target = ArgumentOfLatitude(measured_chief);
+  const double target = astro::ArgumentOfLatitude(measured_chief);
   long m = guess;
   for (int it = 0; it < 4; ++it) {
     const State c = model.ChiefAt(m);
-    double d = target - ArgumentOfLatitude(c);
+    double d = target - astro::ArgumentOfLatitude(c);
     d -= 2.0 * std::numbers::pi * std::round(d / (2.0 * std::numbers::pi));
     const double rate = Position(c).cross(Velocity(c)).norm() / Position(c).squaredNorm();  // rad/s
     const long step = std::lround(d / rate / model.dt_s());

@@ -12,7 +12,7 @@
 #include "ltsg/astro/frames.hpp"
 #include "ltsg/astro/j2.hpp"
 #include "ltsg/common/check.hpp"
-#include "ltsg/common/random.hpp"
+#include "ltsg/sim/fault_plant.hpp"
 
 namespace ltsg::sim {
 
@@ -266,114 +266,43 @@ MissionResult RunNominal(const governor::ClosedLoopModel& model,
   return r;
 }
 
-// The fault plant: true Chief and Deputy integrated apart (two-body or J2), the relative state
-// measured with noise and filtered, mapped into the model's frame at the anchored model step,
-// the command mapped back and applied with scale, misalignment and delay.
+// The fault plant (fault_plant.hpp) flown with the governor and controller on its navigation
+// estimate in the model frame; the executed trajectory is the true one.
 MissionResult RunFaulty(const governor::ClosedLoopModel& model,
                         governor::ShiftGovernor* gov,
                         const State& deputy0,
                         const MissionOptions& options,
                         const constraints::ConstraintSet& cs) {
-  const FaultOptions& f = options.faults;
   const double dt = model.dt_s();
-  const double mu = model.options().mu_km3_s2;
-  const int substeps = model.options().substeps;
-  const astro::J2Gravity gravity{mu, f.j2 ? f.j2_coefficient : 0.0, f.earth_radius_km};
   const long total = static_cast<long>(std::ceil(options.duration_periods * model.period_s() / dt));
-  const long anchor_every =
-      f.reanchor_every_s > 0.0 ? std::max(1L, std::lround(f.reanchor_every_s / dt)) : 0L;
   MissionResult r;
   r.initial_deputy = deputy0;
   if (options.record_trajectory) r.trajectory.reserve(static_cast<std::size_t>(total));
-
-  // Per-run draws, in a fixed order: thrust scale, misalignment direction, then the noise.
-  Random rng(options.fault_seed, options.fault_stream);
-  const double scale = f.thrust_scale * (1.0 + f.thrust_scale_sigma * rng.Normal());
-  Vector3 tilt_dir(rng.Normal(), rng.Normal(), rng.Normal());
-  tilt_dir.normalize();
-  const double tilt = f.thrust_misalignment_deg * std::numbers::pi / 180.0;
-  const bool noisy = f.nav_position_sigma_km > 0.0 || f.nav_velocity_sigma_km_s > 0.0;
-  const bool filtered = noisy && f.nav_process_sigma_km_s2 > 0.0;
-  Eigen::Matrix2d L = Eigen::Matrix2d::Identity();
-  if (filtered) {
-    L = SteadyStateNavGain(dt, std::max(f.nav_position_sigma_km, 1e-12),
-                           std::max(f.nav_velocity_sigma_km_s, 1e-15), f.nav_process_sigma_km_s2);
-  }
-  auto measure = [&](const State& deputy) {  // the Chief's own state is known exactly
-    State z = deputy;
-    if (noisy) {
-      for (int i = 0; i < 3; ++i) z[i] += f.nav_position_sigma_km * rng.Normal();
-      for (int i = 3; i < 6; ++i) z[i] += f.nav_velocity_sigma_km_s * rng.Normal();
-    }
-    return z;
-  };
-  // Maps an ECI state relative to `from` onto the Chief `to` through the rotating VNB frame.
-  auto remap = [&](const State& from, const State& to, const State& x) {
-    return FromRotatingVnb(to, ToRotatingVnb(from, x, mu), mu);
-  };
-
-  State xc = model.ChiefAt(0);  // true Chief
-  State xd = deputy0;           // true Deputy
-  long offset = 0;              // model step = k + offset
-  // The filter runs on the relative state X_d - X_c (ECI), predicted with two-body gravity from
-  // the measured Chief; the controller and governor see the estimate mapped into the model.
-  State rel_est = measure(xd) - xc;
-  State rel_prior = rel_est;
-  State est = remap(xc, model.ChiefAt(0), xc + rel_est);  // estimate in the model frame
-  // A known one-step latency is compensated by commanding for the predicted next state.
-  const bool compensate = f.actuation_delay_steps > 0 && f.delay_compensation;
+  FaultPlant plant(model, options.faults, deputy0, options.fault_seed, options.fault_stream);
   double t_back = 0.0;
   const bool started =
-      compensate ? StartGovernor(gov, 1, model.Propagate(est, Vector3::Zero()), dt, &r, &t_back)
-                 : StartGovernor(gov, 0, est, dt, &r, &t_back);
+      plant.compensates_delay()
+          ? StartGovernor(gov, 1, model.Propagate(plant.estimate(), Vector3::Zero()), dt, &r,
+                          &t_back)
+          : StartGovernor(gov, 0, plant.estimate(), dt, &r, &t_back);
   if (!started) return r;
 
   double time_sum = 0.0;
-  Vector3 pending_vnb = Vector3::Zero();  // delayed command, VNB components
   bool captured = false;
+  auto stop = [&](const std::string& what, long k) {
+    r.status = MissionStatus::kNonFinite;
+    r.message = what + " is not finite at t = " + std::to_string(model.TimeOfStep(k)) + " s";
+    r.reanchors = plant.reanchors();
+    r.reanchor_time_s = plant.reanchor_time_s();
+    r.reanchor_max_offset_steps = plant.reanchor_max_offset_steps();
+    return r;
+  };
   for (long k = 0; k < total; ++k) {
-    if (!xd.allFinite() || !xc.allFinite()) {
-      r.status = MissionStatus::kNonFinite;
-      r.message = "state is not finite at t = " + std::to_string(model.TimeOfStep(k)) + " s";
-      return r;
-    }
-    if (k > 0) {
-      if (anchor_every > 0 && k % anchor_every == 0) {
-        const auto start = Clock::now();
-        offset = AnchorStep(model, xc, k + offset) - k;
-        r.reanchor_max_offset_steps = std::max(r.reanchor_max_offset_steps, std::abs(offset));
-        ++r.reanchors;
-        r.reanchor_time_s += std::chrono::duration<double>(Clock::now() - start).count();
-      }
-      const State z = measure(xd) - xc;
-      if (filtered) {
-        const State res = z - rel_prior;
-        rel_est = rel_prior;
-        rel_est.head<3>() += L(0, 0) * res.head<3>() + L(0, 1) * res.tail<3>();
-        rel_est.tail<3>() += L(1, 0) * res.head<3>() + L(1, 1) * res.tail<3>();
-      } else {
-        rel_est = z;
-      }
-      est = remap(xc, model.ChiefAt(k + offset), xc + rel_est);
-    }
-    if (!est.allFinite()) {
-      r.status = MissionStatus::kNonFinite;
-      r.message =
-          "navigation estimate is not finite at t = " + std::to_string(model.TimeOfStep(k)) + " s";
-      return r;
-    }
-    const long m = k + offset;
-    const State chief_m = model.ChiefAt(m);
-    const Matrix3 vnb_m = astro::VnbRotationFromEci(chief_m);
-    const Matrix3 vnb_true = astro::VnbRotationFromEci(xc);
-    // The command computed now acts on x_cmd at model step m_cmd: the present state, or with a
-    // compensated delay the state predicted one step ahead under the pending command.
-    long m_cmd = m;
-    State x_cmd = est;
-    if (compensate) {
-      m_cmd = m + 1;
-      x_cmd = model.Propagate(est, vnb_m.transpose() * pending_vnb);
-    }
+    if (!plant.deputy().allFinite() || !plant.chief().allFinite()) return stop("state", k);
+    if (k > 0) plant.Sense(k);
+    if (!plant.estimate().allFinite()) return stop("navigation estimate", k);
+    const long m_cmd = plant.CommandStep(k);
+    const State x_cmd = plant.CommandState(k);
     // The plant is not the model: the governor keeps checking its shift until capture, even at
     // t_back = 0 (finished() describes the model's trajectory, not this one).
     const bool needed = gov != nullptr && (gov->t_back_s() != 0.0 || !captured);
@@ -384,36 +313,27 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model,
       if (t_back == 0.0 && !r.dock_time_s) r.dock_time_s = model.TimeOfStep(k);
     }
     State xv_m;
-    const Vector3 u_new_vnb = astro::VnbRotationFromEci(model.ChiefAt(m_cmd)) *
-                              model.Control(m_cmd, x_cmd, t_back, &xv_m);
-    // The command executed in this period, as VNB components, and in the true frame.
-    Vector3 u_vnb = u_new_vnb;
-    if (f.actuation_delay_steps > 0) std::swap(u_vnb, pending_vnb);
-    const Vector3 u_cmd = vnb_true.transpose() * u_vnb;
-    Vector3 u_act = u_cmd;
-    if (tilt > 0.0 && u_act.squaredNorm() > 0.0) {  // turn by `tilt` toward tilt_dir
-      const Vector3 axis = u_act.cross(tilt_dir);
-      if (axis.squaredNorm() > 0.0)
-        u_act = Eigen::AngleAxisd(tilt, axis.normalized()).toRotationMatrix() * u_act;
-    }
-    u_act *= scale;
+    Vector3 u_cmd, u_act;
+    plant.Actuate(m_cmd, model.Control(m_cmd, x_cmd, t_back, &xv_m), &u_cmd, &u_act);
+    const State& xc = plant.chief();
+    const State& xd = plant.deputy();
     // Capture: the first contact docks the vehicles; the free-flying loop that follows is not
     // judged by h1, h3 (what it would violate is counted apart).
     captured = captured || (Position(xd) - Position(xc)).norm() <= cs.options().r_contact_km;
     const constraints::ConstraintValues h =
         RecordStep(cs, model.TimeOfStep(k), xc, xd, u_cmd, &r, captured);
-    if (options.record_trajectory) {
-      const State xv = remap(model.ChiefAt(m_cmd), xc, xv_m);
-      r.trajectory.push_back({model.TimeOfStep(k), xc, xd, xv, u_act, t_back, h});
-    }
+    if (options.record_trajectory)
+      r.trajectory.push_back(
+          {model.TimeOfStep(k), xc, xd, plant.ToTrueFrame(m_cmd, xv_m), u_act, t_back, h});
     r.delta_v_km_s += u_act.norm() * dt;
-    if (filtered)
-      rel_prior = model.Propagate(xc + rel_est, u_cmd) - model.Propagate(xc, Vector3::Zero());
-    xc = astro::PropagateZohJ2(xc, Vector3::Zero(), dt, substeps, gravity);
-    xd = astro::PropagateZohJ2(xd, u_act, dt, substeps, gravity);
+    plant.Advance(u_cmd, u_act);
     r.steps = k + 1;
   }
-  Conclude(cs, model.TimeOfStep(total), xc, xd, options, time_sum, &r, captured);
+  r.reanchors = plant.reanchors();
+  r.reanchor_time_s = plant.reanchor_time_s();
+  r.reanchor_max_offset_steps = plant.reanchor_max_offset_steps();
+  Conclude(cs, model.TimeOfStep(total), plant.chief(), plant.deputy(), options, time_sum, &r,
+           captured);
   return r;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "ltsg/astro/frames.hpp"
 #include "ltsg/astro/kepler.hpp"
 #include "ltsg/common/random.hpp"
 #include "ltsg/constraints/constraint_set.hpp"
@@ -58,9 +59,9 @@ TEST(Faults, RotatingVnbMapRoundTripsAndKeepsTheConeGeometry) {
   const State a = model.ChiefAt(0);
   const State b = model.ChiefAt(1234);
   const State x = testing::NominalDeputy("leo");
-  const State back = FromRotatingVnb(a, ToRotatingVnb(a, x, kMu), kMu);
+  const State back = astro::FromRotatingVnb(a, astro::ToRotatingVnb(a, x, kMu), kMu);
   EXPECT_LT((back - x).norm(), 1e-9);
-  const State moved = FromRotatingVnb(b, ToRotatingVnb(a, x, kMu), kMu);
+  const State moved = astro::FromRotatingVnb(b, astro::ToRotatingVnb(a, x, kMu), kMu);
   EXPECT_NEAR((Position(moved) - Position(b)).norm(), (Position(x) - Position(a)).norm(), 1e-9);
   const double cos_a = std::cos(model.options().constraints.cone_half_angle_rad);
   const auto side = model.options().constraints.approach;

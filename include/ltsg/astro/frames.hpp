@@ -15,4 +15,14 @@ Matrix3 VnbRotationFromEci(const State& chief_eci);
 /// Velocities are rotated, not differentiated in the rotating frame, as the paper's figures do.
 State RelativeStateVnb(const State& chief_eci, const State& x_eci);
 
+/// Relative state of x with respect to `chief`, expressed in the Chief's rotating VNB frame
+/// (position km; velocity km/s as seen in that frame, whose rate is v x a / |v|^2 under
+/// two-body gravity of mu_km3_s2).
+State ToRotatingVnb(const State& chief, const State& x, double mu_km3_s2);
+/// Inverse of ToRotatingVnb, possibly for another Chief: the ECI state with that relative state.
+State FromRotatingVnb(const State& chief, const State& rel, double mu_km3_s2);
+
+/// Argument of latitude of an inclined orbit state, rad in (-pi, pi].
+double ArgumentOfLatitude(const State& x);
+
 }  // namespace ltsg::astro

@@ -66,16 +66,6 @@ Eigen::Matrix2d SteadyStateNavGain(double dt_s,
                                    double velocity_sigma_km_s,
                                    double process_sigma_km_s2);
 
-/// Relative state of x with respect to `chief`, expressed in the Chief's rotating VNB frame
-/// (position km; velocity km/s as seen in that frame, whose rate is v x a / |v|^2 under
-/// two-body gravity of mu_km3_s2).
-State ToRotatingVnb(const State& chief, const State& x, double mu_km3_s2);
-/// Inverse of ToRotatingVnb, possibly for another Chief: the ECI state with that relative state.
-State FromRotatingVnb(const State& chief, const State& rel, double mu_km3_s2);
-
-/// Argument of latitude of an inclined orbit state, rad in (-pi, pi].
-double ArgumentOfLatitude(const State& x);
-
 /// Returns the model step whose Chief has the argument of latitude of `measured_chief`, found by
 /// Newton steps from `guess`.
 long AnchorStep(const governor::ClosedLoopModel& model, const State& measured_chief, long guess);
