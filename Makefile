@@ -76,10 +76,12 @@ fuzz: deps
 	done
 
 # Static analysis: clang-tidy (.clang-tidy, each disabled check explained there) and cppcheck.
+# A file whose preprocessed source and flags passed clang-tidy before is not analysed again
+# (scripts/clang-tidy-cached.sh).
 # Fails on any finding. src/learn/trainer.cpp is left to cppcheck: clang 14 cannot parse
 # LibTorch 1.13's headers with libstdc++ 12 in C++20 (incomplete c10::IValue in std::vector).
 lint: configure
-	@out=$$(ls src/*/*.cpp apps/ltsg/*.cpp | grep -v src/learn/trainer.cpp | xargs -P $(JOBS) -n 4 clang-tidy-14 -p $(BUILD_DIR) --quiet 2>/dev/null; \
+	@out=$$(ls src/*/*.cpp apps/ltsg/*.cpp | grep -v src/learn/trainer.cpp | xargs -P $(JOBS) -n 4 bash scripts/clang-tidy-cached.sh $(BUILD_DIR); \
 	  cppcheck --enable=warning,performance,portability --std=c++20 --inline-suppr --quiet \
 	    --suppress=missingIncludeSystem --suppress=missingInclude -I include -I $(BUILD_DIR)/generated \
 	    src apps 2>&1); \

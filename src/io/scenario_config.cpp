@@ -42,11 +42,11 @@ constexpr Need kOptional = Need::kOptional;
 struct Default {
   Default(Need n) : need(n) {}  // NOLINT(google-explicit-constructor): the table reads better
   Need need;
-  std::optional<Value> literal;  // keys assembled in Build (no binding): their default
+  std::optional<std::int64_t> literal;  // keys assembled in Build (integers): their default
 };
-Default Literal(Value v) {
+Default Literal(std::int64_t v) {
   Default d(kOptional);
-  d.literal = std::move(v);
+  d.literal = v;
   return d;
 }
 
@@ -393,11 +393,11 @@ const std::vector<KeySpec>& Specs() {
       {"learning.models_dir", Kind::kString, kOptional, Any(),
        "model directory of --governor ltsg; empty: models/<scenario.name> beside scenarios/",
        To([](auto& s) -> auto& { return s.models_dir; })},
-      {"learning.window_initial", Kind::kInt, Literal(Value(std::int64_t{0})), IntIn(0, 100000),
+      {"learning.window_initial", Kind::kInt, Literal(0), IntIn(0, 100000),
        "window of the model used at t = 0 (0: no initial model)"},
-      {"learning.window_far", Kind::kInt, Literal(Value(std::int64_t{1})), IntIn(1, 100000),
+      {"learning.window_far", Kind::kInt, Literal(1), IntIn(1, 100000),
        "window of the model used beyond near_distance_km of the Chief, samples"},
-      {"learning.window_near", Kind::kInt, Literal(Value(std::int64_t{1})), IntIn(1, 100000),
+      {"learning.window_near", Kind::kInt, Literal(1), IntIn(1, 100000),
        "window of the model used within near_distance_km, samples"},
       {"learning.near_distance_km", Kind::kDouble, kOptional, Gt(0),
        "distance at which the near model takes over, km",
@@ -430,11 +430,13 @@ const char* RetiredKeyReason(const std::string& path) {
   return nullptr;
 }
 
+bool IsRequired(const KeySpec& spec) { return spec.need.need == kRequired; }
+
 // The default of an optional key: the default Scenario's value, or the literal of a key that
-// Build assembles; empty for a required key.
-std::optional<Value> DefaultValue(const KeySpec& spec) {
-  if (spec.need.need == kRequired) return std::nullopt;
-  if (spec.need.literal) return spec.need.literal;
+// Build assembles. Returned by value, never as an optional<Value> (GCC 12 warns wrongly
+// about the variant's vector under the sanitizers).
+Value DefaultValue(const KeySpec& spec) {
+  if (spec.need.literal) return Value(*spec.need.literal);
   static const Scenario defaults{};
   return spec.bind.get(defaults);
 }
@@ -586,9 +588,8 @@ class Loader {
       const toml::node* node = root.at_path(spec.path).node();
       Value v;
       if (node == nullptr) {
-        const std::optional<Value> d = DefaultValue(spec);
-        if (!d) Fail(spec.path, "missing required key");
-        v = *d;
+        if (IsRequired(spec)) Fail(spec.path, "missing required key");
+        v = DefaultValue(spec);
       } else {
         v = Read(spec, *node);
       }
@@ -837,9 +838,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 std::vector<ScenarioKey> ScenarioKeys() {
   std::vector<ScenarioKey> out;
   for (const auto& s : Specs()) {
-    const std::optional<Value> d = DefaultValue(s);
-    out.push_back(
-        {s.path, KindName(s.kind), !d.has_value(), d ? FormatValue(*d) : "", s.description});
+    const bool required = IsRequired(s);
+    out.push_back({s.path, KindName(s.kind), required,
+                   required ? std::string() : FormatValue(DefaultValue(s)), s.description});
   }
   return out;
 }

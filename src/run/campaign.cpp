@@ -235,18 +235,15 @@ CampaignResult RunCampaign(const Scenario& sc,
     }
   }
 
-  const governor::ClosedLoopModel model =
-      io::GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop));
-  std::unique_ptr<governor::TerminalCertificate> cert;
-  if (sc.tsg.verification == governor::Verification::kCertified)
-    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+  const ScenarioModel flight(sc);
+  const governor::ClosedLoopModel& model = flight.model();
 
   const std::size_t finished = RunTasks(
       todo.size(), o.jobs, cancel, resumed, total,
       [&](std::size_t i) {
         std::string traj;
-        const RunRecord r = FlyCase(sc, model, cert.get(), todo[i].gov, o.seed, todo[i].run,
-                                    retain == Retain::kFull ? &traj : nullptr,
+        const RunRecord r = FlyCase(sc, model, flight.certificate(), todo[i].gov, o.seed,
+                                    todo[i].run, retain == Retain::kFull ? &traj : nullptr,
                                     predictor_model ? &*predictor_model : nullptr);
         if (retain == Retain::kFull)
           WriteFileAtomic(TrajectoryPath(dir, r.governor, r.run_index).string(), traj);
@@ -399,11 +396,8 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
   if (k >= m["runs"].get<std::uint64_t>())
     throw InputError("--case", std::to_string(k),
                      fmt::format("the campaign has runs 0 .. {}", m["runs"].get<int>() - 1));
-  const governor::ClosedLoopModel model =
-      io::GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop));
-  std::unique_ptr<governor::TerminalCertificate> cert;
-  if (sc.tsg.verification == governor::Verification::kCertified)
-    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+  const ScenarioModel flight(sc);
+  const governor::ClosedLoopModel& model = flight.model();
   *identical = true;
   std::optional<learn::PredictorModel> predictor_model;
   if (m.contains("models")) {
@@ -417,8 +411,8 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
   std::vector<RunRecord> out;
   for (const auto& g : m["governors"].get<std::vector<std::string>>()) {
     std::string traj;
-    RunRecord fresh = FlyCase(sc, model, cert.get(), g, m["seed"].get<std::uint64_t>(), k, &traj,
-                              predictor_model ? &*predictor_model : nullptr);
+    RunRecord fresh = FlyCase(sc, model, flight.certificate(), g, m["seed"].get<std::uint64_t>(), k,
+                              &traj, predictor_model ? &*predictor_model : nullptr);
     const fs::path stored = RecordPath(dir, g, k);
     if (fs::exists(stored)) {
       *identical = *identical &&

@@ -9,6 +9,7 @@
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/output_lock.hpp"
+#include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
@@ -105,14 +106,12 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
       todo.push_back(static_cast<std::uint64_t>(k));
     }
   }
-  const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
-  std::unique_ptr<governor::TerminalCertificate> cert;
-  if (sc.tsg.verification == governor::Verification::kCertified)
-    cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+  const ScenarioModel flight(sc);  // the nominal model: datasets refuse [faults] above
   const std::size_t finished = RunTasks(
       todo.size(), o.jobs, cancel, resumed, total,
       [&](std::size_t i) {
-        const io::TrajectorySamples s = SampleTrajectory(sc, model, cert.get(), o.seed, todo[i]);
+        const io::TrajectorySamples s =
+            SampleTrajectory(sc, flight.model(), flight.certificate(), o.seed, todo[i]);
         io::WriteDatasetPart(o.out_path, s);
       },
       progress);

@@ -10,6 +10,13 @@
 
 namespace ltsg::run {
 
+ScenarioModel::ScenarioModel(const io::Scenario& sc)
+    : model_(io::GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop))) {
+  if (sc.tsg.verification == governor::Verification::kCertified)
+    certificate_ = std::make_unique<governor::TerminalCertificate>(model_, sc.certificate);
+}
+ScenarioModel::~ScenarioModel() = default;
+
 GovernorInstance::GovernorInstance() = default;
 GovernorInstance::GovernorInstance(GovernorInstance&&) noexcept = default;
 GovernorInstance& GovernorInstance::operator=(GovernorInstance&&) noexcept = default;

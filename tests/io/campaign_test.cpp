@@ -14,7 +14,6 @@
 #include "testing/fixtures.hpp"
 
 namespace ltsg::io {
-namespace {
 using run::CampaignOptions;
 using run::CampaignProgress;
 using run::CampaignResult;
@@ -23,6 +22,7 @@ using run::MergeCampaigns;
 using run::ParseShard;
 using run::RerunCase;
 using run::RunCampaign;
+namespace {
 
 namespace fs = std::filesystem;
 
@@ -268,14 +268,6 @@ TEST(CampaignShard, ParsesAndRejects) {
 
 namespace ltsg::io {
 namespace {
-using run::CampaignOptions;
-using run::CampaignProgress;
-using run::CampaignResult;
-using run::FlyCase;
-using run::MergeCampaigns;
-using run::ParseShard;
-using run::RerunCase;
-using run::RunCampaign;
 
 // Inputs found by the fuzzers (fuzz/): each must give an InputError, never a crash or UB.
 TEST(CampaignRecord, FuzzerFindingsAreRejectedCleanly) {

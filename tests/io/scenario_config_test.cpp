@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 
 #include "ltsg/common/errors.hpp"
@@ -161,6 +162,26 @@ TEST(ScenarioConfig, EveryKeyIsDocumented) {
     EXPECT_FALSE(k.description.empty()) << k.path;
     EXPECT_EQ(k.required, k.default_value.empty()) << k.path;
   }
+}
+
+// Defaults come from the Scenario struct (the library's, two marked exceptions); required keys
+// have none, and a file that omits an optional key flies its default.
+TEST(ScenarioConfig, DefaultsComeFromTheScenarioStructAndRequiredKeysHaveNone) {
+  std::map<std::string, ScenarioKey> keys;
+  for (const auto& k : ScenarioKeys()) keys[k.path] = k;
+  for (const char* required : {"scenario.name", "chief.a_km", "deputy.dr_eci_km",
+                               "constraints.cone_half_angle_deg", "governor.update_period_s"})
+    EXPECT_TRUE(keys.at(required).required) << required;
+  EXPECT_EQ(keys.at("governor.verification").default_value, "\"certified\"");
+  EXPECT_EQ(keys.at("faults.reanchor_every_s").default_value, "60.0");
+  EXPECT_EQ(keys.at("governor.tolerance_s").default_value, "0.001");
+  EXPECT_EQ(keys.at("controller.q_diag").default_value, "[10.0, 10.0, 10.0, 1.0, 1.0, 1.0]");
+  EXPECT_EQ(keys.at("learning.window_far").default_value, "1");
+  const Scenario s = ParseScenario(Leo(), "test.toml");
+  const Scenario defaults{};
+  EXPECT_EQ(s.tsg.max_iterations, defaults.tsg.max_iterations);
+  EXPECT_EQ(s.mission.faults.reanchor_every_s, 60.0);
+  EXPECT_EQ(s.tsg.verification, governor::Verification::kCertified);
 }
 
 TEST(ScenarioConfig, FaultsAreParsedValidatedAndKeptOutOfTheModelHash) {

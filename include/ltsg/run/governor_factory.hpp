@@ -16,6 +16,23 @@
 
 namespace ltsg::run {
 
+/// The model the governors of a scenario fly (its constraints tightened by [faults] when set,
+/// io::GovernorModelOf) and its terminal certificate (null under full verification). Built once
+/// and shared by every run; not movable, since the certificate refers to the model.
+class ScenarioModel {
+ public:
+  explicit ScenarioModel(const io::Scenario& scenario);
+  ScenarioModel(const ScenarioModel&) = delete;
+  ScenarioModel& operator=(const ScenarioModel&) = delete;
+  ~ScenarioModel();
+  const governor::ClosedLoopModel& model() const { return model_; }
+  const governor::TerminalCertificate* certificate() const { return certificate_.get(); }
+
+ private:
+  governor::ClosedLoopModel model_;
+  std::unique_ptr<governor::TerminalCertificate> certificate_;
+};
+
 /// A governor and what it owns (the hybrid governor's predictor). Movable, not copyable.
 class GovernorInstance {
  public:
