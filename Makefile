@@ -27,7 +27,9 @@ build: configure
 
 # The LEO mission with the L-TSG (shipped models/leo) next to the TSG from the same start, then
 # the figures and report: out/demo-leo/{ltsg,tsg}/, out/demo-leo/report.md, out/demo-leo/figures/.
-demo: build
+# Builds the ltsg program only (no tests, benchmarks or LibTorch training).
+demo: configure
+	cmake --build $(BUILD_DIR) --parallel $(JOBS) --target ltsg_cli
 	$(LTSG) simulate scenarios/leo.toml --governor ltsg,tsg --out out/demo-leo
 	$(LTSG) report out/demo-leo
 

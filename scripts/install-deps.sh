@@ -9,7 +9,8 @@ packages=(
   libgtest-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin libhdf5-dev
   clang-14 libclang-rt-14-dev clang-tidy-14 cppcheck
-  libtorch-dev                      # training only (ltsg train); 1.13.1, CPU
+  libtorch-dev                      # training only (ltsg-train); 1.13.1, CPU
+  help2man hyperfine                # the man page; start-up benchmarks (make bench-startup)
   python3-matplotlib python3-numpy  # ltsg report plots through /usr/bin/python3
 )
 

@@ -50,6 +50,10 @@ if(TARGET ltsg_cli)
   target_compile_definitions(apps_cli_test PRIVATE LTSG_CLI_PATH="$<TARGET_FILE:ltsg_cli>")
   ltsg_add_test(apps output_integrity)
   target_compile_definitions(apps_output_integrity_test PRIVATE LTSG_CLI_PATH="$<TARGET_FILE:ltsg_cli>")
+  if(TARGET ltsg_train_cli)  # `ltsg train` runs ltsg-train from beside ltsg
+    add_dependencies(apps_cli_test ltsg_train_cli)
+    add_dependencies(apps_output_integrity_test ltsg_train_cli)
+  endif()
   find_package(MPI COMPONENTS CXX QUIET)
   if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
     target_compile_definitions(apps_cli_test PRIVATE LTSG_TEST_MPI=1

@@ -1,16 +1,31 @@
-add_executable(ltsg_cli main.cpp simulate.cpp gains.cpp keys.cpp campaign.cpp dataset.cpp inspect.cpp
-               train.cpp report.cpp)
+# Two programs (README, "Programs"): ltsg, every subcommand but training, without LibTorch; and
+# ltsg-train, which `ltsg train` runs, the only program that links LibTorch.
 find_package(MPI COMPONENTS CXX QUIET)
 find_package(Threads REQUIRED)
-target_link_libraries(ltsg_cli PRIVATE Threads::Threads)
+
+add_library(ltsg_cli_common STATIC program.cpp)
+target_link_libraries(ltsg_cli_common PUBLIC ltsg::common CLI11::CLI11 fmt::fmt Threads::Threads)
 if(MPI_CXX_FOUND)
-  target_link_libraries(ltsg_cli PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(ltsg_cli PRIVATE LTSG_HAVE_MPI=1)
+  target_link_libraries(ltsg_cli_common PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(ltsg_cli_common PUBLIC LTSG_HAVE_MPI=1)
 endif()
+ltsg_set_warnings(ltsg_cli_common)
+ltsg_apply_sanitizers(ltsg_cli_common)
+
+add_executable(ltsg_cli main.cpp simulate.cpp gains.cpp keys.cpp campaign.cpp dataset.cpp
+                        inspect.cpp report.cpp)
 set_target_properties(ltsg_cli PROPERTIES OUTPUT_NAME ltsg)
-target_link_libraries(ltsg_cli PRIVATE ltsg::ltsg ltsg::train ltsg::learn_torch CLI11::CLI11 fmt::fmt
-                                       nlohmann_json::nlohmann_json)
+target_link_libraries(ltsg_cli PRIVATE ltsg_cli_common ltsg::ltsg nlohmann_json::nlohmann_json)
 ltsg_set_warnings(ltsg_cli)
 ltsg_apply_sanitizers(ltsg_cli)
-install(TARGETS ltsg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(ltsg_cli PRIVATE LTSG_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+install(TARGETS ltsg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(LTSG_WITH_TORCH)
+  add_executable(ltsg_train_cli train_main.cpp train.cpp)
+  set_target_properties(ltsg_train_cli PROPERTIES OUTPUT_NAME ltsg-train)
+  target_link_libraries(ltsg_train_cli PRIVATE ltsg_cli_common ltsg::train ltsg::io)
+  ltsg_set_warnings(ltsg_train_cli)
+  ltsg_apply_sanitizers(ltsg_train_cli)
+  install(TARGETS ltsg_train_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -19,35 +19,6 @@
 
 namespace ltsg::apps {
 
-std::atomic<bool> g_cancel{false};
-extern "C" void OnSignal(int) { g_cancel.store(true); }
-
-namespace {}  // namespace
-
-Progress::Progress(std::string label, bool quiet)
-    : label_(std::move(label)), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0) {}
-
-void Progress::Report(int done, int total, int resumed, double elapsed_s) {
-  if (quiet_ || total == 0) return;
-  const int fresh = done - resumed;
-  const double rate = elapsed_s > 0 ? fresh / elapsed_s : 0.0;
-  const double eta = rate > 0 ? (total - done) / rate : 0.0;
-  if (tty_) {
-    const int width = 30;
-    const int filled = width * done / total;
-    fmt::print(stderr, "\r{} [{}{}] {}/{}  {:.2f}/s  ETA {:.0f} s   ", label_,
-               std::string(static_cast<std::size_t>(filled), '#'),
-               std::string(static_cast<std::size_t>(width - filled), '.'), done, total, rate, eta);
-    if (done == total) fmt::print(stderr, "\n");
-  } else {
-    const int every = std::max(1, total / 20);
-    if (done == total || done % every == 0 || done == resumed) {
-      fmt::print(stderr, "{}: {}/{} ({} resumed), {:.2f}/s, ETA {:.0f} s\n", label_, done, total,
-                 resumed, rate, eta);
-    }
-  }
-}
-
 namespace {
 
 std::vector<std::string> SplitComma(const std::string& s) {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace ltsg::apps {
 
@@ -22,6 +23,19 @@ Runner AddDatasetCommand(CLI::App& app);
 Runner AddInspectCommand(CLI::App& app);
 Runner AddTrainCommand(CLI::App& app);
 Runner AddReportCommand(CLI::App& app);
+
+/// A subcommand's parser node and its runner.
+struct Command {
+  CLI::App* app;
+  Runner run;
+};
+
+/// Parses argv into `app` (adding --version and the exit-code footer), runs the parsed command
+/// (or `app` itself when it is one of `commands`) and maps error classes to exit codes.
+int RunProgram(CLI::App& app, const std::vector<Command>& commands, int argc, char** argv);
+
+/// The exit codes and where the documentation is, printed under every --help.
+const char* HelpFooter();
 
 /// Set by SIGINT/SIGTERM: long jobs stop scheduling work and exit 130.
 extern std::atomic<bool> g_cancel;

@@ -33,6 +33,7 @@ struct Args {
   std::string out;
   std::vector<std::string> sets;
   bool quiet = false;
+  bool fail_on_failure = false;  // --fail-on-mission-failure: exit 6 unless every mission succeeded
 };
 
 void PrintSummary(const io::Scenario& sc,
@@ -217,6 +218,9 @@ Runner AddSimulateCommand(CLI::App& app) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--quiet", a->quiet, "Print nothing on success");
+  app.add_flag("--fail-on-mission-failure", a->fail_on_failure,
+               "Exit 6 when a mission flown did not succeed (not docked, a violation, a non-finite "
+               "state); the outputs are written first");
   return [a]() {
     a->governors.clear();
     for (std::size_t p = 0; p <= a->governor.size();) {
@@ -301,7 +305,10 @@ Runner AddSimulateCommand(CLI::App& app) {
         PrintSummary(sc, *a, g, r, flown.size() == 1 ? base : fmt::format("{}/{}", base, g));
     }
     if (!a->quiet && flown.size() > 1) PrintComparison(flown);
-    return 0;
+    const bool all_succeeded = std::all_of(flown.begin(), flown.end(), [](const auto& f) {
+      return f.second.status == sim::MissionStatus::kSuccess;
+    });
+    return a->fail_on_failure && !all_succeeded ? static_cast<int>(ExitCode::kMissionFailed) : 0;
   };
 }
 

@@ -10,11 +10,12 @@ namespace ltsg {
 /// Process exit codes of the `ltsg` program, one per error class.
 enum class ExitCode : int {
   kOk = 0,
-  kRuntime = 1,  // unexpected failure inside the program
-  kInput = 2,    // scenario file, command-line flag or initial condition
-  kModel = 3,    // learned-model file
-  kDataset = 4,  // dataset file
-  kIo = 5,       // cannot read or write a file
+  kRuntime = 1,        // unexpected failure inside the program
+  kInput = 2,          // scenario file, command-line flag or initial condition
+  kModel = 3,          // learned-model file
+  kDataset = 4,        // dataset file
+  kIo = 5,             // cannot read or write a file
+  kMissionFailed = 6,  // --fail-on-mission-failure: a mission flown did not succeed
 };
 
 /// Bad external input: names the file, the field and the reason, as
