@@ -63,12 +63,21 @@ if(LTSG_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# Package config: find_package(ltsg) -> ltsg::ltsg.
+# Package config: find_package(ltsg [COMPONENTS governor sim learn io run]) (docs/install.md).
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ltsg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/ltsg/build_info.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ltsg)
-install(EXPORT ltsgTargets NAMESPACE ltsg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
+foreach(_component governor sim learn io run)
+  install(EXPORT ltsg-${_component}-targets NAMESPACE ltsg::
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
+endforeach()
+# pkg-config for the governor component (flight code built without CMake).
+# Relocatable: the prefix is found from the .pc file's own directory.
+file(RELATIVE_PATH LTSG_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+configure_file(cmake/ltsg-governor.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 configure_package_config_file(cmake/ltsgConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
@@ -77,4 +86,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ltsgConfigVersion.c
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
-install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg)
+# share/ltsg: the scenarios and, beside them, the shipped models they name (models/<scenario>,
+# as DefaultModelDir looks for them), so the installed ltsg flies --governor ltsg as is.
+install(DIRECTORY scenarios models DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg)

@@ -18,7 +18,10 @@ function(ltsg_apply_sanitizers target)
 endfunction()
 
 function(ltsg_add_module name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "COMPONENT" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  if(NOT ARG_COMPONENT)
+    set(ARG_COMPONENT ${name})
+  endif()
   add_library(ltsg_${name} STATIC ${ARG_SOURCES})
   add_library(ltsg::${name} ALIAS ltsg_${name})
   set_target_properties(ltsg_${name} PROPERTIES EXPORT_NAME ${name})
@@ -48,7 +51,8 @@ function(ltsg_add_module name)
     "set(LTSG_DEPS_${name} ${_deps})\nset(LTSG_FILES_${name} ${_files})\nlist(APPEND LTSG_MODULES ${name})\n")
   ltsg_set_warnings(ltsg_${name})
   ltsg_apply_sanitizers(ltsg_${name})
-  install(TARGETS ltsg_${name} EXPORT ltsgTargets
+  # One export set per package component (cmake/ltsgConfig.cmake.in).
+  install(TARGETS ltsg_${name} EXPORT ltsg-${ARG_COMPONENT}-targets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 

@@ -1,16 +1,16 @@
 # Modules depend downward only (docs/architecture.md): common <- astro <- control, constraints
 # <- governor <- sim, learn <- io (file formats) <- run (orchestration) <- apps.
-ltsg_add_module(common
+ltsg_add_module(common COMPONENT governor
   SOURCES common/check.cpp common/random.cpp
   DEPENDS Eigen3::Eigen)
-ltsg_add_module(astro
+ltsg_add_module(astro COMPONENT governor
   SOURCES astro/two_body.cpp astro/kepler.cpp astro/orbital_elements.cpp astro/frames.cpp
           astro/ephemeris.cpp
   DEPENDS ltsg::common)
-ltsg_add_module(control
+ltsg_add_module(control COMPONENT governor
   SOURCES control/linearization.cpp control/zoh.cpp control/dare.cpp control/gain_schedule.cpp
   DEPENDS ltsg::astro)
-ltsg_add_module(constraints
+ltsg_add_module(constraints COMPONENT governor
   SOURCES constraints/constraint_set.cpp
   DEPENDS ltsg::astro)
 ltsg_add_module(governor
@@ -49,7 +49,7 @@ add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)
 target_link_libraries(ltsg INTERFACE ltsg::common ltsg::astro ltsg::control ltsg::constraints
                                      ltsg::governor ltsg::sim ltsg::learn ltsg::io ltsg::run)
-install(TARGETS ltsg EXPORT ltsgTargets)
+install(TARGETS ltsg EXPORT ltsg-run-targets)
 
 # learn_torch: training with LibTorch, the only target that includes it. Not installed: embedding
 # code runs the Eigen network (ltsg::learn) and needs no LibTorch.

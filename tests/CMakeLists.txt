@@ -61,7 +61,7 @@ if(TARGET ltsg_cli)
   endif()
 endif()
 
-# examples/ built against the installed package (find_package(ltsg)), as a user would.
+# The installed package used as a user would (tests/install/install_test.cmake).
 add_test(NAME install.embed_governor_against_installed_package
          COMMAND ${CMAKE_COMMAND}
                  -DBUILD_DIR=${PROJECT_BINARY_DIR}

@@ -119,6 +119,31 @@ std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
 
 }  // namespace
 
+namespace {
+
+// report_figures.py: $LTSG_SCRIPTS_DIR, else share/ltsg/scripts of the installed tree beside
+// this program (bin/../share), else the source tree this program was built from.
+std::string ReportScript() {
+  const char* env = std::getenv("LTSG_SCRIPTS_DIR");
+  if (env != nullptr) return (fs::path(env) / "report_figures.py").string();
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed =
+        self.parent_path() / ".." / "share" / "ltsg" / "scripts" / "report_figures.py";
+    if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
+  }
+  return (fs::path(LTSG_SCRIPTS_DIR) / "report_figures.py").string();
+}
+
+// The interpreter of the plots: $LTSG_PYTHON, else the one found at configure time.
+std::string PythonInterpreter() {
+  const char* env = std::getenv("LTSG_PYTHON");
+  return env != nullptr && *env != '\0' ? env : LTSG_DEFAULT_PYTHON;
+}
+
+}  // namespace
+
 Runner AddReportCommand(CLI::App& app) {
   struct Args {
     std::string dir;
@@ -214,19 +239,20 @@ Runner AddReportCommand(CLI::App& app) {
     const io::Scenario sc = io::ParseScenario(ReadText(scenario_toml), scenario_toml);
     const fs::path figures = dir / "figures";
     io::WriteReportData(inputs, (figures / "data").string(), a->max_rows);
-    const char* env = std::getenv("LTSG_SCRIPTS_DIR");
-    const std::string script =
-        (fs::path(env != nullptr ? env : LTSG_SCRIPTS_DIR) / "report_figures.py").string();
+    const std::string script = ReportScript();
+    const std::string python = PythonInterpreter();
     std::string cmd = fmt::format(
-        "MPLBACKEND=Agg /usr/bin/python3 '{}' '{}' '{}' '{}' {} {}", script,
+        "MPLBACKEND=Agg '{}' '{}' '{}' '{}' '{}' {} {}", python, script,
         (figures / "data").string(), figures.string(), sc.name,
         sc.closed_loop.constraints.cone_half_angle_rad * 180.0 / 3.141592653589793,
         sc.closed_loop.constraints.approach == constraints::ApproachSide::kPlusVbar ? "+vbar"
                                                                                     : "-vbar");
     for (const auto& in : inputs) cmd += " " + in.governor;
     if (std::system(cmd.c_str()) != 0)
-      throw std::runtime_error("plotting failed: " + cmd +
-                               " (needs /usr/bin/python3 with python3-matplotlib: make deps)");
+      throw std::runtime_error(fmt::format(
+          "plotting failed: {} (needs {} with numpy and matplotlib, Debian python3-matplotlib; "
+          "another interpreter: LTSG_PYTHON=/path/to/python3)",
+          cmd, python));
     std::string md = fmt::format(
         "# ltsg report: {} ({})\n\nSource: `{}` ({} {}), scenario hash `{}`.\n\n", sc.name, kind,
         a->dir, kind == "campaign" ? "campaign" : "mission",

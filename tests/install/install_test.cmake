@@ -1,29 +1,84 @@
-# Installs the build tree into a scratch prefix, then configures, builds and runs examples/
-# against it with find_package(ltsg), exactly as a user's project would.
+# Installs the build tree into a scratch prefix and uses it as a user would, from outside the
+# source tree: C++-only client projects (examples/) with find_package(ltsg), the governor-only
+# one also through pkg-config, and the installed ltsg on the installed scenarios and models.
 file(REMOVE_RECURSE ${WORK_DIR})
-file(MAKE_DIRECTORY ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR}/run)
 if(NOT CONFIG)
   set(CONFIG Release)
 endif()
 function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  WORKING_DIRECTORY ${WORK_DIR}/run)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "command failed (${rc}): ${ARGN}\n${out}\n${err}")
   endif()
   message(STATUS "${out}")
+  set(run_output "${out}" PARENT_SCOPE)
 endfunction()
-run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix --config ${CONFIG})
-run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/build
-    -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=${CONFIG})
-run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --parallel 2)
-run(${WORK_DIR}/build/embed_governor ${WORK_DIR}/prefix/share/ltsg/scenarios/leo.toml)
-run(${WORK_DIR}/build/governor_only)
-# The governor-only client links no file-format library (docs/architecture.md).
-file(GLOB_RECURSE _link_files ${WORK_DIR}/build/CMakeFiles/governor_only.dir/link.txt)
-file(READ ${_link_files} _link)
-foreach(lib hdf5 toml fmt nlohmann ltsg_io ltsg_run ltsg_sim ltsg_learn)
-  if(_link MATCHES "${lib}")
-    message(FATAL_ERROR "governor_only links ${lib}: ${_link}")
+# Fails when the executable or its link line names a file-format library or module.
+function(expect_governor_only exe link_txt)
+  execute_process(COMMAND readelf -d ${exe} OUTPUT_VARIABLE needed)
+  set(_link "")
+  if(link_txt)
+    file(READ ${link_txt} _link)
+  endif()
+  foreach(lib hdf5 toml fmt nlohmann json ltsg_io ltsg_run ltsg_sim ltsg_learn torch)
+    if(needed MATCHES "${lib}" OR _link MATCHES "${lib}")
+      message(FATAL_ERROR "${exe} links ${lib}:\n${needed}\n${_link}")
+    endif()
+  endforeach()
+endfunction()
+
+set(prefix ${WORK_DIR}/prefix)
+run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --config ${CONFIG})
+
+# 1. Governor only (LANGUAGES CXX, COMPONENTS governor): Eigen, no file-format library.
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/governor_only -DGOVERNOR_ONLY=ON
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${CONFIG})
+if(run_output MATCHES "HDF5|tomlplusplus|nlohmann|fmt")
+  message(FATAL_ERROR "the governor component looked for more than Eigen:\n${run_output}")
+endif()
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/governor_only --parallel 2)
+run(${WORK_DIR}/governor_only/governor_only)
+file(GLOB_RECURSE _link_txt ${WORK_DIR}/governor_only/CMakeFiles/governor_only.dir/link.txt)
+expect_governor_only(${WORK_DIR}/governor_only/governor_only "${_link_txt}")
+
+# 2. The same client through pkg-config (ltsg-governor.pc), no CMake.
+find_program(CXX NAMES c++ g++ REQUIRED)
+set(ENV{PKG_CONFIG_PATH} ${prefix}/lib/pkgconfig)
+execute_process(COMMAND pkg-config --cflags --libs ltsg-governor OUTPUT_VARIABLE pc
+                RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "pkg-config ltsg-governor failed (${rc})")
+endif()
+separate_arguments(pc UNIX_COMMAND "${pc}")
+run(${CXX} -std=c++20 -O2 ${SOURCE_DIR}/examples/governor_only.cpp ${pc}
+    -o ${WORK_DIR}/governor_only_pc)
+run(${WORK_DIR}/governor_only_pc)
+expect_governor_only(${WORK_DIR}/governor_only_pc "")
+
+# 3. A full client (every component), also C++ only.
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/full
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${CONFIG})
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/full --parallel 2)
+run(${WORK_DIR}/full/embed_governor ${prefix}/share/ltsg/scenarios/leo.toml)
+
+# 4. The installed ltsg flies both governors on an installed scenario with the installed models,
+#    and writes the report with the installed plotting script (LTSG_SCRIPTS_DIR unset).
+unset(ENV{LTSG_SCRIPTS_DIR})
+run(${prefix}/bin/ltsg simulate ${prefix}/share/ltsg/scenarios/leo.toml --governor ltsg,tsg
+    --quiet --out ${WORK_DIR}/run/leo)
+run(${prefix}/bin/ltsg report ${WORK_DIR}/run/leo)
+if(NOT run_output MATCHES "report.md")
+  message(FATAL_ERROR "ltsg report wrote no report.md: ${run_output}")
+endif()
+foreach(f leo/report.md leo/figures/trajectories_vnb.png leo/ltsg/summary.json
+          leo/tsg/summary.json)
+  if(NOT EXISTS ${WORK_DIR}/run/${f})
+    message(FATAL_ERROR "the installed ltsg did not write ${f}")
   endif()
 endforeach()
-message(STATUS "governor_only links: ${_link}")
+run(${prefix}/bin/ltsg train --help)
+file(GLOB_RECURSE _installed RELATIVE ${prefix} ${prefix}/*)
+list(LENGTH _installed _count)
+message(STATUS "installed ${_count} files under ${prefix}")
