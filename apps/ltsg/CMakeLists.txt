@@ -41,3 +41,31 @@ if(LTSG_WITH_TORCH)
   ltsg_apply_sanitizers(ltsg_train_cli)
   install(TARGETS ltsg_train_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# Man pages from --help and --version (help2man, Debian package; make deps installs it).
+find_program(LTSG_HELP2MAN help2man)
+if(LTSG_HELP2MAN AND NOT LTSG_SANITIZE)
+  set(_man ${CMAKE_CURRENT_BINARY_DIR}/man)
+  add_custom_command(
+    OUTPUT ${_man}/ltsg.1
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${_man}
+    COMMAND ${LTSG_HELP2MAN} --no-info --no-discard-stderr --section 1
+            --name "constraint-enforcing rendezvous and docking with the Time Shift Governor"
+            --output ${_man}/ltsg.1 $<TARGET_FILE:ltsg_cli>
+    DEPENDS ltsg_cli
+    COMMENT "help2man: ltsg.1" VERBATIM)
+  set(_pages ${_man}/ltsg.1)
+  if(TARGET ltsg_train_cli)
+    add_custom_command(
+      OUTPUT ${_man}/ltsg-train.1
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${_man}
+      COMMAND ${LTSG_HELP2MAN} --no-info --no-discard-stderr --section 1
+              --name "train the time-shift predictor of ltsg (LibTorch)"
+              --output ${_man}/ltsg-train.1 $<TARGET_FILE:ltsg_train_cli>
+      DEPENDS ltsg_train_cli
+      COMMENT "help2man: ltsg-train.1" VERBATIM)
+    list(APPEND _pages ${_man}/ltsg-train.1)
+  endif()
+  add_custom_target(ltsg_man ALL DEPENDS ${_pages})
+  install(FILES ${_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()

@@ -30,9 +30,14 @@ struct Command {
   Runner run;
 };
 
-/// Parses argv into `app` (adding --version and the exit-code footer), runs the parsed command
-/// (or `app` itself when it is one of `commands`) and maps error classes to exit codes.
-int RunProgram(CLI::App& app, const std::vector<Command>& commands, int argc, char** argv);
+/// Parses argv into `app` (adding --version, printing "PROGRAM VERSION (COMMIT)", and the
+/// exit-code footer), runs the parsed command (or `app` itself when it is one of `commands`) and
+/// maps error classes to exit codes.
+int RunProgram(const char* program,
+               CLI::App& app,
+               const std::vector<Command>& commands,
+               int argc,
+               char** argv);
 
 /// The exit codes and where the documentation is, printed under every --help.
 const char* HelpFooter();

@@ -66,7 +66,7 @@ int Run(int argc, char** argv) {
   add("inspect", "Validate a dataset or a run record and print what it holds",
       apps::AddInspectCommand);
   add("keys", "List every scenario-file key with its type and default", apps::AddKeysCommand);
-  return apps::RunProgram(app, commands, argc, argv);
+  return apps::RunProgram("ltsg", app, commands, argc, argv);
 }
 
 }  // namespace

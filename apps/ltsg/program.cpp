@@ -53,9 +53,13 @@ void Progress::Report(int done, int total, int resumed, double elapsed_s) {
   }
 }
 
-int RunProgram(CLI::App& app, const std::vector<Command>& commands, int argc, char** argv) {
+int RunProgram(const char* program,
+               CLI::App& app,
+               const std::vector<Command>& commands,
+               int argc,
+               char** argv) {
   for (int i = 0; i < argc; ++i) g_command_line += (i ? " " : "") + std::string(argv[i]);
-  app.set_version_flag("--version", fmt::format("ltsg {} ({})", kVersion, kGitCommit));
+  app.set_version_flag("--version", fmt::format("{} {} ({})", program, kVersion, kGitCommit));
   app.footer(HelpFooter());
   try {
     app.parse(argc, argv);

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
     CLI::App app{"ltsg train: the time-shift predictor from a dataset (docs/learning.md)",
                  "ltsg train"};
     const std::vector<ltsg::apps::Command> commands = {{&app, ltsg::apps::AddTrainCommand(app)}};
-    return ltsg::apps::RunProgram(app, commands, argc, argv);
+    return ltsg::apps::RunProgram("ltsg-train", app, commands, argc, argv);
   } catch (...) {  // nothing may escape main: report and exit with the runtime code
     std::fputs("ltsg: internal error: unexpected exception\n", stderr);
     return static_cast<int>(ltsg::ExitCode::kRuntime);

@@ -237,6 +237,42 @@ TEST_F(CliTest, BadFlagsAreInputErrors) {
   EXPECT_EQ(RunCli("--help").exit_code, 0);
 }
 
+TEST_F(CliTest, HelpGivesTheExitCodesAndTrainRunsLtsgTrain) {
+  const CliRun help = RunCli("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* w : {"Exit codes:", "2 bad input", "6 a mission failed", "man ltsg", "train"})
+    EXPECT_NE(help.output.find(w), std::string::npos) << w << ": " << help.output;
+  const CliRun train = RunCli("train --help");
+  EXPECT_EQ(train.exit_code, 0) << train.output;
+  EXPECT_NE(train.output.find("--data"), std::string::npos) << train.output;
+  EXPECT_NE(RunCli("train --version").output.find("ltsg-train 0.1"), std::string::npos);
+  EXPECT_EQ(RunCli("train --data x.h5").exit_code, 2);  // ltsg-train's own parse error
+  // Without ltsg-train beside it, ltsg says what is missing instead of failing obscurely.
+  const fs::path alone = dir_ / "ltsg";
+  fs::copy_file(LTSG_CLI_PATH, alone);
+  const CliRun missing = RunCommand(alone.string() + " train --help");
+  EXPECT_EQ(missing.exit_code, 1) << missing.output;
+  EXPECT_NE(missing.output.find("ltsg-train"), std::string::npos) << missing.output;
+  EXPECT_EQ(RunCommand(alone.string() + " --version").exit_code, 0);
+}
+
+TEST_F(CliTest, AFailedMissionExitsSixOnlyWhenAsked) {
+  // A tenth of a period: the Deputy is still ~50 km out, so the mission does not dock.
+  const std::string short_leo = "simulate " + Leo() + " --set mission.duration_periods=0.1 --quiet";
+  const CliRun plain = RunCli(short_leo + " --out " + (dir_ / "a").string());
+  EXPECT_EQ(plain.exit_code, 0) << plain.output;
+  const CliRun asked =
+      RunCli(short_leo + " --fail-on-mission-failure --out " + (dir_ / "b").string());
+  EXPECT_EQ(asked.exit_code, 6) << asked.output;
+  EXPECT_TRUE(fs::exists(dir_ / "b" / "summary.json"));  // written before the exit code
+  const CliRun docked = RunCli("simulate " + Leo() +
+                               " --set 'deputy.dr_eci_km=[0.0, 0.0, 0.0]' --set "
+                               "'deputy.dv_eci_km_s=[0.0, 0.0, 0.0]' --quiet "
+                               "--fail-on-mission-failure --out " +
+                               (dir_ / "c").string());
+  EXPECT_EQ(docked.exit_code, 0) << docked.output;
+}
+
 }  // namespace
 }  // namespace ltsg
 
