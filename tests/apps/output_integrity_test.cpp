@@ -108,13 +108,15 @@ class IntegrityTest : public ::testing::Test {
 
 TEST_F(IntegrityTest, TwoCampaignsIntoOneDirectoryNeverMix) {
   const fs::path out = dir_ / "c";
-  const pid_t first = Spawn({"campaign", Leo(), "--runs", "24", "--jobs", "1", "--seed", "1",
+  // Six runs on one thread (~3 s, ~60 s under the sanitizers) outlast the second job's start
+  // (~15 ms: it is refused at the lock, before any model is built).
+  const pid_t first = Spawn({"campaign", Leo(), "--runs", "6", "--jobs", "1", "--seed", "1",
                              "--quiet", "--out", out.string()},
                             P("first.log"));
   ASSERT_GT(first, 0);
   ASSERT_TRUE(WaitForHolder(out, first)) << Read(dir_ / "first.log");
   const CliRun second =
-      RunCli("campaign " + Leo() + " --runs 24 --seed 2 --quiet --out " + out.string());
+      RunCli("campaign " + Leo() + " --runs 6 --seed 2 --quiet --out " + out.string());
   Expect(second, 2, {"being written by another job", ("pid " + std::to_string(first)).c_str()});
   ASSERT_EQ(Wait(first), 0) << Read(dir_ / "first.log");
   int records = 0;
@@ -122,7 +124,7 @@ TEST_F(IntegrityTest, TwoCampaignsIntoOneDirectoryNeverMix) {
     EXPECT_EQ(io::ReadRunRecord(e.path().string()).seed, 1u) << e.path();
     ++records;
   }
-  EXPECT_EQ(records, 24);
+  EXPECT_EQ(records, 6);
 }
 
 TEST_F(IntegrityTest, TwoSimulationsIntoOneDirectoryNeverMix) {

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <string>
 
 #include "ltsg/common/random.hpp"
 #include "ltsg/governor/prediction.hpp"
@@ -166,6 +167,9 @@ TEST(Certificate, VerdictsEqualTheFullHorizonUnderTightenedConstraints) {
 
 TEST(Certificate, MissionsFlyTheSameTimeShiftsWithEitherVerification) {
   for (const char* name : {"leo", "molniya", "leo_strict_docking"}) {
+    // Molniya under full verification is the longest mission of the suite: not flown under
+    // LTSG_TEST_SCALE < 1 (the sanitizer pass; plain runs fly it).
+    if (TestScale() < 1.0 && std::string(name) == "molniya") continue;
     const auto& model = testing::ShippedModel(name);
     TsgOptions full = testing::ShippedScenario(name).tsg, cert = full;
     full.verification = Verification::kFull;

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <new>
 #include <tuple>
@@ -95,6 +96,21 @@ TEST(HotPath, TsgUpdatesAllocateNothing) {
   EXPECT_EQ(n, 0);
   EXPECT_GE(gov.t_back_s(), t0);
   EXPECT_GT(extension_steps, 0);  // the kept shift's prediction was followed too
+}
+
+TEST(HotPath, UpdatesOnANonFiniteStateAllocateNothing) {
+  const governor::ClosedLoopModel& model = testing::ShippedModel("leo");
+  const io::Scenario& sc = testing::ShippedScenario("leo");
+  governor::TsgGovernor gov(model, sc.tsg, &testing::ShippedCertificate("leo"));
+  State x = testing::NominalDeputy("leo");
+  ASSERT_TRUE(gov.Initialize(0, x).feasible);
+  x[4] = std::numeric_limits<double>::quiet_NaN();
+  bool unverified = true;
+  const long n = Allocations([&] {
+    for (long k = 10; k <= 50; k += 10) unverified = unverified && gov.Update(k, x).unverified;
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(unverified);
 }
 
 TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {

@@ -183,3 +183,42 @@ TEST(HybridGovernor, RejectsBadOptions) {
 
 }  // namespace
 }  // namespace ltsg::governor
+
+namespace ltsg::governor {
+namespace {
+
+// The flight-code contract of Update (shift_governor.hpp): a non-finite state is reported, not
+// thrown: the shift in force is kept, the update says it is unverified, and the next finite
+// state is governed again.
+TEST(ShiftGovernorContract, ANonFiniteStateIsReportedUnverifiedNotThrown) {
+  const auto& sc = testing::ShippedScenario("leo");
+  const ClosedLoopModel& model = testing::ShippedModel("leo");
+  ScriptedPredictor predictor([](int, double prev) { return Propose(prev); });
+  HybridOptions ho = sc.hybrid;
+  ho.tsg = sc.tsg;
+  TsgGovernor tsg(model, sc.tsg, &testing::ShippedCertificate("leo"));
+  HybridGovernor hybrid(model, predictor, ho, &testing::ShippedCertificate("leo"));
+  for (ShiftGovernor* gov : std::initializer_list<ShiftGovernor*>{&tsg, &hybrid}) {
+    const State x0 = testing::NominalDeputy("leo");
+    ASSERT_TRUE(gov->Initialize(0, x0).feasible);
+    const double held = gov->t_back_s();
+    State bad = x0;
+    bad[3] = std::numeric_limits<double>::quiet_NaN();
+    UpdateSummary s;
+    EXPECT_NO_THROW(s = gov->Update(0, bad));
+    EXPECT_TRUE(s.unverified);
+    EXPECT_EQ(gov->t_back_s(), held);
+    EXPECT_EQ(s.t_back_s, held);
+    EXPECT_TRUE(std::isfinite(model.Control(0, x0, gov->t_back_s()).norm()));
+    bad[0] = std::numeric_limits<double>::infinity();
+    EXPECT_NO_THROW(s = gov->Update(0, bad));
+    EXPECT_TRUE(s.unverified);
+    EXPECT_EQ(gov->t_back_s(), held);
+    // Back to a finite state: governed and verified again.
+    EXPECT_NO_THROW(s = gov->Update(0, x0));
+    EXPECT_FALSE(s.unverified);
+  }
+}
+
+}  // namespace
+}  // namespace ltsg::governor

@@ -227,7 +227,11 @@ TEST(RuntimeAssurance, TheLtsgNeverViolatesUnflaggedWithTheShippedModelsFromRand
         io::ReadModel(testing::SourcePath(std::string("models/") + name), &sc);
     Random rng(20261216, 1);
     Tally t;
-    const int n = Cases(name == std::string("leo") ? 6 : 2);
+    // Molniya missions are 8 times LEO's; under LTSG_TEST_SCALE = 0.1 (sanitizers) none is
+    // flown here (the hybrid governor flies Molniya under them in InferenceDecisions).
+    const bool leo = name == std::string("leo");
+    const int n = leo ? Cases(6) : testing::ScaledCases(2, 0);
+    if (n == 0) continue;
     for (int c = 0; c < n; ++c) {
       const Start s = c % 2 == 0 ? DrawStart(rng, sc.chief, sc.closed_loop.mu_km3_s2,
                                              constraints::ApproachSide::kMinusVbar)

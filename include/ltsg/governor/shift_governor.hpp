@@ -9,6 +9,21 @@ namespace ltsg::governor {
 
 /// Stateful governor holding t_back and how far ahead it is verified (VerifiedShift). Not
 /// thread-safe; one instance per mission.
+///
+/// Flight-code contract (examples/governor_only.cpp; tested in hot_path_allocation_test.cpp and
+/// hybrid_governor_test.cpp):
+/// - Construction checks everything that can be wrong with the inputs: option ranges
+///   (TsgOptions/HybridOptions::Validate), a certificate for certified verification, the
+///   model's own options; it throws std::invalid_argument naming the option. Build the model,
+///   certificate and governor before flight.
+/// - Initialize (once, before the loop) and Update throw nothing on any state, and Update
+///   allocates nothing, finite state or not: a non-finite or infeasible state is reported.
+///   Initialize says feasible = false with a message; Update keeps the shift in force and sets
+///   UpdateSummary::unverified (SPEC §5), and the next finite state is governed again. The work of
+///   one update is bounded by TsgOptions::max_prediction_steps (UpdateSummary::budget_limited when
+///   it binds).
+/// - The caller flies model.Control(k, x, t_back_s()) and decides what an unverified update
+///   means for its mission (abort, hold, continue); the governor never hides one.
 class ShiftGovernor {
  public:
   virtual ~ShiftGovernor() = default;
