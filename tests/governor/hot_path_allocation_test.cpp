@@ -101,16 +101,24 @@ TEST(HotPath, TsgUpdatesAllocateNothing) {
 TEST(HotPath, UpdatesOnANonFiniteStateAllocateNothing) {
   const governor::ClosedLoopModel& model = testing::ShippedModel("leo");
   const io::Scenario& sc = testing::ShippedScenario("leo");
-  governor::TsgGovernor gov(model, sc.tsg, &testing::ShippedCertificate("leo"));
-  State x = testing::NominalDeputy("leo");
-  ASSERT_TRUE(gov.Initialize(0, x).feasible);
-  x[4] = std::numeric_limits<double>::quiet_NaN();
-  bool unverified = true;
-  const long n = Allocations([&] {
-    for (long k = 10; k <= 50; k += 10) unverified = unverified && gov.Update(k, x).unverified;
-  });
-  EXPECT_EQ(n, 0);
-  EXPECT_TRUE(unverified);
+  const learn::PredictorModel m = io::ReadModel(testing::SourcePath("models/leo"), &sc);
+  learn::NetworkPredictor predictor(m);
+  governor::TsgGovernor tsg(model, sc.tsg, &testing::ShippedCertificate("leo"));
+  governor::HybridGovernor hybrid(model, predictor, io::HybridOptionsOf(sc),
+                                  &testing::ShippedCertificate("leo"));
+  for (governor::ShiftGovernor* gov :
+       std::initializer_list<governor::ShiftGovernor*>{&tsg, &hybrid}) {
+    State x = testing::NominalDeputy("leo");
+    ASSERT_TRUE(gov->Initialize(0, x).feasible);
+    x[4] = std::numeric_limits<double>::quiet_NaN();
+    bool unverified = true;
+    const long n = Allocations([&] {
+      for (long k = 10; k <= 10L * (m.max_window() + 3); k += 10)
+        unverified = unverified && gov->Update(k, x).unverified;
+    });
+    EXPECT_EQ(n, 0);
+    EXPECT_TRUE(unverified);
+  }
 }
 
 TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
