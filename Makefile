@@ -11,7 +11,7 @@ LTSG := $(BUILD_DIR)/apps/ltsg/ltsg
 export CCACHE_BASEDIR ?= $(CURDIR)
 export CCACHE_NOHASHDIR ?= 1
 
-.PHONY: all deps configure build demo models test test-sanitize fuzz lint bench bench-budget format format-check clean
+.PHONY: all deps configure build demo models test test-sanitize fuzz lint bench bench-budget bench-startup format format-check clean
 
 all: build
 
@@ -100,6 +100,15 @@ bench-budget: build
 	mkdir -p bench/results
 	$(BUILD_DIR)/bench/ltsg_update_budget --runs 100 --seed 1 --jobs $(JOBS) \
 	  --out bench/results/$(shell hostname)-$(shell date +%Y%m%d)-budget.json
+
+# Whole-command start-up (hyperfine): ltsg --version, ltsg-train --version, and one nominal LEO
+# mission with the TSG (docs/performance.md, "Start-up").
+STARTUP_OUT := $(CURDIR)/bench/results/$(shell hostname)-$(shell date +%Y%m%d)-startup.json
+bench-startup: build
+	mkdir -p bench/results
+	cd $$(mktemp -d) && hyperfine -N --warmup 3 --runs 20 --export-json $(STARTUP_OUT) \
+	  '$(CURDIR)/$(LTSG) --version' '$(CURDIR)/$(BUILD_DIR)/apps/ltsg/ltsg-train --version' \
+	  '$(CURDIR)/$(LTSG) simulate $(CURDIR)/scenarios/leo.toml --governor tsg --quiet --out sim'
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

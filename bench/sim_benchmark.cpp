@@ -19,6 +19,19 @@ void BM_ModelBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_ModelBuild)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// The terminal certificate of each scenario (docs/certificate.md): built once per model, by
+// every campaign, dataset, simulate and test process that verifies with it.
+void BM_CertificateBuild(benchmark::State& state) {
+  const auto& sc = Scenario(kScenarioNames[state.range(0)]);
+  const auto& model = Model(kScenarioNames[state.range(0)]);
+  for (auto _ : state) {
+    governor::TerminalCertificate cert(model, sc.certificate);
+    benchmark::DoNotOptimize(cert);
+  }
+  state.SetLabel(kScenarioNames[state.range(0)]);
+}
+BENCHMARK(BM_CertificateBuild)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 // Arg 0: scenario; arg 1: verification (0 full, 1 certified), compared in one run
 // (docs/certificate.md).
 void BM_MissionNominalTsg(benchmark::State& state) {

@@ -233,6 +233,16 @@ Runner AddSimulateCommand(CLI::App& app) {
       p = q + 1;
     }
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
+    // The output belongs to this job from here, before the model is built (a second writer is
+    // refused at once), and is replaced as a whole once every mission has flown: never a mix of
+    // two runs, never a stale governor.
+    const std::string base =
+        a->out.empty() ? fmt::format("out/{}-{}", sc.name, a->governor) : a->out;
+    const io::OutputLock lock(base, CommandLine());
+    if (!IsSimulateOutput(base))
+      throw InputError(base, "--out",
+                       "holds other content than an ltsg simulate output (a campaign, or files "
+                       "of yours); choose another --out");
     const governor::ClosedLoopModel model =
         io::GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop));
 
@@ -265,16 +275,6 @@ Runner AddSimulateCommand(CLI::App& app) {
       cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
     const std::optional<learn::PredictorModel> pm =
         run::PredictorModelFor(a->governors, sc, a->models);
-
-    // The output belongs to this job from here (a second writer is refused), and is replaced
-    // as a whole once every mission has flown: never a mix of two runs, never a stale governor.
-    const std::string base =
-        a->out.empty() ? fmt::format("out/{}-{}", sc.name, a->governor) : a->out;
-    const io::OutputLock lock(base, CommandLine());
-    if (!IsSimulateOutput(base))
-      throw InputError(base, "--out",
-                       "holds other content than an ltsg simulate output (a campaign, or files "
-                       "of yours); choose another --out");
 
     std::vector<std::pair<std::string, sim::MissionResult>> flown;
     for (const std::string& g : a->governors) {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "ltsg/astro/two_body.hpp"
 #include "ltsg/common/check.hpp"
@@ -218,6 +219,16 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
                     1;
   radius_.resize(static_cast<std::size_t>(nodes));
   const double cos_a = std::cos(c.cone_half_angle_rad);
+  // The Chief at each phase sample and its approach axis: the same for every shift cell.
+  struct PhaseSample {
+    Vector3 r, v, axis;
+  };
+  std::vector<PhaseSample> chief(static_cast<std::size_t>(n_phase));
+  for (int p = 0; p < n_phase; ++p) {
+    const State xc = eph.StateAt(p * dphase);
+    chief[static_cast<std::size_t>(p)] = {Position(xc), Velocity(xc),
+                                          axis_sign * Velocity(xc).normalized()};
+  }
   for (int i = 0; i < nodes; ++i) {
     const double m_lo = options.min_shift_s * std::pow(options.shift_ratio, i);
     const double m_hi = m_lo * options.shift_ratio;
@@ -232,17 +243,15 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
     const double reach = tube_r_km + v_max * ds + a_max * m_hi * dp;
     double worst = std::numeric_limits<double>::infinity();
     for (int p = 0; p < n_phase && worst > 0.0; ++p) {
-      const double t = p * dphase;
-      const State xc = eph.StateAt(t);
-      const State xv = eph.StateAt(t + s);
-      const Vector3 g = Position(xv) - Position(xc);
-      const Vector3 gv = Velocity(xv) - Velocity(xc);
+      const PhaseSample& xc = chief[static_cast<std::size_t>(p)];
+      const State xv = eph.StateAt(p * dphase + s);
+      const Vector3 g = Position(xv) - xc.r;
+      const Vector3 gv = Velocity(xv) - xc.v;
       const double gn = g.norm();
       const double dock = (c.r_contact_km - gn) / kr - dock_corr;
       double inside = -std::numeric_limits<double>::infinity();
       if (gn > 0.0) {
-        const Vector3 d = axis_sign * Velocity(xc).normalized();
-        const double cos_t = std::clamp(d.dot(g) / gn, -1.0, 1.0);
+        const double cos_t = std::clamp(xc.axis.dot(g) / gn, -1.0, 1.0);
         if (cos_t > cos_a) {
           const double theta = std::acos(cos_t);
           // Distance to the cone's surface, less the verification's own margin (eroded cone).

@@ -128,22 +128,22 @@ TEST_F(IntegrityTest, TwoCampaignsIntoOneDirectoryNeverMix) {
 }
 
 TEST_F(IntegrityTest, TwoSimulationsIntoOneDirectoryNeverMix) {
-  // The first job (Molniya over four periods, ~4.5 s) outlasts the second's start-up (~1 s).
+  // The first job (two LEO missions, ~1.5 s) outlasts the second's refusal at the lock, which
+  // comes before any model is built (~20 ms).
   const fs::path out = dir_ / "s";
   const pid_t first =
-      Spawn({"simulate", testing::SourcePath("scenarios/molniya.toml"), "--governor", "tsg,none",
-             "--set", "mission.duration_periods=4", "--quiet", "--out", out.string()},
+      Spawn({"simulate", Leo(), "--governor", "tsg,none", "--quiet", "--out", out.string()},
             P("first.log"));
   ASSERT_GT(first, 0);
   ASSERT_TRUE(WaitForHolder(out, first)) << Read(dir_ / "first.log");
-  const CliRun second =
-      RunCli("simulate " + Leo() + " --seed 3 --run-index 1 --out " + out.string());
+  const CliRun second = RunCli("simulate " + testing::SourcePath("scenarios/molniya.toml") +
+                               " --seed 3 --run-index 1 --out " + out.string());
   Expect(second, 2, {"being written by another job"});
   ASSERT_EQ(Wait(first), 0) << Read(dir_ / "first.log");
   for (const char* g : {"tsg", "none"}) {
     const json s = json::parse(Read(out / g / "summary.json"));
     EXPECT_EQ(s["governor"], g);
-    EXPECT_EQ(s["scenario"], "molniya");
+    EXPECT_EQ(s["scenario"], "leo");        // the first job's scenario, not the second's
     EXPECT_TRUE(s["run_index"].is_null());  // the nominal start of the first job, not the second's
   }
 }
