@@ -58,9 +58,10 @@ struct CertificateSummary {
 class TerminalCertificate {
  public:
   /// Builds S, the contraction factor, the remainder bounds and the shift table. Cost: one
-  /// Jacobian and a 6x6 eigenproblem per table node plus a phase scan per shift node
-  /// (LEO ~0.1 s, Molniya ~0.4 s). Never throws for a scenario where no certificate exists:
-  /// summary().available is false and Radius() returns 0 (predictions then run in full).
+  /// Jacobian and a 6x6 eigenproblem per table node plus a phase scan per shift node (LEO
+  /// ~0.2 s, Molniya ~1.6 s: docs/performance.md). Never throws for a scenario where no
+  /// certificate exists: summary().available is false and Radius() returns 0 (predictions then
+  /// run in full).
   TerminalCertificate(const ClosedLoopModel& model, const CertificateOptions& options);
 
   /// Returns the S-norm radius r such that e' S e <= r^2 certifies every later step for shift
