@@ -56,9 +56,13 @@ function(ltsg_add_module name)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-# ltsg_add_test(MODULE FILE [LIBS targets...]): tests/<MODULE>/<FILE>_test.cpp -> <MODULE>_<FILE>_test
+# ltsg_add_test(MODULE FILE [LIBS targets...] [LABELS ...] [SHARDS n]):
+# tests/<MODULE>/<FILE>_test.cpp -> <MODULE>_<FILE>_test. One CTest test per test case; with
+# LTSG_TEST_SHARDS=ON, one per gtest shard (SHARDS of them, default 1) instead, so that the
+# cases of a shard share one process and the shipped models and certificates it builds once
+# (the sanitizer pass, where a certificate takes 5 to 35 s; Makefile "test-sanitize").
 function(ltsg_add_test module file)
-  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "SHARDS" "LIBS;LABELS" ${ARGN})
   set(target ${module}_${file}_test)
   add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/${module}/${file}_test.cpp)
   target_link_libraries(${target} PRIVATE ltsg::ltsg ltsg_testing GTest::gtest_main ${ARG_LIBS})
@@ -68,6 +72,23 @@ function(ltsg_add_test module file)
   if("torch" IN_LIST ARG_LABELS)
     set(_env ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${module};${ARG_LABELS}" ${_env})
+  if(NOT LTSG_TEST_SHARDS)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS "${module};${ARG_LABELS}" ${_env})
+    return()
+  endif()
+  if(NOT ARG_SHARDS)
+    set(ARG_SHARDS 1)
+  endif()
+  math(EXPR _last "${ARG_SHARDS} - 1")
+  foreach(i RANGE ${_last})
+    set(_name ${target}.shard${i}of${ARG_SHARDS})
+    add_test(NAME ${_name} COMMAND ${target})
+    set(_shard_env GTEST_TOTAL_SHARDS=${ARG_SHARDS} GTEST_SHARD_INDEX=${i})
+    if("torch" IN_LIST ARG_LABELS)
+      list(APPEND _shard_env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    endif()
+    set_tests_properties(${_name} PROPERTIES LABELS "${module};${ARG_LABELS}"
+                         ENVIRONMENT "${_shard_env}")
+  endforeach()
 endfunction()
