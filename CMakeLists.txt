@@ -23,8 +23,12 @@ option(LTSG_CCACHE "Compile through ccache when it is installed (README \"Develo
 if(LTSG_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(LTSG_CCACHE_PROGRAM ccache)
   if(LTSG_CCACHE_PROGRAM)
-    set(CMAKE_C_COMPILER_LAUNCHER ${LTSG_CCACHE_PROGRAM})
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${LTSG_CCACHE_PROGRAM})
+    # Paths below this checkout are hashed relative to it (CCACHE_BASEDIR), so any clone, built
+    # with make or with cmake --build, hits the entries of an earlier one.
+    set(_ccache ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
+                ${LTSG_CCACHE_PROGRAM})
+    set(CMAKE_C_COMPILER_LAUNCHER ${_ccache})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${_ccache})
   endif()
 endif()
 

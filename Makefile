@@ -6,10 +6,6 @@ JOBS ?= $(shell nproc)
 BUILD_TYPE ?= Release
 WERROR := $(if $(filter true,$(CI)),ON,OFF)
 LTSG := $(BUILD_DIR)/apps/ltsg/ltsg
-# ccache (when installed): paths below this checkout are hashed relative to it, so a fresh clone
-# elsewhere hits the cache of an earlier one.
-export CCACHE_BASEDIR ?= $(CURDIR)
-export CCACHE_NOHASHDIR ?= 1
 
 .PHONY: all deps configure build demo models test test-sanitize fuzz lint bench bench-budget bench-startup format format-check clean
 
