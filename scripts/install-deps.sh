@@ -12,6 +12,8 @@ packages=(
   libtorch-dev                      # training only (ltsg-train); 1.13.1, CPU
   help2man hyperfine                # the man page; start-up benchmarks (make bench-startup)
   python3-matplotlib python3-numpy  # ltsg report plots through /usr/bin/python3
+  python3-dev pybind11-dev python3-pytest  # the Python module (python/) and its tests
+  python3-nbclient python3-nbformat python3-ipykernel  # executes examples/python/*.ipynb
 )
 
 missing=()
