@@ -19,6 +19,7 @@ option(LTSG_WITH_TORCH "Build LibTorch training (ltsg::learn_torch, ltsg-train, 
 option(LTSG_TEST_SHARDS "One CTest test per gtest shard instead of per test case (cmake/LtsgHelpers.cmake)" OFF)
 option(LTSG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (ON in CI)" OFF)
 set(LTSG_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address;undefined")
+option(LTSG_BUILD_PYTHON "Build the Python module when pybind11 is found (not with sanitizers or fuzzing)" ON)
 option(LTSG_CCACHE "Compile through ccache when it is installed (README \"Development\")" ON)
 if(LTSG_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(LTSG_CCACHE_PROGRAM ccache)
@@ -52,6 +53,16 @@ if(NOT LTSG_GIT_COMMIT)
 endif()
 configure_file(cmake/build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ltsg/build_info.hpp @ONLY)
 
+# The interpreter of ltsg report's figures and of the Python module: Debian's /usr/bin/python3
+# (python3-matplotlib, python3-numpy) when present, else python3 on the PATH; the environment
+# variable LTSG_PYTHON overrides it for report at run time.
+if(EXISTS /usr/bin/python3)
+  set(_python /usr/bin/python3)
+else()
+  find_program(_python NAMES python3 python)
+endif()
+set(LTSG_PYTHON "${_python}" CACHE FILEPATH "Python interpreter of ltsg report and the Python module")
+
 add_subdirectory(src)
 if(LTSG_BUILD_APPS)
   find_package(CLI11 REQUIRED)
@@ -66,6 +77,16 @@ if(LTSG_BUILD_BENCHMARKS)
 endif()
 if(LTSG_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(LTSG_BUILD_PYTHON AND NOT LTSG_SANITIZE AND NOT LTSG_FUZZ)
+  set(PYBIND11_FINDPYTHON ON)
+  set(Python_EXECUTABLE ${LTSG_PYTHON})
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "pybind11 not found (Debian pybind11-dev): the Python module is not built")
+  endif()
 endif()
 
 # Package config: find_package(ltsg [COMPONENTS governor sim learn io run]) (docs/install.md).

@@ -37,7 +37,7 @@ ltsg_add_module(io
 # run: flying missions from scenarios: governors by name, campaigns, dataset generation.
 ltsg_add_module(run
   SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp
-          run/dataset_generation.cpp
+          run/dataset_generation.cpp run/simulate.cpp
   DEPENDS ltsg::io
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt)
 

@@ -18,15 +18,8 @@ set_target_properties(ltsg_cli PROPERTIES OUTPUT_NAME ltsg)
 target_link_libraries(ltsg_cli PRIVATE ltsg_cli_common ltsg::ltsg nlohmann_json::nlohmann_json)
 ltsg_set_warnings(ltsg_cli)
 ltsg_apply_sanitizers(ltsg_cli)
-# ltsg report runs scripts/report_figures.py (installed to share/ltsg/scripts) with LTSG_PYTHON:
-# Debian's /usr/bin/python3 (python3-matplotlib) when present, else python3 on the PATH; the
-# environment variable LTSG_PYTHON overrides it at run time.
-if(EXISTS /usr/bin/python3)
-  set(_python /usr/bin/python3)
-else()
-  find_program(_python NAMES python3 python)
-endif()
-set(LTSG_PYTHON "${_python}" CACHE FILEPATH "Python interpreter of ltsg report's figures")
+# ltsg report runs scripts/report_figures.py (installed to share/ltsg/scripts) with LTSG_PYTHON
+# (top-level CMakeLists.txt).
 target_compile_definitions(ltsg_cli PRIVATE LTSG_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
                                             LTSG_DEFAULT_PYTHON="${LTSG_PYTHON}")
 install(TARGETS ltsg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

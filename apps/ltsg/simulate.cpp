@@ -2,6 +2,8 @@
 // ltsg simulate: one mission on the nominal or a dispersed initial state; prints a summary and
 // writes summary.json, trajectory.csv, config.resolved.toml and manifest.json (all atomically,
 // and only once the mission has run, so bad input never leaves a partial directory).
+#include "ltsg/run/simulate.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -17,7 +19,6 @@
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/run/governor_factory.hpp"
-#include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::apps {
@@ -169,13 +170,13 @@ bool IsSimulateOutput(const std::filesystem::path& dir) {
 }
 
 // Side-by-side table of the governors flown from the same start.
-void PrintComparison(const std::vector<std::pair<std::string, sim::MissionResult>>& flown) {
+void PrintComparison(const std::vector<run::FlownMission>& flown) {
   fmt::print("\ncomparison (same initial state)\n  {:<26}", "");
-  for (const auto& [g, r] : flown) fmt::print("{:>14}", g);
+  for (const auto& f : flown) fmt::print("{:>14}", f.label.governor);
   fmt::print("\n");
   auto row = [&](const char* name, auto value) {
     fmt::print("  {:<26}", name);
-    for (const auto& [g, r] : flown) fmt::print("{:>14}", value(r));
+    for (const auto& f : flown) fmt::print("{:>14}", value(f.result));
     fmt::print("\n");
   };
   using R = sim::MissionResult;
@@ -222,16 +223,7 @@ Runner AddSimulateCommand(CLI::App& app) {
                "Exit 6 when a mission flown did not succeed (not docked, a violation, a non-finite "
                "state); the outputs are written first");
   return [a]() {
-    a->governors.clear();
-    for (std::size_t p = 0; p <= a->governor.size();) {
-      const std::size_t q = std::min(a->governor.find(',', p), a->governor.size());
-      const std::string g = a->governor.substr(p, q - p);
-      run::CheckGovernorName(g);
-      if (std::find(a->governors.begin(), a->governors.end(), g) != a->governors.end())
-        throw InputError("--governor", g, "given twice");
-      a->governors.push_back(g);
-      p = q + 1;
-    }
+    a->governors = run::ParseGovernorList(a->governor);
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     // The output belongs to this job from here, before the model is built (a second writer is
     // refused at once), and is replaced as a whole once every mission has flown: never a mix of
@@ -243,70 +235,35 @@ Runner AddSimulateCommand(CLI::App& app) {
       throw InputError(base, "--out",
                        "holds other content than an ltsg simulate output (a campaign, or files "
                        "of yours); choose another --out");
-    const governor::ClosedLoopModel model =
-        io::GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop));
-
-    State deputy0;
-    int draws = 1;
-    if (a->run_index) {
-      const sim::DispersedStart d = sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion,
-                                                           sc.tsg, a->seed, *a->run_index);
-      if (!d.accepted) {
-        throw InputError(
-            sc.source, "dispersion.max_draws",
-            fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
-                        *a->run_index, a->seed, d.draws));
-      }
-      deputy0 = d.deputy_eci;
-      draws = d.draws;
-    } else {
-      deputy0 = sim::NominalStart(model, 0, sc.deputy_mean);
-      const State chief0 = model.ChiefAt(0);
-      const auto v = model.constraints().CheckState(chief0, deputy0);
-      if (v != constraints::Violation::kNone) {
-        throw InputError(sc.source, "deputy.dr_eci_km",
-                         fmt::format("the nominal initial state violates {} at t = 0",
-                                     constraints::ToString(v)));
-      }
-    }
-
-    std::unique_ptr<governor::TerminalCertificate> cert;
-    if (sc.tsg.verification == governor::Verification::kCertified)
-      cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
+    const run::ScenarioModel model(sc);
     const std::optional<learn::PredictorModel> pm =
         run::PredictorModelFor(a->governors, sc, a->models);
-
-    std::vector<std::pair<std::string, sim::MissionResult>> flown;
-    for (const std::string& g : a->governors) {
-      const run::GovernorInstance gov =
-          run::MakeGovernor(g, sc, model, cert.get(), pm ? &*pm : nullptr);
-      sim::MissionResult r = sim::RunMission(
-          model, gov.get(), deputy0, io::MissionOptionsOf(sc, a->seed, a->run_index.value_or(0)));
-      if (r.status == sim::MissionStatus::kInfeasibleStart) {
-        throw InputError(sc.source, a->run_index ? "dispersion" : "deputy.dr_eci_km", r.message);
-      }
-      flown.emplace_back(g, std::move(r));
-    }
+    run::SimulateOptions options;
+    options.governors = a->governors;
+    options.seed = a->seed;
+    options.run_index = a->run_index;
+    const std::vector<run::FlownMission> flown =
+        run::Simulate(sc, model, options, pm ? &*pm : nullptr);
 
     io::StagingDir staging(base);
-    for (const auto& [g, r] : flown) {
+    for (const auto& [label, r] : flown) {
       const std::string dir =
-          flown.size() == 1 ? staging.path() : fmt::format("{}/{}", staging.path(), g);
+          flown.size() == 1 ? staging.path() : fmt::format("{}/{}", staging.path(), label.governor);
       std::filesystem::create_directories(dir);
-      const io::MissionLabel label{g, a->seed, a->run_index, draws};
       io::WriteFileAtomic(dir + "/trajectory.csv", io::TrajectoryCsv(r));
       io::WriteFileAtomic(dir + "/config.resolved.toml", sc.resolved_toml);
       io::WriteFileAtomic(dir + "/manifest.json", io::ManifestJson(sc, a->seed, CommandLine()));
       io::WriteFileAtomic(dir + "/summary.json", io::MissionSummaryJson(sc, label, r));
     }
     staging.Commit();
-    for (const auto& [g, r] : flown) {
+    for (const auto& [label, r] : flown) {
       if (!a->quiet)
-        PrintSummary(sc, *a, g, r, flown.size() == 1 ? base : fmt::format("{}/{}", base, g));
+        PrintSummary(sc, *a, label.governor, r,
+                     flown.size() == 1 ? base : fmt::format("{}/{}", base, label.governor));
     }
     if (!a->quiet && flown.size() > 1) PrintComparison(flown);
     const bool all_succeeded = std::all_of(flown.begin(), flown.end(), [](const auto& f) {
-      return f.second.status == sim::MissionStatus::kSuccess;
+      return f.result.status == sim::MissionStatus::kSuccess;
     });
     return a->fail_on_failure && !all_succeeded ? static_cast<int>(ExitCode::kMissionFailed) : 0;
   };

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+// One mission from a scenario (`ltsg simulate`, the Python module's simulate): the nominal or a
+// dispersed start, flown by one or more governors from the same initial state.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ltsg/common/types.hpp"
+#include "ltsg/io/results.hpp"
+#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/learn/predictor_model.hpp"
+#include "ltsg/run/governor_factory.hpp"
+#include "ltsg/sim/mission.hpp"
+
+namespace ltsg::run {
+
+struct SimulateOptions {
+  std::vector<std::string> governors = {"tsg"};  ///< each flown from the same start, in order
+  std::uint64_t seed = 1;                        ///< dispersion master seed
+  std::optional<std::uint64_t> run_index;        ///< dispersed draw K of `seed`; unset: nominal
+  bool record_trajectory = true;
+};
+
+struct FlownMission {
+  io::MissionLabel label;  ///< governor, seed, run index and draws, as summary.json has them
+  sim::MissionResult result;
+};
+
+/// Flies each governor of `options` from the scenario's nominal start (or dispersed draw
+/// run_index). `predictor_model` is required when a governor is "ltsg" (PredictorModelFor).
+/// Throws InputError naming the scenario file and key when the start is infeasible (the nominal
+/// state violates a constraint, no feasible draw within dispersion.max_draws, or no feasible
+/// initial shift) and for an unknown or repeated governor name. A mission that fails in flight
+/// is a result, not an error (MissionResult::status).
+std::vector<FlownMission> Simulate(const io::Scenario& scenario,
+                                   const ScenarioModel& model,
+                                   const SimulateOptions& options,
+                                   const learn::PredictorModel* predictor_model = nullptr);
+
+/// Parses a governor list as --governor gives it ("ltsg,tsg"): names checked, none repeated.
+std::vector<std::string> ParseGovernorList(const std::string& list);
+
+}  // namespace ltsg::run

@@ -1,0 +1,100 @@
+# SPDX-License-Identifier: MIT
+"""One mission from a scenario: ``ltsg.simulate`` (the library's ``ltsg simulate``)."""
+
+import json
+import os
+import time
+
+from . import _core
+from .scenario import as_scenario
+
+_GOVERNORS = ("tsg", "ltsg", "none")
+
+
+class Mission:
+    """A flown mission: ``summary`` (the dict ``summary.json`` holds), ``trajectory`` (numpy
+    arrays, one row per control step, ECI, km, km/s, km/s^2, s) and ``updates`` (one entry per
+    active governor update)."""
+
+    def __init__(self, core, scenario, overhead):
+        self._core = core
+        self.scenario = scenario
+        self._summary = None
+        self._trajectory = None
+        self._updates = None
+        self.timing = overhead  # {"core_s": ..., "total_s": ...}: see docs/python.md
+
+    governor = property(lambda self: self._core.governor)
+    status = property(lambda self: self._core.status,
+                      doc="success, infeasible_start, not_docked, violation or non_finite")
+    success = property(lambda self: self._core.success)
+
+    @property
+    def summary(self):
+        """summary.json as a dict: the same keys and values as ``ltsg simulate`` writes."""
+        if self._summary is None:
+            self._summary = json.loads(self._core.summary_json())
+        return self._summary
+
+    @property
+    def trajectory(self):
+        """Time histories (numpy): t_s (n,), chief_eci, deputy_eci, virtual_target_eci (n, 6),
+        u_km_s2 (n, 3), t_back_s, h1, h2_km_s2, h3_km_s (n,). Empty with
+        record_trajectory=False."""
+        if self._trajectory is None:
+            self._trajectory = self._core.trajectory()
+        return self._trajectory
+
+    @property
+    def updates(self):
+        """Active governor updates (numpy columns and lists of names)."""
+        if self._updates is None:
+            self._updates = self._core.updates()
+        return self._updates
+
+    def relative_state(self):
+        """Deputy minus Chief, ECI (n, 6): km and km/s."""
+        t = self.trajectory
+        return t["deputy_eci"] - t["chief_eci"]
+
+    def to_pandas(self):
+        """The trajectory as a pandas DataFrame with the CSV's column names (needs pandas)."""
+        from .readers import trajectory_frame
+        return trajectory_frame(self.trajectory)
+
+    def __repr__(self):
+        s = self.summary
+        return (f"<ltsg.Mission {self.governor}: {self.status}, delta-V "
+                f"{s['delta_v_km_s']:.4f} km/s, {s['violations']} violations>")
+
+
+def _governor_list(governor):
+    if isinstance(governor, str):
+        return governor.split(",")
+    return list(governor)
+
+
+def simulate(scenario, governor="tsg", models=None, seed=1, run_index=None,
+             record_trajectory=True):
+    """Flies one mission and returns a :class:`Mission`.
+
+    scenario: an :class:`ltsg.Scenario`, a path or a dict. governor: "tsg", "ltsg", "none",
+    or several ("ltsg,tsg" or a list): each is flown from the same start and a dict
+    {name: Mission} is returned. models: model directory of "ltsg" (default: the scenario's).
+    seed, run_index: fly dispersed draw run_index of seed (None: the nominal start). The
+    mission runs without the GIL. Raises ltsg.InputError (infeasible start, bad name) and
+    ltsg.ModelError.
+    """
+    t0 = time.perf_counter()
+    sc = as_scenario(scenario)
+    names = _governor_list(governor)
+    missions, core_s = _core.simulate(sc._core, names, os.fspath(models) if models else "",
+                                      int(seed), None if run_index is None else int(run_index),
+                                      bool(record_trajectory))
+    out = {m.governor: Mission(m, sc, None) for m in missions}
+    total = time.perf_counter() - t0
+    for m in out.values():
+        m.timing = {"core_s": core_s, "total_s": total}
+    if isinstance(governor, str) and "," not in governor:
+        return out[governor]
+    return out

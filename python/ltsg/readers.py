@@ -1,0 +1,167 @@
+# SPDX-License-Identifier: MIT
+"""Readers of what the CLI writes (README "Outputs"): mission summaries and trajectories,
+campaign directories, datasets."""
+
+import csv
+import json
+import os
+
+import numpy as np
+
+from . import _core
+from .errors import InputError
+
+_STATE = ("x_km", "y_km", "z_km", "vx_km_s", "vy_km_s", "vz_km_s")
+
+
+def _file_in(path, name):
+    path = os.fspath(path)
+    return os.path.join(path, name) if os.path.isdir(path) else path
+
+
+def _read_json(path, what):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except FileNotFoundError:
+        raise InputError(f"{path}: no {what} here", path, "", f"no {what} here") from None
+    except json.JSONDecodeError as e:
+        raise InputError(f"{path}: not JSON ({e})", path, "", f"not JSON ({e})") from None
+
+
+def read_summary(path):
+    """summary.json of a mission (a file, or the directory ``ltsg simulate`` wrote) as a dict."""
+    return _read_json(_file_in(path, "summary.json"), "summary.json")
+
+
+def read_trajectory(path):
+    """trajectory.csv (a file or a mission directory) as numpy arrays, with the keys of
+    :attr:`ltsg.Mission.trajectory`."""
+    path = _file_in(path, "trajectory.csv")
+    try:
+        with open(path, encoding="utf-8") as f:
+            header = f.readline().strip().split(",")
+            data = np.loadtxt(f, delimiter=",", ndmin=2)
+    except FileNotFoundError:
+        raise InputError(f"{path}: no trajectory.csv here", path, "", "no trajectory.csv here") \
+            from None
+    except ValueError as e:
+        raise InputError(f"{path}: not a trajectory CSV ({e})", path, "", str(e)) from None
+    col = {name: i for i, name in enumerate(header)}
+    expected = ["t_s"] + [f"{p}_{s}" for p in ("chief", "deputy", "target") for s in _STATE] + \
+        ["ux_km_s2", "uy_km_s2", "uz_km_s2", "t_back_s", "h1", "h2_km_s2", "h3_km_s"]
+    missing = [c for c in expected if c not in col]
+    if missing:
+        raise InputError(f"{path}: header: missing columns {missing}", path, "header",
+                         f"missing columns {missing}")
+    if data.size == 0:
+        data = np.zeros((0, len(header)))
+
+    def cols(names):
+        return np.ascontiguousarray(data[:, [col[n] for n in names]])
+
+    return {
+        "t_s": data[:, col["t_s"]].copy(),
+        "chief_eci": cols([f"chief_{s}" for s in _STATE]),
+        "deputy_eci": cols([f"deputy_{s}" for s in _STATE]),
+        "virtual_target_eci": cols([f"target_{s}" for s in _STATE]),
+        "u_km_s2": cols(["ux_km_s2", "uy_km_s2", "uz_km_s2"]),
+        "t_back_s": data[:, col["t_back_s"]].copy(),
+        "h1": data[:, col["h1"]].copy(),
+        "h2_km_s2": data[:, col["h2_km_s2"]].copy(),
+        "h3_km_s": data[:, col["h3_km_s"]].copy(),
+    }
+
+
+def trajectory_frame(trajectory):
+    """A trajectory dict as a pandas DataFrame with the CSV's column names (needs pandas)."""
+    import pandas as pd  # optional dependency
+    t = trajectory
+    columns = {"t_s": t["t_s"]}
+    for key, prefix in (("chief_eci", "chief"), ("deputy_eci", "deputy"),
+                        ("virtual_target_eci", "target")):
+        for i, s in enumerate(_STATE):
+            columns[f"{prefix}_{s}"] = t[key][:, i]
+    for i, a in enumerate("xyz"):
+        columns[f"u{a}_km_s2"] = t["u_km_s2"][:, i]
+    for k in ("t_back_s", "h1", "h2_km_s2", "h3_km_s"):
+        columns[k] = t[k]
+    return pd.DataFrame(columns)
+
+
+class Campaign:
+    """A campaign directory (``ltsg campaign`` or :func:`ltsg.campaign`): its summary
+    (summary.json), manifest, one record per (run, governor), and per-run trajectories when it
+    was run with retain="full"."""
+
+    def __init__(self, out_dir):
+        self.out_dir = os.fspath(out_dir)
+        self.summary = _read_json(os.path.join(self.out_dir, "summary.json"),
+                                  "campaign summary.json (is the campaign complete?)")
+        self.manifest = _read_json(os.path.join(self.out_dir, "manifest.json"), "manifest.json")
+        self._records = None
+
+    governors = property(lambda self: list(self.summary["governors"]))
+    runs = property(lambda self: self.summary["runs"])
+    results_sha256 = property(lambda self: self.summary["results_sha256"],
+                              doc="hash of every record, timings excluded (bit-reproducibility)")
+
+    def records(self, governor=None):
+        """The run records (dicts, as runs/<governor>/<run>.json), ordered by run index."""
+        if self._records is None:
+            texts = _core.read_run_records(self.out_dir, self.governors)
+            order = {g: i for i, g in enumerate(self.governors)}
+            self._records = sorted((json.loads(t) for t in texts),
+                                   key=lambda r: (r["run_index"], order[r["governor"]]))
+        if governor is None:
+            return list(self._records)
+        return [r for r in self._records if r["governor"] == governor]
+
+    def table(self, governor):
+        """One governor's runs as numpy columns (numbers and booleans; None reads as NaN)."""
+        recs = self.records(governor)
+        if not recs:
+            raise InputError(f"{self.out_dir}: no runs of governor {governor!r}", self.out_dir,
+                             "governor", f"no runs of governor {governor!r}")
+        out = {}
+        for key, value in recs[0].items():
+            if isinstance(value, (bool, int, float)) or value is None:
+                vals = [r.get(key) for r in recs]
+                out[key] = np.array([np.nan if v is None else v for v in vals],
+                                    dtype=bool if isinstance(value, bool) else float)
+        return out
+
+    def trajectory(self, run_index, governor):
+        """The retained trajectory of one run (retain="full")."""
+        path = os.path.join(self.out_dir, "runs", governor,
+                            f"run_{int(run_index):06d}.trajectory.csv")
+        return read_trajectory(path)
+
+    def to_pandas(self):
+        """Every record as a pandas DataFrame (needs pandas)."""
+        import pandas as pd
+        return pd.DataFrame(self.records())
+
+    def __repr__(self):
+        parts = ", ".join(f"{g} {v['success_rate'] * 100:.0f} % success"
+                          for g, v in self.summary["governors"].items())
+        return f"<ltsg.Campaign {self.out_dir}: {self.runs} runs, {parts}>"
+
+
+def read_campaign(path):
+    """A finished campaign directory as a :class:`Campaign`."""
+    return Campaign(path)
+
+
+def read_dataset(path):
+    """An HDF5 training dataset (docs/dataset.md), validated like ``ltsg inspect``, as a dict of
+    numpy arrays: per trajectory (trajectory_index, split, success, initial_deputy_eci),
+    ``offset`` (samples of trajectory t are offset[t]:offset[t+1]) and per sample (time_s,
+    t_back_s, distance_km, phase_s, chief_eci, deputy_eci)."""
+    return _core.read_dataset(os.fspath(path))
+
+
+def read_runs_csv(path):
+    """runs.csv of a campaign as a list of dicts of strings."""
+    with open(_file_in(path, "runs.csv"), encoding="utf-8", newline="") as f:
+        return list(csv.DictReader(f))

@@ -1,0 +1,49 @@
+# SPDX-License-Identifier: MIT
+# Readers of what the CLI writes: summaries, trajectories, datasets.
+import os
+
+import numpy as np
+import pytest
+
+import ltsg
+from conftest import LEO, run_cli
+
+
+def test_a_dataset_reads_as_numpy_with_its_offsets(cli, tmp_path):
+    path = tmp_path / "d.h5"
+    run_cli(cli, "dataset", LEO, "--trajectories", "3", "--seed", "2", "--out", str(path),
+            "--quiet", "--set", "mission.duration_periods=1.0")
+    d = ltsg.read_dataset(path)
+    assert d["scenario_name"] == "leo" and d["seed"] == 2
+    n = len(d["trajectory_index"])
+    assert n == 3 and d["offset"].shape == (n + 1,)
+    assert d["offset"][-1] == d["time_s"].shape[0] == d["chief_eci"].shape[0]
+    assert d["deputy_eci"].shape[1] == 6
+    first = slice(d["offset"][0], d["offset"][1])
+    assert np.all(np.diff(d["time_s"][first]) > 0)
+
+
+def test_a_file_that_is_not_a_dataset_is_a_dataset_error(tmp_path):
+    bad = tmp_path / "bad.h5"
+    bad.write_bytes(b"not hdf5")
+    with pytest.raises(ltsg.DatasetError) as e:
+        ltsg.read_dataset(bad)
+    assert e.value.exit_code == 4 and str(bad) in e.value.file
+
+
+def test_missing_outputs_name_the_file(tmp_path):
+    with pytest.raises(ltsg.InputError) as e:
+        ltsg.read_summary(tmp_path)
+    assert "summary.json" in e.value.file
+    with pytest.raises(ltsg.InputError):
+        ltsg.read_trajectory(tmp_path / "none.csv")
+    with pytest.raises(ltsg.InputError):
+        ltsg.read_campaign(tmp_path)
+
+
+def test_a_simulate_directory_reads_back(cli, tmp_path):
+    run_cli(cli, "simulate", LEO, "--governor", "none", "--out", str(tmp_path / "m"), "--quiet")
+    s = ltsg.read_summary(tmp_path / "m")
+    t = ltsg.read_trajectory(tmp_path / "m" / "trajectory.csv")
+    assert s["governor"] == "none"
+    assert t["t_s"].shape[0] == t["u_km_s2"].shape[0] > 1000
