@@ -62,6 +62,15 @@ else()
   find_program(_python NAMES python3 python)
 endif()
 set(LTSG_PYTHON "${_python}" CACHE FILEPATH "Python interpreter of ltsg report and the Python module")
+# lib/python3.X/dist-packages: on the path of Debian's interpreter for the prefixes /usr/local
+# and /usr.
+execute_process(COMMAND ${LTSG_PYTHON} -c "import sys; print('%d.%d' % sys.version_info[:2])"
+                OUTPUT_VARIABLE _pyver OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT _pyver)
+  set(_pyver 3)
+endif()
+set(LTSG_PYTHON_INSTALL_DIR "lib/python${_pyver}/dist-packages" CACHE STRING
+    "Where the ltsg Python package is installed, relative to the prefix")
 
 add_subdirectory(src)
 if(LTSG_BUILD_APPS)

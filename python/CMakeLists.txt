@@ -15,8 +15,6 @@ foreach(_f ${_py_sources})
   configure_file(${_f} ${CMAKE_CURRENT_BINARY_DIR}/ltsg/${_name} COPYONLY)
 endforeach()
 
-set(LTSG_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
-    "Where the ltsg Python package is installed (relative to the prefix)")
 install(TARGETS ltsg_python LIBRARY DESTINATION ${LTSG_PYTHON_INSTALL_DIR}/ltsg COMPONENT python)
 install(FILES ${_py_sources} DESTINATION ${LTSG_PYTHON_INSTALL_DIR}/ltsg COMPONENT python)
 

@@ -70,6 +70,8 @@ add_test(NAME install.embed_governor_against_installed_package
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
                  -DCONFIG=$<CONFIG>
+                 -DPYTHON=${LTSG_PYTHON}
+                 "-DPYTHON_INSTALL_DIR=$<$<TARGET_EXISTS:ltsg_python>:${LTSG_PYTHON_INSTALL_DIR}>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install.embed_governor_against_installed_package PROPERTIES
                      LABELS install TIMEOUT 600)

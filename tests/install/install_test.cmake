@@ -1,6 +1,7 @@
 # Installs the build tree into a scratch prefix and uses it as a user would, from outside the
 # source tree: C++-only client projects (examples/) with find_package(ltsg), the governor-only
-# one also through pkg-config, and the installed ltsg on the installed scenarios and models.
+# one also through pkg-config, the installed ltsg on the installed scenarios and models, and the
+# installed Python module.
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR}/run)
 if(NOT CONFIG)
@@ -79,6 +80,22 @@ foreach(f leo/report.md leo/figures/trajectories_vnb.png leo/ltsg/summary.json
   endif()
 endforeach()
 run(${prefix}/bin/ltsg train --help)
+
+# 5. The installed Python module (when built) flies both governors on the installed scenario and
+#    models, and gives the installed ltsg's results (PYTHONPATH: the installed package only).
+if(PYTHON_INSTALL_DIR AND EXISTS ${prefix}/${PYTHON_INSTALL_DIR}/ltsg/__init__.py)
+  set(ENV{PYTHONPATH} ${prefix}/${PYTHON_INSTALL_DIR})
+  set(_py "import json, ltsg
+assert ltsg.__file__.startswith('${prefix}'), ltsg.__file__
+flown = ltsg.simulate('${prefix}/share/ltsg/scenarios/leo.toml', governor='ltsg,tsg')
+for g, m in flown.items():
+    cli = json.load(open('${WORK_DIR}/run/leo/' + g + '/summary.json'))
+    assert m.summary['delta_v_km_s'] == cli['delta_v_km_s'], g
+    assert m.success, g
+print('python: ltsg', ltsg.__version__, 'from', ltsg.__file__)")
+  run(${PYTHON} -c "${_py}")
+  unset(ENV{PYTHONPATH})
+endif()
 file(GLOB_RECURSE _installed RELATIVE ${prefix} ${prefix}/*)
 list(LENGTH _installed _count)
 message(STATUS "installed ${_count} files under ${prefix}")
