@@ -80,7 +80,7 @@ fuzz: deps
 # Fails on any finding. src/learn/trainer.cpp is left to cppcheck: clang 14 cannot parse
 # LibTorch 1.13's headers with libstdc++ 12 in C++20 (incomplete c10::IValue in std::vector).
 lint: configure
-	@out=$$(ls src/*/*.cpp apps/ltsg/*.cpp | grep -v src/learn/trainer.cpp | xargs -P $(JOBS) -n 4 bash scripts/clang-tidy-cached.sh $(BUILD_DIR); \
+	@out=$$( (ls src/*/*.cpp apps/ltsg/*.cpp; test ! -d $(BUILD_DIR)/python || ls python/src/*.cpp) | grep -v src/learn/trainer.cpp | xargs -P $(JOBS) -n 4 bash scripts/clang-tidy-cached.sh $(BUILD_DIR); \
 	  cppcheck --enable=warning,performance,portability --std=c++20 --inline-suppr --quiet \
 	    --suppress=missingIncludeSystem --suppress=missingInclude -I include -I $(BUILD_DIR)/generated \
 	    src apps 2>&1); \

@@ -2,7 +2,9 @@
 # The Python module (docs/python.md): the ltsg package (python/ltsg/*.py) and its extension
 # ltsg._core, assembled in <build>/python/ltsg so that PYTHONPATH=<build>/python imports it, and
 # installed to LTSG_PYTHON_INSTALL_DIR.
-pybind11_add_module(ltsg_python MODULE src/module.cpp)
+# NO_EXTRAS: no LTO (the static libraries it links are not LTO objects, and clang-tidy cannot
+# read GCC's LTO flags) and no strip.
+pybind11_add_module(ltsg_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(ltsg_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ltsg)
 target_link_libraries(ltsg_python PRIVATE ltsg::run)

@@ -422,7 +422,8 @@ py::dict DatasetDict(const io::Dataset& d) {
 }
 
 // Errors become the Python classes of ltsg.errors, with the file, key and reason as attributes.
-void TranslateErrors(std::exception_ptr p) {
+// By value: the signature pybind11::register_exception_translator takes.
+void TranslateErrors(std::exception_ptr p) {  // NOLINT(performance-unnecessary-value-param)
   try {
     if (p) std::rethrow_exception(p);
   } catch (const InputError& e) {

@@ -95,3 +95,17 @@ def test_the_gil_is_released_while_a_mission_flies(leo):
     # a thread starved of the GIL would tick at most once per switch interval (5 ms): at least a
     # third of the 1 ms ticks must have happened
     assert during > 0.3 * flight_s / 0.0011, (during, flight_s)
+
+
+def test_a_model_of_another_scenario_is_a_model_error(leo):
+    from conftest import SOURCE_DIR
+    import os
+    with pytest.raises(ltsg.ModelError) as e:
+        ltsg.simulate(leo, governor="ltsg", models=os.path.join(SOURCE_DIR, "models", "molniya"))
+    assert "molniya" in e.value.file
+
+
+def test_to_pandas_has_the_csv_columns(leo):
+    pd = pytest.importorskip("pandas")
+    df = ltsg.simulate(leo, governor="none").to_pandas()
+    assert isinstance(df, pd.DataFrame) and "deputy_x_km" in df.columns
