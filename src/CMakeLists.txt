@@ -1,7 +1,7 @@
 # Modules depend downward only (docs/architecture.md): common <- astro <- control, constraints
 # <- governor <- sim, learn <- io (file formats) <- run (orchestration) <- apps.
 ltsg_add_module(common COMPONENT governor
-  SOURCES common/check.cpp common/random.cpp
+  SOURCES common/check.cpp common/random.cpp common/statistics.cpp
   DEPENDS Eigen3::Eigen)
 ltsg_add_module(astro COMPONENT governor
   SOURCES astro/two_body.cpp astro/kepler.cpp astro/orbital_elements.cpp astro/frames.cpp

@@ -9,6 +9,7 @@ ltsg_apply_sanitizers(ltsg_testing)
 
 # SHARDS: processes per executable under LTSG_TEST_SHARDS (the sanitizer pass), about one per
 # 2 min of its cases there.
+ltsg_add_test(common statistics)
 ltsg_add_test(astro kepler)
 ltsg_add_test(astro orbital_elements)
 ltsg_add_test(astro ephemeris)

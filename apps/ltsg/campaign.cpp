@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
@@ -32,10 +33,57 @@ std::vector<std::string> SplitComma(const std::string& s) {
   return out;
 }
 
+// The campaign's summary.json as a table, one column per governor (as simulate's comparison).
 void PrintSummary(const std::string& dir) {
   std::ifstream in(std::filesystem::path(dir) / "summary.json");
-  fmt::print("{}",
-             std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  const nlohmann::json s = nlohmann::json::parse(in);
+  const nlohmann::json& govs = s.at("governors");
+  fmt::print("\n{} runs of {} (seed {}), {} drawn, {} rejected by the feasibility filter\n  {:<28}",
+             s.at("runs").get<int>(), s.at("scenario").get<std::string>(),
+             s.at("seed").get<std::uint64_t>(), s.at("drawn").get<long>(),
+             s.at("rejected").get<long>(), "");
+  for (const auto& [g, v] : govs.items()) fmt::print("{:>22}", g);
+  fmt::print("\n");
+  auto row = [&](const char* name, auto value) {
+    fmt::print("  {:<32}", name);
+    for (const auto& [g, v] : govs.items()) fmt::print("{:>22}", value(v));
+    fmt::print("\n");
+  };
+  using J = nlohmann::json;
+  auto ms = [](const J& v) {
+    return v.is_null() ? std::string("-") : fmt::format("{:.3f}", 1e3 * v.get<double>());
+  };
+  row("successes", [](const J& v) {
+    return fmt::format("{} / {}", v.at("successes").get<long>(), v.at("runs").get<long>());
+  });
+  row("success rate, Wilson 95 %", [](const J& v) {
+    const J& w = v.at("success_rate_wilson95");
+    return fmt::format("[{:.1f}, {:.1f}] %", 100.0 * w[0].get<double>(),
+                       100.0 * w[1].get<double>());
+  });
+  row("violations (steps)",
+      [](const J& v) { return std::to_string(v.at("violations_total").get<long>()); });
+  row("unverified updates",
+      [](const J& v) { return std::to_string(v.at("unverified_updates").get<long>()); });
+  row("delta-V mean (km/s)",
+      [](const J& v) { return fmt::format("{:.4f}", v.at("delta_v_mean_km_s").get<double>()); });
+  for (const char* p : {"p50", "p95", "p99", "max"}) {
+    row(fmt::format("delta-V {} (km/s)", p).c_str(), [p](const J& v) {
+      const J& q = v.at("delta_v_km_s_percentiles");
+      return q.is_null() ? std::string("-") : fmt::format("{:.4f}", q.at(p).get<double>());
+    });
+  }
+  row("bisections avoided (%)", [](const J& v) {
+    return fmt::format("{:.1f}", 100.0 * v.at("bisections_avoided").get<double>());
+  });
+  row("update mean (ms)", [&](const J& v) { return ms(v.at("update_time_mean_s")); });
+  for (const char* p : {"p50", "p95", "p99", "max"}) {
+    row(fmt::format("worst update of a run {} (ms)", p).c_str(), [&, p](const J& v) {
+      const J& q = v.at("update_time_max_s_percentiles");
+      return q.is_null() ? std::string("-") : ms(q.at(p));
+    });
+  }
+  fmt::print("  results_sha256 {}\n", s.at("results_sha256").get<std::string>());
   fmt::print("campaign written to {}/ (runs.csv, failures.csv, summary.json, manifest.json)\n",
              dir);
 }

@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/common/statistics.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
@@ -262,10 +263,16 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
     auto worst = [](std::optional<double>* w, const std::optional<double>& v) {
       if (v && (!*w || *v > **w)) *w = v;
     };
+    std::vector<double> dvs, tmeans, tmaxes;  // per run: the percentiles' samples
     for (const auto& r : records) {
       if (r.governor != g) continue;
       ++n;
       ok += r.success ? 1 : 0;
+      dvs.push_back(r.delta_v_km_s);
+      if (r.active_updates > 0) {
+        tmeans.push_back(r.update_time_mean_s);
+        tmaxes.push_back(r.update_time_max_s);
+      }
       total += r;
       dv += r.delta_v_km_s;
       tsum += r.update_time_sum_s;
@@ -294,6 +301,21 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
                {"max_h1", worst_h1 ? json(*worst_h1) : json(nullptr)},
                {"max_h3_km_s", worst_h3 ? json(*worst_h3) : json(nullptr)}};
     for (const sim::CounterField& f : sim::CounterFields()) gj[f.name] = total.*f.member;
+    // Spread (docs/campaigns.md, "Summary statistics"): over runs; update times are each run's
+    // mean and worst update (wall clock, not part of results_sha256).
+    const auto [wlo, whi] = WilsonInterval(ok, n);
+    gj["successes"] = ok;
+    gj["success_rate_wilson95"] = {wlo, whi};
+    auto percentiles = [](const std::vector<double>& v) {
+      if (v.empty()) return json(nullptr);
+      return json{{"p50", Percentile(v, 0.50)},
+                  {"p95", Percentile(v, 0.95)},
+                  {"p99", Percentile(v, 0.99)},
+                  {"max", Percentile(v, 1.0)}};
+    };
+    gj["delta_v_km_s_percentiles"] = percentiles(dvs);
+    gj["update_time_mean_s_percentiles"] = percentiles(tmeans);
+    gj["update_time_max_s_percentiles"] = percentiles(tmaxes);
     govs[g] = gj;
   }
   summary["governors"] = govs;
