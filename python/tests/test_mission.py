@@ -92,9 +92,9 @@ def test_the_gil_is_released_while_a_mission_flies(leo):
     during = ticks - before
     stop.set()
     th.join()
-    # a thread starved of the GIL would tick at most once per switch interval (5 ms): at least a
-    # third of the 1 ms ticks must have happened
-    assert during > 0.3 * flight_s / 0.0011, (during, flight_s)
+    # with the GIL held by the call, the thread could not run at all until it returned (C++
+    # does not yield it); released, it wakes every ~1 ms (fewer on a loaded machine)
+    assert during >= 5, (during, flight_s)
 
 
 def test_a_model_of_another_scenario_is_a_model_error(leo):
