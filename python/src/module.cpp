@@ -32,7 +32,6 @@
 #include "ltsg/run/campaign.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/simulate.hpp"
-#include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace py = pybind11;
@@ -238,7 +237,6 @@ py::tuple Simulate(const ScenarioPtr& sc,
     o.seed = seed;
     o.run_index = run_index;
     o.record_trajectory = record_trajectory;
-    for (const std::string& g : governors) run::CheckGovernorName(g);
     const learn::PredictorModel* pm = nullptr;
     if (std::find(governors.begin(), governors.end(), "ltsg") != governors.end())
       pm = &sc->predictor(models_dir);
@@ -472,20 +470,7 @@ PYBIND11_MODULE(_core, m) {
             State x;
             {
               py::gil_scoped_release release;
-              const governor::ClosedLoopModel& model = s.model().model();
-              if (run_index) {
-                const sim::DispersedStart d = sim::DrawFeasibleStart(
-                    model, 0, s.scenario().deputy_mean, s.scenario().dispersion, s.scenario().tsg,
-                    seed, *run_index);
-                if (!d.accepted)
-                  throw InputError(s.scenario().source, "dispersion.max_draws",
-                                   "no feasible dispersed start for run " +
-                                       std::to_string(*run_index) + " of seed " +
-                                       std::to_string(seed));
-                x = d.deputy_eci;
-              } else {
-                x = sim::NominalStart(model, 0, s.scenario().deputy_mean);
-              }
+              x = run::StartOf(s.scenario(), s.model().model(), seed, run_index).deputy_eci;
             }
             return StateArray(x);
           },

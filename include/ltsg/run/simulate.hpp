@@ -40,6 +40,21 @@ std::vector<FlownMission> Simulate(const io::Scenario& scenario,
                                    const SimulateOptions& options,
                                    const learn::PredictorModel* predictor_model = nullptr);
 
+/// The Deputy's ECI state at step 0 that Simulate flies, and the dispersion draws it took (1
+/// when nominal). Throws InputError naming the scenario file and key when the nominal state
+/// violates a constraint or no feasible draw exists within dispersion.max_draws.
+struct DeputyStart {
+  State deputy_eci;
+  int draws = 1;
+};
+DeputyStart StartOf(const io::Scenario& scenario,
+                    const governor::ClosedLoopModel& model,
+                    std::uint64_t seed,
+                    std::optional<std::uint64_t> run_index);
+
+/// Throws InputError("--governor", name) for an unknown or repeated name, or an empty list.
+void CheckGovernorList(const std::vector<std::string>& governors);
+
 /// Parses a governor list as --governor gives it ("ltsg,tsg"): names checked, none repeated.
 std::vector<std::string> ParseGovernorList(const std::string& list);
 
