@@ -42,6 +42,7 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
 # Version and commit recorded in every manifest.
 execute_process(COMMAND git describe --always --dirty --abbrev=12

@@ -14,6 +14,9 @@ packages=(
   python3-matplotlib python3-numpy  # ltsg report plots through /usr/bin/python3
   python3-dev pybind11-dev python3-pytest  # the Python module (python/) and its tests
   python3-nbclient python3-nbformat python3-ipykernel  # executes examples/python/*.ipynb
+  libssl-dev                        # SHA-256 through OpenSSL's EVP (trajectory hashes)
+  python3-h5py python3-plotly       # ltsg report reads results.h5, writes report.html
+  chromium                          # the report test opens report.html in a headless browser
 )
 
 missing=()

@@ -31,9 +31,10 @@ ltsg_add_module(learn
 ltsg_add_module(io
   SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign_files.cpp
           io/dataset.cpp io/files.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
-          io/output_lock.cpp
+          io/output_lock.cpp io/results_file.cpp
   DEPENDS ltsg::sim ltsg::learn
-  PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
+  PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5
+                  OpenSSL::Crypto)
 # run: flying missions from scenarios: governors by name, campaigns, dataset generation.
 ltsg_add_module(run
   SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp

@@ -35,6 +35,7 @@ ltsg_add_test(sim runtime_assurance SHARDS 2)
 ltsg_add_test(io sha256)
 ltsg_add_test(io scenario_config)
 ltsg_add_test(io results)
+ltsg_add_test(io results_file LIBS HDF5::HDF5)
 ltsg_add_test(io campaign SHARDS 4)
 ltsg_add_test(io dataset LIBS HDF5::HDF5 SHARDS 4)
 ltsg_add_test(io model_file)
@@ -57,6 +58,12 @@ if(TARGET ltsg_cli)
     add_dependencies(apps_cli_test ltsg_train_cli)
     add_dependencies(apps_output_integrity_test ltsg_train_cli)
   endif()
+  # results.h5 through h5py and report.html in headless Chromium (exit 77: no Chromium).
+  add_test(NAME apps.report_in_browser
+           COMMAND ${LTSG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/report_browser_test.py
+                   $<TARGET_FILE:ltsg_cli> ${CMAKE_CURRENT_BINARY_DIR}/report_browser_test)
+  set_tests_properties(apps.report_in_browser PROPERTIES LABELS "browser;python" TIMEOUT 600
+                       SKIP_RETURN_CODE 77 ENVIRONMENT "LTSG_PYTHON=${LTSG_PYTHON}")
   find_package(MPI COMPONENTS CXX QUIET)
   if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
     target_compile_definitions(apps_cli_test PRIVATE LTSG_TEST_MPI=1

@@ -18,12 +18,14 @@ set_target_properties(ltsg_cli PROPERTIES OUTPUT_NAME ltsg)
 target_link_libraries(ltsg_cli PRIVATE ltsg_cli_common ltsg::ltsg nlohmann_json::nlohmann_json)
 ltsg_set_warnings(ltsg_cli)
 ltsg_apply_sanitizers(ltsg_cli)
-# ltsg report runs scripts/report_figures.py (installed to share/ltsg/scripts) with LTSG_PYTHON
+# ltsg report runs scripts/report_figures.py and report_html.py (installed to share/ltsg/scripts)
+# with LTSG_PYTHON
 # (top-level CMakeLists.txt).
 target_compile_definitions(ltsg_cli PRIVATE LTSG_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
                                             LTSG_DEFAULT_PYTHON="${LTSG_PYTHON}")
 install(TARGETS ltsg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/report_figures.py
+              ${PROJECT_SOURCE_DIR}/scripts/report_html.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg/scripts)
 
 if(LTSG_WITH_TORCH)

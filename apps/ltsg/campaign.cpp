@@ -92,7 +92,8 @@ void PrintSummary(const std::string& dir) {
 
 Runner AddCampaignCommand(CLI::App& app) {
   struct Args {
-    std::string scenario, governors = "tsg", shard = "0/1", out, retain = "summary", models;
+    std::string scenario, governors = "tsg", shard = "0/1", out, retain = "summary", models,
+                          format = "h5";
     int runs = 100, jobs = 0;
     std::uint64_t seed = 1;
     bool resume = false, quiet = false, mpi = false;
@@ -121,12 +122,18 @@ Runner AddCampaignCommand(CLI::App& app) {
                      "campaign's own")
           ->check(CLI::IsMember({"none", "summary", "full"}))
           ->capture_default_str();
+  CLI::Option* format_option =
+      app.add_option("--format", a->format,
+                     "Where --retain full keeps trajectories: h5 (in results.h5) or csv (one "
+                     "file per run); when resuming, the campaign's own")
+          ->check(CLI::IsMember({"h5", "csv"}))
+          ->capture_default_str();
   app.add_flag("--mpi", a->mpi, "Under mpirun: rank r runs shard r/P, rank 0 merges");
   app.add_flag("--quiet", a->quiet, "No progress output");
   app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  return [a, retain_option]() -> int {
+  return [a, retain_option, format_option]() -> int {
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     run::CampaignOptions o;
     o.runs = a->runs;
@@ -139,6 +146,7 @@ Runner AddCampaignCommand(CLI::App& app) {
       o.retain = a->retain == "none"   ? io::Retain::kNone
                  : a->retain == "full" ? io::Retain::kFull
                                        : io::Retain::kSummary;
+    if (format_option->count() > 0) o.format = io::ParseFormat(a->format);
     o.command = CommandLine();
     run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
     const std::string out = a->out.empty() ? "out/campaign-" + sc.name : a->out;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// ltsg inspect: validate a dataset (HDF5) or a campaign directory and print what it holds.
+// ltsg inspect: validate a dataset or a results.h5 (HDF5), or a run record, and print what it
+// holds.
 #include <fmt/core.h>
 
 #include <filesystem>
@@ -8,18 +9,23 @@
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/dataset.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/run/campaign.hpp"
 
 namespace ltsg::apps {
 
 Runner AddInspectCommand(CLI::App& app) {
   auto path = std::make_shared<std::string>();
-  app.add_option("path", *path, "Dataset file (.h5) or run record (.json)")->required();
+  app.add_option("path", *path, "Dataset or results file (.h5), or run record (.json)")->required();
   return [path]() {
     if (std::filesystem::path(*path).extension() == ".json") {
       const io::RunRecord r = io::ReadRunRecord(*path);
       fmt::print("{}: run {} ({}), {}, violations {}, delta-V {:.6f} km/s\n", *path, r.run_index,
                  r.governor, r.status, r.violations, r.delta_v_km_s);
+      return 0;
+    }
+    if (io::IsResultsFile(*path)) {
+      fmt::print("{}", io::ResultsFile(*path).Validate());
       return 0;
     }
     const io::Dataset d = io::ReadDataset(*path);

@@ -2,17 +2,21 @@
 // ltsg report: figures (paper figures 6 to 13) and report.md (Table 3 beside the paper's) of a
 // campaign flown with --retain full, or of a `simulate --governor ltsg,tsg` output directory.
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/campaign_files.hpp"
 #include "ltsg/io/report_data.hpp"
 #include "ltsg/io/results.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
 
 namespace ltsg::apps {
@@ -121,19 +125,49 @@ std::string Table(const std::string& scenario, const std::vector<Row>& rows) {
 
 namespace {
 
-// report_figures.py: $LTSG_SCRIPTS_DIR, else share/ltsg/scripts of the installed tree beside
-// this program (bin/../share), else the source tree this program was built from.
-std::string ReportScript() {
+// A script of the report: $LTSG_SCRIPTS_DIR, else share/ltsg/scripts of the installed tree
+// beside this program (bin/../share), else the source tree this program was built from.
+std::string ReportScript(const char* name = "report_figures.py") {
   const char* env = std::getenv("LTSG_SCRIPTS_DIR");
-  if (env != nullptr) return (fs::path(env) / "report_figures.py").string();
+  if (env != nullptr) return (fs::path(env) / name).string();
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path installed =
-        self.parent_path() / ".." / "share" / "ltsg" / "scripts" / "report_figures.py";
+    const fs::path installed = self.parent_path() / ".." / "share" / "ltsg" / "scripts" / name;
     if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
   }
-  return (fs::path(LTSG_SCRIPTS_DIR) / "report_figures.py").string();
+  return (fs::path(LTSG_SCRIPTS_DIR) / name).string();
+}
+
+std::vector<std::string> GovernorNames(const std::vector<io::ReportInput>& inputs) {
+  std::vector<std::string> v;
+  for (const auto& in : inputs) v.push_back(in.governor);
+  return v;
+}
+
+// Campaign spread (docs/campaigns.md, "Summary statistics"): Wilson 95 % interval of the
+// success rate, percentiles over runs of delta-V and of each run's mean and worst update.
+std::string Spread(const json& summaries) {
+  std::string s =
+      "## Spread over runs\n\n| governor | success rate (Wilson 95 %) | delta-V p50 / p95 / p99 / "
+      "max (km/s) | mean update p50 / p95 / p99 / max (ms) | worst update p50 / p95 / p99 / max "
+      "(ms) |\n|---|---|---|---|---|\n";
+  auto pct = [](const json& p, double scale, const char* f) -> std::string {
+    if (!p.is_object()) return "-";
+    return fmt::format(fmt::runtime(fmt::format("{{:{0}}} / {{:{0}}} / {{:{0}}} / {{:{0}}}", f)),
+                       scale * p.value("p50", 0.0), scale * p.value("p95", 0.0),
+                       scale * p.value("p99", 0.0), scale * p.value("max", 0.0));
+  };
+  for (const auto& [g, gj] : summaries.items()) {
+    const json w = gj.value("success_rate_wilson95", json::array({0.0, 0.0}));
+    s +=
+        fmt::format("| {} | {}/{} [{:.3f}, {:.3f}] | {} | {} | {} |\n", g, gj.value("successes", 0),
+                    gj.value("runs", 0), w[0].get<double>(), w[1].get<double>(),
+                    pct(gj.value("delta_v_km_s_percentiles", json()), 1.0, ".4f"),
+                    pct(gj.value("update_time_mean_s_percentiles", json()), 1e3, ".3f"),
+                    pct(gj.value("update_time_max_s_percentiles", json()), 1e3, ".3f"));
+  }
+  return s;
 }
 
 // The interpreter of the plots: $LTSG_PYTHON, else the one found at configure time.
@@ -163,6 +197,24 @@ Runner AddReportCommand(CLI::App& app) {
     std::vector<Row> rows;
     std::string scenario_toml;
     std::string kind;
+    json summaries = json::object();  // per governor: what report.json carries
+    // results.h5 when it holds the trajectories, else the CSVs of an older or --format csv run.
+    std::shared_ptr<const io::ResultsFile> results;
+    if (fs::exists(dir / "results.h5")) {
+      results = std::make_shared<const io::ResultsFile>(dir / "results.h5");
+      if (results->info().retain != "full") results.reset();
+    }
+    auto from_results = [&](const std::string& g, long k) -> std::optional<io::ReportRun> {
+      const long i = results ? results->Find(g, static_cast<std::uint64_t>(k)) : -1;
+      if (i < 0) return std::nullopt;
+      const io::ResultsRun& run = results->runs()[static_cast<std::size_t>(i)];
+      return io::ReportRun{k, run.record.status, [results, i]() {
+                             return results->Trajectory(static_cast<std::size_t>(i));
+                           }};
+    };
+    auto from_csv = [](const fs::path& p, long k, const std::string& status) {
+      return io::ReportRun{k, status, [p]() { return io::ReadTrajectoryCsv(p.string()); }};
+    };
     if (fs::exists(dir / "manifest.json") &&
         ReadJson(dir / "manifest.json").value("kind", "") == "campaign") {
       kind = "campaign";
@@ -171,17 +223,24 @@ Runner AddReportCommand(CLI::App& app) {
       scenario_toml = (dir / "config.resolved.toml").string();
       const std::vector<std::string> governors = m.at("governors").get<std::vector<std::string>>();
       for (const std::string& g : governors) {
-        io::ReportInput in{g, {}, {}};
+        io::ReportInput in{g, {}};
         const int runs = m.at("runs").get<int>();
-        for (int k = 0; k < runs && static_cast<int>(in.trajectory_csv.size()) < a->max_runs; ++k) {
+        for (int k = 0; k < runs && static_cast<int>(in.runs.size()) < a->max_runs; ++k) {
+          if (std::optional<io::ReportRun> r = from_results(g, k)) {
+            in.runs.push_back(std::move(*r));
+            continue;
+          }
           const fs::path p = dir / "runs" / g / fmt::format("run_{:06d}.trajectory.csv", k);
           if (!fs::exists(p))
-            throw InputError(p.string(), "", "missing: run the campaign with --retain full");
-          in.trajectory_csv.push_back(p.string());
-          in.run_index.push_back(k);
+            throw InputError((dir / "results.h5").string(), fmt::format("run {} ({})", k, g),
+                             "no trajectory kept: run the campaign with --retain full");
+          const fs::path rec = io::RecordPath(dir, g, static_cast<std::uint64_t>(k));
+          in.runs.push_back(
+              from_csv(p, k, fs::exists(rec) ? io::ReadRunRecord(rec.string()).status : ""));
         }
         inputs.push_back(in);
         const json& gj = s.at("governors").at(g);
+        summaries[g] = gj;
         Row r;
         r.governor = g;
         r.runs = gj.value("runs", 0);
@@ -215,7 +274,11 @@ Runner AddReportCommand(CLI::App& app) {
       for (const fs::path& sd : subdirs) {
         const json s = ReadJson(sd / "summary.json");
         const std::string g = s.at("governor").get<std::string>();
-        inputs.push_back({g, {(sd / "trajectory.csv").string()}, {0}});
+        const long k = s.value("run_index", json()).is_number() ? s["run_index"].get<long>() : 0;
+        std::optional<io::ReportRun> run = from_results(g, k);
+        if (!run) run = from_csv(sd / "trajectory.csv", k, s.value("status", ""));
+        inputs.push_back({g, {std::move(*run)}});
+        summaries[g] = s;
         scenario_toml = (sd / "config.resolved.toml").string();
         Row r;
         r.governor = g;
@@ -262,12 +325,69 @@ Runner AddReportCommand(CLI::App& app) {
     md +=
         "Times are wall-clock per active governor update on this machine (single thread per run); "
         "the paper's were measured on its own hardware with its own implementation.\n\n";
-    md += "## Figures\n\n";
+    if (kind == "campaign") md += Spread(summaries) + "\n";
+    md +=
+        "## Figures\n\nInteractive: [report.html](report.html) (3-D view in the VNB frame, "
+        "every run, linked time histories).\n\n";
     for (const char* f :
          {"trajectories_vnb", "relative_state", "constraints", "control_and_time_shift"})
       md += fmt::format("![{}](figures/{}.png)\n\n", f, f);
     io::WriteFileAtomic((dir / "report.md").string(), md);
-    fmt::print("{}/report.md and {}/*.png written\n", a->dir, figures.string());
+
+    // report.html: the same data and table, interactive (scripts/report_html.py, plotly).
+    json meta = {
+        {"scenario", sc.name},
+        {"scenario_hash", sc.hash},
+        {"kind", kind},
+        {"source", a->dir},
+        {"cone_half_angle_deg",
+         sc.closed_loop.constraints.cone_half_angle_rad * 180.0 / 3.141592653589793},
+        {"approach", sc.closed_loop.constraints.approach == constraints::ApproachSide::kPlusVbar
+                         ? "+vbar"
+                         : "-vbar"},
+        {"summaries", summaries}};
+    json table = json::array();
+    for (const Row& r : rows)
+      table.push_back({{"governor", r.governor},
+                       {"runs", r.runs},
+                       {"successes", r.successes},
+                       {"violations", r.c.violations},
+                       {"mean_update_ms", 1e3 * r.mean_s},
+                       {"worst_update_ms", 1e3 * r.worst_s},
+                       {"mean_delta_v_km_s", r.dv},
+                       {"bisections_avoided", r.avoided}});
+    meta["table"] = table;
+    PaperRow pt{}, pl{};
+    if (PaperRows(sc.name, &pt, &pl))
+      meta["paper"] = json::array({{{"governor", "tsg"},
+                                    {"mean_update_ms", 1e3 * pt.mean_s},
+                                    {"worst_update_ms", 1e3 * pt.worst_s},
+                                    {"mean_delta_v_km_s", pt.dv}},
+                                   {{"governor", "ltsg"},
+                                    {"mean_update_ms", 1e3 * pl.mean_s},
+                                    {"worst_update_ms", 1e3 * pl.worst_s},
+                                    {"mean_delta_v_km_s", pl.dv},
+                                    {"bisections_avoided", sc.name == "leo" ? 0.954 : 0.951}}});
+    json runs_meta = json::object();
+    for (const auto& in : inputs) {
+      json list = json::array();
+      for (const auto& r : in.runs) list.push_back({{"run", r.run_index}, {"status", r.status}});
+      runs_meta[in.governor] = list;
+    }
+    meta["runs"] = runs_meta;
+    meta["table3_markdown"] = Table(sc.name, rows);
+    io::WriteFileAtomic((figures / "data" / "report.json").string(), meta.dump(1) + "\n");
+    const std::string html_cmd =
+        fmt::format("'{}' '{}' '{}' '{}' '{}'", python, ReportScript("report_html.py"),
+                    (figures / "data").string(), (dir / "report.html").string(),
+                    fmt::join(GovernorNames(inputs), ","));
+    if (std::system(html_cmd.c_str()) != 0)
+      throw std::runtime_error(fmt::format(
+          "report.html failed: {} (needs {} with plotly, Debian python3-plotly; report.md and "
+          "the PNGs are written)",
+          html_cmd, python));
+    fmt::print("{}/report.md, {}/report.html and {}/*.png written\n", a->dir, a->dir,
+               figures.string());
     return 0;
   };
 }

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // ltsg simulate: one mission on the nominal or a dispersed initial state; prints a summary and
-// writes summary.json, trajectory.csv, config.resolved.toml and manifest.json (all atomically,
-// and only once the mission has run, so bad input never leaves a partial directory).
+// writes summary.json, trajectory.csv, config.resolved.toml and manifest.json per governor and
+// one results.h5 (all atomically, and only once the missions have run, so bad input never
+// leaves a partial directory).
 #include "ltsg/run/simulate.hpp"
 
 #include <fmt/core.h>
@@ -17,6 +18,7 @@
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/sim/mission.hpp"
@@ -159,7 +161,8 @@ bool IsSimulateOutput(const std::filesystem::path& dir) {
   bool any = false;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name == "report.md" || name == "figures") continue;
+    if (name == "report.md" || name == "report.html" || name == "figures" || name == "results.h5")
+      continue;
     if ((name == "tsg" || name == "ltsg" || name == "none") && is_single(e.path())) {
       any = true;
       continue;
@@ -255,6 +258,21 @@ Runner AddSimulateCommand(CLI::App& app) {
       io::WriteFileAtomic(dir + "/manifest.json", io::ManifestJson(sc, a->seed, CommandLine()));
       io::WriteFileAtomic(dir + "/summary.json", io::MissionSummaryJson(sc, label, r));
     }
+    io::ResultsInfo info;
+    info.kind = "mission";
+    info.scenario = sc.name;
+    info.scenario_hash = sc.hash;
+    info.seed = a->seed;
+    info.runs = 1;
+    info.governors = a->governors;
+    info.retain = "full";
+    info.mu_km3_s2 = sc.closed_loop.mu_km3_s2;
+    io::ResultsWriter h5(std::filesystem::path(staging.path()) / "results.h5", info);
+    for (const auto& [label, r] : flown) {
+      const io::TrajectoryTable t = io::TableOf(r.trajectory);
+      h5.Add(io::RecordOfMission(sc.hash, label, r), &t);
+    }
+    h5.Commit();
     staging.Commit();
     for (const auto& [label, r] : flown) {
       if (!a->quiet)

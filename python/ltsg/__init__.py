@@ -14,8 +14,8 @@ from .campaign import Progress, campaign, print_progress
 from .errors import DatasetError, Error, InputError, IoError, ModelError
 from .governor import Governor
 from .mission import Mission, simulate
-from .readers import (Campaign, read_campaign, read_dataset, read_runs_csv, read_summary,
-                      read_trajectory)
+from .readers import (Campaign, read_campaign, read_dataset, read_results_trajectory,
+                      read_runs_csv, read_summary, read_trajectory)
 from .scenario import Scenario, load_scenario
 
 __version__ = _core.version
@@ -24,6 +24,7 @@ git_commit = _core.git_commit
 __all__ = [
     "Campaign", "DatasetError", "Error", "Governor", "InputError", "IoError", "Mission",
     "ModelError", "Progress", "Scenario", "campaign", "load_scenario", "print_progress",
-    "read_campaign", "read_dataset", "read_runs_csv", "read_summary", "read_trajectory",
+    "read_campaign", "read_dataset", "read_results_trajectory", "read_runs_csv", "read_summary",
+    "read_trajectory",
     "simulate",
 ]

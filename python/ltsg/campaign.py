@@ -25,13 +25,13 @@ def print_progress(p):
 
 
 def campaign(scenario, runs=100, governors=("tsg",), jobs=0, seed=1, out=None, resume=False,
-             retain=None, models=None, progress=None):
+             retain=None, models=None, progress=None, format=None):
     """Runs (or with resume=True continues) a campaign into ``out`` and returns its
     :class:`ltsg.readers.Campaign`.
 
     governors: names or "ltsg,tsg". jobs: worker threads (0: every core). out: the campaign
     directory (default out/campaign-<scenario>, as the CLI). retain: "none", "summary" or
-    "full" (per-run trajectory files). progress: called with a Progress(done, total, resumed,
+    "full" (every run's trajectory, in results.h5; format="csv": one CSV per run). progress: called with a Progress(done, total, resumed,
     elapsed_s) after every record, on the calling thread; ``print_progress`` prints a line.
     Ctrl-C (KeyboardInterrupt, or an exception from progress) stops scheduling runs, lets the
     runs in flight write their records and re-raises: resume=True continues from there.
@@ -46,6 +46,7 @@ def campaign(scenario, runs=100, governors=("tsg",), jobs=0, seed=1, out=None, r
     o.out_dir = os.fspath(out) if out is not None else f"out/campaign-{sc.name}"
     o.resume = bool(resume)
     o.retain = retain
+    o.format = format
     o.models_dir = os.fspath(models) if models else ""
     o.command = (f"python: ltsg.campaign({sc.source!r}, runs={runs}, governors={names}, "
                  f"seed={seed}, out={o.out_dir!r})")

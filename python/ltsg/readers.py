@@ -132,10 +132,14 @@ class Campaign:
         return out
 
     def trajectory(self, run_index, governor):
-        """The retained trajectory of one run (retain="full")."""
+        """The retained trajectory of one run (retain="full"): from results.h5, or from the
+        run's CSV (format="csv", or a campaign of an ltsg before results.h5)."""
         path = os.path.join(self.out_dir, "runs", governor,
                             f"run_{int(run_index):06d}.trajectory.csv")
-        return read_trajectory(path)
+        if os.path.exists(path):
+            return read_trajectory(path)
+        return read_results_trajectory(os.path.join(self.out_dir, "results.h5"), governor,
+                                       run_index)
 
     def to_pandas(self):
         """Every record as a pandas DataFrame (needs pandas)."""
@@ -146,6 +150,12 @@ class Campaign:
         parts = ", ".join(f"{g} {v['success_rate'] * 100:.0f} % success"
                           for g, v in self.summary["governors"].items())
         return f"<ltsg.Campaign {self.out_dir}: {self.runs} runs, {parts}>"
+
+
+def read_results_trajectory(path, governor, run_index=0):
+    """One run's trajectory from a results.h5 (docs/results.md), validated, with the keys of
+    :attr:`ltsg.Mission.trajectory`. h5py reads the file too; this needs nothing but ltsg."""
+    return _core.read_results_trajectory(os.fspath(path), governor, int(run_index))
 
 
 def read_campaign(path):

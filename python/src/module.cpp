@@ -28,6 +28,7 @@
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/results.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/run/campaign.hpp"
 #include "ltsg/run/governor_factory.hpp"
@@ -118,6 +119,27 @@ State StateFrom(const py::array_t<double, py::array::c_style | py::array::forcec
   State x;
   for (int i = 0; i < 6; ++i) x[i] = a.data()[i];
   return x;
+}
+
+// A trajectory table (results.h5) with the keys of Mission.trajectory.
+py::dict TableDict(const io::TrajectoryTable& t) {
+  const std::size_t n = t.rows();
+  py::dict d;
+  auto cols = [&](int first, int width) {
+    return Rows(n, static_cast<std::size_t>(width), [&](std::size_t i, double* o) {
+      for (int j = 0; j < width; ++j) o[j] = t.row(i)[first + j];
+    });
+  };
+  d["t_s"] = cols(0, 1);
+  d["chief_eci"] = cols(1, 6);
+  d["deputy_eci"] = cols(7, 6);
+  d["virtual_target_eci"] = cols(13, 6);
+  d["u_km_s2"] = cols(19, 3);
+  d["t_back_s"] = cols(22, 1);
+  d["h1"] = cols(23, 1);
+  d["h2_km_s2"] = cols(24, 1);
+  d["h3_km_s"] = cols(25, 1);
+  return d;
 }
 
 // One flown mission: the result stays in C++; Python reads the summary (summary.json's text,
@@ -516,6 +538,15 @@ PYBIND11_MODULE(_core, m) {
             const auto r = io::ParseRetain(*name);
             if (!r) throw InputError("retain", *name, "expected none, summary or full");
             o.retain = *r;
+          })
+      .def_property(
+          "format",
+          [](const run::CampaignOptions& o) -> py::object {
+            return o.format ? py::cast(std::string(io::FormatName(*o.format))) : py::none();
+          },
+          [](run::CampaignOptions& o, const std::optional<std::string>& name) {
+            o.format = name ? io::ParseFormat(*name) : std::nullopt;
+            if (name && !o.format) throw InputError("format", *name, "expected h5 or csv");
           });
   m.def("campaign", &Campaign, py::arg("scenario"), py::arg("options"), py::arg("progress"));
 
@@ -600,6 +631,22 @@ PYBIND11_MODULE(_core, m) {
         return texts;
       },
       py::arg("dir"), py::arg("governors"));
+  m.def(
+      "read_results_trajectory",
+      [](const std::string& path, const std::string& governor, std::uint64_t run_index) {
+        io::TrajectoryTable t;
+        {
+          py::gil_scoped_release release;
+          const io::ResultsFile f(path);
+          const long i = f.Find(governor, run_index);
+          if (i < 0)
+            throw InputError(path, "run " + std::to_string(run_index) + " (" + governor + ")",
+                             "not in the runs table", ExitCode::kDataset);
+          t = f.Trajectory(static_cast<std::size_t>(i));
+        }
+        return TableDict(t);
+      },
+      py::arg("path"), py::arg("governor"), py::arg("run_index"));
   m.def(
       "read_dataset",
       [](const std::string& path) {

@@ -14,6 +14,7 @@
 #include "ltsg/common/statistics.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/results.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/io/sha256.hpp"
 
 namespace ltsg::io {
@@ -88,6 +89,14 @@ std::optional<Retain> ParseRetain(const std::string& name) {
   if (name == "none") return Retain::kNone;
   if (name == "summary") return Retain::kSummary;
   if (name == "full") return Retain::kFull;
+  return std::nullopt;
+}
+
+const char* FormatName(TrajectoryFormat f) { return f == TrajectoryFormat::kCsv ? "csv" : "h5"; }
+
+std::optional<TrajectoryFormat> ParseFormat(const std::string& name) {
+  if (name == "h5") return TrajectoryFormat::kH5;
+  if (name == "csv") return TrajectoryFormat::kCsv;
   return std::nullopt;
 }
 
@@ -201,13 +210,15 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   return r;
 }
 
-// Aggregates and writes runs.csv, failures.csv and summary.json for the given records.
+// Aggregates and writes results.h5, runs.csv, failures.csv and summary.json.
 void WriteCampaignAggregates(const std::filesystem::path& dir,
                              const Scenario& sc,
                              std::uint64_t seed,
                              int runs,
                              const std::vector<std::string>& governors,
-                             std::vector<RunRecord> records) {
+                             std::vector<RunRecord> records,
+                             const std::string& retain,
+                             const TrajectorySource& trajectories) {
   std::sort(records.begin(), records.end(), [&](const RunRecord& a, const RunRecord& b) {
     if (a.run_index != b.run_index) return a.run_index < b.run_index;
     const auto ia = std::find(governors.begin(), governors.end(), a.governor);
@@ -320,6 +331,25 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
   }
   summary["governors"] = govs;
   summary["results_sha256"] = Sha256Hex(identity);  // timings excluded: bit-reproducibility check
+  ResultsInfo info;
+  info.kind = "campaign";
+  info.scenario = sc.name;
+  info.scenario_hash = sc.hash;
+  info.seed = seed;
+  info.runs = runs;
+  info.governors = governors;
+  info.mu_km3_s2 = sc.closed_loop.mu_km3_s2;
+  info.results_sha256 = summary["results_sha256"].get<std::string>();
+  info.retain = retain;
+  {
+    ResultsWriter h5(dir / "results.h5", info);
+    for (const auto& r : records) {
+      const std::optional<TrajectoryTable> t =
+          trajectories ? trajectories(r) : std::optional<TrajectoryTable>();
+      h5.Add(r, t ? &*t : nullptr);
+    }
+    h5.Commit();
+  }
   WriteFileAtomic((dir / "runs.csv").string(), csv);
   WriteFileAtomic((dir / "failures.csv").string(), failures);
   WriteFileAtomic((dir / "summary.json").string(), summary.dump(2) + "\n");

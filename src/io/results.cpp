@@ -13,6 +13,7 @@
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/learn/eigen_net.hpp"
 
 namespace ltsg::io {
@@ -115,6 +116,10 @@ std::string MissionSummaryJson(const Scenario& scenario,
 }
 
 std::string TrajectoryCsv(const sim::MissionResult& r) {
+  return TrajectoryCsv(TableOf(r.trajectory));
+}
+
+std::string TrajectoryCsv(const TrajectoryTable& table) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out),
                  "t_s,"
@@ -122,28 +127,15 @@ std::string TrajectoryCsv(const sim::MissionResult& r) {
                  "deputy_x_km,deputy_y_km,deputy_z_km,deputy_vx_km_s,deputy_vy_km_s,deputy_vz_km_s,"
                  "target_x_km,target_y_km,target_z_km,target_vx_km_s,target_vy_km_s,target_vz_km_s,"
                  "ux_km_s2,uy_km_s2,uz_km_s2,t_back_s,h1,h2_km_s2,h3_km_s\n");
-  auto num = [&](double v) {
-    if (std::isnan(v)) {
-      fmt::format_to(std::back_inserter(out), "nan");
-    } else {
-      fmt::format_to(std::back_inserter(out), "{}", v);
-    }
-  };
-  for (const auto& s : r.trajectory) {
-    num(s.t_s);
-    for (const State* x : {&s.chief, &s.deputy, &s.virtual_target}) {
-      for (int i = 0; i < 6; ++i) {
-        out.push_back(',');
-        num((*x)[i]);
+  for (std::size_t i = 0; i < table.rows(); ++i) {
+    const double* row = table.row(i);
+    for (int c = 0; c < kTrajectoryColumns; ++c) {
+      if (c > 0) out.push_back(',');
+      if (std::isnan(row[c])) {
+        fmt::format_to(std::back_inserter(out), "nan");
+      } else {
+        fmt::format_to(std::back_inserter(out), "{}", row[c]);
       }
-    }
-    for (int i = 0; i < 3; ++i) {
-      out.push_back(',');
-      num(s.u_km_s2[i]);
-    }
-    for (double v : {s.t_back_s, s.h.h1, s.h.h2, s.h.h3}) {
-      out.push_back(',');
-      num(v);
     }
     out.push_back('\n');
   }

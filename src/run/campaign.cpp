@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -14,6 +15,7 @@
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/worker_pool.hpp"
@@ -39,7 +41,10 @@ using io::WriteFileAtomic;
 
 std::string ReadText(const fs::path& p) { return io::ReadTextFile(p.string()); }
 
-json Manifest(const Scenario& sc, const CampaignOptions& o, Retain retain) {
+json Manifest(const Scenario& sc,
+              const CampaignOptions& o,
+              Retain retain,
+              io::TrajectoryFormat format) {
   json m = json::parse(io::ProgramIdentityJson());
   m["kind"] = "campaign";
   m["scenario"] = sc.name;
@@ -56,6 +61,7 @@ json Manifest(const Scenario& sc, const CampaignOptions& o, Retain retain) {
   m["governors"] = o.governors;
   m["shard"] = fmt::format("{}/{}", o.shard_index, o.shard_count);
   m["retain"] = RetainName(retain);
+  m["format"] = io::FormatName(format);
   if (std::find(o.governors.begin(), o.governors.end(), "ltsg") != o.governors.end()) {
     const fs::path models =
         fs::absolute(o.models_dir.empty() ? io::DefaultModelDir(sc) : o.models_dir);
@@ -103,6 +109,18 @@ void CheckCompatible(const fs::path& dir, const json& want) {
   }
 }
 
+// A staged trajectory checked against its record: a damaged or foreign file is never copied
+// into results.h5.
+io::TrajectoryTable StagedTrajectory(const fs::path& dir, const RunRecord& r) {
+  const fs::path p = io::StagedTrajectoryPath(dir, r.governor, r.run_index);
+  io::TrajectoryTable t = io::ReadStagedTrajectory(p);
+  if (io::TrajectorySha256(t) != r.trajectory_sha256)
+    throw InputError(p.string(), "trajectory_sha256",
+                     "differs from the run's record: the file was damaged or belongs to another "
+                     "run; delete it and its record, then --resume");
+  return t;
+}
+
 }  // namespace
 
 RunRecord FlyCase(const Scenario& sc,
@@ -111,7 +129,7 @@ RunRecord FlyCase(const Scenario& sc,
                   const std::string& gov_name,
                   std::uint64_t seed,
                   std::uint64_t run_index,
-                  std::string* trajectory_csv,
+                  io::TrajectoryTable* trajectory,
                   const learn::PredictorModel* predictor_model) {
   const sim::DispersedStart d =
       sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, run_index);
@@ -123,36 +141,10 @@ RunRecord FlyCase(const Scenario& sc,
   const GovernorInstance gov = MakeGovernor(gov_name, sc, model, certificate, predictor_model);
   const sim::MissionResult m =
       sim::RunMission(model, gov.get(), d.deputy_eci, io::MissionOptionsOf(sc, seed, run_index));
-  RunRecord r;
-  r.run_index = run_index;
-  r.seed = seed;
-  r.governor = gov_name;
-  r.scenario_hash = sc.hash;
-  r.draws = d.draws;
+  RunRecord r = io::RecordOfMission(sc.hash, {gov_name, seed, run_index, d.draws}, m);
   r.rejected = d.rejected;
   r.relative_eci = d.relative_eci;
-  r.deputy_eci = m.initial_deputy;
-  r.status = sim::ToString(m.status);
-  r.message = m.message;
-  r.success = m.success;
-  static_cast<sim::MissionCounters&>(r) = m;
-  r.max_h1 = m.max_h1;
-  r.max_h2_km_s2 = m.max_h2_km_s2;
-  r.max_h3_km_s = m.max_h3_km_s;
-  r.delta_v_km_s = m.delta_v_km_s;
-  r.dock_time_s = m.dock_time_s;
-  r.t_back_initial_s = m.t_back_initial_s;
-  r.final_distance_km = m.final_distance_km;
-  r.final_rel_speed_km_s = m.final_rel_speed_km_s;
-  r.inference_time_sum_s = m.inference_time_s;
-  r.verification_time_sum_s = m.verification_time_s;
-  r.bisection_time_sum_s = m.bisection_time_s;
-  const std::string csv = io::TrajectoryCsv(m);
-  r.trajectory_sha256 = Sha256Hex(csv);
-  for (const auto& u : m.updates) r.update_time_sum_s += u.time_s;
-  r.update_time_mean_s = m.update_time_mean_s;
-  r.update_time_max_s = m.update_time_max_s;
-  if (trajectory_csv != nullptr) *trajectory_csv = csv;
+  if (trajectory != nullptr) *trajectory = io::TableOf(m.trajectory);
   return r;
 }
 
@@ -170,6 +162,7 @@ CampaignResult RunCampaign(const Scenario& sc,
   // mixed in (README, "Outputs").
   const io::OutputLock lock(o.out_dir, o.command.empty() ? "ltsg campaign" : o.command);
   Retain retain = o.retain.value_or(Retain::kSummary);
+  io::TrajectoryFormat format = o.format.value_or(io::TrajectoryFormat::kH5);
   if (fs::exists(dir / "manifest.json")) {
     if (!o.resume)
       throw InputError(o.out_dir, "--out",
@@ -182,7 +175,15 @@ CampaignResult RunCampaign(const Scenario& sc,
                                    "way; resume without --retain (or with --retain {})",
                                    kept, kept));
     retain = io::ParseRetain(kept).value_or(Retain::kSummary);
-    CheckCompatible(dir, Manifest(sc, o, retain));
+    // Campaigns of an ltsg without results.h5 kept CSV trajectories.
+    const std::string kept_format = have.value("format", std::string("csv"));
+    if (o.format && kept_format != io::FormatName(*o.format))
+      throw InputError((dir / "manifest.json").string(), "--format",
+                       fmt::format("the campaign keeps its trajectories as \"{}\"; resume "
+                                   "without --format (or with --format {})",
+                                   kept_format, kept_format));
+    format = io::ParseFormat(kept_format).value_or(io::TrajectoryFormat::kCsv);
+    CheckCompatible(dir, Manifest(sc, o, retain, format));
     RemoveStaleTemporaries(dir);
     if (fs::exists(dir / "summary.json")) {  // written last: the campaign is complete
       CampaignResult done;
@@ -194,7 +195,12 @@ CampaignResult RunCampaign(const Scenario& sc,
     throw InputError(o.out_dir, "--out",
                      "holds other files and no campaign manifest; choose an empty or new --out");
   }
-  const json manifest = Manifest(sc, o, retain);
+  const json manifest = Manifest(sc, o, retain, format);
+  const bool full_h5 = retain == Retain::kFull && format == io::TrajectoryFormat::kH5;
+  const bool full_csv = retain == Retain::kFull && format == io::TrajectoryFormat::kCsv;
+  auto kept_trajectory = [&](const std::string& g, std::uint64_t k) {
+    return full_h5 ? io::StagedTrajectoryPath(dir, g, k) : TrajectoryPath(dir, g, k);
+  };
   for (const auto& g : o.governors) fs::create_directories(dir / "runs" / g);
   WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
   WriteFileAtomic((dir / "config.resolved.toml").string(), sc.resolved_toml);
@@ -225,7 +231,7 @@ CampaignResult RunCampaign(const Scenario& sc,
                                        "the directory was mixed: use a new --out",
                                        r.seed, r.scenario_hash.substr(0, 12), r.governor,
                                        r.run_index, o.seed, sc.hash.substr(0, 12)));
-        if (retain == Retain::kFull && !fs::exists(TrajectoryPath(dir, g, r.run_index)))
+        if (retain == Retain::kFull && !fs::exists(kept_trajectory(g, r.run_index)))
           throw InputError(rec.string(), "--retain",
                            "the campaign keeps full trajectories but this run's is missing");
         ++resumed;
@@ -241,12 +247,14 @@ CampaignResult RunCampaign(const Scenario& sc,
   const std::size_t finished = RunTasks(
       todo.size(), o.jobs, cancel, resumed, total,
       [&](std::size_t i) {
-        std::string traj;
+        io::TrajectoryTable traj;
         const RunRecord r = FlyCase(sc, model, flight.certificate(), todo[i].gov, o.seed,
                                     todo[i].run, retain == Retain::kFull ? &traj : nullptr,
                                     predictor_model ? &*predictor_model : nullptr);
-        if (retain == Retain::kFull)
-          WriteFileAtomic(TrajectoryPath(dir, r.governor, r.run_index).string(), traj);
+        if (full_h5) io::WriteStagedTrajectory(kept_trajectory(r.governor, r.run_index), traj);
+        if (full_csv)
+          WriteFileAtomic(TrajectoryPath(dir, r.governor, r.run_index).string(),
+                          io::TrajectoryCsv(traj));
         // The record is written last: its presence means the run is complete.
         WriteFileAtomic(RecordPath(dir, r.governor, r.run_index).string(),
                         io::RunRecordFileText(r));
@@ -270,7 +278,19 @@ CampaignResult RunCampaign(const Scenario& sc,
                                         r.run_index >= static_cast<std::uint64_t>(o.runs);
                                }),
                 records.end());
-  io::WriteCampaignAggregates(dir, sc, o.seed, o.runs, o.governors, records);
+  io::WriteCampaignAggregates(
+      dir, sc, o.seed, o.runs, o.governors, records,
+      full_h5    ? "full"
+      : full_csv ? "csv"
+                 : RetainName(retain),
+      full_h5 ? io::TrajectorySource([&](const RunRecord& r) -> std::optional<io::TrajectoryTable> {
+        return StagedTrajectory(dir, r);
+      })
+              : io::TrajectorySource());
+  // results.h5 holds the trajectories now (summary.json, written last, says it is complete).
+  if (full_h5)
+    for (const RunRecord& r : records)
+      fs::remove(io::StagedTrajectoryPath(dir, r.governor, r.run_index));
   if (retain == Retain::kNone) {
     for (const auto& g : o.governors) fs::remove_all(dir / "runs" / g);
     std::error_code ec;
@@ -321,6 +341,7 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
   std::vector<RunRecord> all;
   std::set<std::pair<std::uint64_t, std::string>> seen;
   std::set<std::string> shards;
+  std::map<std::pair<std::uint64_t, std::string>, std::string> shard_of;
   for (const auto& d : dirs) {
     const json m = ReadJsonFile(fs::path(d) / "manifest.json");
     if (first.is_null()) {
@@ -358,6 +379,7 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
         if (fs::exists(traj))
           WriteFileAtomic(TrajectoryPath(target, r.governor, r.run_index).string(), ReadText(traj));
       }
+      shard_of[{r.run_index, r.governor}] = d;
       all.push_back(std::move(r));
     }
   }
@@ -376,7 +398,33 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
   m["merged_from"] = dirs;
   WriteFileAtomic((target / "manifest.json").string(), m.dump(2) + "\n");
   WriteFileAtomic((target / "config.resolved.toml").string(), sc.resolved_toml);
-  io::WriteCampaignAggregates(target, sc, first["seed"].get<std::uint64_t>(), runs, governors, all);
+  // Trajectories kept in results.h5 come from each shard's results.h5 (or, for a shard not yet
+  // aggregated, its staged files), checked against the record.
+  const bool full_h5 = first.value("retain", std::string()) == "full" &&
+                       first.value("format", std::string("csv")) == "h5";
+  std::map<std::string, io::ResultsFile> shard_results;
+  auto trajectory = [&](const RunRecord& r) -> std::optional<io::TrajectoryTable> {
+    const fs::path d = shard_of.at({r.run_index, r.governor});
+    if (fs::exists(io::StagedTrajectoryPath(d, r.governor, r.run_index)))
+      return StagedTrajectory(d, r);
+    auto it = shard_results.find(d.string());
+    if (it == shard_results.end())
+      it = shard_results.emplace(d.string(), io::ResultsFile(d / "results.h5")).first;
+    const long i = it->second.Find(r.governor, r.run_index);
+    if (i < 0)
+      throw InputError((d / "results.h5").string(),
+                       fmt::format("run {} ({})", r.run_index, r.governor), "missing");
+    io::TrajectoryTable t = it->second.Trajectory(static_cast<std::size_t>(i));
+    if (io::TrajectorySha256(t) != r.trajectory_sha256)
+      throw InputError((d / "results.h5").string(),
+                       fmt::format("run {} ({})", r.run_index, r.governor),
+                       "trajectory differs from the run's record");
+    return t;
+  };
+  io::WriteCampaignAggregates(target, sc, first["seed"].get<std::uint64_t>(), runs, governors, all,
+                              full_h5 ? "full" : first.value("retain", std::string("summary")),
+                              full_h5 ? io::TrajectorySource(trajectory) : io::TrajectorySource());
+  shard_results.clear();
   if (staging) staging->Commit();
 }
 
@@ -410,7 +458,7 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
   }
   std::vector<RunRecord> out;
   for (const auto& g : m["governors"].get<std::vector<std::string>>()) {
-    std::string traj;
+    io::TrajectoryTable traj;
     RunRecord fresh = FlyCase(sc, model, flight.certificate(), g, m["seed"].get<std::uint64_t>(), k,
                               &traj, predictor_model ? &*predictor_model : nullptr);
     const fs::path stored = RecordPath(dir, g, k);
@@ -426,7 +474,8 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
     if (!out_dir.empty()) {
       fs::create_directories(out_dir);
       WriteFileAtomic(
-          (fs::path(out_dir) / fmt::format("run_{:06d}_{}.trajectory.csv", k, g)).string(), traj);
+          (fs::path(out_dir) / fmt::format("run_{:06d}_{}.trajectory.csv", k, g)).string(),
+          io::TrajectoryCsv(traj));
       WriteFileAtomic((fs::path(out_dir) / fmt::format("run_{:06d}_{}.json", k, g)).string(),
                       io::RunRecordFileText(fresh));
     }

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "ltsg/io/dataset.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/run/campaign.hpp"
 #include "testing/fixtures.hpp"
@@ -199,9 +200,19 @@ TEST_F(IntegrityTest, CampaignResumeKeepsItsRetainAndRefusesForeignRecords) {
          2, {"--retain", "\"full\""});
   Expect(RunCli("campaign " + Leo() + " --runs 3 --resume --retain none --quiet --out " + out), 2,
          {"--retain"});
-  EXPECT_TRUE(fs::exists(out + "/runs/tsg/run_000002.trajectory.csv"));
+  Expect(RunCli("campaign " + Leo() + " --runs 3 --resume --format csv --quiet --out " + out), 2,
+         {"--format", "\"h5\""});
+  EXPECT_GT(io::ResultsFile(out + "/results.h5").runs().at(2).rows, 0);
   ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 3 --resume --quiet --out " + out).exit_code, 0);
   EXPECT_EQ(json::parse(Read(fs::path(out) / "manifest.json"))["retain"], "full");
+  // --format csv keeps one CSV per run instead, results.h5 then holds the records only.
+  const std::string csv = P("full-csv");
+  ASSERT_EQ(
+      RunCli("campaign " + Leo() + " --runs 2 --retain full --format csv --quiet --out " + csv)
+          .exit_code,
+      0);
+  EXPECT_TRUE(fs::exists(csv + "/runs/tsg/run_000001.trajectory.csv"));
+  EXPECT_EQ(io::ResultsFile(csv + "/results.h5").runs().at(1).offset, -1);
   // A record of another seed dropped into an unfinished campaign is refused on resume.
   const std::string part = P("part");
   ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 3 --shard 0/1 --quiet --out " + part).exit_code,

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "testing/fixtures.hpp"
 
@@ -168,16 +169,15 @@ TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
   o.retain = Retain::kFull;
   ASSERT_TRUE(RunCampaign(sc, o).complete);
   const RunRecord r = ReadRunRecord((fs::path(o.out_dir) / "runs/tsg/run_000002.json").string());
-  // The first trajectory row holds the Deputy state actually integrated.
-  std::ifstream traj(fs::path(o.out_dir) / "runs/tsg/run_000002.trajectory.csv");
-  std::string header, row;
-  std::getline(traj, header);
-  std::getline(traj, row);
-  std::vector<double> cols;
-  std::stringstream ss(row);
-  for (std::string c; std::getline(ss, c, ',');) cols.push_back(std::stod(c));
-  for (int i = 0; i < 6; ++i)
-    EXPECT_EQ(cols[static_cast<std::size_t>(7 + i)], r.deputy_eci[i]) << i;
+  // The first trajectory row (results.h5) holds the Deputy state actually integrated.
+  const io::ResultsFile results(fs::path(o.out_dir) / "results.h5");
+  const long i2 = results.Find("tsg", 2);
+  ASSERT_GE(i2, 0);
+  const io::TrajectoryTable traj = results.Trajectory(static_cast<std::size_t>(i2));
+  ASSERT_GT(traj.rows(), 0u);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(traj.row(0)[7 + i], r.deputy_eci[i]) << i;
+  EXPECT_EQ(io::TrajectorySha256(traj), r.trajectory_sha256);
+  EXPECT_FALSE(fs::exists(io::StagedTrajectoryPath(o.out_dir, "tsg", 2)));
   // And it is the dispersed draw of (seed, run index).
   const auto& model = testing::ShippedModel("leo");
   const sim::DispersedStart d =
@@ -188,6 +188,39 @@ TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
   const auto fresh = RerunCase(o.out_dir, 2, "", &identical);
   EXPECT_TRUE(identical);
   EXPECT_EQ(fresh.front().trajectory_sha256, r.trajectory_sha256);
+}
+
+TEST_F(CampaignTest, ShardsMergeIntoOneResultsFileWithEveryTrajectory) {
+  const Scenario sc = ShortLeo();
+  CampaignOptions s0 = Options("s0", 2), s1 = Options("s1", 1), whole = Options("whole", 2);
+  for (CampaignOptions* o : {&s0, &s1, &whole}) {
+    o->runs = 3;
+    o->retain = Retain::kFull;
+  }
+  s0.shard_count = s1.shard_count = 2;
+  s1.shard_index = 1;
+  ASSERT_TRUE(RunCampaign(sc, s0).complete);
+  ASSERT_TRUE(RunCampaign(sc, s1).complete);
+  ASSERT_TRUE(RunCampaign(sc, whole).complete);
+  const std::string merged = (root_ / "merged").string();
+  MergeCampaigns({s0.out_dir, s1.out_dir}, merged);
+  const ResultsFile m(fs::path(merged) / "results.h5"), w(fs::path(whole.out_dir) / "results.h5");
+  EXPECT_EQ(m.info().retain, "full");
+  EXPECT_EQ(m.info().results_sha256, ResultsHash(whole.out_dir));
+  ASSERT_EQ(m.runs().size(), 6u);  // 3 runs x (tsg, none)
+  for (std::size_t i = 0; i < m.runs().size(); ++i) {
+    const RunRecord& r = m.runs()[i].record;
+    const long j = w.Find(r.governor, r.run_index);
+    ASSERT_GE(j, 0);
+    EXPECT_EQ(DeterministicJson(r),
+              DeterministicJson(w.runs()[static_cast<std::size_t>(j)].record));
+    // Bit for bit (NaN included, hence the hash rather than ==).
+    EXPECT_EQ(TrajectorySha256(m.Trajectory(i)),
+              TrajectorySha256(w.Trajectory(static_cast<std::size_t>(j))))
+        << i;
+    EXPECT_EQ(TrajectorySha256(m.Trajectory(i)), r.trajectory_sha256) << i;
+  }
+  EXPECT_NO_THROW(m.Validate());
 }
 
 TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {

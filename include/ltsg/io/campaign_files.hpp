@@ -3,13 +3,16 @@
 //   manifest.json          what was run (scenario hash, seed, runs, governors, shard), program
 //   config.resolved.toml   the scenario as resolved (rerun reads it)
 //   runs/<gov>/run_<K>.json          per-run record (kept unless --retain none)
-//   runs/<gov>/run_<K>.trajectory.csv  with --retain full
-//   runs.csv  failures.csv  summary.json   aggregates, written when every run is done
+//   runs/<gov>/run_<K>.trajectory.bin  with --retain full, until results.h5 holds it
+//   runs/<gov>/run_<K>.trajectory.csv  with --retain full --format csv
+//   results.h5  runs.csv  failures.csv  summary.json   written when every run is done
+//   (results.h5: ltsg/io/results_file.hpp, docs/results.md)
 // Flying the runs is ltsg/run/campaign.hpp.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +27,11 @@ namespace ltsg::io {
 enum class Retain { kNone, kSummary, kFull };
 const char* RetainName(Retain r);  ///< "none", "summary", "full"
 std::optional<Retain> ParseRetain(const std::string& name);
+
+/// Where kept trajectories go: into results.h5 (kH5) or one CSV per run (kCsv).
+enum class TrajectoryFormat { kH5, kCsv };
+const char* FormatName(TrajectoryFormat f);  ///< "h5", "csv"
+std::optional<TrajectoryFormat> ParseFormat(const std::string& name);
 
 /// The outcome of one (run, governor): what runs.csv and summary.json are made of. The counters
 /// are the mission's (sim::MissionCounters), written and read through sim::CounterFields().
@@ -45,7 +53,7 @@ struct RunRecord : sim::MissionCounters {
   double t_back_initial_s = 0.0;
   double final_distance_km = 0.0;
   double final_rel_speed_km_s = 0.0;
-  std::string trajectory_sha256;  ///< of the trajectory CSV: bit-for-bit identity of the run
+  std::string trajectory_sha256;  ///< of the trajectory's values (TrajectorySha256): identity
   // Wall-clock measurements: not reproducible, excluded from every identity check.
   double update_time_sum_s = 0.0;
   double update_time_mean_s = 0.0;
@@ -77,13 +85,23 @@ std::string DeterministicJson(const RunRecord& record);
 std::vector<RunRecord> ReadAllRecords(const std::filesystem::path& dir,
                                       const std::vector<std::string>& governors);
 
-/// Writes runs.csv, failures.csv and summary.json (atomically) for the given records.
+struct TrajectoryTable;
+
+/// The kept trajectory of a record for results.h5, or nullopt when it goes elsewhere (CSV) or
+/// is not kept.
+using TrajectorySource = std::function<std::optional<TrajectoryTable>(const RunRecord&)>;
+
+/// Writes results.h5, runs.csv, failures.csv and summary.json (atomically, summary.json last)
+/// for the given records. `retain` is recorded in results.h5 as what its trajectories group
+/// holds ("full" when `trajectories` gives them); `trajectories` may be empty (none kept).
 void WriteCampaignAggregates(const std::filesystem::path& dir,
                              const Scenario& scenario,
                              std::uint64_t seed,
                              int runs,
                              const std::vector<std::string>& governors,
-                             std::vector<RunRecord> records);
+                             std::vector<RunRecord> records,
+                             const std::string& retain = "summary",
+                             const TrajectorySource& trajectories = {});
 
 /// Removes temporaries (".<name>.tmp.<pid>") left below dir by killed writers.
 void RemoveStaleTemporaries(const std::filesystem::path& dir);

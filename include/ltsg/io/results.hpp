@@ -38,6 +38,9 @@ sim::MissionCounters ReadSummaryCounters(const std::string& path, const std::str
 
 /// Returns trajectory.csv: one row per control step, units in the header, ECI.
 std::string TrajectoryCsv(const sim::MissionResult& result);
+struct TrajectoryTable;
+/// The same from a table (results_file.hpp) of the same values.
+std::string TrajectoryCsv(const TrajectoryTable& table);
 
 /// Returns manifest.json: program version, git commit, compiler, build type, scenario hash, seed
 /// and the command line.

@@ -15,6 +15,7 @@
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/io/campaign_files.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/learn/predictor_model.hpp"
 #include "ltsg/run/worker_pool.hpp"
@@ -38,6 +39,9 @@ struct CampaignOptions {
   /// Per-run files kept; unset: the manifest's when resuming, else kSummary. Resuming with
   /// another value than the manifest's is refused (the runs so far were kept that way).
   std::optional<Retain> retain;
+  /// Where --retain full keeps trajectories: results.h5 (default) or one CSV per run. Resuming
+  /// with another value than the manifest's is refused, like retain.
+  std::optional<io::TrajectoryFormat> format;
   std::string command;  ///< recorded in the manifest
 };
 
@@ -49,7 +53,7 @@ struct CampaignResult {
   std::string out_dir;
 };
 
-/// Flies run `run_index` of `seed` with one governor; fills *trajectory_csv when non-null.
+/// Flies run `run_index` of `seed` with one governor; fills *trajectory when non-null.
 /// Throws InputError when no feasible dispersed start exists within dispersion.max_draws.
 /// "ltsg" needs `predictor_model` (ReadModel).
 RunRecord FlyCase(const Scenario& scenario,
@@ -58,7 +62,7 @@ RunRecord FlyCase(const Scenario& scenario,
                   const std::string& governor,
                   std::uint64_t seed,
                   std::uint64_t run_index,
-                  std::string* trajectory_csv,
+                  io::TrajectoryTable* trajectory,
                   const learn::PredictorModel* predictor_model = nullptr);
 
 /// Runs (or, with resume, continues) a campaign. Calls `progress` after every record (from

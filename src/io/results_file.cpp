@@ -1,0 +1,836 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/io/results_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <map>
+
+#include "io/hdf5_internal.hpp"
+#include "ltsg/astro/frames.hpp"
+#include "ltsg/build_info.hpp"
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/results.hpp"
+#include "ltsg/io/sha256.hpp"
+
+namespace ltsg::io {
+namespace {
+
+namespace fs = std::filesystem;
+using internal::Check;
+using internal::CreateGroup;
+using internal::H5Handle;
+using internal::WriteAttr;
+using internal::WriteStringAttr;
+
+static_assert(std::endian::native == std::endian::little,
+              "the trajectory hash hashes the in-memory doubles as little-endian bytes");
+static_assert(std::numeric_limits<double>::is_iec559);
+
+constexpr int kResultsSchemaVersion = 1;
+constexpr char kFormat[] = "ltsg-results";
+constexpr char kStagedMagic[8] = {'L', 'T', 'S', 'G', 'T', 'R', 'J', '1'};
+constexpr hsize_t kChunkRows = 4096;
+
+double Canonical(double v) { return std::isnan(v) ? std::numeric_limits<double>::quiet_NaN() : v; }
+
+// Fills the 26 values of one row (kTrajectoryColumns, trajectory.csv's order).
+void FillRow(const sim::TrajectorySample& s, double* out) {
+  int c = 0;
+  out[c++] = Canonical(s.t_s);
+  for (const State* x : {&s.chief, &s.deputy, &s.virtual_target})
+    for (int i = 0; i < 6; ++i) out[c++] = Canonical((*x)[i]);
+  for (int i = 0; i < 3; ++i) out[c++] = Canonical(s.u_km_s2[i]);
+  out[c++] = Canonical(s.t_back_s);
+  out[c++] = Canonical(s.h.h1);
+  out[c++] = Canonical(s.h.h2);
+  out[c++] = Canonical(s.h.h3);
+}
+
+// ---- the runs table: one descriptor per compound member ----
+
+enum class Kind { kU64, kI64, kI32, kU8, kF64, kStr };
+
+struct Member {
+  std::string name;
+  Kind kind;
+  std::string units;
+  bool required;
+  std::function<void(const RunRecord&, void*)> put;  // record -> member bytes
+  std::function<void(RunRecord&, const void*)> get;  // member bytes -> record
+};
+
+std::size_t SizeOf(Kind k) {
+  switch (k) {
+    case Kind::kU64:
+    case Kind::kI64:
+    case Kind::kF64:
+      return 8;
+    case Kind::kI32:
+      return 4;
+    case Kind::kU8:
+      return 1;
+    case Kind::kStr:
+      return sizeof(char*);
+  }
+  return 8;
+}
+
+hid_t StringType() {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+hid_t NativeType(Kind k) {
+  switch (k) {
+    case Kind::kU64:
+      return H5T_NATIVE_UINT64;
+    case Kind::kI64:
+      return H5T_NATIVE_INT64;
+    case Kind::kI32:
+      return H5T_NATIVE_INT32;
+    case Kind::kU8:
+      return H5T_NATIVE_UINT8;
+    case Kind::kF64:
+      return H5T_NATIVE_DOUBLE;
+    case Kind::kStr:
+      break;
+  }
+  return H5T_NATIVE_DOUBLE;
+}
+
+template <typename T>
+void Put(void* p, T v) {
+  std::memcpy(p, &v, sizeof(T));
+}
+template <typename T>
+T Get(const void* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+double OptValue(const std::optional<double>& v) {
+  return v ? *v : std::numeric_limits<double>::quiet_NaN();
+}
+std::optional<double> OptOf(double v) {
+  return std::isnan(v) ? std::nullopt : std::optional<double>(v);
+}
+
+// Strings are written from pointers into the record (valid while the record lives) and read
+// into std::string before the file's buffers are reclaimed.
+Member Str(const char* name, std::string RunRecord::*m) {
+  return {name,
+          Kind::kStr,
+          "",
+          true,
+          [m](const RunRecord& r, void* p) { Put<const char*>(p, (r.*m).c_str()); },
+          [m](RunRecord& r, const void* p) {
+            const char* s = Get<const char*>(p);
+            r.*m = s != nullptr ? s : "";
+          }};
+}
+Member F64(const char* name, const char* units, double RunRecord::*m, bool required = true) {
+  return {name,
+          Kind::kF64,
+          units,
+          required,
+          [m](const RunRecord& r, void* p) { Put<double>(p, r.*m); },
+          [m](RunRecord& r, const void* p) { r.*m = Get<double>(p); }};
+}
+Member OptF64(const char* name, const char* units, std::optional<double> RunRecord::*m) {
+  return {name,
+          Kind::kF64,
+          units,
+          true,
+          [m](const RunRecord& r, void* p) { Put<double>(p, OptValue(r.*m)); },
+          [m](RunRecord& r, const void* p) { r.*m = OptOf(Get<double>(p)); }};
+}
+Member I32(const char* name, int RunRecord::*m) {
+  return {name,
+          Kind::kI32,
+          "",
+          true,
+          [m](const RunRecord& r, void* p) { Put<std::int32_t>(p, r.*m); },
+          [m](RunRecord& r, const void* p) { r.*m = Get<std::int32_t>(p); }};
+}
+Member U64(const char* name, std::uint64_t RunRecord::*m) {
+  return {name,
+          Kind::kU64,
+          "",
+          true,
+          [m](const RunRecord& r, void* p) { Put<std::uint64_t>(p, r.*m); },
+          [m](RunRecord& r, const void* p) { r.*m = Get<std::uint64_t>(p); }};
+}
+Member StateMember(const std::string& name, const char* units, State RunRecord::*m, int i) {
+  return {name,
+          Kind::kF64,
+          units,
+          true,
+          [m, i](const RunRecord& r, void* p) { Put<double>(p, (r.*m)[i]); },
+          [m, i](RunRecord& r, const void* p) { (r.*m)[i] = Get<double>(p); }};
+}
+
+// Every member of /runs, in file order. Counters come from the metrics table
+// (sim::CounterFields), so a new counter lands here without a line of this file.
+const std::vector<Member>& Members() {
+  static const std::vector<Member> members = [] {
+    std::vector<Member> m;
+    m.push_back(U64("run_index", &RunRecord::run_index));
+    m.push_back(U64("seed", &RunRecord::seed));
+    m.push_back(Str("governor", &RunRecord::governor));
+    m.push_back({"success", Kind::kU8, "", true,
+                 [](const RunRecord& r, void* p) { Put<std::uint8_t>(p, r.success ? 1 : 0); },
+                 [](RunRecord& r, const void* p) { r.success = Get<std::uint8_t>(p) != 0; }});
+    m.push_back(Str("status", &RunRecord::status));
+    m.push_back(Str("message", &RunRecord::message));
+    m.push_back(Str("scenario_hash", &RunRecord::scenario_hash));
+    m.push_back(I32("draws", &RunRecord::draws));
+    m.push_back(I32("rejected", &RunRecord::rejected));
+    const char* axes[] = {"x", "y", "z", "vx", "vy", "vz"};
+    for (int i = 0; i < 6; ++i) {
+      const char* u = i < 3 ? "km" : "km/s";
+      const std::string suffix = i < 3 ? "_km" : "_km_s";
+      m.push_back(
+          StateMember(std::string("rel_") + axes[i] + suffix, u, &RunRecord::relative_eci, i));
+    }
+    for (int i = 0; i < 6; ++i) {
+      const char* u = i < 3 ? "km" : "km/s";
+      const std::string suffix = i < 3 ? "_km" : "_km_s";
+      m.push_back(
+          StateMember(std::string("deputy_") + axes[i] + suffix, u, &RunRecord::deputy_eci, i));
+    }
+    m.push_back(OptF64("max_h1", "1", &RunRecord::max_h1));
+    m.push_back(OptF64("max_h2_km_s2", "km/s^2", &RunRecord::max_h2_km_s2));
+    m.push_back(OptF64("max_h3_km_s", "km/s", &RunRecord::max_h3_km_s));
+    m.push_back(F64("delta_v_km_s", "km/s", &RunRecord::delta_v_km_s));
+    m.push_back(OptF64("dock_time_s", "s", &RunRecord::dock_time_s));
+    m.push_back(F64("t_back_initial_s", "s", &RunRecord::t_back_initial_s));
+    m.push_back(F64("final_distance_km", "km", &RunRecord::final_distance_km));
+    m.push_back(F64("final_rel_speed_km_s", "km/s", &RunRecord::final_rel_speed_km_s));
+    for (const sim::CounterField& f : sim::CounterFields()) {
+      const auto member = f.member;
+      m.push_back({f.name, Kind::kI64, "", false,
+                   [member](const RunRecord& r, void* p) { Put<std::int64_t>(p, r.*member); },
+                   [member](RunRecord& r, const void* p) { r.*member = Get<std::int64_t>(p); }});
+    }
+    m.push_back(Str("trajectory_sha256", &RunRecord::trajectory_sha256));
+    m.push_back(F64("update_time_sum_s", "s", &RunRecord::update_time_sum_s));
+    m.push_back(F64("update_time_mean_s", "s", &RunRecord::update_time_mean_s));
+    m.push_back(F64("update_time_max_s", "s", &RunRecord::update_time_max_s));
+    m.push_back(F64("inference_time_sum_s", "s", &RunRecord::inference_time_sum_s, false));
+    m.push_back(F64("verification_time_sum_s", "s", &RunRecord::verification_time_sum_s, false));
+    m.push_back(F64("bisection_time_sum_s", "s", &RunRecord::bisection_time_sum_s, false));
+    return m;
+  }();
+  return members;
+}
+
+// The trajectory offsets live in the runs table too, after the record's members.
+constexpr char kOffsetMember[] = "trajectory_offset";
+constexpr char kRowsMember[] = "trajectory_rows";
+
+struct Layout {
+  std::vector<std::size_t> offset;  // of each member in a row buffer
+  std::size_t offset_at = 0, rows_at = 0, size = 0;
+  std::vector<bool> present;  // members present (reading an older file)
+};
+
+// A compound type over the members marked present; the caller closes it.
+hid_t CompoundType(const Layout& l) {
+  const hid_t t = H5Tcreate(H5T_COMPOUND, l.size);
+  const auto& ms = Members();
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    if (!l.present[i]) continue;
+    if (ms[i].kind == Kind::kStr) {
+      H5Handle s{StringType(), H5Tclose};
+      H5Tinsert(t, ms[i].name.c_str(), l.offset[i], s.id);
+    } else {
+      H5Tinsert(t, ms[i].name.c_str(), l.offset[i], NativeType(ms[i].kind));
+    }
+  }
+  H5Tinsert(t, kOffsetMember, l.offset_at, H5T_NATIVE_INT64);
+  H5Tinsert(t, kRowsMember, l.rows_at, H5T_NATIVE_INT64);
+  return t;
+}
+
+Layout MakeLayout(std::vector<bool> present) {
+  Layout l;
+  l.present = std::move(present);
+  for (const Member& m : Members()) {
+    const std::size_t a = SizeOf(m.kind);
+    l.size = (l.size + a - 1) / a * a;
+    l.offset.push_back(l.size);
+    l.size += a;
+  }
+  l.size = (l.size + 7) / 8 * 8;
+  l.offset_at = l.size;
+  l.rows_at = l.size + 8;
+  l.size += 16;
+  return l;
+}
+
+// ---- trajectory arrays ----
+
+struct Column {
+  const char* name;
+  int width;  // columns of the array (1: a vector)
+  int first;  // first value in a TrajectoryTable row, or -1 (derived: VNB)
+  const char* units;
+  const char* frame;
+  const char* description;
+};
+
+constexpr char kVnbFrame[] =
+    "Chief's rotating VNB: x along the Chief's velocity, y along the orbit normal r x v, "
+    "z = x cross y (paper Sec. II.A)";
+
+const std::vector<Column>& Columns() {
+  static const std::vector<Column> c = {
+      {"t_s", 1, 0, "s", "none", "time since the start of the mission"},
+      {"chief_eci", 6, 1, "km, km/s", "ECI", "Chief state [x y z vx vy vz]"},
+      {"deputy_eci", 6, 7, "km, km/s", "ECI", "Deputy state [x y z vx vy vz]"},
+      {"target_eci", 6, 13, "km, km/s", "ECI", "virtual target X_c(t + t_back)"},
+      {"u_km_s2", 3, 19, "km/s^2", "ECI", "commanded acceleration (saturated)"},
+      {"t_back_s", 1, 22, "s", "none", "time shift flown"},
+      {"h1", 1, 23, "1", "none", "line-of-sight cone constraint value (<= 0 satisfied)"},
+      {"h2_km_s2", 1, 24, "km/s^2", "none", "thrust constraint value (<= 0 satisfied)"},
+      {"h3_km_s", 1, 25, "km/s", "none", "soft-docking constraint value (<= 0 satisfied)"},
+      {"rel_position_vnb_km", 3, -1, "km", kVnbFrame, "Deputy minus Chief, position"},
+      {"rel_velocity_vnb_km_s", 3, -2, "km/s", kVnbFrame,
+       "Deputy minus Chief, velocity as seen in the rotating frame"},
+  };
+  return c;
+}
+
+void SetDatasetAttrs(hid_t ds, const Column& c) {
+  WriteStringAttr(ds, "units", c.units);
+  WriteStringAttr(ds, "frame", c.frame);
+  WriteStringAttr(ds, "description", c.description);
+}
+
+[[noreturn]] void Bad(const fs::path& file, const std::string& field, const std::string& why) {
+  throw InputError(file.string(), field, why, ExitCode::kDataset);
+}
+
+std::string JoinNames(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+}  // namespace
+
+// ---- tables and hashes ----
+
+TrajectoryTable TableOf(const std::vector<sim::TrajectorySample>& trajectory) {
+  TrajectoryTable t;
+  t.values.resize(trajectory.size() * kTrajectoryColumns);
+  for (std::size_t i = 0; i < trajectory.size(); ++i)
+    FillRow(trajectory[i], t.values.data() + i * kTrajectoryColumns);
+  return t;
+}
+
+std::string TrajectorySha256(const TrajectoryTable& table) {
+  Sha256 h;
+  h.Update(table.values.data(), table.values.size() * sizeof(double));
+  return h.HexDigest();
+}
+
+std::string TrajectorySha256(const std::vector<sim::TrajectorySample>& trajectory) {
+  // Rows are gathered into a 64 KB block before hashing: one OpenSSL call per block.
+  constexpr std::size_t kRowsPerBlock = 315;
+  std::vector<double> block(kRowsPerBlock * kTrajectoryColumns);
+  Sha256 h;
+  std::size_t n = 0;
+  for (const sim::TrajectorySample& s : trajectory) {
+    FillRow(s, block.data() + n * kTrajectoryColumns);
+    if (++n == kRowsPerBlock) {
+      h.Update(block.data(), n * kTrajectoryColumns * sizeof(double));
+      n = 0;
+    }
+  }
+  h.Update(block.data(), n * kTrajectoryColumns * sizeof(double));
+  return h.HexDigest();
+}
+
+RunRecord RecordOfMission(const std::string& scenario_hash,
+                          const MissionLabel& label,
+                          const sim::MissionResult& m) {
+  RunRecord r;
+  r.run_index = label.run_index.value_or(0);
+  r.seed = label.seed;
+  r.governor = label.governor;
+  r.scenario_hash = scenario_hash;
+  r.draws = label.draws;
+  r.deputy_eci = m.initial_deputy;
+  if (!m.trajectory.empty()) r.relative_eci = m.initial_deputy - m.trajectory.front().chief;
+  r.status = sim::ToString(m.status);
+  r.message = m.message;
+  r.success = m.success;
+  static_cast<sim::MissionCounters&>(r) = m;
+  r.max_h1 = m.max_h1;
+  r.max_h2_km_s2 = m.max_h2_km_s2;
+  r.max_h3_km_s = m.max_h3_km_s;
+  r.delta_v_km_s = m.delta_v_km_s;
+  r.dock_time_s = m.dock_time_s;
+  r.t_back_initial_s = m.t_back_initial_s;
+  r.final_distance_km = m.final_distance_km;
+  r.final_rel_speed_km_s = m.final_rel_speed_km_s;
+  r.inference_time_sum_s = m.inference_time_s;
+  r.verification_time_sum_s = m.verification_time_s;
+  r.bisection_time_sum_s = m.bisection_time_s;
+  r.trajectory_sha256 = TrajectorySha256(m.trajectory);
+  for (const auto& u : m.updates) r.update_time_sum_s += u.time_s;
+  r.update_time_mean_s = m.update_time_mean_s;
+  r.update_time_max_s = m.update_time_max_s;
+  return r;
+}
+
+// ---- staged trajectories ----
+
+fs::path StagedTrajectoryPath(const fs::path& dir, const std::string& gov, std::uint64_t k) {
+  return dir / "runs" / gov / fmt::format("run_{:06d}.trajectory.bin", k);
+}
+
+void WriteStagedTrajectory(const fs::path& path, const TrajectoryTable& table) {
+  std::string bytes(kStagedMagic, sizeof kStagedMagic);
+  const std::uint64_t rows = table.rows();
+  bytes.append(reinterpret_cast<const char*>(&rows), sizeof rows);
+  bytes.append(reinterpret_cast<const char*>(table.values.data()),
+               table.values.size() * sizeof(double));
+  WriteFileAtomic(path.string(), bytes);
+}
+
+TrajectoryTable ReadStagedTrajectory(const fs::path& path) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw IoError(fmt::format("{}: cannot read: {}", path.string(), ec.message()));
+  constexpr std::uintmax_t kHeader = sizeof kStagedMagic + sizeof(std::uint64_t);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw IoError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  auto read_all = [&](void* dst, std::size_t n) {
+    auto* p = static_cast<char*>(dst);
+    while (n > 0) {
+      const ssize_t got = ::read(fd, p, n);
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) return false;
+      p += got;
+      n -= static_cast<std::size_t>(got);
+    }
+    return true;
+  };
+  char magic[sizeof kStagedMagic];
+  std::uint64_t rows = 0;
+  if (size < kHeader || !read_all(magic, sizeof magic) || !read_all(&rows, sizeof rows) ||
+      std::memcmp(magic, kStagedMagic, sizeof magic) != 0) {
+    ::close(fd);
+    throw InputError(path.string(), "", "not a staged ltsg trajectory (bad header)");
+  }
+  const std::uintmax_t want = rows * kTrajectoryColumns * sizeof(double);
+  if (rows > (size - kHeader) / (kTrajectoryColumns * sizeof(double)) || size - kHeader != want) {
+    ::close(fd);
+    throw InputError(path.string(), "",
+                     fmt::format("declares {} rows but holds {} bytes of values: truncated", rows,
+                                 size - kHeader));
+  }
+  TrajectoryTable t;
+  t.values.resize(rows * kTrajectoryColumns);
+  const bool ok = read_all(t.values.data(), want);
+  ::close(fd);
+  if (!ok) throw IoError(path.string() + ": short read");
+  return t;
+}
+
+// ---- writer ----
+
+struct ResultsWriter::Impl {
+  fs::path path, tmp;
+  ResultsInfo info;
+  hid_t file = -1;
+  std::vector<hid_t> datasets;  // one per Columns() entry, closed in the destructor
+  hsize_t rows = 0;
+  std::vector<RunRecord> records;
+  std::vector<std::int64_t> offsets, counts;
+  bool committed = false;
+
+  ~Impl() {
+    for (hid_t d : datasets) H5Dclose(d);
+    datasets.clear();
+    if (file >= 0) H5Fclose(file);
+    if (!committed) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+    }
+  }
+};
+
+ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
+    : impl_(std::make_unique<Impl>()) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Impl& w = *impl_;
+  w.path = path;
+  w.info = info;
+  w.tmp = path.parent_path() / fmt::format(".{}.tmp.{}", path.filename().string(), ::getpid());
+  w.file = H5Fcreate(w.tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (w.file < 0) throw IoError(w.tmp.string() + ": cannot create HDF5 file");
+  const hid_t f = w.file;
+  const int version = kResultsSchemaVersion;
+  WriteStringAttr(f, "format", kFormat);
+  WriteAttr(f, "schema_version", H5T_NATIVE_INT, &version);
+  WriteStringAttr(f, "kind", info.kind);
+  WriteStringAttr(f, "scenario", info.scenario);
+  WriteStringAttr(f, "scenario_hash", info.scenario_hash);
+  WriteAttr(f, "seed", H5T_NATIVE_UINT64, &info.seed);
+  WriteAttr(f, "runs", H5T_NATIVE_INT, &info.runs);
+  WriteStringAttr(f, "governors", JoinNames(info.governors));
+  WriteStringAttr(f, "retain", info.retain);
+  WriteAttr(f, "mu_km3_s2", H5T_NATIVE_DOUBLE, &info.mu_km3_s2);
+  WriteStringAttr(f, "results_sha256", info.results_sha256);
+  WriteStringAttr(f, "program", fmt::format("ltsg {} ({})", kVersion, kGitCommit));
+  WriteStringAttr(f, "layout",
+                  "runs: one row per (run, governor); trajectories/<array>: rows "
+                  "trajectory_offset .. trajectory_offset + trajectory_rows - 1 of that run "
+                  "(offset -1: not kept); docs/results.md");
+  H5Handle tg{CreateGroup(f, "trajectories"), H5Gclose};
+  const bool deflate = H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0;
+  for (const Column& c : Columns()) {
+    const int rank = c.width == 1 ? 1 : 2;
+    const hsize_t dims[2] = {0, static_cast<hsize_t>(c.width)};
+    const hsize_t maxdims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(c.width)};
+    const hsize_t chunk[2] = {kChunkRows, static_cast<hsize_t>(c.width)};
+    H5Handle space{H5Screate_simple(rank, dims, maxdims), H5Sclose};
+    H5Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+    Check(H5Pset_obj_track_times(dcpl.id, false), "track times");
+    Check(H5Pset_chunk(dcpl.id, rank, chunk), "chunk");
+    if (deflate) {
+      Check(H5Pset_shuffle(dcpl.id), "shuffle");
+      Check(H5Pset_deflate(dcpl.id, 4), "deflate");
+    }
+    const hid_t ds =
+        H5Dcreate2(tg.id, c.name, H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT);
+    if (ds < 0) throw IoError(std::string("HDF5: cannot create dataset ") + c.name);
+    w.datasets.push_back(ds);
+    SetDatasetAttrs(ds, c);
+  }
+}
+
+ResultsWriter::~ResultsWriter() = default;
+
+void ResultsWriter::Add(const RunRecord& record, const TrajectoryTable* trajectory) {
+  Impl& w = *impl_;
+  w.records.push_back(record);
+  if (trajectory == nullptr) {
+    w.offsets.push_back(-1);
+    w.counts.push_back(0);
+    return;
+  }
+  const hsize_t n = trajectory->rows();
+  w.offsets.push_back(static_cast<std::int64_t>(w.rows));
+  w.counts.push_back(static_cast<std::int64_t>(n));
+  if (n == 0) return;
+  std::vector<double> buf;
+  const auto& cols = Columns();
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    const Column& col = cols[c];
+    buf.resize(n * static_cast<std::size_t>(col.width));
+    for (hsize_t i = 0; i < n; ++i) {
+      const double* row = trajectory->row(i);
+      double* out = buf.data() + i * static_cast<std::size_t>(col.width);
+      if (col.first >= 0) {
+        std::copy(row + col.first, row + col.first + col.width, out);
+      } else {
+        State chief, deputy;
+        for (int k = 0; k < 6; ++k) {
+          chief[k] = row[1 + k];
+          deputy[k] = row[7 + k];
+        }
+        const State rel = astro::ToRotatingVnb(chief, deputy, w.info.mu_km3_s2);
+        for (int k = 0; k < 3; ++k) out[k] = Canonical(rel[(col.first == -1 ? 0 : 3) + k]);
+      }
+    }
+    const int rank = col.width == 1 ? 1 : 2;
+    const hsize_t new_dims[2] = {w.rows + n, static_cast<hsize_t>(col.width)};
+    Check(H5Dset_extent(w.datasets[c], new_dims), col.name);
+    H5Handle fspace{H5Dget_space(w.datasets[c]), H5Sclose};
+    const hsize_t start[2] = {w.rows, 0};
+    const hsize_t count[2] = {n, static_cast<hsize_t>(col.width)};
+    Check(H5Sselect_hyperslab(fspace.id, H5S_SELECT_SET, start, nullptr, count, nullptr), col.name);
+    H5Handle mspace{H5Screate_simple(rank, count, nullptr), H5Sclose};
+    Check(H5Dwrite(w.datasets[c], H5T_NATIVE_DOUBLE, mspace.id, fspace.id, H5P_DEFAULT, buf.data()),
+          col.name);
+  }
+  w.rows += n;
+}
+
+void ResultsWriter::Commit() {
+  Impl& w = *impl_;
+  const hid_t f = w.file;
+  const Layout l = MakeLayout(std::vector<bool>(Members().size(), true));
+  H5Handle type{CompoundType(l), H5Tclose};
+  std::vector<unsigned char> rows(l.size * w.records.size());
+  const auto& ms = Members();
+  for (std::size_t r = 0; r < w.records.size(); ++r) {
+    unsigned char* row = rows.data() + r * l.size;
+    for (std::size_t i = 0; i < ms.size(); ++i) ms[i].put(w.records[r], row + l.offset[i]);
+    Put<std::int64_t>(row + l.offset_at, w.offsets[r]);
+    Put<std::int64_t>(row + l.rows_at, w.counts[r]);
+  }
+  const hsize_t n = w.records.size();
+  H5Handle space{H5Screate_simple(1, &n, nullptr), H5Sclose};
+  H5Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+  Check(H5Pset_obj_track_times(dcpl.id, false), "track times");
+  H5Handle ds{H5Dcreate2(f, "runs", type.id, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+              H5Dclose};
+  if (ds.id < 0) throw IoError("HDF5: cannot create dataset runs");
+  if (n > 0) Check(H5Dwrite(ds.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()), "runs");
+  std::string units;
+  for (const Member& m : ms)
+    if (!m.units.empty()) units += (units.empty() ? "" : "; ") + m.name + " " + m.units;
+  WriteStringAttr(ds.id, "units", units);
+  WriteStringAttr(ds.id, "frame",
+                  "rel_* : Deputy minus Chief at t0, ECI; deputy_* : Deputy at t0, ECI");
+  WriteStringAttr(ds.id, "missing", "NaN: max_h*, dock_time_s when the mission has none");
+  for (hid_t d : w.datasets) H5Dclose(d);
+  w.datasets.clear();
+  Check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
+  const herr_t closed = H5Fclose(f);
+  w.file = -1;
+  Check(closed, "close");
+  {
+    const int fd = ::open(w.tmp.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd >= 0) {
+      ::fsync(fd);
+      ::close(fd);
+    }
+  }
+  if (std::rename(w.tmp.c_str(), w.path.c_str()) != 0)
+    throw IoError(w.path.string() + ": rename failed: " + std::strerror(errno));
+  w.committed = true;
+}
+
+// ---- reader ----
+
+struct ResultsFile::Impl {
+  fs::path path;
+  hid_t file = -1;
+  ResultsInfo info;
+  std::vector<ResultsRun> runs;
+  std::map<std::pair<std::string, std::uint64_t>, std::size_t> index;
+  hsize_t total_rows = 0;
+  ~Impl() {
+    if (file >= 0) H5Fclose(file);
+  }
+};
+
+ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>()) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  Impl& r = *impl_;
+  r.path = path;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) Bad(path, "", "no such file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file");
+  r.file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (r.file < 0) Bad(path, "", "cannot open as HDF5");
+  const hid_t f = r.file;
+  const internal::H5Reader rd(path.string(), ExitCode::kDataset);
+  if (!rd.HasAttr(f, "format") || rd.StringAttr(f, "format") != kFormat)
+    Bad(path, "attribute format", "missing or not \"ltsg-results\": not an ltsg results file");
+  const int version = rd.NumberAttr<int>(f, "schema_version", H5T_NATIVE_INT, H5T_INTEGER);
+  if (version < 1 || version > kResultsSchemaVersion)
+    Bad(path, "attribute schema_version",
+        fmt::format("unsupported version {} (this ltsg reads 1 .. {})", version,
+                    kResultsSchemaVersion));
+  r.info.kind = rd.StringAttr(f, "kind");
+  r.info.scenario = rd.StringAttr(f, "scenario");
+  r.info.scenario_hash = rd.StringAttr(f, "scenario_hash");
+  r.info.seed = rd.NumberAttr<std::uint64_t>(f, "seed", H5T_NATIVE_UINT64, H5T_INTEGER);
+  r.info.runs = rd.NumberAttr<int>(f, "runs", H5T_NATIVE_INT, H5T_INTEGER);
+  const std::string govs = rd.StringAttr(f, "governors");
+  for (std::size_t a = 0; a <= govs.size();) {
+    const std::size_t b = std::min(govs.find(',', a), govs.size());
+    if (b > a) r.info.governors.push_back(govs.substr(a, b - a));
+    a = b + 1;
+  }
+  r.info.retain = rd.StringAttr(f, "retain");
+  r.info.mu_km3_s2 = rd.NumberAttr<double>(f, "mu_km3_s2", H5T_NATIVE_DOUBLE, H5T_FLOAT);
+  r.info.results_sha256 = rd.StringAttr(f, "results_sha256");
+
+  if (H5Lexists(f, "runs", H5P_DEFAULT) <= 0) Bad(path, "runs", "missing dataset");
+  H5Handle ds{H5Dopen2(f, "runs", H5P_DEFAULT), H5Dclose};
+  H5Handle ftype{H5Dget_type(ds.id), H5Tclose};
+  if (H5Tget_class(ftype.id) != H5T_COMPOUND) Bad(path, "runs", "not a compound table");
+  const auto& ms = Members();
+  std::vector<bool> present(ms.size());
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    present[i] = H5Tget_member_index(ftype.id, ms[i].name.c_str()) >= 0;
+    if (!present[i] && ms[i].required) Bad(path, "runs." + ms[i].name, "missing member");
+  }
+  for (const char* m : {kOffsetMember, kRowsMember})
+    if (H5Tget_member_index(ftype.id, m) < 0) Bad(path, std::string("runs.") + m, "missing member");
+  H5Handle space{H5Dget_space(ds.id), H5Sclose};
+  if (H5Sget_simple_extent_ndims(space.id) != 1) Bad(path, "runs", "expected a 1-D table");
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.id, &n, nullptr);
+  const double stored = static_cast<double>(H5Dget_storage_size(ds.id));
+  if (static_cast<double>(n) * static_cast<double>(H5Tget_size(ftype.id)) > stored + 1.0)
+    Bad(path, "runs",
+        fmt::format("declares {} rows but stores {:.3g} bytes: truncated", n, stored));
+  const Layout l = MakeLayout(present);
+  H5Handle mtype{CompoundType(l), H5Tclose};
+  std::vector<unsigned char> buf(l.size * n);
+  if (n > 0) {
+    if (H5Dread(ds.id, mtype.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+      Bad(path, "runs", "cannot read the table (member types do not convert)");
+  }
+  r.runs.resize(n);
+  for (hsize_t k = 0; k < n; ++k) {
+    const unsigned char* row = buf.data() + k * l.size;
+    ResultsRun& run = r.runs[k];
+    for (std::size_t i = 0; i < ms.size(); ++i)
+      if (present[i]) ms[i].get(run.record, row + l.offset[i]);
+    run.offset = Get<std::int64_t>(row + l.offset_at);
+    run.rows = Get<std::int64_t>(row + l.rows_at);
+    r.index[{run.record.governor, run.record.run_index}] = k;
+  }
+  if (n > 0) H5Dvlen_reclaim(mtype.id, space.id, H5P_DEFAULT, buf.data());
+
+  // Trajectory arrays: shapes agree, offsets stay inside.
+  hsize_t rows = 0;
+  bool first = true;
+  for (const Column& c : Columns()) {
+    const std::string name = std::string("trajectories/") + c.name;
+    if (H5Lexists(f, "trajectories", H5P_DEFAULT) <= 0 ||
+        H5Lexists(f, name.c_str(), H5P_DEFAULT) <= 0)
+      Bad(path, name, "missing dataset");
+    H5Handle d{H5Dopen2(f, name.c_str(), H5P_DEFAULT), H5Dclose};
+    H5Handle t{H5Dget_type(d.id), H5Tclose};
+    if (H5Tget_class(t.id) != H5T_FLOAT || H5Tget_size(t.id) != 8)
+      Bad(path, name, "expected 8-byte floats");
+    H5Handle sp{H5Dget_space(d.id), H5Sclose};
+    const int rank = H5Sget_simple_extent_ndims(sp.id);
+    hsize_t dims[2] = {0, 1};
+    if (rank != (c.width == 1 ? 1 : 2)) Bad(path, name, fmt::format("rank {}", rank));
+    H5Sget_simple_extent_dims(sp.id, dims, nullptr);
+    if (rank == 2 && dims[1] != static_cast<hsize_t>(c.width))
+      Bad(path, name, fmt::format("expected {} columns, got {}", c.width, dims[1]));
+    if (!first && dims[0] != rows)
+      Bad(path, name, fmt::format("{} rows, t_s has {}", dims[0], rows));
+    rows = dims[0];
+    first = false;
+    for (const char* a : {"units", "frame"})
+      if (!rd.HasAttr(d.id, a)) Bad(path, name, std::string("attribute ") + a + " missing");
+  }
+  r.total_rows = rows;
+  for (const ResultsRun& run : r.runs) {
+    if (run.offset == -1 && run.rows == 0) continue;
+    if (run.offset < 0 || run.rows < 0 ||
+        static_cast<hsize_t>(run.offset) + static_cast<hsize_t>(run.rows) > rows)
+      Bad(path, "runs.trajectory_offset",
+          fmt::format("run {} ({}): rows {} .. {} outside the {} stored", run.record.run_index,
+                      run.record.governor, run.offset, run.offset + run.rows, rows));
+  }
+}
+
+ResultsFile::~ResultsFile() = default;
+ResultsFile::ResultsFile(ResultsFile&&) noexcept = default;
+ResultsFile& ResultsFile::operator=(ResultsFile&&) noexcept = default;
+
+const ResultsInfo& ResultsFile::info() const { return impl_->info; }
+const std::vector<ResultsRun>& ResultsFile::runs() const { return impl_->runs; }
+
+long ResultsFile::Find(const std::string& governor, std::uint64_t run_index) const {
+  const auto it = impl_->index.find({governor, run_index});
+  return it == impl_->index.end() ? -1 : static_cast<long>(it->second);
+}
+
+TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
+  const Impl& r = *impl_;
+  const ResultsRun& run = r.runs.at(i);
+  if (run.offset < 0)
+    throw InputError(r.path.string(),
+                     fmt::format("run {} ({})", run.record.run_index, run.record.governor),
+                     fmt::format("its trajectory is not kept (retain = {}): fly the campaign "
+                                 "with --retain full",
+                                 r.info.retain));
+  const hsize_t n = static_cast<hsize_t>(run.rows);
+  TrajectoryTable t;
+  t.values.resize(n * kTrajectoryColumns);
+  std::vector<double> buf;
+  for (const Column& c : Columns()) {
+    if (c.first < 0 || n == 0) continue;
+    const std::string name = std::string("trajectories/") + c.name;
+    H5Handle d{H5Dopen2(r.file, name.c_str(), H5P_DEFAULT), H5Dclose};
+    H5Handle fspace{H5Dget_space(d.id), H5Sclose};
+    const int rank = c.width == 1 ? 1 : 2;
+    const hsize_t start[2] = {static_cast<hsize_t>(run.offset), 0};
+    const hsize_t count[2] = {n, static_cast<hsize_t>(c.width)};
+    Check(H5Sselect_hyperslab(fspace.id, H5S_SELECT_SET, start, nullptr, count, nullptr), name);
+    H5Handle mspace{H5Screate_simple(rank, count, nullptr), H5Sclose};
+    buf.resize(n * static_cast<std::size_t>(c.width));
+    if (H5Dread(d.id, H5T_NATIVE_DOUBLE, mspace.id, fspace.id, H5P_DEFAULT, buf.data()) < 0)
+      Bad(r.path, name, "cannot read (damaged chunk?)");
+    for (hsize_t k = 0; k < n; ++k)
+      std::copy(buf.data() + k * c.width, buf.data() + (k + 1) * c.width,
+                t.values.data() + k * kTrajectoryColumns + c.first);
+  }
+  return t;
+}
+
+std::string ResultsFile::Validate() const {
+  const Impl& r = *impl_;
+  long kept = 0;
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    const ResultsRun& run = r.runs[i];
+    if (run.offset < 0) continue;
+    ++kept;
+    const std::string h = TrajectorySha256(Trajectory(i));
+    if (h != run.record.trajectory_sha256)
+      Bad(r.path,
+          fmt::format("trajectories (run {}, {})", run.record.run_index, run.record.governor),
+          fmt::format("hash {} differs from the record's trajectory_sha256 {}: the values were "
+                      "changed or damaged",
+                      h.substr(0, 12), run.record.trajectory_sha256.substr(0, 12)));
+  }
+  std::map<std::string, std::pair<int, int>> per;  // governor -> runs, successes
+  for (const ResultsRun& run : r.runs) {
+    auto& p = per[run.record.governor];
+    ++p.first;
+    p.second += run.record.success ? 1 : 0;
+  }
+  std::string out = fmt::format(
+      "{}: ltsg results (schema {}), {} of scenario {} ({}), seed {}\n  runs table: {} rows "
+      "({} members); trajectories: {} kept, {} rows each array (retain {})\n",
+      r.path.string(), kResultsSchemaVersion, r.info.kind, r.info.scenario,
+      r.info.scenario_hash.substr(0, 12), r.info.seed, r.runs.size(), Members().size() + 2, kept,
+      r.total_rows, r.info.retain);
+  for (const auto& [g, p] : per)
+    out += fmt::format("  {}: {} runs, {} succeeded\n", g, p.first, p.second);
+  out += "  every kept trajectory's SHA-256 matches its record\n";
+  return out;
+}
+
+bool IsResultsFile(const fs::path& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || H5Fis_hdf5(path.c_str()) <= 0) return false;
+  H5Handle f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (f.id < 0 || H5Aexists(f.id, "format") <= 0) return false;
+  try {
+    return internal::H5Reader(path.string(), ExitCode::kDataset).StringAttr(f.id, "format") ==
+           kFormat;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+}  // namespace ltsg::io
