@@ -68,11 +68,21 @@ def cone_surface(cone_deg, approach, length):
                       name="line-of-sight cone", hoverinfo="skip", showlegend=True)
 
 
-def view_ranges(extent):
-    return {"xaxis": {"range": [-extent, extent], "title": "V-bar (km)"},
-            "yaxis": {"range": [-extent, extent], "title": "orbit normal (km)"},
-            "zaxis": {"range": [-extent, extent], "title": "B (km)"},
-            "aspectmode": "cube"}
+def box(e, meta):
+    """Axis ranges (km) of a view of half-length e: the approach side of V-bar and the cone's
+    width across it, so the trajectories fill the view (aspect kept to scale)."""
+    width = max(0.4, 1.15 * math.tan(math.radians(meta["cone_half_angle_deg"])))
+    x = [-e, 0.1 * e] if meta["approach"] == "-vbar" else [-0.1 * e, e]
+    return x, [-width * e, width * e], [-width * e, width * e]
+
+
+def scene(e, meta):
+    x, y, z = box(e, meta)
+    return {"xaxis": {"range": x, "title": "V-bar (km)"},
+            "yaxis": {"range": y, "title": "orbit normal (km)"},
+            "zaxis": {"range": z, "title": "B (km)"},
+            "aspectmode": "manual",
+            "aspectratio": {"x": 1.1, "y": (y[1] - y[0]) / e, "z": (z[1] - z[0]) / e}}
 
 
 def thin_3d(r):
@@ -109,13 +119,13 @@ def figure_3d(data, meta):
                                marker={"size": 4, "color": "black"},
                                hovertemplate="Chief (docking port)<extra></extra>"))
     buttons = [{"label": label, "method": "relayout",
-                "args": [{f"scene.{ax}.range": [-(e or extent), e or extent]
-                          for ax in ("xaxis", "yaxis", "zaxis")}]}
+                "args": [dict(zip(("scene.xaxis.range", "scene.yaxis.range", "scene.zaxis.range"),
+                                  box(e or extent, meta)))]}
                for _, label, e in VIEWS if e is None or e < extent]
     fig.update_layout(
         title=f"{meta['scenario']}: relative trajectories in the Chief's VNB frame "
               f"({meta['approach']} approach, cone half-angle {meta['cone_half_angle_deg']:g} deg)",
-        scene=view_ranges(extent), height=720, margin={"l": 0, "r": 0, "t": 60, "b": 0},
+        scene=scene(extent, meta), height=720, margin={"l": 0, "r": 0, "t": 60, "b": 0},
         legend={"x": 0.01, "y": 0.98},
         updatemenus=[{"type": "buttons", "direction": "right", "x": 0.5, "xanchor": "center",
                       "y": 1.0, "yanchor": "bottom", "buttons": buttons}])
@@ -245,6 +255,9 @@ def main(argv):
         meta = json.load(f)
     data = {g: load(os.path.join(data_dir, g + ".csv")) for g in govs}
     fig3 = figure_3d(data, meta)
+    extent = fig3.layout.scene.xaxis.range[1] - fig3.layout.scene.xaxis.range[0]
+    extent /= 1.1
+    views = {key: box(e or extent, meta) for key, _, e in VIEWS}
     figt = figure_time(data, meta)
     config = {"displaylogo": False, "responsive": True}
     div3 = pio.to_html(fig3, include_plotlyjs=False, full_html=False, config=config)
@@ -274,15 +287,14 @@ the paper's were measured on its own hardware with its own implementation.</p>
 <div id="history">{divt}</div>
 <script type="text/javascript">
 (function () {{
-  var views = {json.dumps({key: e for key, _, e in VIEWS})};
-  var extent = {json.dumps(fig3.layout.scene.xaxis.range[1])};
+  var views = {json.dumps(views)};
   function apply() {{
     var key = window.location.hash.replace("#", "");
     if (!(key in views)) return;
-    var e = views[key] || extent, r = [-e, e];
+    var v = views[key];
     var div = document.querySelector("#view3d .plotly-graph-div");
-    Plotly.relayout(div, {{"scene.xaxis.range": r, "scene.yaxis.range": r,
-                          "scene.zaxis.range": r}});
+    Plotly.relayout(div, {{"scene.xaxis.range": v[0], "scene.yaxis.range": v[1],
+                          "scene.zaxis.range": v[2]}});
   }}
   window.addEventListener("hashchange", apply);
   apply();

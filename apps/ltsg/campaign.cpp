@@ -36,8 +36,9 @@ std::vector<std::string> SplitComma(const std::string& s) {
 // The campaign's summary.json as a table, one column per governor (as simulate's comparison).
 void PrintSummary(const std::string& dir) {
   std::ifstream in(std::filesystem::path(dir) / "summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in);
-  const nlohmann::json& govs = s.at("governors");
+  // ordered: governors in the campaign's order (summary.json keeps it)
+  const nlohmann::ordered_json s = nlohmann::ordered_json::parse(in);
+  const nlohmann::ordered_json& govs = s.at("governors");
   fmt::print("\n{} runs of {} (seed {}), {} drawn, {} rejected by the feasibility filter\n  {:<28}",
              s.at("runs").get<int>(), s.at("scenario").get<std::string>(),
              s.at("seed").get<std::uint64_t>(), s.at("drawn").get<long>(),
@@ -49,7 +50,7 @@ void PrintSummary(const std::string& dir) {
     for (const auto& [g, v] : govs.items()) fmt::print("{:>22}", value(v));
     fmt::print("\n");
   };
-  using J = nlohmann::json;
+  using J = nlohmann::ordered_json;
   auto ms = [](const J& v) {
     return v.is_null() ? std::string("-") : fmt::format("{:.3f}", 1e3 * v.get<double>());
   };
@@ -84,8 +85,9 @@ void PrintSummary(const std::string& dir) {
     });
   }
   fmt::print("  results_sha256 {}\n", s.at("results_sha256").get<std::string>());
-  fmt::print("campaign written to {}/ (runs.csv, failures.csv, summary.json, manifest.json)\n",
-             dir);
+  fmt::print(
+      "campaign written to {}/ (results.h5, runs.csv, failures.csv, summary.json, manifest.json)\n",
+      dir);
 }
 
 }  // namespace

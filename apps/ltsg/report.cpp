@@ -141,6 +141,7 @@ std::string ReportScript(const char* name = "report_figures.py") {
 
 std::vector<std::string> GovernorNames(const std::vector<io::ReportInput>& inputs) {
   std::vector<std::string> v;
+  v.reserve(inputs.size());
   for (const auto& in : inputs) v.push_back(in.governor);
   return v;
 }

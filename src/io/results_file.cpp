@@ -514,7 +514,7 @@ ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
     Check(H5Pset_chunk(dcpl.id, rank, chunk), "chunk");
     if (deflate) {
       Check(H5Pset_shuffle(dcpl.id), "shuffle");
-      Check(H5Pset_deflate(dcpl.id, 4), "deflate");
+      Check(H5Pset_deflate(dcpl.id, 1), "deflate");
     }
     const hid_t ds =
         H5Dcreate2(tg.id, c.name, H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT);

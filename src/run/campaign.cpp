@@ -456,11 +456,15 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
                        "differs from the model the campaign was flown with (models_sha256)",
                        ExitCode::kModel);
   }
+  // Campaigns written before results.h5 (no "format" in the manifest) hashed the trajectory's
+  // CSV text (docs/results.md, "Trajectory hash"): their runs are compared that way.
+  const bool csv_hashes = !m.contains("format");
   std::vector<RunRecord> out;
   for (const auto& g : m["governors"].get<std::vector<std::string>>()) {
     io::TrajectoryTable traj;
     RunRecord fresh = FlyCase(sc, model, flight.certificate(), g, m["seed"].get<std::uint64_t>(), k,
                               &traj, predictor_model ? &*predictor_model : nullptr);
+    if (csv_hashes) fresh.trajectory_sha256 = Sha256Hex(io::TrajectoryCsv(traj));
     const fs::path stored = RecordPath(dir, g, k);
     if (fs::exists(stored)) {
       *identical = *identical &&

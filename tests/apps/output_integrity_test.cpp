@@ -192,6 +192,27 @@ TEST_F(IntegrityTest, MergeNeverOverwritesResultsUnlessForced) {
   EXPECT_EQ(left, 4);  // none of the replaced campaign's 8 records remains
 }
 
+TEST_F(IntegrityTest, RerunChecksACampaignOfCsvHashes) {
+  // A campaign as an ltsg before results.h5 wrote it: no "format" in the manifest, trajectory
+  // hashes of the CSV text (docs/results.md, "Trajectory hash").
+  const fs::path out = P("old");
+  ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 2 --quiet --out " + out.string()).exit_code, 0);
+  ASSERT_EQ(RunCli("rerun " + out.string() + " --case 1 --out " + P("fresh")).exit_code, 0);
+  const std::string csv_hash = io::Sha256Hex(Read(P("fresh") + "/run_000001_tsg.trajectory.csv"));
+  const fs::path rec = out / "runs/tsg/run_000001.json";
+  json r = json::parse(Read(rec));
+  ASSERT_NE(r["trajectory_sha256"], csv_hash);
+  r["trajectory_sha256"] = csv_hash;
+  std::ofstream(rec) << r.dump(2);
+  // With the manifest still saying "format", the CSV hash is a difference: rerun says so.
+  EXPECT_EQ(RunCli("rerun " + out.string() + " --case 1").exit_code, 1);
+  json m = json::parse(Read(out / "manifest.json"));
+  m.erase("format");
+  std::ofstream(out / "manifest.json") << m.dump(2);
+  const CliRun again = RunCli("rerun " + out.string() + " --case 1");
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+}
+
 TEST_F(IntegrityTest, CampaignResumeKeepsItsRetainAndRefusesForeignRecords) {
   const std::string out = P("full");
   ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 3 --retain full --quiet --out " + out).exit_code,
