@@ -217,8 +217,8 @@ def spread_html(meta):
         return ""
     out = ("<h3>Spread over runs</h3><table><tr><th>governor</th>"
            "<th>success rate (Wilson 95 %)</th><th>delta-V p50 / p95 / p99 / max (km/s)</th>"
-           "<th>mean update p50 / p95 / p99 / max (ms)</th>"
-           "<th>worst update p50 / p95 / p99 / max (ms)</th></tr>")
+           "<th>update p50 / p95 / p99 / max, every update (ms)</th>"
+           "<th>worst update of a run p50 / p95 / p99 / max (ms)</th></tr>")
 
     def pct(p, scale, fmt):
         if not p:
@@ -231,7 +231,7 @@ def spread_html(meta):
                 "<td>{}</td></tr>").format(
             html.escape(g), s.get("successes", 0), s.get("runs", 0), lo, hi,
             pct(s.get("delta_v_km_s_percentiles"), 1, ".4f"),
-            pct(s.get("update_time_mean_s_percentiles"), 1e3, ".3f"),
+            pct(s.get("update_time_s_percentiles"), 1e3, ".3f"),
             pct(s.get("update_time_max_s_percentiles"), 1e3, ".3f"))
     return out + "</table>"
 

@@ -79,6 +79,12 @@ void PrintSummary(const std::string& dir) {
   });
   row("update mean (ms)", [&](const J& v) { return ms(v.at("update_time_mean_s")); });
   for (const char* p : {"p50", "p95", "p99", "max"}) {
+    row(fmt::format("update {} (ms)", p).c_str(), [&, p](const J& v) {
+      const J& q = v.value("update_time_s_percentiles", J());
+      return q.is_null() ? std::string("-") : ms(q.at(p));
+    });
+  }
+  for (const char* p : {"p50", "p95", "p99", "max"}) {
     row(fmt::format("worst update of a run {} (ms)", p).c_str(), [&, p](const J& v) {
       const J& q = v.at("update_time_max_s_percentiles");
       return q.is_null() ? std::string("-") : ms(q.at(p));

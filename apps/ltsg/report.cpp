@@ -147,12 +147,13 @@ std::vector<std::string> GovernorNames(const std::vector<io::ReportInput>& input
 }
 
 // Campaign spread (docs/campaigns.md, "Summary statistics"): Wilson 95 % interval of the
-// success rate, percentiles over runs of delta-V and of each run's mean and worst update.
+// success rate, percentiles of delta-V over runs, of the update time over every update, and of
+// each run's worst update over runs.
 std::string Spread(const json& summaries) {
   std::string s =
       "## Spread over runs\n\n| governor | success rate (Wilson 95 %) | delta-V p50 / p95 / p99 / "
-      "max (km/s) | mean update p50 / p95 / p99 / max (ms) | worst update p50 / p95 / p99 / max "
-      "(ms) |\n|---|---|---|---|---|\n";
+      "max (km/s) | update p50 / p95 / p99 / max, every update (ms) | worst update of a run p50 / "
+      "p95 / p99 / max (ms) |\n|---|---|---|---|---|\n";
   auto pct = [](const json& p, double scale, const char* f) -> std::string {
     if (!p.is_object()) return "-";
     return fmt::format(fmt::runtime(fmt::format("{{:{0}}} / {{:{0}}} / {{:{0}}} / {{:{0}}}", f)),
@@ -165,7 +166,7 @@ std::string Spread(const json& summaries) {
         fmt::format("| {} | {}/{} [{:.3f}, {:.3f}] | {} | {} | {} |\n", g, gj.value("successes", 0),
                     gj.value("runs", 0), w[0].get<double>(), w[1].get<double>(),
                     pct(gj.value("delta_v_km_s_percentiles", json()), 1.0, ".4f"),
-                    pct(gj.value("update_time_mean_s_percentiles", json()), 1e3, ".3f"),
+                    pct(gj.value("update_time_s_percentiles", json()), 1e3, ".3f"),
                     pct(gj.value("update_time_max_s_percentiles", json()), 1e3, ".3f"));
   }
   return s;

@@ -72,6 +72,9 @@ json RecordJson(const RunRecord& r, bool with_timings) {
     j["inference_time_sum_s"] = r.inference_time_sum_s;
     j["verification_time_sum_s"] = r.verification_time_sum_s;
     j["bisection_time_sum_s"] = r.bisection_time_sum_s;
+    json h = json::array();
+    for (const auto& [i, n] : r.update_time_histogram.bins()) h.push_back(json::array({i, n}));
+    j["update_time_histogram"] = h;  // [bin, count]: LogHistogram's bins
   }
   return j;
 }
@@ -207,6 +210,22 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
   r.inference_time_sum_s = real_or_zero("inference_time_sum_s");
   r.verification_time_sum_s = real_or_zero("verification_time_sum_s");
   r.bisection_time_sum_s = real_or_zero("bisection_time_sum_s");
+  if (j.contains("update_time_histogram")) {  // since results.h5; older records have none
+    const json& h = j["update_time_histogram"];
+    if (!h.is_array()) throw InputError(path, "update_time_histogram", "expected an array");
+    for (const json& b : h) {
+      if (!b.is_array() || b.size() != 2 || !b[0].is_number_integer() ||
+          !b[1].is_number_integer() || b[0].get<long long>() < 0 ||
+          b[0].get<long long>() >= LogHistogram::kBins || b[1].get<long long>() < 0 ||
+          b[1].get<long long>() > kLongMax)
+        throw InputError(path, "update_time_histogram",
+                         fmt::format("expected [bin, count] pairs with 0 <= bin < {} and count "
+                                     ">= 0, got {}",
+                                     LogHistogram::kBins, b.dump()));
+      r.update_time_histogram.SetBin(static_cast<int>(b[0].get<long long>()),
+                                     static_cast<long>(b[1].get<long long>()));
+    }
+  }
   return r;
 }
 
@@ -275,6 +294,7 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
       if (v && (!*w || *v > **w)) *w = v;
     };
     std::vector<double> dvs, tmeans, tmaxes;  // per run: the percentiles' samples
+    LogHistogram every_update;                // every active update of every run
     for (const auto& r : records) {
       if (r.governor != g) continue;
       ++n;
@@ -291,6 +311,7 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
       tinf += r.inference_time_sum_s;
       tver += r.verification_time_sum_s;
       tbis += r.bisection_time_sum_s;
+      every_update += r.update_time_histogram;
       worst(&worst_h1, r.max_h1);
       worst(&worst_h3, r.max_h3_km_s);
       identity += DeterministicJson(r);
@@ -327,6 +348,16 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
     gj["delta_v_km_s_percentiles"] = percentiles(dvs);
     gj["update_time_mean_s_percentiles"] = percentiles(tmeans);
     gj["update_time_max_s_percentiles"] = percentiles(tmaxes);
+    // Over every active update (1 % bins; the maximum is exact). Null when the records hold no
+    // histogram (written by an older ltsg).
+    if (every_update.count() > 0 && every_update.count() == total.active_updates) {
+      gj["update_time_s_percentiles"] = {{"p50", every_update.Quantile(0.50)},
+                                         {"p95", every_update.Quantile(0.95)},
+                                         {"p99", every_update.Quantile(0.99)},
+                                         {"max", tmax}};
+    } else {
+      gj["update_time_s_percentiles"] = nullptr;
+    }
     govs[g] = gj;
   }
   summary["governors"] = govs;

@@ -389,7 +389,10 @@ RunRecord RecordOfMission(const std::string& scenario_hash,
   r.verification_time_sum_s = m.verification_time_s;
   r.bisection_time_sum_s = m.bisection_time_s;
   r.trajectory_sha256 = TrajectorySha256(m.trajectory);
-  for (const auto& u : m.updates) r.update_time_sum_s += u.time_s;
+  for (const auto& u : m.updates) {
+    r.update_time_sum_s += u.time_s;
+    r.update_time_histogram.Add(u.time_s);
+  }
   r.update_time_mean_s = m.update_time_mean_s;
   r.update_time_max_s = m.update_time_max_s;
   return r;

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -44,6 +46,52 @@ TEST(WilsonInterval, IsNotDegenerateAtAllSuccesses) {
   EXPECT_EQ(lo0, 0.0);
   EXPECT_EQ(hi0, 1.0);
   EXPECT_THROW(WilsonInterval(3, 2), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ltsg
+
+namespace ltsg {
+namespace {
+
+TEST(LogHistogram, QuantilesAreWithinHalfAPercentOfTheSample) {
+  // Update-time-like sample: log-normal around 0.3 ms, 20,000 draws of a fixed generator.
+  std::vector<double> v;
+  std::uint64_t s = 12345;
+  LogHistogram a, b;
+  for (int i = 0; i < 20000; ++i) {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double u = (static_cast<double>(s >> 11) + 0.5) / 9007199254740992.0;
+    const double x = 3e-4 * std::exp(1.5 * (u - 0.5));
+    v.push_back(x);
+    (i % 2 ? a : b).Add(x);
+  }
+  a += b;  // merging two halves is counting the whole
+  ASSERT_EQ(a.count(), 20000);
+  std::sort(v.begin(), v.end());
+  for (double p : {0.0, 0.5, 0.95, 0.99, 1.0}) {
+    const std::size_t rank =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(p * 20000)));
+    const double exact = v[rank - 1];  // nearest rank
+    EXPECT_NEAR(a.Quantile(p) / exact, 1.0, 0.005) << p;
+  }
+}
+
+TEST(LogHistogram, EdgesAndFileBins) {
+  LogHistogram h;
+  EXPECT_TRUE(std::isnan(h.Quantile(0.5)));
+  h.Add(0.0);           // below the base: bin 0
+  h.Add(1e12);          // beyond the last bin: the last
+  h.Add(std::nan(""));  // not counted
+  EXPECT_EQ(h.count(), 2);
+  EXPECT_EQ(h.bins().begin()->first, 0);
+  EXPECT_EQ(h.bins().rbegin()->first, LogHistogram::kBins - 1);
+  LogHistogram g;
+  for (const auto& [i, n] : h.bins()) g.SetBin(i, n);
+  EXPECT_EQ(g.count(), 2);
+  EXPECT_EQ(g.Quantile(1.0), h.Quantile(1.0));
+  EXPECT_THROW(g.SetBin(LogHistogram::kBins, 1), std::invalid_argument);
+  EXPECT_THROW(g.SetBin(3, -1), std::invalid_argument);
 }
 
 }  // namespace

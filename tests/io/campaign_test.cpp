@@ -221,6 +221,27 @@ TEST_F(CampaignTest, ShardsMergeIntoOneResultsFileWithEveryTrajectory) {
     EXPECT_EQ(TrajectorySha256(m.Trajectory(i)), r.trajectory_sha256) << i;
   }
   EXPECT_NO_THROW(m.Validate());
+  // Every update's time travels in the records: percentiles over all of them.
+  std::ifstream in(fs::path(merged) / "summary.json");
+  const nlohmann::json g = nlohmann::json::parse(in)["governors"]["tsg"];
+  const nlohmann::json& q = g["update_time_s_percentiles"];
+  ASSERT_TRUE(q.is_object()) << g.dump();
+  EXPECT_LE(q["p50"].get<double>(), q["p95"].get<double>());
+  EXPECT_LE(q["p95"].get<double>(), q["p99"].get<double>());
+  EXPECT_LE(q["p99"].get<double>(), 1.01 * q["max"].get<double>());
+  EXPECT_EQ(q["max"], g["update_time_max_s"]);
+  const RunRecord r0 = ReadRunRecord(RecordPath(merged, "tsg", 0).string());
+  EXPECT_EQ(r0.update_time_histogram.count(), r0.active_updates);
+  EXPECT_EQ(ParseRunRecord(RunRecordFileText(r0), "copy").update_time_histogram.bins(),
+            r0.update_time_histogram.bins());
+  nlohmann::json bad = nlohmann::json::parse(RunRecordFileText(r0));
+  bad["update_time_histogram"] = {{-1, 2}};
+  try {
+    ParseRunRecord(bad.dump(), "bad.json");
+    FAIL() << "a negative histogram bin was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "update_time_histogram") << e.what();
+  }
 }
 
 TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {

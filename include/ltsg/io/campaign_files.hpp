@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "ltsg/common/statistics.hpp"
 #include "ltsg/common/types.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/sim/mission_counters.hpp"
@@ -61,6 +62,7 @@ struct RunRecord : sim::MissionCounters {
   double inference_time_sum_s = 0.0;     ///< hybrid: in the predictor
   double verification_time_sum_s = 0.0;  ///< hybrid: verifying predicted shifts
   double bisection_time_sum_s = 0.0;     ///< in bisections (every update of "tsg")
+  LogHistogram update_time_histogram;    ///< every active update's time (percentiles)
 };
 
 std::filesystem::path RecordPath(const std::filesystem::path& dir,
