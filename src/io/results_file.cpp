@@ -154,21 +154,15 @@ Member OptF64(const char* name, const char* units, std::optional<double> RunReco
           [m](const RunRecord& r, void* p) { Put<double>(p, OptValue(r.*m)); },
           [m](RunRecord& r, const void* p) { r.*m = OptOf(Get<double>(p)); }};
 }
-Member I32(const char* name, int RunRecord::*m) {
+// An integer member stored as `Stored` (int32, uint64) in the file.
+template <typename Stored, typename T>
+Member Integer(const char* name, Kind kind, T RunRecord::*m) {
   return {name,
-          Kind::kI32,
+          kind,
           "",
           true,
-          [m](const RunRecord& r, void* p) { Put<std::int32_t>(p, r.*m); },
-          [m](RunRecord& r, const void* p) { r.*m = Get<std::int32_t>(p); }};
-}
-Member U64(const char* name, std::uint64_t RunRecord::*m) {
-  return {name,
-          Kind::kU64,
-          "",
-          true,
-          [m](const RunRecord& r, void* p) { Put<std::uint64_t>(p, r.*m); },
-          [m](RunRecord& r, const void* p) { r.*m = Get<std::uint64_t>(p); }};
+          [m](const RunRecord& r, void* p) { Put<Stored>(p, static_cast<Stored>(r.*m)); },
+          [m](RunRecord& r, const void* p) { r.*m = static_cast<T>(Get<Stored>(p)); }};
 }
 Member StateMember(const std::string& name, const char* units, State RunRecord::*m, int i) {
   return {name,
@@ -184,8 +178,8 @@ Member StateMember(const std::string& name, const char* units, State RunRecord::
 const std::vector<Member>& Members() {
   static const std::vector<Member> members = [] {
     std::vector<Member> m;
-    m.push_back(U64("run_index", &RunRecord::run_index));
-    m.push_back(U64("seed", &RunRecord::seed));
+    m.push_back(Integer<std::uint64_t>("run_index", Kind::kU64, &RunRecord::run_index));
+    m.push_back(Integer<std::uint64_t>("seed", Kind::kU64, &RunRecord::seed));
     m.push_back(Str("governor", &RunRecord::governor));
     m.push_back({"success", Kind::kU8, "", true,
                  [](const RunRecord& r, void* p) { Put<std::uint8_t>(p, r.success ? 1 : 0); },
@@ -193,8 +187,8 @@ const std::vector<Member>& Members() {
     m.push_back(Str("status", &RunRecord::status));
     m.push_back(Str("message", &RunRecord::message));
     m.push_back(Str("scenario_hash", &RunRecord::scenario_hash));
-    m.push_back(I32("draws", &RunRecord::draws));
-    m.push_back(I32("rejected", &RunRecord::rejected));
+    m.push_back(Integer<std::int32_t>("draws", Kind::kI32, &RunRecord::draws));
+    m.push_back(Integer<std::int32_t>("rejected", Kind::kI32, &RunRecord::rejected));
     const char* axes[] = {"x", "y", "z", "vx", "vy", "vz"};
     for (int i = 0; i < 6; ++i) {
       const char* u = i < 3 ? "km" : "km/s";
