@@ -16,6 +16,7 @@
 #include "ltsg/astro/frames.hpp"
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
 
@@ -408,43 +409,21 @@ void WriteStagedTrajectory(const fs::path& path, const TrajectoryTable& table) {
 }
 
 TrajectoryTable ReadStagedTrajectory(const fs::path& path) {
-  std::error_code ec;
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) throw IoError(fmt::format("{}: cannot read: {}", path.string(), ec.message()));
-  constexpr std::uintmax_t kHeader = sizeof kStagedMagic + sizeof(std::uint64_t);
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    throw IoError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
-  auto read_all = [&](void* dst, std::size_t n) {
-    auto* p = static_cast<char*>(dst);
-    while (n > 0) {
-      const ssize_t got = ::read(fd, p, n);
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) return false;
-      p += got;
-      n -= static_cast<std::size_t>(got);
-    }
-    return true;
-  };
-  char magic[sizeof kStagedMagic];
-  std::uint64_t rows = 0;
-  if (size < kHeader || !read_all(magic, sizeof magic) || !read_all(&rows, sizeof rows) ||
-      std::memcmp(magic, kStagedMagic, sizeof magic) != 0) {
-    ::close(fd);
+  const std::string bytes = ReadTextFile(path.string());
+  constexpr std::size_t kHeader = sizeof kStagedMagic + sizeof(std::uint64_t);
+  if (bytes.size() < kHeader || std::memcmp(bytes.data(), kStagedMagic, sizeof kStagedMagic) != 0)
     throw InputError(path.string(), "", "not a staged ltsg trajectory (bad header)");
-  }
-  const std::uintmax_t want = rows * kTrajectoryColumns * sizeof(double);
-  if (rows > (size - kHeader) / (kTrajectoryColumns * sizeof(double)) || size - kHeader != want) {
-    ::close(fd);
-    throw InputError(path.string(), "",
-                     fmt::format("declares {} rows but holds {} bytes of values: truncated", rows,
-                                 size - kHeader));
-  }
+  std::uint64_t rows = 0;
+  std::memcpy(&rows, bytes.data() + sizeof kStagedMagic, sizeof rows);
+  constexpr std::size_t kRowBytes = kTrajectoryColumns * sizeof(double);
+  const std::size_t values = bytes.size() - kHeader;
+  if (rows > values / kRowBytes || rows * kRowBytes != values)
+    throw InputError(
+        path.string(), "",
+        fmt::format("declares {} rows but holds {} bytes of values: truncated", rows, values));
   TrajectoryTable t;
   t.values.resize(rows * kTrajectoryColumns);
-  const bool ok = read_all(t.values.data(), want);
-  ::close(fd);
-  if (!ok) throw IoError(path.string() + ": short read");
+  std::memcpy(t.values.data(), bytes.data() + kHeader, values);
   return t;
 }
 

@@ -109,16 +109,19 @@ void CheckCompatible(const fs::path& dir, const json& want) {
   }
 }
 
-// A staged trajectory checked against its record: a damaged or foreign file is never copied
-// into results.h5.
+// A trajectory read from `source` for results.h5, checked against its record: a damaged or
+// foreign one is never copied.
+io::TrajectoryTable Checked(io::TrajectoryTable t, const RunRecord& r, const std::string& source) {
+  if (io::TrajectorySha256(t) != r.trajectory_sha256)
+    throw InputError(source, fmt::format("run {} ({}) trajectory_sha256", r.run_index, r.governor),
+                     "differs from the run's record: the trajectory was damaged or belongs to "
+                     "another run; delete it and its record, then --resume");
+  return t;
+}
+
 io::TrajectoryTable StagedTrajectory(const fs::path& dir, const RunRecord& r) {
   const fs::path p = io::StagedTrajectoryPath(dir, r.governor, r.run_index);
-  io::TrajectoryTable t = io::ReadStagedTrajectory(p);
-  if (io::TrajectorySha256(t) != r.trajectory_sha256)
-    throw InputError(p.string(), "trajectory_sha256",
-                     "differs from the run's record: the file was damaged or belongs to another "
-                     "run; delete it and its record, then --resume");
-  return t;
+  return Checked(io::ReadStagedTrajectory(p), r, p.string());
 }
 
 }  // namespace
@@ -414,12 +417,8 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
     if (i < 0)
       throw InputError((d / "results.h5").string(),
                        fmt::format("run {} ({})", r.run_index, r.governor), "missing");
-    io::TrajectoryTable t = it->second.Trajectory(static_cast<std::size_t>(i));
-    if (io::TrajectorySha256(t) != r.trajectory_sha256)
-      throw InputError((d / "results.h5").string(),
-                       fmt::format("run {} ({})", r.run_index, r.governor),
-                       "trajectory differs from the run's record");
-    return t;
+    return Checked(it->second.Trajectory(static_cast<std::size_t>(i)), r,
+                   (d / "results.h5").string());
   };
   io::WriteCampaignAggregates(target, sc, first["seed"].get<std::uint64_t>(), runs, governors, all,
                               full_h5 ? "full" : first.value("retain", std::string("summary")),
