@@ -16,6 +16,7 @@ ltsg_add_module(constraints COMPONENT governor
 ltsg_add_module(governor
   SOURCES governor/closed_loop_model.cpp governor/prediction.cpp governor/tsg_bisection.cpp
           governor/certificate.cpp governor/hybrid_governor.cpp governor/verified_shift.cpp
+          governor/expert_shadow.cpp
   DEPENDS ltsg::control ltsg::constraints)
 ltsg_add_module(sim
   SOURCES sim/mission_counters.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp
@@ -38,7 +39,7 @@ ltsg_add_module(io
 # run: flying missions from scenarios: governors by name, campaigns, dataset generation.
 ltsg_add_module(run
   SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp
-          run/dataset_generation.cpp run/simulate.cpp
+          run/dataset_generation.cpp run/simulate.cpp run/training_data.cpp
   DEPENDS ltsg::io
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt)
 

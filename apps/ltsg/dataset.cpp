@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// ltsg dataset: TSG trajectories from dispersed starts as an HDF5 training set (docs/dataset.md).
+// ltsg dataset: TSG trajectories from dispersed starts as an HDF5 training set (docs/dataset.md),
+// or L-TSG trajectories relabelled by the TSG (--relabel-with, docs/learning.md).
 #include "ltsg/io/dataset.hpp"
 
 #include <fmt/core.h>
@@ -17,8 +18,8 @@ namespace ltsg::apps {
 
 Runner AddDatasetCommand(CLI::App& app) {
   struct Args {
-    std::string scenario, shard = "0/1", out;
-    int trajectories = 500, jobs = 0;
+    std::string scenario, shard = "0/1", out, relabel;
+    int trajectories = 500, jobs = 0, round = 1;
     std::uint64_t seed = 1;
     bool resume = false, quiet = false, keep_parts = false, mpi = false;
     std::vector<std::string> sets;
@@ -36,6 +37,12 @@ Runner AddDatasetCommand(CLI::App& app) {
   app.add_option("--shard", a->shard, "Generate shard I of M; the last shard to finish assembles")
       ->capture_default_str();
   app.add_option("--out", a->out, "Output HDF5 file")->required();
+  app.add_option("--relabel-with", a->relabel,
+                 "Fly the L-TSG of this model directory and label its states with the TSG's "
+                 "shift (DAgger; same starts as a TSG dataset of the same seed)");
+  app.add_option("--round", a->round, "DAgger round recorded with --relabel-with")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--resume", a->resume, "Continue an interrupted generation");
   app.add_flag("--keep-parts", a->keep_parts, "Keep <out>.parts/ after assembling");
   app.add_flag("--quiet", a->quiet, "No progress output");
@@ -53,6 +60,8 @@ Runner AddDatasetCommand(CLI::App& app) {
     o.resume = a->resume;
     o.keep_parts = a->keep_parts;
     o.command = CommandLine();
+    o.relabel_models = a->relabel;
+    o.round = a->round;
     run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
     const auto parent = std::filesystem::path(a->out).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
@@ -65,8 +74,9 @@ Runner AddDatasetCommand(CLI::App& app) {
       o.shard_count = mpi.size();
       o.resume = true;  // ranks share the parts directory
     }
-    Progress progress(
-        a->mpi ? fmt::format("{} dataset rank {}", sc.name, rank) : sc.name + " dataset", a->quiet);
+    const std::string what = a->relabel.empty() ? " dataset" : " relabelled dataset";
+    Progress progress(a->mpi ? fmt::format("{}{} rank {}", sc.name, what, rank) : sc.name + what,
+                      a->quiet);
     if (a->mpi) o.assemble = false;  // rank 0 assembles once every rank is done
     io::DatasetResult r = run::GenerateDataset(sc, o, std::ref(progress), &g_cancel);
     if (mpi.active()) {
@@ -94,6 +104,9 @@ Runner AddDatasetCommand(CLI::App& app) {
       fmt::print("{}: {} trajectories ({} train, {} validation, {} test), {} samples, content {}\n",
                  a->out, d.trajectories(), per_split[0], per_split[1], per_split[2], d.samples(),
                  d.content_sha256.substr(0, 16));
+      if (d.relabel)
+        fmt::print("relabelled: flown by {} (model.json {}), {}, round {}\n", d.relabel->model_name,
+                   d.relabel->model_sha256.substr(0, 16), d.relabel->rule, d.relabel->round);
     }
     return 0;
   };

@@ -20,7 +20,8 @@ namespace ltsg::apps {
 namespace {
 
 struct Args {
-  std::string data, scenario, out, config, grid, shard = "0/1";
+  std::vector<std::string> data;
+  std::string scenario, out, config, grid, shard = "0/1";
   int folds = 0, jobs = 1;
   bool resume = false, quiet = false, mpi = false, force = false;
   std::vector<std::string> sets;
@@ -30,7 +31,13 @@ struct Args {
 
 Runner AddTrainCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
-  app.add_option("--data", a->data, "Dataset HDF5 file (ltsg dataset)")->required();
+  app.add_option("--data", a->data,
+                 "Dataset HDF5 file (ltsg dataset); repeat, or separate by commas, to train on "
+                 "the union of TSG and relabelled datasets")
+      ->required()
+      ->expected(1)
+      ->delimiter(',')
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--scenario", a->scenario, "Scenario TOML file the dataset was flown with")
       ->required();
   app.add_option("--out", a->out, "Model directory to write (models/NAME)")->required();

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "io/hdf5_internal.hpp"
@@ -45,7 +46,8 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
 constexpr char kPartMagic[8] = {'L', 'T', 'S', 'G', 'P', 'R', 'T', '1'};
-constexpr int kValuesPerSample = 14;  // t, chief (6), deputy (6), t_back
+constexpr char kRelabelledPartMagic[8] = {'L', 'T', 'S', 'G', 'P', 'R', 'T', '2'};
+constexpr int kValuesPerSample = 14;  // t, chief (6), deputy (6), t_back (+ t_back_prev: 15)
 // Split stream: a fixed run index far from any trajectory's, so the split never shares draws.
 constexpr std::uint64_t kSplitStream = 0xffffffff00000001ULL;
 
@@ -60,9 +62,10 @@ std::string ReadText(const fs::path& p) { return ReadTextFile(p.string()); }
   throw InputError(file, field, why, ExitCode::kDataset);
 }
 
-// ---- part files: header, then samples x 14 doubles, native byte order ----
+// ---- part files: header, then samples x 14 doubles (15 relabelled), native byte order ----
 std::string EncodePart(const TrajectorySamples& s) {
-  std::string out(kPartMagic, sizeof(kPartMagic));
+  const bool relabelled = !s.t_back_prev_s.empty();
+  std::string out(relabelled ? kRelabelledPartMagic : kPartMagic, sizeof(kPartMagic));
   auto put = [&](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
   const std::uint64_t n = s.time_s.size();
   const std::uint8_t ok = s.success ? 1 : 0;
@@ -75,6 +78,7 @@ std::string EncodePart(const TrajectorySamples& s) {
     put(s.chief_eci[i].data(), 48);
     put(s.deputy_eci[i].data(), 48);
     put(&s.t_back_s[i], 8);
+    if (relabelled) put(&s.t_back_prev_s[i], 8);
   }
   return out;
 }
@@ -82,8 +86,12 @@ std::string EncodePart(const TrajectorySamples& s) {
 TrajectorySamples DecodePart(const fs::path& p) {
   const std::string b = ReadText(p);
   const std::size_t head = sizeof(kPartMagic) + 8 + 8 + 1 + 48;
-  if (b.size() < head || std::memcmp(b.data(), kPartMagic, sizeof(kPartMagic)) != 0)
+  const bool relabelled = b.size() >= head && std::memcmp(b.data(), kRelabelledPartMagic,
+                                                          sizeof(kRelabelledPartMagic)) == 0;
+  if (b.size() < head ||
+      (!relabelled && std::memcmp(b.data(), kPartMagic, sizeof(kPartMagic)) != 0))
     Bad(p.string(), "", "not an ltsg trajectory part (bad magic or truncated header)");
+  const std::size_t values = kValuesPerSample + (relabelled ? 1 : 0);
   TrajectorySamples s;
   std::size_t at = sizeof(kPartMagic);
   auto get = [&](void* dst, std::size_t n) {
@@ -96,18 +104,20 @@ TrajectorySamples DecodePart(const fs::path& p) {
   get(&n, 8);
   get(&ok, 1);
   get(s.initial_deputy_eci.data(), 48);
-  if (b.size() != head + n * kValuesPerSample * 8)
+  if (n > (b.size() - head) / (values * 8) || b.size() != head + n * values * 8)
     Bad(p.string(), "", fmt::format("truncated: {} bytes for {} samples", b.size(), n));
   s.success = ok != 0;
   s.time_s.resize(n);
   s.chief_eci.resize(n);
   s.deputy_eci.resize(n);
   s.t_back_s.resize(n);
+  if (relabelled) s.t_back_prev_s.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     get(&s.time_s[i], 8);
     get(s.chief_eci[i].data(), 48);
     get(s.deputy_eci[i].data(), 48);
     get(&s.t_back_s[i], 8);
+    if (relabelled) get(&s.t_back_prev_s[i], 8);
   }
   return s;
 }
@@ -134,6 +144,13 @@ std::string ContentHash(const Dataset& d) {
   add(chief.data(), chief.size() * 8);
   add(deputy.data(), deputy.size() * 8);
   add(d.scenario_hash.data(), d.scenario_hash.size());
+  if (d.relabel) {  // schema 2: the flown shifts and who flew them are part of the content
+    add(d.t_back_prev_s.data(), d.t_back_prev_s.size() * 8);
+    const RelabelProvenance& r = *d.relabel;
+    const std::string who = fmt::format("relabel model={} sha256={} rule={} round={}", r.model_name,
+                                        r.model_sha256, r.rule, r.round);
+    add(who.data(), who.size());
+  }
   return Sha256Hex(buf);
 }
 
@@ -144,15 +161,31 @@ std::vector<State> Unflatten(const std::vector<double>& v) {
   return out;
 }
 
-json PartsManifest(const Scenario& sc, std::uint64_t seed, int trajectories) {
+json PartsManifest(const Scenario& sc,
+                   std::uint64_t seed,
+                   int trajectories,
+                   const std::optional<RelabelProvenance>& relabel) {
   json m = json::parse(ProgramIdentityJson());
-  m["kind"] = "dataset";
+  m["kind"] = relabel ? "relabelled_dataset" : "dataset";
   m["scenario"] = sc.name;
   m["scenario_hash"] = sc.hash;
   m["seed"] = seed;
   m["trajectories"] = trajectories;
   m["p_tsg_s"] = sc.update_period_s;
+  if (relabel)
+    m["relabel"] = {{"model_name", relabel->model_name},
+                    {"model_sha256", relabel->model_sha256},
+                    {"rule", relabel->rule},
+                    {"round", relabel->round}};
   return m;
+}
+
+std::optional<RelabelProvenance> RelabelOfManifest(const json& m) {
+  if (!m.contains("relabel")) return std::nullopt;
+  const json& r = m["relabel"];
+  return RelabelProvenance{r.at("model_name").get<std::string>(),
+                           r.at("model_sha256").get<std::string>(), r.at("rule").get<std::string>(),
+                           r.at("round").get<int>()};
 }
 
 }  // namespace
@@ -176,6 +209,10 @@ std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed) {
 }
 
 void WriteDataset(const Dataset& d, const std::string& path) {
+  if (d.relabel.has_value() != (d.schema_version == kRelabelledSchemaVersion))
+    throw std::invalid_argument("WriteDataset: a relabelled dataset is schema 2, and only it");
+  if (d.relabel && d.t_back_prev_s.size() != d.samples())
+    throw std::invalid_argument("WriteDataset: t_back_prev_s needs one value per sample");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const fs::path target(path);
   const fs::path tmp =
@@ -185,6 +222,12 @@ void WriteDataset(const Dataset& d, const std::string& path) {
     if (file.id < 0) throw IoError(tmp.string() + ": cannot create HDF5 file");
     const int version = d.schema_version;
     WriteAttr(file.id, "schema_version", H5T_NATIVE_INT, &version);
+    if (d.relabel) {
+      WriteStringAttr(file.id, "relabel_model", d.relabel->model_name);
+      WriteStringAttr(file.id, "relabel_model_sha256", d.relabel->model_sha256);
+      WriteStringAttr(file.id, "relabel_rule", d.relabel->rule);
+      WriteAttr(file.id, "relabel_round", H5T_NATIVE_INT, &d.relabel->round);
+    }
     WriteStringAttr(file.id, "scenario", d.scenario_name);
     WriteStringAttr(file.id, "scenario_hash", d.scenario_hash);
     WriteAttr(file.id, "seed", H5T_NATIVE_UINT64, &d.seed);
@@ -209,6 +252,8 @@ void WriteDataset(const Dataset& d, const std::string& path) {
     WriteArray(sg.id, "t_back_s", H5T_NATIVE_DOUBLE, {n}, d.t_back_s.data());
     WriteArray(sg.id, "distance_km", H5T_NATIVE_DOUBLE, {n}, d.distance_km.data());
     WriteArray(sg.id, "phase_s", H5T_NATIVE_DOUBLE, {n}, d.phase_s.data());
+    if (d.relabel)
+      WriteArray(sg.id, "t_back_prev_s", H5T_NATIVE_DOUBLE, {n}, d.t_back_prev_s.data());
     Check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), "flush");
   }
   if (std::rename(tmp.c_str(), target.c_str()) != 0) {
@@ -232,10 +277,20 @@ Dataset ReadDataset(const std::string& path) {
   Dataset d;
   d.path = path;
   d.schema_version = r.NumberAttr<int>(file.id, "schema_version", H5T_NATIVE_INT, H5T_INTEGER);
-  if (d.schema_version != kDatasetSchemaVersion)
+  if (d.schema_version != kDatasetSchemaVersion && d.schema_version != kRelabelledSchemaVersion)
     Bad(path, "attribute schema_version",
-        fmt::format("{} is not supported; this ltsg reads version {}", d.schema_version,
-                    kDatasetSchemaVersion));
+        fmt::format("{} is not supported; this ltsg reads versions {} and {}", d.schema_version,
+                    kDatasetSchemaVersion, kRelabelledSchemaVersion));
+  if (d.schema_version == kRelabelledSchemaVersion) {
+    RelabelProvenance rp;
+    rp.model_name = r.StringAttr(file.id, "relabel_model");
+    rp.model_sha256 = r.StringAttr(file.id, "relabel_model_sha256");
+    rp.rule = r.StringAttr(file.id, "relabel_rule");
+    rp.round = r.NumberAttr<int>(file.id, "relabel_round", H5T_NATIVE_INT, H5T_INTEGER);
+    if (rp.round < 1)
+      Bad(path, "attribute relabel_round", fmt::format("= {}: must be >= 1", rp.round));
+    d.relabel = rp;
+  }
   d.scenario_name = r.StringAttr(file.id, "scenario");
   d.scenario_hash = r.StringAttr(file.id, "scenario_hash");
   d.seed = r.NumberAttr<std::uint64_t>(file.id, "seed", H5T_NATIVE_UINT64, H5T_INTEGER);
@@ -264,6 +319,9 @@ Dataset ReadDataset(const std::string& path) {
   d.distance_km =
       r.Array<double>(file.id, "/samples/distance_km", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
   d.phase_s = r.Array<double>(file.id, "/samples/phase_s", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
+  if (d.relabel)
+    d.t_back_prev_s =
+        r.Array<double>(file.id, "/samples/t_back_prev_s", H5T_NATIVE_DOUBLE, H5T_FLOAT, {n});
   // Structure and values.
   if (d.offset.front() != 0 || d.offset.back() != static_cast<std::int64_t>(n))
     Bad(path, "/trajectories/offset", fmt::format("must run from 0 to {} (the sample count)", n));
@@ -283,6 +341,10 @@ Dataset ReadDataset(const std::string& path) {
       Bad(path, "/samples/t_back_s",
           fmt::format("row {}: label {} is more than one period ({} s) from 0", i, d.t_back_s[i],
                       d.period_s));
+    if (d.relabel && !(std::abs(d.t_back_prev_s[i]) <= d.period_s))
+      Bad(path, "/samples/t_back_prev_s",
+          fmt::format("row {}: shift {} is not finite or more than one period ({} s) from 0", i,
+                      d.t_back_prev_s[i], d.period_s));
   }
   // Every label lies on the approach side of 0 (SPEC §5): all <= 0 (-V-bar) or all >= 0.
   const auto neg =
@@ -316,12 +378,18 @@ void CheckDatasetMatchesScenario(const Dataset& d, const Scenario& sc) {
             "= {} s, but the scenario's governor.update_period_s is {} s: the file was edited",
             d.p_tsg_s, sc.update_period_s));
   const double sign = constraints::SideSign(sc.closed_loop.constraints.approach);
-  for (std::size_t i = 0; i < d.t_back_s.size(); ++i)
+  for (std::size_t i = 0; i < d.t_back_s.size(); ++i) {
     if (sign * d.t_back_s[i] < 0.0)
       Bad(d.path, "/samples/t_back_s",
           fmt::format("row {}: label {} is on the other side of 0 than the scenario's approach "
                       "({})",
                       i, d.t_back_s[i], sign < 0.0 ? "-vbar" : "+vbar"));
+    if (d.relabel && sign * d.t_back_prev_s[i] < 0.0)
+      Bad(d.path, "/samples/t_back_prev_s",
+          fmt::format("row {}: shift {} is on the other side of 0 than the scenario's approach "
+                      "({})",
+                      i, d.t_back_prev_s[i], sign < 0.0 ? "-vbar" : "+vbar"));
+  }
 }
 
 DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
@@ -371,12 +439,19 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
   d.scenario_name = sc.name;
   d.scenario_hash = sc.hash;
   d.seed = m["seed"].get<std::uint64_t>();
+  d.relabel = RelabelOfManifest(m);
+  d.schema_version = d.relabel ? kRelabelledSchemaVersion : kDatasetSchemaVersion;
   d.p_tsg_s = sc.update_period_s;
   const governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
   d.period_s = model.period_s();
   d.split = SplitTrajectories(trajs.size(), d.seed);
   d.offset.push_back(0);
   for (const auto& t : trajs) {
+    if (t.t_back_prev_s.empty() == d.relabel.has_value())
+      Bad(PartPath(path, t.index).string(), "",
+          d.relabel ? "a TSG part in a relabelled dataset's parts"
+                    : "a relabelled part in a TSG dataset's parts");
+    d.t_back_prev_s.insert(d.t_back_prev_s.end(), t.t_back_prev_s.begin(), t.t_back_prev_s.end());
     d.trajectory_index.push_back(t.index);
     d.success.push_back(t.success ? 1 : 0);
     d.initial_deputy_eci.push_back(t.initial_deputy_eci);
@@ -414,13 +489,14 @@ void OpenDatasetParts(const Scenario& sc,
                       std::uint64_t seed,
                       int trajectories,
                       bool resume,
-                      int shard_count) {
+                      int shard_count,
+                      const std::optional<RelabelProvenance>& relabel) {
   const fs::path parts = PartsDir(out_path);
-  const json manifest = PartsManifest(sc, seed, trajectories);
+  const json manifest = PartsManifest(sc, seed, trajectories, relabel);
   if (fs::exists(parts / "manifest.json")) {
     const json have = json::parse(ReadText(parts / "manifest.json"));
-    for (const char* key : {"scenario_hash", "seed", "trajectories"})
-      if (have[key] != manifest[key])
+    for (const char* key : {"scenario_hash", "seed", "trajectories", "relabel"})
+      if (have.value(key, json()) != manifest.value(key, json()))
         throw InputError((parts / "manifest.json").string(), key,
                          "the parts belong to another dataset; remove them or use a new --out");
     if (!resume) {
@@ -439,6 +515,22 @@ void OpenDatasetParts(const Scenario& sc,
   fs::create_directories(parts);
   WriteFileAtomic((parts / "manifest.json").string(), manifest.dump(2) + "\n");
   WriteFileAtomic((parts / "config.resolved.toml").string(), sc.resolved_toml);
+}
+
+}  // namespace ltsg::io
+
+namespace ltsg::io {
+
+std::vector<double> ShiftsInForce(const Dataset& d, double sign) {
+  if (d.relabel) return d.t_back_prev_s;
+  std::vector<double> prev(d.samples());
+  for (std::size_t t = 0; t + 1 < d.offset.size(); ++t)
+    for (std::int64_t j = d.offset[t]; j < d.offset[t + 1]; ++j) {
+      const std::size_t i = static_cast<std::size_t>(j);
+      // No shift is in force before the first update: one period away from 0 (SPEC §6).
+      prev[i] = j == d.offset[t] ? sign * d.period_s : d.t_back_s[i - 1];
+    }
+  return prev;
 }
 
 }  // namespace ltsg::io

@@ -544,7 +544,7 @@ CrossValidationResult CrossValidate(const TrajectoryTable& table,
                                     const std::vector<int>& trajectories,
                                     int folds,
                                     const TrainOptions& options) {
-  const std::vector<int> fold = AssignFolds(trajectories, folds, options.seed);
+  const std::vector<int> fold = AssignFolds(trajectories, folds, options.seed, table.start);
   CrossValidationResult r;
   for (int f = 0; f < folds; ++f) {
     std::vector<int> tr, va;

@@ -2,6 +2,7 @@
 #include "ltsg/learn/training_set.hpp"
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -17,10 +18,12 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
                                     const std::vector<double>& time_s,
                                     const std::vector<State>& chief_eci,
                                     const std::vector<State>& deputy_eci,
-                                    const std::vector<double>& t_back_s) {
+                                    const std::vector<double>& t_back_s,
+                                    const std::vector<double>& t_back_prev_s) {
   const std::size_t n = t_back_s.size();
   if (offset.size() != split.size() + 1 || time_s.size() != n || chief_eci.size() != n ||
-      deputy_eci.size() != n || offset.back() != static_cast<std::int64_t>(n))
+      deputy_eci.size() != n || offset.back() != static_cast<std::int64_t>(n) ||
+      (!t_back_prev_s.empty() && t_back_prev_s.size() != n))
     throw std::invalid_argument("MakeTrajectoryTable: inconsistent array sizes");
   if (shift_sign != -1.0 && shift_sign != 1.0)
     throw std::invalid_argument("MakeTrajectoryTable: shift_sign must be -1 or +1");
@@ -30,6 +33,8 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
   t.period_s = period_s;
   t.offset = offset;
   t.split = split;
+  t.start.resize(split.size());
+  std::iota(t.start.begin(), t.start.end(), std::uint64_t{0});
   t.t_back_s = t_back_s;
   t.time_s = time_s;
   t.chief_eci = chief_eci;
@@ -41,7 +46,9 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
     for (std::int64_t j = offset[tr]; j < offset[tr + 1]; ++j) {
       const std::size_t s = static_cast<std::size_t>(j);
       // No shift is in force before the first update: one period away from 0 (SPEC §6).
-      t.t_back_prev_s[s] = j == offset[tr] ? shift_sign * period_s : t_back_s[s - 1];
+      t.t_back_prev_s[s] = !t_back_prev_s.empty() ? t_back_prev_s[s]
+                           : j == offset[tr]      ? shift_sign * period_s
+                                                  : t_back_s[s - 1];
       t.distance_km[s] = (Position(deputy_eci[s]) - Position(chief_eci[s])).norm();
       ComputeFeatures(features, time_s[s], chief_eci[s], deputy_eci[s], t.t_back_prev_s[s],
                       period_s, t.x.data() + s * static_cast<std::size_t>(t.feature_count));
@@ -76,8 +83,27 @@ std::vector<std::int64_t> PhaseWindows(const TrajectoryTable& table,
   return out;
 }
 
-std::vector<int> AssignFolds(const std::vector<int>& trajectories, int folds, std::uint64_t seed) {
+std::vector<int> AssignFolds(const std::vector<int>& trajectories,
+                             int folds,
+                             std::uint64_t seed,
+                             const std::vector<std::uint64_t>& start) {
   if (folds < 2) throw std::invalid_argument("AssignFolds: folds must be >= 2");
+  if (!start.empty()) {  // folds of the distinct starts, in order of first appearance
+    std::vector<int> first;
+    std::map<std::uint64_t, int> group;
+    std::vector<int> of(trajectories.size());
+    for (std::size_t i = 0; i < trajectories.size(); ++i) {
+      const std::uint64_t key = start.at(static_cast<std::size_t>(trajectories[i]));
+      const auto [it, added] = group.emplace(key, static_cast<int>(first.size()));
+      if (added) first.push_back(static_cast<int>(first.size()));
+      of[i] = it->second;
+    }
+    const std::vector<int> fold_of_group = AssignFolds(first, folds, seed);
+    std::vector<int> fold(trajectories.size());
+    for (std::size_t i = 0; i < trajectories.size(); ++i)
+      fold[i] = fold_of_group[static_cast<std::size_t>(of[i])];
+    return fold;
+  }
   std::vector<std::size_t> perm(trajectories.size());
   std::iota(perm.begin(), perm.end(), std::size_t{0});
   Random rng(seed, 0x6b666f6c64ULL);  // "kfold"

@@ -3,12 +3,18 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/governor/expert_shadow.hpp"
 #include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/files.hpp"
+#include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
+#include "ltsg/io/sha256.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -52,6 +58,62 @@ io::TrajectorySamples SampleTrajectory(const Scenario& sc,
   return s;
 }
 
+io::TrajectorySamples RelabelTrajectory(const Scenario& sc,
+                                        const governor::ClosedLoopModel& model,
+                                        const governor::TerminalCertificate* cert,
+                                        const learn::PredictorModel& predictor,
+                                        std::uint64_t seed,
+                                        std::uint64_t index) {
+  const sim::DispersedStart d =
+      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
+  if (!d.accepted)
+    throw InputError(
+        sc.source, "dispersion.max_draws",
+        fmt::format("no feasible dispersed start for trajectory {} of seed {}", index, seed));
+  GovernorInstance flown = MakeGovernor("ltsg", sc, model, cert, &predictor);
+  governor::ExpertShadow shadow(*flown.get(), model, sc.tsg, cert);
+  sim::MissionOptions mo = sc.mission;
+  mo.record_trajectory = true;
+  const sim::MissionResult m = sim::RunMission(model, &shadow, d.deputy_eci, mo);
+  io::TrajectorySamples s;
+  s.index = index;
+  s.success = m.success;
+  s.initial_deputy_eci = d.deputy_eci;
+  for (const governor::ExpertShadow::Label& l : shadow.labels()) {
+    const std::size_t k = static_cast<std::size_t>(l.step);
+    if (k >= m.trajectory.size()) break;
+    if (!std::isfinite(l.expert_t_back_s))
+      throw InputError(sc.source, "governor",
+                       fmt::format("trajectory {} of seed {}: the TSG found no verified shift "
+                                   "from the L-TSG's state at t = {} s (nothing to label it with)",
+                                   index, seed, m.trajectory[k].t_s));
+    const sim::TrajectorySample& row = m.trajectory[k];
+    s.time_s.push_back(row.t_s);
+    s.chief_eci.push_back(row.chief);
+    s.deputy_eci.push_back(row.deputy);
+    s.t_back_s.push_back(l.expert_t_back_s);
+    s.t_back_prev_s.push_back(l.t_back_prev_s);
+  }
+  return s;
+}
+
+io::RelabelProvenance RelabelProvenanceOf(const Scenario& sc,
+                                          const std::string& models_dir,
+                                          int round) {
+  if (round < 1) throw InputError("--round", std::to_string(round), "must be >= 1");
+  const std::string dir = models_dir.empty() ? io::DefaultModelDir(sc) : models_dir;
+  const governor::HybridOptions h = io::HybridOptionsOf(sc);
+  io::RelabelProvenance p;
+  fs::path name = fs::path(dir).lexically_normal();
+  if (name.filename().empty()) name = name.parent_path();  // "models/leo/"
+  p.model_name = name.filename().string();
+  p.model_sha256 = io::Sha256Hex(io::ReadTextFile((fs::path(dir) / "model.json").string()));
+  p.rule = fmt::format("n1={} n2={} eps_s={:g} extrapolate={}", h.n1, h.n2, h.eps_s,
+                       h.extrapolate ? 1 : 0);
+  p.round = round;
+  return p;
+}
+
 io::DatasetResult GenerateDataset(const Scenario& sc,
                                   const DatasetOptions& o,
                                   const std::function<void(const Progress&)>& progress,
@@ -67,6 +129,13 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
     throw InputError(sc.source, "governor.max_prediction_steps",
                      "datasets are labelled by the unbounded bisection: set it to 0 (a budget "
                      "is a flight rule, it would change the labels)");
+  const bool relabel = !o.relabel_models.empty();
+  std::optional<learn::PredictorModel> predictor;
+  std::optional<io::RelabelProvenance> provenance;
+  if (relabel) {
+    predictor = io::ReadModel(o.relabel_models, &sc);  // checked against the scenario
+    provenance = RelabelProvenanceOf(sc, o.relabel_models, o.round);
+  }
   // One job per output and shard (shards of one dataset share the parts directory).
   const io::OutputLock lock(o.out_path, o.command.empty() ? "ltsg dataset" : o.command,
                             fmt::format("shard-{}-of-{}", o.shard_index, o.shard_count));
@@ -87,6 +156,12 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
     if (have.trajectory_index.size() != static_cast<std::size_t>(o.trajectories))
       differs("--trajectories", std::to_string(have.trajectory_index.size()),
               std::to_string(o.trajectories));
+    auto who = [](const std::optional<io::RelabelProvenance>& p) {
+      return p ? fmt::format("{} ({}, {}, round {})", p->model_name, p->model_sha256.substr(0, 12),
+                             p->rule, p->round)
+               : std::string("none (TSG trajectories)");
+    };
+    if (have.relabel != provenance) differs("--relabel-with", who(have.relabel), who(provenance));
     io::DatasetResult res;
     res.path = o.out_path;
     res.assembled = true;
@@ -94,7 +169,7 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
     res.parts_done = res.parts_total = res.parts_present = o.trajectories;
     return res;
   }
-  io::OpenDatasetParts(sc, o.out_path, o.seed, o.trajectories, o.resume, o.shard_count);
+  io::OpenDatasetParts(sc, o.out_path, o.seed, o.trajectories, o.resume, o.shard_count, provenance);
 
   std::vector<std::uint64_t> todo;
   int total = 0, resumed = 0;
@@ -111,7 +186,9 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
       todo.size(), o.jobs, cancel, resumed, total,
       [&](std::size_t i) {
         const io::TrajectorySamples s =
-            SampleTrajectory(sc, flight.model(), flight.certificate(), o.seed, todo[i]);
+            relabel ? RelabelTrajectory(sc, flight.model(), flight.certificate(), *predictor,
+                                        o.seed, todo[i])
+                    : SampleTrajectory(sc, flight.model(), flight.certificate(), o.seed, todo[i]);
         io::WriteDatasetPart(o.out_path, s);
       },
       progress);

@@ -23,6 +23,7 @@
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/learn/trainer.hpp"
+#include "ltsg/run/training_data.hpp"
 #include "ltsg/run/worker_pool.hpp"
 
 namespace ltsg::run {
@@ -141,18 +142,28 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
   };
   const io::TrainConfig& cfg = o.config;
   if (o.jobs < 1) throw InputError("--jobs", "", "must be >= 1");
-  const io::Dataset d = io::ReadDataset(o.data);
-  io::CheckDatasetMatchesScenario(d, sc);
-  const learn::TrajectoryTable table = learn::MakeTrajectoryTable(
-      cfg.features, d.period_s, constraints::SideSign(sc.closed_loop.constraints.approach),
-      d.offset, d.split, d.time_s, d.chief_eci, d.deputy_eci, d.t_back_s);
+  if (o.data.empty()) throw InputError("--data", "", "at least one dataset is required");
+  std::vector<io::Dataset> datasets;
+  std::string data_files, data_hashes;
+  for (const std::string& path : o.data) {
+    datasets.push_back(io::ReadDataset(path));
+    io::CheckDatasetMatchesScenario(datasets.back(), sc);
+    data_files += (data_files.empty() ? "" : ", ") + path;
+    data_hashes += (data_hashes.empty() ? "" : "+") + datasets.back().content_sha256;
+  }
+  // One dataset is named by its content hash, a union by the hash of its members' (in order).
+  const std::string data_sha256 =
+      datasets.size() == 1 ? datasets.front().content_sha256 : io::Sha256Hex(data_hashes);
+  const io::Dataset& d = datasets.front();
+  const learn::TrajectoryTable table = TrainingTable(
+      datasets, cfg.features, constraints::SideSign(sc.closed_loop.constraints.approach));
   const learn::PhaseLayout& layout = sc.phases;
   const std::vector<int> train = learn::TrajectoriesOfSplit(table, 0);
   const std::vector<int> val = learn::TrajectoriesOfSplit(table, 1);
   const std::vector<int> test = learn::TrajectoriesOfSplit(table, 2);
   if (train.empty() || val.empty())
-    throw InputError(o.data, "/trajectories/split", "needs training and validation trajectories",
-                     ExitCode::kDataset);
+    throw InputError(data_files, "/trajectories/split",
+                     "needs training and validation trajectories", ExitCode::kDataset);
   learn::TrainOptions opt = cfg.options;
   opt.label = cfg.label;
   opt.penalty = sc.closed_loop.constraints.approach == constraints::ApproachSide::kPlusVbar
@@ -183,7 +194,7 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
   const std::string setup = fmt::format(
       "dataset={} features={} label={} architecture={} max_epochs={} patience={} seed={} "
       "train_stride={} validation_stride={} folds={}{}",
-      d.content_sha256, learn::ToString(cfg.features), learn::ToString(opt.label),
+      data_hashes, learn::ToString(cfg.features), learn::ToString(opt.label),
       learn::ToString(opt.architecture), opt.max_epochs, opt.patience, opt.seed, opt.train_stride,
       opt.validation_stride, cfg.folds,
       opt.precision == learn::Precision::kDouble
@@ -372,7 +383,7 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
   m.name = out.filename().string();
   m.scenario_name = sc.name;
   m.scenario_hash = sc.hash;
-  m.dataset_sha256 = d.content_sha256;
+  m.dataset_sha256 = data_sha256;
   m.seed = opt.seed;
   m.libtorch_version = learn::LibTorchVersion();
   m.training_setup = training_setup;

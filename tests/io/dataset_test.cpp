@@ -11,8 +11,14 @@
 #include <set>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/governor/expert_shadow.hpp"
+#include "ltsg/io/files.hpp"
+#include "ltsg/io/model_file.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/run/dataset_generation.hpp"
+#include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/training_data.hpp"
+#include "ltsg/sim/mission.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::io {
@@ -166,7 +172,7 @@ TEST_F(DatasetTest, BadFilesAreRejectedNamingTheField) {
     return p;
   };
   Dataset v = good;
-  v.schema_version = 2;
+  v.schema_version = kRelabelledSchemaVersion + 1;
   ExpectRejected(write("newer.h5", v), "schema_version");
   Dataset nan = good;
   nan.chief_eci[3][1] = std::nan("");
@@ -253,6 +259,144 @@ TEST_F(DatasetTest, AttributesOutsideTheContentHashAreCheckedAgainstTheScenario)
   Dataset p_tsg = good;
   p_tsg.p_tsg_s = 1.0;
   expect_refused(p_tsg, "attribute p_tsg_s");
+}
+
+// ---- relabelled datasets (DAgger, docs/learning.md "Learning from its own flights") ----
+
+class RelabelTest : public DatasetTest {
+ protected:
+  void SetUp() override {
+    DatasetTest::SetUp();
+    // The paper's rule: the states the network's own proposals lead to.
+    sc_ = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                       {"learning.hybrid_extrapolate=false"});
+  }
+  DatasetOptions Relabel(const std::string& name, int jobs) const {
+    DatasetOptions o = Options(name, jobs);
+    o.trajectories = 3;
+    o.relabel_models = testing::SourcePath("models/leo");
+    return o;
+  }
+};
+
+TEST_F(RelabelTest, LabelsAreTheBisectionFromTheSameStateAndShift) {
+  DatasetOptions o = Relabel("r.h5", 2);
+  o.trajectories = 2;
+  ASSERT_TRUE(GenerateDataset(sc_, o).assembled);
+  const Dataset d = ReadDataset(o.out_path);
+  ASSERT_TRUE(d.relabel.has_value());
+  EXPECT_EQ(d.schema_version, kRelabelledSchemaVersion);
+  EXPECT_EQ(d.relabel->model_name, "leo");
+  EXPECT_EQ(d.relabel->round, 1);
+  EXPECT_EQ(d.relabel->model_sha256,
+            Sha256Hex(ReadTextFile(testing::SourcePath("models/leo/model.json"))));
+  EXPECT_NE(d.relabel->rule.find("extrapolate=0"), std::string::npos) << d.relabel->rule;
+  const run::ScenarioModel flight(sc_);
+  const governor::TsgBisection expert(flight.model(), sc_.tsg, flight.certificate());
+  long checked = 0, not_the_expert = 0;
+  for (std::size_t t = 0; t < d.trajectories(); ++t) {
+    const auto b = static_cast<std::size_t>(d.offset[t]);
+    const auto e = static_cast<std::size_t>(d.offset[t + 1]);
+    EXPECT_EQ(d.t_back_prev_s[b], -d.period_s);
+    EXPECT_EQ(d.t_back_s[b], governor::FindInitialShift(flight.model(), 0, d.deputy_eci[b], sc_.tsg,
+                                                        flight.certificate())
+                                 .t_back_s);
+    for (std::size_t i = b + 1; i < e; ++i) {
+      // A bisection from nothing but the state and the shift in force: a fresh record.
+      governor::VerifiedShift held;
+      held.Reset(d.t_back_prev_s[i]);
+      const long k = std::lround(d.time_s[i] / sc_.closed_loop.dt_s);
+      expert.Update(k, d.deputy_eci[i], &held);
+      EXPECT_EQ(held.t_back_s(), d.t_back_s[i]) << "trajectory " << t << ", t = " << d.time_s[i];
+      ++checked;
+      // The next update starts from the L-TSG's shift, not from the expert's.
+      if (i + 1 < e && d.t_back_prev_s[i + 1] != d.t_back_s[i]) ++not_the_expert;
+    }
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(not_the_expert, 10) << "the states are not the learned governor's";
+}
+
+TEST_F(RelabelTest, TheShadowFliesTheLearnedGovernorUnchanged) {
+  const run::ScenarioModel flight(sc_);
+  const learn::PredictorModel pm = ReadModel(testing::SourcePath("models/leo"), &sc_);
+  const io::TrajectorySamples r =
+      run::RelabelTrajectory(sc_, flight.model(), flight.certificate(), pm, 9, 1);
+  run::GovernorInstance alone =
+      run::MakeGovernor("ltsg", sc_, flight.model(), flight.certificate(), &pm);
+  const sim::DispersedStart start =
+      sim::DrawFeasibleStart(flight.model(), 0, sc_.deputy_mean, sc_.dispersion, sc_.tsg, 9, 1);
+  sim::MissionOptions mo = sc_.mission;
+  mo.record_trajectory = true;
+  const sim::MissionResult m = sim::RunMission(flight.model(), alone.get(), start.deputy_eci, mo);
+  ASSERT_EQ(r.time_s.size(), m.updates.size() + 1);
+  for (std::size_t j = 0; j < m.updates.size(); ++j) {
+    const sim::TrajectorySample& row = m.trajectory[static_cast<std::size_t>(m.updates[j].step)];
+    ASSERT_EQ(r.time_s[j + 1], row.t_s);
+    ASSERT_EQ(r.deputy_eci[j + 1], row.deputy) << "t = " << row.t_s;
+    ASSERT_EQ(r.t_back_prev_s[j + 1], m.updates[j].t_back_prev_s) << "t = " << row.t_s;
+  }
+}
+
+TEST_F(RelabelTest, ARoundIsByteIdenticalWhateverTheThreadsShardsAndInterruptions) {
+  ASSERT_TRUE(GenerateDataset(sc_, Relabel("j1.h5", 1)).assembled);
+  ASSERT_TRUE(GenerateDataset(sc_, Relabel("j2.h5", 2)).assembled);
+  DatasetOptions s0 = Relabel("sh.h5", 1), s1 = s0;
+  s0.shard_count = s1.shard_count = 2;
+  s1.shard_index = 1;
+  EXPECT_FALSE(GenerateDataset(sc_, s0).assembled);
+  EXPECT_TRUE(GenerateDataset(sc_, s1).assembled);
+  const std::string ref = Bytes(root_ / "j1.h5");
+  EXPECT_EQ(Bytes(root_ / "j2.h5"), ref);
+  EXPECT_EQ(Bytes(root_ / "sh.h5"), ref);
+  // Resuming the finished file with another round, or as a TSG dataset, is refused.
+  DatasetOptions again = Relabel("j1.h5", 1);
+  again.resume = true;
+  EXPECT_TRUE(GenerateDataset(sc_, again).already_complete);
+  again.round = 2;
+  EXPECT_THROW(GenerateDataset(sc_, again), InputError);
+  again.round = 1;
+  again.relabel_models.clear();
+  EXPECT_THROW(GenerateDataset(sc_, again), InputError);
+  // The provenance is part of the content: an edited round is found.
+  Dataset edited = ReadDataset((root_ / "j1.h5").string());
+  edited.relabel->round = 2;
+  WriteDataset(edited, (root_ / "edited.h5").string());
+  ExpectRejected((root_ / "edited.h5").string(), "content_sha256");
+}
+
+TEST_F(RelabelTest, TheUnionKeepsEveryStartInOneSplitAndFold) {
+  DatasetOptions tsg = Options("tsg.h5", 2);
+  tsg.trajectories = 3;
+  ASSERT_TRUE(GenerateDataset(sc_, tsg).assembled);
+  ASSERT_TRUE(GenerateDataset(sc_, Relabel("rel.h5", 2)).assembled);
+  const Dataset a = ReadDataset(tsg.out_path);
+  const Dataset b = ReadDataset((root_ / "rel.h5").string());
+  const learn::TrajectoryTable u = run::TrainingTable({a, b}, learn::FeatureSet::kPhysics, -1.0);
+  ASSERT_EQ(u.trajectories(), 6u);
+  ASSERT_EQ(u.samples(), a.samples() + b.samples());
+  for (std::size_t t = 0; t < 3; ++t) {
+    EXPECT_EQ(u.start[t], u.start[t + 3]);
+    EXPECT_EQ(u.split[t], u.split[t + 3]);
+  }
+  // Shifts in force: the TSG's previous label there, the L-TSG's own here.
+  const std::size_t rel0 = static_cast<std::size_t>(u.offset[3]);
+  EXPECT_EQ(u.t_back_prev_s[1], a.t_back_s[0]);
+  EXPECT_EQ(u.t_back_prev_s[rel0 + 1], b.t_back_prev_s[1]);
+  // Folds group the starts: never a start in two folds.
+  const std::vector<int> all = {0, 1, 2, 3, 4, 5};
+  const std::vector<int> fold = learn::AssignFolds(all, 2, 3, u.start);
+  for (std::size_t t = 0; t < 3; ++t) EXPECT_EQ(fold[t], fold[t + 3]);
+  // A start in two splits is refused, naming both files.
+  Dataset moved = b;
+  moved.split[0] = static_cast<std::uint8_t>((moved.split[0] + 1) % 3);
+  try {
+    run::TrainingTable({a, moved}, learn::FeatureSet::kPhysics, -1.0);
+    ADD_FAILURE() << "a start in two splits was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.code(), ExitCode::kDataset);
+    EXPECT_NE(std::string(e.what()).find(tsg.out_path), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

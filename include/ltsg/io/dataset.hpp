@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Training datasets for the learned governor (SPEC §6): trajectories flown under the bisection
 // TSG from dispersed starts, one sample per TSG update, in an HDF5 file with a validated schema
-// (docs/dataset.md), and the parts directory they are assembled from. Flying them is
-// ltsg/run/dataset_generation.hpp.
+// (docs/dataset.md), and the parts directory they are assembled from. Schema 2 holds relabelled
+// trajectories (DAgger, docs/learning.md): flown by a learned governor, labelled by the TSG.
+// Flying them is ltsg/run/dataset_generation.hpp.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,7 +16,18 @@
 
 namespace ltsg::io {
 
+/// Schema 1: TSG trajectories. Schema 2: relabelled trajectories (t_back_prev_s, provenance).
 inline constexpr int kDatasetSchemaVersion = 1;
+inline constexpr int kRelabelledSchemaVersion = 2;
+
+/// Who flew a relabelled dataset (schema 2): the learned governor whose states were labelled.
+struct RelabelProvenance {
+  std::string model_name;    ///< the model directory's name
+  std::string model_sha256;  ///< SHA-256 of its model.json (which holds every weight file's)
+  std::string rule;          ///< the hybrid rule flown: "n1=10 n2=3 eps_s=1e-10 extrapolate=0"
+  int round = 1;             ///< DAgger round (1: flown by a model trained on TSG data only)
+  bool operator==(const RelabelProvenance&) const = default;
+};
 
 /// Trajectory-level split (SPEC §6): never by sample.
 enum class Split : std::uint8_t { kTrain = 0, kValidation = 1, kTest = 2 };
@@ -28,6 +41,9 @@ struct TrajectorySamples {
   std::vector<State> chief_eci;
   std::vector<State> deputy_eci;
   std::vector<double> t_back_s;  ///< the label: the shift the TSG chose at that update
+  /// Relabelled trajectories only: the shift in force before each update (the flown governor's;
+  /// sign * period at t = 0). Empty for TSG trajectories, where it is the previous label.
+  std::vector<double> t_back_prev_s;
 };
 
 /// A dataset in memory (what the HDF5 file holds).
@@ -47,7 +63,10 @@ struct Dataset {
       offset;  ///< trajectories + 1; samples of t are [offset[t], offset[t+1])
   std::vector<double> time_s, t_back_s, distance_km, phase_s;  ///< per sample
   std::vector<State> chief_eci, deputy_eci;                    ///< per sample
-  std::string content_sha256;                                  ///< over every array, in file order
+  /// Schema 2 only: per sample, the shift in force before the update (empty in schema 1).
+  std::vector<double> t_back_prev_s;
+  std::optional<RelabelProvenance> relabel;  ///< schema 2 only
+  std::string content_sha256;                ///< over every array (and provenance), in file order
   std::size_t samples() const { return time_s.size(); }
   std::size_t trajectories() const { return trajectory_index.size(); }
 };
@@ -81,15 +100,20 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts = false);
 std::string DatasetPartPath(const std::string& out_path, std::uint64_t index);
 /// Writes one trajectory's part atomically.
 void WriteDatasetPart(const std::string& out_path, const TrajectorySamples& samples);
-/// Creates the parts directory of (scenario, seed, trajectories), or checks that the one there
-/// is the same dataset's. Throws InputError when it belongs to another dataset, or when it holds
-/// parts of an interrupted single-process run and `resume` is false.
+/// Creates the parts directory of (scenario, seed, trajectories, relabel provenance), or checks
+/// that the one there is the same dataset's. Throws InputError when it belongs to another
+/// dataset, or when it holds parts of an interrupted single-process run and `resume` is false.
 void OpenDatasetParts(const Scenario& scenario,
                       const std::string& out_path,
                       std::uint64_t seed,
                       int trajectories,
                       bool resume,
-                      int shard_count);
+                      int shard_count,
+                      const std::optional<RelabelProvenance>& relabel = std::nullopt);
+
+/// The shift in force before each sample: the stored one (schema 2) or, for TSG trajectories,
+/// the previous sample's label (`sign * period_s` at each trajectory's first sample).
+std::vector<double> ShiftsInForce(const Dataset& dataset, double sign);
 
 /// SHA-256 over every array of the dataset, in file order (the content_sha256 attribute).
 std::string DatasetContentSha256(const Dataset& dataset);

@@ -16,8 +16,11 @@ struct TrajectoryTable {
   FeatureSet features = FeatureSet::kPhysics;
   int feature_count = 0;
   double period_s = 0.0;
-  std::vector<std::int64_t> offset;   ///< trajectories + 1
-  std::vector<std::uint8_t> split;    ///< per trajectory: 0 train, 1 validation, 2 test
+  std::vector<std::int64_t> offset;  ///< trajectories + 1
+  std::vector<std::uint8_t> split;   ///< per trajectory: 0 train, 1 validation, 2 test
+  /// Per trajectory: the start it was flown from. A union of datasets holds several
+  /// trajectories of one start (TSG and relabelled flights); they share a split and a fold.
+  std::vector<std::uint64_t> start;
   std::vector<double> x;              ///< feature rows, samples x F
   std::vector<double> t_back_s;       ///< labels
   std::vector<double> t_back_prev_s;  ///< shift in force before each update (+-period first)
@@ -29,6 +32,8 @@ struct TrajectoryTable {
 
 /// Builds the table; `offset` has trajectories + 1 entries over the per-sample vectors.
 /// `shift_sign` is the approach side's (governor::ClosedLoopModel::shift_sign): -1 or +1.
+/// `t_back_prev_s`: the shift in force before each sample (io::ShiftsInForce); empty: the
+/// previous label, `shift_sign * period_s` first. `start` is set to the trajectory's position.
 TrajectoryTable MakeTrajectoryTable(FeatureSet features,
                                     double period_s,
                                     double shift_sign,
@@ -37,7 +42,8 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
                                     const std::vector<double>& time_s,
                                     const std::vector<State>& chief_eci,
                                     const std::vector<State>& deputy_eci,
-                                    const std::vector<double>& t_back_s);
+                                    const std::vector<double>& t_back_s,
+                                    const std::vector<double>& t_back_prev_s = {});
 
 /// Trajectory indices whose split is `split`, ascending.
 std::vector<int> TrajectoriesOfSplit(const TrajectoryTable& table, std::uint8_t split);
@@ -50,7 +56,11 @@ std::vector<std::int64_t> PhaseWindows(const TrajectoryTable& table,
                                        const std::vector<int>& trajectories);
 
 /// Splits `trajectories` into `folds` groups by a permutation seeded by `seed`; returns fold
-/// membership (same order as the input). Grouped by trajectory: no trajectory in two folds.
-std::vector<int> AssignFolds(const std::vector<int>& trajectories, int folds, std::uint64_t seed);
+/// membership (same order as the input). Grouped by trajectory: no trajectory in two folds, and
+/// with `start` (per trajectory of the table, TrajectoryTable::start) no start in two folds.
+std::vector<int> AssignFolds(const std::vector<int>& trajectories,
+                             int folds,
+                             std::uint64_t seed,
+                             const std::vector<std::uint64_t>& start = {});
 
 }  // namespace ltsg::learn

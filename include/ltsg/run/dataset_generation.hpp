@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Generating training datasets (SPEC §6): trajectories flown under the bisection TSG from
-// dispersed starts, in parallel, shardable, resumable and bit-reproducible like a campaign. The
+// dispersed starts, or flown by a learned governor and relabelled by the TSG (DAgger,
+// docs/learning.md), in parallel, shardable, resumable and bit-reproducible like a campaign. The
 // file format is ltsg/io/dataset.hpp.
 #pragma once
 
@@ -13,6 +14,7 @@
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/scenario_config.hpp"
+#include "ltsg/learn/predictor_model.hpp"
 #include "ltsg/run/worker_pool.hpp"
 
 namespace ltsg::run {
@@ -28,6 +30,9 @@ struct DatasetOptions {
   bool keep_parts = false;
   bool assemble = true;  ///< assemble when every part exists (false: leave it to a coordinator)
   std::string command;
+  /// Relabelling (schema 2): the model directory whose L-TSG flies; "" = TSG trajectories.
+  std::string relabel_models;
+  int round = 1;  ///< DAgger round recorded with a relabelled dataset (>= 1)
 };
 
 /// Flies trajectory `index` of `seed` under the TSG and returns its samples.
@@ -36,6 +41,21 @@ io::TrajectorySamples SampleTrajectory(const io::Scenario& scenario,
                                        const governor::TerminalCertificate* certificate,
                                        std::uint64_t seed,
                                        std::uint64_t index);
+
+/// Flies trajectory `index` of `seed` (the start SampleTrajectory flies) with the L-TSG of
+/// `predictor`, and labels every sample with the TSG's answer from that state and shift in force
+/// (governor::ExpertShadow). Throws InputError when the expert finds no verified shift.
+io::TrajectorySamples RelabelTrajectory(const io::Scenario& scenario,
+                                        const governor::ClosedLoopModel& model,
+                                        const governor::TerminalCertificate* certificate,
+                                        const learn::PredictorModel& predictor,
+                                        std::uint64_t seed,
+                                        std::uint64_t index);
+
+/// What a relabelled dataset records about the governor that flew it.
+io::RelabelProvenance RelabelProvenanceOf(const io::Scenario& scenario,
+                                          const std::string& models_dir,
+                                          int round);
 
 /// Generates (or resumes) this shard's parts, then assembles the file if every part exists.
 io::DatasetResult GenerateDataset(const io::Scenario& scenario,

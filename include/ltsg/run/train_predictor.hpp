@@ -9,6 +9,7 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/io/train_config.hpp"
@@ -16,7 +17,9 @@
 namespace ltsg::run {
 
 struct TrainPredictorOptions {
-  std::string data;  ///< dataset HDF5 file (ltsg dataset)
+  /// Dataset HDF5 files (ltsg dataset), trained on as one: TSG datasets and relabelled ones
+  /// (DAgger). A start (seed, trajectory index) flown in several keeps one split (checked).
+  std::vector<std::string> data;
   std::string out;   ///< model directory to write; checkpoints go to <out>.work/
   std::string grid;  ///< hyperparameter grid TOML; empty: no grid search
   io::TrainConfig config;
