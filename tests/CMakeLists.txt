@@ -64,6 +64,11 @@ if(TARGET ltsg_cli)
                    $<TARGET_FILE:ltsg_cli> ${CMAKE_CURRENT_BINARY_DIR}/report_browser_test)
   set_tests_properties(apps.report_in_browser PROPERTIES LABELS "browser;python" TIMEOUT 600
                        SKIP_RETURN_CODE 77 ENVIRONMENT "LTSG_PYTHON=${LTSG_PYTHON}")
+  # scripts/dagger.py at toy size: one DAgger round, reproducible, resumable.
+  add_test(NAME apps.dagger_loop
+           COMMAND ${LTSG_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/dagger_test.py
+                   $<TARGET_FILE:ltsg_cli> ${CMAKE_CURRENT_BINARY_DIR}/dagger_test)
+  set_tests_properties(apps.dagger_loop PROPERTIES LABELS "python" TIMEOUT 900)
   find_package(MPI COMPONENTS CXX QUIET)
   if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
     target_compile_definitions(apps_cli_test PRIVATE LTSG_TEST_MPI=1

@@ -36,6 +36,9 @@ Runner AddInspectCommand(CLI::App& app) {
     fmt::print("  {} trajectories ({} train, {} validation, {} test), {} samples, content {}\n",
                d.trajectories(), per_split[0], per_split[1], per_split[2], d.samples(),
                d.content_sha256.substr(0, 16));
+    if (d.relabel)
+      fmt::print("  relabelled: flown by {} (model.json {}), {}, round {}\n", d.relabel->model_name,
+                 d.relabel->model_sha256.substr(0, 16), d.relabel->rule, d.relabel->round);
     return 0;
   };
 }

@@ -22,7 +22,7 @@ namespace {
 struct Args {
   std::vector<std::string> data;
   std::string scenario, out, config, grid, shard = "0/1";
-  int folds = 0, jobs = 1;
+  int folds = 0, jobs = 1, train_stride = 0;
   bool resume = false, quiet = false, mpi = false, force = false;
   std::vector<std::string> sets;
 };
@@ -44,6 +44,10 @@ Runner AddTrainCommand(CLI::App& app) {
   app.add_option("--config", a->config, "Training configuration TOML (default: SPEC defaults)");
   app.add_option("--grid", a->grid, "Hyperparameter grid TOML: grid search with k-fold CV first");
   app.add_option("--folds", a->folds, "Folds of the cross-validation (default: config, 10)");
+  app.add_option("--train-stride", a->train_stride,
+                 "Every N-th training window per epoch, rotating (default: config's "
+                 "training.train_stride)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--jobs", a->jobs, "Parallel trainings (each single-threaded)")
       ->capture_default_str();
   app.add_option("--shard", a->shard, "Grid search: run configurations with index mod M = I")
@@ -70,6 +74,7 @@ Runner AddTrainCommand(CLI::App& app) {
         throw InputError("--folds", "", fmt::format("= {}: must be >= 2", a->folds));
       o.config.folds = a->folds;
     }
+    if (a->train_stride != 0) o.config.options.train_stride = a->train_stride;
     o.jobs = a->jobs;
     run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
     const MpiSession mpi(a->mpi);

@@ -17,7 +17,8 @@ InitialShiftSummary ExpertShadow::Initialize(long k0, const State& deputy) {
       FindInitialShift(*model_, k0, deputy, expert_.options(), expert_.certificate());
   // No shift is in force before the first update: one period away from 0 (SPEC §6).
   labels_.push_back({k0, model_->shift_sign() * model_->period_s(),
-                     e.feasible ? e.t_back_s : std::numeric_limits<double>::quiet_NaN()});
+                     e.feasible ? e.t_back_s : std::numeric_limits<double>::quiet_NaN(),
+                     !e.feasible});
   const InitialShiftSummary s = flown_->Initialize(k0, deputy);
   held_ = flown_->held();
   return s;
@@ -29,8 +30,7 @@ UpdateSummary ExpertShadow::Update(long k, const State& deputy) {
   VerifiedShift shadow = flown_->held();
   const double prev = shadow.t_back_s();
   const UpdateSummary e = expert_.Update(k, deputy, &shadow);
-  labels_.push_back(
-      {k, prev, e.unverified ? std::numeric_limits<double>::quiet_NaN() : shadow.t_back_s()});
+  labels_.push_back({k, prev, shadow.t_back_s(), e.unverified});
   const UpdateSummary u = flown_->Update(k, deputy);
   held_ = flown_->held();
   return u;

@@ -82,11 +82,11 @@ io::TrajectorySamples RelabelTrajectory(const Scenario& sc,
   for (const governor::ExpertShadow::Label& l : shadow.labels()) {
     const std::size_t k = static_cast<std::size_t>(l.step);
     if (k >= m.trajectory.size()) break;
-    if (!std::isfinite(l.expert_t_back_s))
-      throw InputError(sc.source, "governor",
-                       fmt::format("trajectory {} of seed {}: the TSG found no verified shift "
-                                   "from the L-TSG's state at t = {} s (nothing to label it with)",
-                                   index, seed, m.trajectory[k].t_s));
+    if (!std::isfinite(l.expert_t_back_s))  // the start is drawn feasible for the TSG
+      throw InputError(sc.source, "dispersion",
+                       fmt::format("trajectory {} of seed {}: no feasible initial shift for the "
+                                   "TSG (nothing to label the start with)",
+                                   index, seed));
     const sim::TrajectorySample& row = m.trajectory[k];
     s.time_s.push_back(row.t_s);
     s.chief_eci.push_back(row.chief);

@@ -16,8 +16,12 @@ class ExpertShadow final : public ShiftGovernor {
  public:
   struct Label {
     long step = 0;
-    double t_back_prev_s = 0.0;    ///< shift in force before the update (sign * period at t = 0)
-    double expert_t_back_s = 0.0;  ///< what the TSG chooses from there (NaN: found none)
+    double t_back_prev_s = 0.0;  ///< shift in force before the update (sign * period at t = 0)
+    /// The shift the TSG commands from there: at t = 0 its initial shift (NaN when infeasible),
+    /// later the result of its update, also when that update is unverified (it then keeps the
+    /// shift in force, SPEC §5, as it would in its own flight).
+    double expert_t_back_s = 0.0;
+    bool expert_unverified = false;  ///< the TSG verified nothing one horizon ahead from there
   };
 
   /// `flown`, `model` and `certificate` must outlive the shadow; `expert` are the TSG's

@@ -44,7 +44,8 @@ io::TrajectorySamples SampleTrajectory(const io::Scenario& scenario,
 
 /// Flies trajectory `index` of `seed` (the start SampleTrajectory flies) with the L-TSG of
 /// `predictor`, and labels every sample with the TSG's answer from that state and shift in force
-/// (governor::ExpertShadow). Throws InputError when the expert finds no verified shift.
+/// (governor::ExpertShadow): the shift the TSG would command, also where it verifies nothing
+/// one horizon ahead (then it keeps the shift in force, as in its own flights).
 io::TrajectorySamples RelabelTrajectory(const io::Scenario& scenario,
                                         const governor::ClosedLoopModel& model,
                                         const governor::TerminalCertificate* certificate,

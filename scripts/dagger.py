@@ -1,0 +1,201 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""DAgger rounds for the time-shift predictor (docs/learning.md, "Learning from its own flights").
+
+Round 0 trains on the TSG dataset. Round r flies the L-TSG of model r-1 from the TSG dataset's
+starts, labels every update with the TSG's shift from that state (ltsg dataset --relabel-with),
+and trains model r on the TSG dataset and every relabelled one. Every model is flown in 100-run
+campaigns (TSG and L-TSG in one run) under the paper's Algorithm 1 and the scenario's rule, and
+the figures go to OUT/rounds.md and OUT/rounds.csv after each round.
+
+Resumable: every step is an ltsg command run with --resume, and a finished step is skipped, so
+rerunning the same command after an interruption continues where it stopped.
+
+  scripts/dagger.py --scenario scenarios/leo.toml --config configs/leo.toml \\
+      --base data/leo-500.h5 --rounds 2 --out data/dagger/leo
+"""
+
+import argparse
+import csv
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+
+# Algorithm 1 as written (SPEC §6 defaults): no trend extrapolation, N1 = 5, N2 = 3.
+PAPER_RULE = ["learning.hybrid_extrapolate=false", "learning.hybrid_n1=5", "learning.hybrid_n2=3"]
+RULES = {"paper": PAPER_RULE, "scenario": []}
+
+COLUMNS = [
+    "round", "rule", "seed", "runs", "tsg_successes", "ltsg_successes", "violations",
+    "bisections_avoided", "proposals_verified", "proposals_rejected", "verified_share",
+    "tsg_delta_v_km_s", "ltsg_delta_v_km_s", "delta_v_ratio", "tsg_update_ms", "ltsg_update_ms",
+    "results_sha256",
+]
+
+
+def default_ltsg():
+    here = os.path.dirname(os.path.abspath(__file__))
+    built = os.path.join(os.path.dirname(here), "build", "apps", "ltsg", "ltsg")
+    return built if os.path.exists(built) else (shutil.which("ltsg") or "ltsg")
+
+
+def run(cmd, log):
+    log(" ".join(cmd))
+    start = time.monotonic()
+    rc = subprocess.call(cmd)
+    if rc == 130 or rc == -signal.SIGINT:
+        log("interrupted; rerun the same command to continue")
+        sys.exit(130)
+    if rc != 0:
+        sys.exit(f"dagger.py: `{' '.join(cmd)}` failed with exit code {rc}")
+    return time.monotonic() - start
+
+
+def write_atomic(path, text):
+    tmp = f"{path}.tmp.{os.getpid()}"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def dataset_identity(ltsg, path):
+    """(seed, trajectories) of a TSG dataset, from `ltsg inspect` (which validates it)."""
+    out = subprocess.run([ltsg, "inspect", path], capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"dagger.py: --base: {out.stderr.strip() or path + ': cannot be inspected'}")
+    seed = re.search(r"schema 1, scenario .*, seed (\d+),", out.stdout)
+    count = re.search(r"^  (\d+) trajectories", out.stdout, re.M)
+    if not seed or not count:
+        sys.exit(f"dagger.py: --base: {path}: not a TSG dataset (schema 1):\n{out.stdout}")
+    return int(seed.group(1)), int(count.group(1))
+
+
+def figures(summary_path, rnd, rule, seed):
+    s = json.load(open(summary_path, encoding="utf-8"))
+    g = s["governors"]
+    tsg, lt = g["tsg"], g["ltsg"]
+    verified, rejected = lt["learned_verified"], lt["learned_rejected"]
+    return {
+        "round": rnd, "rule": rule, "seed": seed, "runs": s["runs"],
+        "tsg_successes": tsg["successes"], "ltsg_successes": lt["successes"],
+        "violations": tsg["violations_total"] + lt["violations_total"],
+        "bisections_avoided": lt["bisections_avoided"],
+        "proposals_verified": verified, "proposals_rejected": rejected,
+        "verified_share": verified / (verified + rejected) if verified + rejected else 0.0,
+        "tsg_delta_v_km_s": tsg["delta_v_mean_km_s"], "ltsg_delta_v_km_s": lt["delta_v_mean_km_s"],
+        "delta_v_ratio": lt["delta_v_mean_km_s"] / tsg["delta_v_mean_km_s"],
+        "tsg_update_ms": 1e3 * tsg["update_time_mean_s"],
+        "ltsg_update_ms": 1e3 * lt["update_time_mean_s"],
+        "results_sha256": s["results_sha256"][:16],
+    }
+
+
+def table(rows, seconds):
+    md = ["# DAgger rounds", "",
+          "Written by scripts/dagger.py (docs/learning.md, \"Learning from its own flights\"). "
+          "Rule `paper`: Algorithm 1 (N1 = 5, N2 = 3, no extrapolation); `scenario`: the "
+          "scenario's own rule. Delta-V: mean over the runs; ratio L-TSG / TSG.", "",
+          "| round | rule | seed | successes TSG / L-TSG | violations | bisections avoided | "
+          "proposals verified / rejected (share) | delta-V TSG / L-TSG (km/s, ratio) | "
+          "mean update TSG / L-TSG (ms) |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        md.append(
+            f"| {r['round']} | {r['rule']} | {r['seed']} | {r['tsg_successes']} / "
+            f"{r['ltsg_successes']} of {r['runs']} | {r['violations']} | "
+            f"{100 * r['bisections_avoided']:.1f} % | {r['proposals_verified']:,} / "
+            f"{r['proposals_rejected']:,} ({100 * r['verified_share']:.1f} %) | "
+            f"{r['tsg_delta_v_km_s']:.3f} / {r['ltsg_delta_v_km_s']:.3f} "
+            f"({r['delta_v_ratio']:.3f}) | {r['tsg_update_ms']:.3f} / {r['ltsg_update_ms']:.3f} |")
+    md += ["", "| step | wall time (s) |", "|---|---|"]
+    md += [f"| {k} | {v:.0f} |" for k, v in seconds.items()]
+    return "\n".join(md) + "\n"
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog=__doc__.split("\n\n", 1)[1])
+    p.add_argument("--scenario", required=True, help="scenario TOML the base dataset was flown with")
+    p.add_argument("--config", required=True, help="training configuration TOML (every round)")
+    p.add_argument("--base", required=True, help="TSG dataset (ltsg dataset) of round 0")
+    p.add_argument("--rounds", type=int, default=2, help="relabel-and-retrain rounds (>= 1)")
+    p.add_argument("--out", required=True, help="directory for datasets, models and campaigns")
+    p.add_argument("--fly-rule", choices=sorted(RULES), default="paper",
+                   help="rule the L-TSG flies while relabelling (default: paper)")
+    p.add_argument("--eval-seeds", default="1,2", help="campaign seeds, comma-separated")
+    p.add_argument("--eval-runs", type=int, default=100, help="runs per campaign (0: none)")
+    p.add_argument("--eval-rules", default="paper,scenario", help="rules the campaigns fly")
+    p.add_argument("--epoch-budget", choices=["round-0", "union"], default="round-0",
+                   help="round-0 (default): an epoch of round r sees every (r+1)-th window of the "
+                        "union, rotating, so that it costs what an epoch of round 0 does; "
+                        "union: every window")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--ltsg", default=default_ltsg(), help="ltsg executable")
+    p.add_argument("--quiet", action="store_true", help="less progress output")
+    a = p.parse_args()
+    if a.rounds < 1:
+        p.error("--rounds must be >= 1")
+    rules = [r for r in a.eval_rules.split(",") if r]
+    for r in rules:
+        if r not in RULES:
+            p.error(f"--eval-rules: unknown rule {r!r} (available: {', '.join(sorted(RULES))})")
+    seeds = [int(s) for s in a.eval_seeds.split(",") if s]
+    os.makedirs(a.out, exist_ok=True)
+
+    def log(line):
+        print(f"dagger: {line}", flush=True)
+
+    quiet = ["--quiet"] if a.quiet else []
+    seed, trajectories = dataset_identity(a.ltsg, a.base)
+    with open(a.config, "rb") as f:
+        stride = int(tomllib.load(f).get("training", {}).get("train_stride", 1))
+    seconds, rows, data = {}, [], [a.base]
+    for rnd in range(0, a.rounds + 1):
+        model = os.path.join(a.out, f"model-{rnd}")
+        if rnd > 0:
+            rel = os.path.join(a.out, f"relabel-{rnd}.h5")
+            if not os.path.exists(rel):
+                cmd = [a.ltsg, "dataset", a.scenario, "--relabel-with",
+                       os.path.join(a.out, f"model-{rnd - 1}"), "--round", str(rnd), "--seed",
+                       str(seed), "--trajectories", str(trajectories), "--jobs", str(a.jobs),
+                       "--out", rel, "--resume"] + quiet
+                for kv in RULES[a.fly_rule]:
+                    cmd += ["--set", kv]
+                seconds[f"relabel {rnd}"] = run(cmd, log)
+            data.append(rel)
+        if not os.path.exists(os.path.join(model, "model.json")):
+            seconds[f"train {rnd}"] = run(
+                [a.ltsg, "train", "--data", ",".join(data), "--scenario", a.scenario, "--config",
+                 a.config, "--out", model, "--jobs", str(min(a.jobs, 3)), "--resume"]
+                + (["--train-stride", str(stride * len(data))] if a.epoch_budget == "round-0"
+                   else []) + quiet, log)
+        for rule in rules:
+            for s in seeds if a.eval_runs > 0 else []:
+                camp = os.path.join(a.out, "campaigns", f"round-{rnd}-{rule}-seed-{s}")
+                summary = os.path.join(camp, "summary.json")
+                if not os.path.exists(summary):
+                    cmd = [a.ltsg, "campaign", a.scenario, "--runs", str(a.eval_runs),
+                           "--governor", "tsg,ltsg", "--models", model, "--seed", str(s),
+                           "--jobs", str(a.jobs), "--retain", "summary", "--out", camp,
+                           "--resume"] + quiet
+                    for kv in RULES[rule]:
+                        cmd += ["--set", kv]
+                    seconds[f"campaigns {rnd}"] = seconds.get(f"campaigns {rnd}", 0) + run(cmd, log)
+                rows.append(figures(summary, rnd, rule, s))
+        with_header = [dict((c, r[c]) for c in COLUMNS) for r in rows]
+        lines = [",".join(COLUMNS)] + [",".join(str(r[c]) for c in COLUMNS) for r in with_header]
+        write_atomic(os.path.join(a.out, "rounds.csv"), "\n".join(lines) + "\n")
+        write_atomic(os.path.join(a.out, "rounds.md"), table(rows, seconds))
+        log(f"round {rnd} done: {os.path.join(a.out, 'rounds.md')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
