@@ -138,6 +138,9 @@ def main():
                         "union: every window")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     p.add_argument("--ltsg", default=default_ltsg(), help="ltsg executable")
+    p.add_argument("--install", metavar="DIR",
+                   help="copy the last round's model to DIR, replacing it once the copy is complete "
+                        "(e.g. models/leo)")
     p.add_argument("--quiet", action="store_true", help="less progress output")
     a = p.parse_args()
     if a.rounds < 1:
@@ -194,7 +197,22 @@ def main():
         write_atomic(os.path.join(a.out, "rounds.csv"), "\n".join(lines) + "\n")
         write_atomic(os.path.join(a.out, "rounds.md"), table(rows, seconds))
         log(f"round {rnd} done: {os.path.join(a.out, 'rounds.md')}")
+    if a.install:
+        install(os.path.join(a.out, f"model-{a.rounds}"), a.install)
+        log(f"installed model-{a.rounds} as {a.install}")
     return 0
+
+
+def install(model, target):
+    """Replaces `target` by a copy of `model` in one rename (the old one removed after)."""
+    target = os.path.normpath(target)
+    tmp, old = f"{target}.tmp.{os.getpid()}", f"{target}.old.{os.getpid()}"
+    shutil.rmtree(tmp, ignore_errors=True)
+    shutil.copytree(model, tmp)
+    if os.path.exists(target):
+        os.rename(target, old)
+    os.rename(tmp, target)
+    shutil.rmtree(old, ignore_errors=True)
 
 
 if __name__ == "__main__":

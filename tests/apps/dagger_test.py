@@ -52,10 +52,10 @@ with open(config, "w", encoding="utf-8") as f:
             "[far]\nhidden = 8\n[near]\nhidden = 8\n[initial]\nhidden = 8\n")
 
 
-def loop(out):
+def loop(out, *extra):
     return run([sys.executable, SCRIPT, "--scenario", LEO, "--config", config, "--base", base,
                 "--rounds", "1", "--out", out, "--eval-seeds", "1", "--eval-runs", "2",
-                "--eval-rules", "paper", "--jobs", "2", "--ltsg", CLI, "--quiet"])
+                "--eval-rules", "paper", "--jobs", "2", "--ltsg", CLI, "--quiet", *extra])
 
 
 a, b = os.path.join(WORK, "a"), os.path.join(WORK, "b")
@@ -92,6 +92,14 @@ p = loop(a)
 check(p.returncode == 0 and " dataset " not in p.stdout and " train " not in p.stdout
       and " campaign " not in p.stdout, "a rerun runs nothing")
 check(read(os.path.join(a, "rounds.csv")) == before, "a rerun keeps rounds.csv")
+installed = os.path.join(WORK, "models", "leo")
+os.makedirs(installed)
+open(os.path.join(installed, "stale"), "w").close()
+p = loop(a, "--install", installed)
+check(p.returncode == 0 and read(os.path.join(installed, "far.h5")) ==
+      read(os.path.join(a, "model-1", "far.h5")), "--install copies the last round's model")
+check(not os.path.exists(os.path.join(installed, "stale")), "--install replaces the old model")
+check(sorted(os.listdir(os.path.join(WORK, "models"))) == ["leo"], "--install leaves no temporary")
 
 # The same round from scratch: byte for byte (timings aside).
 p = loop(b)
