@@ -416,6 +416,16 @@ py::dict DatasetDict(const io::Dataset& d) {
   out["p_tsg_s"] = d.p_tsg_s;
   out["period_s"] = d.period_s;
   out["content_sha256"] = d.content_sha256;
+  if (d.relabel) {  // schema 2 (docs/dataset.md): who flew the relabelled trajectories
+    py::dict r;
+    r["model_name"] = d.relabel->model_name;
+    r["model_sha256"] = d.relabel->model_sha256;
+    r["rule"] = d.relabel->rule;
+    r["round"] = d.relabel->round;
+    out["relabel"] = r;
+  } else {
+    out["relabel"] = py::none();
+  }
   auto vec = [](const auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
@@ -436,6 +446,7 @@ py::dict DatasetDict(const io::Dataset& d) {
   out["t_back_s"] = vec(d.t_back_s);
   out["distance_km"] = vec(d.distance_km);
   out["phase_s"] = vec(d.phase_s);
+  out["t_back_prev_s"] = d.relabel ? py::object(vec(d.t_back_prev_s)) : py::object(py::none());
   out["chief_eci"] = states(d.chief_eci);
   out["deputy_eci"] = states(d.deputy_eci);
   return out;

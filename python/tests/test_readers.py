@@ -19,8 +19,23 @@ def test_a_dataset_reads_as_numpy_with_its_offsets(cli, tmp_path):
     assert n == 3 and d["offset"].shape == (n + 1,)
     assert d["offset"][-1] == d["time_s"].shape[0] == d["chief_eci"].shape[0]
     assert d["deputy_eci"].shape[1] == 6
+    assert d["relabel"] is None and d["t_back_prev_s"] is None
     first = slice(d["offset"][0], d["offset"][1])
     assert np.all(np.diff(d["time_s"][first]) > 0)
+
+
+def test_a_relabelled_dataset_has_its_provenance_and_shifts_in_force(cli, tmp_path):
+    path = tmp_path / "r.h5"
+    run_cli(cli, "dataset", LEO, "--trajectories", "2", "--seed", "2", "--out", str(path),
+            "--quiet", "--relabel-with", os.path.join(os.path.dirname(LEO), "..", "models", "leo"),
+            "--round", "3")
+    d = ltsg.read_dataset(path)
+    assert d["schema_version"] == 2
+    assert d["relabel"]["model_name"] == "leo" and d["relabel"]["round"] == 3
+    prev, first = d["t_back_prev_s"], d["offset"][:-1]
+    assert prev.shape == d["t_back_s"].shape
+    assert np.allclose(prev[first], -d["period_s"])
+    assert np.all(prev <= 0) and np.all(d["t_back_s"] <= 0)
 
 
 def test_a_file_that_is_not_a_dataset_is_a_dataset_error(tmp_path):
