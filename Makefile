@@ -51,14 +51,16 @@ test: build
 # the property tests at 1/10 of their samples (LTSG_TEST_SCALE) and without the mpirun tests
 # (Open MPI's own allocations trip LeakSanitizer). Tests labelled torch run with leak checks off
 # (LibTorch's static allocations), set per test in cmake/LtsgHelpers.cmake. LTSG_TEST_SHARDS:
-# the cases of an executable run in a few processes that share the shipped models.
+# the cases of an executable run in a few processes that share the shipped models. The Python
+# scripts' tests (label python: the browser report, the DAgger loop) drive the CLI and run in
+# `make test` only; the C++ they reach is tested under the sanitizers by its own tests.
 test-sanitize: deps
 	cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLTSG_WARNINGS_AS_ERRORS=$(WERROR) \
 	  -DLTSG_SANITIZE="address;undefined" -DLTSG_BUILD_BENCHMARKS=OFF -DLTSG_TEST_SHARDS=ON
 	cmake --build $(SAN_DIR) --parallel $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LTSG_TEST_SCALE=0.1 GTEST_FILTER='-*.Mpirun*' ctest --test-dir $(SAN_DIR) \
-	  --output-on-failure --parallel $(JOBS) --timeout 1800 -LE 'install|browser'
+	  --output-on-failure --parallel $(JOBS) --timeout 1800 -LE 'install|browser|python'
 
 # libFuzzer smoke run (clang 14): each target for FUZZ_SECONDS on a copy of the seed corpus.
 FUZZ_DIR ?= build-fuzz

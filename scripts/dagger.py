@@ -16,7 +16,6 @@ rerunning the same command after an interruption continues where it stopped.
 """
 
 import argparse
-import csv
 import json
 import os
 import re
@@ -192,11 +191,11 @@ def main():
                         cmd += ["--set", kv]
                     seconds[f"campaigns {rnd}"] = seconds.get(f"campaigns {rnd}", 0) + run(cmd, log)
                 rows.append(figures(summary, rnd, rule, s))
-        with_header = [dict((c, r[c]) for c in COLUMNS) for r in rows]
-        lines = [",".join(COLUMNS)] + [",".join(str(r[c]) for c in COLUMNS) for r in with_header]
-        write_atomic(os.path.join(a.out, "rounds.csv"), "\n".join(lines) + "\n")
-        write_atomic(os.path.join(a.out, "rounds.md"), table(rows, seconds))
-        log(f"round {rnd} done: {os.path.join(a.out, 'rounds.md')}")
+        if a.eval_runs > 0:  # without campaigns the tables of an earlier evaluation stay
+            lines = [",".join(COLUMNS)] + [",".join(str(r[c]) for c in COLUMNS) for r in rows]
+            write_atomic(os.path.join(a.out, "rounds.csv"), "\n".join(lines) + "\n")
+            write_atomic(os.path.join(a.out, "rounds.md"), table(rows, seconds))
+        log(f"round {rnd} done: {model}")
     if a.install:
         install(os.path.join(a.out, f"model-{a.rounds}"), a.install)
         log(f"installed model-{a.rounds} as {a.install}")
