@@ -95,7 +95,29 @@ def figures(summary_path, rnd, rule, seed):
     }
 
 
-def table(rows, seconds):
+def lag(path, near_km):
+    """Per phase of a relabelled dataset: samples, the share where the expert would move the
+    shift closer to 0 than the flown one, and the mean of that step (s). None without h5py."""
+    try:
+        import h5py
+        import numpy as np
+    except ImportError:
+        return None
+    with h5py.File(path, "r") as f:
+        label, prev = f["samples/t_back_s"][:], f["samples/t_back_prev_s"][:]
+        dist, offset = f["samples/distance_km"][:], f["trajectories/offset"][:]
+    later = np.ones(len(label), bool)
+    later[offset[:-1]] = False  # t = 0: the initial shift, no shift in force yet
+    step = np.abs(label) - np.abs(prev)  # < 0: the expert is closer to 0
+    out = {}
+    for phase, sel in (("far", later & (dist > near_km)), ("near", later & (dist <= near_km))):
+        raise_ = sel & (step < -1e-10)
+        out[phase] = (int(sel.sum()), float(raise_.sum() / max(sel.sum(), 1)),
+                      float(-step[raise_].mean()) if raise_.any() else 0.0)
+    return out
+
+
+def table(rows, seconds, lags):
     md = ["# DAgger rounds", "",
           "Written by scripts/dagger.py (docs/learning.md, \"Learning from its own flights\"). "
           "Rule `paper`: Algorithm 1 (N1 = 5, N2 = 3, no extrapolation); `scenario`: the "
@@ -112,6 +134,16 @@ def table(rows, seconds):
             f"{r['proposals_rejected']:,} ({100 * r['verified_share']:.1f} %) | "
             f"{r['tsg_delta_v_km_s']:.3f} / {r['ltsg_delta_v_km_s']:.3f} "
             f"({r['delta_v_ratio']:.3f}) | {r['tsg_update_ms']:.3f} / {r['ltsg_update_ms']:.3f} |")
+    if lags:
+        md += ["", "Where the flown L-TSG lags the expert (relabelled dataset of round r, flown by "
+               "model r-1): updates, share where the TSG would move the shift closer to 0, "
+               "mean such step.", "",
+               "| round | far: updates / expert closer / mean step (s) | near: updates / expert "
+               "closer / mean step (s) |", "|---|---|---|"]
+        for rnd, lg in sorted(lags.items()):
+            md.append(f"| {rnd} | " + " | ".join(
+                f"{lg[p][0]:,} / {100 * lg[p][1]:.1f} % / {lg[p][2]:.4f}" for p in ("far", "near"))
+                + " |")
     md += ["", "| step | wall time (s) |", "|---|---|"]
     md += [f"| {k} | {v:.0f} |" for k, v in seconds.items()]
     return "\n".join(md) + "\n"
@@ -158,7 +190,17 @@ def main():
     seed, trajectories = dataset_identity(a.ltsg, a.base)
     with open(a.config, "rb") as f:
         stride = int(tomllib.load(f).get("training", {}).get("train_stride", 1))
-    seconds, rows, data = {}, [], [a.base]
+    with open(a.scenario, "rb") as f:
+        near_km = float(tomllib.load(f).get("learning", {}).get("near_distance_km", 1.0))
+    # Wall times of the steps, kept across reruns (a resumed step adds its new time).
+    timings = os.path.join(a.out, "timings.json")
+    seconds = json.load(open(timings, encoding="utf-8")) if os.path.exists(timings) else {}
+    rows, data, lags = [], [a.base], {}
+
+    def timed(step, cmd):
+        seconds[step] = seconds.get(step, 0) + run(cmd, log)
+        write_atomic(timings, json.dumps(seconds, indent=1) + "\n")
+
     for rnd in range(0, a.rounds + 1):
         model = os.path.join(a.out, f"model-{rnd}")
         if rnd > 0:
@@ -170,14 +212,18 @@ def main():
                        "--out", rel, "--resume"] + quiet
                 for kv in RULES[a.fly_rule]:
                     cmd += ["--set", kv]
-                seconds[f"relabel {rnd}"] = run(cmd, log)
+                timed(f"relabel {rnd}", cmd)
             data.append(rel)
+            lg = lag(rel, near_km)
+            if lg:
+                lags[rnd] = lg
         if not os.path.exists(os.path.join(model, "model.json")):
-            seconds[f"train {rnd}"] = run(
+            timed(
+                f"train {rnd}",
                 [a.ltsg, "train", "--data", ",".join(data), "--scenario", a.scenario, "--config",
                  a.config, "--out", model, "--jobs", str(min(a.jobs, 3)), "--resume"]
                 + (["--train-stride", str(stride * len(data))] if a.epoch_budget == "round-0"
-                   else []) + quiet, log)
+                   else []) + quiet)
         for rule in rules:
             for s in seeds if a.eval_runs > 0 else []:
                 camp = os.path.join(a.out, "campaigns", f"round-{rnd}-{rule}-seed-{s}")
@@ -189,12 +235,12 @@ def main():
                            "--resume"] + quiet
                     for kv in RULES[rule]:
                         cmd += ["--set", kv]
-                    seconds[f"campaigns {rnd}"] = seconds.get(f"campaigns {rnd}", 0) + run(cmd, log)
+                    timed(f"campaigns {rnd}", cmd)
                 rows.append(figures(summary, rnd, rule, s))
         if a.eval_runs > 0:  # without campaigns the tables of an earlier evaluation stay
             lines = [",".join(COLUMNS)] + [",".join(str(r[c]) for c in COLUMNS) for r in rows]
             write_atomic(os.path.join(a.out, "rounds.csv"), "\n".join(lines) + "\n")
-            write_atomic(os.path.join(a.out, "rounds.md"), table(rows, seconds))
+            write_atomic(os.path.join(a.out, "rounds.md"), table(rows, seconds, lags))
         log(f"round {rnd} done: {model}")
     if a.install:
         install(os.path.join(a.out, f"model-{a.rounds}"), a.install)

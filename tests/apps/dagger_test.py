@@ -70,6 +70,8 @@ check(all(r["violations"] == "0" for r in rows), "no violation in any round")
 check(all(int(r["ltsg_successes"]) <= 2 and r["runs"] == "2" for r in rows), "2 runs per row")
 md = open(os.path.join(a, "rounds.md"), encoding="utf-8").read()
 check("| 1 | paper | 1 |" in md, "rounds.md has the round-1 row")
+check("Where the flown L-TSG lags the expert" in md and "\n| 1 | " in md.split("lags")[1],
+      "rounds.md has round 1's lag behind the expert")
 
 # The relabelled dataset: schema 2, flown by model-0 in round 1, the base's starts and split.
 p = run([CLI, "inspect", os.path.join(a, "relabel-1.h5")])
