@@ -19,7 +19,7 @@ InitialShiftSummary ExpertShadow::Initialize(long k0, const State& deputy) {
   labels_.push_back({k0, model_->shift_sign() * model_->period_s(),
                      e.feasible ? e.t_back_s : std::numeric_limits<double>::quiet_NaN(),
                      !e.feasible});
-  const InitialShiftSummary s = flown_->Initialize(k0, deputy);
+  InitialShiftSummary s = flown_->Initialize(k0, deputy);
   held_ = flown_->held();
   return s;
 }
@@ -31,7 +31,7 @@ UpdateSummary ExpertShadow::Update(long k, const State& deputy) {
   const double prev = shadow.t_back_s();
   const UpdateSummary e = expert_.Update(k, deputy, &shadow);
   labels_.push_back({k, prev, shadow.t_back_s(), e.unverified});
-  const UpdateSummary u = flown_->Update(k, deputy);
+  UpdateSummary u = flown_->Update(k, deputy);
   held_ = flown_->held();
   return u;
 }
