@@ -25,25 +25,41 @@ namespace ltsg::run {
 namespace fs = std::filesystem;
 using io::Scenario;
 
-io::TrajectorySamples SampleTrajectory(const Scenario& sc,
-                                       const governor::ClosedLoopModel& model,
-                                       const governor::TerminalCertificate* cert,
-                                       std::uint64_t seed,
-                                       std::uint64_t index) {
+namespace {
+
+// Flies `gov` from dispersed start `index` of `seed`, recording the trajectory; `*s` gets the
+// trajectory's identity and start.
+sim::MissionResult FlyFromStart(const Scenario& sc,
+                                const governor::ClosedLoopModel& model,
+                                governor::ShiftGovernor* gov,
+                                std::uint64_t seed,
+                                std::uint64_t index,
+                                io::TrajectorySamples* s) {
   const sim::DispersedStart d =
       sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
   if (!d.accepted)
     throw InputError(
         sc.source, "dispersion.max_draws",
         fmt::format("no feasible dispersed start for trajectory {} of seed {}", index, seed));
-  governor::TsgGovernor tsg(model, sc.tsg, cert);
   sim::MissionOptions mo = sc.mission;
   mo.record_trajectory = true;
-  const sim::MissionResult m = sim::RunMission(model, &tsg, d.deputy_eci, mo);
+  sim::MissionResult m = sim::RunMission(model, gov, d.deputy_eci, mo);
+  s->index = index;
+  s->success = m.success;
+  s->initial_deputy_eci = d.deputy_eci;
+  return m;
+}
+
+}  // namespace
+
+io::TrajectorySamples SampleTrajectory(const Scenario& sc,
+                                       const governor::ClosedLoopModel& model,
+                                       const governor::TerminalCertificate* cert,
+                                       std::uint64_t seed,
+                                       std::uint64_t index) {
+  governor::TsgGovernor tsg(model, sc.tsg, cert);
   io::TrajectorySamples s;
-  s.index = index;
-  s.success = m.success;
-  s.initial_deputy_eci = d.deputy_eci;
+  const sim::MissionResult m = FlyFromStart(sc, model, &tsg, seed, index, &s);
   // Samples: t = 0 (the initial shift) and every active update, each at its own step.
   std::vector<std::size_t> steps = {0};
   for (const auto& u : m.updates) steps.push_back(static_cast<std::size_t>(u.step));
@@ -64,21 +80,10 @@ io::TrajectorySamples RelabelTrajectory(const Scenario& sc,
                                         const learn::PredictorModel& predictor,
                                         std::uint64_t seed,
                                         std::uint64_t index) {
-  const sim::DispersedStart d =
-      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
-  if (!d.accepted)
-    throw InputError(
-        sc.source, "dispersion.max_draws",
-        fmt::format("no feasible dispersed start for trajectory {} of seed {}", index, seed));
   GovernorInstance flown = MakeGovernor("ltsg", sc, model, cert, &predictor);
   governor::ExpertShadow shadow(*flown.get(), model, sc.tsg, cert);
-  sim::MissionOptions mo = sc.mission;
-  mo.record_trajectory = true;
-  const sim::MissionResult m = sim::RunMission(model, &shadow, d.deputy_eci, mo);
   io::TrajectorySamples s;
-  s.index = index;
-  s.success = m.success;
-  s.initial_deputy_eci = d.deputy_eci;
+  const sim::MissionResult m = FlyFromStart(sc, model, &shadow, seed, index, &s);
   for (const governor::ExpertShadow::Label& l : shadow.labels()) {
     const std::size_t k = static_cast<std::size_t>(l.step);
     if (k >= m.trajectory.size()) break;
