@@ -518,19 +518,3 @@ void OpenDatasetParts(const Scenario& sc,
 }
 
 }  // namespace ltsg::io
-
-namespace ltsg::io {
-
-std::vector<double> ShiftsInForce(const Dataset& d, double sign) {
-  if (d.relabel) return d.t_back_prev_s;
-  std::vector<double> prev(d.samples());
-  for (std::size_t t = 0; t + 1 < d.offset.size(); ++t)
-    for (std::int64_t j = d.offset[t]; j < d.offset[t + 1]; ++j) {
-      const std::size_t i = static_cast<std::size_t>(j);
-      // No shift is in force before the first update: one period away from 0 (SPEC §6).
-      prev[i] = j == d.offset[t] ? sign * d.period_s : d.t_back_s[i - 1];
-    }
-  return prev;
-}
-
-}  // namespace ltsg::io

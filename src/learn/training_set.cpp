@@ -40,21 +40,31 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
   t.chief_eci = chief_eci;
   t.deputy_eci = deputy_eci;
   t.x.resize(n * static_cast<std::size_t>(t.feature_count));
-  t.t_back_prev_s.resize(n);
+  t.t_back_prev_s = t_back_prev_s.empty() ? TsgShiftsInForce(offset, t_back_s, shift_sign, period_s)
+                                          : t_back_prev_s;
   t.distance_km.resize(n);
   for (std::size_t tr = 0; tr < split.size(); ++tr) {
     for (std::int64_t j = offset[tr]; j < offset[tr + 1]; ++j) {
       const std::size_t s = static_cast<std::size_t>(j);
-      // No shift is in force before the first update: one period away from 0 (SPEC §6).
-      t.t_back_prev_s[s] = !t_back_prev_s.empty() ? t_back_prev_s[s]
-                           : j == offset[tr]      ? shift_sign * period_s
-                                                  : t_back_s[s - 1];
       t.distance_km[s] = (Position(deputy_eci[s]) - Position(chief_eci[s])).norm();
       ComputeFeatures(features, time_s[s], chief_eci[s], deputy_eci[s], t.t_back_prev_s[s],
                       period_s, t.x.data() + s * static_cast<std::size_t>(t.feature_count));
     }
   }
   return t;
+}
+
+std::vector<double> TsgShiftsInForce(const std::vector<std::int64_t>& offset,
+                                     const std::vector<double>& t_back_s,
+                                     double shift_sign,
+                                     double period_s) {
+  std::vector<double> prev(t_back_s.size());
+  for (std::size_t tr = 0; tr + 1 < offset.size(); ++tr)
+    for (std::int64_t j = offset[tr]; j < offset[tr + 1]; ++j) {
+      const std::size_t s = static_cast<std::size_t>(j);
+      prev[s] = j == offset[tr] ? shift_sign * period_s : t_back_s[s - 1];
+    }
+  return prev;
 }
 
 std::vector<int> TrajectoriesOfSplit(const TrajectoryTable& table, std::uint8_t split) {

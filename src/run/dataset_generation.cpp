@@ -50,6 +50,14 @@ sim::MissionResult FlyFromStart(const Scenario& sc,
   return m;
 }
 
+// Appends the recorded row of an update with its label.
+void AddSample(const sim::TrajectorySample& row, double label_s, io::TrajectorySamples* s) {
+  s->time_s.push_back(row.t_s);
+  s->chief_eci.push_back(row.chief);
+  s->deputy_eci.push_back(row.deputy);
+  s->t_back_s.push_back(label_s);
+}
+
 }  // namespace
 
 io::TrajectorySamples SampleTrajectory(const Scenario& sc,
@@ -65,11 +73,7 @@ io::TrajectorySamples SampleTrajectory(const Scenario& sc,
   for (const auto& u : m.updates) steps.push_back(static_cast<std::size_t>(u.step));
   for (const std::size_t k : steps) {
     if (k >= m.trajectory.size()) break;
-    const sim::TrajectorySample& row = m.trajectory[k];
-    s.time_s.push_back(row.t_s);
-    s.chief_eci.push_back(row.chief);
-    s.deputy_eci.push_back(row.deputy);
-    s.t_back_s.push_back(row.t_back_s);
+    AddSample(m.trajectory[k], m.trajectory[k].t_back_s, &s);
   }
   return s;
 }
@@ -92,11 +96,7 @@ io::TrajectorySamples RelabelTrajectory(const Scenario& sc,
                        fmt::format("trajectory {} of seed {}: no feasible initial shift for the "
                                    "TSG (nothing to label the start with)",
                                    index, seed));
-    const sim::TrajectorySample& row = m.trajectory[k];
-    s.time_s.push_back(row.t_s);
-    s.chief_eci.push_back(row.chief);
-    s.deputy_eci.push_back(row.deputy);
-    s.t_back_s.push_back(l.expert_t_back_s);
+    AddSample(m.trajectory[k], l.expert_t_back_s, &s);
     s.t_back_prev_s.push_back(l.t_back_prev_s);
   }
   return s;

@@ -31,7 +31,9 @@ learn::TrajectoryTable TrainingTable(const std::vector<io::Dataset>& datasets,
       throw InputError(d.path, "attribute period_s",
                        fmt::format("= {} s, but {} has {} s: datasets of one scenario only",
                                    d.period_s, datasets.front().path, datasets.front().period_s));
-    const std::vector<double> in_force = io::ShiftsInForce(d, shift_sign);
+    const std::vector<double> in_force =
+        d.relabel ? d.t_back_prev_s
+                  : learn::TsgShiftsInForce(d.offset, d.t_back_s, shift_sign, d.period_s);
     for (std::size_t t = 0; t < d.trajectories(); ++t) {
       const auto key = std::make_pair(d.seed, d.trajectory_index[t]);
       const auto [it, added] =

@@ -111,10 +111,6 @@ void OpenDatasetParts(const Scenario& scenario,
                       int shard_count,
                       const std::optional<RelabelProvenance>& relabel = std::nullopt);
 
-/// The shift in force before each sample: the stored one (schema 2) or, for TSG trajectories,
-/// the previous sample's label (`sign * period_s` at each trajectory's first sample).
-std::vector<double> ShiftsInForce(const Dataset& dataset, double sign);
-
 /// SHA-256 over every array of the dataset, in file order (the content_sha256 attribute).
 std::string DatasetContentSha256(const Dataset& dataset);
 

@@ -32,8 +32,8 @@ struct TrajectoryTable {
 
 /// Builds the table; `offset` has trajectories + 1 entries over the per-sample vectors.
 /// `shift_sign` is the approach side's (governor::ClosedLoopModel::shift_sign): -1 or +1.
-/// `t_back_prev_s`: the shift in force before each sample (io::ShiftsInForce); empty: the
-/// previous label, `shift_sign * period_s` first. `start` is set to the trajectory's position.
+/// `t_back_prev_s`: the shift in force before each sample (stored in relabelled datasets);
+/// empty: TsgShiftsInForce. `start` is set to the trajectory's position.
 TrajectoryTable MakeTrajectoryTable(FeatureSet features,
                                     double period_s,
                                     double shift_sign,
@@ -44,6 +44,13 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
                                     const std::vector<State>& deputy_eci,
                                     const std::vector<double>& t_back_s,
                                     const std::vector<double>& t_back_prev_s = {});
+
+/// The shift in force before each sample of TSG trajectories: the previous sample's label, and
+/// `shift_sign * period_s` at each trajectory's first (no shift is in force yet, SPEC §6).
+std::vector<double> TsgShiftsInForce(const std::vector<std::int64_t>& offset,
+                                     const std::vector<double>& t_back_s,
+                                     double shift_sign,
+                                     double period_s);
 
 /// Trajectory indices whose split is `split`, ascending.
 std::vector<int> TrajectoriesOfSplit(const TrajectoryTable& table, std::uint8_t split);

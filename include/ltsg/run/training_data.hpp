@@ -11,10 +11,10 @@
 namespace ltsg::run {
 
 /// The datasets' trajectories as one table, in order, each with the shift in force of its own
-/// flight (io::ShiftsInForce). Trajectories flown from one start (dataset seed and trajectory
-/// index) share TrajectoryTable::start, and must share a split: throws InputError (exit 4) naming
-/// both files otherwise, so that no start is trained on in one file and tested on in another.
-/// `shift_sign`: the approach side's, -1 or +1.
+/// flight (stored, or learn::TsgShiftsInForce). Trajectories flown from one start (dataset seed and
+/// trajectory index) share TrajectoryTable::start, and must share a split: throws InputError (exit
+/// 4) naming both files otherwise, so that no start is trained on in one file and tested on in
+/// another. `shift_sign`: the approach side's, -1 or +1.
 learn::TrajectoryTable TrainingTable(const std::vector<io::Dataset>& datasets,
                                      learn::FeatureSet features,
                                      double shift_sign);
