@@ -19,6 +19,7 @@ option(LTSG_WITH_TORCH "Build LibTorch training (ltsg::learn_torch, ltsg-train, 
 option(LTSG_TEST_SHARDS "One CTest test per gtest shard instead of per test case (cmake/LtsgHelpers.cmake)" OFF)
 option(LTSG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (ON in CI)" OFF)
 set(LTSG_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address;undefined")
+option(LTSG_SANITIZE_SCOPE "With ASan, also detect stack use after scope (4x slower missions)" ON)
 option(LTSG_BUILD_PYTHON "Build the Python module when pybind11 is found (not with sanitizers or fuzzing)" ON)
 option(LTSG_CCACHE "Compile through ccache when it is installed (README \"Development\")" ON)
 if(LTSG_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)

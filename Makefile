@@ -54,9 +54,13 @@ test: build
 # the cases of an executable run in a few processes that share the shipped models. The Python
 # scripts' tests (label python: the browser report, the DAgger loop) drive the CLI and run in
 # `make test` only; the C++ they reach is tested under the sanitizers by its own tests.
+# SANITIZE_SCOPE=ON adds ASan's stack-use-after-scope check, which makes the suite about 4x
+# slower (README "Development"); the fuzz targets always have it.
+SANITIZE_SCOPE ?= OFF
 test-sanitize: deps
 	cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLTSG_WARNINGS_AS_ERRORS=$(WERROR) \
-	  -DLTSG_SANITIZE="address;undefined" -DLTSG_BUILD_BENCHMARKS=OFF -DLTSG_TEST_SHARDS=ON
+	  -DLTSG_SANITIZE="address;undefined" -DLTSG_SANITIZE_SCOPE=$(SANITIZE_SCOPE) \
+	  -DLTSG_BUILD_BENCHMARKS=OFF -DLTSG_TEST_SHARDS=ON
 	cmake --build $(SAN_DIR) --parallel $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LTSG_TEST_SCALE=0.1 GTEST_FILTER='-*.Mpirun*' ctest --test-dir $(SAN_DIR) \

@@ -13,6 +13,11 @@ function(ltsg_apply_sanitizers target)
     list(JOIN LTSG_SANITIZE "," _san)
     target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer
                            -fno-sanitize-recover=all)
+    # Poisoning every stack temporary of the Eigen kernels makes the missions 4x slower under
+    # ASan (README "Development"); LTSG_SANITIZE_SCOPE=OFF keeps every other ASan check.
+    if("address" IN_LIST LTSG_SANITIZE AND NOT LTSG_SANITIZE_SCOPE)
+      target_compile_options(${target} PRIVATE -fno-sanitize-address-use-after-scope)
+    endif()
     target_link_options(${target} PRIVATE -fsanitize=${_san})
   endif()
 endfunction()
