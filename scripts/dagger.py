@@ -249,15 +249,41 @@ def main():
 
 
 def install(model, target):
-    """Replaces `target` by a copy of `model` in one rename (the old one removed after)."""
+    """Replaces `target` by a copy of `model` in one rename (the old one removed after).
+
+    The copy is named after `target` (model.json "name", training.md title), as `ltsg train
+    --out target` would name it; the report keeps the round's directory as its origin."""
     target = os.path.normpath(target)
     tmp, old = f"{target}.tmp.{os.getpid()}", f"{target}.old.{os.getpid()}"
     shutil.rmtree(tmp, ignore_errors=True)
     shutil.copytree(model, tmp)
+    rename_model(tmp, os.path.basename(model), os.path.basename(target), model)
     if os.path.exists(target):
         os.rename(target, old)
     os.rename(tmp, target)
     shutil.rmtree(old, ignore_errors=True)
+
+
+def rename_model(directory, was, name, origin):
+    """Sets the model name in directory/model.json and the title of its training.md."""
+    path = os.path.join(directory, "model.json")
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    # One field edited in place: the rest of the file (weights' hashes, statistics) stays byte
+    # for byte as `ltsg train` wrote it.
+    field = re.compile(r'^(  "name": )"' + re.escape(was) + r'",$', flags=re.M)
+    renamed, n = field.subn(lambda m: m.group(1) + json.dumps(name) + ",", text, count=1)
+    if n != 1 or json.loads(renamed).get("name") != name:
+        sys.exit(f"dagger.py: {path}: no top-level \"name\": \"{was}\" to rename")
+    write_atomic(path, renamed)
+    path = os.path.join(directory, "training.md")
+    if os.path.exists(path):
+        with open(path, encoding="utf-8") as f:
+            lines = f.read().split("\n")
+        if lines and lines[0] == f"# Training report: {was}":
+            lines[0] = f"# Training report: {name}"
+            lines.insert(1, f"\nDAgger: trained as `{origin}` by scripts/dagger.py.")
+        write_atomic(path, "\n".join(lines))
 
 
 if __name__ == "__main__":

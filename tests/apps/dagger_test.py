@@ -101,6 +101,10 @@ p = loop(a, "--install", installed)
 check(p.returncode == 0 and read(os.path.join(installed, "far.h5")) ==
       read(os.path.join(a, "model-1", "far.h5")), "--install copies the last round's model")
 check(not os.path.exists(os.path.join(installed, "stale")), "--install replaces the old model")
+with open(os.path.join(installed, "model.json"), encoding="utf-8") as f:
+    check(json.load(f)["name"] == "leo", "--install names the model after its directory")
+with open(os.path.join(installed, "training.md"), encoding="utf-8") as f:
+    check(f.readline() == "# Training report: leo\n", "--install retitles the training report")
 check(sorted(os.listdir(os.path.join(WORK, "models"))) == ["leo"], "--install leaves no temporary")
 
 # The same round from scratch: byte for byte (timings aside).
