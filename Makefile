@@ -29,18 +29,22 @@ demo: configure
 	$(LTSG) simulate scenarios/leo.toml --governor ltsg,tsg --out out/demo-leo
 	$(LTSG) report out/demo-leo
 
-# Regenerates the shipped models from scratch: 500-trajectory datasets (data/, not tracked), then
-# training with configs/<scenario>.toml. Resumable: rerun after an interruption. Wall time on the
-# 2-core machine: docs/learning.md.
+# Regenerates the shipped models from scratch: 500-trajectory TSG datasets (data/, not tracked),
+# then one DAgger round per orbit (scripts/dagger.py: train on the TSG dataset, fly that model
+# and relabel its states with the TSG, retrain on the union) with configs/<scenario>.toml, the
+# round's files in data/models/<scenario>/. The MLP ablation trains on the TSG dataset alone.
+# Resumable: rerun after an interruption. Wall time on the 2-core machine: docs/learning.md.
 models: build
 	test -f data/leo-500.h5 || $(LTSG) dataset scenarios/leo.toml --trajectories 500 --seed 1 \
 	  --out data/leo-500.h5 --resume
-	$(LTSG) train --data data/leo-500.h5 --scenario scenarios/leo.toml --config configs/leo.toml \
-	  --out models/leo --jobs $(JOBS) --resume --force
+	/usr/bin/python3 scripts/dagger.py --ltsg $(LTSG) --scenario scenarios/leo.toml \
+	  --config configs/leo.toml --base data/leo-500.h5 --rounds 1 --eval-runs 0 \
+	  --out data/models/leo --jobs $(JOBS) --install models/leo
 	test -f data/molniya-500.h5 || $(LTSG) dataset scenarios/molniya.toml --trajectories 500 \
 	  --seed 1 --out data/molniya-500.h5 --resume
-	$(LTSG) train --data data/molniya-500.h5 --scenario scenarios/molniya.toml \
-	  --config configs/molniya.toml --out models/molniya --jobs $(JOBS) --resume --force
+	/usr/bin/python3 scripts/dagger.py --ltsg $(LTSG) --scenario scenarios/molniya.toml \
+	  --config configs/molniya.toml --base data/molniya-500.h5 --rounds 1 --eval-runs 0 \
+	  --out data/models/molniya --jobs $(JOBS) --install models/molniya
 	$(LTSG) train --data data/molniya-500.h5 --scenario scenarios/molniya.toml \
 	  --config configs/molniya-mlp.toml --out models/molniya-mlp --jobs $(JOBS) --resume --force
 
