@@ -34,6 +34,17 @@ if(LTSG_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   endif()
 endif()
 
+# lld links a sanitized test executable (170 MB, mostly debug information) 3x faster than
+# GNU ld; it changes no compiled object, so the ccache entries stay valid.
+option(LTSG_LLD "Link with lld when the compiler accepts -fuse-ld=lld (README \"Development\")" ON)
+if(LTSG_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=lld" LTSG_HAS_LLD)
+  if(LTSG_HAS_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(LtsgHelpers)

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  g++ cmake make git pkg-config ccache
+  g++ cmake make git pkg-config ccache lld  # lld: faster links (README "Development")
   libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin libhdf5-dev
