@@ -65,6 +65,7 @@ if(NOT LTSG_GIT_COMMIT)
   set(LTSG_GIT_COMMIT "unknown")
 endif()
 configure_file(cmake/build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ltsg/build_info.hpp @ONLY)
+configure_file(cmake/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp @ONLY)
 
 # The interpreter of ltsg report's figures and of the Python module: Debian's /usr/bin/python3
 # (python3-matplotlib, python3-numpy) when present, else python3 on the PATH; the environment

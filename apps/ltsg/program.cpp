@@ -59,7 +59,7 @@ int RunProgram(const char* program,
                int argc,
                char** argv) {
   for (int i = 0; i < argc; ++i) g_command_line += (i ? " " : "") + std::string(argv[i]);
-  app.set_version_flag("--version", fmt::format("{} {} ({})", program, kVersion, kGitCommit));
+  app.set_version_flag("--version", fmt::format("{} {} ({})", program, kVersion, GitCommit()));
   app.footer(HelpFooter());
   try {
     app.parse(argc, argv);

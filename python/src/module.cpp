@@ -479,7 +479,7 @@ PYBIND11_MODULE(_core, m) {
   using namespace ltsg::python;
   m.doc() = "ltsg C++ core (use the ltsg package, docs/python.md)";
   m.attr("version") = kVersion;
-  m.attr("git_commit") = kGitCommit;
+  m.attr("git_commit") = GitCommit();
   py::register_exception_translator(&TranslateErrors);
 
   py::class_<ScenarioHandle, ScenarioPtr>(m, "Scenario")

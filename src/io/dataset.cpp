@@ -235,7 +235,7 @@ void WriteDataset(const Dataset& d, const std::string& path) {
     WriteAttr(file.id, "period_s", H5T_NATIVE_DOUBLE, &d.period_s);
     WriteStringAttr(file.id, "split", "trajectory-level 60/20/20 (0 train, 1 validation, 2 test)");
     WriteStringAttr(file.id, "content_sha256", d.content_sha256);
-    WriteStringAttr(file.id, "program", fmt::format("ltsg {} ({})", kVersion, kGitCommit));
+    WriteStringAttr(file.id, "program", fmt::format("ltsg {} ({})", kVersion, GitCommit()));
     const hsize_t m = d.trajectories(), n = d.samples();
     H5Handle tg{CreateGroup(file.id, "trajectories"), H5Gclose};
     WriteArray(tg.id, "index", H5T_NATIVE_UINT64, {m}, d.trajectory_index.data());

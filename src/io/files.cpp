@@ -16,7 +16,7 @@ std::string ProgramIdentityJson() {
   nlohmann::ordered_json j;
   j["program"] = "ltsg";
   j["version"] = kVersion;
-  j["git_commit"] = kGitCommit;
+  j["git_commit"] = GitCommit();
   j["compiler"] = kCompiler;
   j["build_type"] = kBuildType;
   return j.dump();

@@ -472,7 +472,7 @@ ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
   WriteStringAttr(f, "retain", info.retain);
   WriteAttr(f, "mu_km3_s2", H5T_NATIVE_DOUBLE, &info.mu_km3_s2);
   WriteStringAttr(f, "results_sha256", info.results_sha256);
-  WriteStringAttr(f, "program", fmt::format("ltsg {} ({})", kVersion, kGitCommit));
+  WriteStringAttr(f, "program", fmt::format("ltsg {} ({})", kVersion, GitCommit()));
   WriteStringAttr(f, "layout",
                   "runs: one row per (run, governor); trajectories/<array>: rows "
                   "trajectory_offset .. trajectory_offset + trajectory_rows - 1 of that run "
