@@ -77,8 +77,9 @@ fuzz: deps
 	CC=clang-14 CXX=clang++-14 cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DLTSG_FUZZ=ON -DLTSG_SANITIZE="address;undefined;fuzzer-no-link" -DLTSG_BUILD_TESTS=OFF \
 	  -DLTSG_BUILD_BENCHMARKS=OFF -DLTSG_BUILD_APPS=OFF -DLTSG_WITH_TORCH=OFF
-	cmake --build $(FUZZ_DIR) --parallel $(JOBS) --target scenario_fuzzer record_fuzzer model_fuzzer
-	for t in scenario record model; do \
+	cmake --build $(FUZZ_DIR) --parallel $(JOBS) --target scenario_fuzzer record_fuzzer model_fuzzer \
+	  part_fuzzer results_fuzzer
+	for t in scenario record model part results; do \
 	  rm -rf $(FUZZ_DIR)/corpus-$$t && cp -r fuzz/corpus/$$t $(FUZZ_DIR)/corpus-$$t && \
 	  $(FUZZ_DIR)/fuzz/$${t}_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 \
 	    -artifact_prefix=$(FUZZ_DIR)/crash-$$t- $(FUZZ_DIR)/corpus-$$t || exit 1; \

@@ -32,7 +32,8 @@ ltsg_add_module(learn
 ltsg_add_module(io
   SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign_files.cpp
           io/dataset.cpp io/files.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
-          io/output_lock.cpp io/results_file.cpp ${PROJECT_BINARY_DIR}/generated/build_info.cpp
+          io/output_lock.cpp io/output_path.cpp io/results_file.cpp
+          ${PROJECT_BINARY_DIR}/generated/build_info.cpp
   DEPENDS ltsg::sim ltsg::learn
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5
                   OpenSSL::Crypto)

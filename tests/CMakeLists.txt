@@ -54,9 +54,20 @@ if(TARGET ltsg_cli)
   target_compile_definitions(apps_cli_test PRIVATE LTSG_CLI_PATH="$<TARGET_FILE:ltsg_cli>")
   ltsg_add_test(apps output_integrity SHARDS 4)
   target_compile_definitions(apps_output_integrity_test PRIVATE LTSG_CLI_PATH="$<TARGET_FILE:ltsg_cli>")
+  ltsg_add_test(apps hostile_cases LIBS HDF5::HDF5 SHARDS 4)
+  target_compile_definitions(apps_hostile_cases_test PRIVATE LTSG_CLI_PATH="$<TARGET_FILE:ltsg_cli>")
+  # A full disk for one file at a time (LD_PRELOAD; not instrumented, it only counts bytes).
+  add_library(ltsg_enospc_shim MODULE testing/enospc_shim.c)
+  target_link_libraries(ltsg_enospc_shim PRIVATE ${CMAKE_DL_LIBS})
+  ltsg_add_test(apps full_disk SHARDS 2)
+  target_compile_definitions(apps_full_disk_test PRIVATE LTSG_CLI_PATH="$<TARGET_FILE:ltsg_cli>"
+                             LTSG_ENOSPC_SHIM="$<TARGET_FILE:ltsg_enospc_shim>")
+  add_dependencies(apps_full_disk_test ltsg_enospc_shim)
   if(TARGET ltsg_train_cli)  # `ltsg train` runs ltsg-train from beside ltsg
     add_dependencies(apps_cli_test ltsg_train_cli)
     add_dependencies(apps_output_integrity_test ltsg_train_cli)
+    add_dependencies(apps_full_disk_test ltsg_train_cli)
+    add_dependencies(apps_hostile_cases_test ltsg_train_cli)
   endif()
   # results.h5 through h5py and report.html in headless Chromium (exit 77: no Chromium).
   add_test(NAME apps.report_in_browser

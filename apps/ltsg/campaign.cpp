@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "mpi_session.hpp"
 
@@ -109,20 +110,24 @@ Runner AddCampaignCommand(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
-  app.add_option("--runs", a->runs, "Number of dispersed runs")->capture_default_str();
+  app.add_option("--runs", a->runs, "Number of dispersed runs")
+      ->check(IntegerIn<int>(1))
+      ->capture_default_str();
   app.add_option("--governor", a->governors, "Comma-separated governors: tsg, ltsg, none")
       ->capture_default_str();
   app.add_option("--models", a->models,
                  "Model directory of ltsg (default: learning.models_dir, else models/<scenario>)");
   app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(IntegerIn<int>(0))
       ->capture_default_str();
   app.add_option("--seed", a->seed, "Master seed")
-      ->check(CLI::NonNegativeNumber)
+      ->check(IntegerIn<std::uint64_t>(0))
       ->capture_default_str();
-  app.add_option("--shard", a->shard, "Run shard I of M (indices r with r % M == I)")
-      ->capture_default_str();
-  app.add_option("--out", a->out, "Campaign directory (default out/campaign-<scenario>)");
+  CLI::Option* shard_option =
+      app.add_option("--shard", a->shard, "Run shard I of M (indices r with r % M == I)")
+          ->capture_default_str();
+  CLI::Option* out_option =
+      app.add_option("--out", a->out, "Campaign directory (default out/campaign-<scenario>)");
   app.add_flag("--resume", a->resume, "Continue an interrupted campaign in --out");
   CLI::Option* retain_option =
       app.add_option("--retain", a->retain,
@@ -141,7 +146,7 @@ Runner AddCampaignCommand(CLI::App& app) {
   app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  return [a, retain_option, format_option]() -> int {
+  return [a, retain_option, format_option, shard_option, out_option]() -> int {
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     run::CampaignOptions o;
     o.runs = a->runs;
@@ -157,8 +162,11 @@ Runner AddCampaignCommand(CLI::App& app) {
     if (format_option->count() > 0) o.format = io::ParseFormat(a->format);
     o.command = CommandLine();
     run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
-    const std::string out = a->out.empty() ? "out/campaign-" + sc.name : a->out;
+    const std::string out = io::ResolveOutput(
+        out_option->count() > 0 ? a->out : "out/campaign-" + io::PathComponent(sc.name), "--out",
+        io::OutputShape::kDirectory);
     o.out_dir = out;
+    CheckNoShardWithMpi(a->mpi, shard_option->count() > 0, a->shard);
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
     const MpiSession mpi(a->mpi);
@@ -214,7 +222,9 @@ Runner AddRerunCommand(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto k = std::make_shared<std::uint64_t>(0);
   app.add_option("dir", *dir, "Campaign directory")->required();
-  app.add_option("--case", *k, "Run index to reproduce")->check(CLI::NonNegativeNumber)->required();
+  app.add_option("--case", *k, "Run index to reproduce")
+      ->check(IntegerIn<std::uint64_t>(0))
+      ->required();
   app.add_option("--out", *out, "Write the re-flown trajectories and records here");
   return [dir, out, k]() {
     bool identical = false;

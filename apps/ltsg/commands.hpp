@@ -4,9 +4,13 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
+
+#include "ltsg/common/integer_text.hpp"
 
 namespace ltsg::apps {
 
@@ -23,6 +27,15 @@ Runner AddDatasetCommand(CLI::App& app);
 Runner AddInspectCommand(CLI::App& app);
 Runner AddTrainCommand(CLI::App& app);
 Runner AddReportCommand(CLI::App& app);
+
+/// Checks an integer option on its text, before CLI11 converts it (a conversion saturates
+/// 2^64 to 2^64 - 1): the value must be an integer in [min, max], named in the message.
+template <typename T>
+CLI::Validator IntegerIn(T min, T max = std::numeric_limits<T>::max()) {
+  return CLI::Validator(
+      [min, max](std::string& text) { return IntegerRangeError<T>(text, min, max); },
+      "INT in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+}
 
 /// A subcommand's parser node and its runner.
 struct Command {

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/run/dataset_generation.hpp"
 #include "mpi_session.hpp"
@@ -27,21 +28,24 @@ Runner AddDatasetCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
   app.add_option("--trajectories", a->trajectories, "Dispersed trajectories")
+      ->check(IntegerIn<int>(1))
       ->capture_default_str();
   app.add_option("--jobs", a->jobs, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(IntegerIn<int>(0))
       ->capture_default_str();
   app.add_option("--seed", a->seed, "Master seed (dispersion and split)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(IntegerIn<std::uint64_t>(0))
       ->capture_default_str();
-  app.add_option("--shard", a->shard, "Generate shard I of M; the last shard to finish assembles")
-      ->capture_default_str();
+  CLI::Option* shard_option =
+      app.add_option("--shard", a->shard,
+                     "Generate shard I of M; the last shard to finish assembles")
+          ->capture_default_str();
   app.add_option("--out", a->out, "Output HDF5 file")->required();
   app.add_option("--relabel-with", a->relabel,
                  "Fly the L-TSG of this model directory and label its states with the TSG's "
                  "shift (DAgger; same starts as a TSG dataset of the same seed)");
   app.add_option("--round", a->round, "DAgger round recorded with --relabel-with")
-      ->check(CLI::PositiveNumber)
+      ->check(IntegerIn<int>(1))
       ->capture_default_str();
   app.add_flag("--resume", a->resume, "Continue an interrupted generation");
   app.add_flag("--keep-parts", a->keep_parts, "Keep <out>.parts/ after assembling");
@@ -50,20 +54,22 @@ Runner AddDatasetCommand(CLI::App& app) {
   app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  return [a]() -> int {
+  return [a, shard_option]() -> int {
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     run::DatasetOptions o;
     o.trajectories = a->trajectories;
     o.jobs = a->jobs;
     o.seed = a->seed;
-    o.out_path = a->out;
+    o.out_path = io::ResolveOutput(a->out, "--out", io::OutputShape::kFile);
     o.resume = a->resume;
     o.keep_parts = a->keep_parts;
     o.command = CommandLine();
     o.relabel_models = a->relabel;
     o.round = a->round;
     run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
-    const auto parent = std::filesystem::path(a->out).parent_path();
+    CheckNoShardWithMpi(a->mpi, shard_option->count() > 0, a->shard);
+    const std::string& out = o.out_path;
+    const auto parent = std::filesystem::path(out).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
@@ -80,7 +86,7 @@ Runner AddDatasetCommand(CLI::App& app) {
     if (a->mpi) o.assemble = false;  // rank 0 assembles once every rank is done
     io::DatasetResult r = run::GenerateDataset(sc, o, std::ref(progress), &g_cancel);
     if (mpi.active()) {
-      if (mpi.AllTrue(!r.interrupted) && rank == 0) r = io::AssembleDataset(a->out, a->keep_parts);
+      if (mpi.AllTrue(!r.interrupted) && rank == 0) r = io::AssembleDataset(out, a->keep_parts);
       mpi.AllTrue(true);  // the others wait for the assembly before finalizing
       if (rank != 0) return r.interrupted ? 130 : 0;
     }
@@ -92,17 +98,17 @@ Runner AddDatasetCommand(CLI::App& app) {
     }
     if (!r.assembled) {
       fmt::print("shard {} done; {} of {} trajectories present: the last shard assembles {}\n",
-                 a->shard, r.parts_present, a->trajectories, a->out);
+                 a->shard, r.parts_present, a->trajectories, out);
       return 0;
     }
     if (r.already_complete && !a->quiet)
-      fmt::print("{}: already complete with these arguments; nothing was flown\n", a->out);
-    const io::Dataset d = io::ReadDataset(a->out);  // validate what was written
+      fmt::print("{}: already complete with these arguments; nothing was flown\n", out);
+    const io::Dataset d = io::ReadDataset(out);  // validate what was written
     std::size_t per_split[3] = {0, 0, 0};
     for (auto s : d.split) ++per_split[s];
     if (!a->quiet) {
       fmt::print("{}: {} trajectories ({} train, {} validation, {} test), {} samples, content {}\n",
-                 a->out, d.trajectories(), per_split[0], per_split[1], per_split[2], d.samples(),
+                 out, d.trajectories(), per_split[0], per_split[1], per_split[2], d.samples(),
                  d.content_sha256.substr(0, 16));
       if (d.relabel)
         fmt::print("relabelled: flown by {} (model.json {}), {}, round {}\n", d.relabel->model_name,

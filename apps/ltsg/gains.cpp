@@ -5,6 +5,10 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
+#include "ltsg/io/output_lock.hpp"
+#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/scenario_config.hpp"
 
@@ -24,16 +28,23 @@ Runner AddGainsCommand(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [args]() {
     const io::Scenario scenario = io::LoadScenario(args->scenario, args->sets);
+    const std::string out = io::ResolveOutput(args->out, "--out", io::OutputShape::kFile);
+    const io::OutputLock lock(out, CommandLine());
+    // Only a gain table of ours is replaced (nothing is overwritten without being asked).
+    if (std::filesystem::exists(out) &&
+        io::ReadTextFile(out).rfind(io::kGainsCsvHeaderStart, 0) != 0)
+      throw InputError(out, "--out",
+                       "holds a file that is not an ltsg gain table; choose another --out");
     const governor::ClosedLoopModel model(scenario.chief, scenario.closed_loop);
-    const auto parent = std::filesystem::path(args->out).parent_path();
+    const auto parent = std::filesystem::path(out).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
-    io::WriteFileAtomic(args->out, io::GainsCsv(model));
+    io::WriteFileAtomic(out, io::GainsCsv(model));
     const auto& s = model.gains().summary();
     fmt::print(
         "{}: {} nodes every {:.6f} s, max DARE residual {:.2e}, max spectral radius {:.6f}, "
         "{:.3f} s -> {}\n",
         scenario.name, s.nodes, model.gains().node_step_s(), s.max_relative_residual,
-        s.max_spectral_radius, s.time_s, args->out);
+        s.max_spectral_radius, s.time_s, out);
     return 0;
   };
 }

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/dataset.hpp"
+#include "ltsg/io/report_data.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/run/campaign.hpp"
 
@@ -22,6 +23,13 @@ Runner AddInspectCommand(CLI::App& app) {
       const io::RunRecord r = io::ReadRunRecord(*path);
       fmt::print("{}: run {} ({}), {}, violations {}, delta-V {:.6f} km/s\n", *path, r.run_index,
                  r.governor, r.status, r.violations, r.delta_v_km_s);
+      // A kept CSV trajectory beside it (--format csv) must be this record's.
+      std::filesystem::path csv(*path);
+      csv.replace_extension(".trajectory.csv");
+      if (std::filesystem::exists(csv)) {
+        io::CheckedTrajectory(io::ReadTrajectoryCsv(csv.string()), r, csv.string());
+        fmt::print("  {}: its SHA-256 matches the record\n", csv.string());
+      }
       return 0;
     }
     if (io::IsResultsFile(*path)) {

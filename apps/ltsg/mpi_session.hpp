@@ -2,6 +2,8 @@
 // Open MPI for --mpi: rank and size, MPI_Finalize on scope exit, and an all-ranks AND.
 #pragma once
 
+#include <string>
+
 #include "ltsg/common/errors.hpp"
 
 #ifdef LTSG_HAVE_MPI
@@ -9,6 +11,13 @@
 #endif
 
 namespace ltsg::apps {
+
+/// Under --mpi the ranks are the shards: an explicit --shard beside it is refused, not ignored.
+inline void CheckNoShardWithMpi(bool mpi, bool shard_given, const std::string& shard) {
+  if (mpi && shard_given)
+    throw InputError("--shard", shard,
+                     "cannot be combined with --mpi: under mpirun the ranks are the shards");
+}
 
 class MpiSession {
  public:

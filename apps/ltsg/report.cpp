@@ -14,6 +14,8 @@
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/campaign_files.hpp"
+#include "ltsg/io/output_lock.hpp"
+#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/report_data.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
@@ -190,11 +192,22 @@ Runner AddReportCommand(CLI::App& app) {
   app.add_option("dir", a->dir, "Campaign directory (--retain full) or simulate output directory")
       ->required();
   app.add_option("--max-rows", a->max_rows, "Rows kept per run for plotting")
+      ->check(IntegerIn<int>(2))
       ->capture_default_str();
-  app.add_option("--max-runs", a->max_runs, "Runs plotted per governor")->capture_default_str();
+  app.add_option("--max-runs", a->max_runs, "Runs plotted per governor")
+      ->check(IntegerIn<int>(1))
+      ->capture_default_str();
   return [a]() -> int {
-    const fs::path dir(a->dir);
-    if (!fs::is_directory(dir)) throw InputError(a->dir, "", "no such directory");
+    std::error_code ec;
+    if (!fs::exists(a->dir, ec)) throw InputError(a->dir, "", "no such directory");
+    if (!fs::is_directory(a->dir, ec))
+      throw InputError(a->dir, "",
+                       "is not a directory: ltsg report takes a campaign or simulate output "
+                       "directory (a results.h5 is read with ltsg inspect)");
+    // The report is written into DIR: it belongs to this job meanwhile (a campaign still
+    // running there holds it).
+    const fs::path dir = io::ResolveOutput(a->dir, "DIR", io::OutputShape::kDirectory);
+    const io::OutputLock lock(dir.string(), CommandLine());
     std::vector<io::ReportInput> inputs;
     std::vector<Row> rows;
     std::string scenario_toml;
@@ -214,8 +227,14 @@ Runner AddReportCommand(CLI::App& app) {
                              return results->Trajectory(static_cast<std::size_t>(i));
                            }};
     };
-    auto from_csv = [](const fs::path& p, long k, const std::string& status) {
-      return io::ReportRun{k, status, [p]() { return io::ReadTrajectoryCsv(p.string()); }};
+    // A campaign's CSV is checked against its record, as inspect and --resume check it.
+    auto from_csv = [](const fs::path& p, long k, const std::string& status,
+                       std::optional<io::RunRecord> record = std::nullopt) {
+      return io::ReportRun{
+          k, status, [p, record]() {
+            io::TrajectoryTable t = io::ReadTrajectoryCsv(p.string());
+            return record ? io::CheckedTrajectory(std::move(t), *record, p.string()) : t;
+          }};
     };
     if (fs::exists(dir / "manifest.json") &&
         ReadJson(dir / "manifest.json").value("kind", "") == "campaign") {
@@ -237,8 +256,8 @@ Runner AddReportCommand(CLI::App& app) {
             throw InputError((dir / "results.h5").string(), fmt::format("run {} ({})", k, g),
                              "no trajectory kept: run the campaign with --retain full");
           const fs::path rec = io::RecordPath(dir, g, static_cast<std::uint64_t>(k));
-          in.runs.push_back(
-              from_csv(p, k, fs::exists(rec) ? io::ReadRunRecord(rec.string()).status : ""));
+          const io::RunRecord record = io::ReadRunRecord(rec.string());
+          in.runs.push_back(from_csv(p, k, record.status, record));
         }
         inputs.push_back(in);
         const json& gj = s.at("governors").at(g);

@@ -17,6 +17,7 @@
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
+#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
@@ -212,12 +213,13 @@ Runner AddSimulateCommand(CLI::App& app) {
   app.add_option("--models", a->models,
                  "Model directory of ltsg (default: learning.models_dir, else models/<scenario>)");
   app.add_option("--seed", a->seed, "Master seed of the dispersion")
-      ->check(CLI::NonNegativeNumber)
+      ->check(IntegerIn<std::uint64_t>(0))
       ->capture_default_str();
   app.add_option("--run-index", a->run_index,
                  "Fly dispersed draw K of the seed instead of the nominal state")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--out", a->out, "Output directory (default out/<scenario>-<governor>)");
+      ->check(IntegerIn<std::uint64_t>(0));
+  CLI::Option* out_option =
+      app.add_option("--out", a->out, "Output directory (default out/<scenario>-<governor>)");
   app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -225,14 +227,17 @@ Runner AddSimulateCommand(CLI::App& app) {
   app.add_flag("--fail-on-mission-failure", a->fail_on_failure,
                "Exit 6 when a mission flown did not succeed (not docked, a violation, a non-finite "
                "state); the outputs are written first");
-  return [a]() {
+  return [a, out_option]() {
     a->governors = run::ParseGovernorList(a->governor);
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     // The output belongs to this job from here, before the model is built (a second writer is
     // refused at once), and is replaced as a whole once every mission has flown: never a mix of
     // two runs, never a stale governor.
-    const std::string base =
-        a->out.empty() ? fmt::format("out/{}-{}", sc.name, a->governor) : a->out;
+    const std::string base = io::ResolveOutput(
+        out_option->count() > 0
+            ? a->out
+            : fmt::format("out/{}-{}", io::PathComponent(sc.name), io::PathComponent(a->governor)),
+        "--out", io::OutputShape::kDirectory);
     const io::OutputLock lock(base, CommandLine());
     if (!IsSimulateOutput(base))
       throw InputError(base, "--out",

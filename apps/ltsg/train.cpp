@@ -43,15 +43,18 @@ Runner AddTrainCommand(CLI::App& app) {
   app.add_option("--out", a->out, "Model directory to write (models/NAME)")->required();
   app.add_option("--config", a->config, "Training configuration TOML (default: SPEC defaults)");
   app.add_option("--grid", a->grid, "Hyperparameter grid TOML: grid search with k-fold CV first");
-  app.add_option("--folds", a->folds, "Folds of the cross-validation (default: config, 10)");
+  app.add_option("--folds", a->folds, "Folds of the cross-validation (default: config, 10)")
+      ->check(IntegerIn<int>(2));
   app.add_option("--train-stride", a->train_stride,
                  "Every N-th training window per epoch, rotating (default: config's "
                  "training.train_stride)")
-      ->check(CLI::PositiveNumber);
+      ->check(IntegerIn<int>(1));
   app.add_option("--jobs", a->jobs, "Parallel trainings (each single-threaded)")
+      ->check(IntegerIn<int>(1))
       ->capture_default_str();
-  app.add_option("--shard", a->shard, "Grid search: run configurations with index mod M = I")
-      ->capture_default_str();
+  CLI::Option* shard_option =
+      app.add_option("--shard", a->shard, "Grid search: run configurations with index mod M = I")
+          ->capture_default_str();
   app.add_flag("--resume", a->resume,
                "Continue from the checkpoints and grid records; a finished model of this same "
                "training is kept as it is");
@@ -62,21 +65,18 @@ Runner AddTrainCommand(CLI::App& app) {
   app.add_option("--set", a->sets, "Override a scenario key: KEY=VALUE (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  return [a]() -> int {
+  return [a, shard_option]() -> int {
     const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     run::TrainPredictorOptions o;
     o.data = a->data;
     o.out = a->out;
     o.grid = a->grid;
     o.config = a->config.empty() ? io::TrainConfig{} : io::LoadTrainConfig(a->config);
-    if (a->folds != 0) {
-      if (a->folds < 2)
-        throw InputError("--folds", "", fmt::format("= {}: must be >= 2", a->folds));
-      o.config.folds = a->folds;
-    }
+    if (a->folds != 0) o.config.folds = a->folds;  // >= 2, checked by the option
     if (a->train_stride != 0) o.config.options.train_stride = a->train_stride;
     o.jobs = a->jobs;
     run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
+    CheckNoShardWithMpi(a->mpi, shard_option->count() > 0, a->shard);
     const MpiSession mpi(a->mpi);
     if (mpi.active()) {
       o.shard_index = mpi.rank();

@@ -9,6 +9,7 @@ import sys
 
 from . import _core
 from .readers import read_campaign
+from .errors import integer
 from .scenario import as_scenario
 
 Progress = collections.namedtuple("Progress", "done total resumed elapsed_s")
@@ -39,10 +40,10 @@ def campaign(scenario, runs=100, governors=("tsg",), jobs=0, seed=1, out=None, r
     sc = as_scenario(scenario)
     names = governors.split(",") if isinstance(governors, str) else list(governors)
     o = _core.CampaignOptions()
-    o.runs = int(runs)
+    o.runs = integer("runs", runs, 1, 2**31 - 1)
     o.governors = names
-    o.jobs = int(jobs)
-    o.seed = int(seed)
+    o.jobs = integer("jobs", jobs, 0, 2**31 - 1)
+    o.seed = integer("seed", seed)
     o.out_dir = os.fspath(out) if out is not None else f"out/campaign-{sc.name}"
     o.resume = bool(resume)
     o.retain = retain

@@ -33,6 +33,24 @@ class DatasetError(InputError):
     """A dataset file with the wrong schema or content (4)."""
 
 
+def integer(name, value, lo=0, hi=2**64 - 1):
+    """``value`` as an int in [lo, hi], exactly: a float (1.5, or even 2.0), a bool or a string
+    is refused, never truncated, and so is a value outside the range (never saturated).
+    Raises InputError naming ``name``."""
+    import operator
+    if isinstance(value, bool):
+        raise InputError(f"{name}: expected an integer, got a bool", name, "", "expected an integer")
+    try:
+        v = operator.index(value)  # int and numpy integers; not float, str
+    except TypeError:
+        raise InputError(f"{name}: expected an integer in [{lo}, {hi}], got {value!r}", name, "",
+                         "expected an integer") from None
+    if not lo <= v <= hi:
+        raise InputError(f"{name}: {v} is out of range: expected an integer in [{lo}, {hi}]",
+                         name, "", "out of range")
+    return v
+
+
 class IoError(Error, OSError):
     """A file that cannot be read or written (5)."""
 

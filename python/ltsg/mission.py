@@ -6,6 +6,7 @@ import os
 import time
 
 from . import _core
+from .errors import integer
 from .scenario import as_scenario
 
 _GOVERNORS = ("tsg", "ltsg", "none")
@@ -26,7 +27,8 @@ class Mission:
 
     governor = property(lambda self: self._core.governor)
     status = property(lambda self: self._core.status,
-                      doc="success, infeasible_start, not_docked, violation or non_finite")
+                      doc="success, infeasible_start, not_docked, violation, non_finite or "
+                          "hard_contact")
     success = property(lambda self: self._core.success)
 
     @property
@@ -89,7 +91,8 @@ def simulate(scenario, governor="tsg", models=None, seed=1, run_index=None,
     sc = as_scenario(scenario)
     names = _governor_list(governor)
     missions, core_s = _core.simulate(sc._core, names, os.fspath(models) if models else "",
-                                      int(seed), None if run_index is None else int(run_index),
+                                      integer("seed", seed),
+                                      None if run_index is None else integer("run_index", run_index),
                                       bool(record_trajectory))
     out = {m.governor: Mission(m, sc, None) for m in missions}
     total = time.perf_counter() - t0

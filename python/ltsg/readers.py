@@ -9,7 +9,7 @@ import os
 import numpy as np
 
 from . import _core
-from .errors import InputError
+from .errors import InputError, integer
 
 _STATE = ("x_km", "y_km", "z_km", "vx_km_s", "vy_km_s", "vz_km_s")
 
@@ -135,7 +135,7 @@ class Campaign:
         """The retained trajectory of one run (retain="full"): from results.h5, or from the
         run's CSV (format="csv", or a campaign of an ltsg before results.h5)."""
         path = os.path.join(self.out_dir, "runs", governor,
-                            f"run_{int(run_index):06d}.trajectory.csv")
+                            f"run_{integer('run_index', run_index):06d}.trajectory.csv")
         if os.path.exists(path):
             return read_trajectory(path)
         return read_results_trajectory(os.path.join(self.out_dir, "results.h5"), governor,
@@ -155,7 +155,8 @@ class Campaign:
 def read_results_trajectory(path, governor, run_index=0):
     """One run's trajectory from a results.h5 (docs/results.md), validated, with the keys of
     :attr:`ltsg.Mission.trajectory`. h5py reads the file too; this needs nothing but ltsg."""
-    return _core.read_results_trajectory(os.fspath(path), governor, int(run_index))
+    return _core.read_results_trajectory(os.fspath(path), governor,
+                                         integer("run_index", run_index))
 
 
 def read_campaign(path):

@@ -7,7 +7,7 @@ import os
 import tomllib
 
 from . import _core
-from .errors import InputError
+from .errors import InputError, integer
 
 
 def _toml_value(key, value):
@@ -108,7 +108,8 @@ class Scenario:
     def deputy_start(self, seed=1, run_index=None):
         """The Deputy's ECI state at t = 0 that simulate flies: the nominal start, or dispersed
         draw run_index of seed (km, km/s)."""
-        return self._core.deputy_start(int(seed), None if run_index is None else int(run_index))
+        return self._core.deputy_start(
+            integer("seed", seed), None if run_index is None else integer("run_index", run_index))
 
     def to_dict(self):
         """Every key of the resolved scenario as nested dicts."""

@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -121,7 +122,23 @@ State StateFrom(const py::array_t<double, py::array::c_style | py::array::forcec
   return x;
 }
 
-// A trajectory table (results.h5) with the keys of Mission.trajectory.
+// A state a governor decides on: NaN or infinite entries are refused, naming the entry (a
+// governor fed NaN would return NaN thrust).
+State FiniteState(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                  const char* what) {
+  const State x = StateFrom(a, what);
+  for (int i = 0; i < 6; ++i)
+    if (!std::isfinite(x[i]))
+      throw InputError(
+          what, "[" + std::to_string(i) + "]",
+          "= " + std::to_string(x[i]) + ": not finite (ECI position km, velocity km/s)");
+  return x;
+}
+
+// Latest mission time a step may name, s: the shift's arithmetic needs the time to about a
+// microsecond, which a double keeps up to here (0.1 us at 1e9 s).
+constexpr double kMaxStepTimeS = 1e9;
+
 py::dict TableDict(const io::TrajectoryTable& t) {
   const std::size_t n = t.rows();
   py::dict d;
@@ -471,6 +488,16 @@ void TranslateErrors(std::exception_ptr p) {  // NOLINT(performance-unnecessary-
   }
 }
 
+// A control step a governor is asked about: k >= 0, and its time within kMaxStepTimeS.
+void CheckStep(const Governor& g, long k, const char* what) {
+  const double t_s = static_cast<double>(k) * g.model().dt_s();
+  if (k < 0 || t_s > kMaxStepTimeS)
+    throw InputError(std::string(what) + ": k", std::to_string(k),
+                     "must be a control step in [0, " +
+                         std::to_string(static_cast<long>(kMaxStepTimeS / g.model().dt_s())) +
+                         "] (mission time 0 to 1e9 s)");
+}
+
 }  // namespace
 }  // namespace ltsg::python
 
@@ -569,13 +596,17 @@ PYBIND11_MODULE(_core, m) {
           "initialize",
           [](Governor& g, long k,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& x) {
-            return g.Initialize(k, StateFrom(x, "initialize: state"));
+            CheckStep(g, k, "initialize");
+            return g.Initialize(k, FiniteState(x, "initialize: state"));
           },
           py::arg("k"), py::arg("state"))
       .def(
           "update",
           [](Governor& g, long k,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& x) {
+            CheckStep(g, k, "update");
+            // A non-finite state is flagged unverified, not raised (a flight loop's NaN
+            // estimate: shift_governor.hpp); initialize and control refuse it.
             return g.Update(k, StateFrom(x, "update: state"));
           },
           py::arg("k"), py::arg("state"))
@@ -589,7 +620,8 @@ PYBIND11_MODULE(_core, m) {
           "control",
           [](const Governor& g, long k,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& x) {
-            const Vector3 u = g.model().Control(k, StateFrom(x, "control: state"), g.t_back_s());
+            CheckStep(g, k, "control");
+            const Vector3 u = g.model().Control(k, FiniteState(x, "control: state"), g.t_back_s());
             py::array_t<double> a(3);
             for (int i = 0; i < 3; ++i) a.mutable_data()[i] = u[i];
             return a;

@@ -97,3 +97,10 @@ def test_a_campaign_directory_written_by_the_cli_reads_back(cli, tmp_path):
     traj = c.trajectory(1, "tsg")
     assert traj["deputy_eci"].shape[1] == 6
     assert c.records()[1]["run_index"] == 1
+
+
+@pytest.mark.parametrize("jobs", [-1, 1.5])
+def test_negative_or_fractional_jobs_are_refused(leo, tmp_path, jobs):
+    with pytest.raises(ltsg.InputError, match="jobs"):
+        ltsg.campaign(leo, runs=2, jobs=jobs, out=tmp_path / "c")
+    assert not (tmp_path / "c").exists()

@@ -66,3 +66,20 @@ def test_the_own_plant_example_docks_under_j2_and_drag():
     lines = dict(line.split(None, 1) for line in r.stdout.splitlines())
     assert int(lines["violations"]) == 0 and int(lines["unverified_updates"]) == 0
     assert float(lines["final_distance_km"]) < 1e-3
+
+
+def test_initialize_and_control_refuse_a_non_finite_state_and_a_bad_step(leo):
+    g = ltsg.Governor(leo, "tsg")
+    bad = leo.deputy_start().copy()
+    bad[2] = np.nan
+    with pytest.raises(ltsg.InputError, match="not finite") as e:
+        g.initialize(0, bad)
+    assert e.value.key == "[2]"
+    g.initialize(0, leo.deputy_start())
+    with pytest.raises(ltsg.InputError, match="not finite"):
+        g.control(0, bad)
+    for k in (-10, 10**12):
+        with pytest.raises(ltsg.InputError, match="control step"):
+            g.update(k, leo.deputy_start())
+        with pytest.raises(ltsg.InputError, match="control step"):
+            g.control(k, leo.deputy_start())

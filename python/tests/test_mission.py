@@ -109,3 +109,9 @@ def test_to_pandas_has_the_csv_columns(leo):
     pd = pytest.importorskip("pandas")
     df = ltsg.simulate(leo, governor="none").to_pandas()
     assert isinstance(df, pd.DataFrame) and "deputy_x_km" in df.columns
+
+
+@pytest.mark.parametrize("run_index", [1.5, 1.0, "1", True, -1, 2**64])
+def test_a_run_index_that_is_not_an_exact_integer_is_refused(leo, run_index):
+    with pytest.raises(ltsg.InputError, match="run_index"):
+        ltsg.simulate(leo, run_index=run_index, record_trajectory=False)

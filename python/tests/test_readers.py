@@ -62,3 +62,17 @@ def test_a_simulate_directory_reads_back(cli, tmp_path):
     t = ltsg.read_trajectory(tmp_path / "m" / "trajectory.csv")
     assert s["governor"] == "none"
     assert t["t_s"].shape[0] == t["u_km_s2"].shape[0] > 1000
+
+
+@pytest.mark.parametrize("array", ["deputy_eci", "rel_position_vnb_km"])
+def test_a_tampered_results_trajectory_is_refused_as_inspect_refuses_it(cli, tmp_path, array):
+    h5py = pytest.importorskip("h5py")
+    out = tmp_path / "m"
+    run_cli(cli, "simulate", LEO, "--governor", "none", "--out", str(out), "--quiet",
+            "--set", "mission.duration_periods=0.2")
+    path = out / "results.h5"
+    assert ltsg.read_results_trajectory(path, "none", 0)["t_s"].shape[0] > 0
+    with h5py.File(path, "r+") as f:
+        f["trajectories"][array][5, 0] += 1.0  # one km
+    with pytest.raises(ltsg.DatasetError, match="changed or damaged"):
+        ltsg.read_results_trajectory(path, "none", 0)

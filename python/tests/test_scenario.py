@@ -92,3 +92,10 @@ def test_scenarios_of_the_tree_all_load():
     for name in sorted(os.listdir(os.path.join(SOURCE_DIR, "scenarios"))):
         if name.endswith(".toml"):
             assert ltsg.load_scenario(os.path.join(SOURCE_DIR, "scenarios", name)).name
+
+
+@pytest.mark.parametrize("value", [2**64, np.uint64(2**64 - 1)])
+def test_an_integer_override_out_of_range_is_named_not_called_a_string(value):
+    with pytest.raises(ltsg.InputError, match="out of the range of a TOML integer") as e:
+        ltsg.load_scenario(LEO, {"controller.substeps": value})
+    assert e.value.key == "controller.substeps"

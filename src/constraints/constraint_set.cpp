@@ -15,6 +15,8 @@ void ConstraintOptions::Validate() const {
   LTSG_CHECK_ARG(g2_1_s >= 0.0 && std::isfinite(g2_1_s), "g2_1_s must be >= 0");
   LTSG_CHECK_ARG(g3_km_s >= 0.0 && std::isfinite(g3_km_s), "g3_km_s must be >= 0");
   LTSG_CHECK_ARG(r_contact_km >= 0.0 && std::isfinite(r_contact_km), "r_contact_km must be >= 0");
+  LTSG_CHECK_ARG(contact_speed_km_s > 0.0 && std::isfinite(contact_speed_km_s),
+                 "contact_speed_km_s must be > 0");
   LTSG_CHECK_ARG(cone_margin_km >= 0.0 && std::isfinite(cone_margin_km),
                  "cone_margin_km must be >= 0");
   LTSG_CHECK_ARG(violation_tol >= 0.0, "violation_tol must be >= 0");

@@ -45,8 +45,7 @@ InitialShiftSummary HybridGovernor::Initialize(long k0, const State& deputy) {
   const double sign = model_->shift_sign();
   InitialShiftSummary out;
   const bool docked =
-      deputy.allFinite() && (Position(deputy) - Position(model_->ChiefAt(k0))).norm() <=
-                                model_->constraints().options().r_contact_km;
+      deputy.allFinite() && model_->constraints().InContact(model_->ChiefAt(k0), deputy);
   if (deputy.allFinite() && !docked) {
     // No shift is in force yet: the feature says one period away from 0 (SPEC §6).
     predictor_->Observe(model_->TimeOfStep(k0), model_->ChiefAt(k0), deputy,

@@ -84,7 +84,8 @@ UpdateSummary::Termination TerminationOf(double t_back_prev_s, double t_back_s) 
 
 namespace {
 
-// The start is docked (SPEC §4): inside the contact radius, t_back = 0 from the first step.
+// The start is docked (SPEC §4): a soft contact (ConstraintSet::SoftContact), t_back = 0 from
+// the first step.
 InitialShiftSummary DockedStart(const ClosedLoopModel& model,
                                 long k0,
                                 const State& deputy,
@@ -134,8 +135,16 @@ InitialShiftSummary FindInitialShift(const ClosedLoopModel& model,
   const Vector3 r_d = Position(deputy);
   const State chief0 = eph.StateAt(t0);
   const double d0 = (Position(chief0) - r_d).norm();
-  if (d0 <= model.constraints().options().r_contact_km)
+  if (model.constraints().SoftContact(chief0, deputy))
     return DockedStart(model, k0, deputy, d0, certificate, start);
+  if (model.constraints().InContact(chief0, deputy)) {
+    out.message = Format(
+        "a hard contact, not a docking: the start is %.6g km from the Chief, inside the contact "
+        "radius, at %.6g km/s, above the soft-docking bound",
+        d0, (Velocity(deputy) - Velocity(chief0)).norm());
+    out.time_s = SecondsSince(start);
+    return out;
+  }
   auto distance = [&](double s) { return (Position(eph.StateAt(t0 + s)) - r_d).norm(); };
 
   // Coarse scan over the table nodes within half a period on the approach side, then a

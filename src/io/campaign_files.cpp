@@ -23,6 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
+constexpr const char* kRecordChecksumKey = "record_sha256";
+
 // 2: the kept shift's verification (unverified_updates, budget_limited_updates,
 // maintenance_updates, extension_steps, update_steps_max). 3: every counter of the metrics table
 // (sim::CounterFields). Counters a record of an older version lacks read as 0.
@@ -114,13 +116,26 @@ std::filesystem::path TrajectoryPath(const std::filesystem::path& dir,
   return dir / "runs" / gov / fmt::format("run_{:06d}.trajectory.csv", k);
 }
 
-std::string RunRecordFileText(const RunRecord& r) { return RecordJson(r, true).dump(2) + "\n"; }
+// The checksum of a record file's content: SHA-256 of its JSON with keys sorted, without the
+// checksum itself (independent of key order and number spelling).
+std::string RecordChecksum(nlohmann::json j) {
+  j.erase(kRecordChecksumKey);
+  return Sha256Hex(j.dump());
+}
+
+std::string RunRecordFileText(const RunRecord& r) {
+  json j = RecordJson(r, true);
+  j[kRecordChecksumKey] = RecordChecksum(nlohmann::json::parse(j.dump()));
+  return j.dump(2) + "\n";
+}
 
 std::string DeterministicJson(const RunRecord& r) { return RecordJson(r, false).dump(); }
 
-RunRecord ReadRunRecord(const std::string& path) { return ParseRunRecord(ReadText(path), path); }
+RunRecord ReadRunRecord(const std::string& path, bool require_checksum) {
+  return ParseRunRecord(ReadText(path), path, require_checksum);
+}
 
-RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
+RunRecord ParseRunRecord(const std::string& text, const std::string& path, bool require_checksum) {
   json j;
   try {
     j = json::parse(text);
@@ -128,6 +143,18 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path) {
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(path, "", "expected a JSON object");
+  if (j.contains(kRecordChecksumKey)) {
+    const std::string want = RecordChecksum(nlohmann::json::parse(text));
+    if (!j[kRecordChecksumKey].is_string() || j[kRecordChecksumKey].get<std::string>() != want)
+      throw InputError(path, kRecordChecksumKey,
+                       "does not match the record's content: the record was edited or damaged; "
+                       "delete it (the run is flown again on --resume) or use a new --out");
+  } else if (require_checksum) {
+    throw InputError(path, kRecordChecksumKey,
+                     "missing: the record was written by an ltsg before records carried a "
+                     "checksum, or edited; delete it (the run is flown again on --resume) or use "
+                     "a new --out");
+  }
   RunRecord r;
   // Every field is type- and range-checked before conversion: nlohmann's get<> of a float into
   // an integer is undefined behaviour (found by record_fuzzer).
@@ -284,7 +311,6 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
   summary["drawn"] = drawn;
   summary["rejected"] = rejected;
   json govs = json::object();
-  std::string identity;
   for (const auto& g : governors) {
     int n = 0, ok = 0;
     sim::MissionCounters total;
@@ -314,7 +340,6 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
       every_update += r.update_time_histogram;
       worst(&worst_h1, r.max_h1);
       worst(&worst_h3, r.max_h3_km_s);
-      identity += DeterministicJson(r);
     }
     const double active = static_cast<double>(total.active_updates);
     const double bisect = static_cast<double>(total.bisection_updates);
@@ -361,7 +386,7 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
     govs[g] = gj;
   }
   summary["governors"] = govs;
-  summary["results_sha256"] = Sha256Hex(identity);  // timings excluded: bit-reproducibility check
+  summary["results_sha256"] = ResultsSha256(records, governors);
   ResultsInfo info;
   info.kind = "campaign";
   info.scenario = sc.name;
@@ -394,6 +419,15 @@ void RemoveStaleTemporaries(const std::filesystem::path& dir) {
         name.find(".tmp.") != std::string::npos)
       fs::remove(e.path());
   }
+}
+
+std::string ResultsSha256(const std::vector<RunRecord>& records,
+                          const std::vector<std::string>& governors) {
+  Sha256 h;
+  for (const auto& g : governors)
+    for (const auto& r : records)
+      if (r.governor == g) h.Update(DeterministicJson(r));
+  return h.HexDigest();
 }
 
 std::vector<RunRecord> ReadAllRecords(const std::filesystem::path& dir,

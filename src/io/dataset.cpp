@@ -47,6 +47,8 @@ using json = nlohmann::ordered_json;
 
 constexpr char kPartMagic[8] = {'L', 'T', 'S', 'G', 'P', 'R', 'T', '1'};
 constexpr char kRelabelledPartMagic[8] = {'L', 'T', 'S', 'G', 'P', 'R', 'T', '2'};
+// Every part ends with the SHA-256 of what precedes it, in hex.
+constexpr std::size_t kPartTrailerBytes = 64;
 constexpr int kValuesPerSample = 14;  // t, chief (6), deputy (6), t_back (+ t_back_prev: 15)
 // Split stream: a fixed run index far from any trajectory's, so the split never shares draws.
 constexpr std::uint64_t kSplitStream = 0xffffffff00000001ULL;
@@ -80,11 +82,22 @@ std::string EncodePart(const TrajectorySamples& s) {
     put(&s.t_back_s[i], 8);
     if (relabelled) put(&s.t_back_prev_s[i], 8);
   }
+  out += Sha256Hex(out);  // the trailer: a damaged part is refused, never assembled
   return out;
 }
 
-TrajectorySamples DecodePart(const fs::path& p) {
-  const std::string b = ReadText(p);
+}  // namespace
+
+TrajectorySamples ParseDatasetPart(std::string b, const std::string& source, std::uint64_t index) {
+  const fs::path p(source);
+  if (b.size() < kPartTrailerBytes)
+    Bad(p.string(), "", "not an ltsg trajectory part (shorter than its checksum)");
+  const std::string trailer = b.substr(b.size() - kPartTrailerBytes);
+  b.resize(b.size() - kPartTrailerBytes);
+  if (Sha256Hex(b) != trailer)
+    Bad(p.string(), "sha256",
+        "does not match the part's content: the part was damaged (or written by an ltsg before "
+        "parts carried a checksum); delete it and rerun with --resume to fly it again");
   const std::size_t head = sizeof(kPartMagic) + 8 + 8 + 1 + 48;
   const bool relabelled = b.size() >= head && std::memcmp(b.data(), kRelabelledPartMagic,
                                                           sizeof(kRelabelledPartMagic)) == 0;
@@ -119,7 +132,18 @@ TrajectorySamples DecodePart(const fs::path& p) {
     get(&s.t_back_s[i], 8);
     if (relabelled) get(&s.t_back_prev_s[i], 8);
   }
+  if (s.index != index)
+    Bad(p.string(), "index",
+        fmt::format("holds trajectory {}, its name says {}: delete it and rerun with --resume",
+                    s.index, index));
   return s;
+}
+
+namespace {
+
+// Decodes part `p`, which must hold trajectory `index`, and checks its SHA-256 trailer.
+TrajectorySamples DecodePart(const fs::path& p, std::uint64_t index) {
+  return ParseDatasetPart(ReadText(p), p.string(), index);
 }
 
 std::vector<double> Flatten(const std::vector<State>& v) {
@@ -213,11 +237,11 @@ void WriteDataset(const Dataset& d, const std::string& path) {
     throw std::invalid_argument("WriteDataset: a relabelled dataset is schema 2, and only it");
   if (d.relabel && d.t_back_prev_s.size() != d.samples())
     throw std::invalid_argument("WriteDataset: t_back_prev_s needs one value per sample");
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  internal::QuietHdf5();
   const fs::path target(path);
   const fs::path tmp =
       target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
-  {
+  try {
     H5Handle file{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     if (file.id < 0) throw IoError(tmp.string() + ": cannot create HDF5 file");
     const int version = d.schema_version;
@@ -255,6 +279,15 @@ void WriteDataset(const Dataset& d, const std::string& path) {
     if (d.relabel)
       WriteArray(sg.id, "t_back_prev_s", H5T_NATIVE_DOUBLE, {n}, d.t_back_prev_s.data());
     Check(H5Fflush(file.id, H5F_SCOPE_GLOBAL), "flush");
+    internal::CloseChecked(file, tmp.string());
+    internal::FsyncChecked(tmp.string());
+    // Read back before it replaces anything: HDF5 does not report every failed write (a full
+    // disk), and a damaged file must never take the place of the inputs it was made from.
+    ReadDataset(tmp.string());
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw IoError(fmt::format("{}: not written: {}{}", path, e.what(), DiskNote(target)));
   }
   if (std::rename(tmp.c_str(), target.c_str()) != 0) {
     fs::remove(tmp);
@@ -265,9 +298,9 @@ void WriteDataset(const Dataset& d, const std::string& path) {
 std::string DatasetContentSha256(const Dataset& d) { return ContentHash(d); }
 
 Dataset ReadDataset(const std::string& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  internal::QuietHdf5();
   std::error_code ec;
-  if (!fs::exists(path, ec)) Bad(path, "", "no such file");
+  CheckExists(path, ExitCode::kDataset);
   if (fs::is_directory(path, ec)) Bad(path, "", "is a directory, expected an HDF5 file");
   CheckRegularFile(path, ExitCode::kDataset, std::numeric_limits<std::uintmax_t>::max());
   if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file");
@@ -276,19 +309,25 @@ Dataset ReadDataset(const std::string& path) {
   const internal::H5Reader r(path, ExitCode::kDataset);
   Dataset d;
   d.path = path;
-  d.schema_version = r.NumberAttr<int>(file.id, "schema_version", H5T_NATIVE_INT, H5T_INTEGER);
-  if (d.schema_version != kDatasetSchemaVersion && d.schema_version != kRelabelledSchemaVersion)
+  // Read in 64 bits: HDF5 would clamp a larger stored value into an int.
+  const std::int64_t version =
+      r.NumberAttr<std::int64_t>(file.id, "schema_version", H5T_NATIVE_INT64, H5T_INTEGER);
+  if (version != kDatasetSchemaVersion && version != kRelabelledSchemaVersion)
     Bad(path, "attribute schema_version",
-        fmt::format("{} is not supported; this ltsg reads versions {} and {}", d.schema_version,
+        fmt::format("{} is not supported; this ltsg reads versions {} and {}", version,
                     kDatasetSchemaVersion, kRelabelledSchemaVersion));
+  d.schema_version = static_cast<int>(version);
   if (d.schema_version == kRelabelledSchemaVersion) {
     RelabelProvenance rp;
     rp.model_name = r.StringAttr(file.id, "relabel_model");
     rp.model_sha256 = r.StringAttr(file.id, "relabel_model_sha256");
     rp.rule = r.StringAttr(file.id, "relabel_rule");
-    rp.round = r.NumberAttr<int>(file.id, "relabel_round", H5T_NATIVE_INT, H5T_INTEGER);
-    if (rp.round < 1)
-      Bad(path, "attribute relabel_round", fmt::format("= {}: must be >= 1", rp.round));
+    const std::int64_t round =
+        r.NumberAttr<std::int64_t>(file.id, "relabel_round", H5T_NATIVE_INT64, H5T_INTEGER);
+    if (round < 1 || round > std::numeric_limits<int>::max())
+      Bad(path, "attribute relabel_round",
+          fmt::format("= {}: must be in [1, {}]", round, std::numeric_limits<int>::max()));
+    rp.round = static_cast<int>(round);
     d.relabel = rp;
   }
   d.scenario_name = r.StringAttr(file.id, "scenario");
@@ -403,7 +442,7 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
   for (int k = 0; k < total; ++k) {
     const fs::path p = PartPath(path, static_cast<std::uint64_t>(k));
     if (!fs::exists(p)) continue;
-    trajs.push_back(DecodePart(p));
+    trajs.push_back(DecodePart(p, static_cast<std::uint64_t>(k)));
   }
   res.parts_present = static_cast<int>(trajs.size());
   if (res.parts_present < total) return res;  // other shards still running

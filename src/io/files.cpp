@@ -1,8 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/io/files.hpp"
 
+#include <fmt/format.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -22,9 +27,33 @@ std::string ProgramIdentityJson() {
   return j.dump();
 }
 
+std::string DiskNote(const std::string& path) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  struct statvfs vfs {};
+  if (::statvfs(dir.c_str(), &vfs) != 0) return "";
+  const double unit = static_cast<double>(vfs.f_frsize) / 1e6;
+  return fmt::format("; {:.1f} MB free of {:.1f} MB on the file system of {}",
+                     unit * static_cast<double>(vfs.f_bavail),
+                     unit * static_cast<double>(vfs.f_blocks), dir.string());
+}
+
+void CheckExists(const std::string& path, ExitCode code) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) return;
+  const int err = errno;
+  struct stat lst {};
+  if (err == ELOOP) throw InputError(path, "", "is a symlink loop (or lies under one)", code);
+  if (err == ENOENT && ::lstat(path.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode))
+    throw InputError(path, "", "is a symlink to nothing", code);
+  if (err == ENOENT || err == ENOTDIR) throw InputError(path, "", "no such file", code);
+  throw InputError(path, "", std::string("cannot be reached: ") + std::strerror(err), code);
+}
+
 void CheckRegularFile(const std::string& path, ExitCode code, std::uintmax_t max_bytes) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return;  // the open below reports it
+  if (::stat(path.c_str(), &st) != 0) CheckExists(path, code);
   if (!S_ISREG(st.st_mode))
     throw InputError(path, "",
                      S_ISDIR(st.st_mode) ? "is a directory, expected a file"

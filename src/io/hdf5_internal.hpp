@@ -3,10 +3,13 @@
 // (no timestamps) and a validating reader.
 #pragma once
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -22,6 +25,19 @@ struct H5Handle {
     if (id >= 0) close(id);
   }
 };
+
+/// Called before every use of HDF5: its automatic error printing off (errors become IoError or
+/// InputError here), and its exit-time cleanup off. After a failed write (a full disk) HDF5 1.10
+/// keeps a half-closed file in its tables and its atexit handler crashes on it (SIGSEGV after
+/// the I/O error was reported); the process's files are closed by the kernel at exit anyway.
+inline void QuietHdf5() {
+  static const bool once = [] {
+    H5dont_atexit();  // must precede the library's initialization, hence first
+    return true;
+  }();
+  (void)once;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 inline void Check(herr_t status, const std::string& what) {
   if (status < 0) throw IoError("HDF5: " + what + " failed");
@@ -54,6 +70,25 @@ inline hid_t CreateGroup(hid_t file, const char* name) {
   H5Handle gcpl{H5Pcreate(H5P_GROUP_CREATE), H5Pclose};
   Check(H5Pset_obj_track_times(gcpl.id, false), "track times");
   return H5Gcreate2(file, name, H5P_DEFAULT, gcpl.id, H5P_DEFAULT);
+}
+
+/// Closes `file` and checks it: HDF5 writes much of a file at close, so a full disk often shows
+/// only here. Throws IoError naming `path`.
+inline void CloseChecked(H5Handle& file, const std::string& path) {
+  const herr_t closed = H5Fclose(file.id);
+  file.id = -1;
+  if (closed < 0) throw IoError(path + ": HDF5: close failed (is the disk full?)");
+}
+
+/// Flushes `path` to the disk (after its writer closed it). Throws IoError with the reason.
+inline void FsyncChecked(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    throw IoError(path + ": fsync failed: " + std::strerror(err));
+  }
+  if (::close(fd) != 0) throw IoError(path + ": close failed: " + std::strerror(errno));
 }
 
 /// Validating reader: every problem is an InputError naming the file and the field.

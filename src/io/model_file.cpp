@@ -24,6 +24,15 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
+
+// model.json's hash of itself: the SHA-256 of its JSON with keys sorted, without this key and
+// without "name" (the directory's name, which dagger.py --install sets).
+constexpr const char* kModelContentKey = "content_sha256";
+std::string ModelContentSha256(nlohmann::json j) {
+  j.erase(kModelContentKey);
+  j.erase("name");
+  return Sha256Hex(j.dump());
+}
 using internal::H5Handle;
 
 [[noreturn]] void Bad(const std::string& file, const std::string& field, const std::string& why) {
@@ -44,8 +53,22 @@ void WriteMatrix(hid_t file, const char* name, const Eigen::MatrixXd& m, bool ve
   }
 }
 
+void WriteWeightsUnnamed(const learn::PhaseModel& p, const fs::path& path);
+
+// Errors name the file and its disk.
 void WriteWeights(const learn::PhaseModel& p, const fs::path& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  try {
+    WriteWeightsUnnamed(p, path);
+  } catch (const IoError& e) {
+    const std::string what = e.what();
+    throw IoError(what.rfind(path.string(), 0) == 0
+                      ? what + DiskNote(path.string())
+                      : fmt::format("{}: {}{}", path.string(), what, DiskNote(path.string())));
+  }
+}
+
+void WriteWeightsUnnamed(const learn::PhaseModel& p, const fs::path& path) {
+  internal::QuietHdf5();
   H5Handle f{H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
   if (f.id < 0) throw IoError(path.string() + ": cannot create HDF5 file");
   const int version = learn::kModelSchemaVersion;
@@ -77,6 +100,8 @@ void WriteWeights(const learn::PhaseModel& p, const fs::path& path) {
   const Eigen::MatrixXd b = Eigen::MatrixXd::Constant(1, 1, w.fc_bias);
   WriteMatrix(f.id, "fc.bias", b, true);
   internal::Check(H5Fflush(f.id, H5F_SCOPE_GLOBAL), "flush");
+  internal::CloseChecked(f, path.string());
+  internal::FsyncChecked(path.string());
 }
 
 // `want` holds the architecture, features, hidden size and window model.json declares.
@@ -84,7 +109,7 @@ learn::NetWeights ReadWeights(const std::string& path,
                               const learn::NetWeights& want,
                               const std::string& phase) {
   const int features = want.features, hidden = want.hidden;
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  internal::QuietHdf5();
   std::error_code ec;
   if (!fs::exists(path, ec)) Bad(path, "", "no such file (listed in model.json)");
   CheckRegularFile(path, ExitCode::kModel);
@@ -264,6 +289,7 @@ void WriteModel(const learn::PredictorModel& m,
          {"near_distance_km", m.near_distance_km},
          {"phases", phases},
          {"program", json::parse(ProgramIdentityJson())}};
+  j[kModelContentKey] = ModelContentSha256(nlohmann::json::parse(j.dump()));
   WriteFileAtomic((tmp / "model.json").string(), j.dump(2) + "\n");
   for (const auto& [name, content] : extra_files) WriteFileAtomic((tmp / name).string(), content);
   staging.Commit();
@@ -394,7 +420,22 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
   const std::string file = (fs::path(dir) / "model.json").string();
   if (!fs::exists(file, ec)) Bad(file, "", "no such file: not a model directory");
   std::vector<std::string> shas;
-  learn::PredictorModel m = ParseModelManifest(ReadTextFile(file, ExitCode::kModel), file, &shas);
+  const std::string text = ReadTextFile(file, ExitCode::kModel);
+  learn::PredictorModel m = ParseModelManifest(text, file, &shas);
+  // model.json as a whole is bound (its normalization, windows, periods change a flight): only
+  // the name, which is the directory's, may be edited.
+  const nlohmann::json j = nlohmann::json::parse(text);
+  const std::string content = ModelContentSha256(j);
+  if (!j.contains(kModelContentKey))
+    Bad(file, kModelContentKey,
+        fmt::format("missing: written by an ltsg before model.json carried its content hash, or "
+                    "edited; retrain it (its content hashes to {})",
+                    content));
+  if (!j[kModelContentKey].is_string() || j[kModelContentKey].get<std::string>() != content)
+    Bad(file, kModelContentKey,
+        fmt::format("{} does not match the content ({}): model.json was edited or damaged (only "
+                    "\"name\" may be changed); retrain, or restore the file",
+                    j[kModelContentKey].dump(), content));
   for (std::size_t i = 0; i < m.phases.size(); ++i) {
     learn::PhaseModel& p = m.phases[i];
     const std::string pre = fmt::format("phases[{}].", i);

@@ -37,8 +37,11 @@ void WriteFileAtomic(const std::string& path, std::string_view content) {
   const fs::path tmp =
       target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw IoError(fmt::format("{}: cannot create: {}", tmp.string(), std::strerror(errno)));
+  if (fd < 0) {
+    const int err = errno;
+    throw IoError(
+        fmt::format("{}: cannot create: {}{}", tmp.string(), std::strerror(err), DiskNote(path)));
+  }
   const char* p = content.data();
   std::size_t left = content.size();
   while (left > 0) {
@@ -48,15 +51,18 @@ void WriteFileAtomic(const std::string& path, std::string_view content) {
       const int err = errno;
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw IoError(fmt::format("{}: write failed: {}", path, std::strerror(err)));
+      throw IoError(
+          fmt::format("{}: write failed: {}{}", path, std::strerror(err), DiskNote(path)));
     }
     p += n;
     left -= static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
+  const int synced = ::fsync(fd) == 0 ? 0 : errno;
+  const int closed = ::close(fd) == 0 ? 0 : errno;
+  if (synced != 0 || closed != 0) {
+    const int err = synced != 0 ? synced : closed;
     ::unlink(tmp.c_str());
-    throw IoError(fmt::format("{}: flush failed: {}", path, std::strerror(err)));
+    throw IoError(fmt::format("{}: flush failed: {}{}", path, std::strerror(err), DiskNote(path)));
   }
   if (std::rename(tmp.c_str(), target.c_str()) != 0) {
     const int err = errno;
@@ -94,6 +100,7 @@ std::string MissionSummaryJson(const Scenario& scenario,
   j["first_unverified_time_s"] = Opt(r.first_unverified_time_s);
   j["predicted_violation_time_s"] = Opt(r.predicted_violation_time_s);
   j["first_violation_time_s"] = Opt(r.first_violation_time_s);
+  j["hard_contact_time_s"] = Opt(r.hard_contact_time_s);
   j["max_prediction_steps"] = scenario.tsg.max_prediction_steps;
   j["learned"] = {{"initial_shift_predicted", r.initial_shift.learned},
                   {"inference_precision", learn::ToString(scenario.inference.precision)},

@@ -306,6 +306,27 @@ const std::vector<Column>& Columns() {
   return c;
 }
 
+// The Deputy relative to the Chief in the rotating VNB frame, of one trajectory row.
+State VnbOfRow(const double* row, double mu_km3_s2) {
+  State chief, deputy;
+  for (int k = 0; k < 6; ++k) {
+    chief[k] = row[1 + k];
+    deputy[k] = row[7 + k];
+  }
+  return astro::ToRotatingVnb(chief, deputy, mu_km3_s2);
+}
+
+// The attributes of the runs table.
+constexpr const char* kRunsFrame =
+    "rel_* : Deputy minus Chief at t0, ECI; deputy_* : Deputy at t0, ECI";
+constexpr const char* kRunsMissing = "NaN: max_h*, dock_time_s when the mission has none";
+std::string RunsUnits() {
+  std::string units;
+  for (const Member& m : Members())
+    if (!m.units.empty()) units += (units.empty() ? "" : "; ") + m.name + " " + m.units;
+  return units;
+}
+
 void SetDatasetAttrs(hid_t ds, const Column& c) {
   WriteStringAttr(ds, "units", c.units);
   WriteStringAttr(ds, "frame", c.frame);
@@ -393,6 +414,16 @@ RunRecord RecordOfMission(const std::string& scenario_hash,
   return r;
 }
 
+TrajectoryTable CheckedTrajectory(TrajectoryTable t,
+                                  const RunRecord& r,
+                                  const std::string& source) {
+  if (TrajectorySha256(t) != r.trajectory_sha256)
+    Bad(source, fmt::format("run {} ({}) trajectory_sha256", r.run_index, r.governor),
+        "differs from the run's record: the trajectory was damaged, truncated or belongs to "
+        "another run; delete it and its record, then --resume");
+  return t;
+}
+
 // ---- staged trajectories ----
 
 fs::path StagedTrajectoryPath(const fs::path& dir, const std::string& gov, std::uint64_t k) {
@@ -452,13 +483,14 @@ struct ResultsWriter::Impl {
 
 ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
     : impl_(std::make_unique<Impl>()) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  internal::QuietHdf5();
   Impl& w = *impl_;
   w.path = path;
   w.info = info;
   w.tmp = path.parent_path() / fmt::format(".{}.tmp.{}", path.filename().string(), ::getpid());
   w.file = H5Fcreate(w.tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (w.file < 0) throw IoError(w.tmp.string() + ": cannot create HDF5 file");
+  if (w.file < 0)
+    throw IoError(w.tmp.string() + ": cannot create HDF5 file" + DiskNote(w.tmp.string()));
   const hid_t f = w.file;
   const int version = kResultsSchemaVersion;
   WriteStringAttr(f, "format", kFormat);
@@ -471,7 +503,6 @@ ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
   WriteStringAttr(f, "governors", JoinNames(info.governors));
   WriteStringAttr(f, "retain", info.retain);
   WriteAttr(f, "mu_km3_s2", H5T_NATIVE_DOUBLE, &info.mu_km3_s2);
-  WriteStringAttr(f, "results_sha256", info.results_sha256);
   WriteStringAttr(f, "program", fmt::format("ltsg {} ({})", kVersion, GitCommit()));
   WriteStringAttr(f, "layout",
                   "runs: one row per (run, governor); trajectories/<array>: rows "
@@ -503,6 +534,15 @@ ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
 ResultsWriter::~ResultsWriter() = default;
 
 void ResultsWriter::Add(const RunRecord& record, const TrajectoryTable* trajectory) {
+  try {
+    AddUnnamed(record, trajectory);
+  } catch (const IoError& e) {
+    throw IoError(
+        fmt::format("{}: {}{}", impl_->path.string(), e.what(), DiskNote(impl_->path.string())));
+  }
+}
+
+void ResultsWriter::AddUnnamed(const RunRecord& record, const TrajectoryTable* trajectory) {
   Impl& w = *impl_;
   w.records.push_back(record);
   if (trajectory == nullptr) {
@@ -525,12 +565,7 @@ void ResultsWriter::Add(const RunRecord& record, const TrajectoryTable* trajecto
       if (col.first >= 0) {
         std::copy(row + col.first, row + col.first + col.width, out);
       } else {
-        State chief, deputy;
-        for (int k = 0; k < 6; ++k) {
-          chief[k] = row[1 + k];
-          deputy[k] = row[7 + k];
-        }
-        const State rel = astro::ToRotatingVnb(chief, deputy, w.info.mu_km3_s2);
+        const State rel = VnbOfRow(row, w.info.mu_km3_s2);
         for (int k = 0; k < 3; ++k) out[k] = Canonical(rel[(col.first == -1 ? 0 : 3) + k]);
       }
     }
@@ -549,6 +584,15 @@ void ResultsWriter::Add(const RunRecord& record, const TrajectoryTable* trajecto
 }
 
 void ResultsWriter::Commit() {
+  try {
+    CommitUnnamed();
+  } catch (const IoError& e) {
+    throw IoError(
+        fmt::format("{}: {}{}", impl_->path.string(), e.what(), DiskNote(impl_->path.string())));
+  }
+}
+
+void ResultsWriter::CommitUnnamed() {
   Impl& w = *impl_;
   const hid_t f = w.file;
   const Layout l = MakeLayout(std::vector<bool>(Members().size(), true));
@@ -569,26 +613,17 @@ void ResultsWriter::Commit() {
               H5Dclose};
   if (ds.id < 0) throw IoError("HDF5: cannot create dataset runs");
   if (n > 0) Check(H5Dwrite(ds.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows.data()), "runs");
-  std::string units;
-  for (const Member& m : ms)
-    if (!m.units.empty()) units += (units.empty() ? "" : "; ") + m.name + " " + m.units;
-  WriteStringAttr(ds.id, "units", units);
-  WriteStringAttr(ds.id, "frame",
-                  "rel_* : Deputy minus Chief at t0, ECI; deputy_* : Deputy at t0, ECI");
-  WriteStringAttr(ds.id, "missing", "NaN: max_h*, dock_time_s when the mission has none");
+  WriteStringAttr(f, "results_sha256", ResultsSha256(w.records, w.info.governors));
+  WriteStringAttr(ds.id, "units", RunsUnits());
+  WriteStringAttr(ds.id, "frame", kRunsFrame);
+  WriteStringAttr(ds.id, "missing", kRunsMissing);
   for (hid_t d : w.datasets) H5Dclose(d);
   w.datasets.clear();
   Check(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
   const herr_t closed = H5Fclose(f);
   w.file = -1;
   Check(closed, "close");
-  {
-    const int fd = ::open(w.tmp.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd >= 0) {
-      ::fsync(fd);
-      ::close(fd);
-    }
-  }
+  internal::FsyncChecked(w.tmp.string());
   if (std::rename(w.tmp.c_str(), w.path.c_str()) != 0)
     throw IoError(w.path.string() + ": rename failed: " + std::strerror(errno));
   w.committed = true;
@@ -609,11 +644,12 @@ struct ResultsFile::Impl {
 };
 
 ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>()) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  internal::QuietHdf5();
   Impl& r = *impl_;
   r.path = path;
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) Bad(path, "", "no such file");
+  CheckExists(path.string(), ExitCode::kDataset);
+  if (!fs::is_regular_file(path, ec)) Bad(path, "", "is not a regular file");
   if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file");
   r.file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (r.file < 0) Bad(path, "", "cannot open as HDF5");
@@ -621,7 +657,8 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
   const internal::H5Reader rd(path.string(), ExitCode::kDataset);
   if (!rd.HasAttr(f, "format") || rd.StringAttr(f, "format") != kFormat)
     Bad(path, "attribute format", "missing or not \"ltsg-results\": not an ltsg results file");
-  const int version = rd.NumberAttr<int>(f, "schema_version", H5T_NATIVE_INT, H5T_INTEGER);
+  const std::int64_t version =
+      rd.NumberAttr<std::int64_t>(f, "schema_version", H5T_NATIVE_INT64, H5T_INTEGER);
   if (version < 1 || version > kResultsSchemaVersion)
     Bad(path, "attribute schema_version",
         fmt::format("unsupported version {} (this ltsg reads 1 .. {})", version,
@@ -679,6 +716,31 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
     r.index[{run.record.governor, run.record.run_index}] = k;
   }
   if (n > 0) H5Dvlen_reclaim(mtype.id, space.id, H5P_DEFAULT, buf.data());
+  // The runs table and its attributes are bound: the attributes are what ltsg writes, the rows
+  // hash to results_sha256 (campaign_files.hpp, ResultsSha256).
+  for (const auto& [a, want] : {std::pair<const char*, std::string>{"units", RunsUnits()},
+                                {"frame", kRunsFrame},
+                                {"missing", kRunsMissing}}) {
+    if (!rd.HasAttr(ds.id, a)) Bad(path, std::string("runs attribute ") + a, "missing");
+    if (rd.StringAttr(ds.id, a) != want)
+      Bad(path, std::string("runs attribute ") + a,
+          fmt::format("is \"{}\", ltsg writes \"{}\": the file was edited", rd.StringAttr(ds.id, a),
+                      want));
+  }
+  {
+    std::vector<RunRecord> records;
+    records.reserve(r.runs.size());
+    for (const ResultsRun& run : r.runs) records.push_back(run.record);
+    const std::string h = ResultsSha256(records, r.info.governors);
+    if (h != r.info.results_sha256)
+      Bad(path, "runs",
+          r.info.results_sha256.empty()
+              ? std::string("no results_sha256 to check the table against: written by an ltsg "
+                            "before the runs table was bound; fly it again")
+              : fmt::format("hashes to {}, the attribute results_sha256 says {}: the table was "
+                            "edited or damaged",
+                            h.substr(0, 12), r.info.results_sha256.substr(0, 12)));
+  }
 
   // Trajectory arrays: shapes agree, offsets stay inside.
   hsize_t rows = 0;
@@ -703,8 +765,14 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
       Bad(path, name, fmt::format("{} rows, t_s has {}", dims[0], rows));
     rows = dims[0];
     first = false;
-    for (const char* a : {"units", "frame"})
+    for (const auto& [a, want] :
+         {std::pair<const char*, std::string>{"units", c.units}, {"frame", c.frame}}) {
       if (!rd.HasAttr(d.id, a)) Bad(path, name, std::string("attribute ") + a + " missing");
+      const std::string have = rd.StringAttr(d.id, a);
+      if (have != want)
+        Bad(path, name + " attribute " + a,
+            fmt::format("is \"{}\", ltsg writes \"{}\": the file was edited", have, want));
+    }
   }
   r.total_rows = rows;
   for (const ResultsRun& run : r.runs) {
@@ -742,8 +810,9 @@ TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
   TrajectoryTable t;
   t.values.resize(n * kTrajectoryColumns);
   std::vector<double> buf;
+  std::vector<std::vector<double>> vnb;  // the stored VNB columns, checked below
   for (const Column& c : Columns()) {
-    if (c.first < 0 || n == 0) continue;
+    if (n == 0) continue;
     const std::string name = std::string("trajectories/") + c.name;
     H5Handle d{H5Dopen2(r.file, name.c_str(), H5P_DEFAULT), H5Dclose};
     H5Handle fspace{H5Dget_space(d.id), H5Sclose};
@@ -755,9 +824,40 @@ TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
     buf.resize(n * static_cast<std::size_t>(c.width));
     if (H5Dread(d.id, H5T_NATIVE_DOUBLE, mspace.id, fspace.id, H5P_DEFAULT, buf.data()) < 0)
       Bad(r.path, name, "cannot read (damaged chunk?)");
+    if (c.first < 0) {
+      vnb.push_back(buf);
+      continue;
+    }
     for (hsize_t k = 0; k < n; ++k)
       std::copy(buf.data() + k * c.width, buf.data() + (k + 1) * c.width,
                 t.values.data() + k * kTrajectoryColumns + c.first);
+  }
+  // Every reader gets what inspect approves: the ECI columns hash to the record's
+  // trajectory_sha256, and the VNB columns are their rotation, bit for bit.
+  const std::string where =
+      fmt::format("trajectories (run {}, {})", run.record.run_index, run.record.governor);
+  const std::string h = TrajectorySha256(t);
+  if (h != run.record.trajectory_sha256)
+    Bad(r.path, where,
+        fmt::format("hash {} differs from the record's trajectory_sha256 {}: the values were "
+                    "changed or damaged",
+                    h.substr(0, 12), run.record.trajectory_sha256.substr(0, 12)));
+  std::size_t v = 0;
+  for (const Column& c : Columns()) {
+    if (c.first >= 0 || n == 0) continue;
+    const std::vector<double>& stored = vnb[v++];
+    for (hsize_t k = 0; k < n; ++k) {
+      const State rel = VnbOfRow(t.row(k), r.info.mu_km3_s2);
+      for (int e = 0; e < 3; ++e) {
+        const double want = Canonical(rel[(c.first == -1 ? 0 : 3) + e]);
+        const double have = stored[k * 3 + static_cast<std::size_t>(e)];
+        if (std::memcmp(&want, &have, sizeof want) != 0)
+          Bad(r.path, fmt::format("{} {}", where, c.name),
+              fmt::format("row {}: {} is not the rotation of the ECI states ({}): the values "
+                          "were changed or damaged",
+                          k, have, want));
+      }
+    }
   }
   return t;
 }
@@ -769,13 +869,7 @@ std::string ResultsFile::Validate() const {
     const ResultsRun& run = r.runs[i];
     if (run.offset < 0) continue;
     ++kept;
-    const std::string h = TrajectorySha256(Trajectory(i));
-    if (h != run.record.trajectory_sha256)
-      Bad(r.path,
-          fmt::format("trajectories (run {}, {})", run.record.run_index, run.record.governor),
-          fmt::format("hash {} differs from the record's trajectory_sha256 {}: the values were "
-                      "changed or damaged",
-                      h.substr(0, 12), run.record.trajectory_sha256.substr(0, 12)));
+    Trajectory(i);  // checks the hash and the VNB columns
   }
   std::map<std::string, std::pair<int, int>> per;  // governor -> runs, successes
   for (const ResultsRun& run : r.runs) {
@@ -791,12 +885,14 @@ std::string ResultsFile::Validate() const {
       r.total_rows, r.info.retain);
   for (const auto& [g, p] : per)
     out += fmt::format("  {}: {} runs, {} succeeded\n", g, p.first, p.second);
-  out += "  every kept trajectory's SHA-256 matches its record\n";
+  out +=
+      "  the runs table hashes to results_sha256; every kept trajectory's SHA-256 matches its "
+      "record and its VNB arrays are the rotation of its ECI states\n";
   return out;
 }
 
 bool IsResultsFile(const fs::path& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  internal::QuietHdf5();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec) || H5Fis_hdf5(path.c_str()) <= 0) return false;
   H5Handle f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};

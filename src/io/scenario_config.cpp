@@ -303,6 +303,9 @@ const std::vector<KeySpec>& Specs() {
        To([](auto& s) -> auto& { return s.closed_loop.constraints.g3_km_s; })},
       {"constraints.r_contact_km", Kind::kDouble, kOptional, Ge(0), "contact radius, km",
        To([](auto& s) -> auto& { return s.closed_loop.constraints.r_contact_km; })},
+      {"constraints.contact_speed_km_s", Kind::kDouble, kOptional, Gt(0),
+       "largest relative speed at contact that docks; faster is a hard contact (a failure), km/s",
+       To([](auto& s) -> auto& { return s.closed_loop.constraints.contact_speed_km_s; })},
       {"constraints.violation_tol", Kind::kDouble, kOptional, Ge(0),
        "constraint value counted as a violation",
        To([](auto& s) -> auto& { return s.closed_loop.constraints.violation_tol; })},
@@ -347,7 +350,10 @@ const std::vector<KeySpec>& Specs() {
       {"dispersion.velocity_sigma_frac", Kind::kDouble, kOptional, Ge(0),
        "velocity sigma / |dv_mean|",
        To([](auto& s) -> auto& { return s.dispersion.velocity_sigma_frac; })},
-      {"dispersion.max_draws", Kind::kInt, kOptional, IntIn(1, 1000000),
+      {"dispersion.max_draws", Kind::kInt, kOptional,
+       IntIn(1, 10000,
+             "every draw runs the feasibility filter, about 40 ms in LEO: 10000 draws already "
+             "take about 7 minutes of one run"),
        "draws allowed per run before giving up",
        To([](auto& s) -> auto& { return s.dispersion.max_draws; })},
       {"faults.j2", Kind::kBool, kOptional, Any(),
@@ -628,6 +634,10 @@ std::string ApplyOverride(toml::table& root,
   if (const char* why = RetiredKeyReason(key)) throw InputError(source + " (--set)", key, why);
   if (!std::any_of(Specs().begin(), Specs().end(), [&](const KeySpec& s) { return key == s.path; }))
     throw InputError(source + " (--set)", key, "unknown key" + Suggestion(key));
+  if (text.find_first_of("\n\r") != std::string::npos)
+    throw InputError(source + " (--set)", key,
+                     "the value holds a line break: one --set sets one key (repeat --set for "
+                     "more)");
   toml::table parsed;
   bool as_toml = true;
   try {
@@ -635,6 +645,15 @@ std::string ApplyOverride(toml::table& root,
   } catch (const toml::parse_error&) {
     as_toml = false;
   }
+  if (as_toml && parsed.size() != 1) as_toml = false;
+  const std::string_view digits = !text.empty() && (text[0] == '-' || text[0] == '+')
+                                      ? std::string_view(text).substr(1)
+                                      : std::string_view(text);
+  if (!as_toml && !digits.empty() && digits.find_first_not_of("0123456789_") == digits.npos)
+    throw InputError(source + " (--set)", key,
+                     fmt::format("= {}: out of the range of a TOML integer (a signed 64-bit "
+                                 "integer, at most 9223372036854775807)",
+                                 text));
   toml::table* table = &root;
   std::size_t start = 0;
   for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', start)) {
@@ -667,10 +686,12 @@ enum class Sections {
 // accept and reject the same shifts (property-tested), at any check period or table extent.
 // The prediction budget is a flight rule like the hybrid rule: campaigns record it in their
 // manifest, and datasets refuse it (labels are the unbounded bisection's).
-// The body radius only validates the orbit: it changes no flight.
+// The body radius only validates the orbit: it changes no flight. The contact speed only judges
+// the flown outcome (docked or hard contact): no prediction reads it.
 bool IsVerificationKey(const std::string& path) {
   return path == "governor.verification" || path.rfind("governor.certificate_", 0) == 0 ||
-         path == "governor.max_prediction_steps" || path == "chief.body_radius_km";
+         path == "governor.max_prediction_steps" || path == "chief.body_radius_km" ||
+         path == "constraints.contact_speed_km_s";
 }
 
 std::string ResolvedToml(const std::map<std::string, Value>& values, Sections which) {
@@ -744,6 +765,39 @@ void CheckSizes(const Scenario& s, double body_radius_km, const Loader_& loader)
                             FormatDouble(s.tsg.tolerance_s), resolution));
 }
 
+// Largest ratio of two LQR weights: past it the Riccati iteration works with a matrix whose
+// condition number exceeds what a double resolves (16 digits) and its iterate stops being finite.
+constexpr double kMaxWeightRatio = 1e12;
+// Largest navigation velocity noise accepted, km/s: far above any rendezvous relative speed.
+constexpr double kMaxNavVelocitySigmaKmS = 1.0;
+
+// The LQR weights admit a stabilizing DARE solution: every position axis weighted (else a
+// position mode is undetectable) and no two weights further apart than kMaxWeightRatio.
+template <typename Loader_>
+void CheckWeights(const Eigen::Matrix<double, 6, 1>& q,
+                  const Eigen::Vector3d& r,
+                  const Loader_& loader) {
+  for (int i = 0; i < 3; ++i)
+    if (!(q[i] > 0.0))
+      loader.Fail("controller.q_diag",
+                  fmt::format("entry {} (position axis {}) = {}: every position axis needs a "
+                              "positive weight, or the LQR cannot see it (the DARE has no "
+                              "stabilizing solution)",
+                              i, i, FormatDouble(q[i])));
+  double lo = r.minCoeff(), hi = r.maxCoeff();
+  for (int i = 0; i < 6; ++i)
+    if (q[i] > 0.0) {
+      lo = std::min(lo, q[i]);
+      hi = std::max(hi, q[i]);
+    }
+  if (hi > kMaxWeightRatio * lo)
+    loader.Fail(lo == r.minCoeff() ? "controller.r_diag" : "controller.q_diag",
+                fmt::format("the weights of controller.q_diag and controller.r_diag span {:.3g} "
+                            "to {:.3g}, a ratio above {:.0e}: the Riccati iteration cannot "
+                            "resolve it in double precision",
+                            lo, hi, kMaxWeightRatio));
+}
+
 // Every bound key has been set from its binding; Build assembles what several keys make
 // together and checks what no single key can.
 Scenario Build(const std::map<std::string, Value>& v,
@@ -763,6 +817,33 @@ Scenario Build(const std::map<std::string, Value>& v,
                 fmt::format("= {}: must be a positive integer multiple of controller.dt_s = {}",
                             FormatDouble(s.update_period_s), FormatDouble(cl.dt_s)));
   }
+  const double period_s =
+      2.0 * std::numbers::pi * std::sqrt(std::pow(s.chief.a_km, 3) / cl.mu_km3_s2);
+  if (s.update_period_s > period_s)
+    loader.Fail("governor.update_period_s",
+                fmt::format("= {}: longer than one Chief period ({:.6g} s), the horizon every "
+                            "update verifies",
+                            FormatDouble(s.update_period_s), period_s));
+  CheckWeights(cl.gains.q_diag, cl.gains.r_diag, loader);
+  if (!(cl.constraints.r_contact_km < cl.constraints.g1_km))
+    loader.Fail(
+        "constraints.r_contact_km",
+        fmt::format("= {}: must be below constraints.g1_km = {} (contact happens inside "
+                    "the soft-docking range)",
+                    FormatDouble(cl.constraints.r_contact_km), FormatDouble(cl.constraints.g1_km)));
+  const double range_km = s.deputy_mean.dr_eci_km.norm();
+  if (s.mission.faults.nav_position_sigma_km > 0.0 &&
+      s.mission.faults.nav_position_sigma_km >= range_km)
+    loader.Fail("faults.nav_position_sigma_km",
+                fmt::format("= {}: must be below the initial range |deputy.dr_eci_km| = {:.6g} "
+                            "km (an error as large as the range leaves nothing to navigate by)",
+                            FormatDouble(s.mission.faults.nav_position_sigma_km), range_km));
+  if (s.mission.faults.nav_velocity_sigma_km_s > kMaxNavVelocitySigmaKmS)
+    loader.Fail("faults.nav_velocity_sigma_km_s",
+                fmt::format("= {}: must be at most {} km/s (relative speeds of a rendezvous are "
+                            "far below)",
+                            FormatDouble(s.mission.faults.nav_velocity_sigma_km_s),
+                            kMaxNavVelocitySigmaKmS));
   s.mission.update_every_steps = static_cast<int>(rounded);
   CheckSizes(s, s.body_radius_km, loader);
   if (i("learning.window_initial") > 0)
@@ -822,9 +903,9 @@ Scenario ParseScenario(std::string_view text,
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   namespace fs = std::filesystem;
+  CheckExists(path, ExitCode::kInput);
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) throw InputError(path, "", "no such file");
   if (fs::is_directory(st)) throw InputError(path, "", "is a directory, expected a TOML file");
   std::string text;
   try {

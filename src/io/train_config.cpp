@@ -17,7 +17,7 @@ namespace {
 
 toml::table ParseFile(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "no such file");
+  CheckExists(path, ExitCode::kInput);
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path, "", "is a directory, expected a TOML file");
   const std::string text = ReadTextFile(path);

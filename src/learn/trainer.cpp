@@ -312,6 +312,7 @@ std::string Fingerprint(const TrajectoryTable& t,
   std::string fp = buf;
   if (o.architecture != Architecture::kLstm) fp += std::string(" arch=") + ToString(o.architecture);
   if (o.precision != Precision::kDouble) fp += std::string(" precision=") + ToString(o.precision);
+  if (!o.data_sha256.empty()) fp += " data=" + o.data_sha256;
   return fp;
 }
 

@@ -8,12 +8,15 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
+#include "ltsg/io/output_path.hpp"
+#include "ltsg/io/report_data.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/io/sha256.hpp"
@@ -112,11 +115,7 @@ void CheckCompatible(const fs::path& dir, const json& want) {
 // A trajectory read from `source` for results.h5, checked against its record: a damaged or
 // foreign one is never copied.
 io::TrajectoryTable Checked(io::TrajectoryTable t, const RunRecord& r, const std::string& source) {
-  if (io::TrajectorySha256(t) != r.trajectory_sha256)
-    throw InputError(source, fmt::format("run {} ({}) trajectory_sha256", r.run_index, r.governor),
-                     "differs from the run's record: the trajectory was damaged or belongs to "
-                     "another run; delete it and its record, then --resume");
-  return t;
+  return io::CheckedTrajectory(std::move(t), r, source);
 }
 
 io::TrajectoryTable StagedTrajectory(const fs::path& dir, const RunRecord& r) {
@@ -133,14 +132,9 @@ RunRecord FlyCase(const Scenario& sc,
                   std::uint64_t seed,
                   std::uint64_t run_index,
                   io::TrajectoryTable* trajectory,
-                  const learn::PredictorModel* predictor_model) {
-  const sim::DispersedStart d =
-      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, run_index);
-  if (!d.accepted) {
-    throw InputError(sc.source, "dispersion.max_draws",
-                     fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
-                                 run_index, seed, d.draws));
-  }
+                  const learn::PredictorModel* predictor_model,
+                  const std::atomic<bool>* cancel) {
+  const sim::DispersedStart d = DispersedStartOf(sc, model, seed, run_index, cancel);
   const GovernorInstance gov = MakeGovernor(gov_name, sc, model, certificate, predictor_model);
   const sim::MissionResult m =
       sim::RunMission(model, gov.get(), d.deputy_eci, io::MissionOptionsOf(sc, seed, run_index));
@@ -160,15 +154,16 @@ CampaignResult RunCampaign(const Scenario& sc,
   for (const auto& g : o.governors) CheckGovernorName(g);
   const std::optional<learn::PredictorModel> predictor_model =
       PredictorModelFor(o.governors, sc, o.models_dir);
-  const fs::path dir(o.out_dir);
+  const std::string out_dir = io::ResolveOutput(o.out_dir, "--out", io::OutputShape::kDirectory);
+  const fs::path dir(out_dir);
   // The directory belongs to this job until it returns: a second campaign is refused, never
   // mixed in (README, "Outputs").
-  const io::OutputLock lock(o.out_dir, o.command.empty() ? "ltsg campaign" : o.command);
+  const io::OutputLock lock(out_dir, o.command.empty() ? "ltsg campaign" : o.command);
   Retain retain = o.retain.value_or(Retain::kSummary);
   io::TrajectoryFormat format = o.format.value_or(io::TrajectoryFormat::kH5);
   if (fs::exists(dir / "manifest.json")) {
     if (!o.resume)
-      throw InputError(o.out_dir, "--out",
+      throw InputError(out_dir, "--out",
                        "already holds a campaign; pass --resume to continue it, or a new --out");
     const json have = ReadJsonFile(dir / "manifest.json");
     const std::string kept = have.value("retain", std::string("summary"));
@@ -189,13 +184,29 @@ CampaignResult RunCampaign(const Scenario& sc,
     CheckCompatible(dir, Manifest(sc, o, retain, format));
     RemoveStaleTemporaries(dir);
     if (fs::exists(dir / "summary.json")) {  // written last: the campaign is complete
-      CampaignResult done;
-      done.complete = true;
-      done.out_dir = o.out_dir;
-      return done;
+      std::string missing;
+      for (const char* f : {"results.h5", "runs.csv", "failures.csv"})
+        if (missing.empty() && !fs::exists(dir / f)) missing = f;
+      if (missing.empty()) {
+        CampaignResult done;
+        done.complete = true;
+        done.out_dir = out_dir;
+        return done;
+      }
+      // An aggregate was deleted: rebuilt from the records when they were kept, else refused
+      // (never reported as written).
+      if (retain == Retain::kNone ||
+          (retain == Retain::kFull && format == io::TrajectoryFormat::kH5))
+        throw InputError(
+            (dir / missing).string(), "--resume",
+            fmt::format("is missing from this finished campaign and cannot be "
+                        "rebuilt: its {} lived only there (--retain {}); fly the "
+                        "campaign again into a new --out",
+                        retain == Retain::kNone ? "records" : "trajectories", RetainName(retain)));
+      fs::remove(dir / "summary.json");
     }
   } else if (fs::exists(dir) && !fs::is_empty(dir)) {
-    throw InputError(o.out_dir, "--out",
+    throw InputError(out_dir, "--out",
                      "holds other files and no campaign manifest; choose an empty or new --out");
   }
   const json manifest = Manifest(sc, o, retain, format);
@@ -221,7 +232,7 @@ CampaignResult RunCampaign(const Scenario& sc,
       if (fs::exists(rec)) {
         // Every record kept must be one of this campaign's: same seed, scenario, governor and
         // run index as its path says (a record of another campaign is never aggregated).
-        const RunRecord r = ReadRunRecord(rec.string());
+        const RunRecord r = ReadRunRecord(rec.string(), /*require_checksum=*/true);
         const char* bad = r.seed != o.seed                               ? "seed"
                           : r.scenario_hash != sc.hash                   ? "scenario_hash"
                           : r.governor != g                              ? "governor"
@@ -237,6 +248,12 @@ CampaignResult RunCampaign(const Scenario& sc,
         if (retain == Retain::kFull && !fs::exists(kept_trajectory(g, r.run_index)))
           throw InputError(rec.string(), "--retain",
                            "the campaign keeps full trajectories but this run's is missing");
+        // A kept trajectory must be this record's, bit for bit (a truncated one is refused).
+        if (full_h5) StagedTrajectory(dir, r);
+        if (full_csv) {
+          const fs::path p = TrajectoryPath(dir, g, r.run_index);
+          Checked(io::ReadTrajectoryCsv(p.string()), r, p.string());
+        }
         ++resumed;
       } else {
         todo.push_back({static_cast<std::uint64_t>(k), g});
@@ -253,7 +270,7 @@ CampaignResult RunCampaign(const Scenario& sc,
         io::TrajectoryTable traj;
         const RunRecord r = FlyCase(sc, model, flight.certificate(), todo[i].gov, o.seed,
                                     todo[i].run, retain == Retain::kFull ? &traj : nullptr,
-                                    predictor_model ? &*predictor_model : nullptr);
+                                    predictor_model ? &*predictor_model : nullptr, cancel);
         if (full_h5) io::WriteStagedTrajectory(kept_trajectory(r.governor, r.run_index), traj);
         if (full_csv)
           WriteFileAtomic(TrajectoryPath(dir, r.governor, r.run_index).string(),
@@ -266,7 +283,7 @@ CampaignResult RunCampaign(const Scenario& sc,
   const int done = resumed + static_cast<int>(finished);
 
   CampaignResult result;
-  result.out_dir = o.out_dir;
+  result.out_dir = out_dir;
   result.done = done;
   result.total = total;
   result.interrupted = done < total;
@@ -304,10 +321,12 @@ CampaignResult RunCampaign(const Scenario& sc,
 }
 
 void MergeCampaigns(const std::vector<std::string>& dirs,
-                    const std::string& out_dir,
+                    const std::string& out_dir_given,
                     bool force,
                     const std::string& command) {
   if (dirs.empty()) throw InputError("merge", "", "no campaign directories given");
+  const std::string out_dir =
+      io::ResolveOutput(out_dir_given, "--out", io::OutputShape::kDirectory);
   const fs::path out(out_dir);
   const io::OutputLock lock(out_dir, command);
   // Where the merge is written: beside out_dir, to replace it in one step, unless the shards
@@ -362,7 +381,19 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
     }
     shards.insert(m.value("shard", std::string("?")));
     const auto govs = m["governors"].get<std::vector<std::string>>();
-    for (auto& r : ReadAllRecords(d, govs)) {
+    // A finished shard flown with --retain none keeps its records in results.h5 only (whose runs
+    // table is bound by results_sha256).
+    const bool records_in_results = !fs::exists(fs::path(d) / "runs") &&
+                                    fs::exists(fs::path(d) / "summary.json") &&
+                                    fs::exists(fs::path(d) / "results.h5");
+    std::vector<RunRecord> shard_records;
+    if (records_in_results) {
+      const io::ResultsFile results(fs::path(d) / "results.h5");
+      for (const io::ResultsRun& run : results.runs()) shard_records.push_back(run.record);
+    } else {
+      shard_records = ReadAllRecords(d, govs);
+    }
+    for (auto& r : shard_records) {
       // A record that is not the shard's own (another seed or scenario) is never merged.
       const std::string rec = RecordPath(d, r.governor, r.run_index).string();
       if (r.seed != m["seed"].get<std::uint64_t>())
@@ -376,7 +407,10 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
                          "appears in more than one shard");
       fs::create_directories(target / "runs" / r.governor);
       const fs::path src = RecordPath(d, r.governor, r.run_index);
-      if (fs::absolute(src) != fs::absolute(RecordPath(target, r.governor, r.run_index))) {
+      if (records_in_results) {
+        WriteFileAtomic(RecordPath(target, r.governor, r.run_index).string(),
+                        io::RunRecordFileText(r));
+      } else if (fs::absolute(src) != fs::absolute(RecordPath(target, r.governor, r.run_index))) {
         WriteFileAtomic(RecordPath(target, r.governor, r.run_index).string(), ReadText(src));
         const fs::path traj = TrajectoryPath(d, r.governor, r.run_index);
         if (fs::exists(traj))
@@ -424,14 +458,35 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
                               full_h5 ? "full" : first.value("retain", std::string("summary")),
                               full_h5 ? io::TrajectorySource(trajectory) : io::TrajectorySource());
   shard_results.clear();
+  if (first.value("retain", std::string()) == "none") fs::remove_all(target / "runs");
   if (staging) staging->Commit();
 }
 
 std::vector<RunRecord> RerunCase(const std::string& dir_s,
                                  std::uint64_t k,
-                                 const std::string& out_dir,
+                                 const std::string& out_given,
                                  bool* identical) {
   const fs::path dir(dir_s);
+  // --out holds re-flown runs only: it is locked, and refused when it holds anything else (a
+  // campaign, files of the user's).
+  const std::string out_dir =
+      out_given.empty() ? std::string()
+                        : io::ResolveOutput(out_given, "--out", io::OutputShape::kDirectory);
+  std::optional<io::OutputLock> out_lock;
+  if (!out_dir.empty()) {
+    out_lock.emplace(out_dir, "ltsg rerun");
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out_dir, ec)) {
+      const std::string name = e.path().filename().string();
+      const bool rerun_file = e.is_regular_file() && name.rfind("run_", 0) == 0 &&
+                              (name.ends_with(".json") || name.ends_with(".trajectory.csv"));
+      if (!rerun_file)
+        throw InputError(out_dir, "--out",
+                         fmt::format("holds {}, which is not a re-flown run of ltsg rerun (a "
+                                     "campaign, or files of yours): choose another --out",
+                                     name));
+    }
+  }
   const json m = ReadJsonFile(dir / "manifest.json");
   const Scenario sc = io::ParseScenario(ReadText(dir / "config.resolved.toml"),
                                         (dir / "config.resolved.toml").string());

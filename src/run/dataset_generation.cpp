@@ -14,6 +14,7 @@
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
+#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/worker_pool.hpp"
@@ -35,12 +36,7 @@ sim::MissionResult FlyFromStart(const Scenario& sc,
                                 std::uint64_t seed,
                                 std::uint64_t index,
                                 io::TrajectorySamples* s) {
-  const sim::DispersedStart d =
-      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index);
-  if (!d.accepted)
-    throw InputError(
-        sc.source, "dispersion.max_draws",
-        fmt::format("no feasible dispersed start for trajectory {} of seed {}", index, seed));
+  const sim::DispersedStart d = DispersedStartOf(sc, model, seed, index);
   sim::MissionOptions mo = sc.mission;
   mo.record_trajectory = true;
   sim::MissionResult m = sim::RunMission(model, gov, d.deputy_eci, mo);
@@ -125,7 +121,7 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
                                   const std::atomic<bool>* cancel) {
   if (o.trajectories < 1)
     throw InputError("--trajectories", std::to_string(o.trajectories), "must be >= 1");
-  if (o.out_path.empty()) throw InputError("--out", "", "an output file is required");
+  const std::string out_path = io::ResolveOutput(o.out_path, "--out", io::OutputShape::kFile);
   if (sc.has_faults())
     throw InputError(sc.source, "faults",
                      "datasets are generated with the nominal plant: remove [faults] (labels "
@@ -142,15 +138,14 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
     provenance = RelabelProvenanceOf(sc, o.relabel_models, o.round);
   }
   // One job per output and shard (shards of one dataset share the parts directory).
-  const io::OutputLock lock(o.out_path, o.command.empty() ? "ltsg dataset" : o.command,
+  const io::OutputLock lock(out_path, o.command.empty() ? "ltsg dataset" : o.command,
                             fmt::format("shard-{}-of-{}", o.shard_index, o.shard_count));
-  if (fs::exists(o.out_path)) {
-    if (!o.resume)
-      throw InputError(o.out_path, "--out", "exists; remove it or choose another --out");
+  if (fs::exists(out_path)) {
+    if (!o.resume) throw InputError(out_path, "--out", "exists; remove it or choose another --out");
     // A finished file: resuming the same dataset does nothing, another one is refused.
-    const io::Dataset have = io::ReadDataset(o.out_path);
+    const io::Dataset have = io::ReadDataset(out_path);
     const auto differs = [&](const char* key, const std::string& was, const std::string& now) {
-      throw InputError(o.out_path, key,
+      throw InputError(out_path, key,
                        fmt::format("the finished dataset was made with {} = {}, this command asks "
                                    "for {}; choose another --out (nothing was changed)",
                                    key, was, now));
@@ -168,19 +163,19 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
     };
     if (have.relabel != provenance) differs("--relabel-with", who(have.relabel), who(provenance));
     io::DatasetResult res;
-    res.path = o.out_path;
+    res.path = out_path;
     res.assembled = true;
     res.already_complete = true;
     res.parts_done = res.parts_total = res.parts_present = o.trajectories;
     return res;
   }
-  io::OpenDatasetParts(sc, o.out_path, o.seed, o.trajectories, o.resume, o.shard_count, provenance);
+  io::OpenDatasetParts(sc, out_path, o.seed, o.trajectories, o.resume, o.shard_count, provenance);
 
   std::vector<std::uint64_t> todo;
   int total = 0, resumed = 0;
   for (int k = o.shard_index; k < o.trajectories; k += o.shard_count) {
     ++total;
-    if (fs::exists(io::DatasetPartPath(o.out_path, static_cast<std::uint64_t>(k)))) {
+    if (fs::exists(io::DatasetPartPath(out_path, static_cast<std::uint64_t>(k)))) {
       ++resumed;
     } else {
       todo.push_back(static_cast<std::uint64_t>(k));
@@ -194,17 +189,17 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
             relabel ? RelabelTrajectory(sc, flight.model(), flight.certificate(), *predictor,
                                         o.seed, todo[i])
                     : SampleTrajectory(sc, flight.model(), flight.certificate(), o.seed, todo[i]);
-        io::WriteDatasetPart(o.out_path, s);
+        io::WriteDatasetPart(out_path, s);
       },
       progress);
   const int done = resumed + static_cast<int>(finished);
   io::DatasetResult res;
-  res.path = o.out_path;
+  res.path = out_path;
   res.parts_done = done;
   res.parts_total = total;
   res.interrupted = done < total;
   if (res.interrupted || !o.assemble) return res;
-  io::DatasetResult a = io::AssembleDataset(o.out_path, o.keep_parts);
+  io::DatasetResult a = io::AssembleDataset(out_path, o.keep_parts);
   a.parts_done = done;
   a.parts_total = total;
   return a;

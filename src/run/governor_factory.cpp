@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/run/governor_factory.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/learn/network_predictor.hpp"
+#include "ltsg/run/worker_pool.hpp"
 
 namespace ltsg::run {
 
@@ -21,6 +24,21 @@ GovernorInstance::GovernorInstance() = default;
 GovernorInstance::GovernorInstance(GovernorInstance&&) noexcept = default;
 GovernorInstance& GovernorInstance::operator=(GovernorInstance&&) noexcept = default;
 GovernorInstance::~GovernorInstance() = default;
+
+sim::DispersedStart DispersedStartOf(const io::Scenario& sc,
+                                     const governor::ClosedLoopModel& model,
+                                     std::uint64_t seed,
+                                     std::uint64_t index,
+                                     const std::atomic<bool>* cancel) {
+  sim::DispersedStart d =
+      sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, index, cancel);
+  if (d.interrupted) throw Interrupted();
+  if (!d.accepted)
+    throw InputError(sc.source, "dispersion.max_draws",
+                     fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
+                                 index, seed, d.draws));
+  return d;
+}
 
 void CheckGovernorName(const std::string& name) {
   if (name != "tsg" && name != "ltsg" && name != "none")

@@ -34,13 +34,7 @@ DeputyStart StartOf(const io::Scenario& sc,
                     std::uint64_t seed,
                     std::optional<std::uint64_t> run_index) {
   if (run_index) {
-    const sim::DispersedStart d =
-        sim::DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, seed, *run_index);
-    if (!d.accepted) {
-      throw InputError(sc.source, "dispersion.max_draws",
-                       fmt::format("no feasible dispersed start for run {} of seed {} in {} draws",
-                                   *run_index, seed, d.draws));
-    }
+    const sim::DispersedStart d = DispersedStartOf(sc, model, seed, *run_index);
     return {d.deputy_eci, d.draws};
   }
   const State deputy = sim::NominalStart(model, 0, sc.deputy_mean);

@@ -20,6 +20,7 @@
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
+#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/learn/trainer.hpp"
@@ -143,10 +144,17 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
   const io::TrainConfig& cfg = o.config;
   if (o.jobs < 1) throw InputError("--jobs", "", "must be >= 1");
   if (o.data.empty()) throw InputError("--data", "", "at least one dataset is required");
+  const std::string out_dir = io::ResolveOutput(o.out, "--out", io::OutputShape::kDirectory);
   std::vector<io::Dataset> datasets;
   std::string data_files, data_hashes;
   for (const std::string& path : o.data) {
     datasets.push_back(io::ReadDataset(path));
+    for (std::size_t i = 0; i + 1 < datasets.size(); ++i)
+      if (datasets[i].content_sha256 == datasets.back().content_sha256)
+        throw InputError(path, "--data",
+                         fmt::format("is the same dataset as {} (content_sha256 {}): each "
+                                     "dataset is given once, or its windows would count twice",
+                                     o.data[i], datasets.back().content_sha256.substr(0, 12)));
     io::CheckDatasetMatchesScenario(datasets.back(), sc);
     data_files += (data_files.empty() ? "" : ", ") + path;
     data_hashes += (data_hashes.empty() ? "" : "+") + datasets.back().content_sha256;
@@ -164,17 +172,47 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
   if (train.empty() || val.empty())
     throw InputError(data_files, "/trajectories/split",
                      "needs training and validation trajectories", ExitCode::kDataset);
+  // Degenerate windows and folds are refused before any work, naming the key.
+  for (std::size_t p = 0; p < sc.phases.phases.size(); ++p) {
+    const learn::PhaseSpec& spec = sc.phases.phases[p];
+    const std::size_t n_train =
+        learn::PhaseWindows(table, sc.phases, static_cast<int>(p), train).size();
+    const std::size_t n_val =
+        learn::PhaseWindows(table, sc.phases, static_cast<int>(p), val).size();
+    if (n_train < 2 || n_val < 1)
+      throw InputError(sc.source, fmt::format("learning.window_{}", learn::ToString(spec.kind)),
+                       fmt::format("= {}: the training data give {} training and {} validation "
+                                   "windows of that length in phase {} (at least 2 and 1 are "
+                                   "needed): a shorter window, or more or longer trajectories",
+                                   spec.window, n_train, n_val, learn::ToString(spec.kind)));
+  }
+  if (!o.grid.empty() && static_cast<std::size_t>(cfg.folds) > train.size() + val.size())
+    throw InputError("--folds", std::to_string(cfg.folds),
+                     fmt::format("more folds than the {} training and validation trajectories of "
+                                 "the cross-validation",
+                                 train.size() + val.size()));
   learn::TrainOptions opt = cfg.options;
   opt.label = cfg.label;
   opt.penalty = sc.closed_loop.constraints.approach == constraints::ApproachSide::kPlusVbar
                     ? learn::PenaltySide::kUnder
                     : learn::PenaltySide::kOver;
   opt.cancel = o.cancel;
-  const fs::path out(o.out);
+  opt.data_sha256 = data_sha256;
+  const fs::path out(out_dir);
   const fs::path work = out.string() + ".work";
   // The model directory and its .work belong to this job; grid shards of one search share
   // them (one lock each), like campaign shards.
-  const io::OutputLock out_lock(o.out, o.command.empty() ? "ltsg train" : o.command, o.lock_role);
+  const io::OutputLock out_lock(out_dir, o.command.empty() ? "ltsg train" : o.command, o.lock_role);
+  // The model directory is replaced whole when written: never over the command's own inputs,
+  // and over something that is not a model only when asked (README, "Outputs").
+  std::vector<std::string> inputs = o.data;
+  inputs.push_back(sc.source);
+  if (!o.grid.empty()) inputs.push_back(o.grid);
+  io::CheckInputsOutside(out_dir, inputs, "--out");
+  if (!o.force && !io::AbsentOrEmpty(out_dir) && !fs::exists(out / "model.json"))
+    throw InputError(out_dir, "--out",
+                     "holds files and no model.json (not an ltsg model): training would replace "
+                     "them; pass --force to replace them, or choose another --out");
   fs::create_directories(work);
   std::mutex print_mutex;
   auto say = [&](const std::string& line) {
@@ -214,18 +252,22 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
   if (fs::exists(out / "model.json")) {
     std::string theirs;  // stays "" for an unreadable model: not this training's
     try {
-      theirs = io::ReadModel(o.out).training_setup;
+      theirs = io::ReadModel(out_dir).training_setup;
     } catch (const std::runtime_error&) {
     }
     if (o.resume && theirs == training_setup)
       return Done(Outcome::kAlreadyTrained,
-                  fmt::format("{}: already trained by this training; nothing to do", o.out));
+                  fmt::format("{}: already trained by this training; nothing to do", out_dir));
+    if (!o.force && theirs == training_setup)
+      throw InputError(out_dir, "--out",
+                       "holds the finished model of this same training: pass --resume to keep "
+                       "it (nothing to do), or --force to train it again");
     if (!o.force) {
       const std::string why = theirs.empty()
                                   ? std::string("a model trained before ltsg recorded its setup")
                                   : fmt::format("a model of another training ({})",
                                                 SetupDifference(theirs, training_setup));
-      throw InputError(o.out, "--out",
+      throw InputError(out_dir, "--out",
                        fmt::format("holds {}. Pass --force to replace it, or choose another "
                                    "--out",
                                    why));
@@ -411,14 +453,14 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
                   resumed ? " in the last run" : "", epoch_seconds,
                   resumed ? " and over every run since the first" : "");
   io::WriteModel(
-      m, o.out,
+      m, out_dir,
       {{"training.md", Report(m, cfg, timing)}, {"history.json", history.dump(1) + "\n"}});
-  io::ReadModel(o.out, &sc);  // validate what was written
+  io::ReadModel(out_dir, &sc);  // validate what was written
   for (std::size_t p = 0; p < phases; ++p)
     fs::remove(work / (std::string(learn::ToString(layout.phases[p].kind)) + ".ckpt"));
   if (fs::is_empty(work)) fs::remove(work);
   return Done(Outcome::kTrained,
-              fmt::format("{}: {} phase models, {:.0f} s", o.out, phases, summary.seconds));
+              fmt::format("{}: {} phase models, {:.0f} s", out_dir, phases, summary.seconds));
 }
 
 }  // namespace ltsg::run

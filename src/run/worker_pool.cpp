@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/common/integer_text.hpp"
 
 namespace ltsg::run {
 
@@ -46,6 +48,8 @@ std::size_t RunTasks(std::size_t n,
         std::lock_guard<std::mutex> lock(mutex);
         ++finished;
         report();
+      } catch (const Interrupted&) {
+        return;
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();
@@ -64,17 +68,16 @@ std::size_t RunTasks(std::size_t n,
 
 void ParseShard(const std::string& text, int* index, int* count) {
   const std::size_t slash = text.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no slash");
-    std::size_t used_i = 0, used_m = 0;
-    *index = std::stoi(text.substr(0, slash), &used_i);
-    *count = std::stoi(text.substr(slash + 1), &used_m);
-    if (used_i != slash || used_m != text.size() - slash - 1) throw std::invalid_argument("junk");
-  } catch (const std::exception&) {
-    throw InputError("--shard", text, "expected I/M with integers, e.g. 0/4");
-  }
-  if (*count < 1 || *index < 0 || *index >= *count)
-    throw InputError("--shard", text, "expected 0 <= I < M");
+  if (slash == std::string::npos)
+    throw InputError("--shard", text, "expected I/M, e.g. 0/4 (shard I of M)");
+  const std::string i = text.substr(0, slash), m = text.substr(slash + 1);
+  const int kMax = std::numeric_limits<int>::max();
+  if (const std::string why = IntegerRangeError<int>(m, 1, kMax); !why.empty())
+    throw InputError("--shard", text, "M: " + why);
+  *count = *ParseInteger<int>(m);
+  if (const std::string why = IntegerRangeError<int>(i, 0, *count - 1); !why.empty())
+    throw InputError("--shard", text, "I: " + why);
+  *index = *ParseInteger<int>(i);
 }
 
 }  // namespace ltsg::run

@@ -30,7 +30,8 @@ DispersedStart DrawFeasibleStart(const governor::ClosedLoopModel& model,
                                  const DispersionOptions& options,
                                  const governor::TsgOptions& tsg,
                                  std::uint64_t master_seed,
-                                 std::uint64_t run_index) {
+                                 std::uint64_t run_index,
+                                 const std::atomic<bool>* cancel) {
   options.Validate();
   Random rng(master_seed, run_index);
   const double s_p = options.position_sigma_frac * mean.dr_eci_km.norm();
@@ -38,6 +39,10 @@ DispersedStart DrawFeasibleStart(const governor::ClosedLoopModel& model,
   const State chief = model.ChiefAt(k0);
   DispersedStart out;
   while (out.draws < options.max_draws) {
+    if (cancel != nullptr && cancel->load()) {
+      out.interrupted = true;
+      break;
+    }
     ++out.draws;
     State rel;
     rel << mean.dr_eci_km, mean.dv_eci_km_s;

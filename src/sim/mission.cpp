@@ -38,6 +38,8 @@ const char* ToString(MissionStatus s) {
       return "violation";
     case MissionStatus::kNonFinite:
       return "non_finite";
+    case MissionStatus::kHardContact:
+      return "hard_contact";
   }
   return "unknown";
 }
@@ -114,6 +116,37 @@ void RecordUpdate(const governor::UpdateSummary& u,
   r->updates.push_back(u);
 }
 
+std::string HardContactMessage(const MissionResult& r) {
+  char speed[32];
+  std::snprintf(speed, sizeof speed, "%.6g", r.hard_contact_speed_km_s);
+  return "hard contact at t = " + FormatSeconds(r.hard_contact_time_s.value_or(0.0)) +
+         " s: inside the contact radius at " + speed + " km/s, above the soft-docking bound";
+}
+
+// A start in hard contact: nothing is flown, the start is the end.
+MissionResult StoppedAtStart(const State& chief, const State& deputy, MissionResult* r) {
+  r->final_distance_km = (Position(deputy) - Position(chief)).norm();
+  r->final_rel_speed_km_s = (Velocity(deputy) - Velocity(chief)).norm();
+  r->status = MissionStatus::kHardContact;
+  r->message = HardContactMessage(*r);
+  r->success = false;
+  return *r;
+}
+
+// Records the first hard contact (ConstraintSet::SoftContact); true when (xc, xd) is one.
+bool HardContact(const constraints::ConstraintSet& cs,
+                 double t_s,
+                 const State& chief,
+                 const State& deputy,
+                 MissionResult* r) {
+  if (!cs.InContact(chief, deputy) || cs.SoftContact(chief, deputy)) return false;
+  if (!r->hard_contact_time_s) {
+    r->hard_contact_time_s = t_s;
+    r->hard_contact_speed_km_s = (Velocity(deputy) - Velocity(chief)).norm();
+  }
+  return true;
+}
+
 // Judges one executed control step; returns its constraint values. After capture only the
 // thrust limit applies (h1, h3 are undefined once docked).
 constraints::ConstraintValues RecordStep(const constraints::ConstraintSet& cs,
@@ -178,7 +211,10 @@ void Conclude(const constraints::ConstraintSet& cs,
       flagged +=
           " (violation predicted at t = " + FormatSeconds(*r->predicted_violation_time_s) + " s)";
   }
-  if (r->violations > 0) {
+  if (r->hard_contact_time_s) {
+    r->status = MissionStatus::kHardContact;
+    r->message = HardContactMessage(*r);
+  } else if (r->violations > 0) {
     r->status = MissionStatus::kViolation;
     r->message = std::to_string(r->violations) + " control steps violated a constraint";
   } else if (!docked) {
@@ -236,6 +272,8 @@ MissionResult RunNominal(const governor::ClosedLoopModel& model,
   r.initial_deputy = deputy0;
   if (options.record_trajectory) r.trajectory.reserve(static_cast<std::size_t>(total));
   double t_back = 0.0;
+  if (HardContact(cs, 0.0, model.ChiefAt(0), deputy0, &r))
+    return StoppedAtStart(model.ChiefAt(0), deputy0, &r);
   if (!StartGovernor(gov, 0, deputy0, dt, &r, &t_back)) return r;
 
   double time_sum = 0.0;
@@ -256,6 +294,7 @@ MissionResult RunNominal(const governor::ClosedLoopModel& model,
     State xv;
     const Vector3 u = model.Control(k, x, t_back, &xv);
     const constraints::ConstraintValues h = RecordStep(cs, model.TimeOfStep(k), chief, x, u, &r);
+    HardContact(cs, model.TimeOfStep(k), chief, x, &r);
     if (options.record_trajectory)
       r.trajectory.push_back({model.TimeOfStep(k), chief, x, xv, u, t_back, h});
     r.delta_v_km_s += u.norm() * dt;
@@ -280,6 +319,8 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model,
   if (options.record_trajectory) r.trajectory.reserve(static_cast<std::size_t>(total));
   FaultPlant plant(model, options.faults, deputy0, options.fault_seed, options.fault_stream);
   double t_back = 0.0;
+  if (HardContact(cs, 0.0, plant.chief(), plant.deputy(), &r))
+    return StoppedAtStart(plant.chief(), plant.deputy(), &r);
   const bool started =
       plant.compensates_delay()
           ? StartGovernor(gov, 1, model.Propagate(plant.estimate(), Vector3::Zero()), dt, &r,
@@ -319,7 +360,8 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model,
     const State& xd = plant.deputy();
     // Capture: the first contact docks the vehicles; the free-flying loop that follows is not
     // judged by h1, h3 (what it would violate is counted apart).
-    captured = captured || (Position(xd) - Position(xc)).norm() <= cs.options().r_contact_km;
+    if (!captured && !HardContact(cs, model.TimeOfStep(k), xc, xd, &r))
+      captured = cs.SoftContact(xc, xd);
     const constraints::ConstraintValues h =
         RecordStep(cs, model.TimeOfStep(k), xc, xd, u_cmd, &r, captured);
     if (options.record_trajectory)

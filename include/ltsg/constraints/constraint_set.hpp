@@ -32,6 +32,10 @@ struct ConstraintOptions {
   double g3_km_s = 1e-3;
   /// Docked inside this distance, km, >= 0 (SPEC §4: 0.01 km).
   double r_contact_km = 0.01;
+  /// A contact docks only at a relative speed up to this, km/s (> 0); faster is a hard contact,
+  /// a collision (docs/spec_decisions.md §4). The shipped missions make contact at 1.5 to 3.5
+  /// m/s; 10 m/s is a crash on any spacecraft.
+  double contact_speed_km_s = 0.01;
   /// Tightening for a governor's verification, km (>= 0): the ball of this radius around the
   /// Deputy must lie inside the cone (the cone eroded by it: its apex moves margin / sin(alpha)
   /// along the docking axis). Recorded values (Evaluate) ignore it. Scenario constraints: 0.
@@ -106,6 +110,19 @@ class ConstraintSet {
         return Violation::kSoftDocking;
     }
     return Violation::kNone;
+  }
+
+  /// True inside the contact radius, where h1 and h3 are not evaluated.
+  bool InContact(const State& chief, const State& deputy) const {
+    return (deputy.head<3>() - chief.head<3>()).squaredNorm() <= r_contact2_;
+  }
+
+  /// A soft contact, what "docked" means: inside the contact radius at a relative speed up to
+  /// contact_speed_km_s. Inside the radius and faster is a hard contact: a collision, never a
+  /// docking.
+  bool SoftContact(const State& chief, const State& deputy) const {
+    return InContact(chief, deputy) &&
+           (deputy.tail<3>() - chief.tail<3>()).norm() <= options_.contact_speed_km_s;
   }
 
   /// Returns true when |u| respects the thrust limit with the SPEC tolerance.

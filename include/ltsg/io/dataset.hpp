@@ -100,6 +100,13 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts = false);
 std::string DatasetPartPath(const std::string& out_path, std::uint64_t index);
 /// Writes one trajectory's part atomically.
 void WriteDatasetPart(const std::string& out_path, const TrajectorySamples& samples);
+
+/// The bytes of a part file (EncodePart's: a header, the samples, then the SHA-256 of both as a
+/// trailer) decoded, for trajectory `index`. Throws InputError (exit 4) naming `source` on a bad
+/// header, a truncation, a trailer that does not match (a damaged part) or another index.
+TrajectorySamples ParseDatasetPart(std::string bytes,
+                                   const std::string& source,
+                                   std::uint64_t index);
 /// Creates the parts directory of (scenario, seed, trajectories, relabel provenance), or checks
 /// that the one there is the same dataset's. Throws InputError when it belongs to another
 /// dataset, or when it holds parts of an interrupted single-process run and `resume` is false.

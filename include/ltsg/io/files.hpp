@@ -20,8 +20,16 @@ void CheckRegularFile(const std::string& path,
                       ExitCode code,
                       std::uintmax_t max_bytes = kMaxTextFileBytes);
 
+/// Throws InputError (with `code`) unless `path` exists, naming why it cannot be reached: "no
+/// such file", a symlink loop, a symlink to nothing, or the system's reason.
+void CheckExists(const std::string& path, ExitCode code);
+
 /// Reads a whole regular file (CheckRegularFile first). Throws IoError when it cannot be opened.
 std::string ReadTextFile(const std::string& path, ExitCode code = ExitCode::kInput);
+
+/// For a failed write to `path`: "; N MB free of M MB on the file system of DIR" (the disk
+/// named, so that a full one is recognized), or "" when that cannot be told.
+std::string DiskNote(const std::string& path);
 
 /// The program's identity for manifests, as a JSON object: program, version, git commit,
 /// compiler, build type.

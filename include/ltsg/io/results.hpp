@@ -46,6 +46,9 @@ std::string TrajectoryCsv(const TrajectoryTable& table);
 /// and the command line.
 std::string ManifestJson(const Scenario& scenario, std::uint64_t seed, const std::string& command);
 
+/// How gains.csv begins: `ltsg gains` replaces only a file that begins so.
+inline constexpr std::string_view kGainsCsvHeaderStart = "phase_s,K00,";
+
 /// Returns gains.csv: phase_s then the 18 entries of K row by row, one row per table node.
 std::string GainsCsv(const governor::ClosedLoopModel& model);
 

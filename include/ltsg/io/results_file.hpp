@@ -35,6 +35,13 @@ TrajectoryTable TableOf(const std::vector<sim::TrajectorySample>& trajectory);
 /// SHA-256 of the table's values as IEEE-754 binary64, little-endian, row after row
 /// (docs/results.md, "Trajectory hash"). Equal tables, equal hashes; nothing is formatted.
 std::string TrajectorySha256(const TrajectoryTable& table);
+
+/// `table`, read from `source`, when it is `record`'s trajectory (its TrajectorySha256 is the
+/// record's trajectory_sha256); otherwise InputError (exit 4) naming the source and the run: a
+/// truncated, edited or foreign trajectory is never used.
+TrajectoryTable CheckedTrajectory(TrajectoryTable table,
+                                  const RunRecord& record,
+                                  const std::string& source);
 /// The same hash streamed from the samples, without building the table.
 std::string TrajectorySha256(const std::vector<sim::TrajectorySample>& trajectory);
 
@@ -65,7 +72,7 @@ struct ResultsInfo {
   std::string retain;          ///< "full" when the trajectories group holds every run's, else the
                                ///< campaign's --retain ("summary", "none") or "csv" (CSV files)
   double mu_km3_s2 = 0.0;      ///< of the rotating VNB frame
-  std::string results_sha256;  ///< summary.json's, empty for a mission
+  std::string results_sha256;  ///< ResultsSha256 of the runs table (the writer computes it)
 };
 
 /// Writes results.h5 record by record: a temporary file beside `path`, renamed over it by
@@ -79,10 +86,13 @@ class ResultsWriter {
   ResultsWriter& operator=(const ResultsWriter&) = delete;
 
   /// Adds one record and, when given, its trajectory (whose hash must be the record's).
+  /// Errors are IoError naming the file and the free space on its disk.
   void Add(const RunRecord& record, const TrajectoryTable* trajectory);
   void Commit();
 
  private:
+  void AddUnnamed(const RunRecord& record, const TrajectoryTable* trajectory);
+  void CommitUnnamed();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

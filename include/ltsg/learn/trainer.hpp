@@ -37,6 +37,9 @@ struct TrainOptions {
   Precision precision = Precision::kDouble;
   std::string checkpoint_path;  ///< written atomically after every epoch; "" = none
   bool resume = false;          ///< continue from checkpoint_path if it exists
+  /// The training data's identity (a dataset's content_sha256, or of a union): bound into the
+  /// checkpoint, so that another dataset of the same size never resumes it. "" = unbound.
+  std::string data_sha256;
   const std::atomic<bool>* cancel = nullptr;
   void Validate() const;
 };

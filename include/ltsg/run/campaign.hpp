@@ -54,8 +54,8 @@ struct CampaignResult {
 };
 
 /// Flies run `run_index` of `seed` with one governor; fills *trajectory when non-null.
-/// Throws InputError when no feasible dispersed start exists within dispersion.max_draws.
-/// "ltsg" needs `predictor_model` (ReadModel).
+/// Throws InputError when no feasible dispersed start exists within dispersion.max_draws, and
+/// Interrupted when `cancel` is set while the start is drawn. "ltsg" needs `predictor_model`.
 RunRecord FlyCase(const Scenario& scenario,
                   const governor::ClosedLoopModel& model,
                   const governor::TerminalCertificate* certificate,
@@ -63,7 +63,8 @@ RunRecord FlyCase(const Scenario& scenario,
                   std::uint64_t seed,
                   std::uint64_t run_index,
                   io::TrajectoryTable* trajectory,
-                  const learn::PredictorModel* predictor_model = nullptr);
+                  const learn::PredictorModel* predictor_model = nullptr,
+                  const std::atomic<bool>* cancel = nullptr);
 
 /// Runs (or, with resume, continues) a campaign. Calls `progress` after every record (from
 /// worker threads, serialized). Stops scheduling new runs when *cancel becomes true; records

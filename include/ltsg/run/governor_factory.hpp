@@ -3,6 +3,8 @@
 // SPEC §5), "ltsg" (the hybrid learned governor, SPEC §6) and "none" (t_back = 0 throughout).
 #pragma once
 
+#include <atomic>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +15,7 @@
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/learn/predictor_model.hpp"
+#include "ltsg/sim/dispersion.hpp"
 
 namespace ltsg::run {
 
@@ -32,6 +35,15 @@ class ScenarioModel {
   governor::ClosedLoopModel model_;
   std::unique_ptr<governor::TerminalCertificate> certificate_;
 };
+
+/// The dispersed start `index` of `seed` (SPEC §2), drawn through the feasibility filter. Throws
+/// InputError naming dispersion.max_draws when no draw passes, and Interrupted (worker_pool.hpp)
+/// when `cancel` is set meanwhile.
+sim::DispersedStart DispersedStartOf(const io::Scenario& scenario,
+                                     const governor::ClosedLoopModel& model,
+                                     std::uint64_t seed,
+                                     std::uint64_t index,
+                                     const std::atomic<bool>* cancel = nullptr);
 
 /// A governor and what it owns (the hybrid governor's predictor). Movable, not copyable.
 class GovernorInstance {

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstddef>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace ltsg::run {
@@ -19,6 +20,13 @@ struct Progress {
   double elapsed_s = 0.0;
 };
 using CampaignProgress = Progress;
+
+/// Thrown by a task that stopped midway because the job was cancelled: RunTasks counts the
+/// task as not finished (to be run again on resume), not as an error.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted") {}
+};
 
 /// Runs task(i) for i in [0, n) on `jobs` threads (<= 0: all cores). Stops scheduling new tasks
 /// when *cancel becomes true. Calls progress with done = already_done + finished tasks after

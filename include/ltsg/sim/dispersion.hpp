@@ -4,6 +4,7 @@
 // s_v = f_v |dv|; draws that violate a constraint or have no feasible initial shift are redrawn.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 
 #include "ltsg/common/types.hpp"
@@ -35,6 +36,7 @@ struct DispersedStart {
   State relative_eci;                           ///< X_d(t0) - X_c(t0)
   int draws = 0;                                ///< draws made, accepted one included
   int rejected = 0;                             ///< draws - 1 when accepted
+  bool interrupted = false;                     ///< `cancel` was set before a start was found
   governor::InitialShiftSummary initial_shift;  ///< of the accepted draw
 };
 
@@ -45,13 +47,15 @@ State NominalStart(const governor::ClosedLoopModel& model, long k0, const Relati
 bool SatisfiesConstraints(const governor::ClosedLoopModel& model, long k0, const State& deputy);
 
 /// Draws starts for run `run_index` of `master_seed` until one passes the filter (constraints at
-/// t0 and a feasible initial shift). accepted = false after max_draws failures.
+/// t0 and a feasible initial shift). accepted = false after max_draws failures, or once `cancel`
+/// is set (checked before every draw; `interrupted` says so).
 DispersedStart DrawFeasibleStart(const governor::ClosedLoopModel& model,
                                  long k0,
                                  const RelativeStart& mean,
                                  const DispersionOptions& options,
                                  const governor::TsgOptions& tsg,
                                  std::uint64_t master_seed,
-                                 std::uint64_t run_index);
+                                 std::uint64_t run_index,
+                                 const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace ltsg::sim

@@ -53,6 +53,7 @@ enum class MissionStatus {
   kNotDocked,        ///< t_back never reached 0, or the end state is outside the thresholds
   kViolation,        ///< a constraint was violated on the executed trajectory
   kNonFinite,        ///< the state became NaN or infinite; the mission was stopped
+  kHardContact,      ///< contact faster than the soft-docking bound: a collision, not a docking
 };
 const char* ToString(MissionStatus s);
 
@@ -77,6 +78,10 @@ struct MissionResult : MissionCounters {
   std::optional<double> predicted_violation_time_s;
   /// Time of the first executed step that violated a constraint.
   std::optional<double> first_violation_time_s;
+  /// The first contact faster than the soft-docking bound (ConstraintSet::SoftContact): its time
+  /// and relative speed, km/s. The mission is then a failure, status kHardContact.
+  std::optional<double> hard_contact_time_s;
+  double hard_contact_speed_km_s = 0.0;
   double inference_time_s = 0.0;  ///< sums over active updates
   double verification_time_s = 0.0;
   double bisection_time_s = 0.0;
