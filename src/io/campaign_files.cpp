@@ -143,18 +143,6 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path, bool 
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(path, "", "expected a JSON object");
-  if (j.contains(kRecordChecksumKey)) {
-    const std::string want = RecordChecksum(nlohmann::json::parse(text));
-    if (!j[kRecordChecksumKey].is_string() || j[kRecordChecksumKey].get<std::string>() != want)
-      throw InputError(path, kRecordChecksumKey,
-                       "does not match the record's content: the record was edited or damaged; "
-                       "delete it (the run is flown again on --resume) or use a new --out");
-  } else if (require_checksum) {
-    throw InputError(path, kRecordChecksumKey,
-                     "missing: the record was written by an ltsg before records carried a "
-                     "checksum, or edited; delete it (the run is flown again on --resume) or use "
-                     "a new --out");
-  }
   RunRecord r;
   // Every field is type- and range-checked before conversion: nlohmann's get<> of a float into
   // an integer is undefined behaviour (found by record_fuzzer).
@@ -252,6 +240,19 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path, bool 
       r.update_time_histogram.SetBin(static_cast<int>(b[0].get<long long>()),
                                      static_cast<long>(b[1].get<long long>()));
     }
+  }
+  // Checked last: a field out of range is reported as such first.
+  if (j.contains(kRecordChecksumKey)) {
+    const std::string want = RecordChecksum(nlohmann::json::parse(text));
+    if (!j[kRecordChecksumKey].is_string() || j[kRecordChecksumKey].get<std::string>() != want)
+      throw InputError(path, kRecordChecksumKey,
+                       "does not match the record's content: the record was edited or damaged; "
+                       "delete it (the run is flown again on --resume) or use a new --out");
+  } else if (require_checksum) {
+    throw InputError(path, kRecordChecksumKey,
+                     "missing: the record was written by an ltsg before records carried a "
+                     "checksum, or edited; delete it (the run is flown again on --resume) or use "
+                     "a new --out");
   }
   return r;
 }

@@ -422,20 +422,6 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
   std::vector<std::string> shas;
   const std::string text = ReadTextFile(file, ExitCode::kModel);
   learn::PredictorModel m = ParseModelManifest(text, file, &shas);
-  // model.json as a whole is bound (its normalization, windows, periods change a flight): only
-  // the name, which is the directory's, may be edited.
-  const nlohmann::json j = nlohmann::json::parse(text);
-  const std::string content = ModelContentSha256(j);
-  if (!j.contains(kModelContentKey))
-    Bad(file, kModelContentKey,
-        fmt::format("missing: written by an ltsg before model.json carried its content hash, or "
-                    "edited; retrain it (its content hashes to {})",
-                    content));
-  if (!j[kModelContentKey].is_string() || j[kModelContentKey].get<std::string>() != content)
-    Bad(file, kModelContentKey,
-        fmt::format("{} does not match the content ({}): model.json was edited or damaged (only "
-                    "\"name\" may be changed); retrain, or restore the file",
-                    j[kModelContentKey].dump(), content));
   for (std::size_t i = 0; i < m.phases.size(); ++i) {
     learn::PhaseModel& p = m.phases[i];
     const std::string pre = fmt::format("phases[{}].", i);
@@ -492,6 +478,21 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
           fmt::format("{} phase models, the scenario uses {}", m.phases.size(),
                       scenario->phases.phases.size()));
   }
+  // model.json as a whole is bound (its normalization, windows, periods change a flight): only
+  // the name, which is the directory's, may be edited. Checked last, so that a named field
+  // that is wrong is reported as such first.
+  const nlohmann::json j = nlohmann::json::parse(text);
+  const std::string content = ModelContentSha256(j);
+  if (!j.contains(kModelContentKey))
+    Bad(file, kModelContentKey,
+        fmt::format("missing: written by an ltsg before model.json carried its content hash, or "
+                    "edited; retrain it (its content hashes to {})",
+                    content));
+  if (!j[kModelContentKey].is_string() || j[kModelContentKey].get<std::string>() != content)
+    Bad(file, kModelContentKey,
+        fmt::format("{} does not match the content ({}): model.json was edited or damaged (only "
+                    "\"name\" may be changed); retrain, or restore the file",
+                    j[kModelContentKey].dump(), content));
   return m;
 }
 

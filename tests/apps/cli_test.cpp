@@ -191,9 +191,13 @@ TEST_F(CliTest, AStartAtTheChiefIsDockedAtTimeZero) {
   EXPECT_EQ(j["dock_time_s"], 0.0);
   EXPECT_EQ(j["initial_shift"]["docked"], true);
   EXPECT_EQ(j["assurance"], "verified");
-  // With the LEO start's 43 m/s the Deputy is docked at t = 0 but its zero shift does not verify
-  // (it coasts out of the contact radius): said in the printout and the summary, never hidden.
-  r = RunCli("simulate " + Leo() + " --set 'deputy.dr_eci_km=[0.0, 0.0, 0.0]' --out " + out + "2");
+  // At 9 m/s (below constraints.contact_speed_km_s) the Deputy is docked at t = 0 but its zero
+  // shift does not verify (it coasts out of the contact radius): said in the printout and the
+  // summary, never hidden.
+  r = RunCli("simulate " + Leo() +
+             " --set 'deputy.dr_eci_km=[0.0, 0.0, 0.0]' --set 'deputy.dv_eci_km_s=[-0.009, 0.0, "
+             "0.0]' --out " +
+             out + "2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("FLAGGED"), std::string::npos) << r.output;
   std::ifstream s2(out + "2/summary.json");
@@ -201,6 +205,13 @@ TEST_F(CliTest, AStartAtTheChiefIsDockedAtTimeZero) {
   EXPECT_EQ(j2["initial_shift"]["docked"], true);
   EXPECT_EQ(j2["assurance"], "flagged");
   EXPECT_GE(j2["unverified_updates"].get<int>(), 1);
+  // With the LEO start's 43 m/s it is a hard contact: a failure, never "docked at t = 0".
+  r = RunCli("simulate " + Leo() + " --set 'deputy.dr_eci_km=[0.0, 0.0, 0.0]' --out " + out + "3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream s3(out + "3/summary.json");
+  const auto j3 = nlohmann::json::parse(s3);
+  EXPECT_EQ(j3["status"], "hard_contact");
+  EXPECT_TRUE(j3["dock_time_s"].is_null());
 }
 
 TEST_F(CliTest, ARetiredKeyIsRefusedWithItsReason) {

@@ -308,10 +308,13 @@ TEST_F(HostileTest, EditedInputsThatChangeAFlightAreRefused) {
   fs::remove(rec);
   const fs::path traj = dir_ / "c" / "runs" / "tsg" / "run_000000.trajectory.csv";
   const std::string csv = Read(traj);
-  Write(traj, csv.substr(0, csv.size() / 2));
-  Expect(RunCli("inspect " + (dir_ / "c" / "runs" / "tsg" / "run_000000.json").string()), 4,
-         {"run_000000.trajectory.csv", "trajectory_sha256"});
-  Expect(RunCli(camp + " --resume --out " + P("c")), 2, {"run_000000.trajectory.csv"});
+  const std::string inspect =
+      "inspect " + (dir_ / "c" / "runs" / "tsg" / "run_000000.json").string();
+  Write(traj, csv.substr(0, csv.size() / 2));  // mid-row
+  Expect(RunCli(inspect), 2, {"run_000000.trajectory.csv", "malformed row"});
+  Write(traj, csv.substr(0, csv.rfind('\n', csv.size() / 2) + 1));  // whole rows: the hash tells
+  Expect(RunCli(inspect), 4, {"run_000000.trajectory.csv", "trajectory_sha256"});
+  Expect(RunCli(camp + " --resume --out " + P("c")), 4, {"run_000000.trajectory.csv"});
 
   // results.h5: a trajectory value, a VNB value, the runs table and a units attribute.
   const std::string base = "simulate " + Short() + " --quiet --governor tsg --out ";

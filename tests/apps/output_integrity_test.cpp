@@ -203,6 +203,7 @@ TEST_F(IntegrityTest, RerunChecksACampaignOfCsvHashes) {
   json r = json::parse(Read(rec));
   ASSERT_NE(r["trajectory_sha256"], csv_hash);
   r["trajectory_sha256"] = csv_hash;
+  r.erase("record_sha256");  // as an ltsg before record checksums wrote it
   std::ofstream(rec) << r.dump(2);
   // With the manifest still saying "format", the CSV hash is a difference: rerun says so.
   EXPECT_EQ(RunCli("rerun " + out.string() + " --case 1").exit_code, 1);
@@ -278,8 +279,9 @@ TEST_F(IntegrityTest, AFinishedModelIsKeptByItsOwnTrainingAndReplacedOnlyWhenFor
   ASSERT_EQ(RunCli(base + one).exit_code, 0);
   const std::string bytes = Read(fs::path(model) / "model.json");
   EXPECT_NE(bytes.find("max_epochs=1"), std::string::npos);
-  // Again without a flag: refused, the model kept.
-  Expect(RunCli(base + one), 2, {"holds a model of another training", "--force"});
+  // Again without a flag: refused, naming what it is and both ways out, the model kept.
+  Expect(RunCli(base + one), 2,
+         {"holds the finished model of this same training", "--resume", "--force"});
   // The same training resumed: nothing to do.
   Expect(RunCli(base + one + " --resume"), 0, {});
   EXPECT_EQ(Read(fs::path(model) / "model.json"), bytes);

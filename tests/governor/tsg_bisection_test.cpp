@@ -106,15 +106,23 @@ TEST(TsgBisection, AStartInsideTheContactRadiusIsDocked) {
   EXPECT_FALSE(s.unverified);
   EXPECT_EQ(s.t_back_s, 0.0);
   EXPECT_NE(s.message.find("already docked"), std::string::npos) << s.message;
-  // At the Chief with the LEO start's 43 m/s: docked, but the zero shift's prediction leaves the
-  // contact radius and the cone, and says so.
+  // At the Chief with the LEO start's 43 m/s: a hard contact, above contact_speed_km_s, is no
+  // docking and has no shift.
   State fast = model.ChiefAt(0);
   fast.tail<3>() += Vector3(-0.0350, -0.0066, -0.0234);
   const InitialShiftSummary f = FindInitialShift(model, 0, fast, {});
-  EXPECT_TRUE(f.feasible);
-  EXPECT_TRUE(f.docked);
-  EXPECT_TRUE(f.unverified) << f.message;
-  EXPECT_NE(f.message.find("does not verify"), std::string::npos) << f.message;
+  EXPECT_FALSE(f.feasible);
+  EXPECT_FALSE(f.docked);
+  EXPECT_NE(f.message.find("hard contact"), std::string::npos) << f.message;
+  // At 9 m/s, below the bound, it is docked, but the zero shift's prediction leaves the contact
+  // radius and the cone, and says so.
+  State slow = model.ChiefAt(0);
+  slow.tail<3>() += Vector3(-0.009, 0.0, 0.0);
+  const InitialShiftSummary w = FindInitialShift(model, 0, slow, {});
+  EXPECT_TRUE(w.feasible);
+  EXPECT_TRUE(w.docked);
+  EXPECT_TRUE(w.unverified) << w.message;
+  EXPECT_NE(w.message.find("does not verify"), std::string::npos) << w.message;
 }
 
 TEST(TsgBisection, UpdatesAreFeasibleMonotoneAndWithinTheIterationBound) {

@@ -127,7 +127,11 @@ TEST_F(ResultsFileTest, RoundTripsRecordsAndTrajectories) {
   const ResultsFile f(dir_ / "results.h5");
   EXPECT_EQ(f.info().kind, "campaign");
   EXPECT_EQ(f.info().governors, (std::vector<std::string>{"tsg", "ltsg"}));
-  EXPECT_EQ(f.info().results_sha256, "def");
+  // The writer hashes what it holds: the runs table binds results_sha256, whatever info said.
+  EXPECT_NE(f.info().results_sha256, "def");
+  std::vector<RunRecord> records;
+  for (const ResultsRun& run : f.runs()) records.push_back(run.record);
+  EXPECT_EQ(f.info().results_sha256, ResultsSha256(records, f.info().governors));
   ASSERT_EQ(f.runs().size(), 3u);
   const RunRecord want = Record("tsg", 1, nullptr);
   const RunRecord& got = f.runs()[2].record;
