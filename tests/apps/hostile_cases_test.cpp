@@ -169,6 +169,15 @@ TEST_F(HostileTest, TrainNeverReplacesWhatIsNotAModelWithoutForce) {
   Expect(RunCli(Train(P("d.h5") + "," + P("d.h5"), P("m"))), 2, {"the same dataset as"});
   ASSERT_EQ(RunCli(Train(P("d.h5"), P("m"))).exit_code, 0);
   Expect(RunCli(Train(P("d.h5"), P("m"))), 2, {"this same training", "--resume"});
+  // Degenerate folds and windows: named before any work.
+  Write(dir_ / "g.toml",
+        "hidden = [4]\ndropout = [0.1]\nbatch = [128]\nlearning_rate = [1e-3]\n"
+        "eta = [1.0]\n");
+  Expect(RunCli(Train(P("d.h5"), P("m2")) + " --grid " + P("g.toml") + " --folds 1000"), 2,
+         {"--folds", "more folds than the"});
+  Expect(RunCli(Train(P("d.h5"), P("m2")) + " --set learning.window_far=5000"), 2,
+         {"learning.window_far", "training and"});
+  EXPECT_FALSE(fs::exists(dir_ / "m2"));
   // With --force, user files are replaced as asked.
   ASSERT_EQ(RunCli(Train(P("d.h5"), P("user")) + " --force").exit_code, 0);
   EXPECT_TRUE(fs::exists(dir_ / "user" / "model.json"));
@@ -330,6 +339,20 @@ TEST_F(HostileTest, EditedInputsThatChangeAFlightAreRefused) {
     const CliRun report = RunCli("report " + out.string());
     EXPECT_EQ(report.exit_code, 4) << edit << report.output;
   }
+}
+
+TEST_F(HostileTest, ADamagedDatasetPartIsRefusedNeverAssembled) {
+  const std::string cmd = "dataset " + Short() + " --trajectories 2 --jobs 1 --quiet --keep-parts";
+  ASSERT_EQ(RunCli(cmd + " --out " + P("d.h5")).exit_code, 0);
+  const fs::path part = dir_ / "d.h5.parts" / "traj_000001.bin";
+  std::string bytes = Read(part);
+  bytes[100] = static_cast<char>(bytes[100] ^ 0x10);  // one bit of a sample
+  Write(part, bytes);
+  fs::remove(dir_ / "d.h5");
+  Expect(RunCli(cmd + " --resume --out " + P("d.h5")), 4, {"traj_000001.bin", "sha256"});
+  EXPECT_FALSE(fs::exists(dir_ / "d.h5"));
+  fs::remove(part);  // as the message says: the trajectory is flown again
+  ASSERT_EQ(RunCli(cmd + " --resume --out " + P("d.h5")).exit_code, 0);
 }
 
 TEST_F(HostileTest, RetainNoneShardsMergeAndAMissingAggregateIsNeverReportedWritten) {

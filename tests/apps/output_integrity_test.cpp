@@ -109,6 +109,7 @@ class IntegrityTest : public ::testing::Test {
 
 TEST_F(IntegrityTest, TwoCampaignsIntoOneDirectoryNeverMix) {
   const fs::path out = dir_ / "c";
+  fs::create_directories(out);  // empty: the first campaign's, and a symlink's target below
   // Six runs on one thread (~3 s, ~60 s under the sanitizers) outlast the second job's start
   // (~15 ms: it is refused at the lock, before any model is built).
   const pid_t first = Spawn({"campaign", Leo(), "--runs", "6", "--jobs", "1", "--seed", "1",
@@ -119,6 +120,11 @@ TEST_F(IntegrityTest, TwoCampaignsIntoOneDirectoryNeverMix) {
   const CliRun second =
       RunCli("campaign " + Leo() + " --runs 6 --seed 2 --quiet --out " + out.string());
   Expect(second, 2, {"being written by another job", ("pid " + std::to_string(first)).c_str()});
+  // Through a symlink to it: the same output, the same lock.
+  fs::create_directory_symlink(out, dir_ / "link");
+  const CliRun linked =
+      RunCli("campaign " + Leo() + " --runs 6 --seed 2 --quiet --out " + (dir_ / "link").string());
+  Expect(linked, 2, {"being written by another job", ("pid " + std::to_string(first)).c_str()});
   ASSERT_EQ(Wait(first), 0) << Read(dir_ / "first.log");
   int records = 0;
   for (const auto& e : fs::directory_iterator(out / "runs" / "tsg")) {
