@@ -90,6 +90,19 @@ void SetH5String(const fs::path& file, const char* name, const char* attr, const
   H5Fclose(f);
 }
 
+// Replaces the root attribute `attr` of an HDF5 file by a 64-bit integer.
+void SetH5Int64(const fs::path& file, const char* attr, std::int64_t v) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  H5Adelete(f, attr);
+  const hid_t s = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(f, attr, H5T_STD_I64LE, s, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(H5Awrite(a, H5T_NATIVE_INT64, &v), 0);
+  H5Aclose(a);
+  H5Sclose(s);
+  H5Fclose(f);
+}
+
 // Adds `delta` to member "delta_v_km_s" of row 0 of the runs table.
 void NudgeRunsTable(const fs::path& file, double delta) {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -353,6 +366,9 @@ TEST_F(HostileTest, ADamagedDatasetPartIsRefusedNeverAssembled) {
   EXPECT_FALSE(fs::exists(dir_ / "d.h5"));
   fs::remove(part);  // as the message says: the trajectory is flown again
   ASSERT_EQ(RunCli(cmd + " --resume --out " + P("d.h5")).exit_code, 0);
+  // A schema version past 2^32 is reported as written, not narrowed to 2147483647.
+  SetH5Int64(dir_ / "d.h5", "schema_version", (std::int64_t{1} << 32) + 1);
+  Expect(RunCli("inspect " + P("d.h5")), 4, {"schema_version", "4294967297 is not supported"});
 }
 
 TEST_F(HostileTest, RetainNoneShardsMergeAndAMissingAggregateIsNeverReportedWritten) {
