@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(ltsg_testing STATIC testing/fixtures.cpp)
+add_library(ltsg_testing STATIC testing/fixtures.cpp testing/cli.cpp)
 target_include_directories(ltsg_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ltsg_testing PUBLIC ltsg::ltsg GTest::gtest)
 target_compile_definitions(ltsg_testing PUBLIC LTSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

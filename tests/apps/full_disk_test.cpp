@@ -3,17 +3,15 @@
 // disk, never a signal, nothing finished lost, and the job completes once space is back. The
 // disk is filled for one file at a time by the LD_PRELOAD shim tests/testing/enospc_shim.c.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/results_file.hpp"
+#include "testing/cli.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg {
@@ -21,10 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code;  // -1 when the process died of a signal
-  std::string output;
-};
+using testing::CliRun;
 
 // Runs `ltsg ARGS`; with `match`, writes to files whose path holds it fail with ENOSPC after
 // `after_bytes` bytes.
@@ -38,31 +33,14 @@ CliRun RunCli(const std::string& args, const std::string& match = "", long after
           " ASAN_OPTIONS=" + (asan ? std::string(asan) + ":" : std::string()) +
           "verify_asan_link_order=0 ";
   }
-  FILE* pipe = popen((env + LTSG_CLI_PATH + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return testing::RunShell(env + LTSG_CLI_PATH + " " + args);
 }
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::string Read(const fs::path& p) { return testing::ReadFile(p); }
 
-class FullDiskTest : public ::testing::Test {
+class FullDiskTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ltsg_full_disk_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string P(const std::string& name) const { return (dir_ / name).string(); }
+  FullDiskTest() : TempDirTest("full_disk") {}
   // A short LEO mission (0.2 periods): a second under the sanitizers, enough for every file.
   static std::string Leo() {
     return testing::SourcePath("scenarios/leo.toml") + " --set mission.duration_periods=0.2";
@@ -74,7 +52,6 @@ class FullDiskTest : public ::testing::Test {
     EXPECT_NE(r.output.find(file), std::string::npos) << file << ": " << r.output;
     EXPECT_NE(r.output.find("MB free of"), std::string::npos) << r.output;
   }
-  fs::path dir_;
 };
 
 TEST_F(FullDiskTest, SimulateKeepsTheOutputItReplacesAndRunsAgainOnceSpaceIsBack) {

@@ -5,17 +5,15 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <csignal>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "testing/cli.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg {
@@ -24,24 +22,11 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-struct CliRun {
-  int exit_code;
-  std::string output;
-};
-
+using testing::CliRun;
 CliRun RunCli(const std::string& args) {
-  FILE* pipe = popen((std::string(LTSG_CLI_PATH) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return testing::RunShell(std::string(LTSG_CLI_PATH) + " " + args);
 }
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::string Read(const fs::path& p) { return testing::ReadFile(p); }
 
 void Write(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
@@ -123,25 +108,14 @@ void NudgeRunsTable(const fs::path& file, double delta) {
   H5Fclose(f);
 }
 
-class HostileTest : public ::testing::Test {
+class HostileTest : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("ltsg_hostile_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string P(const std::string& name) const { return (dir_ / name).string(); }
+  HostileTest() : TempDirTest("hostile") {}
   static std::string Leo() { return testing::SourcePath("scenarios/leo.toml"); }
   // A short LEO mission: 0.2 Chief periods.
   static std::string Short() { return Leo() + " --set mission.duration_periods=0.2"; }
   static void Expect(const CliRun& r, int code, std::initializer_list<const char*> words) {
-    EXPECT_EQ(r.exit_code, code) << r.output;
-    for (const char* w : words)
-      EXPECT_NE(r.output.find(w), std::string::npos) << w << ": " << r.output;
+    testing::ExpectExit(r, code, words);
   }
   // A 6-trajectory LEO dataset and a one-epoch training configuration.
   void MakeTrainingInputs() {
@@ -157,7 +131,6 @@ class HostileTest : public ::testing::Test {
     return "train --data " + data + " --scenario " + Leo() + " --config " + P("t.toml") +
            " --quiet --out " + out;
   }
-  fs::path dir_;
 };
 
 TEST_F(HostileTest, TrainNeverReplacesWhatIsNotAModelWithoutForce) {

@@ -20,6 +20,7 @@
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/io/sha256.hpp"
 #include "ltsg/run/campaign.hpp"
+#include "testing/cli.hpp"
 #include "testing/fixtures.hpp"
 
 extern char** environ;
@@ -30,18 +31,10 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-struct CliRun {
-  int exit_code;
-  std::string output;
-};
+using testing::CliRun;
 
 CliRun RunCli(const std::string& args) {
-  FILE* pipe = popen((std::string(LTSG_CLI_PATH) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return testing::RunShell(std::string(LTSG_CLI_PATH) + " " + args);
 }
 
 // Starts `ltsg ARGS...` in the background (output to `log`) and returns its pid.
@@ -67,10 +60,7 @@ int Wait(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::string Read(const fs::path& p) { return testing::ReadFile(p); }
 
 // Waits until process `pid` holds the lock of `output` (its note is in the lock file); up to
 // 5 min: under the sanitizers the model and certificate builds before the lock take 20 s or more.
