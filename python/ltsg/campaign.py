@@ -44,7 +44,8 @@ def campaign(scenario, runs=100, governors=("tsg",), jobs=0, seed=1, out=None, r
     o.governors = names
     o.jobs = integer("jobs", jobs, 0, 2**31 - 1)
     o.seed = integer("seed", seed)
-    o.out_dir = os.fspath(out) if out is not None else f"out/campaign-{sc.name}"
+    o.out_dir = (os.fspath(out) if out is not None
+                 else f"out/campaign-{_core.path_component(sc.name)}")
     o.resume = bool(resume)
     o.retain = retain
     o.format = format

@@ -29,6 +29,7 @@
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/results.hpp"
+#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/run/campaign.hpp"
@@ -540,6 +541,8 @@ PYBIND11_MODULE(_core, m) {
         s.model();
       });
   m.def("load_scenario", &LoadScenario, py::arg("path"), py::arg("overrides"));
+  m.def("path_component", &io::PathComponent, py::arg("name"),
+        "A scenario name as one path component of a default output (io/output_path.hpp)");
   m.def("parse_scenario", &ParseScenario, py::arg("text"), py::arg("source"), py::arg("overrides"));
 
   py::class_<Mission>(m, "Mission")

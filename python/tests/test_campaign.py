@@ -104,3 +104,10 @@ def test_negative_or_fractional_jobs_are_refused(leo, tmp_path, jobs):
     with pytest.raises(ltsg.InputError, match="jobs"):
         ltsg.campaign(leo, runs=2, jobs=jobs, out=tmp_path / "c")
     assert not (tmp_path / "c").exists()
+
+
+def test_the_default_directory_keeps_a_hostile_name_inside_out(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    sc = ltsg.load_scenario(LEO, {"scenario.name": "../../x", "mission.duration_periods": 0.2})
+    ltsg.campaign(sc, runs=1, jobs=1)
+    assert (tmp_path / "out" / "campaign-_.._x" / "summary.json").exists()
