@@ -229,7 +229,7 @@ Runner AddReportCommand(CLI::App& app) {
     };
     // A campaign's CSV is checked against its record, as inspect and --resume check it.
     auto from_csv = [](const fs::path& p, long k, const std::string& status,
-                       std::optional<io::RunRecord> record = std::nullopt) {
+                       const std::optional<io::RunRecord>& record = std::nullopt) {
       return io::ReportRun{
           k, status, [p, record]() {
             io::TrajectoryTable t = io::ReadTrajectoryCsv(p.string());
