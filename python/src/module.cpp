@@ -127,7 +127,7 @@ State StateFrom(const py::array_t<double, py::array::c_style | py::array::forcec
 // governor fed NaN would return NaN thrust).
 State FiniteState(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                   const char* what) {
-  const State x = StateFrom(a, what);
+  State x = StateFrom(a, what);
   for (int i = 0; i < 6; ++i)
     if (!std::isfinite(x[i]))
       throw InputError(
