@@ -6,6 +6,7 @@
 
 #include <bit>
 #include <cerrno>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -851,7 +852,7 @@ TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
       for (int e = 0; e < 3; ++e) {
         const double want = Canonical(rel[(c.first == -1 ? 0 : 3) + e]);
         const double have = stored[k * 3 + static_cast<std::size_t>(e)];
-        if (std::memcmp(&want, &have, sizeof want) != 0)
+        if (std::bit_cast<std::uint64_t>(want) != std::bit_cast<std::uint64_t>(have))
           Bad(r.path, fmt::format("{} {}", where, c.name),
               fmt::format("row {}: {} is not the rotation of the ECI states ({}): the values "
                           "were changed or damaged",
