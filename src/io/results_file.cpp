@@ -6,7 +6,6 @@
 
 #include <bit>
 #include <cerrno>
-#include <bit>
 #include <cmath>
 #include <cstring>
 #include <functional>
