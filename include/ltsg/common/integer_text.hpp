@@ -25,15 +25,22 @@ std::optional<T> ParseInteger(std::string_view text) {
 /// when it is one.
 template <typename T>
 std::string IntegerRangeError(std::string_view text, T min, T max) {
-  const std::string expected =
-      "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   const std::optional<T> v = ParseInteger<T>(text);
   if (v && *v >= min && *v <= max) return "";
-  if (text.empty()) return "empty: " + expected;
-  const std::string_view digits = text.front() == '-' ? text.substr(1) : text;
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
+  std::string out;
+  const std::string_view digits = text.empty() || text.front() != '-' ? text : text.substr(1);
   const bool integral = !digits.empty() && digits.find_first_not_of("0123456789") == digits.npos;
-  if (v || integral) return std::string(text) + " is out of range: " + expected;
-  return "\"" + std::string(text) + "\" is not an integer: " + expected;
+  if (text.empty()) {
+    out.append("empty");
+  } else if (v || integral) {
+    out.append(text).append(" is out of range");
+  } else {
+    out.append(1, '"').append(text).append("\" is not an integer");
+  }
+  out.append(": expected an integer in [").append(std::to_string(min)).append(", ");
+  out.append(std::to_string(max)).append("]");
+  return out;
 }
 
 }  // namespace ltsg
