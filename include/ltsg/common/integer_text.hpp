@@ -16,6 +16,7 @@ template <typename T>
 std::optional<T> ParseInteger(std::string_view text) {
   if (text.empty() || text.front() == '+') return std::nullopt;
   T v{};
+  // cppcheck-suppress invalidLifetime ; cppcheck 2.10 misreads a caller's string_view as dangling
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
   return v;
