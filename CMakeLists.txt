@@ -138,3 +138,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake
 # share/ltsg: the scenarios and, beside them, the shipped models they name (models/<scenario>,
 # as DefaultModelDir looks for them), so the installed ltsg flies --governor ltsg as is.
 install(DIRECTORY scenarios models DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg)
+
+# The layering check's input (cmake/check_layering.cmake): every library and program registered
+# by ltsg_register_layer above.
+get_property(_layers GLOBAL PROPERTY LTSG_LAYERS)
+string(JOIN "" _layers ${_layers})
+file(WRITE ${PROJECT_BINARY_DIR}/layers.cmake "${_layers}")

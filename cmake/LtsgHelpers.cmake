@@ -22,6 +22,33 @@ function(ltsg_apply_sanitizers target)
   endif()
 endfunction()
 
+# ltsg_register_layer(NAME HEADERS_OF SOURCES... DEPENDS targets...): records a library for the
+# layering check (cmake/check_layering.cmake): its files (SOURCES and the headers of module
+# HEADERS_OF) and the ltsg modules it links. Every ltsg library registers, modules or not.
+function(ltsg_register_layer name headers_of)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  set(_deps "")
+  foreach(d IN LISTS ARG_DEPENDS)
+    if(d MATCHES "^ltsg::(.*)$")
+      list(APPEND _deps ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  set(_files "")
+  foreach(src IN LISTS ARG_SOURCES)
+    get_filename_component(src ${src} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    list(APPEND _files ${src})
+  endforeach()
+  if(headers_of)
+    file(GLOB _headers ${PROJECT_SOURCE_DIR}/include/ltsg/${headers_of}/*.hpp
+         ${CMAKE_CURRENT_SOURCE_DIR}/${headers_of}/*.hpp)
+    list(APPEND _files ${_headers})
+  endif()
+  list(JOIN _deps " " _deps)  # no semicolons: the property is itself a list
+  list(JOIN _files " " _files)
+  set_property(GLOBAL APPEND PROPERTY LTSG_LAYERS
+    "set(LTSG_DEPS_${name} ${_deps})\nset(LTSG_FILES_${name} ${_files})\nlist(APPEND LTSG_MODULES ${name})\n")
+endfunction()
+
 function(ltsg_add_module name)
   cmake_parse_arguments(ARG "" "COMPONENT" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
   if(NOT ARG_COMPONENT)
@@ -36,25 +63,7 @@ function(ltsg_add_module name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(ltsg_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
-  # The layering check (cmake/check_layering.cmake) reads what each module links.
-  set(_deps "")
-  foreach(d IN LISTS ARG_DEPENDS ARG_PRIVATE_DEPENDS)
-    if(d MATCHES "^ltsg::(.*)$")
-      list(APPEND _deps ${CMAKE_MATCH_1})
-    endif()
-  endforeach()
-  set(_files "")
-  foreach(src IN LISTS ARG_SOURCES)
-    get_filename_component(src ${src} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-    list(APPEND _files ${src})
-  endforeach()
-  file(GLOB _headers ${PROJECT_SOURCE_DIR}/include/ltsg/${name}/*.hpp
-       ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.hpp)
-  list(APPEND _files ${_headers})
-  list(JOIN _deps " " _deps)  # no semicolons: the property is itself a list
-  list(JOIN _files " " _files)
-  set_property(GLOBAL APPEND PROPERTY LTSG_LAYERS
-    "set(LTSG_DEPS_${name} ${_deps})\nset(LTSG_FILES_${name} ${_files})\nlist(APPEND LTSG_MODULES ${name})\n")
+  ltsg_register_layer(${name} ${name} SOURCES ${ARG_SOURCES} DEPENDS ${ARG_DEPENDS} ${ARG_PRIVATE_DEPENDS})
   ltsg_set_warnings(ltsg_${name})
   ltsg_apply_sanitizers(ltsg_${name})
   # One export set per package component (cmake/ltsgConfig.cmake.in).

@@ -7,12 +7,12 @@
 #include <string>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/dataset.hpp"
-#include "ltsg/io/sha256.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);
-  if (size > 0 && data[0] % 2 == 0) bytes += ltsg::io::Sha256Hex(bytes);
+  if (size > 0 && data[0] % 2 == 0) bytes += ltsg::digest::Sha256Hex(bytes);
   try {
     const ltsg::io::TrajectorySamples s = ltsg::io::ParseDatasetPart(bytes, "fuzz.bin", 0);
     (void)s;

@@ -8,6 +8,7 @@ pybind11_add_module(ltsg_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(ltsg_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ltsg)
 target_link_libraries(ltsg_python PRIVATE ltsg::run)
+ltsg_register_layer(python "" SOURCES src/module.cpp DEPENDS ltsg::run)
 target_include_directories(ltsg_python PRIVATE ${PROJECT_BINARY_DIR}/generated)
 ltsg_set_warnings(ltsg_python)
 

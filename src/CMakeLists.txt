@@ -28,15 +28,18 @@ ltsg_add_module(learn
           learn/training_set.cpp
   DEPENDS ltsg::governor
   PRIVATE_DEPENDS fmt::fmt)
+# digest: SHA-256 (OpenSSL) for every content hash; below learn and io, which both hash.
+ltsg_add_module(digest COMPONENT io
+  SOURCES digest/sha256.cpp
+  PRIVATE_DEPENDS OpenSSL::Crypto)
 # io: the file formats (scenario, records, datasets, model files, outputs), nothing flown.
 ltsg_add_module(io
-  SOURCES io/scenario_config.cpp io/results.cpp io/sha256.cpp io/campaign_files.cpp
+  SOURCES io/scenario_config.cpp io/results.cpp io/campaign_files.cpp
           io/dataset.cpp io/files.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
           io/output_lock.cpp io/output_path.cpp io/results_file.cpp
           ${PROJECT_BINARY_DIR}/generated/build_info.cpp
-  DEPENDS ltsg::sim ltsg::learn
-  PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5
-                  OpenSSL::Crypto)
+  DEPENDS ltsg::sim ltsg::learn ltsg::digest
+  PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
 # run: flying missions from scenarios: governors by name, campaigns, dataset generation.
 ltsg_add_module(run
   SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp
@@ -44,14 +47,11 @@ ltsg_add_module(run
   DEPENDS ltsg::io
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt)
 
-get_property(_layers GLOBAL PROPERTY LTSG_LAYERS)
-string(JOIN "" _layers ${_layers})
-file(WRITE ${PROJECT_BINARY_DIR}/layers.cmake "${_layers}")
-
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)
 target_link_libraries(ltsg INTERFACE ltsg::common ltsg::astro ltsg::control ltsg::constraints
-                                     ltsg::governor ltsg::sim ltsg::learn ltsg::io ltsg::run)
+                                     ltsg::governor ltsg::sim ltsg::learn ltsg::digest ltsg::io
+                                     ltsg::run)
 install(TARGETS ltsg EXPORT ltsg-run-targets)
 
 # learn_torch: training with LibTorch, the only target that includes it. Not installed: embedding
@@ -64,7 +64,9 @@ add_library(ltsg_learn_torch STATIC learn/trainer.cpp learn/evaluate.cpp)
 add_library(ltsg::learn_torch ALIAS ltsg_learn_torch)
 target_include_directories(ltsg_learn_torch PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(ltsg_learn_torch SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(ltsg_learn_torch PUBLIC ltsg::learn PRIVATE ltsg::io ${TORCH_LIBRARIES})
+target_link_libraries(ltsg_learn_torch PUBLIC ltsg::learn PRIVATE ltsg::digest ${TORCH_LIBRARIES})
+ltsg_register_layer(learn_torch "" SOURCES learn/trainer.cpp learn/evaluate.cpp
+                    DEPENDS ltsg::learn ltsg::digest)
 ltsg_set_warnings(ltsg_learn_torch)
 ltsg_apply_sanitizers(ltsg_learn_torch)
 # train: TrainPredictor, the training run (grid search, final training, model directory).
@@ -73,5 +75,6 @@ add_library(ltsg::train ALIAS ltsg_train)
 target_include_directories(ltsg_train PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ltsg_train PUBLIC ltsg::run ltsg::learn_torch
                       PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
+ltsg_register_layer(train "" SOURCES run/train_predictor.cpp DEPENDS ltsg::run ltsg::learn_torch)
 ltsg_set_warnings(ltsg_train)
 ltsg_apply_sanitizers(ltsg_train)

@@ -12,10 +12,10 @@
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/common/statistics.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
-#include "ltsg/io/sha256.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -120,7 +120,7 @@ std::filesystem::path TrajectoryPath(const std::filesystem::path& dir,
 // checksum itself (independent of key order and number spelling).
 std::string RecordChecksum(nlohmann::json j) {
   j.erase(kRecordChecksumKey);
-  return Sha256Hex(j.dump());
+  return digest::Sha256Hex(j.dump());
 }
 
 std::string RunRecordFileText(const RunRecord& r) {
@@ -424,7 +424,7 @@ void RemoveStaleTemporaries(const std::filesystem::path& dir) {
 
 std::string ResultsSha256(const std::vector<RunRecord>& records,
                           const std::vector<std::string>& governors) {
-  Sha256 h;
+  digest::Sha256 h;
   for (const auto& g : governors)
     for (const auto& r : records)
       if (r.governor == g) h.Update(DeterministicJson(r));

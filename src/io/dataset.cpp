@@ -25,11 +25,11 @@
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/common/random.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
-#include "ltsg/io/sha256.hpp"
 #include "ltsg/sim/dispersion.hpp"
 
 namespace ltsg::io {
@@ -82,7 +82,7 @@ std::string EncodePart(const TrajectorySamples& s) {
     put(&s.t_back_s[i], 8);
     if (relabelled) put(&s.t_back_prev_s[i], 8);
   }
-  out += Sha256Hex(out);  // the trailer: a damaged part is refused, never assembled
+  out += digest::Sha256Hex(out);  // the trailer: a damaged part is refused, never assembled
   return out;
 }
 
@@ -94,7 +94,7 @@ TrajectorySamples ParseDatasetPart(std::string b, const std::string& source, std
     Bad(p.string(), "", "not an ltsg trajectory part (shorter than its checksum)");
   const std::string trailer = b.substr(b.size() - kPartTrailerBytes);
   b.resize(b.size() - kPartTrailerBytes);
-  if (Sha256Hex(b) != trailer)
+  if (digest::Sha256Hex(b) != trailer)
     Bad(p.string(), "sha256",
         "does not match the part's content: the part was damaged (or written by an ltsg before "
         "parts carried a checksum); delete it and rerun with --resume to fly it again");
@@ -175,7 +175,7 @@ std::string ContentHash(const Dataset& d) {
                                         r.model_sha256, r.rule, r.round);
     add(who.data(), who.size());
   }
-  return Sha256Hex(buf);
+  return digest::Sha256Hex(buf);
 }
 
 std::vector<State> Unflatten(const std::vector<double>& v) {

@@ -14,10 +14,10 @@
 #include "io/hdf5_internal.hpp"
 #include "ltsg/astro/kepler.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
-#include "ltsg/io/sha256.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -31,7 +31,7 @@ constexpr const char* kModelContentKey = "content_sha256";
 std::string ModelContentSha256(nlohmann::json j) {
   j.erase(kModelContentKey);
   j.erase("name");
-  return Sha256Hex(j.dump());
+  return digest::Sha256Hex(j.dump());
 }
 using internal::H5Handle;
 
@@ -256,7 +256,7 @@ void WriteModel(const learn::PredictorModel& m,
         {"phase", learn::ToString(p.spec.kind)},
         {"window", p.spec.window},
         {"weights_file", file},
-        {"weights_sha256", Sha256Hex(ReadTextFile((tmp / file).string()))},
+        {"weights_sha256", digest::Sha256Hex(ReadTextFile((tmp / file).string()))},
         {"architecture",
          {{"type", learn::ToString(p.weights.architecture)},
           {"layers", p.weights.architecture == learn::Architecture::kMlp
@@ -428,7 +428,7 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
     const std::string wpath = (fs::path(dir) / p.weights_file).string();
     if (!fs::exists(wpath, ec))
       Bad(wpath, "", "no such file (listed in model.json " + pre + "weights_file)");
-    if (Sha256Hex(ReadTextFile(wpath, ExitCode::kModel)) != shas[i])
+    if (digest::Sha256Hex(ReadTextFile(wpath, ExitCode::kModel)) != shas[i])
       Bad(wpath, "",
           "SHA-256 differs from model.json " + pre +
               "weights_sha256: the file was modified, truncated or replaced");

@@ -16,9 +16,9 @@
 #include "ltsg/astro/frames.hpp"
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/results.hpp"
-#include "ltsg/io/sha256.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -356,7 +356,7 @@ TrajectoryTable TableOf(const std::vector<sim::TrajectorySample>& trajectory) {
 }
 
 std::string TrajectorySha256(const TrajectoryTable& table) {
-  Sha256 h;
+  digest::Sha256 h;
   h.Update(table.values.data(), table.values.size() * sizeof(double));
   return h.HexDigest();
 }
@@ -365,7 +365,7 @@ std::string TrajectorySha256(const std::vector<sim::TrajectorySample>& trajector
   // Rows are gathered into a 64 KB block before hashing: one OpenSSL call per block.
   constexpr std::size_t kRowsPerBlock = 315;
   std::vector<double> block(kRowsPerBlock * kTrajectoryColumns);
-  Sha256 h;
+  digest::Sha256 h;
   std::size_t n = 0;
   for (const sim::TrajectorySample& s : trajectory) {
     FillRow(s, block.data() + n * kTrajectoryColumns);

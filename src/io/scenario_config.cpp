@@ -17,8 +17,8 @@
 #include <variant>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
-#include "ltsg/io/sha256.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -863,7 +863,7 @@ Scenario Build(const std::map<std::string, Value>& v,
                                                       FormatDouble(f.tighten_g3_km_s)));
   }
   s.resolved_toml = ResolvedToml(v, Sections::kAll);
-  s.hash = Sha256Hex(ResolvedToml(v, Sections::kNominal));
+  s.hash = digest::Sha256Hex(ResolvedToml(v, Sections::kNominal));
   if (f.tighten_position_km > c.r_contact_km) {
     loader.Fail("faults.tighten_position_km",
                 fmt::format("= {}: must be at most constraints.r_contact_km",
@@ -883,7 +883,7 @@ Scenario Build(const std::map<std::string, Value>& v,
                             tight.r_contact_km, c.r_contact_km / (1.0 + 1.0 / sin_t)));
   }
   if (f.PlantFaulty() || f.Tightens())
-    s.faults_hash = Sha256Hex(ResolvedToml(v, Sections::kFaults));
+    s.faults_hash = digest::Sha256Hex(ResolvedToml(v, Sections::kFaults));
   return s;
 }
 

@@ -17,7 +17,7 @@
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/common/random.hpp"
-#include "ltsg/io/sha256.hpp"
+#include "ltsg/digest/sha256.hpp"
 
 namespace ltsg::learn {
 namespace {
@@ -36,7 +36,7 @@ void WriteCheckpoint(torch::serialize::OutputArchive& a, const fs::path& path) {
   const fs::path tmp = path.string() + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << kCheckpointMagic << io::Sha256Hex(archive) << archive;
+    f << kCheckpointMagic << digest::Sha256Hex(archive) << archive;
     f.flush();
     if (!f) throw IoError(tmp.string() + ": cannot write the checkpoint");
   }
@@ -52,7 +52,7 @@ std::string ReadCheckpoint(const fs::path& path) {
                      "not an ltsg checkpoint with a checksum (truncated, foreign, or written by "
                      "an older ltsg): delete it to train this phase from its start");
   const std::string archive = bytes.substr(kCheckpointHeader);
-  if (io::Sha256Hex(archive) != bytes.substr(8, 64))
+  if (digest::Sha256Hex(archive) != bytes.substr(8, 64))
     throw InputError(path.string(), "checksum",
                      "the checkpoint does not match its SHA-256 (flipped bytes or a truncated "
                      "write): delete it to train this phase from its start");

@@ -12,6 +12,7 @@
 #include <set>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
@@ -19,7 +20,6 @@
 #include "ltsg/io/report_data.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
-#include "ltsg/io/sha256.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -29,6 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
+using digest::Sha256Hex;
 using io::DeterministicJson;
 using io::ReadAllRecords;
 using io::ReadRunRecord;
@@ -38,7 +39,6 @@ using io::Retain;
 using io::RetainName;
 using io::RunRecord;
 using io::Scenario;
-using io::Sha256Hex;
 using io::TrajectoryPath;
 using io::WriteFileAtomic;
 

@@ -9,13 +9,13 @@
 #include <optional>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/governor/expert_shadow.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/output_path.hpp"
-#include "ltsg/io/sha256.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -108,7 +108,7 @@ io::RelabelProvenance RelabelProvenanceOf(const Scenario& sc,
   fs::path name = fs::path(dir).lexically_normal();
   if (name.filename().empty()) name = name.parent_path();  // "models/leo/"
   p.model_name = name.filename().string();
-  p.model_sha256 = io::Sha256Hex(io::ReadTextFile((fs::path(dir) / "model.json").string()));
+  p.model_sha256 = digest::Sha256Hex(io::ReadTextFile((fs::path(dir) / "model.json").string()));
   p.rule = fmt::format("n1={} n2={} eps_s={:g} extrapolate={}", h.n1, h.n2, h.eps_s,
                        h.extrapolate ? 1 : 0);
   p.round = round;

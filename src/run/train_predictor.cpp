@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/prediction.hpp"
 #include "ltsg/io/dataset.hpp"
@@ -22,7 +23,6 @@
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/output_path.hpp"
 #include "ltsg/io/results.hpp"
-#include "ltsg/io/sha256.hpp"
 #include "ltsg/learn/trainer.hpp"
 #include "ltsg/run/training_data.hpp"
 #include "ltsg/run/worker_pool.hpp"
@@ -161,7 +161,7 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
   }
   // One dataset is named by its content hash, a union by the hash of its members' (in order).
   const std::string data_sha256 =
-      datasets.size() == 1 ? datasets.front().content_sha256 : io::Sha256Hex(data_hashes);
+      datasets.size() == 1 ? datasets.front().content_sha256 : digest::Sha256Hex(data_hashes);
   const io::Dataset& d = datasets.front();
   const learn::TrajectoryTable table = TrainingTable(
       datasets, cfg.features, constraints::SideSign(sc.closed_loop.constraints.approach));
@@ -246,7 +246,7 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
                                   learn::ToString(layout.phases[p].kind), layout.phases[p].window,
                                   h.hidden, h.dropout, h.batch, h.learning_rate, h.eta);
   }
-  if (!o.grid.empty()) training_setup += " grid_sha256=" + io::Sha256Hex(ReadText(o.grid));
+  if (!o.grid.empty()) training_setup += " grid_sha256=" + digest::Sha256Hex(ReadText(o.grid));
   // A finished model in --out: kept when it is this training's (--resume), replaced only when
   // asked (--force), else refused (README, "Outputs").
   if (fs::exists(out / "model.json")) {

@@ -16,9 +16,9 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/results_file.hpp"
-#include "ltsg/io/sha256.hpp"
 #include "ltsg/run/campaign.hpp"
 #include "testing/cli.hpp"
 #include "testing/fixtures.hpp"
@@ -194,7 +194,8 @@ TEST_F(IntegrityTest, RerunChecksACampaignOfCsvHashes) {
   const fs::path out = P("old");
   ASSERT_EQ(RunCli("campaign " + Leo() + " --runs 2 --quiet --out " + out.string()).exit_code, 0);
   ASSERT_EQ(RunCli("rerun " + out.string() + " --case 1 --out " + P("fresh")).exit_code, 0);
-  const std::string csv_hash = io::Sha256Hex(Read(P("fresh") + "/run_000001_tsg.trajectory.csv"));
+  const std::string csv_hash =
+      digest::Sha256Hex(Read(P("fresh") + "/run_000001_tsg.trajectory.csv"));
   const fs::path rec = out / "runs/tsg/run_000001.json";
   json r = json::parse(Read(rec));
   ASSERT_NE(r["trajectory_sha256"], csv_hash);
@@ -345,7 +346,7 @@ TEST_F(IntegrityTest, AttributesThatChangeAFlightAreBound) {
                 fs::copy_options::overwrite_existing);
   json m = json::parse(Read(dir_ / "b" / "model.json"));
   for (auto& p : m["phases"])
-    if (p["phase"] == "near") p["weights_sha256"] = io::Sha256Hex(Read(dir_ / "b" / "near.h5"));
+    if (p["phase"] == "near") p["weights_sha256"] = digest::Sha256Hex(Read(dir_ / "b" / "near.h5"));
   std::ofstream(dir_ / "b" / "model.json") << m.dump(2);
   Expect(RunCli("simulate " + Leo() + " --governor ltsg --models " + P("b") + " --out " + P("o")),
          3, {"near.h5", "attribute phase", "far"});

@@ -11,10 +11,10 @@
 #include <set>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/governor/expert_shadow.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/io/sha256.hpp"
 #include "ltsg/run/dataset_generation.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/training_data.hpp"
@@ -289,7 +289,7 @@ TEST_F(RelabelTest, LabelsAreTheBisectionFromTheSameStateAndShift) {
   EXPECT_EQ(d.relabel->model_name, "leo");
   EXPECT_EQ(d.relabel->round, 1);
   EXPECT_EQ(d.relabel->model_sha256,
-            Sha256Hex(ReadTextFile(testing::SourcePath("models/leo/model.json"))));
+            digest::Sha256Hex(ReadTextFile(testing::SourcePath("models/leo/model.json"))));
   EXPECT_NE(d.relabel->rule.find("extrapolate=0"), std::string::npos) << d.relabel->rule;
   const run::ScenarioModel flight(sc_);
   const governor::TsgBisection expert(flight.model(), sc_.tsg, flight.certificate());

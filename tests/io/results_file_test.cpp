@@ -12,8 +12,8 @@
 #include <limits>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/results.hpp"
-#include "ltsg/io/sha256.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::io {
@@ -93,8 +93,8 @@ TEST(TrajectoryHash, IsOfTheBinaryValuesAndStreamsLikeTheTable) {
   const TrajectoryTable t = TableOf(s);
   EXPECT_EQ(TrajectorySha256(s), TrajectorySha256(t));
   EXPECT_EQ(TrajectorySha256(t),
-            Sha256Hex(std::string_view(reinterpret_cast<const char*>(t.values.data()),
-                                       t.values.size() * sizeof(double))));
+            digest::Sha256Hex(std::string_view(reinterpret_cast<const char*>(t.values.data()),
+                                               t.values.size() * sizeof(double))));
   auto changed = s;
   changed[999].deputy[0] = std::nextafter(changed[999].deputy[0], 1e9);  // one ulp
   EXPECT_NE(TrajectorySha256(changed), TrajectorySha256(s));

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/io/sha256.hpp"
+#include "ltsg/digest/sha256.hpp"
 
 #include <openssl/evp.h>
 
 #include <stdexcept>
 
-namespace ltsg::io {
+namespace ltsg::digest {
 
 struct Sha256::Context {
   EVP_MD_CTX* md = nullptr;
@@ -52,4 +52,4 @@ std::string Sha256Hex(std::string_view data) {
   return h.HexDigest();
 }
 
-}  // namespace ltsg::io
+}  // namespace ltsg::digest

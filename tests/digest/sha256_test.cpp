@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/io/sha256.hpp"
+#include "ltsg/digest/sha256.hpp"
 
 #include <gtest/gtest.h>
 
-namespace ltsg::io {
+namespace ltsg::digest {
 namespace {
 
 // FIPS 180-4 / NIST example vectors.
@@ -24,4 +24,4 @@ TEST(Sha256, PaddingBoundariesDiffer) {
 }
 
 }  // namespace
-}  // namespace ltsg::io
+}  // namespace ltsg::digest

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-namespace ltsg::io {
+namespace ltsg::digest {
 
 /// Incremental SHA-256: Update() any number of times, then HexDigest() once.
 class Sha256 {
@@ -34,4 +34,4 @@ class Sha256 {
 /// Returns the SHA-256 digest of `data` as 64 lowercase hex characters.
 std::string Sha256Hex(std::string_view data);
 
-}  // namespace ltsg::io
+}  // namespace ltsg::digest
