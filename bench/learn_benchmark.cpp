@@ -257,9 +257,9 @@ void BM_MissionLtsgVsTsg(benchmark::State& state) {
   AcceptedShareCounters(state, r, model.horizon_steps());
   state.counters["update_mean_ms"] = 1e3 * r.update_time_mean_s;
   state.counters["update_max_ms"] = 1e3 * r.update_time_max_s;
-  state.counters["inference_ms"] = 1e3 * r.inference_time_s / n;
-  state.counters["verification_ms"] = 1e3 * r.verification_time_s / n;
-  state.counters["bisection_ms"] = 1e3 * r.bisection_time_s / n;
+  state.counters["inference_ms"] = 1e3 * r.inference_time_sum_s / n;
+  state.counters["verification_ms"] = 1e3 * r.verification_time_sum_s / n;
+  state.counters["bisection_ms"] = 1e3 * r.bisection_time_sum_s / n;
   state.counters["bisections_avoided"] = r.bisections_avoided();
   state.counters["delta_v_km_s"] = r.delta_v_km_s;
   state.counters["dock_time_s"] = r.dock_time_s.value_or(-1.0);

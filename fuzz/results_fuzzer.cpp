@@ -47,7 +47,7 @@ fs::path Template() {
   }
   ltsg::io::RunRecord rec;
   rec.governor = "tsg";
-  rec.status = "success";
+  rec.status = ltsg::sim::MissionStatus::kSuccess;
   rec.success = true;
   rec.scenario_hash = std::string(64, 'a');
   rec.trajectory_sha256 = ltsg::io::TrajectorySha256(t);

@@ -19,7 +19,7 @@ ltsg_add_module(governor
           governor/expert_shadow.cpp
   DEPENDS ltsg::control ltsg::constraints)
 ltsg_add_module(sim
-  SOURCES sim/mission_counters.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp
+  SOURCES sim/mission_counters.cpp sim/mission_outcome.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp
           sim/fault_plant.cpp
   DEPENDS ltsg::governor)
 # learn: features, windows, the Eigen network and the predictor (no LibTorch).
@@ -34,7 +34,8 @@ ltsg_add_module(digest COMPONENT io
   PRIVATE_DEPENDS OpenSSL::Crypto)
 # io: the file formats (scenario, records, datasets, model files, outputs), nothing flown.
 ltsg_add_module(io
-  SOURCES io/scenario_config.cpp io/results.cpp io/campaign_files.cpp
+  SOURCES io/scenario_config.cpp io/results.cpp io/campaign_files.cpp io/run_record.cpp
+          io/outcome_io.cpp
           io/dataset.cpp io/files.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
           io/output_lock.cpp io/output_path.cpp io/results_file.cpp
           ${PROJECT_BINARY_DIR}/generated/build_info.cpp

@@ -232,8 +232,9 @@ Runner AddRerunCommand(CLI::App& app) {
     for (const auto& r : records) {
       fmt::print(
           "run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, dock {}, trajectory {}\n",
-          r.run_index, r.governor, r.success ? "success" : "failure", r.status, r.violations,
-          r.delta_v_km_s, r.dock_time_s ? fmt::format("{:.1f} s", *r.dock_time_s) : "never",
+          r.run_index, r.governor, r.success ? "success" : "failure", sim::ToString(r.status),
+          r.violations, r.delta_v_km_s,
+          r.dock_time_s ? fmt::format("{:.1f} s", *r.dock_time_s) : "never",
           r.trajectory_sha256.substr(0, 16));
     }
     fmt::print("{}\n", identical ? "reproduced bit for bit (timings excluded)"

@@ -22,7 +22,7 @@ Runner AddInspectCommand(CLI::App& app) {
     if (std::filesystem::path(*path).extension() == ".json") {
       const io::RunRecord r = io::ReadRunRecord(*path);
       fmt::print("{}: run {} ({}), {}, violations {}, delta-V {:.6f} km/s\n", *path, r.run_index,
-                 r.governor, r.status, r.violations, r.delta_v_km_s);
+                 r.governor, sim::ToString(r.status), r.violations, r.delta_v_km_s);
       // A kept CSV trajectory beside it (--format csv) must be this record's.
       std::filesystem::path csv(*path);
       csv.replace_extension(".trajectory.csv");

@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/campaign_files.hpp"
+#include "ltsg/io/files.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/output_path.hpp"
 #include "ltsg/io/report_data.hpp"
@@ -223,7 +224,7 @@ Runner AddReportCommand(CLI::App& app) {
       const long i = results ? results->Find(g, static_cast<std::uint64_t>(k)) : -1;
       if (i < 0) return std::nullopt;
       const io::ResultsRun& run = results->runs()[static_cast<std::size_t>(i)];
-      return io::ReportRun{k, run.record.status, [results, i]() {
+      return io::ReportRun{k, sim::ToString(run.record.status), [results, i]() {
                              return results->Trajectory(static_cast<std::size_t>(i));
                            }};
     };
@@ -257,7 +258,7 @@ Runner AddReportCommand(CLI::App& app) {
                              "no trajectory kept: run the campaign with --retain full");
           const fs::path rec = io::RecordPath(dir, g, static_cast<std::uint64_t>(k));
           const io::RunRecord record = io::ReadRunRecord(rec.string());
-          in.runs.push_back(from_csv(p, k, record.status, record));
+          in.runs.push_back(from_csv(p, k, sim::ToString(record.status), record));
         }
         inputs.push_back(in);
         const json& gj = s.at("governors").at(g);

@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/output_path.hpp"
@@ -108,8 +109,8 @@ void PrintSummary(const io::Scenario& sc,
       fmt::print(
           "  time per update  inference {:.3f} ms, verification {:.3f} ms, bisection "
           "{:.3f} ms\n",
-          1e3 * r.inference_time_s / n, 1e3 * r.verification_time_s / n,
-          1e3 * r.bisection_time_s / n);
+          1e3 * r.inference_time_sum_s / n, 1e3 * r.verification_time_sum_s / n,
+          1e3 * r.bisection_time_sum_s / n);
     }
   }
   if (sc.tsg.max_prediction_steps > 0) {

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/io/files.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +77,46 @@ std::string ReadTextFile(const std::string& path, ExitCode code) {
   std::ostringstream buf;
   buf << in.rdbuf();
   return buf.str();
+}
+
+void WriteFileAtomic(const std::string& path, std::string_view content) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path tmp =
+      target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int err = errno;
+    throw IoError(
+        fmt::format("{}: cannot create: {}{}", tmp.string(), std::strerror(err), DiskNote(path)));
+  }
+  const char* p = content.data();
+  std::size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw IoError(
+          fmt::format("{}: write failed: {}{}", path, std::strerror(err), DiskNote(path)));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  const int synced = ::fsync(fd) == 0 ? 0 : errno;
+  const int closed = ::close(fd) == 0 ? 0 : errno;
+  if (synced != 0 || closed != 0) {
+    const int err = synced != 0 ? synced : closed;
+    ::unlink(tmp.c_str());
+    throw IoError(fmt::format("{}: flush failed: {}{}", path, std::strerror(err), DiskNote(path)));
+  }
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(fmt::format("{}: rename failed: {}", path, std::strerror(err)));
+  }
 }
 
 }  // namespace ltsg::io

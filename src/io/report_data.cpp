@@ -10,6 +10,7 @@
 
 #include "ltsg/astro/frames.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
 #include "ltsg/io/results.hpp"
 
 namespace ltsg::io {

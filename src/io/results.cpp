@@ -1,16 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/io/results.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "io/outcome_io.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/results_file.hpp"
@@ -21,8 +17,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
 json StateJson(const State& x) {
   json a = json::array();
   for (int i = 0; i < 6; ++i) a.push_back(x[i]);
@@ -30,46 +24,6 @@ json StateJson(const State& x) {
 }
 
 }  // namespace
-
-void WriteFileAtomic(const std::string& path, std::string_view content) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path tmp =
-      target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    const int err = errno;
-    throw IoError(
-        fmt::format("{}: cannot create: {}{}", tmp.string(), std::strerror(err), DiskNote(path)));
-  }
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw IoError(
-          fmt::format("{}: write failed: {}{}", path, std::strerror(err), DiskNote(path)));
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  const int synced = ::fsync(fd) == 0 ? 0 : errno;
-  const int closed = ::close(fd) == 0 ? 0 : errno;
-  if (synced != 0 || closed != 0) {
-    const int err = synced != 0 ? synced : closed;
-    ::unlink(tmp.c_str());
-    throw IoError(fmt::format("{}: flush failed: {}{}", path, std::strerror(err), DiskNote(path)));
-  }
-  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw IoError(fmt::format("{}: rename failed: {}", path, std::strerror(err)));
-  }
-}
 
 std::string MissionSummaryJson(const Scenario& scenario,
                                const MissionLabel& label,
@@ -80,35 +34,18 @@ std::string MissionSummaryJson(const Scenario& scenario,
   j["governor"] = label.governor;
   j["seed"] = label.seed;
   j["run_index"] = label.run_index ? json(*label.run_index) : json(nullptr);
-  j["status"] = sim::ToString(r.status);
-  j["message"] = r.message;
-  j["success"] = r.success;
-  j["max_h1"] = Opt(r.max_h1);
-  j["max_h2_km_s2"] = Opt(r.max_h2_km_s2);
-  j["max_h3_km_s"] = Opt(r.max_h3_km_s);
-  j["final_distance_km"] = r.final_distance_km;
-  j["final_rel_speed_km_s"] = r.final_rel_speed_km_s;
-  j["t_back_initial_s"] = r.t_back_initial_s;
-  j["dock_time_s"] = Opt(r.dock_time_s);
-  j["delta_v_km_s"] = r.delta_v_km_s;
-  for (const sim::CounterField& f : sim::CounterFields()) j[f.name] = r.*f.member;
-  j["update_time_mean_s"] = r.update_time_mean_s;
-  j["update_time_max_s"] = r.update_time_max_s;
+  internal::PutOutcome(j, r, {sim::kInSummary, false});
+  internal::PutOutcome(j, r, {sim::kInSummary, true});
   j["rejected_predictions"] = r.predictions - r.accepted_predictions;
   j["bisections_avoided"] = r.bisections_avoided();
   j["assurance"] = r.flagged() ? "flagged" : "verified";
-  j["first_unverified_time_s"] = Opt(r.first_unverified_time_s);
-  j["predicted_violation_time_s"] = Opt(r.predicted_violation_time_s);
-  j["first_violation_time_s"] = Opt(r.first_violation_time_s);
-  j["hard_contact_time_s"] = Opt(r.hard_contact_time_s);
   j["max_prediction_steps"] = scenario.tsg.max_prediction_steps;
   j["learned"] = {{"initial_shift_predicted", r.initial_shift.learned},
                   {"inference_precision", learn::ToString(scenario.inference.precision)},
                   {"inference_isa", learn::ToString(scenario.inference.isa)}};
-  j["time_breakdown_s"] = {{"inference", r.inference_time_s},
-                           {"verification", r.verification_time_s},
-                           {"bisection", r.bisection_time_s}};
-  j["steps"] = r.steps;
+  j["time_breakdown_s"] = {{"inference", r.inference_time_sum_s},
+                           {"verification", r.verification_time_sum_s},
+                           {"bisection", r.bisection_time_sum_s}};
   j["dispersion_draws"] = label.draws;
   j["initial_state_eci"] = StateJson(r.initial_deputy);
   j["initial_shift"] = {{"feasible", r.initial_shift.feasible},

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -11,14 +12,18 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <stdexcept>
+#include <string_view>
+#include <type_traits>
+#include <utility>
 
 #include "io/hdf5_internal.hpp"
+#include "io/outcome_io.hpp"
 #include "ltsg/astro/frames.hpp"
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
-#include "ltsg/io/results.hpp"
 
 namespace ltsg::io {
 namespace {
@@ -139,22 +144,6 @@ Member Str(const char* name, std::string RunRecord::*m) {
             r.*m = s != nullptr ? s : "";
           }};
 }
-Member F64(const char* name, const char* units, double RunRecord::*m, bool required = true) {
-  return {name,
-          Kind::kF64,
-          units,
-          required,
-          [m](const RunRecord& r, void* p) { Put<double>(p, r.*m); },
-          [m](RunRecord& r, const void* p) { r.*m = Get<double>(p); }};
-}
-Member OptF64(const char* name, const char* units, std::optional<double> RunRecord::*m) {
-  return {name,
-          Kind::kF64,
-          units,
-          true,
-          [m](const RunRecord& r, void* p) { Put<double>(p, OptValue(r.*m)); },
-          [m](RunRecord& r, const void* p) { r.*m = OptOf(Get<double>(p)); }};
-}
 // An integer member stored as `Stored` (int32, uint64) in the file.
 template <typename Stored, typename T>
 Member Integer(const char* name, Kind kind, T RunRecord::*m) {
@@ -174,19 +163,82 @@ Member StateMember(const std::string& name, const char* units, State RunRecord::
           [m, i](RunRecord& r, const void* p) { (r.*m)[i] = Get<double>(p); }};
 }
 
-// Every member of /runs, in file order. Counters come from the metrics table
-// (sim::CounterFields), so a new counter lands here without a line of this file.
+// The /runs member of one outcome field (sim::OutcomeFields()): reals and optional reals (NaN
+// when absent) as float64, counters as int64, flags as uint8, text and the status as strings.
+// Required: the fields of the first version, counters excepted (InFirstVersion).
+Member OutcomeMember(const sim::OutcomeField& f) {
+  const std::string name(f.name);
+  const std::string units(f.unit);
+  const bool required = internal::InFirstVersion(f) && f.counter == nullptr;
+  return std::visit(
+      [&](auto m) -> Member {
+        using T = std::remove_cvref_t<decltype(std::declval<RunRecord&>().*m)>;
+        if constexpr (std::is_same_v<T, double>) {
+          return {name,
+                  Kind::kF64,
+                  units,
+                  required,
+                  [m](const RunRecord& r, void* p) { Put<double>(p, r.*m); },
+                  [m](RunRecord& r, const void* p) { r.*m = Get<double>(p); }};
+        } else if constexpr (std::is_same_v<T, std::optional<double>>) {
+          return {name,
+                  Kind::kF64,
+                  units,
+                  required,
+                  [m](const RunRecord& r, void* p) { Put<double>(p, OptValue(r.*m)); },
+                  [m](RunRecord& r, const void* p) { r.*m = OptOf(Get<double>(p)); }};
+        } else if constexpr (std::is_same_v<T, long>) {
+          return {name,
+                  Kind::kI64,
+                  "",
+                  required,
+                  [m](const RunRecord& r, void* p) { Put<std::int64_t>(p, r.*m); },
+                  [m](RunRecord& r, const void* p) { r.*m = Get<std::int64_t>(p); }};
+        } else if constexpr (std::is_same_v<T, bool>) {
+          return {name,
+                  Kind::kU8,
+                  "",
+                  required,
+                  [m](const RunRecord& r, void* p) { Put<std::uint8_t>(p, r.*m ? 1 : 0); },
+                  [m](RunRecord& r, const void* p) { r.*m = Get<std::uint8_t>(p) != 0; }};
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          return {name,
+                  Kind::kStr,
+                  "",
+                  required,
+                  [m](const RunRecord& r, void* p) { Put<const char*>(p, (r.*m).c_str()); },
+                  [m](RunRecord& r, const void* p) {
+                    const char* c = Get<const char*>(p);
+                    r.*m = c != nullptr ? c : "";
+                  }};
+        } else {
+          static_assert(std::is_same_v<T, sim::MissionStatus>);
+          return {name,
+                  Kind::kStr,
+                  "",
+                  required,
+                  [m](const RunRecord& r, void* p) { Put<const char*>(p, sim::ToString(r.*m)); },
+                  [m](RunRecord& r, const void* p) {
+                    const char* c = Get<const char*>(p);
+                    const std::optional<sim::MissionStatus> st =
+                        sim::ParseMissionStatus(c != nullptr ? c : "");
+                    if (!st) throw std::invalid_argument(c != nullptr ? c : "");
+                    r.*m = *st;
+                  }};
+        }
+      },
+      f.member);
+}
+
+// Every member of /runs, in file order: the run's identity, its outcome (sim::OutcomeFields()),
+// its trajectory hash, the wall-clock outcome fields. A new outcome field lands here without a
+// line of this file.
 const std::vector<Member>& Members() {
   static const std::vector<Member> members = [] {
     std::vector<Member> m;
     m.push_back(Integer<std::uint64_t>("run_index", Kind::kU64, &RunRecord::run_index));
     m.push_back(Integer<std::uint64_t>("seed", Kind::kU64, &RunRecord::seed));
     m.push_back(Str("governor", &RunRecord::governor));
-    m.push_back({"success", Kind::kU8, "", true,
-                 [](const RunRecord& r, void* p) { Put<std::uint8_t>(p, r.success ? 1 : 0); },
-                 [](RunRecord& r, const void* p) { r.success = Get<std::uint8_t>(p) != 0; }});
-    m.push_back(Str("status", &RunRecord::status));
-    m.push_back(Str("message", &RunRecord::message));
     m.push_back(Str("scenario_hash", &RunRecord::scenario_hash));
     m.push_back(Integer<std::int32_t>("draws", Kind::kI32, &RunRecord::draws));
     m.push_back(Integer<std::int32_t>("rejected", Kind::kI32, &RunRecord::rejected));
@@ -203,27 +255,11 @@ const std::vector<Member>& Members() {
       m.push_back(
           StateMember(std::string("deputy_") + axes[i] + suffix, u, &RunRecord::deputy_eci, i));
     }
-    m.push_back(OptF64("max_h1", "1", &RunRecord::max_h1));
-    m.push_back(OptF64("max_h2_km_s2", "km/s^2", &RunRecord::max_h2_km_s2));
-    m.push_back(OptF64("max_h3_km_s", "km/s", &RunRecord::max_h3_km_s));
-    m.push_back(F64("delta_v_km_s", "km/s", &RunRecord::delta_v_km_s));
-    m.push_back(OptF64("dock_time_s", "s", &RunRecord::dock_time_s));
-    m.push_back(F64("t_back_initial_s", "s", &RunRecord::t_back_initial_s));
-    m.push_back(F64("final_distance_km", "km", &RunRecord::final_distance_km));
-    m.push_back(F64("final_rel_speed_km_s", "km/s", &RunRecord::final_rel_speed_km_s));
-    for (const sim::CounterField& f : sim::CounterFields()) {
-      const auto member = f.member;
-      m.push_back({f.name, Kind::kI64, "", false,
-                   [member](const RunRecord& r, void* p) { Put<std::int64_t>(p, r.*member); },
-                   [member](RunRecord& r, const void* p) { r.*member = Get<std::int64_t>(p); }});
-    }
+    for (const sim::OutcomeField& f : sim::OutcomeFields())
+      if (internal::Selected(f, {sim::kInRecord, false})) m.push_back(OutcomeMember(f));
     m.push_back(Str("trajectory_sha256", &RunRecord::trajectory_sha256));
-    m.push_back(F64("update_time_sum_s", "s", &RunRecord::update_time_sum_s));
-    m.push_back(F64("update_time_mean_s", "s", &RunRecord::update_time_mean_s));
-    m.push_back(F64("update_time_max_s", "s", &RunRecord::update_time_max_s));
-    m.push_back(F64("inference_time_sum_s", "s", &RunRecord::inference_time_sum_s, false));
-    m.push_back(F64("verification_time_sum_s", "s", &RunRecord::verification_time_sum_s, false));
-    m.push_back(F64("bisection_time_sum_s", "s", &RunRecord::bisection_time_sum_s, false));
+    for (const sim::OutcomeField& f : sim::OutcomeFields())
+      if (internal::Selected(f, {sim::kInRecord, true})) m.push_back(OutcomeMember(f));
     return m;
   }();
   return members;
@@ -326,6 +362,17 @@ std::string RunsUnits() {
     if (!m.units.empty()) units += (units.empty() ? "" : "; ") + m.name + " " + m.units;
   return units;
 }
+// The entries of a units attribute, sorted: files of an older member order read the same.
+std::vector<std::string> UnitEntries(const std::string& units) {
+  std::vector<std::string> e;
+  for (std::size_t a = 0; a <= units.size();) {
+    const std::size_t b = std::min(units.find("; ", a), units.size());
+    e.push_back(units.substr(a, b - a));
+    a = b + 2;
+  }
+  std::sort(e.begin(), e.end());
+  return e;
+}
 
 void SetDatasetAttrs(hid_t ds, const Column& c) {
   WriteStringAttr(ds, "units", c.units);
@@ -389,28 +436,9 @@ RunRecord RecordOfMission(const std::string& scenario_hash,
   r.draws = label.draws;
   r.deputy_eci = m.initial_deputy;
   if (!m.trajectory.empty()) r.relative_eci = m.initial_deputy - m.trajectory.front().chief;
-  r.status = sim::ToString(m.status);
-  r.message = m.message;
-  r.success = m.success;
-  static_cast<sim::MissionCounters&>(r) = m;
-  r.max_h1 = m.max_h1;
-  r.max_h2_km_s2 = m.max_h2_km_s2;
-  r.max_h3_km_s = m.max_h3_km_s;
-  r.delta_v_km_s = m.delta_v_km_s;
-  r.dock_time_s = m.dock_time_s;
-  r.t_back_initial_s = m.t_back_initial_s;
-  r.final_distance_km = m.final_distance_km;
-  r.final_rel_speed_km_s = m.final_rel_speed_km_s;
-  r.inference_time_sum_s = m.inference_time_s;
-  r.verification_time_sum_s = m.verification_time_s;
-  r.bisection_time_sum_s = m.bisection_time_s;
+  static_cast<sim::MissionOutcome&>(r) = m;
   r.trajectory_sha256 = TrajectorySha256(m.trajectory);
-  for (const auto& u : m.updates) {
-    r.update_time_sum_s += u.time_s;
-    r.update_time_histogram.Add(u.time_s);
-  }
-  r.update_time_mean_s = m.update_time_mean_s;
-  r.update_time_max_s = m.update_time_max_s;
+  for (const auto& u : m.updates) r.update_time_histogram.Add(u.time_s);
   return r;
 }
 
@@ -709,8 +737,16 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
   for (hsize_t k = 0; k < n; ++k) {
     const unsigned char* row = buf.data() + k * l.size;
     ResultsRun& run = r.runs[k];
-    for (std::size_t i = 0; i < ms.size(); ++i)
-      if (present[i]) ms[i].get(run.record, row + l.offset[i]);
+    for (std::size_t i = 0; i < ms.size(); ++i) {
+      if (!present[i]) continue;
+      try {
+        ms[i].get(run.record, row + l.offset[i]);
+      } catch (const std::invalid_argument& e) {
+        H5Dvlen_reclaim(mtype.id, space.id, H5P_DEFAULT, buf.data());
+        Bad(path, fmt::format("runs[{}].{}", k, ms[i].name),
+            fmt::format("unknown value \"{}\"", e.what()));
+      }
+    }
     run.offset = Get<std::int64_t>(row + l.offset_at);
     run.rows = Get<std::int64_t>(row + l.rows_at);
     r.index[{run.record.governor, run.record.run_index}] = k;
@@ -722,7 +758,10 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
                                 {"frame", kRunsFrame},
                                 {"missing", kRunsMissing}}) {
     if (!rd.HasAttr(ds.id, a)) Bad(path, std::string("runs attribute ") + a, "missing");
-    if (rd.StringAttr(ds.id, a) != want)
+    const std::string have = rd.StringAttr(ds.id, a);
+    const bool same =
+        std::string_view(a) == "units" ? UnitEntries(have) == UnitEntries(want) : have == want;
+    if (!same)
       Bad(path, std::string("runs attribute ") + a,
           fmt::format("is \"{}\", ltsg writes \"{}\": the file was edited", rd.StringAttr(ds.id, a),
                       want));

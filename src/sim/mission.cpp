@@ -26,24 +26,6 @@ void MissionOptions::Validate() const {
   if (judge_constraints) judge_constraints->Validate();
 }
 
-const char* ToString(MissionStatus s) {
-  switch (s) {
-    case MissionStatus::kSuccess:
-      return "success";
-    case MissionStatus::kInfeasibleStart:
-      return "infeasible_start";
-    case MissionStatus::kNotDocked:
-      return "not_docked";
-    case MissionStatus::kViolation:
-      return "violation";
-    case MissionStatus::kNonFinite:
-      return "non_finite";
-    case MissionStatus::kHardContact:
-      return "hard_contact";
-  }
-  return "unknown";
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -105,12 +87,14 @@ void RecordUpdate(const governor::UpdateSummary& u,
   using Extrapolation = governor::UpdateSummary::Extrapolation;
   if (u.extrapolation == Extrapolation::kVerified) ++r->extrapolated_verified;
   if (u.extrapolation == Extrapolation::kRejected) ++r->extrapolated_rejected;
-  r->inference_time_s += u.inference_time_s;
-  r->verification_time_s += u.verification_time_s;
-  r->bisection_time_s += u.ran_bisection && u.learned == governor::UpdateSummary::Learned::kNotUsed
-                             ? u.time_s
-                             : u.bisection_time_s;
+  r->inference_time_sum_s += u.inference_time_s;
+  r->verification_time_sum_s += u.verification_time_s;
+  r->bisection_time_sum_s +=
+      u.ran_bisection && u.learned == governor::UpdateSummary::Learned::kNotUsed
+          ? u.time_s
+          : u.bisection_time_s;
   *time_sum += u.time_s;
+  r->update_time_sum_s += u.time_s;
   r->update_time_max_s = std::max(r->update_time_max_s, u.time_s);
   r->update_steps_max = std::max(r->update_steps_max, u.steps + u.extension_steps);
   r->updates.push_back(u);

@@ -47,7 +47,7 @@ RunRecord Record(const std::string& gov, std::uint64_t k, const TrajectoryTable*
   r.run_index = k;
   r.seed = 9;
   r.scenario_hash = "abc";
-  r.status = k == 1 ? "not_docked" : "success";
+  r.status = k == 1 ? sim::MissionStatus::kNotDocked : sim::MissionStatus::kSuccess;
   r.message = k == 1 ? "end state outside the thresholds \"x\"" : "";
   r.success = k != 1;
   r.violations = static_cast<long>(k);

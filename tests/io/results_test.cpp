@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::io {

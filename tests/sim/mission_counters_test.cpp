@@ -40,7 +40,7 @@ TEST(MissionCounters, AddSumsAndKeepsTheLargestMaximum) {
 TEST(MissionCounters, RecordsWriteAndReadEveryCounter) {
   io::RunRecord r;
   r.governor = "tsg";
-  r.status = "success";
+  r.status = sim::MissionStatus::kSuccess;
   long next = 1;
   for (const CounterField& f : CounterFields()) r.*f.member = next++;
   const io::RunRecord back = io::ParseRunRecord(io::RunRecordFileText(r), "test.json");

@@ -17,10 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "ltsg/common/statistics.hpp"
-#include "ltsg/common/types.hpp"
+#include "ltsg/io/run_record.hpp"
 #include "ltsg/io/scenario_config.hpp"
-#include "ltsg/sim/mission_counters.hpp"
 
 namespace ltsg::io {
 
@@ -33,70 +31,6 @@ std::optional<Retain> ParseRetain(const std::string& name);
 enum class TrajectoryFormat { kH5, kCsv };
 const char* FormatName(TrajectoryFormat f);  ///< "h5", "csv"
 std::optional<TrajectoryFormat> ParseFormat(const std::string& name);
-
-/// The outcome of one (run, governor): what runs.csv and summary.json are made of. The counters
-/// are the mission's (sim::MissionCounters), written and read through sim::CounterFields().
-struct RunRecord : sim::MissionCounters {
-  std::uint64_t run_index = 0;
-  std::uint64_t seed = 0;
-  std::string governor;
-  std::string scenario_hash;  ///< of the scenario flown: resume checks it against the manifest
-  int draws = 0;
-  int rejected = 0;
-  State relative_eci = State::Zero();  ///< dispersed X_d(t0) - X_c(t0)
-  State deputy_eci = State::Zero();    ///< X_d(t0) flown
-  std::string status;
-  std::string message;
-  bool success = false;
-  std::optional<double> max_h1, max_h2_km_s2, max_h3_km_s;
-  double delta_v_km_s = 0.0;
-  std::optional<double> dock_time_s;
-  double t_back_initial_s = 0.0;
-  double final_distance_km = 0.0;
-  double final_rel_speed_km_s = 0.0;
-  std::string trajectory_sha256;  ///< of the trajectory's values (TrajectorySha256): identity
-  // Wall-clock measurements: not reproducible, excluded from every identity check.
-  double update_time_sum_s = 0.0;
-  double update_time_mean_s = 0.0;
-  double update_time_max_s = 0.0;
-  double inference_time_sum_s = 0.0;     ///< hybrid: in the predictor
-  double verification_time_sum_s = 0.0;  ///< hybrid: verifying predicted shifts
-  double bisection_time_sum_s = 0.0;     ///< in bisections (every update of "tsg")
-  LogHistogram update_time_histogram;    ///< every active update's time (percentiles)
-};
-
-std::filesystem::path RecordPath(const std::filesystem::path& dir,
-                                 const std::string& governor,
-                                 std::uint64_t run_index);
-std::filesystem::path TrajectoryPath(const std::filesystem::path& dir,
-                                     const std::string& governor,
-                                     std::uint64_t run_index);
-
-/// The text of a record file (timings included), ending with `record_sha256`, the checksum of
-/// the rest.
-std::string RunRecordFileText(const RunRecord& record);
-
-/// Reads a record file. Throws InputError naming the file and the field on a bad record, and on
-/// a `record_sha256` that does not match (an edited record); `require_checksum` refuses a
-/// record without one (written by an older ltsg), as a resumed campaign does.
-RunRecord ReadRunRecord(const std::string& path, bool require_checksum = false);
-/// Same from text; `source` names it in error messages.
-RunRecord ParseRunRecord(const std::string& text,
-                         const std::string& source,
-                         bool require_checksum = false);
-
-/// Returns the deterministic fields of a record as canonical JSON text (for identity checks).
-std::string DeterministicJson(const RunRecord& record);
-
-/// results_sha256: the SHA-256 of the deterministic JSON of every record, governor by governor
-/// in `governors` order, records in their order (timings excluded: the same scenario and seed
-/// give the same hash on any machine and any number of threads).
-std::string ResultsSha256(const std::vector<RunRecord>& records,
-                          const std::vector<std::string>& governors);
-
-/// Every record under dir/runs/<governor>/ for the given governors.
-std::vector<RunRecord> ReadAllRecords(const std::filesystem::path& dir,
-                                      const std::vector<std::string>& governors);
 
 struct TrajectoryTable;
 

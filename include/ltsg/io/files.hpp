@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "ltsg/common/errors.hpp"
 
@@ -23,6 +24,10 @@ void CheckRegularFile(const std::string& path,
 /// Throws InputError (with `code`) unless `path` exists, naming why it cannot be reached: "no
 /// such file", a symlink loop, a symlink to nothing, or the system's reason.
 void CheckExists(const std::string& path, ExitCode code);
+
+/// Writes `content` to `path` through a temporary file in the same directory, flushed and
+/// renamed over the target, so readers never see a partial file. Throws IoError on failure.
+void WriteFileAtomic(const std::string& path, std::string_view content);
 
 /// Reads a whole regular file (CheckRegularFile first). Throws IoError when it cannot be opened.
 std::string ReadTextFile(const std::string& path, ExitCode code = ExitCode::kInput);

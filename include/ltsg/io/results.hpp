@@ -9,22 +9,11 @@
 #include <string_view>
 
 #include "ltsg/governor/closed_loop_model.hpp"
+#include "ltsg/io/run_record.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::io {
-
-/// Writes `content` to `path` through a temporary file in the same directory, flushed and
-/// renamed over the target, so readers never see a partial file. Throws IoError on failure.
-void WriteFileAtomic(const std::string& path, std::string_view content);
-
-/// Identity of one mission for its summary.
-struct MissionLabel {
-  std::string governor;  ///< "tsg", "none", ...
-  std::uint64_t seed = 0;
-  std::optional<std::uint64_t> run_index;  ///< dispersed draw, or nominal when empty
-  int draws = 1;                           ///< dispersion draws made for this run (1 when nominal)
-};
 
 /// Returns summary.json: the keys the README lists, then the initial shift and the work done.
 std::string MissionSummaryJson(const Scenario& scenario,

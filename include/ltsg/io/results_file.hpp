@@ -12,8 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "ltsg/io/campaign_files.hpp"
-#include "ltsg/io/results.hpp"
+#include "ltsg/io/run_record.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::io {
