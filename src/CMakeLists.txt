@@ -35,7 +35,7 @@ ltsg_add_module(digest COMPONENT io
 # io: the file formats (scenario, records, datasets, model files, outputs), nothing flown.
 ltsg_add_module(io
   SOURCES io/scenario_config.cpp io/results.cpp io/campaign_files.cpp io/run_record.cpp
-          io/outcome_io.cpp
+          io/outcome_io.cpp io/campaign_summary.cpp
           io/dataset.cpp io/files.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
           io/output_lock.cpp io/output_path.cpp io/results_file.cpp
           ${PROJECT_BINARY_DIR}/generated/build_info.cpp
@@ -45,6 +45,7 @@ ltsg_add_module(io
 ltsg_add_module(run
   SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp
           run/dataset_generation.cpp run/simulate.cpp run/training_data.cpp
+          run/campaign_summary.cpp run/report.cpp
   DEPENDS ltsg::io
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt)
 

@@ -9,12 +9,11 @@
 #include <atomic>
 #include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/campaign_summary.hpp"
 #include "ltsg/io/output_path.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "mpi_session.hpp"
@@ -34,64 +33,46 @@ std::vector<std::string> SplitComma(const std::string& s) {
   return out;
 }
 
-// The campaign's summary.json as a table, one column per governor (as simulate's comparison).
+// The campaign's summary as a table, one column per governor (as simulate's comparison).
 void PrintSummary(const std::string& dir) {
-  std::ifstream in(std::filesystem::path(dir) / "summary.json");
-  // ordered: governors in the campaign's order (summary.json keeps it)
-  const nlohmann::ordered_json s = nlohmann::ordered_json::parse(in);
-  const nlohmann::ordered_json& govs = s.at("governors");
+  const io::CampaignSummary s =
+      io::ReadCampaignSummary((std::filesystem::path(dir) / "summary.json").string());
   fmt::print("\n{} runs of {} (seed {}), {} drawn, {} rejected by the feasibility filter\n  {:<28}",
-             s.at("runs").get<int>(), s.at("scenario").get<std::string>(),
-             s.at("seed").get<std::uint64_t>(), s.at("drawn").get<long>(),
-             s.at("rejected").get<long>(), "");
-  for (const auto& [g, v] : govs.items()) fmt::print("{:>22}", g);
+             s.runs, s.scenario, s.seed, s.drawn, s.rejected, "");
+  for (const io::GovernorSummary& g : s.governors) fmt::print("{:>22}", g.governor);
   fmt::print("\n");
-  auto row = [&](const char* name, auto value) {
+  using G = io::GovernorSummary;
+  auto row = [&](const std::string& name, auto value) {
     fmt::print("  {:<32}", name);
-    for (const auto& [g, v] : govs.items()) fmt::print("{:>22}", value(v));
+    for (const G& g : s.governors) fmt::print("{:>22}", value(g));
     fmt::print("\n");
   };
-  using J = nlohmann::ordered_json;
-  auto ms = [](const J& v) {
-    return v.is_null() ? std::string("-") : fmt::format("{:.3f}", 1e3 * v.get<double>());
+  auto ms = [](double v) { return fmt::format("{:.3f}", 1e3 * v); };
+  // One row per percentile of `p`, in `format` after scaling by `scale`.
+  auto percentile_rows = [&](const std::string& label, std::optional<io::Percentiles> G::*p,
+                             auto format) {
+    for (auto [name, q] :
+         {std::pair{"p50", &io::Percentiles::p50}, std::pair{"p95", &io::Percentiles::p95},
+          std::pair{"p99", &io::Percentiles::p99}, std::pair{"max", &io::Percentiles::max}})
+      row(fmt::format(fmt::runtime(label), name),
+          [&, q = q](const G& g) { return (g.*p) ? format((*(g.*p)).*q) : std::string("-"); });
   };
-  row("successes", [](const J& v) {
-    return fmt::format("{} / {}", v.at("successes").get<long>(), v.at("runs").get<long>());
+  row("successes", [](const G& g) { return fmt::format("{} / {}", g.successes, g.runs); });
+  row("success rate, Wilson 95 %", [](const G& g) {
+    return fmt::format("[{:.1f}, {:.1f}] %", 100.0 * g.success_rate_wilson95.first,
+                       100.0 * g.success_rate_wilson95.second);
   });
-  row("success rate, Wilson 95 %", [](const J& v) {
-    const J& w = v.at("success_rate_wilson95");
-    return fmt::format("[{:.1f}, {:.1f}] %", 100.0 * w[0].get<double>(),
-                       100.0 * w[1].get<double>());
-  });
-  row("violations (steps)",
-      [](const J& v) { return std::to_string(v.at("violations_total").get<long>()); });
-  row("unverified updates",
-      [](const J& v) { return std::to_string(v.at("unverified_updates").get<long>()); });
-  row("delta-V mean (km/s)",
-      [](const J& v) { return fmt::format("{:.4f}", v.at("delta_v_mean_km_s").get<double>()); });
-  for (const char* p : {"p50", "p95", "p99", "max"}) {
-    row(fmt::format("delta-V {} (km/s)", p).c_str(), [p](const J& v) {
-      const J& q = v.at("delta_v_km_s_percentiles");
-      return q.is_null() ? std::string("-") : fmt::format("{:.4f}", q.at(p).get<double>());
-    });
-  }
-  row("bisections avoided (%)", [](const J& v) {
-    return fmt::format("{:.1f}", 100.0 * v.at("bisections_avoided").get<double>());
-  });
-  row("update mean (ms)", [&](const J& v) { return ms(v.at("update_time_mean_s")); });
-  for (const char* p : {"p50", "p95", "p99", "max"}) {
-    row(fmt::format("update {} (ms)", p).c_str(), [&, p](const J& v) {
-      const J& q = v.value("update_time_s_percentiles", J());
-      return q.is_null() ? std::string("-") : ms(q.at(p));
-    });
-  }
-  for (const char* p : {"p50", "p95", "p99", "max"}) {
-    row(fmt::format("worst update of a run {} (ms)", p).c_str(), [&, p](const J& v) {
-      const J& q = v.at("update_time_max_s_percentiles");
-      return q.is_null() ? std::string("-") : ms(q.at(p));
-    });
-  }
-  fmt::print("  results_sha256 {}\n", s.at("results_sha256").get<std::string>());
+  row("violations (steps)", [](const G& g) { return std::to_string(g.violations_total); });
+  row("unverified updates", [](const G& g) { return std::to_string(g.totals.unverified_updates); });
+  row("delta-V mean (km/s)", [](const G& g) { return fmt::format("{:.4f}", g.delta_v_mean_km_s); });
+  auto km_s = [](double v) { return fmt::format("{:.4f}", v); };
+  percentile_rows("delta-V {} (km/s)", &G::delta_v_km_s_percentiles, km_s);
+  row("bisections avoided (%)",
+      [](const G& g) { return fmt::format("{:.1f}", 100.0 * g.bisections_avoided); });
+  row("update mean (ms)", [&](const G& g) { return ms(g.update_time_mean_s); });
+  percentile_rows("update {} (ms)", &G::update_time_s_percentiles, ms);
+  percentile_rows("worst update of a run {} (ms)", &G::update_time_max_s_percentiles, ms);
+  fmt::print("  results_sha256 {}\n", s.results_sha256);
   fmt::print(
       "campaign written to {}/ (results.h5, runs.csv, failures.csv, summary.json, manifest.json)\n",
       dir);

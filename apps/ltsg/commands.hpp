@@ -52,6 +52,12 @@ int RunProgram(const char* program,
                int argc,
                char** argv);
 
+/// Runs `argv` (argv[0] found on PATH or a path) with `env` ("NAME=VALUE") added to this
+/// process's environment, without a shell, and waits. Returns its exit status; throws
+/// std::runtime_error when it cannot start. The only subprocess of the CLI (`ltsg report`'s
+/// plotting scripts; `ltsg train` replaces the process instead).
+int RunSubprocess(const std::vector<std::string>& argv, const std::vector<std::string>& env = {});
+
 /// The exit codes and where the documentation is, printed under every --help.
 const char* HelpFooter();
 

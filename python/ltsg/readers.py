@@ -96,8 +96,12 @@ class Campaign:
 
     def __init__(self, out_dir):
         self.out_dir = os.fspath(out_dir)
-        self.summary = _read_json(os.path.join(self.out_dir, "summary.json"),
-                                  "campaign summary.json (is the campaign complete?)")
+        path = os.path.join(self.out_dir, "summary.json")
+        if not os.path.exists(path):
+            raise InputError(f"{path}: no campaign summary.json (is the campaign complete?) here",
+                             path, "", "no campaign summary.json (is the campaign complete?) here")
+        # Read and checked by the C++ reader (io::ReadCampaignSummary): the keys of summary.json.
+        self.summary = json.loads(_core.read_campaign_summary(path))
         self.manifest = _read_json(os.path.join(self.out_dir, "manifest.json"), "manifest.json")
         self._records = None
 

@@ -26,6 +26,7 @@
 #include "ltsg/common/errors.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/campaign_files.hpp"
+#include "ltsg/io/campaign_summary.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_path.hpp"
@@ -677,6 +678,13 @@ PYBIND11_MODULE(_core, m) {
         return texts;
       },
       py::arg("dir"), py::arg("governors"));
+  m.def(
+      "read_campaign_summary",
+      [](const std::string& path) {
+        py::gil_scoped_release release;
+        return io::CampaignSummaryJson(io::ReadCampaignSummary(path));
+      },
+      py::arg("path"));
   m.def(
       "read_results_trajectory",
       [](const std::string& path, const std::string& governor, std::uint64_t run_index) {

@@ -216,7 +216,9 @@ InitialShiftSummary FindInitialShift(const ClosedLoopModel& model,
     out.message += Format(
         "; the Deputy is %s the Chief, so constraints.approach = \"%s\" may be "
         "what you meant",
-        minus ? "ahead of" : "behind", minus ? "+vbar" : "-vbar");
+        minus ? "ahead of" : "behind",
+        constraints::ToString(minus ? constraints::ApproachSide::kPlusVbar
+                                    : constraints::ApproachSide::kMinusVbar));
   }
   out.time_s = SecondsSince(start);
   return out;

@@ -114,28 +114,47 @@ std::string GainsCsv(const governor::ClosedLoopModel& model) {
   return fmt::to_string(out);
 }
 
-sim::MissionCounters ReadSummaryCounters(const std::string& path, const std::string& governor) {
+MissionSummary ReadMissionSummary(const std::string& path) {
+  const std::string text = ReadTextFile(path);
   json j;
   try {
-    j = json::parse(ReadTextFile(path));
+    j = json::parse(text);
   } catch (const json::exception& e) {
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
-  const json* counters = &j;
-  if (!governor.empty()) {
-    if (!j.contains("governors") || !j["governors"].contains(governor))
-      throw InputError(path, "governors." + governor, "missing");
-    counters = &j["governors"][governor];
+  if (!j.is_object()) throw InputError(path, "", "expected a JSON object");
+  MissionSummary s;
+  s.text = text;
+  auto str = [&](const char* key) {
+    if (!j.contains(key) || !j[key].is_string()) throw InputError(path, key, "expected a string");
+    return j[key].get<std::string>();
+  };
+  s.scenario = str("scenario");
+  s.scenario_hash = str("scenario_hash");
+  s.label.governor = str("governor");
+  if (j.contains("seed") && j["seed"].is_number_unsigned())
+    s.label.seed = j["seed"].get<std::uint64_t>();
+  if (j.contains("run_index") && j["run_index"].is_number_unsigned())
+    s.label.run_index = j["run_index"].get<std::uint64_t>();
+  internal::GetOutcome(j, path, {sim::kInSummary, false}, &s.outcome);
+  internal::GetOutcome(j, path, {sim::kInSummary, true}, &s.outcome);
+  if (j.contains("time_breakdown_s") && j["time_breakdown_s"].is_object()) {
+    const json& t = j["time_breakdown_s"];
+    for (auto [key, out] : {std::pair{"inference", &s.outcome.inference_time_sum_s},
+                            std::pair{"verification", &s.outcome.verification_time_sum_s},
+                            std::pair{"bisection", &s.outcome.bisection_time_sum_s}}) {
+      if (!t.contains(key)) continue;
+      if (!t[key].is_number())
+        throw InputError(path, std::string("time_breakdown_s.") + key, "expected a number");
+      *out = t[key].get<double>();
+    }
   }
-  sim::MissionCounters c;
-  for (const sim::CounterField& f : sim::CounterFields()) {
-    if (!counters->contains(f.name)) continue;  // written by an ltsg without this counter
-    const json& v = (*counters)[f.name];
-    if (!v.is_number_integer())
-      throw InputError(path, f.name, "expected an integer, got " + v.dump());
-    c.*f.member = v.get<long>();
+  if (j.contains("learned") && j["learned"].is_object() &&
+      j["learned"].contains("inference_precision")) {
+    s.inference_precision = j["learned"].value("inference_precision", "");
+    s.inference_isa = j["learned"].value("inference_isa", "");
   }
-  return c;
+  return s;
 }
 
 }  // namespace ltsg::io

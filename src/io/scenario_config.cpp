@@ -100,10 +100,7 @@ Binding Approach() {
                                                      : constraints::ApproachSide::kMinusVbar;
           },
           [](const Scenario& s) {
-            return Value(std::string(s.closed_loop.constraints.approach ==
-                                             constraints::ApproachSide::kPlusVbar
-                                         ? "+vbar"
-                                         : "-vbar"));
+            return Value(std::string(constraints::ToString(s.closed_loop.constraints.approach)));
           }};
 }
 Binding VerificationKey() {

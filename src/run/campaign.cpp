@@ -20,6 +20,7 @@
 #include "ltsg/io/report_data.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
+#include "ltsg/run/campaign_summary.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -298,8 +299,9 @@ CampaignResult RunCampaign(const Scenario& sc,
                                         r.run_index >= static_cast<std::uint64_t>(o.runs);
                                }),
                 records.end());
+  SortRecords(&records, o.governors);
   io::WriteCampaignAggregates(
-      dir, sc, o.seed, o.runs, o.governors, records,
+      dir, sc, SummarizeCampaign(sc, o.seed, o.runs, o.governors, records), records,
       full_h5    ? "full"
       : full_csv ? "csv"
                  : RetainName(retain),
@@ -454,9 +456,11 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
     return Checked(it->second.Trajectory(static_cast<std::size_t>(i)), r,
                    (d / "results.h5").string());
   };
-  io::WriteCampaignAggregates(target, sc, first["seed"].get<std::uint64_t>(), runs, governors, all,
-                              full_h5 ? "full" : first.value("retain", std::string("summary")),
-                              full_h5 ? io::TrajectorySource(trajectory) : io::TrajectorySource());
+  SortRecords(&all, governors);
+  io::WriteCampaignAggregates(
+      target, sc, SummarizeCampaign(sc, first["seed"].get<std::uint64_t>(), runs, governors, all),
+      all, full_h5 ? "full" : first.value("retain", std::string("summary")),
+      full_h5 ? io::TrajectorySource(trajectory) : io::TrajectorySource());
   shard_results.clear();
   if (first.value("retain", std::string()) == "none") fs::remove_all(target / "runs");
   if (staging) staging->Commit();

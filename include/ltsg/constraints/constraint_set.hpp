@@ -19,6 +19,10 @@ enum class ApproachSide { kMinusVbar, kPlusVbar };
 /// Returns -1 for kMinusVbar, +1 for kPlusVbar: the sign of the docking axis along v_c and of
 /// every time shift the governor flies (SPEC §5: t_back <= 0 behind the Chief, >= 0 ahead).
 inline double SideSign(ApproachSide side) { return side == ApproachSide::kMinusVbar ? -1.0 : 1.0; }
+/// "-vbar" or "+vbar", as scenario files name the side.
+inline const char* ToString(ApproachSide side) {
+  return side == ApproachSide::kMinusVbar ? "-vbar" : "+vbar";
+}
 
 struct ConstraintOptions {
   ApproachSide approach = ApproachSide::kMinusVbar;

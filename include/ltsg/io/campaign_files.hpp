@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "ltsg/io/campaign_summary.hpp"
 #include "ltsg/io/run_record.hpp"
 #include "ltsg/io/scenario_config.hpp"
 
@@ -39,14 +40,13 @@ struct TrajectoryTable;
 using TrajectorySource = std::function<std::optional<TrajectoryTable>(const RunRecord&)>;
 
 /// Writes results.h5, runs.csv, failures.csv and summary.json (atomically, summary.json last)
-/// for the given records. `retain` is recorded in results.h5 as what its trajectories group
+/// for `records`, sorted as run::SortRecords sorts them, and their `summary`
+/// (run::SummarizeCampaign). `retain` is recorded in results.h5 as what its trajectories group
 /// holds ("full" when `trajectories` gives them); `trajectories` may be empty (none kept).
 void WriteCampaignAggregates(const std::filesystem::path& dir,
                              const Scenario& scenario,
-                             std::uint64_t seed,
-                             int runs,
-                             const std::vector<std::string>& governors,
-                             std::vector<RunRecord> records,
+                             const CampaignSummary& summary,
+                             const std::vector<RunRecord>& records,
                              const std::string& retain = "summary",
                              const TrajectorySource& trajectories = {});
 

@@ -20,10 +20,20 @@ std::string MissionSummaryJson(const Scenario& scenario,
                                const MissionLabel& label,
                                const sim::MissionResult& result);
 
-/// The counters of a summary.json: of a mission (`governor` empty) or of one governor of a
-/// campaign. Counters the file lacks (an older ltsg) read as 0. Throws InputError naming the file
-/// and the key.
-sim::MissionCounters ReadSummaryCounters(const std::string& path, const std::string& governor = "");
+/// A mission's summary.json, read back: its identity, its outcome (the fields of
+/// sim::OutcomeFields() it holds; the time breakdown into the *_time_sum_s fields) and how the
+/// network ran. Throws InputError naming the file and the key; fields an older ltsg did not
+/// write read as their defaults.
+struct MissionSummary {
+  std::string scenario;
+  std::string scenario_hash;
+  MissionLabel label;
+  sim::MissionOutcome outcome;
+  std::string inference_precision;  ///< "" when not recorded
+  std::string inference_isa;
+  std::string text;  ///< the file's JSON
+};
+MissionSummary ReadMissionSummary(const std::string& path);
 
 /// Returns trajectory.csv: one row per control step, units in the header, ECI.
 std::string TrajectoryCsv(const sim::MissionResult& result);

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: MIT
+// The statistics of a campaign (docs/campaigns.md, "Summary statistics"): from the records to
+// io::CampaignSummary, which io writes as summary.json.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ltsg/io/campaign_summary.hpp"
+#include "ltsg/io/run_record.hpp"
+#include "ltsg/io/scenario_config.hpp"
+
+namespace ltsg::run {
+
+/// Orders records by run index, then by the order of `governors` (the order of runs.csv,
+/// results.h5 and results_sha256).
+void SortRecords(std::vector<io::RunRecord>* records, const std::vector<std::string>& governors);
+
+/// Rates, Wilson intervals, means, percentiles and counter totals per governor, and
+/// results_sha256, of `records` (any order) of a campaign of `runs` runs.
+io::CampaignSummary SummarizeCampaign(const io::Scenario& scenario,
+                                      std::uint64_t seed,
+                                      int runs,
+                                      const std::vector<std::string>& governors,
+                                      std::vector<io::RunRecord> records);
+
+}  // namespace ltsg::run
