@@ -13,6 +13,7 @@
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/learn/network_predictor.hpp"
 #include "ltsg/learn/trainer.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::bench {
@@ -235,7 +236,7 @@ void BM_MissionLtsgVsTsg(benchmark::State& state) {
   opts.record_trajectory = false;
   const State x0 = sim::NominalStart(model, 0, sc.deputy_mean);
   const bool certified = state.range(2) == 1;
-  governor::HybridOptions hybrid = io::HybridOptionsOf(sc);
+  governor::HybridOptions hybrid = run::HybridOptionsOf(sc);
   hybrid.tsg.verification =
       certified ? governor::Verification::kCertified : governor::Verification::kFull;
   sim::MissionResult r;

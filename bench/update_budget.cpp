@@ -25,6 +25,7 @@
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -54,7 +55,7 @@ Run Fly(const io::Scenario& sc,
   if (!d.accepted) throw std::runtime_error(fmt::format("run {}: no feasible start", index));
   const run::GovernorInstance gov =
       run::MakeGovernor(pm != nullptr ? "ltsg" : "tsg", sc, model, &cert, pm);
-  sim::MissionOptions mo = io::MissionOptionsOf(sc, seed, index);
+  sim::MissionOptions mo = run::MissionOptionsOf(sc, seed, index);
   mo.record_trajectory = false;
   const sim::MissionResult m = sim::RunMission(model, gov.get(), d.deputy_eci, mo);
   Run r;

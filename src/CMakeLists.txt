@@ -46,6 +46,7 @@ ltsg_add_module(run
   SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp
           run/dataset_generation.cpp run/simulate.cpp run/training_data.cpp
           run/campaign_summary.cpp run/report.cpp
+          run/scenario_options.cpp
   DEPENDS ltsg::io
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt)
 

@@ -923,21 +923,4 @@ std::vector<ScenarioKey> ScenarioKeys() {
   return out;
 }
 
-governor::ClosedLoopModel GovernorModelOf(const Scenario& s,
-                                          const governor::ClosedLoopModel& nominal) {
-  const auto& f = s.mission.faults;
-  if (!f.Tightens()) return nominal;
-  return nominal.WithConstraints(f.Tightened(s.closed_loop.constraints));
-}
-
-sim::MissionOptions MissionOptionsOf(const Scenario& s,
-                                     std::uint64_t seed,
-                                     std::uint64_t run_index) {
-  sim::MissionOptions o = s.mission;
-  o.fault_seed = seed ^ 0x6661756c7473ULL;  // "faults": a stream apart from the dispersion's
-  o.fault_stream = run_index;
-  o.judge_constraints = s.closed_loop.constraints;
-  return o;
-}
-
 }  // namespace ltsg::io

@@ -22,6 +22,7 @@
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/run/campaign_summary.hpp"
 #include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
 
@@ -138,7 +139,7 @@ RunRecord FlyCase(const Scenario& sc,
   const sim::DispersedStart d = DispersedStartOf(sc, model, seed, run_index, cancel);
   const GovernorInstance gov = MakeGovernor(gov_name, sc, model, certificate, predictor_model);
   const sim::MissionResult m =
-      sim::RunMission(model, gov.get(), d.deputy_eci, io::MissionOptionsOf(sc, seed, run_index));
+      sim::RunMission(model, gov.get(), d.deputy_eci, MissionOptionsOf(sc, seed, run_index));
   RunRecord r = io::RecordOfMission(sc.hash, {gov_name, seed, run_index, d.draws}, m);
   r.rejected = d.rejected;
   r.relative_eci = d.relative_eci;

@@ -17,6 +17,7 @@
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/output_path.hpp"
 #include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
@@ -103,7 +104,7 @@ io::RelabelProvenance RelabelProvenanceOf(const Scenario& sc,
                                           int round) {
   if (round < 1) throw InputError("--round", std::to_string(round), "must be >= 1");
   const std::string dir = models_dir.empty() ? io::DefaultModelDir(sc) : models_dir;
-  const governor::HybridOptions h = io::HybridOptionsOf(sc);
+  const governor::HybridOptions h = HybridOptionsOf(sc);
   io::RelabelProvenance p;
   fs::path name = fs::path(dir).lexically_normal();
   if (name.filename().empty()) name = name.parent_path();  // "models/leo/"

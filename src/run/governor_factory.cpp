@@ -9,12 +9,13 @@
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/learn/network_predictor.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/run/worker_pool.hpp"
 
 namespace ltsg::run {
 
 ScenarioModel::ScenarioModel(const io::Scenario& sc)
-    : model_(io::GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop))) {
+    : model_(GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop))) {
   if (sc.tsg.verification == governor::Verification::kCertified)
     certificate_ = std::make_unique<governor::TerminalCertificate>(model_, sc.certificate);
 }
@@ -59,7 +60,7 @@ GovernorInstance MakeGovernor(const std::string& name,
       throw std::invalid_argument("MakeGovernor: ltsg needs a predictor model");
     g.predictor_ = std::make_unique<learn::NetworkPredictor>(*predictor_model, sc.inference);
     g.governor_ = std::make_unique<governor::HybridGovernor>(model, *g.predictor_,
-                                                             io::HybridOptionsOf(sc), certificate);
+                                                             HybridOptionsOf(sc), certificate);
   }
   return g;
 }

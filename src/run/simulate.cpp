@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
 
 namespace ltsg::run {
@@ -54,8 +55,7 @@ std::vector<FlownMission> Simulate(const io::Scenario& sc,
   CheckGovernorList(options.governors);
   const governor::ClosedLoopModel& model = scenario_model.model();
   const DeputyStart start = StartOf(sc, model, options.seed, options.run_index);
-  sim::MissionOptions mission =
-      io::MissionOptionsOf(sc, options.seed, options.run_index.value_or(0));
+  sim::MissionOptions mission = MissionOptionsOf(sc, options.seed, options.run_index.value_or(0));
   mission.record_trajectory = options.record_trajectory;
   std::vector<FlownMission> flown;
   for (const std::string& g : options.governors) {

@@ -18,6 +18,7 @@
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/learn/network_predictor.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "testing/fixtures.hpp"
 
@@ -104,7 +105,7 @@ TEST(HotPath, UpdatesOnANonFiniteStateAllocateNothing) {
   const learn::PredictorModel m = io::ReadModel(testing::SourcePath("models/leo"), &sc);
   learn::NetworkPredictor predictor(m);
   governor::TsgGovernor tsg(model, sc.tsg, &testing::ShippedCertificate("leo"));
-  governor::HybridGovernor hybrid(model, predictor, io::HybridOptionsOf(sc),
+  governor::HybridGovernor hybrid(model, predictor, run::HybridOptionsOf(sc),
                                   &testing::ShippedCertificate("leo"));
   for (governor::ShiftGovernor* gov :
        std::initializer_list<governor::ShiftGovernor*>{&tsg, &hybrid}) {
@@ -145,7 +146,7 @@ TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
     EXPECT_EQ(n, 0) << dir;
     EXPECT_GT(available, 0) << dir;
     learn::NetworkPredictor p2(m, inference);
-    governor::HybridGovernor gov(model, p2, io::HybridOptionsOf(sc),
+    governor::HybridGovernor gov(model, p2, run::HybridOptionsOf(sc),
                                  &testing::ShippedCertificate(name));
     State x = x0;
     ASSERT_TRUE(gov.Initialize(0, x).feasible) << dir;

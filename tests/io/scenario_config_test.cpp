@@ -10,9 +10,14 @@
 #include <numbers>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "testing/fixtures.hpp"
 
 namespace ltsg::io {
+
+// The run-time options a scenario implies live in run (scenario_options.hpp).
+using run::GovernorModelOf;
+using run::MissionOptionsOf;
 namespace {
 
 std::string ReadFile(const std::string& path) {

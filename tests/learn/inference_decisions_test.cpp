@@ -16,6 +16,7 @@
 #include "ltsg/governor/tsg_bisection.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/learn/network_predictor.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 #include "testing/fixtures.hpp"
@@ -116,7 +117,7 @@ TEST(InferenceDecisions, EveryPathTakesTheFlownDecisionsOnTheShippedMissions) {
     const governor::TerminalCertificate& cert = testing::ShippedCertificate(name);
     const PredictorModel pm =
         io::ReadModel(testing::SourcePath(std::string("models/") + name), &sc);
-    const governor::HybridOptions o = io::HybridOptionsOf(sc);
+    const governor::HybridOptions o = run::HybridOptionsOf(sc);
     std::vector<Shadow> shadows = Shadows();
     // Three dispersed draws of seed 1 (one under LTSG_TEST_SCALE < 0.5).
     const int runs = testing::ScaledCases(3, 1);

@@ -19,6 +19,7 @@
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/learn/network_predictor.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 #include "testing/fixtures.hpp"
@@ -161,7 +162,7 @@ TEST(RuntimeAssurance, AShiftKeptPastItsVerifiedHorizonIsCaughtBeforeItsViolatio
   ASSERT_GT(two.violation_step, horizon);  // the violation lies beyond the accepting horizon
 
   HoldingPredictor predictor(held);
-  governor::HybridOptions o = io::HybridOptionsOf(sc);
+  governor::HybridOptions o = run::HybridOptionsOf(sc);
   o.n1 = 1000000;
   o.extrapolate = false;
   governor::HybridGovernor gov(model, predictor, o, &cert);
@@ -238,7 +239,7 @@ TEST(RuntimeAssurance, TheLtsgNeverViolatesUnflaggedWithTheShippedModelsFromRand
                                  : DrawStart(rng, sc.chief, sc.closed_loop.mu_km3_s2,
                                              constraints::ApproachSide::kMinusVbar, 0.25, 0.5);
       learn::NetworkPredictor predictor(pm);
-      governor::HybridGovernor gov(model, predictor, io::HybridOptionsOf(sc), &cert);
+      governor::HybridGovernor gov(model, predictor, run::HybridOptionsOf(sc), &cert);
       MissionOptions mo = sc.mission;
       mo.record_trajectory = false;
       const MissionResult r = RunMission(model, &gov, model.ChiefAt(0) + s.relative, mo);

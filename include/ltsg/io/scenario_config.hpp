@@ -62,25 +62,6 @@ struct Scenario {
   bool has_faults() const { return !faults_hash.empty(); }
 };
 
-/// The L-TSG options of a scenario: its [learning] parameters with its current TSG options
-/// (so that a TSG option changed after loading reaches the hybrid governor's fallback too).
-/// The governor's model: the scenario's model under the tightened constraints of [faults]
-/// (the same model when no tightening is set).
-governor::ClosedLoopModel GovernorModelOf(const Scenario& s,
-                                          const governor::ClosedLoopModel& nominal);
-
-/// The mission options of a run: the scenario's, the faults' random stream set for the run and
-/// the executed trajectory judged with the scenario's (untightened) constraints.
-sim::MissionOptions MissionOptionsOf(const Scenario& s,
-                                     std::uint64_t seed,
-                                     std::uint64_t run_index);
-
-inline governor::HybridOptions HybridOptionsOf(const Scenario& s) {
-  governor::HybridOptions o = s.hybrid;
-  o.tsg = s.tsg;
-  return o;
-}
-
 /// Loads and validates a scenario file, then applies `overrides` ("dotted.key=VALUE", VALUE in
 /// TOML syntax; a bare word is taken as a string), validated exactly like the file.
 /// Throws InputError naming the file, the key and the reason for any problem.

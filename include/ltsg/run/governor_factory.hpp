@@ -20,7 +20,7 @@
 namespace ltsg::run {
 
 /// The model the governors of a scenario fly (its constraints tightened by [faults] when set,
-/// io::GovernorModelOf) and its terminal certificate (null under full verification). Built once
+/// run::GovernorModelOf) and its terminal certificate (null under full verification). Built once
 /// and shared by every run; not movable, since the certificate refers to the model.
 class ScenarioModel {
  public:

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/run/scenario_options.hpp"
+
+namespace ltsg::run {
+
+governor::ClosedLoopModel GovernorModelOf(const io::Scenario& s,
+                                          const governor::ClosedLoopModel& nominal) {
+  const auto& f = s.mission.faults;
+  if (!f.Tightens()) return nominal;
+  return nominal.WithConstraints(f.Tightened(s.closed_loop.constraints));
+}
+
+sim::MissionOptions MissionOptionsOf(const io::Scenario& s,
+                                     std::uint64_t seed,
+                                     std::uint64_t run_index) {
+  sim::MissionOptions o = s.mission;
+  o.fault_seed = seed ^ 0x6661756c7473ULL;  // "faults": a stream apart from the dispersion's
+  o.fault_stream = run_index;
+  o.judge_constraints = s.closed_loop.constraints;
+  return o;
+}
+
+governor::HybridOptions HybridOptionsOf(const io::Scenario& s) {
+  governor::HybridOptions o = s.hybrid;
+  o.tsg = s.tsg;
+  return o;
+}
+
+}  // namespace ltsg::run
