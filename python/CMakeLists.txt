@@ -4,11 +4,13 @@
 # installed to LTSG_PYTHON_INSTALL_DIR.
 # NO_EXTRAS: no LTO (the static libraries it links are not LTO objects, and clang-tidy cannot
 # read GCC's LTO flags) and no strip.
-pybind11_add_module(ltsg_python MODULE NO_EXTRAS src/module.cpp)
+set(_bindings src/module.cpp src/core.cpp src/bind_scenario.cpp src/bind_mission.cpp
+              src/bind_campaign.cpp src/bind_governor.cpp src/bind_readers.cpp)
+pybind11_add_module(ltsg_python MODULE NO_EXTRAS ${_bindings})
 set_target_properties(ltsg_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ltsg)
 target_link_libraries(ltsg_python PRIVATE ltsg::run)
-ltsg_register_layer(python "" SOURCES src/module.cpp DEPENDS ltsg::run)
+ltsg_register_layer(python "" SOURCES ${_bindings} src/core.hpp DEPENDS ltsg::run)
 target_include_directories(ltsg_python PRIVATE ${PROJECT_BINARY_DIR}/generated)
 ltsg_set_warnings(ltsg_python)
 

@@ -311,21 +311,12 @@ Layout MakeLayout(std::vector<bool> present) {
 
 // ---- trajectory arrays ----
 
-struct Column {
-  const char* name;
-  int width;  // columns of the array (1: a vector)
-  int first;  // first value in a TrajectoryTable row, or -1 (derived: VNB)
-  const char* units;
-  const char* frame;
-  const char* description;
-};
-
 constexpr char kVnbFrame[] =
     "Chief's rotating VNB: x along the Chief's velocity, y along the orbit normal r x v, "
     "z = x cross y (paper Sec. II.A)";
 
-const std::vector<Column>& Columns() {
-  static const std::vector<Column> c = {
+const std::vector<TrajectoryColumn>& TheColumns() {
+  static const std::vector<TrajectoryColumn> c = {
       {"t_s", 1, 0, "s", "none", "time since the start of the mission"},
       {"chief_eci", 6, 1, "km, km/s", "ECI", "Chief state [x y z vx vy vz]"},
       {"deputy_eci", 6, 7, "km, km/s", "ECI", "Deputy state [x y z vx vy vz]"},
@@ -374,7 +365,7 @@ std::vector<std::string> UnitEntries(const std::string& units) {
   return e;
 }
 
-void SetDatasetAttrs(hid_t ds, const Column& c) {
+void SetDatasetAttrs(hid_t ds, const TrajectoryColumn& c) {
   WriteStringAttr(ds, "units", c.units);
   WriteStringAttr(ds, "frame", c.frame);
   WriteStringAttr(ds, "description", c.description);
@@ -391,6 +382,8 @@ std::string JoinNames(const std::vector<std::string>& v) {
 }
 
 }  // namespace
+
+std::span<const TrajectoryColumn> TrajectoryColumns() { return TheColumns(); }
 
 // ---- tables and hashes ----
 
@@ -492,7 +485,7 @@ struct ResultsWriter::Impl {
   fs::path path, tmp;
   ResultsInfo info;
   hid_t file = -1;
-  std::vector<hid_t> datasets;  // one per Columns() entry, closed in the destructor
+  std::vector<hid_t> datasets;  // one per TrajectoryColumns() entry, closed in the destructor
   hsize_t rows = 0;
   std::vector<RunRecord> records;
   std::vector<std::int64_t> offsets, counts;
@@ -538,7 +531,7 @@ ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
                   "(offset -1: not kept); docs/results.md");
   H5Handle tg{CreateGroup(f, "trajectories"), H5Gclose};
   const bool deflate = H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0;
-  for (const Column& c : Columns()) {
+  for (const TrajectoryColumn& c : TrajectoryColumns()) {
     const int rank = c.width == 1 ? 1 : 2;
     const hsize_t dims[2] = {0, static_cast<hsize_t>(c.width)};
     const hsize_t maxdims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(c.width)};
@@ -583,9 +576,9 @@ void ResultsWriter::AddUnnamed(const RunRecord& record, const TrajectoryTable* t
   w.counts.push_back(static_cast<std::int64_t>(n));
   if (n == 0) return;
   std::vector<double> buf;
-  const auto& cols = Columns();
+  const auto& cols = TrajectoryColumns();
   for (std::size_t c = 0; c < cols.size(); ++c) {
-    const Column& col = cols[c];
+    const TrajectoryColumn& col = cols[c];
     buf.resize(n * static_cast<std::size_t>(col.width));
     for (hsize_t i = 0; i < n; ++i) {
       const double* row = trajectory->row(i);
@@ -784,7 +777,7 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
   // Trajectory arrays: shapes agree, offsets stay inside.
   hsize_t rows = 0;
   bool first = true;
-  for (const Column& c : Columns()) {
+  for (const TrajectoryColumn& c : TrajectoryColumns()) {
     const std::string name = std::string("trajectories/") + c.name;
     if (H5Lexists(f, "trajectories", H5P_DEFAULT) <= 0 ||
         H5Lexists(f, name.c_str(), H5P_DEFAULT) <= 0)
@@ -850,7 +843,7 @@ TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
   t.values.resize(n * kTrajectoryColumns);
   std::vector<double> buf;
   std::vector<std::vector<double>> vnb;  // the stored VNB columns, checked below
-  for (const Column& c : Columns()) {
+  for (const TrajectoryColumn& c : TrajectoryColumns()) {
     if (n == 0) continue;
     const std::string name = std::string("trajectories/") + c.name;
     H5Handle d{H5Dopen2(r.file, name.c_str(), H5P_DEFAULT), H5Dclose};
@@ -882,7 +875,7 @@ TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
                     "changed or damaged",
                     h.substr(0, 12), run.record.trajectory_sha256.substr(0, 12)));
   std::size_t v = 0;
-  for (const Column& c : Columns()) {
+  for (const TrajectoryColumn& c : TrajectoryColumns()) {
     if (c.first >= 0 || n == 0) continue;
     const std::vector<double>& stored = vnb[v++];
     for (hsize_t k = 0; k < n; ++k) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,20 @@ struct TrajectoryTable {
 };
 
 TrajectoryTable TableOf(const std::vector<sim::TrajectorySample>& trajectory);
+
+/// One array of a trajectory as results.h5 names it (docs/results.md): `width` values of each
+/// row from value `first` of a TrajectoryTable row, or derived from the row (first < 0: the
+/// relative state in the Chief's rotating VNB frame, -1 position, -2 velocity). Python's
+/// trajectory dicts use the same table.
+struct TrajectoryColumn {
+  const char* name;
+  int width;  ///< columns of the array (1: a vector)
+  int first;
+  const char* units;
+  const char* frame;
+  const char* description;
+};
+std::span<const TrajectoryColumn> TrajectoryColumns();
 
 /// SHA-256 of the table's values as IEEE-754 binary64, little-endian, row after row
 /// (docs/results.md, "Trajectory hash"). Equal tables, equal hashes; nothing is formatted.

@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: MIT
+// Readers of io: run records, campaign summaries, results.h5 trajectories, datasets.
+#include "core.hpp"
+
+namespace ltsg::python {
+namespace {
+
+py::dict DatasetDict(const io::Dataset& d) {
+  py::dict out;
+  out["path"] = d.path;
+  out["schema_version"] = d.schema_version;
+  out["scenario_name"] = d.scenario_name;
+  out["scenario_hash"] = d.scenario_hash;
+  out["seed"] = d.seed;
+  out["p_tsg_s"] = d.p_tsg_s;
+  out["period_s"] = d.period_s;
+  out["content_sha256"] = d.content_sha256;
+  if (d.relabel) {  // schema 2 (docs/dataset.md): who flew the relabelled trajectories
+    py::dict r;
+    r["model_name"] = d.relabel->model_name;
+    r["model_sha256"] = d.relabel->model_sha256;
+    r["rule"] = d.relabel->rule;
+    r["round"] = d.relabel->round;
+    out["relabel"] = r;
+  } else {
+    out["relabel"] = py::none();
+  }
+  auto vec = [](const auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+  };
+  auto states = [](const std::vector<State>& v) {
+    return Rows(v.size(), 6, [&](std::size_t i, double* o) {
+      for (int j = 0; j < 6; ++j) o[j] = v[i][j];
+    });
+  };
+  out["trajectory_index"] = vec(d.trajectory_index);
+  out["split"] = vec(d.split);
+  out["success"] = vec(d.success);
+  out["initial_deputy_eci"] = states(d.initial_deputy_eci);
+  out["offset"] = vec(d.offset);
+  out["time_s"] = vec(d.time_s);
+  out["t_back_s"] = vec(d.t_back_s);
+  out["distance_km"] = vec(d.distance_km);
+  out["phase_s"] = vec(d.phase_s);
+  out["t_back_prev_s"] = d.relabel ? py::object(vec(d.t_back_prev_s)) : py::object(py::none());
+  out["chief_eci"] = states(d.chief_eci);
+  out["deputy_eci"] = states(d.deputy_eci);
+  return out;
+}
+
+}  // namespace
+
+void BindReaders(py::module_& m) {
+  m.def(
+      "read_run_records",
+      [](const std::string& dir, const std::vector<std::string>& governors) {
+        std::vector<std::string> texts;
+        {
+          py::gil_scoped_release release;
+          for (const auto& r : io::ReadAllRecords(dir, governors))
+            texts.push_back(io::RunRecordFileText(r));
+        }
+        return texts;
+      },
+      py::arg("dir"), py::arg("governors"));
+  m.def(
+      "read_campaign_summary",
+      [](const std::string& path) {
+        py::gil_scoped_release release;
+        return io::CampaignSummaryJson(io::ReadCampaignSummary(path));
+      },
+      py::arg("path"));
+  m.def(
+      "read_results_trajectory",
+      [](const std::string& path, const std::string& governor, std::uint64_t run_index) {
+        io::TrajectoryTable t;
+        {
+          py::gil_scoped_release release;
+          const io::ResultsFile f(path);
+          const long i = f.Find(governor, run_index);
+          if (i < 0)
+            throw InputError(path, "run " + std::to_string(run_index) + " (" + governor + ")",
+                             "not in the runs table", ExitCode::kDataset);
+          t = f.Trajectory(static_cast<std::size_t>(i));
+        }
+        return TableDict(t);
+      },
+      py::arg("path"), py::arg("governor"), py::arg("run_index"));
+  m.def(
+      "read_dataset",
+      [](const std::string& path) {
+        io::Dataset d;
+        {
+          py::gil_scoped_release release;
+          d = io::ReadDataset(path);
+        }
+        return DatasetDict(d);
+      },
+      py::arg("path"));
+}
+
+}  // namespace ltsg::python
