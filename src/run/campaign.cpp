@@ -147,6 +147,151 @@ RunRecord FlyCase(const Scenario& sc,
   return r;
 }
 
+namespace {
+
+// How a campaign directory keeps its runs: --retain and --format, from the options or, when
+// resuming, from its manifest.
+struct KeptFiles {
+  fs::path dir;
+  Retain retain = Retain::kSummary;
+  io::TrajectoryFormat format = io::TrajectoryFormat::kH5;
+  bool full_h5() const { return retain == Retain::kFull && format == io::TrajectoryFormat::kH5; }
+  bool full_csv() const { return retain == Retain::kFull && format == io::TrajectoryFormat::kCsv; }
+  fs::path Trajectory(const std::string& g, std::uint64_t k) const {
+    return full_h5() ? io::StagedTrajectoryPath(dir, g, k) : TrajectoryPath(dir, g, k);
+  }
+};
+
+// Checks the directory against the options: a new or empty one, or (with --resume) a campaign
+// of the same manifest, whose kept files it adopts. True when that campaign is complete.
+bool OpenCampaignDirectory(const Scenario& sc, const CampaignOptions& o, KeptFiles* kept) {
+  const fs::path& dir = kept->dir;
+  kept->retain = o.retain.value_or(Retain::kSummary);
+  kept->format = o.format.value_or(io::TrajectoryFormat::kH5);
+  if (!fs::exists(dir / "manifest.json")) {
+    if (fs::exists(dir) && !fs::is_empty(dir))
+      throw InputError(dir.string(), "--out",
+                       "holds other files and no campaign manifest; choose an empty or new --out");
+    return false;
+  }
+  if (!o.resume)
+    throw InputError(dir.string(), "--out",
+                     "already holds a campaign; pass --resume to continue it, or a new --out");
+  const json have = ReadJsonFile(dir / "manifest.json");
+  const std::string retain = have.value("retain", std::string("summary"));
+  if (o.retain && retain != RetainName(*o.retain))
+    throw InputError((dir / "manifest.json").string(), "--retain",
+                     fmt::format("the campaign keeps \"{}\" and its runs so far were kept that "
+                                 "way; resume without --retain (or with --retain {})",
+                                 retain, retain));
+  kept->retain = io::ParseRetain(retain).value_or(Retain::kSummary);
+  // Campaigns of an ltsg without results.h5 kept CSV trajectories.
+  const std::string format = have.value("format", std::string("csv"));
+  if (o.format && format != io::FormatName(*o.format))
+    throw InputError((dir / "manifest.json").string(), "--format",
+                     fmt::format("the campaign keeps its trajectories as \"{}\"; resume "
+                                 "without --format (or with --format {})",
+                                 format, format));
+  kept->format = io::ParseFormat(format).value_or(io::TrajectoryFormat::kCsv);
+  CheckCompatible(dir, Manifest(sc, o, kept->retain, kept->format));
+  RemoveStaleTemporaries(dir);
+  if (!fs::exists(dir / "summary.json")) return false;  // written last: complete when present
+  std::string missing;
+  for (const char* f : {"results.h5", "runs.csv", "failures.csv"})
+    if (missing.empty() && !fs::exists(dir / f)) missing = f;
+  if (missing.empty()) return true;
+  // An aggregate was deleted: rebuilt from the records when they were kept, else refused
+  // (never reported as written).
+  if (kept->retain == Retain::kNone || kept->full_h5())
+    throw InputError((dir / missing).string(), "--resume",
+                     fmt::format("is missing from this finished campaign and cannot be "
+                                 "rebuilt: its {} lived only there (--retain {}); fly the "
+                                 "campaign again into a new --out",
+                                 kept->retain == Retain::kNone ? "records" : "trajectories",
+                                 RetainName(kept->retain)));
+  fs::remove(dir / "summary.json");
+  return false;
+}
+
+struct Task {
+  std::uint64_t run;
+  std::string gov;
+};
+
+// The (run, governor) pairs of this shard still to fly; `resumed` counts those whose records
+// are kept. Every kept record must be one of this campaign's, its kept trajectory bit for bit.
+std::vector<Task> RunsToFly(
+    const Scenario& sc, const CampaignOptions& o, const KeptFiles& kept, int* total, int* resumed) {
+  std::vector<Task> todo;
+  for (int k = o.shard_index; k < o.runs; k += o.shard_count) {
+    for (const auto& g : o.governors) {
+      ++*total;
+      const fs::path rec = RecordPath(kept.dir, g, static_cast<std::uint64_t>(k));
+      if (!fs::exists(rec)) {
+        todo.push_back({static_cast<std::uint64_t>(k), g});
+        continue;
+      }
+      const RunRecord r = ReadRunRecord(rec.string(), /*require_checksum=*/true);
+      const char* bad = r.seed != o.seed                               ? "seed"
+                        : r.scenario_hash != sc.hash                   ? "scenario_hash"
+                        : r.governor != g                              ? "governor"
+                        : r.run_index != static_cast<std::uint64_t>(k) ? "run_index"
+                                                                       : nullptr;
+      if (bad != nullptr)
+        throw InputError(rec.string(), bad,
+                         fmt::format("the record belongs to another campaign (seed {}, scenario "
+                                     "{}, governor {}, run {}; this one: seed {}, scenario {}); "
+                                     "the directory was mixed: use a new --out",
+                                     r.seed, r.scenario_hash.substr(0, 12), r.governor, r.run_index,
+                                     o.seed, sc.hash.substr(0, 12)));
+      if (kept.retain == Retain::kFull && !fs::exists(kept.Trajectory(g, r.run_index)))
+        throw InputError(rec.string(), "--retain",
+                         "the campaign keeps full trajectories but this run's is missing");
+      if (kept.full_h5()) StagedTrajectory(kept.dir, r);
+      if (kept.full_csv()) {
+        const fs::path p = TrajectoryPath(kept.dir, g, r.run_index);
+        Checked(io::ReadTrajectoryCsv(p.string()), r, p.string());
+      }
+      ++*resumed;
+    }
+  }
+  return todo;
+}
+
+// results.h5, runs.csv, failures.csv and summary.json of this shard's records; then what
+// results.h5 now holds (staged trajectories) or what --retain none does not keep is removed.
+void WriteAggregates(const Scenario& sc, const CampaignOptions& o, const KeptFiles& kept) {
+  const fs::path& dir = kept.dir;
+  std::vector<RunRecord> records = ReadAllRecords(dir, o.governors);
+  // Keep only this shard's records (a shared directory may hold other ranks' runs).
+  const auto shard_count = static_cast<std::uint64_t>(o.shard_count);
+  std::erase_if(records, [&](const RunRecord& r) {
+    return static_cast<int>(r.run_index % shard_count) != o.shard_index ||
+           r.run_index >= static_cast<std::uint64_t>(o.runs);
+  });
+  SortRecords(&records, o.governors);
+  io::WriteCampaignAggregates(dir, sc, SummarizeCampaign(sc, o.seed, o.runs, o.governors, records),
+                              records,
+                              kept.full_h5()    ? "full"
+                              : kept.full_csv() ? "csv"
+                                                : RetainName(kept.retain),
+                              kept.full_h5() ? io::TrajectorySource([&](const RunRecord& r) {
+                                return std::optional<io::TrajectoryTable>(StagedTrajectory(dir, r));
+                              })
+                                             : io::TrajectorySource());
+  // results.h5 holds the trajectories now (summary.json, written last, says it is complete).
+  if (kept.full_h5())
+    for (const RunRecord& r : records)
+      fs::remove(io::StagedTrajectoryPath(dir, r.governor, r.run_index));
+  if (kept.retain == Retain::kNone) {
+    for (const auto& g : o.governors) fs::remove_all(dir / "runs" / g);
+    std::error_code ec;
+    fs::remove(dir / "runs", ec);  // only if no other governor's records remain
+  }
+}
+
+}  // namespace
+
 CampaignResult RunCampaign(const Scenario& sc,
                            const CampaignOptions& o,
                            const std::function<void(const CampaignProgress&)>& progress,
@@ -156,169 +301,47 @@ CampaignResult RunCampaign(const Scenario& sc,
   for (const auto& g : o.governors) CheckGovernorName(g);
   const std::optional<learn::PredictorModel> predictor_model =
       PredictorModelFor(o.governors, sc, o.models_dir);
-  const std::string out_dir = io::ResolveOutput(o.out_dir, "--out", io::OutputShape::kDirectory);
-  const fs::path dir(out_dir);
+  CampaignResult result;
+  result.out_dir = io::ResolveOutput(o.out_dir, "--out", io::OutputShape::kDirectory);
+  KeptFiles kept;
+  kept.dir = result.out_dir;
   // The directory belongs to this job until it returns: a second campaign is refused, never
   // mixed in (README, "Outputs").
-  const io::OutputLock lock(out_dir, o.command.empty() ? "ltsg campaign" : o.command);
-  Retain retain = o.retain.value_or(Retain::kSummary);
-  io::TrajectoryFormat format = o.format.value_or(io::TrajectoryFormat::kH5);
-  if (fs::exists(dir / "manifest.json")) {
-    if (!o.resume)
-      throw InputError(out_dir, "--out",
-                       "already holds a campaign; pass --resume to continue it, or a new --out");
-    const json have = ReadJsonFile(dir / "manifest.json");
-    const std::string kept = have.value("retain", std::string("summary"));
-    if (o.retain && kept != RetainName(*o.retain))
-      throw InputError((dir / "manifest.json").string(), "--retain",
-                       fmt::format("the campaign keeps \"{}\" and its runs so far were kept that "
-                                   "way; resume without --retain (or with --retain {})",
-                                   kept, kept));
-    retain = io::ParseRetain(kept).value_or(Retain::kSummary);
-    // Campaigns of an ltsg without results.h5 kept CSV trajectories.
-    const std::string kept_format = have.value("format", std::string("csv"));
-    if (o.format && kept_format != io::FormatName(*o.format))
-      throw InputError((dir / "manifest.json").string(), "--format",
-                       fmt::format("the campaign keeps its trajectories as \"{}\"; resume "
-                                   "without --format (or with --format {})",
-                                   kept_format, kept_format));
-    format = io::ParseFormat(kept_format).value_or(io::TrajectoryFormat::kCsv);
-    CheckCompatible(dir, Manifest(sc, o, retain, format));
-    RemoveStaleTemporaries(dir);
-    if (fs::exists(dir / "summary.json")) {  // written last: the campaign is complete
-      std::string missing;
-      for (const char* f : {"results.h5", "runs.csv", "failures.csv"})
-        if (missing.empty() && !fs::exists(dir / f)) missing = f;
-      if (missing.empty()) {
-        CampaignResult done;
-        done.complete = true;
-        done.out_dir = out_dir;
-        return done;
-      }
-      // An aggregate was deleted: rebuilt from the records when they were kept, else refused
-      // (never reported as written).
-      if (retain == Retain::kNone ||
-          (retain == Retain::kFull && format == io::TrajectoryFormat::kH5))
-        throw InputError(
-            (dir / missing).string(), "--resume",
-            fmt::format("is missing from this finished campaign and cannot be "
-                        "rebuilt: its {} lived only there (--retain {}); fly the "
-                        "campaign again into a new --out",
-                        retain == Retain::kNone ? "records" : "trajectories", RetainName(retain)));
-      fs::remove(dir / "summary.json");
-    }
-  } else if (fs::exists(dir) && !fs::is_empty(dir)) {
-    throw InputError(out_dir, "--out",
-                     "holds other files and no campaign manifest; choose an empty or new --out");
+  const io::OutputLock lock(result.out_dir, o.command.empty() ? "ltsg campaign" : o.command);
+  if (OpenCampaignDirectory(sc, o, &kept)) {
+    result.complete = true;
+    return result;
   }
-  const json manifest = Manifest(sc, o, retain, format);
-  const bool full_h5 = retain == Retain::kFull && format == io::TrajectoryFormat::kH5;
-  const bool full_csv = retain == Retain::kFull && format == io::TrajectoryFormat::kCsv;
-  auto kept_trajectory = [&](const std::string& g, std::uint64_t k) {
-    return full_h5 ? io::StagedTrajectoryPath(dir, g, k) : TrajectoryPath(dir, g, k);
-  };
-  for (const auto& g : o.governors) fs::create_directories(dir / "runs" / g);
-  WriteFileAtomic((dir / "manifest.json").string(), manifest.dump(2) + "\n");
-  WriteFileAtomic((dir / "config.resolved.toml").string(), sc.resolved_toml);
-
-  struct Task {
-    std::uint64_t run;
-    std::string gov;
-  };
-  std::vector<Task> todo;
+  for (const auto& g : o.governors) fs::create_directories(kept.dir / "runs" / g);
+  WriteFileAtomic((kept.dir / "manifest.json").string(),
+                  Manifest(sc, o, kept.retain, kept.format).dump(2) + "\n");
+  WriteFileAtomic((kept.dir / "config.resolved.toml").string(), sc.resolved_toml);
   int total = 0, resumed = 0;
-  for (int k = o.shard_index; k < o.runs; k += o.shard_count) {
-    for (const auto& g : o.governors) {
-      ++total;
-      const fs::path rec = RecordPath(dir, g, static_cast<std::uint64_t>(k));
-      if (fs::exists(rec)) {
-        // Every record kept must be one of this campaign's: same seed, scenario, governor and
-        // run index as its path says (a record of another campaign is never aggregated).
-        const RunRecord r = ReadRunRecord(rec.string(), /*require_checksum=*/true);
-        const char* bad = r.seed != o.seed                               ? "seed"
-                          : r.scenario_hash != sc.hash                   ? "scenario_hash"
-                          : r.governor != g                              ? "governor"
-                          : r.run_index != static_cast<std::uint64_t>(k) ? "run_index"
-                                                                         : nullptr;
-        if (bad != nullptr)
-          throw InputError(rec.string(), bad,
-                           fmt::format("the record belongs to another campaign (seed {}, scenario "
-                                       "{}, governor {}, run {}; this one: seed {}, scenario {}); "
-                                       "the directory was mixed: use a new --out",
-                                       r.seed, r.scenario_hash.substr(0, 12), r.governor,
-                                       r.run_index, o.seed, sc.hash.substr(0, 12)));
-        if (retain == Retain::kFull && !fs::exists(kept_trajectory(g, r.run_index)))
-          throw InputError(rec.string(), "--retain",
-                           "the campaign keeps full trajectories but this run's is missing");
-        // A kept trajectory must be this record's, bit for bit (a truncated one is refused).
-        if (full_h5) StagedTrajectory(dir, r);
-        if (full_csv) {
-          const fs::path p = TrajectoryPath(dir, g, r.run_index);
-          Checked(io::ReadTrajectoryCsv(p.string()), r, p.string());
-        }
-        ++resumed;
-      } else {
-        todo.push_back({static_cast<std::uint64_t>(k), g});
-      }
-    }
-  }
+  const std::vector<Task> todo = RunsToFly(sc, o, kept, &total, &resumed);
 
   const ScenarioModel flight(sc);
-  const governor::ClosedLoopModel& model = flight.model();
-
   const std::size_t finished = RunTasks(
       todo.size(), o.jobs, cancel, resumed, total,
       [&](std::size_t i) {
         io::TrajectoryTable traj;
-        const RunRecord r = FlyCase(sc, model, flight.certificate(), todo[i].gov, o.seed,
-                                    todo[i].run, retain == Retain::kFull ? &traj : nullptr,
+        const RunRecord r = FlyCase(sc, flight.model(), flight.certificate(), todo[i].gov, o.seed,
+                                    todo[i].run, kept.retain == Retain::kFull ? &traj : nullptr,
                                     predictor_model ? &*predictor_model : nullptr, cancel);
-        if (full_h5) io::WriteStagedTrajectory(kept_trajectory(r.governor, r.run_index), traj);
-        if (full_csv)
-          WriteFileAtomic(TrajectoryPath(dir, r.governor, r.run_index).string(),
+        if (kept.full_h5())
+          io::WriteStagedTrajectory(kept.Trajectory(r.governor, r.run_index), traj);
+        if (kept.full_csv())
+          WriteFileAtomic(TrajectoryPath(kept.dir, r.governor, r.run_index).string(),
                           io::TrajectoryCsv(traj));
         // The record is written last: its presence means the run is complete.
-        WriteFileAtomic(RecordPath(dir, r.governor, r.run_index).string(),
+        WriteFileAtomic(RecordPath(kept.dir, r.governor, r.run_index).string(),
                         io::RunRecordFileText(r));
       },
       progress);
-  const int done = resumed + static_cast<int>(finished);
-
-  CampaignResult result;
-  result.out_dir = out_dir;
-  result.done = done;
+  result.done = resumed + static_cast<int>(finished);
   result.total = total;
-  result.interrupted = done < total;
+  result.interrupted = result.done < total;
   if (result.interrupted) return result;
-  std::vector<RunRecord> records = ReadAllRecords(dir, o.governors);
-  // Keep only this shard's records (a shared directory may hold other ranks' runs).
-  records.erase(std::remove_if(records.begin(), records.end(),
-                               [&](const RunRecord& r) {
-                                 return static_cast<int>(r.run_index % static_cast<std::uint64_t>(
-                                                                           o.shard_count)) !=
-                                            o.shard_index ||
-                                        r.run_index >= static_cast<std::uint64_t>(o.runs);
-                               }),
-                records.end());
-  SortRecords(&records, o.governors);
-  io::WriteCampaignAggregates(
-      dir, sc, SummarizeCampaign(sc, o.seed, o.runs, o.governors, records), records,
-      full_h5    ? "full"
-      : full_csv ? "csv"
-                 : RetainName(retain),
-      full_h5 ? io::TrajectorySource([&](const RunRecord& r) -> std::optional<io::TrajectoryTable> {
-        return StagedTrajectory(dir, r);
-      })
-              : io::TrajectorySource());
-  // results.h5 holds the trajectories now (summary.json, written last, says it is complete).
-  if (full_h5)
-    for (const RunRecord& r : records)
-      fs::remove(io::StagedTrajectoryPath(dir, r.governor, r.run_index));
-  if (retain == Retain::kNone) {
-    for (const auto& g : o.governors) fs::remove_all(dir / "runs" / g);
-    std::error_code ec;
-    fs::remove(dir / "runs", ec);  // only if no other governor's records remain
-  }
+  WriteAggregates(sc, o, kept);
   result.complete = true;
   return result;
 }
