@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// ltsg campaign / merge / rerun: Monte Carlo campaigns, sharded across processes (--shard I/M,
+// ltsg campaign: Monte Carlo campaigns, sharded across processes (--shard I/M,
 // SLURM arrays, GNU parallel) or Open MPI ranks (--mpi), resumable after any interruption.
 #include "ltsg/run/campaign.hpp"
 
@@ -13,10 +13,10 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/io/campaign_summary.hpp"
 #include "ltsg/io/output_path.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "mpi_session.hpp"
+#include "printing.hpp"
 
 namespace ltsg::apps {
 
@@ -31,51 +31,6 @@ std::vector<std::string> SplitComma(const std::string& s) {
     start = c + 1;
   }
   return out;
-}
-
-// The campaign's summary as a table, one column per governor (as simulate's comparison).
-void PrintSummary(const std::string& dir) {
-  const io::CampaignSummary s =
-      io::ReadCampaignSummary((std::filesystem::path(dir) / "summary.json").string());
-  fmt::print("\n{} runs of {} (seed {}), {} drawn, {} rejected by the feasibility filter\n  {:<28}",
-             s.runs, s.scenario, s.seed, s.drawn, s.rejected, "");
-  for (const io::GovernorSummary& g : s.governors) fmt::print("{:>22}", g.governor);
-  fmt::print("\n");
-  using G = io::GovernorSummary;
-  auto row = [&](const std::string& name, auto value) {
-    fmt::print("  {:<32}", name);
-    for (const G& g : s.governors) fmt::print("{:>22}", value(g));
-    fmt::print("\n");
-  };
-  auto ms = [](double v) { return fmt::format("{:.3f}", 1e3 * v); };
-  // One row per percentile of `p`, in `format` after scaling by `scale`.
-  auto percentile_rows = [&](const std::string& label, std::optional<io::Percentiles> G::*p,
-                             auto format) {
-    for (auto [name, q] :
-         {std::pair{"p50", &io::Percentiles::p50}, std::pair{"p95", &io::Percentiles::p95},
-          std::pair{"p99", &io::Percentiles::p99}, std::pair{"max", &io::Percentiles::max}})
-      row(fmt::format(fmt::runtime(label), name),
-          [&, q = q](const G& g) { return (g.*p) ? format((*(g.*p)).*q) : std::string("-"); });
-  };
-  row("successes", [](const G& g) { return fmt::format("{} / {}", g.successes, g.runs); });
-  row("success rate, Wilson 95 %", [](const G& g) {
-    return fmt::format("[{:.1f}, {:.1f}] %", 100.0 * g.success_rate_wilson95.first,
-                       100.0 * g.success_rate_wilson95.second);
-  });
-  row("violations (steps)", [](const G& g) { return std::to_string(g.violations_total); });
-  row("unverified updates", [](const G& g) { return std::to_string(g.totals.unverified_updates); });
-  row("delta-V mean (km/s)", [](const G& g) { return fmt::format("{:.4f}", g.delta_v_mean_km_s); });
-  auto km_s = [](double v) { return fmt::format("{:.4f}", v); };
-  percentile_rows("delta-V {} (km/s)", &G::delta_v_km_s_percentiles, km_s);
-  row("bisections avoided (%)",
-      [](const G& g) { return fmt::format("{:.1f}", 100.0 * g.bisections_avoided); });
-  row("update mean (ms)", [&](const G& g) { return ms(g.update_time_mean_s); });
-  percentile_rows("update {} (ms)", &G::update_time_s_percentiles, ms);
-  percentile_rows("worst update of a run {} (ms)", &G::update_time_max_s_percentiles, ms);
-  fmt::print("  results_sha256 {}\n", s.results_sha256);
-  fmt::print(
-      "campaign written to {}/ (results.h5, runs.csv, failures.csv, summary.json, manifest.json)\n",
-      dir);
 }
 
 }  // namespace
@@ -174,53 +129,12 @@ Runner AddCampaignCommand(CLI::App& app) {
         for (int i = 0; i < size; ++i)
           dirs.push_back(fmt::format("{}/shard-{}-of-{}", out, i, size));
         run::MergeCampaigns(dirs, out, /*force=*/true, CommandLine());  // this job's own directory
-        if (!a->quiet) PrintSummary(out);
+        if (!a->quiet) PrintCampaignSummary(out);
       }
       return code;
     }
-    if (r.complete && !a->quiet) PrintSummary(o.out_dir);
+    if (r.complete && !a->quiet) PrintCampaignSummary(o.out_dir);
     return code;
-  };
-}
-
-Runner AddMergeCommand(CLI::App& app) {
-  auto dirs = std::make_shared<std::vector<std::string>>();
-  auto out = std::make_shared<std::string>();
-  app.add_option("dirs", *dirs, "Shard directories of one campaign")->required();
-  auto force = std::make_shared<bool>(false);
-  app.add_option("--out", *out, "Merged campaign directory")->required();
-  app.add_flag("--force", *force,
-               "Replace what --out holds (a campaign, a shard, other files) by the merge");
-  return [dirs, out, force]() {
-    run::MergeCampaigns(*dirs, *out, *force, CommandLine());
-    PrintSummary(*out);
-    return 0;
-  };
-}
-
-Runner AddRerunCommand(CLI::App& app) {
-  auto dir = std::make_shared<std::string>();
-  auto out = std::make_shared<std::string>();
-  auto k = std::make_shared<std::uint64_t>(0);
-  app.add_option("dir", *dir, "Campaign directory")->required();
-  app.add_option("--case", *k, "Run index to reproduce")
-      ->check(IntegerIn<std::uint64_t>(0))
-      ->required();
-  app.add_option("--out", *out, "Write the re-flown trajectories and records here");
-  return [dir, out, k]() {
-    bool identical = false;
-    const auto records = run::RerunCase(*dir, *k, *out, &identical);
-    for (const auto& r : records) {
-      fmt::print(
-          "run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, dock {}, trajectory {}\n",
-          r.run_index, r.governor, r.success ? "success" : "failure", sim::ToString(r.status),
-          r.violations, r.delta_v_km_s,
-          r.dock_time_s ? fmt::format("{:.1f} s", *r.dock_time_s) : "never",
-          r.trajectory_sha256.substr(0, 16));
-    }
-    fmt::print("{}\n", identical ? "reproduced bit for bit (timings excluded)"
-                                 : "DIFFERS from the stored record");
-    return identical ? 0 : 1;
   };
 }
 

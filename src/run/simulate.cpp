@@ -4,12 +4,80 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <fstream>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
+#include "ltsg/io/output_lock.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
 
 namespace ltsg::run {
+
+bool IsSimulateOutput(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return true;
+  if (!fs::is_directory(dir, ec)) return false;
+  auto is_single = [](const fs::path& d) {
+    std::error_code e;
+    const fs::path m = d / "manifest.json";
+    if (!fs::is_regular_file(m, e)) return false;
+    std::ifstream in(m);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // Simulate manifests say so; older ones are the only manifests with a scenario_source.
+    return text.find("\"kind\": \"simulate\"") != std::string::npos ||
+           (text.find("\"kind\"") == std::string::npos &&
+            text.find("\"scenario_source\"") != std::string::npos);
+  };
+  if (is_single(dir)) return true;
+  bool any = false;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == "report.md" || name == "report.html" || name == "figures" || name == "results.h5")
+      continue;
+    if ((name == "tsg" || name == "ltsg" || name == "none") && is_single(e.path())) {
+      any = true;
+      continue;
+    }
+    return false;
+  }
+  return any || fs::is_empty(dir, ec);
+}
+
+void WriteSimulateOutputs(const std::string& dir,
+                          const io::Scenario& sc,
+                          std::uint64_t seed,
+                          const std::string& command,
+                          const std::vector<FlownMission>& flown) {
+  io::StagingDir staging(dir);
+  for (const auto& [label, r] : flown) {
+    const std::string sub =
+        flown.size() == 1 ? staging.path() : fmt::format("{}/{}", staging.path(), label.governor);
+    std::filesystem::create_directories(sub);
+    io::WriteFileAtomic(sub + "/trajectory.csv", io::TrajectoryCsv(r));
+    io::WriteFileAtomic(sub + "/config.resolved.toml", sc.resolved_toml);
+    io::WriteFileAtomic(sub + "/manifest.json", io::ManifestJson(sc, seed, command));
+    io::WriteFileAtomic(sub + "/summary.json", io::MissionSummaryJson(sc, label, r));
+  }
+  io::ResultsInfo info;
+  info.kind = "mission";
+  info.scenario = sc.name;
+  info.scenario_hash = sc.hash;
+  info.seed = seed;
+  info.runs = 1;
+  for (const FlownMission& f : flown) info.governors.push_back(f.label.governor);
+  info.retain = "full";
+  info.mu_km3_s2 = sc.closed_loop.mu_km3_s2;
+  io::ResultsWriter h5(std::filesystem::path(staging.path()) / "results.h5", info);
+  for (const auto& [label, r] : flown) {
+    const io::TrajectoryTable t = io::TableOf(r.trajectory);
+    h5.Add(io::RecordOfMission(sc.hash, label, r), &t);
+  }
+  h5.Commit();
+  staging.Commit();
+}
 
 void CheckGovernorList(const std::vector<std::string>& governors) {
   if (governors.empty()) throw InputError("--governor", "", "no governor given");

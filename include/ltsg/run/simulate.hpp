@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,21 @@ DeputyStart StartOf(const io::Scenario& scenario,
                     const governor::ClosedLoopModel& model,
                     std::uint64_t seed,
                     std::optional<std::uint64_t> run_index);
+
+/// True when `dir` may be replaced by a new simulate output: absent, empty, or written by
+/// `ltsg simulate` itself (one governor, or a comparison with one subdirectory per governor, and
+/// the report of either). Anything else (a campaign, a user's files) is refused.
+bool IsSimulateOutput(const std::filesystem::path& dir);
+
+/// Writes the outputs of `flown` into `dir` (README "Outputs"): summary.json, trajectory.csv,
+/// config.resolved.toml and manifest.json, in `dir` for one governor or in dir/<governor>/ for
+/// several, and one results.h5; staged and replacing `dir` as a whole (io::StagingDir).
+/// `command` is the command line the manifest records.
+void WriteSimulateOutputs(const std::string& dir,
+                          const io::Scenario& scenario,
+                          std::uint64_t seed,
+                          const std::string& command,
+                          const std::vector<FlownMission>& flown);
 
 /// Throws InputError("--governor", name) for an unknown or repeated name, or an empty list.
 void CheckGovernorList(const std::vector<std::string>& governors);
