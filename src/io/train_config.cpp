@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "ltsg/common/errors.hpp"
@@ -180,6 +181,70 @@ HyperGrid LoadHyperGrid(const std::string& path) {
   g.learning_rate = t.List<double>("learning_rate", 0, 1, true);
   g.eta = t.List<double>("eta", 0, 1e6, false);
   return g;
+}
+
+namespace {
+
+nlohmann::ordered_json HyperJson(const learn::HyperParams& h) {
+  return {{"hidden", h.hidden},
+          {"dropout", h.dropout},
+          {"batch", h.batch},
+          {"learning_rate", h.learning_rate},
+          {"eta", h.eta}};
+}
+
+}  // namespace
+
+std::string GridRecordJson(const GridRecord& r) {
+  const nlohmann::ordered_json j{{"phase", r.phase},
+                                 {"window", r.window},
+                                 {"setup", r.setup},
+                                 {"config", r.config},
+                                 {"hyperparameters", HyperJson(r.hyper)},
+                                 {"folds", r.folds},
+                                 {"mean_validation_loss", r.mean_validation_loss},
+                                 {"fold_validation_loss", r.fold_validation_loss},
+                                 {"fold_best_epoch", r.fold_best_epoch}};
+  return j.dump(2) + "\n";
+}
+
+GridRecord ReadGridRecord(const std::string& path,
+                          const std::string& setup,
+                          int window,
+                          const learn::HyperParams& hyper,
+                          std::size_t config,
+                          const std::string& grid_path,
+                          const std::string& work_grid_dir) {
+  using json = nlohmann::ordered_json;
+  json j;
+  try {
+    j = json::parse(ReadTextFile(path));
+  } catch (const json::exception& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  const std::size_t w = static_cast<std::size_t>(window);
+  if (!j.is_object() || !j.contains("setup") || j["setup"] != setup || !j.contains("window") ||
+      j["window"] != w)
+    throw InputError(
+        path, "setup",
+        fmt::format("grid record of another search ({}), this one is {} "
+                    "window={}: use another --out or delete {}",
+                    j.is_object() && j.contains("setup") ? j["setup"].dump() : "no setup recorded",
+                    setup, w, work_grid_dir));
+  if (!j.contains("hyperparameters") || j["hyperparameters"] != HyperJson(hyper))
+    throw InputError(
+        path, "hyperparameters",
+        fmt::format("differ from configuration {} of {}: the grid changed", config, grid_path));
+  GridRecord r;
+  r.setup = setup;
+  r.window = window;
+  r.hyper = hyper;
+  r.config = config;
+  if (!j.contains("mean_validation_loss") || !j["mean_validation_loss"].is_number())
+    throw InputError(path, "mean_validation_loss", "expected a number");
+  r.mean_validation_loss = j["mean_validation_loss"].get<double>();
+  r.phase = j.value("phase", std::string());
+  return r;
 }
 
 }  // namespace ltsg::io
