@@ -36,7 +36,7 @@ ltsg_add_module(digest COMPONENT io
 ltsg_add_module(io
   SOURCES io/scenario_config.cpp io/results.cpp io/campaign_files.cpp io/run_record.cpp
           io/outcome_io.cpp io/campaign_summary.cpp
-          io/dataset.cpp io/files.cpp io/model_file.cpp io/train_config.cpp io/report_data.cpp
+          io/dataset.cpp io/files.cpp io/model_file.cpp io/train_config.cpp
           io/output_lock.cpp io/output_path.cpp io/results_file.cpp
           ${PROJECT_BINARY_DIR}/generated/build_info.cpp
   DEPENDS ltsg::sim ltsg::learn ltsg::digest

@@ -9,7 +9,7 @@
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/dataset.hpp"
-#include "ltsg/io/report_data.hpp"
+#include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/run/campaign.hpp"
 

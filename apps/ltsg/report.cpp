@@ -15,7 +15,6 @@
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/output_path.hpp"
-#include "ltsg/io/report_data.hpp"
 
 namespace ltsg::apps {
 namespace {
@@ -100,7 +99,7 @@ Runner AddReportCommand(CLI::App& app) {
     const run::ReportData report = run::BuildReport(dir, a->dir, a->max_runs);
     const fs::path figures = dir / "figures";
     const fs::path data = figures / "data";
-    io::WriteReportData(report.inputs, data.string(), a->max_rows);
+    run::WriteReportData(report.inputs, data.string(), a->max_rows);
     std::vector<std::string> governors;
     for (const auto& in : report.inputs) governors.push_back(in.governor);
     const std::string python = PythonInterpreter();

@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "io/outcome_io.hpp"
@@ -23,7 +25,44 @@ json StateJson(const State& x) {
   return a;
 }
 
+bool ParseRow(const std::string& line, double* v) {
+  const char* p = line.data();
+  const char* end = p + line.size();
+  for (int c = 0; c < kTrajectoryColumns; ++c) {
+    if (end - p >= 3 && p[0] == 'n' && p[1] == 'a' && p[2] == 'n') {
+      v[c] = std::nan("");
+      p += 3;
+    } else {
+      const auto r = std::from_chars(p, end, v[c]);
+      if (r.ec != std::errc()) return false;
+      p = r.ptr;
+    }
+    if (c + 1 < kTrajectoryColumns) {
+      if (p == end || *p != ',') return false;
+      ++p;
+    }
+  }
+  return p == end;
+}
+
 }  // namespace
+
+TrajectoryTable ReadTrajectoryCsv(const std::string& path) {
+  std::ifstream file(path);
+  if (!file)
+    throw InputError(path, "", "cannot be opened (was the campaign run with --retain full?)");
+  std::string line;
+  std::getline(file, line);  // header
+  if (line.rfind("t_s,chief_x_km", 0) != 0)
+    throw InputError(path, "header", "not a trajectory CSV");
+  TrajectoryTable t;
+  double v[kTrajectoryColumns];
+  for (long n = 2; std::getline(file, line); ++n) {
+    if (!ParseRow(line, v)) throw InputError(path, fmt::format("line {}", n), "malformed row");
+    t.values.insert(t.values.end(), v, v + kTrajectoryColumns);
+  }
+  return t;
+}
 
 std::string MissionSummaryJson(const Scenario& scenario,
                                const MissionLabel& label,

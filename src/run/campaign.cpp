@@ -17,7 +17,6 @@
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/output_path.hpp"
-#include "ltsg/io/report_data.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/run/campaign_summary.hpp"

@@ -4,10 +4,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "ltsg/astro/frames.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/results.hpp"
@@ -51,22 +53,21 @@ struct RunSource {
       if (results->info().retain != "full") results.reset();
     }
   }
-  std::optional<io::ReportRun> FromResults(const std::string& g, long k) const {
+  std::optional<ReportRun> FromResults(const std::string& g, long k) const {
     const long i = results ? results->Find(g, static_cast<std::uint64_t>(k)) : -1;
     if (i < 0) return std::nullopt;
     const io::ResultsRun& run = results->runs()[static_cast<std::size_t>(i)];
-    return io::ReportRun{k, sim::ToString(run.record.status),
-                         [r = results, i]() { return r->Trajectory(static_cast<std::size_t>(i)); }};
+    return ReportRun{k, sim::ToString(run.record.status),
+                     [r = results, i]() { return r->Trajectory(static_cast<std::size_t>(i)); }};
   }
-  static io::ReportRun FromCsv(const fs::path& p,
-                               long k,
-                               const std::string& status,
-                               const std::optional<io::RunRecord>& record = std::nullopt) {
-    return io::ReportRun{k, status, [p, record]() {
-                           io::TrajectoryTable t = io::ReadTrajectoryCsv(p.string());
-                           return record ? io::CheckedTrajectory(std::move(t), *record, p.string())
-                                         : t;
-                         }};
+  static ReportRun FromCsv(const fs::path& p,
+                           long k,
+                           const std::string& status,
+                           const std::optional<io::RunRecord>& record = std::nullopt) {
+    return ReportRun{k, status, [p, record]() {
+                       io::TrajectoryTable t = io::ReadTrajectoryCsv(p.string());
+                       return record ? io::CheckedTrajectory(std::move(t), *record, p.string()) : t;
+                     }};
   }
 };
 
@@ -121,9 +122,9 @@ void ReadCampaign(const fs::path& dir, int max_runs, ReportData* out) {
           : "";
   const int runs = m.at("runs").get<int>();
   for (const std::string& g : m.at("governors").get<std::vector<std::string>>()) {
-    io::ReportInput in{g, {}};
+    ReportInput in{g, {}};
     for (int k = 0; k < runs && static_cast<int>(in.runs.size()) < max_runs; ++k) {
-      if (std::optional<io::ReportRun> r = source.FromResults(g, k)) {
+      if (std::optional<ReportRun> r = source.FromResults(g, k)) {
         in.runs.push_back(std::move(*r));
         continue;
       }
@@ -165,7 +166,7 @@ void ReadMissions(const fs::path& dir, const std::string& source_name, ReportDat
     const io::MissionSummary s = io::ReadMissionSummary((sd / "summary.json").string());
     const std::string& g = s.label.governor;
     const long k = static_cast<long>(s.label.run_index.value_or(0));
-    std::optional<io::ReportRun> run = source.FromResults(g, k);
+    std::optional<ReportRun> run = source.FromResults(g, k);
     if (!run) run = RunSource::FromCsv(sd / "trajectory.csv", k, sim::ToString(s.outcome.status));
     out->inputs.push_back({g, {std::move(*run)}});
     out->summaries_json.push_back(s.text);
@@ -181,7 +182,49 @@ const ReportRow* FindRow(const ReportData& r, const char* governor) {
   return nullptr;
 }
 
+// Closer by this factor than the last kept row: kept (about 77 rows per decade of distance).
+constexpr double kCloser = 0.97;
+
 }  // namespace
+
+void WriteReportData(const std::vector<ReportInput>& inputs,
+                     const std::string& out_dir,
+                     int max_rows) {
+  std::filesystem::create_directories(out_dir);
+  for (const ReportInput& in : inputs) {
+    fmt::memory_buffer out;
+    fmt::format_to(std::back_inserter(out),
+                   "run,t_s,v_km,n_km,b_km,dist_chief_km,speed_chief_km_s,dist_target_km,"
+                   "speed_target_km_s,u_km_s2,t_back_s,h1,h2_km_s2,h3_km_s\n");
+    for (const ReportRun& run : in.runs) {
+      const io::TrajectoryTable table = run.load();
+      const std::size_t n = table.rows();
+      const std::size_t k = std::max<std::size_t>(
+          1, (n + static_cast<std::size_t>(max_rows) - 1) / static_cast<std::size_t>(max_rows));
+      double last_kept = INFINITY;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double* v = table.row(i);
+        State c, d, t;
+        for (int j = 0; j < 6; ++j) {
+          c[j] = v[1 + j];
+          d[j] = v[7 + j];
+          t[j] = v[13 + j];
+        }
+        const double dist = (Position(d) - Position(c)).norm();
+        if (i % k != 0 && i + 1 != n && !(dist < kCloser * last_kept)) continue;
+        last_kept = dist;
+        const State rel = astro::RelativeStateVnb(c, d);
+        const double u = std::sqrt(v[19] * v[19] + v[20] * v[20] + v[21] * v[21]);
+        fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                       run.run_index, v[0], rel[0], rel[1], rel[2], dist,
+                       (Velocity(d) - Velocity(c)).norm(), (Position(d) - Position(t)).norm(),
+                       (Velocity(d) - Velocity(t)).norm(), u, v[22], v[23], v[24], v[25]);
+      }
+    }
+    io::WriteFileAtomic((std::filesystem::path(out_dir) / (in.governor + ".csv")).string(),
+                        std::string_view(out.data(), out.size()));
+  }
+}
 
 std::span<const PaperTable3Row> PaperTable3() { return kPaperTable3; }
 

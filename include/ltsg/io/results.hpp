@@ -41,6 +41,9 @@ struct TrajectoryTable;
 /// The same from a table (results_file.hpp) of the same values.
 std::string TrajectoryCsv(const TrajectoryTable& table);
 
+/// Reads a trajectory.csv. Throws InputError naming the file and line on a malformed row.
+TrajectoryTable ReadTrajectoryCsv(const std::string& path);
+
 /// Returns manifest.json: program version, git commit, compiler, build type, scenario hash, seed
 /// and the command line.
 std::string ManifestJson(const Scenario& scenario, std::uint64_t seed, const std::string& command);

@@ -5,17 +5,41 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "ltsg/io/campaign_summary.hpp"
-#include "ltsg/io/report_data.hpp"
+#include "ltsg/io/results_file.hpp"
 #include "ltsg/io/scenario_config.hpp"
 #include "ltsg/sim/mission_counters.hpp"
 
 namespace ltsg::run {
+
+/// The plotted runs of one governor, each read when its turn comes (memory: one run).
+struct ReportRun {
+  long run_index = 0;
+  std::string status;                         ///< the record's ("success", "not_docked", ...)
+  std::function<io::TrajectoryTable()> load;  ///< read when its turn comes (memory: one run)
+};
+
+struct ReportInput {
+  std::string governor;
+  std::vector<ReportRun> runs;
+};
+
+/// The plot data (the quantities of paper figures 6 to 13: VNB relative position, distances
+/// and speeds to the Chief and to the virtual target, |u|, t_back, h1..h3).
+/// Writes `<out_dir>/<governor>.csv` with columns run,t_s,v_km,n_km,b_km,dist_chief_km,
+/// speed_chief_km_s,dist_target_km,speed_target_km_s,u_km_s2,t_back_s,h1,h2_km_s2,h3_km_s.
+/// Rows kept: every k-th (so that a run has about `max_rows`), every row that brings the Deputy
+/// 3 % closer to the Chief than the last kept one (log-spaced in distance down to docking),
+/// and the last.
+void WriteReportData(const std::vector<ReportInput>& inputs,
+                     const std::string& out_dir,
+                     int max_rows);
 
 /// One row of the paper's Table 3 (paper §V.C, Table 3; SPEC §7): 100 runs, 100 successes,
 /// no violation; times per update on the paper's hardware.
@@ -46,7 +70,7 @@ struct ReportData {
   std::string source;  ///< the directory as given
   io::Scenario scenario;
   std::vector<ReportRow> rows;
-  std::vector<io::ReportInput> inputs;      ///< the runs to plot, per governor
+  std::vector<ReportInput> inputs;          ///< the runs to plot, per governor
   std::vector<io::GovernorSummary> spread;  ///< campaign: per governor
   std::vector<std::string> summaries_json;  ///< per governor: what report.json carries
 };
