@@ -25,11 +25,13 @@ const std::string& CommandLine() { return g_command_line; }
 
 int RunSubprocess(const std::vector<std::string>& argv, const std::vector<std::string>& env) {
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   std::vector<std::string> vars = env;
   for (char** e = environ; *e != nullptr; ++e) vars.emplace_back(*e);  // later entries lose
   std::vector<char*> envp;
+  envp.reserve(vars.size() + 1);
   for (std::string& v : vars) envp.push_back(v.data());
   envp.push_back(nullptr);
   pid_t pid = 0;
