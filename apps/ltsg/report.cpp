@@ -5,6 +5,7 @@
 #include "ltsg/run/report.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -39,12 +40,6 @@ std::string ReportScript(const char* name) {
 std::string PythonInterpreter() {
   const char* env = std::getenv("LTSG_PYTHON");
   return env != nullptr && *env != '\0' ? env : LTSG_DEFAULT_PYTHON;
-}
-
-std::string Joined(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (const std::string& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
 }
 
 std::string ReportMarkdown(const run::ReportData& r) {
@@ -116,18 +111,18 @@ Runner AddReportCommand(CLI::App& app) {
       throw std::runtime_error(fmt::format(
           "plotting failed: {} (needs {} with numpy and matplotlib, Debian python3-matplotlib; "
           "another interpreter: LTSG_PYTHON=/path/to/python3)",
-          Joined(figures_cmd, " "), python));
+          fmt::join(figures_cmd, " "), python));
     io::WriteFileAtomic((dir / "report.md").string(), ReportMarkdown(report));
     // report.html: the same data and table, interactive (scripts/report_html.py, plotly).
     io::WriteFileAtomic((data / "report.json").string(), run::ReportJson(report));
     const std::vector<std::string> html_cmd = {python, ReportScript("report_html.py"),
                                                data.string(), (dir / "report.html").string(),
-                                               Joined(governors, ",")};
+                                               fmt::format("{}", fmt::join(governors, ","))};
     if (RunSubprocess(html_cmd) != 0)
       throw std::runtime_error(fmt::format(
           "report.html failed: {} (needs {} with plotly, Debian python3-plotly; report.md and "
           "the PNGs are written)",
-          Joined(html_cmd, " "), python));
+          fmt::join(html_cmd, " "), python));
     fmt::print("{}/report.md, {}/report.html and {}/*.png written\n", a->dir, a->dir,
                figures.string());
     return 0;

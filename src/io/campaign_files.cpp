@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <string_view>
 
 #include "io/outcome_io.hpp"
@@ -15,12 +14,7 @@
 #include "ltsg/io/results_file.hpp"
 
 namespace ltsg::io {
-namespace {
-
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
-
-}  // namespace
 
 const char* RetainName(Retain r) {
   return r == Retain::kNone ? "none" : r == Retain::kFull ? "full" : "summary";

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
+#include "io/json_read.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
 
@@ -84,12 +85,8 @@ struct Reader {
     return v.get<double>();
   }
   long Integer(const json& v, const std::string& key) const {
-    if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<long long>() < 0) ||
-        (v.is_number_unsigned() &&
-         v.get<unsigned long long>() >
-             static_cast<unsigned long long>(std::numeric_limits<long>::max())))
-      throw InputError(source, key, "expected a non-negative integer, got " + v.dump());
-    return static_cast<long>(v.get<long long>());
+    return static_cast<long>(
+        internal::JsonInteger(v, source, key, 0, std::numeric_limits<long>::max()));
   }
   std::string Text(const json& j, const char* key) const {
     if (!j.contains(key) || !j[key].is_string()) throw InputError(source, key, "expected a string");
@@ -172,13 +169,7 @@ std::string CampaignSummaryJson(const CampaignSummary& s) {
 }
 
 CampaignSummary ParseCampaignSummary(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(source, "", std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw InputError(source, "", "expected a JSON object");
+  const json j = internal::ParseJsonObject(text, source);
   const Reader rd{source};
   CampaignSummary s;
   s.scenario = rd.Text(j, "scenario");

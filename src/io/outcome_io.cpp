@@ -9,6 +9,7 @@
 #include <string_view>
 #include <type_traits>
 
+#include "io/json_read.hpp"
 #include "ltsg/common/errors.hpp"
 
 namespace ltsg::io::internal {
@@ -131,16 +132,7 @@ void GetOutcome(const ojson& j,
           } else if constexpr (std::is_same_v<T, double>) {
             out = number();
           } else if constexpr (std::is_same_v<T, long>) {
-            // Range-checked before conversion: nlohmann's get<> of a float into an integer is
-            // undefined behaviour (found by record_fuzzer).
-            if (!v.is_number_integer())
-              throw InputError(source, key, "expected an integer, got " + v.dump());
-            if (v.is_number_unsigned()
-                    ? v.get<unsigned long long>() > static_cast<unsigned long long>(kLongMax)
-                    : v.get<long long>() < 0)
-              throw InputError(source, key,
-                               fmt::format("{} is outside [0, {}]", v.dump(), kLongMax));
-            out = static_cast<long>(v.get<long long>());
+            out = static_cast<long>(JsonInteger(v, source, key, 0, kLongMax));
           } else if constexpr (std::is_same_v<T, bool>) {
             if (!v.is_boolean()) throw InputError(source, key, "expected a boolean");
             out = v.get<bool>();

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "io/json_read.hpp"
 #include "io/outcome_io.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
@@ -155,13 +156,7 @@ std::string GainsCsv(const governor::ClosedLoopModel& model) {
 
 MissionSummary ReadMissionSummary(const std::string& path) {
   const std::string text = ReadTextFile(path);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw InputError(path, "", "expected a JSON object");
+  const json j = internal::ParseJsonObject(text, path);
   MissionSummary s;
   s.text = text;
   auto str = [&](const char* key) {
@@ -171,10 +166,13 @@ MissionSummary ReadMissionSummary(const std::string& path) {
   s.scenario = str("scenario");
   s.scenario_hash = str("scenario_hash");
   s.label.governor = str("governor");
-  if (j.contains("seed") && j["seed"].is_number_unsigned())
-    s.label.seed = j["seed"].get<std::uint64_t>();
-  if (j.contains("run_index") && j["run_index"].is_number_unsigned())
-    s.label.run_index = j["run_index"].get<std::uint64_t>();
+  auto index = [&](const char* key) -> std::uint64_t {
+    if (!j[key].is_number_unsigned())
+      throw InputError(path, key, "expected a non-negative integer, got " + j[key].dump());
+    return j[key].get<std::uint64_t>();
+  };
+  if (j.contains("seed")) s.label.seed = index("seed");
+  if (j.contains("run_index") && !j["run_index"].is_null()) s.label.run_index = index("run_index");
   internal::GetOutcome(j, path, {sim::kInSummary, false}, &s.outcome);
   internal::GetOutcome(j, path, {sim::kInSummary, true}, &s.outcome);
   if (j.contains("time_breakdown_s") && j["time_breakdown_s"].is_object()) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "io/json_read.hpp"
 #include "io/outcome_io.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/digest/sha256.hpp"
@@ -129,13 +130,7 @@ RunRecord ReadRunRecord(const std::string& path, bool require_checksum) {
 }
 
 RunRecord ParseRunRecord(const std::string& text, const std::string& path, bool require_checksum) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw InputError(path, "", "expected a JSON object");
+  const json j = internal::ParseJsonObject(text, path);
   RunRecord r;
   // Every field is type- and range-checked before conversion: nlohmann's get<> of a float into
   // an integer is undefined behaviour (found by record_fuzzer).
@@ -143,14 +138,8 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path, bool 
     if (!j.contains(key)) throw InputError(path, key, "missing field");
     return j[key];
   };
-  auto integer = [&](const char* key, long long lo, long long hi) -> long long {
-    const json& v = field(key);
-    if (!v.is_number_integer()) throw InputError(path, key, "expected an integer, got " + v.dump());
-    if (v.is_number_unsigned() ? v.get<unsigned long long>() > static_cast<unsigned long long>(hi)
-                               : (v.get<long long>() < lo || v.get<long long>() > hi))
-      throw InputError(path, key, fmt::format("{} is outside [{}, {}]", v.dump(), lo, hi));
-    return v.is_number_unsigned() ? static_cast<long long>(v.get<unsigned long long>())
-                                  : v.get<long long>();
+  auto integer = [&](const char* key, long long lo, long long hi) {
+    return internal::JsonInteger(field(key), path, key, lo, hi);
   };
   auto index = [&](const char* key) -> std::uint64_t {
     const json& v = field(key);

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "io/json_read.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
 
@@ -216,12 +217,7 @@ GridRecord ReadGridRecord(const std::string& path,
                           const std::string& grid_path,
                           const std::string& work_grid_dir) {
   using json = nlohmann::ordered_json;
-  json j;
-  try {
-    j = json::parse(ReadTextFile(path));
-  } catch (const json::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
-  }
+  const json j = internal::ParseJson(ReadTextFile(path), path);
   const std::size_t w = static_cast<std::size_t>(window);
   if (!j.is_object() || !j.contains("setup") || j["setup"] != setup || !j.contains("window") ||
       j["window"] != w)

@@ -24,6 +24,7 @@
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
+#include "run/json_file.hpp"
 
 namespace ltsg::run {
 namespace {
@@ -31,6 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using digest::Sha256Hex;
+using internal::ReadJsonFile;
 using io::DeterministicJson;
 using io::ReadAllRecords;
 using io::ReadRunRecord;
@@ -86,14 +88,6 @@ json Manifest(const Scenario& sc,
   }
   m["command"] = o.command;
   return m;
-}
-
-json ReadJsonFile(const fs::path& p) {
-  try {
-    return json::parse(ReadText(p));
-  } catch (const json::exception& e) {
-    throw InputError(p.string(), "", std::string("not valid JSON: ") + e.what());
-  }
 }
 
 // Checks that an existing directory belongs to the same campaign.

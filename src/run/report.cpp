@@ -15,6 +15,7 @@
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/io/run_record.hpp"
+#include "run/json_file.hpp"
 
 namespace ltsg::run {
 namespace {
@@ -29,14 +30,6 @@ constexpr PaperTable3Row kPaperTable3[] = {
     {"molniya", "tsg", 0.0852, 0.1665, 0.3558, std::nullopt},
     {"molniya", "ltsg", 0.0256, 0.0323, 0.9889, 0.951},
 };
-
-json ReadJson(const fs::path& p) {
-  try {
-    return json::parse(io::ReadTextFile(p.string()));
-  } catch (const json::exception& e) {
-    throw InputError(p.string(), "", std::string("not valid JSON: ") + e.what());
-  }
-}
 
 std::string InferenceOf(const std::string& precision, const std::string& isa) {
   return precision.empty() ? "" : precision + ", " + isa;
@@ -111,7 +104,7 @@ ReportRow RowOf(const io::MissionSummary& s) {
 
 void ReadCampaign(const fs::path& dir, int max_runs, ReportData* out) {
   out->kind = "campaign";
-  const json m = ReadJson(dir / "manifest.json");
+  const json m = internal::ReadJsonFile(dir / "manifest.json");
   const io::CampaignSummary s = io::ReadCampaignSummary((dir / "summary.json").string());
   const std::string scenario_toml = (dir / "config.resolved.toml").string();
   out->scenario = io::ParseScenario(io::ReadTextFile(scenario_toml), scenario_toml);
@@ -246,7 +239,7 @@ ReportData BuildReport(const fs::path& dir, const std::string& source, int max_r
   ReportData r;
   r.source = source;
   if (fs::exists(dir / "manifest.json") &&
-      ReadJson(dir / "manifest.json").value("kind", "") == "campaign") {
+      internal::ReadJsonFile(dir / "manifest.json").value("kind", "") == "campaign") {
     ReadCampaign(dir, max_runs, &r);
   } else {
     ReadMissions(dir, source, &r);
