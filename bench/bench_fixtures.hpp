@@ -10,17 +10,17 @@
 
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::bench {
 
-inline const io::Scenario& Scenario(const std::string& name) {
-  static std::map<std::string, std::unique_ptr<io::Scenario>> cache;
+inline const config::Scenario& Scenario(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<config::Scenario>> cache;
   auto& slot = cache[name];
   if (!slot)
-    slot = std::make_unique<io::Scenario>(
+    slot = std::make_unique<config::Scenario>(
         io::LoadScenario(std::string(LTSG_SOURCE_DIR) + "/scenarios/" + name + ".toml"));
   return *slot;
 }

@@ -22,8 +22,8 @@
 
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -44,7 +44,7 @@ struct Run {
   std::vector<double> time_s;  // per active update
 };
 
-Run Fly(const io::Scenario& sc,
+Run Fly(const config::Scenario& sc,
         const governor::ClosedLoopModel& model,
         const governor::TerminalCertificate& cert,
         const learn::PredictorModel* pm,
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
       "budget-limited updates | update steps p99 / max | update ms p99 / max | dock time "
       "mean (s) | delta-V mean (km/s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* name : {"leo", "molniya"}) {
-    const io::Scenario base =
+    const config::Scenario base =
         io::LoadScenario(std::string(LTSG_SOURCE_DIR) + "/scenarios/" + name + ".toml");
     const governor::ClosedLoopModel model(base.chief, base.closed_loop);
     const governor::TerminalCertificate cert(model, base.certificate);
@@ -121,9 +121,8 @@ int main(int argc, char** argv) {
     const long horizon = model.horizon_steps();
     for (const char* gov : {"tsg", "ltsg"}) {
       for (int budget : {0, 1, 2, 4}) {
-        io::Scenario sc = base;
+        config::Scenario sc = base;
         sc.tsg.max_prediction_steps = budget * horizon;
-        sc.hybrid.tsg = sc.tsg;
         std::vector<Run> results(static_cast<std::size_t>(runs));
         std::atomic<int> next{0};
         std::vector<std::thread> pool;

@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "ltsg/governor/shift_governor.hpp"
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/sim/dispersion.hpp"
 
 int main(int argc, char** argv) {
@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   // 1. A validated scenario: Chief orbit, controller, constraints, governor options.
-  const ltsg::io::Scenario sc = ltsg::io::LoadScenario(argv[1]);
+  const ltsg::config::Scenario sc = ltsg::io::LoadScenario(argv[1]);
   // 2. The immutable model: Chief ephemeris and DTLQ gain table (share it between threads).
   const ltsg::governor::ClosedLoopModel model(sc.chief, sc.closed_loop);
   // 3. The terminal certificate lets accepted shifts verify early (same verdicts as a full

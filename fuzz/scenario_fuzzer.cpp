@@ -6,14 +6,15 @@
 #include <string_view>
 
 #include "ltsg/common/errors.hpp"
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/config/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
-    const ltsg::io::Scenario s = ltsg::io::ParseScenario(text, "fuzz.toml");
+    const ltsg::config::Scenario s = ltsg::config::ParseScenario(text, "fuzz.toml");
     // A parsed scenario must round-trip through its resolved form.
-    if (ltsg::io::ParseScenario(s.resolved_toml, "resolved.toml").hash != s.hash) __builtin_trap();
+    if (ltsg::config::ParseScenario(s.resolved_toml, "resolved.toml").hash != s.hash)
+      __builtin_trap();
   } catch (const ltsg::InputError&) {
   }
   return 0;

@@ -1,5 +1,6 @@
 # Modules depend downward only (docs/architecture.md): common <- astro <- control, constraints
-# <- governor <- sim, learn <- io (file formats) <- run (orchestration) <- apps.
+# <- governor <- sim, learn <- config (the user's inputs) <- io (file formats) <- run
+# (orchestration) <- apps.
 ltsg_add_module(common COMPONENT governor
   SOURCES common/check.cpp common/random.cpp common/statistics.cpp
   DEPENDS Eigen3::Eigen)
@@ -32,28 +33,35 @@ ltsg_add_module(learn
 ltsg_add_module(digest COMPONENT io
   SOURCES digest/sha256.cpp
   PRIVATE_DEPENDS OpenSSL::Crypto)
-# io: the file formats (scenario, records, datasets, model files, outputs), nothing flown.
-ltsg_add_module(io
-  SOURCES io/scenario_config.cpp io/results.cpp io/campaign_files.cpp io/run_record.cpp
-          io/outcome_io.cpp io/campaign_summary.cpp
-          io/dataset.cpp io/files.cpp io/model_file.cpp io/train_config.cpp
-          io/output_lock.cpp io/output_path.cpp io/results_file.cpp
-          ${PROJECT_BINARY_DIR}/generated/build_info.cpp
+# config: what a user writes (the scenario, the training configuration): values, checks, the key
+# table and the TOML text; reading the files is io's.
+ltsg_add_module(config COMPONENT io
+  SOURCES config/scenario_values.cpp config/scenario_keys.cpp config/scenario_checks.cpp
+          config/scenario_loader.cpp config/train_config.cpp
   DEPENDS ltsg::sim ltsg::learn ltsg::digest
-  PRIVATE_DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
+  PRIVATE_DEPENDS tomlplusplus::tomlplusplus fmt::fmt)
+# io: the file formats (records, datasets, model files, results, the input files), nothing flown.
+ltsg_add_module(io
+  SOURCES io/config_files.cpp io/grid_record.cpp io/results.cpp io/campaign_files.cpp io/run_record.cpp
+          io/outcome_io.cpp io/campaign_summary.cpp
+          io/dataset.cpp io/files.cpp io/model_file.cpp
+          io/results_file.cpp
+          ${PROJECT_BINARY_DIR}/generated/build_info.cpp
+  DEPENDS ltsg::config
+  PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
 # run: flying missions from scenarios: governors by name, campaigns, dataset generation.
 ltsg_add_module(run
   SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp
           run/dataset_generation.cpp run/simulate.cpp run/training_data.cpp
           run/campaign_summary.cpp run/report.cpp
-          run/scenario_options.cpp
+          run/scenario_options.cpp run/output_lock.cpp run/output_path.cpp
   DEPENDS ltsg::io
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt)
 
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)
 target_link_libraries(ltsg INTERFACE ltsg::common ltsg::astro ltsg::control ltsg::constraints
-                                     ltsg::governor ltsg::sim ltsg::learn ltsg::digest ltsg::io
+                                     ltsg::governor ltsg::sim ltsg::learn ltsg::digest ltsg::config ltsg::io
                                      ltsg::run)
 install(TARGETS ltsg EXPORT ltsg-run-targets)
 

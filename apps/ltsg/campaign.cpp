@@ -13,8 +13,8 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/io/output_path.hpp"
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/io/config_files.hpp"
+#include "ltsg/run/output_path.hpp"
 #include "mpi_session.hpp"
 #include "printing.hpp"
 
@@ -83,7 +83,7 @@ Runner AddCampaignCommand(CLI::App& app) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [a, retain_option, format_option, shard_option, out_option]() -> int {
-    const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
+    const config::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     run::CampaignOptions o;
     o.runs = a->runs;
     o.governors = SplitComma(a->governors);
@@ -98,9 +98,9 @@ Runner AddCampaignCommand(CLI::App& app) {
     if (format_option->count() > 0) o.format = io::ParseFormat(a->format);
     o.command = CommandLine();
     run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
-    const std::string out = io::ResolveOutput(
-        out_option->count() > 0 ? a->out : "out/campaign-" + io::PathComponent(sc.name), "--out",
-        io::OutputShape::kDirectory);
+    const std::string out = run::ResolveOutput(
+        out_option->count() > 0 ? a->out : "out/campaign-" + run::PathComponent(sc.name), "--out",
+        run::OutputShape::kDirectory);
     o.out_dir = out;
     CheckNoShardWithMpi(a->mpi, shard_option->count() > 0, a->shard);
     std::signal(SIGINT, OnSignal);

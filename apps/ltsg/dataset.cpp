@@ -10,9 +10,9 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "ltsg/io/output_path.hpp"
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/run/dataset_generation.hpp"
+#include "ltsg/run/output_path.hpp"
 #include "mpi_session.hpp"
 
 namespace ltsg::apps {
@@ -55,12 +55,12 @@ Runner AddDatasetCommand(CLI::App& app) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [a, shard_option]() -> int {
-    const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
+    const config::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     run::DatasetOptions o;
     o.trajectories = a->trajectories;
     o.jobs = a->jobs;
     o.seed = a->seed;
-    o.out_path = io::ResolveOutput(a->out, "--out", io::OutputShape::kFile);
+    o.out_path = run::ResolveOutput(a->out, "--out", run::OutputShape::kFile);
     o.resume = a->resume;
     o.keep_parts = a->keep_parts;
     o.command = CommandLine();

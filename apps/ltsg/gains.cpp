@@ -6,11 +6,11 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/io/files.hpp"
-#include "ltsg/io/output_lock.hpp"
-#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/results.hpp"
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/run/output_lock.hpp"
+#include "ltsg/run/output_path.hpp"
 
 namespace ltsg::apps {
 
@@ -27,9 +27,9 @@ Runner AddGainsCommand(CLI::App& app) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [args]() {
-    const io::Scenario scenario = io::LoadScenario(args->scenario, args->sets);
-    const std::string out = io::ResolveOutput(args->out, "--out", io::OutputShape::kFile);
-    const io::OutputLock lock(out, CommandLine());
+    const config::Scenario scenario = io::LoadScenario(args->scenario, args->sets);
+    const std::string out = run::ResolveOutput(args->out, "--out", run::OutputShape::kFile);
+    const run::OutputLock lock(out, CommandLine());
     // Only a gain table of ours is replaced (nothing is overwritten without being asked).
     if (std::filesystem::exists(out) &&
         io::ReadTextFile(out).rfind(io::kGainsCsvHeaderStart, 0) != 0)

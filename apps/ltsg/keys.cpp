@@ -3,7 +3,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/config/scenario.hpp"
 
 namespace ltsg::apps {
 
@@ -11,7 +11,7 @@ Runner AddKeysCommand(CLI::App& app) {
   auto markdown = std::make_shared<bool>(false);
   app.add_flag("--markdown", *markdown, "Print a Markdown table");
   return [markdown]() {
-    const auto keys = io::ScenarioKeys();
+    const auto keys = config::ScenarioKeys();
     if (*markdown) fmt::print("| key | type | default | meaning |\n|---|---|---|---|\n");
     for (const auto& k : keys) {
       const std::string def = k.required ? "required" : k.default_value;

@@ -10,7 +10,7 @@
 
 namespace ltsg::apps {
 
-void PrintMission(const io::Scenario& sc,
+void PrintMission(const config::Scenario& sc,
                   std::uint64_t seed,
                   std::optional<std::uint64_t> run_index,
                   const std::string& gov,

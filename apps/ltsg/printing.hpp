@@ -7,14 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/run/simulate.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::apps {
 
 /// One mission: status, assurance, shift, dock, violations, work and time of its updates.
-void PrintMission(const io::Scenario& scenario,
+void PrintMission(const config::Scenario& scenario,
                   std::uint64_t seed,
                   std::optional<std::uint64_t> run_index,
                   const std::string& governor,

@@ -14,8 +14,8 @@
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
-#include "ltsg/io/output_lock.hpp"
-#include "ltsg/io/output_path.hpp"
+#include "ltsg/run/output_lock.hpp"
+#include "ltsg/run/output_path.hpp"
 
 namespace ltsg::apps {
 namespace {
@@ -89,8 +89,8 @@ Runner AddReportCommand(CLI::App& app) {
                        "directory (a results.h5 is read with ltsg inspect)");
     // The report is written into DIR: it belongs to this job meanwhile (a campaign still
     // running there holds it).
-    const fs::path dir = io::ResolveOutput(a->dir, "DIR", io::OutputShape::kDirectory);
-    const io::OutputLock lock(dir.string(), CommandLine());
+    const fs::path dir = run::ResolveOutput(a->dir, "DIR", run::OutputShape::kDirectory);
+    const run::OutputLock lock(dir.string(), CommandLine());
     const run::ReportData report = run::BuildReport(dir, a->dir, a->max_runs);
     const fs::path figures = dir / "figures";
     const fs::path data = figures / "data";

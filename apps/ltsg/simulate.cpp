@@ -14,10 +14,10 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/io/output_lock.hpp"
-#include "ltsg/io/output_path.hpp"
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/output_lock.hpp"
+#include "ltsg/run/output_path.hpp"
 #include "ltsg/sim/mission.hpp"
 #include "printing.hpp"
 
@@ -65,16 +65,16 @@ Runner AddSimulateCommand(CLI::App& app) {
                "state); the outputs are written first");
   return [a, out_option]() {
     a->governors = run::ParseGovernorList(a->governor);
-    const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
+    const config::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     // The output belongs to this job from here, before the model is built (a second writer is
     // refused at once), and is replaced as a whole once every mission has flown: never a mix of
     // two runs, never a stale governor.
-    const std::string base = io::ResolveOutput(
-        out_option->count() > 0
-            ? a->out
-            : fmt::format("out/{}-{}", io::PathComponent(sc.name), io::PathComponent(a->governor)),
-        "--out", io::OutputShape::kDirectory);
-    const io::OutputLock lock(base, CommandLine());
+    const std::string base = run::ResolveOutput(
+        out_option->count() > 0 ? a->out
+                                : fmt::format("out/{}-{}", run::PathComponent(sc.name),
+                                              run::PathComponent(a->governor)),
+        "--out", run::OutputShape::kDirectory);
+    const run::OutputLock lock(base, CommandLine());
     if (!run::IsSimulateOutput(base))
       throw InputError(base, "--out",
                        "holds other content than an ltsg simulate output (a campaign, or files "

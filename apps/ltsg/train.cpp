@@ -10,8 +10,7 @@
 
 #include "commands.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/io/scenario_config.hpp"
-#include "ltsg/io/train_config.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/run/train_predictor.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "mpi_session.hpp"
@@ -66,12 +65,12 @@ Runner AddTrainCommand(CLI::App& app) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [a, shard_option]() -> int {
-    const io::Scenario sc = io::LoadScenario(a->scenario, a->sets);
+    const config::Scenario sc = io::LoadScenario(a->scenario, a->sets);
     run::TrainPredictorOptions o;
     o.data = a->data;
     o.out = a->out;
     o.grid = a->grid;
-    o.config = a->config.empty() ? io::TrainConfig{} : io::LoadTrainConfig(a->config);
+    o.config = a->config.empty() ? config::TrainConfig{} : io::LoadTrainConfig(a->config);
     if (a->folds != 0) o.config.folds = a->folds;  // >= 2, checked by the option
     if (a->train_stride != 0) o.config.options.train_stride = a->train_stride;
     o.jobs = a->jobs;

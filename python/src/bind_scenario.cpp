@@ -6,7 +6,7 @@ namespace ltsg::python {
 namespace {
 
 ScenarioPtr LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  io::Scenario s;
+  config::Scenario s;
   {
     py::gil_scoped_release release;
     s = io::LoadScenario(path, overrides);
@@ -17,7 +17,7 @@ ScenarioPtr LoadScenario(const std::string& path, const std::vector<std::string>
 ScenarioPtr ParseScenario(const std::string& text,
                           const std::string& source,
                           const std::vector<std::string>& overrides) {
-  return std::make_shared<ScenarioHandle>(io::ParseScenario(text, source, overrides));
+  return std::make_shared<ScenarioHandle>(config::ParseScenario(text, source, overrides));
 }
 
 }  // namespace
@@ -54,13 +54,13 @@ void BindScenario(py::module_& m) {
         s.model();
       });
   m.def("load_scenario", &LoadScenario, py::arg("path"), py::arg("overrides"));
-  m.def("path_component", &io::PathComponent, py::arg("name"),
-        "A scenario name as one path component of a default output (io/output_path.hpp)");
+  m.def("path_component", &run::PathComponent, py::arg("name"),
+        "A scenario name as one path component of a default output (run/output_path.hpp)");
   m.def("parse_scenario", &ParseScenario, py::arg("text"), py::arg("source"), py::arg("overrides"));
 
   m.def("load_scenario", &LoadScenario, py::arg("path"), py::arg("overrides"));
-  m.def("path_component", &io::PathComponent, py::arg("name"),
-        "A scenario name as one path component of a default output (io/output_path.hpp)");
+  m.def("path_component", &run::PathComponent, py::arg("name"),
+        "A scenario name as one path component of a default output (run/output_path.hpp)");
   m.def("parse_scenario", &ParseScenario, py::arg("text"), py::arg("source"), py::arg("overrides"));
 }
 

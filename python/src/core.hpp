@@ -29,14 +29,14 @@
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/campaign_files.hpp"
 #include "ltsg/io/campaign_summary.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/run/campaign.hpp"
 #include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/output_path.hpp"
 #include "ltsg/run/simulate.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -52,8 +52,8 @@ inline double Seconds(Clock::duration d) { return std::chrono::duration<double>(
 // mission, campaign and governor made from the same Python Scenario; thread-safe.
 class ScenarioHandle {
  public:
-  explicit ScenarioHandle(io::Scenario s) : scenario_(std::move(s)) {}
-  const io::Scenario& scenario() const { return scenario_; }
+  explicit ScenarioHandle(config::Scenario s) : scenario_(std::move(s)) {}
+  const config::Scenario& scenario() const { return scenario_; }
 
   const run::ScenarioModel& model() {
     std::lock_guard lock(mutex_);
@@ -76,7 +76,7 @@ class ScenarioHandle {
   }
 
  private:
-  io::Scenario scenario_;
+  config::Scenario scenario_;
   std::mutex mutex_;
   std::unique_ptr<run::ScenarioModel> model_;
   std::map<std::string, learn::PredictorModel> predictors_;

@@ -19,6 +19,10 @@ double SecondsSince(Clock::time_point start) {
 
 void HybridOptions::Validate() const {
   tsg.Validate();
+  HybridRule::Validate();
+}
+
+void HybridRule::Validate() const {
   LTSG_CHECK_ARG(n1 >= 1, "learning.hybrid_n1 must be >= 1");
   LTSG_CHECK_ARG(n2 >= 1, "learning.hybrid_n2 must be >= 1");
   LTSG_CHECK_ARG(eps_s >= 0.0 && std::isfinite(eps_s), "learning.hybrid_eps_s must be >= 0");

@@ -37,7 +37,7 @@ std::optional<TrajectoryFormat> ParseFormat(const std::string& name) {
 
 // Writes results.h5, runs.csv, failures.csv and summary.json (last).
 void WriteCampaignAggregates(const std::filesystem::path& dir,
-                             const Scenario& sc,
+                             const config::Scenario& sc,
                              const CampaignSummary& summary,
                              const std::vector<RunRecord>& records,
                              const std::string& retain,

@@ -28,7 +28,6 @@
 #include "ltsg/digest/sha256.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/files.hpp"
-#include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/sim/dispersion.hpp"
 
@@ -185,7 +184,7 @@ std::vector<State> Unflatten(const std::vector<double>& v) {
   return out;
 }
 
-json PartsManifest(const Scenario& sc,
+json PartsManifest(const config::Scenario& sc,
                    std::uint64_t seed,
                    int trajectories,
                    const std::optional<RelabelProvenance>& relabel) {
@@ -405,7 +404,7 @@ Dataset ReadDataset(const std::string& path) {
   return d;
 }
 
-void CheckDatasetMatchesScenario(const Dataset& d, const Scenario& sc) {
+void CheckDatasetMatchesScenario(const Dataset& d, const config::Scenario& sc) {
   if (d.scenario_hash != sc.hash)
     Bad(d.path, "attribute scenario_hash",
         fmt::format("dataset flown with scenario \"{}\" ({}), not {} ({})", d.scenario_name,
@@ -476,8 +475,8 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
     if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
       fs::remove(e.path());
   }
-  const Scenario sc = ParseScenario(ReadText(parts / "config.resolved.toml"),
-                                    (parts / "config.resolved.toml").string());
+  const config::Scenario sc = config::ParseScenario(ReadText(parts / "config.resolved.toml"),
+                                                    (parts / "config.resolved.toml").string());
   Dataset d;
   d.scenario_name = sc.name;
   d.scenario_hash = sc.hash;
@@ -527,7 +526,7 @@ void WriteDatasetPart(const std::string& out_path, const TrajectorySamples& samp
   WriteFileAtomic(PartPath(out_path, samples.index).string(), EncodePart(samples));
 }
 
-void OpenDatasetParts(const Scenario& sc,
+void OpenDatasetParts(const config::Scenario& sc,
                       const std::string& out_path,
                       std::uint64_t seed,
                       int trajectories,

@@ -119,4 +119,47 @@ void WriteFileAtomic(const std::string& path, std::string_view content) {
   }
 }
 
+namespace fs = std::filesystem;
+
+fs::path SiblingPath(const std::string& output, const std::string& suffix) {
+  fs::path p = fs::path(output).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();  // "out/" names "out"
+  const fs::path parent = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  std::string name(1, '.');  // appended, not "." + ...: GCC 12 warns falsely (-Wrestrict)
+  name += p.filename().string();
+  name += suffix;
+  return parent / name;
+}
+
+StagingDir::StagingDir(const std::string& dir) : dir_(dir) {
+  const fs::path tmp = SiblingPath(dir, fmt::format(".tmp.{}", ::getpid()));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);  // left by a killed run of ours
+  fs::create_directories(tmp);
+  path_ = tmp.string();
+}
+
+StagingDir::~StagingDir() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+void StagingDir::Commit() {
+  std::error_code ec;
+  const fs::path target = fs::path(dir_).lexically_normal();
+  if (fs::exists(target, ec)) {
+    if (::renameat2(AT_FDCWD, path_.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0)
+      throw IoError(
+          fmt::format("{}: cannot replace it by {}: {}", dir_, path_, std::strerror(errno)));
+    committed_ = true;
+    fs::remove_all(path_, ec);  // now the old content
+    return;
+  }
+  if (!target.parent_path().empty()) fs::create_directories(target.parent_path());
+  if (std::rename(path_.c_str(), target.c_str()) != 0)
+    throw IoError(fmt::format("{}: cannot rename {} to it: {}", dir_, path_, std::strerror(errno)));
+  committed_ = true;
+}
+
 }  // namespace ltsg::io

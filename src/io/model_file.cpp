@@ -16,7 +16,6 @@
 #include "ltsg/common/errors.hpp"
 #include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
-#include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results.hpp"
 
 namespace ltsg::io {
@@ -245,7 +244,7 @@ class Fields {
 void WriteModel(const learn::PredictorModel& m,
                 const std::string& dir,
                 const std::vector<std::pair<std::string, std::string>>& extra_files) {
-  StagingDir staging(dir);  // replaces dir in one step once complete (output_lock.hpp)
+  StagingDir staging(dir);  // replaces dir in one step once complete (io/files.hpp)
   const fs::path tmp(staging.path());
   json phases = json::array();
   for (const learn::PhaseModel& p : m.phases) {
@@ -413,7 +412,7 @@ learn::PredictorModel ParseModelManifest(std::string_view text,
   return m;
 }
 
-learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario) {
+learn::PredictorModel ReadModel(const std::string& dir, const config::Scenario* scenario) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) Bad(dir, "", "no such model directory");
   if (!fs::is_directory(dir, ec)) Bad(dir, "", "expected a model directory holding model.json");
@@ -496,7 +495,7 @@ learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario
   return m;
 }
 
-std::string DefaultModelDir(const Scenario& sc) {
+std::string DefaultModelDir(const config::Scenario& sc) {
   const fs::path scen_dir = fs::path(sc.source).parent_path();
   if (!sc.models_dir.empty()) {
     const fs::path p(sc.models_dir);

@@ -65,7 +65,7 @@ TrajectoryTable ReadTrajectoryCsv(const std::string& path) {
   return t;
 }
 
-std::string MissionSummaryJson(const Scenario& scenario,
+std::string MissionSummaryJson(const config::Scenario& scenario,
                                const MissionLabel& label,
                                const sim::MissionResult& r) {
   json j;
@@ -126,7 +126,9 @@ std::string TrajectoryCsv(const TrajectoryTable& table) {
   return fmt::to_string(out);
 }
 
-std::string ManifestJson(const Scenario& scenario, std::uint64_t seed, const std::string& command) {
+std::string ManifestJson(const config::Scenario& scenario,
+                         std::uint64_t seed,
+                         const std::string& command) {
   json j = json::parse(ProgramIdentityJson());
   j["kind"] = "simulate";
   j["scenario"] = scenario.name;

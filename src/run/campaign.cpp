@@ -15,12 +15,12 @@
 #include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/io/output_lock.hpp"
-#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/run/campaign_summary.hpp"
 #include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/output_lock.hpp"
+#include "ltsg/run/output_path.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -31,6 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
+using config::Scenario;
 using digest::Sha256Hex;
 using internal::ReadJsonFile;
 using io::DeterministicJson;
@@ -41,7 +42,6 @@ using io::RemoveStaleTemporaries;
 using io::Retain;
 using io::RetainName;
 using io::RunRecord;
-using io::Scenario;
 using io::TrajectoryPath;
 using io::WriteFileAtomic;
 
@@ -295,12 +295,12 @@ CampaignResult RunCampaign(const Scenario& sc,
   const std::optional<learn::PredictorModel> predictor_model =
       PredictorModelFor(o.governors, sc, o.models_dir);
   CampaignResult result;
-  result.out_dir = io::ResolveOutput(o.out_dir, "--out", io::OutputShape::kDirectory);
+  result.out_dir = run::ResolveOutput(o.out_dir, "--out", run::OutputShape::kDirectory);
   KeptFiles kept;
   kept.dir = result.out_dir;
   // The directory belongs to this job until it returns: a second campaign is refused, never
   // mixed in (README, "Outputs").
-  const io::OutputLock lock(result.out_dir, o.command.empty() ? "ltsg campaign" : o.command);
+  const run::OutputLock lock(result.out_dir, o.command.empty() ? "ltsg campaign" : o.command);
   if (OpenCampaignDirectory(sc, o, &kept)) {
     result.complete = true;
     return result;
@@ -345,9 +345,9 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
                     const std::string& command) {
   if (dirs.empty()) throw InputError("merge", "", "no campaign directories given");
   const std::string out_dir =
-      io::ResolveOutput(out_dir_given, "--out", io::OutputShape::kDirectory);
+      run::ResolveOutput(out_dir_given, "--out", run::OutputShape::kDirectory);
   const fs::path out(out_dir);
-  const io::OutputLock lock(out_dir, command);
+  const run::OutputLock lock(out_dir, command);
   // Where the merge is written: beside out_dir, to replace it in one step, unless the shards
   // live inside it (the --mpi layout), which only this job writes.
   std::error_code ec;
@@ -446,8 +446,9 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
       if (!seen.count({static_cast<std::uint64_t>(k), g}))
         throw InputError(out_dir, fmt::format("run {} ({})", k, g),
                          "missing from every shard: run the missing shard (or --resume it) first");
-  const Scenario sc = io::ParseScenario(ReadText(fs::path(first_dir) / "config.resolved.toml"),
-                                        (fs::path(first_dir) / "config.resolved.toml").string());
+  const Scenario sc =
+      config::ParseScenario(ReadText(fs::path(first_dir) / "config.resolved.toml"),
+                            (fs::path(first_dir) / "config.resolved.toml").string());
   fs::create_directories(target);
   json m = first;
   m["shard"] = "0/1";
@@ -492,8 +493,8 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
   // campaign, files of the user's).
   const std::string out_dir =
       out_given.empty() ? std::string()
-                        : io::ResolveOutput(out_given, "--out", io::OutputShape::kDirectory);
-  std::optional<io::OutputLock> out_lock;
+                        : run::ResolveOutput(out_given, "--out", run::OutputShape::kDirectory);
+  std::optional<run::OutputLock> out_lock;
   if (!out_dir.empty()) {
     out_lock.emplace(out_dir, "ltsg rerun");
     std::error_code ec;
@@ -509,8 +510,8 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
     }
   }
   const json m = ReadJsonFile(dir / "manifest.json");
-  const Scenario sc = io::ParseScenario(ReadText(dir / "config.resolved.toml"),
-                                        (dir / "config.resolved.toml").string());
+  const Scenario sc = config::ParseScenario(ReadText(dir / "config.resolved.toml"),
+                                            (dir / "config.resolved.toml").string());
   if (m.value("scenario_hash", std::string()) != sc.hash ||
       m.value("faults_hash", std::string()) != sc.faults_hash)
     throw InputError((dir / "config.resolved.toml").string(), "scenario_hash",

@@ -84,7 +84,7 @@ void SortRecords(std::vector<io::RunRecord>* records, const std::vector<std::str
   });
 }
 
-io::CampaignSummary SummarizeCampaign(const io::Scenario& sc,
+io::CampaignSummary SummarizeCampaign(const config::Scenario& sc,
                                       std::uint64_t seed,
                                       int runs,
                                       const std::vector<std::string>& governors,

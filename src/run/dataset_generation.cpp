@@ -14,9 +14,9 @@
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/io/output_lock.hpp"
-#include "ltsg/io/output_path.hpp"
 #include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/output_lock.hpp"
+#include "ltsg/run/output_path.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/run/worker_pool.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -25,7 +25,7 @@
 namespace ltsg::run {
 
 namespace fs = std::filesystem;
-using io::Scenario;
+using config::Scenario;
 
 namespace {
 
@@ -122,7 +122,7 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
                                   const std::atomic<bool>* cancel) {
   if (o.trajectories < 1)
     throw InputError("--trajectories", std::to_string(o.trajectories), "must be >= 1");
-  const std::string out_path = io::ResolveOutput(o.out_path, "--out", io::OutputShape::kFile);
+  const std::string out_path = run::ResolveOutput(o.out_path, "--out", run::OutputShape::kFile);
   if (sc.has_faults())
     throw InputError(sc.source, "faults",
                      "datasets are generated with the nominal plant: remove [faults] (labels "
@@ -139,8 +139,8 @@ io::DatasetResult GenerateDataset(const Scenario& sc,
     provenance = RelabelProvenanceOf(sc, o.relabel_models, o.round);
   }
   // One job per output and shard (shards of one dataset share the parts directory).
-  const io::OutputLock lock(out_path, o.command.empty() ? "ltsg dataset" : o.command,
-                            fmt::format("shard-{}-of-{}", o.shard_index, o.shard_count));
+  const run::OutputLock lock(out_path, o.command.empty() ? "ltsg dataset" : o.command,
+                             fmt::format("shard-{}-of-{}", o.shard_index, o.shard_count));
   if (fs::exists(out_path)) {
     if (!o.resume) throw InputError(out_path, "--out", "exists; remove it or choose another --out");
     // A finished file: resuming the same dataset does nothing, another one is refused.

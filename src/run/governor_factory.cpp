@@ -14,7 +14,7 @@
 
 namespace ltsg::run {
 
-ScenarioModel::ScenarioModel(const io::Scenario& sc)
+ScenarioModel::ScenarioModel(const config::Scenario& sc)
     : model_(GovernorModelOf(sc, governor::ClosedLoopModel(sc.chief, sc.closed_loop))) {
   if (sc.tsg.verification == governor::Verification::kCertified)
     certificate_ = std::make_unique<governor::TerminalCertificate>(model_, sc.certificate);
@@ -26,7 +26,7 @@ GovernorInstance::GovernorInstance(GovernorInstance&&) noexcept = default;
 GovernorInstance& GovernorInstance::operator=(GovernorInstance&&) noexcept = default;
 GovernorInstance::~GovernorInstance() = default;
 
-sim::DispersedStart DispersedStartOf(const io::Scenario& sc,
+sim::DispersedStart DispersedStartOf(const config::Scenario& sc,
                                      const governor::ClosedLoopModel& model,
                                      std::uint64_t seed,
                                      std::uint64_t index,
@@ -47,7 +47,7 @@ void CheckGovernorName(const std::string& name) {
 }
 
 GovernorInstance MakeGovernor(const std::string& name,
-                              const io::Scenario& sc,
+                              const config::Scenario& sc,
                               const governor::ClosedLoopModel& model,
                               const governor::TerminalCertificate* certificate,
                               const learn::PredictorModel* predictor_model) {
@@ -66,7 +66,7 @@ GovernorInstance MakeGovernor(const std::string& name,
 }
 
 std::optional<learn::PredictorModel> PredictorModelFor(const std::vector<std::string>& governors,
-                                                       const io::Scenario& sc,
+                                                       const config::Scenario& sc,
                                                        const std::string& models_dir) {
   if (std::find(governors.begin(), governors.end(), "ltsg") == governors.end()) return std::nullopt;
   return io::ReadModel(models_dir.empty() ? io::DefaultModelDir(sc) : models_dir, &sc);

@@ -107,7 +107,7 @@ void ReadCampaign(const fs::path& dir, int max_runs, ReportData* out) {
   const json m = internal::ReadJsonFile(dir / "manifest.json");
   const io::CampaignSummary s = io::ReadCampaignSummary((dir / "summary.json").string());
   const std::string scenario_toml = (dir / "config.resolved.toml").string();
-  out->scenario = io::ParseScenario(io::ReadTextFile(scenario_toml), scenario_toml);
+  out->scenario = config::ParseScenario(io::ReadTextFile(scenario_toml), scenario_toml);
   const RunSource source(dir);
   const std::string inference =
       m.contains("inference_precision")
@@ -166,7 +166,7 @@ void ReadMissions(const fs::path& dir, const std::string& source_name, ReportDat
     out->rows.push_back(RowOf(s));
     scenario_toml = (sd / "config.resolved.toml").string();
   }
-  out->scenario = io::ParseScenario(io::ReadTextFile(scenario_toml), scenario_toml);
+  out->scenario = config::ParseScenario(io::ReadTextFile(scenario_toml), scenario_toml);
 }
 
 const ReportRow* FindRow(const ReportData& r, const char* governor) {
@@ -227,11 +227,11 @@ const PaperTable3Row* FindPaperRow(const std::string& scenario, const std::strin
   return nullptr;
 }
 
-std::string ApproachName(const io::Scenario& sc) {
+std::string ApproachName(const config::Scenario& sc) {
   return constraints::ToString(sc.closed_loop.constraints.approach);
 }
 
-double ConeHalfAngleDeg(const io::Scenario& sc) {
+double ConeHalfAngleDeg(const config::Scenario& sc) {
   return sc.closed_loop.constraints.cone_half_angle_rad * 180.0 / std::numbers::pi;
 }
 
@@ -320,7 +320,7 @@ std::string SpreadMarkdown(const ReportData& report) {
 }
 
 std::string ReportJson(const ReportData& report) {
-  const io::Scenario& sc = report.scenario;
+  const config::Scenario& sc = report.scenario;
   json summaries = json::object();
   for (std::size_t i = 0; i < report.rows.size(); ++i)
     summaries[report.rows[i].governor] = json::parse(report.summaries_json[i]);

@@ -3,14 +3,14 @@
 
 namespace ltsg::run {
 
-governor::ClosedLoopModel GovernorModelOf(const io::Scenario& s,
+governor::ClosedLoopModel GovernorModelOf(const config::Scenario& s,
                                           const governor::ClosedLoopModel& nominal) {
   const auto& f = s.mission.faults;
   if (!f.Tightens()) return nominal;
   return nominal.WithConstraints(f.Tightened(s.closed_loop.constraints));
 }
 
-sim::MissionOptions MissionOptionsOf(const io::Scenario& s,
+sim::MissionOptions MissionOptionsOf(const config::Scenario& s,
                                      std::uint64_t seed,
                                      std::uint64_t run_index) {
   sim::MissionOptions o = s.mission;
@@ -20,8 +20,9 @@ sim::MissionOptions MissionOptionsOf(const io::Scenario& s,
   return o;
 }
 
-governor::HybridOptions HybridOptionsOf(const io::Scenario& s) {
-  governor::HybridOptions o = s.hybrid;
+governor::HybridOptions HybridOptionsOf(const config::Scenario& s) {
+  governor::HybridOptions o;
+  static_cast<governor::HybridRule&>(o) = s.hybrid;
   o.tsg = s.tsg;
   return o;
 }

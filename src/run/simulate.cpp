@@ -8,7 +8,6 @@
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
-#include "ltsg/io/output_lock.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -47,7 +46,7 @@ bool IsSimulateOutput(const std::filesystem::path& dir) {
 }
 
 void WriteSimulateOutputs(const std::string& dir,
-                          const io::Scenario& sc,
+                          const config::Scenario& sc,
                           std::uint64_t seed,
                           const std::string& command,
                           const std::vector<FlownMission>& flown) {
@@ -98,7 +97,7 @@ std::vector<std::string> ParseGovernorList(const std::string& list) {
   return out;
 }
 
-DeputyStart StartOf(const io::Scenario& sc,
+DeputyStart StartOf(const config::Scenario& sc,
                     const governor::ClosedLoopModel& model,
                     std::uint64_t seed,
                     std::optional<std::uint64_t> run_index) {
@@ -116,7 +115,7 @@ DeputyStart StartOf(const io::Scenario& sc,
   return {deputy, 1};
 }
 
-std::vector<FlownMission> Simulate(const io::Scenario& sc,
+std::vector<FlownMission> Simulate(const config::Scenario& sc,
                                    const ScenarioModel& scenario_model,
                                    const SimulateOptions& options,
                                    const learn::PredictorModel* predictor_model) {

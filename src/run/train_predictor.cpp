@@ -17,13 +17,15 @@
 #include "ltsg/digest/sha256.hpp"
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/prediction.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/files.hpp"
+#include "ltsg/io/grid_record.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/io/output_lock.hpp"
-#include "ltsg/io/output_path.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/learn/trainer.hpp"
+#include "ltsg/run/output_lock.hpp"
+#include "ltsg/run/output_path.hpp"
 #include "ltsg/run/training_data.hpp"
 #include "ltsg/run/worker_pool.hpp"
 
@@ -38,7 +40,7 @@ bool Cancelled(const std::atomic<bool>* cancel) { return cancel != nullptr && ca
 
 // Fraction of (evenly spaced) test windows whose predicted shift, clipped like the hybrid
 // governor clips it, passes one closed-loop verification.
-void VerifyShare(const io::Scenario& sc,
+void VerifyShare(const config::Scenario& sc,
                  const governor::ClosedLoopModel& model,
                  const governor::TerminalCertificate* cert,
                  const learn::TrajectoryTable& table,
@@ -68,7 +70,7 @@ void VerifyShare(const io::Scenario& sc,
 
 // `timing` says how long the training took (resumed runs included, see TrainResult).
 std::string Report(const learn::PredictorModel& m,
-                   const io::TrainConfig& c,
+                   const config::TrainConfig& c,
                    const std::string& timing) {
   std::string s = fmt::format(
       "# Training report: {}\n\nScenario `{}` ({}), dataset SHA-256 `{}`, features `{}`, "
@@ -161,8 +163,8 @@ struct TrainingData {
 
 // Reads and checks the datasets against the scenario, and refuses degenerate windows and folds
 // before any work, naming the key.
-TrainingData LoadTrainingData(const io::Scenario& sc, const TrainPredictorOptions& o) {
-  const io::TrainConfig& cfg = o.config;
+TrainingData LoadTrainingData(const config::Scenario& sc, const TrainPredictorOptions& o) {
+  const config::TrainConfig& cfg = o.config;
   TrainingData d;
   for (const std::string& path : o.data) {
     d.datasets.push_back(io::ReadDataset(path));
@@ -206,12 +208,12 @@ TrainingData LoadTrainingData(const io::Scenario& sc, const TrainPredictorOption
   return d;
 }
 
-TrainingSetup MakeTrainingSetup(const io::Scenario& sc,
+TrainingSetup MakeTrainingSetup(const config::Scenario& sc,
                                 const TrainPredictorOptions& o,
                                 const learn::TrainOptions& opt,
                                 const TrainingData& data,
                                 const std::vector<learn::HyperParams>& hyper) {
-  const io::TrainConfig& cfg = o.config;
+  const config::TrainConfig& cfg = o.config;
   TrainingSetup t;
   t.Add("dataset", data.hashes);
   t.Add("features", learn::ToString(cfg.features));
@@ -274,7 +276,7 @@ using Step = std::optional<std::pair<Outcome, std::string>>;
 // Grid search with k-fold cross-validation: this shard's configurations (records kept on
 // --resume), then, on the process that trains, the best configuration of each phase into
 // `chosen`. Every record must be of this search.
-Step RunGridSearch(const io::Scenario& sc,
+Step RunGridSearch(const config::Scenario& sc,
                    const TrainPredictorOptions& o,
                    const learn::TrainOptions& opt,
                    const TrainingData& data,
@@ -282,9 +284,9 @@ Step RunGridSearch(const io::Scenario& sc,
                    const fs::path& work,
                    const std::function<void(const std::string&)>& say,
                    std::vector<learn::HyperParams>* chosen) {
-  const io::TrainConfig& cfg = o.config;
+  const config::TrainConfig& cfg = o.config;
   const learn::PhaseLayout& layout = sc.phases;
-  const io::HyperGrid grid = io::LoadHyperGrid(o.grid);
+  const config::HyperGrid grid = io::LoadHyperGrid(o.grid);
   const std::size_t g = grid.size(), phases = layout.phases.size(), total = g * phases;
   std::vector<int> cv_trajs = data.train;
   cv_trajs.insert(cv_trajs.end(), data.val.begin(), data.val.end());
@@ -367,7 +369,7 @@ Step RunGridSearch(const io::Scenario& sc,
 // The final training of every phase (checkpointed in `work`), its test metrics and the
 // closed-loop verified share of its test windows.
 std::vector<learn::TrainResult> TrainFinalModels(
-    const io::Scenario& sc,
+    const config::Scenario& sc,
     const TrainPredictorOptions& o,
     const learn::TrainOptions& opt,
     const TrainingData& data,
@@ -415,7 +417,7 @@ std::vector<learn::TrainResult> TrainFinalModels(
 
 // model.json, the phase weights, training.md and history.json, validated once written; then
 // the checkpoints go.
-void WriteTrainedModel(const io::Scenario& sc,
+void WriteTrainedModel(const config::Scenario& sc,
                        const TrainPredictorOptions& o,
                        const learn::TrainOptions& opt,
                        const TrainingData& data,
@@ -462,7 +464,7 @@ void WriteTrainedModel(const io::Scenario& sc,
 
 }  // namespace
 
-TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredictorOptions& o) {
+TrainPredictorSummary TrainPredictor(const config::Scenario& sc, const TrainPredictorOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -477,7 +479,7 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
   };
   if (o.jobs < 1) throw InputError("--jobs", "", "must be >= 1");
   if (o.data.empty()) throw InputError("--data", "", "at least one dataset is required");
-  const std::string out_dir = io::ResolveOutput(o.out, "--out", io::OutputShape::kDirectory);
+  const std::string out_dir = run::ResolveOutput(o.out, "--out", run::OutputShape::kDirectory);
   const TrainingData data = LoadTrainingData(sc, o);
   learn::TrainOptions opt = o.config.options;
   opt.label = o.config.label;
@@ -489,14 +491,15 @@ TrainPredictorSummary TrainPredictor(const io::Scenario& sc, const TrainPredicto
   const fs::path work = out_dir + ".work";
   // The model directory and its .work belong to this job; grid shards of one search share
   // them (one lock each), like campaign shards.
-  const io::OutputLock out_lock(out_dir, o.command.empty() ? "ltsg train" : o.command, o.lock_role);
+  const run::OutputLock out_lock(out_dir, o.command.empty() ? "ltsg train" : o.command,
+                                 o.lock_role);
   // The model directory is replaced whole when written: never over the command's own inputs,
   // and over something that is not a model only when asked (README, "Outputs").
   std::vector<std::string> inputs = o.data;
   inputs.push_back(sc.source);
   if (!o.grid.empty()) inputs.push_back(o.grid);
-  io::CheckInputsOutside(out_dir, inputs, "--out");
-  if (!o.force && !io::AbsentOrEmpty(out_dir) && !fs::exists(fs::path(out_dir) / "model.json"))
+  run::CheckInputsOutside(out_dir, inputs, "--out");
+  if (!o.force && !run::AbsentOrEmpty(out_dir) && !fs::exists(fs::path(out_dir) / "model.json"))
     throw InputError(out_dir, "--out",
                      "holds files and no model.json (not an ltsg model): training would replace "
                      "them; pass --force to replace them, or choose another --out");

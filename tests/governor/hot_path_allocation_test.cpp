@@ -12,11 +12,11 @@
 #include <tuple>
 #include <vector>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/prediction.hpp"
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/io/model_file.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/learn/network_predictor.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -82,7 +82,7 @@ TEST(HotPath, PredictionAllocatesNothing) {
 
 TEST(HotPath, TsgUpdatesAllocateNothing) {
   const governor::ClosedLoopModel& model = testing::ShippedModel("leo");
-  const io::Scenario& sc = testing::ShippedScenario("leo");
+  const config::Scenario& sc = testing::ShippedScenario("leo");
   governor::TsgGovernor gov(model, sc.tsg, &testing::ShippedCertificate("leo"));
   State x = testing::NominalDeputy("leo");
   ASSERT_TRUE(gov.Initialize(0, x).feasible);
@@ -101,7 +101,7 @@ TEST(HotPath, TsgUpdatesAllocateNothing) {
 
 TEST(HotPath, UpdatesOnANonFiniteStateAllocateNothing) {
   const governor::ClosedLoopModel& model = testing::ShippedModel("leo");
-  const io::Scenario& sc = testing::ShippedScenario("leo");
+  const config::Scenario& sc = testing::ShippedScenario("leo");
   const learn::PredictorModel m = io::ReadModel(testing::SourcePath("models/leo"), &sc);
   learn::NetworkPredictor predictor(m);
   governor::TsgGovernor tsg(model, sc.tsg, &testing::ShippedCertificate("leo"));
@@ -128,7 +128,7 @@ TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
         std::tuple{"leo", "leo", learn::Precision::kSingle},
         std::tuple{"molniya", "molniya", learn::Precision::kSingle},
         std::tuple{"molniya-mlp", "molniya", learn::Precision::kDouble}}) {
-    const io::Scenario& sc = testing::ShippedScenario(name);
+    const config::Scenario& sc = testing::ShippedScenario(name);
     const learn::PredictorModel m =
         io::ReadModel(testing::SourcePath(std::string("models/") + dir), &sc);
     const governor::ClosedLoopModel& model = testing::ShippedModel(name);

@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/mission.hpp"
 #include "testing/fixtures.hpp"
 
@@ -39,8 +40,7 @@ sim::MissionResult Fly(ShiftPredictor& p,
                        double tolerance_s = 0.0,
                        bool extrapolate = false) {
   const auto& sc = testing::ShippedScenario(name);
-  HybridOptions o = sc.hybrid;
-  o.tsg = sc.tsg;
+  HybridOptions o = run::HybridOptionsOf(sc);
   if (tolerance_s > 0.0) o.tsg.tolerance_s = tolerance_s;
   o.n1 = n1;
   o.n2 = n2;
@@ -126,8 +126,7 @@ TEST(HybridGovernor, ASlowTrendGrowsInsteadOfCrawling) {
 TEST(HybridGovernor, HeldUpdatesDoNotCountTowardTheFallback) {
   ScriptedPredictor p([](int, double) { return ShiftPrediction{}; });  // window never full
   const auto& sc = testing::ShippedScenario("leo");
-  HybridOptions o = sc.hybrid;
-  o.tsg = sc.tsg;
+  HybridOptions o = run::HybridOptionsOf(sc);
   const ClosedLoopModel& model = testing::ShippedModel("leo");
   HybridGovernor gov(model, p, o, &testing::ShippedCertificate("leo"));
   State x = testing::NominalDeputy("leo");
@@ -174,7 +173,7 @@ TEST(HybridGovernor, AnOracleOfTheTsgReproducesItsShiftsWithOneVerificationEach)
 
 TEST(HybridGovernor, RejectsBadOptions) {
   ScriptedPredictor p([](int, double) { return ShiftPrediction{}; });
-  HybridOptions o = testing::ShippedScenario("leo").hybrid;
+  HybridOptions o = run::HybridOptionsOf(testing::ShippedScenario("leo"));
   o.n1 = 0;
   EXPECT_THROW(
       HybridGovernor(testing::ShippedModel("leo"), p, o, &testing::ShippedCertificate("leo")),
@@ -194,8 +193,7 @@ TEST(ShiftGovernorContract, ANonFiniteStateIsReportedUnverifiedNotThrown) {
   const auto& sc = testing::ShippedScenario("leo");
   const ClosedLoopModel& model = testing::ShippedModel("leo");
   ScriptedPredictor predictor([](int, double prev) { return Propose(prev); });
-  HybridOptions ho = sc.hybrid;
-  ho.tsg = sc.tsg;
+  HybridOptions ho = run::HybridOptionsOf(sc);
   TsgGovernor tsg(model, sc.tsg, &testing::ShippedCertificate("leo"));
   HybridGovernor hybrid(model, predictor, ho, &testing::ShippedCertificate("leo"));
   for (ShiftGovernor* gov : std::initializer_list<ShiftGovernor*>{&tsg, &hybrid}) {

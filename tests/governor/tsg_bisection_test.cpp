@@ -42,7 +42,7 @@ TEST(TsgBisection, InitialStateWithNoFeasibleShiftIsReported) {
 
 // The LEO orbit with the +V-bar constraints, and a Deputy 30 km ahead of the Chief.
 ClosedLoopModel PlusVbarLeo() {
-  const io::Scenario& sc = testing::ShippedScenario("leo");
+  const config::Scenario& sc = testing::ShippedScenario("leo");
   ClosedLoopOptions o = sc.closed_loop;
   o.constraints.approach = constraints::ApproachSide::kPlusVbar;
   return ClosedLoopModel(sc.chief, o);
@@ -128,7 +128,7 @@ TEST(TsgBisection, AStartInsideTheContactRadiusIsDocked) {
 TEST(TsgBisection, UpdatesAreFeasibleMonotoneAndWithinTheIterationBound) {
   // Along real trajectories: every dispersed LEO start, the first 40 updates.
   const ClosedLoopModel& model = testing::ShippedModel("leo");
-  const io::Scenario& sc = testing::ShippedScenario("leo");
+  const config::Scenario& sc = testing::ShippedScenario("leo");
   const TsgBisection tsg(model, sc.tsg, &testing::ShippedCertificate("leo"));
   for (std::uint64_t run = 0; run < 3; ++run) {
     const sim::DispersedStart d =
@@ -229,7 +229,7 @@ TEST(TsgBisection, AKeptShiftNothingCanReplaceIsFlaggedWithItsPredictedViolation
 
 TEST(TsgBisection, TheBudgetBoundsTheWorkAndKeepsTheBestVerifiedShift) {
   const ClosedLoopModel& model = testing::ShippedModel("leo");
-  const io::Scenario& sc = testing::ShippedScenario("leo");
+  const config::Scenario& sc = testing::ShippedScenario("leo");
   const State x0 = testing::NominalDeputy("leo");
   const InitialShiftSummary init = FindInitialShift(model, 0, x0, sc.tsg);
   ASSERT_TRUE(init.feasible);

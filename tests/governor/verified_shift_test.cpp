@@ -68,7 +68,7 @@ TEST(VerifiedShift, AStateOffThePredictionIsStale) {
 TEST(VerifiedShift, TheTsgReverifiesAKeptShiftWhenThePlantLeavesItsPrediction) {
   // A plant that is not the model (here: a 1 mm kick) gets a full prediction from its own state.
   const ClosedLoopModel& model = testing::ShippedModel("leo");
-  const io::Scenario& sc = testing::ShippedScenario("leo");
+  const config::Scenario& sc = testing::ShippedScenario("leo");
   TsgOptions o = sc.tsg;
   o.test_zero_first = false;
   const TsgBisection tsg(model, o, &testing::ShippedCertificate("leo"));

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "testing/fixtures.hpp"
@@ -28,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Short missions keep the test fast; determinism does not depend on the length.
-Scenario ShortLeo() {
+config::Scenario ShortLeo() {
   return LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"mission.duration_periods=0.25"});
 }
 
@@ -60,7 +61,7 @@ class CampaignTest : public ::testing::Test {
 };
 
 TEST_F(CampaignTest, ResultsAreIdenticalWhateverTheThreadsAndShards) {
-  const Scenario sc = ShortLeo();
+  const config::Scenario sc = ShortLeo();
   ASSERT_TRUE(RunCampaign(sc, Options("j1", 1)).complete);
   ASSERT_TRUE(RunCampaign(sc, Options("j2", 2)).complete);
   CampaignOptions s0 = Options("s0", 2), s1 = Options("s1", 1);
@@ -76,7 +77,7 @@ TEST_F(CampaignTest, ResultsAreIdenticalWhateverTheThreadsAndShards) {
 }
 
 TEST_F(CampaignTest, ResumeAfterAnInterruptionLosesAndDuplicatesNothing) {
-  const Scenario sc = ShortLeo();
+  const config::Scenario sc = ShortLeo();
   ASSERT_TRUE(RunCampaign(sc, Options("ref", 2)).complete);
   std::atomic<bool> cancel{false};
   CampaignOptions o = Options("cut", 1);
@@ -101,7 +102,7 @@ TEST_F(CampaignTest, ResumeAfterAnInterruptionLosesAndDuplicatesNothing) {
 }
 
 TEST_F(CampaignTest, IncompatibleDirectoriesAreRejected) {
-  const Scenario sc = ShortLeo();
+  const config::Scenario sc = ShortLeo();
   CampaignOptions o = Options("a", 2);
   o.runs = 2;
   ASSERT_TRUE(RunCampaign(sc, o).complete);
@@ -133,9 +134,10 @@ TEST_F(CampaignTest, IncompatibleDirectoriesAreRejected) {
 TEST_F(CampaignTest, EitherVerificationFliesTheSameRuns) {
   // Long enough to reach the phase where the certificate accepts early (~0.4 periods).
   const std::string duration = "mission.duration_periods=0.6";
-  const Scenario certified = LoadScenario(testing::SourcePath("scenarios/leo.toml"), {duration});
-  const Scenario full = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
-                                     {duration, "governor.verification=full"});
+  const config::Scenario certified =
+      LoadScenario(testing::SourcePath("scenarios/leo.toml"), {duration});
+  const config::Scenario full = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                                             {duration, "governor.verification=full"});
   EXPECT_EQ(full.hash, certified.hash);
   CampaignOptions oc = Options("certified", 2), of = Options("full", 2);
   oc.runs = of.runs = 3;
@@ -163,7 +165,7 @@ TEST_F(CampaignTest, EitherVerificationFliesTheSameRuns) {
 }
 
 TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
-  const Scenario sc = ShortLeo();
+  const config::Scenario sc = ShortLeo();
   CampaignOptions o = Options("full", 2);
   o.runs = 3;
   o.retain = Retain::kFull;
@@ -191,7 +193,7 @@ TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
 }
 
 TEST_F(CampaignTest, ShardsMergeIntoOneResultsFileWithEveryTrajectory) {
-  const Scenario sc = ShortLeo();
+  const config::Scenario sc = ShortLeo();
   CampaignOptions s0 = Options("s0", 2), s1 = Options("s1", 1), whole = Options("whole", 2);
   for (CampaignOptions* o : {&s0, &s1, &whole}) {
     o->runs = 3;
@@ -247,7 +249,7 @@ TEST_F(CampaignTest, ShardsMergeIntoOneResultsFileWithEveryTrajectory) {
 TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {
   // Full-length missions: the shipped models are tied to the scenario hash, which the mission
   // length is part of (the faults are not).
-  const Scenario sc = LoadScenario(
+  const config::Scenario sc = LoadScenario(
       testing::SourcePath("scenarios/leo.toml"),
       {"faults.j2=true", "faults.nav_position_sigma_km=1e-3", "faults.nav_velocity_sigma_km_s=1e-6",
        "faults.thrust_misalignment_deg=1.0", "faults.tighten_cone_deg=1.0"});
@@ -273,7 +275,7 @@ TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {
   EXPECT_DOUBLE_EQ(summary["governors"]["tsg"]["fallback_rate"].get<double>(), 1.0);
   EXPECT_LT(summary["governors"]["ltsg"]["fallback_rate"].get<double>(), 1.0);
   // Resuming with other faults is refused, and so is a dataset under faults.
-  const Scenario other =
+  const config::Scenario other =
       LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"faults.j2=true"});
   o.resume = true;
   try {
@@ -289,13 +291,13 @@ TEST_F(CampaignTest, FaultCampaignsAreReproducibleAndKeepTheirFaults) {
 
 TEST_F(CampaignTest, ResumeRefusesAnotherHybridRule) {
   // The hybrid rule is outside the scenario hash but decides the L-TSG's runs.
-  const Scenario sc = LoadScenario(testing::SourcePath("scenarios/leo.toml"));
+  const config::Scenario sc = LoadScenario(testing::SourcePath("scenarios/leo.toml"));
   CampaignOptions o = Options("h", 1);
   o.runs = 1;
   o.governors = {"ltsg"};
   ASSERT_TRUE(RunCampaign(sc, o).complete);
-  const Scenario other = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
-                                      {"learning.hybrid_extrapolate=false"});
+  const config::Scenario other = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                                              {"learning.hybrid_extrapolate=false"});
   EXPECT_EQ(other.hash, sc.hash);
   o.resume = true;
   try {

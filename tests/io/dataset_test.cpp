@@ -13,6 +13,7 @@
 #include "ltsg/common/errors.hpp"
 #include "ltsg/digest/sha256.hpp"
 #include "ltsg/governor/expert_shadow.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/run/dataset_generation.hpp"
@@ -66,7 +67,7 @@ class DatasetTest : public ::testing::Test {
     }
   }
   fs::path root_;
-  Scenario sc_;
+  config::Scenario sc_;
 };
 
 TEST_F(DatasetTest, FilesAreByteIdenticalWhateverTheThreadsShardsAndInterruptions) {
@@ -124,8 +125,9 @@ TEST_F(DatasetTest, SamplesAreTheTsgUpdatesOfEachTrajectory) {
 // Issue #3: the labels do not depend on the verification procedure, so neither does the file
 // (nor the scenario hash that models are checked against).
 TEST_F(DatasetTest, EitherVerificationWritesTheSameFile) {
-  Scenario full = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
-                               {"mission.duration_periods=0.5", "governor.verification=full"});
+  config::Scenario full =
+      LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                   {"mission.duration_periods=0.5", "governor.verification=full"});
   EXPECT_EQ(full.hash, sc_.hash);
   DatasetOptions o = Options("c.h5", 2);
   o.trajectories = 3;
@@ -151,8 +153,8 @@ TEST(DatasetSplit, IsSixtyTwentyTwentyDisjointAndSeeded) {
 }
 
 TEST_F(DatasetTest, AScenarioWithFaultsIsRefused) {
-  const Scenario faulty = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
-                                       {"mission.duration_periods=0.5", "faults.j2=true"});
+  const config::Scenario faulty = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                                               {"mission.duration_periods=0.5", "faults.j2=true"});
   try {
     GenerateDataset(faulty, Options("f.h5", 1));
     FAIL();

@@ -11,6 +11,7 @@
 
 #include "learn/learn_fixtures.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/learn/network_predictor.hpp"
 
 namespace ltsg::io {
@@ -24,7 +25,7 @@ learn::NetWeights Weights(int f, int h) {
 }
 
 learn::PredictorModel LeoModel() {
-  const Scenario& sc = testing::ShippedScenario("leo");
+  const config::Scenario& sc = testing::ShippedScenario("leo");
   learn::PredictorModel m;
   m.name = "test";
   m.scenario_name = sc.name;
@@ -59,7 +60,8 @@ class ModelFileTest : public ::testing::Test {
   }
   void SetManifest(const json& j) const { std::ofstream(dir_ / "model.json") << j.dump(2); }
   // Expects ReadModel to fail with the model exit code and a message containing each part.
-  void ExpectError(const std::vector<std::string>& parts, const Scenario* sc = nullptr) const {
+  void ExpectError(const std::vector<std::string>& parts,
+                   const config::Scenario* sc = nullptr) const {
     try {
       ReadModel(dir_.string(), sc);
       ADD_FAILURE() << "no error";
@@ -211,14 +213,14 @@ TEST_F(ModelFileTest, AModelOfAnotherScenarioIsRejected) {
 }
 
 TEST_F(ModelFileTest, AModelWithOtherWindowsThanTheScenarioIsRejected) {
-  const Scenario sc =
+  const config::Scenario sc =
       LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.window_near=4"});
   ExpectError({"phases.near.window", "window_near = 4"}, &sc);
 }
 
 TEST_F(ModelFileTest, RawEciFeaturesRefuseSinglePrecisionInference) {
-  const Scenario single = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
-                                       {"learning.inference_precision=single"});
+  const config::Scenario single = LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                                               {"learning.inference_precision=single"});
   EXPECT_NO_THROW(ReadModel(dir_.string(), &single));  // physics features: fine
   learn::PredictorModel raw = LeoModel();
   raw.features = learn::FeatureSet::kRawEci;
@@ -229,7 +231,7 @@ TEST_F(ModelFileTest, RawEciFeaturesRefuseSinglePrecisionInference) {
 }
 
 TEST_F(ModelFileTest, HybridParametersDoNotChangeTheScenarioHash) {
-  const Scenario sc =
+  const config::Scenario sc =
       LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"learning.hybrid_n1=9"});
   EXPECT_EQ(sc.hash, testing::ShippedScenario("leo").hash);
   EXPECT_NE(sc.resolved_toml, testing::ShippedScenario("leo").resolved_toml);
@@ -239,7 +241,7 @@ TEST_F(ModelFileTest, HybridParametersDoNotChangeTheScenarioHash) {
 TEST_F(ModelFileTest, TheVerificationProcedureDoesNotChangeTheScenarioHash) {
   // Full and certified verification give the same labels (docs/certificate.md), so one model serves
   // both.
-  const Scenario sc =
+  const config::Scenario sc =
       LoadScenario(testing::SourcePath("scenarios/leo.toml"),
                    {"governor.verification=full", "governor.certificate_check_every_steps=1",
                     "governor.certificate_max_shift_s=10.0"});
@@ -247,7 +249,7 @@ TEST_F(ModelFileTest, TheVerificationProcedureDoesNotChangeTheScenarioHash) {
   EXPECT_NO_THROW(ReadModel(dir_.string(), &sc));
   EXPECT_NO_THROW(ReadModel(testing::SourcePath("models/leo"), &sc));
   // Any key that changes a verdict still does.
-  const Scenario other =
+  const config::Scenario other =
       LoadScenario(testing::SourcePath("scenarios/leo.toml"), {"governor.tolerance_s=1e-4"});
   EXPECT_NE(other.hash, sc.hash);
 }

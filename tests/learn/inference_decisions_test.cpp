@@ -112,7 +112,7 @@ std::vector<Shadow> Shadows() {
 
 TEST(InferenceDecisions, EveryPathTakesTheFlownDecisionsOnTheShippedMissions) {
   for (const char* name : {"leo", "molniya"}) {
-    const io::Scenario& sc = testing::ShippedScenario(name);
+    const config::Scenario& sc = testing::ShippedScenario(name);
     const governor::ClosedLoopModel& model = testing::ShippedModel(name);
     const governor::TerminalCertificate& cert = testing::ShippedCertificate(name);
     const PredictorModel pm =

@@ -22,7 +22,7 @@ inline const io::Dataset& SmallLeoDataset(int n = 10) {
   static std::map<int, io::Dataset> cache;
   auto it = cache.find(n);
   if (it != cache.end()) return it->second;
-  const io::Scenario& sc = ShippedScenario("leo");
+  const config::Scenario& sc = ShippedScenario("leo");
   const std::string path =
       (std::filesystem::temp_directory_path() /
        ("ltsg_test_leo_" + std::to_string(n) + "_" + sc.hash.substr(0, 16) + ".h5"))

@@ -41,7 +41,7 @@ TEST(Dispersion, AcceptedStartsSatisfyTheFilter) {
 
 TEST(Dispersion, UnfilteredDrawsHaveTheSpecMeanAndSpread) {
   // With the filter made inactive (huge cone), accepted = drawn; check mean and sigma.
-  io::Scenario sc = testing::ShippedScenario("leo");
+  config::Scenario sc = testing::ShippedScenario("leo");
   DispersionOptions opts = sc.dispersion;
   const auto& model = testing::ShippedModel("leo");
   const int n = 400;

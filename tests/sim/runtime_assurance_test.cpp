@@ -113,7 +113,8 @@ void Judge(const MissionResult& r, const std::string& label, Tally* t) {
   EXPECT_NE(r.status, MissionStatus::kNonFinite) << label << ": " << r.message;
 }
 
-governor::ClosedLoopOptions OptionsFor(const io::Scenario& base, constraints::ApproachSide side) {
+governor::ClosedLoopOptions OptionsFor(const config::Scenario& base,
+                                       constraints::ApproachSide side) {
   governor::ClosedLoopOptions o = base.closed_loop;
   o.constraints.approach = side;
   return o;
@@ -141,7 +142,7 @@ TEST(RuntimeAssurance, AShiftKeptPastItsVerifiedHorizonIsCaughtBeforeItsViolatio
   // Found in a 100-run LEO campaign (seed 7, run 3): at t = 440 s the TSG accepted -2.337118 s,
   // feasible for one period from there but leaving the cone 5628 s later (a slow along-track
   // slosh). The paper's rule keeps such a shift unverified; here it is held on purpose.
-  const io::Scenario& sc = testing::ShippedScenario("leo");
+  const config::Scenario& sc = testing::ShippedScenario("leo");
   const governor::ClosedLoopModel& model = testing::ShippedModel("leo");
   const governor::TerminalCertificate& cert = testing::ShippedCertificate("leo");
   const DispersedStart d = DrawFeasibleStart(model, 0, sc.deputy_mean, sc.dispersion, sc.tsg, 7, 3);
@@ -191,7 +192,7 @@ TEST(RuntimeAssurance, AShiftKeptPastItsVerifiedHorizonIsCaughtBeforeItsViolatio
 }
 
 TEST(RuntimeAssurance, TheTsgNeverViolatesUnflaggedOnRandomOrbitsFromEitherSide) {
-  const io::Scenario& sc = testing::ShippedScenario("leo");  // controller, constraints, P_TSG
+  const config::Scenario& sc = testing::ShippedScenario("leo");  // controller, constraints, P_TSG
   Random rng(20261216, 0);
   Tally t;
   const int n = Cases(8);
@@ -221,7 +222,7 @@ TEST(RuntimeAssurance, TheTsgNeverViolatesUnflaggedOnRandomOrbitsFromEitherSide)
 
 TEST(RuntimeAssurance, TheLtsgNeverViolatesUnflaggedWithTheShippedModelsFromRandomStarts) {
   for (const char* name : {"leo", "molniya"}) {
-    const io::Scenario& sc = testing::ShippedScenario(name);
+    const config::Scenario& sc = testing::ShippedScenario(name);
     const governor::ClosedLoopModel& model = testing::ShippedModel(name);
     const governor::TerminalCertificate& cert = testing::ShippedCertificate(name);
     const learn::PredictorModel pm =

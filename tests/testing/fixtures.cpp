@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/sim/dispersion.hpp"
 
 namespace ltsg::testing {
@@ -25,21 +26,21 @@ std::string SourcePath(const std::string& relative) {
   return std::string(LTSG_SOURCE_DIR) + "/" + relative;
 }
 
-const io::Scenario& ShippedScenario(const std::string& name) {
+const config::Scenario& ShippedScenario(const std::string& name) {
   static std::mutex mutex;
-  static std::map<std::string, std::unique_ptr<io::Scenario>> cache;
+  static std::map<std::string, std::unique_ptr<config::Scenario>> cache;
   std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[name];
   if (!slot)
-    slot =
-        std::make_unique<io::Scenario>(io::LoadScenario(SourcePath("scenarios/" + name + ".toml")));
+    slot = std::make_unique<config::Scenario>(
+        io::LoadScenario(SourcePath("scenarios/" + name + ".toml")));
   return *slot;
 }
 
 const governor::ClosedLoopModel& ShippedModel(const std::string& name) {
   static std::mutex mutex;
   static std::map<std::string, std::unique_ptr<governor::ClosedLoopModel>> cache;
-  const io::Scenario& sc = ShippedScenario(name);
+  const config::Scenario& sc = ShippedScenario(name);
   std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[name];
   if (!slot) slot = std::make_unique<governor::ClosedLoopModel>(sc.chief, sc.closed_loop);

@@ -4,9 +4,9 @@
 
 #include <string>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
-#include "ltsg/io/scenario_config.hpp"
 
 namespace ltsg::testing {
 
@@ -14,7 +14,7 @@ namespace ltsg::testing {
 std::string SourcePath(const std::string& relative);
 
 /// Returns the shipped scenario `name` ("leo", "molniya", "leo_strict_docking"), loaded once.
-const io::Scenario& ShippedScenario(const std::string& name);
+const config::Scenario& ShippedScenario(const std::string& name);
 
 /// Returns the closed-loop model of a shipped scenario, built once and shared.
 const governor::ClosedLoopModel& ShippedModel(const std::string& name);

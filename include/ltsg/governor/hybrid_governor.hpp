@@ -9,8 +9,8 @@
 
 namespace ltsg::governor {
 
-struct HybridOptions {
-  TsgOptions tsg;  ///< verification mode, tolerance and the bisection fallback
+/// When the network's proposal is flown and when a bisection takes over (paper Algorithm 1).
+struct HybridRule {
   /// Consecutive unchanged proposals before a bisection (>= 1). SPEC §6 [D]: 5.
   int n1 = 5;
   /// Consecutive rejected proposals before a bisection (>= 1). SPEC §6 [D]: 3.
@@ -20,6 +20,12 @@ struct HybridOptions {
   /// Beyond Algorithm 1: when the network leaves the shift where it is, verify one more
   /// candidate that continues the shift's rate of change between its last two changes.
   bool extrapolate = false;
+  void Validate() const;
+};
+
+/// The hybrid rule and the TSG it verifies with and falls back to.
+struct HybridOptions : HybridRule {
+  TsgOptions tsg;  ///< verification mode, tolerance and the bisection fallback
   void Validate() const;
 };
 

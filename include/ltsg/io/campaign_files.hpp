@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/io/campaign_summary.hpp"
 #include "ltsg/io/run_record.hpp"
-#include "ltsg/io/scenario_config.hpp"
 
 namespace ltsg::io {
 
@@ -44,7 +44,7 @@ using TrajectorySource = std::function<std::optional<TrajectoryTable>(const RunR
 /// (run::SummarizeCampaign). `retain` is recorded in results.h5 as what its trajectories group
 /// holds ("full" when `trajectories` gives them); `trajectories` may be empty (none kept).
 void WriteCampaignAggregates(const std::filesystem::path& dir,
-                             const Scenario& scenario,
+                             const config::Scenario& scenario,
                              const CampaignSummary& summary,
                              const std::vector<RunRecord>& records,
                              const std::string& retain = "summary",

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "ltsg/common/types.hpp"
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/config/scenario.hpp"
 
 namespace ltsg::io {
 
@@ -87,7 +87,7 @@ std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed);
 /// Checks that a dataset was flown with this scenario: its scenario hash, and the attributes
 /// outside its content hash that a model depends on (the Chief period and P_TSG, against the
 /// scenario's own) and the side of its labels. Throws InputError (exit 4) naming the attribute.
-void CheckDatasetMatchesScenario(const Dataset& d, const Scenario& sc);
+void CheckDatasetMatchesScenario(const Dataset& d, const config::Scenario& sc);
 
 /// Assembles `<path>.parts/` into the HDF5 file (atomically) under an exclusive lock file, so
 /// that of several shards finishing together exactly one assembles. Returns assembled = false
@@ -110,7 +110,7 @@ TrajectorySamples ParseDatasetPart(std::string bytes,
 /// Creates the parts directory of (scenario, seed, trajectories, relabel provenance), or checks
 /// that the one there is the same dataset's. Throws InputError when it belongs to another
 /// dataset, or when it holds parts of an interrupted single-process run and `resume` is false.
-void OpenDatasetParts(const Scenario& scenario,
+void OpenDatasetParts(const config::Scenario& scenario,
                       const std::string& out_path,
                       std::uint64_t seed,
                       int trajectories,

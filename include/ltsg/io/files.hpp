@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -35,6 +36,31 @@ std::string ReadTextFile(const std::string& path, ExitCode code = ExitCode::kInp
 /// For a failed write to `path`: "; N MB free of M MB on the file system of DIR" (the disk
 /// named, so that a full one is recognized), or "" when that cannot be told.
 std::string DiskNote(const std::string& path);
+
+/// `<parent>/.<name><suffix>` for the output `output` ("out/" names "out"): where its lock and
+/// its staging directory go, beside it, so that the output itself can be replaced atomically.
+std::filesystem::path SiblingPath(const std::string& output, const std::string& suffix);
+
+/// A directory built beside `dir` (`<parent>/.<name>.tmp.<pid>`) that replaces it in one step
+/// once complete; removed on destruction if never committed (an error midway leaves nothing).
+class StagingDir {
+ public:
+  explicit StagingDir(const std::string& dir);
+  ~StagingDir();
+  StagingDir(const StagingDir&) = delete;
+  StagingDir& operator=(const StagingDir&) = delete;
+
+  const std::string& path() const { return path_; }
+  /// Replaces `dir` by the staging directory (renameat2 RENAME_EXCHANGE when `dir` exists, then
+  /// the old content is removed; a plain rename otherwise): a reader sees the old directory or
+  /// the new one, never a mix. Throws IoError.
+  void Commit();
+
+ private:
+  std::string dir_;
+  std::string path_;
+  bool committed_ = false;
+};
 
 /// The program's identity for manifests, as a JSON object: program, version, git commit,
 /// compiler, build type.

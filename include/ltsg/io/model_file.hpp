@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/learn/predictor_model.hpp"
 
 namespace ltsg::io {
@@ -23,7 +23,7 @@ void WriteModel(const learn::PredictorModel& model,
 /// Reads and validates a model directory. With a scenario, also checks that the model was
 /// trained for it (hash) and has exactly its phase models (kinds, windows, near distance).
 /// Throws InputError with ExitCode::kModel naming the file and the field.
-learn::PredictorModel ReadModel(const std::string& dir, const Scenario* scenario = nullptr);
+learn::PredictorModel ReadModel(const std::string& dir, const config::Scenario* scenario = nullptr);
 
 /// Parses and validates model.json text alone (no weights are read; each phase's weights hold
 /// only features and hidden). `source` names it in errors; the weights' SHA-256 values are
@@ -35,6 +35,6 @@ learn::PredictorModel ParseModelManifest(std::string_view text,
 /// The directory --governor ltsg uses for `scenario` without --models: learning.models_dir,
 /// or models/<scenario.name> beside the scenario file's directory; relative paths are taken
 /// from the scenario file's directory.
-std::string DefaultModelDir(const Scenario& scenario);
+std::string DefaultModelDir(const config::Scenario& scenario);
 
 }  // namespace ltsg::io

@@ -8,15 +8,15 @@
 #include <string>
 #include <string_view>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/io/run_record.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::io {
 
 /// Returns summary.json: the keys the README lists, then the initial shift and the work done.
-std::string MissionSummaryJson(const Scenario& scenario,
+std::string MissionSummaryJson(const config::Scenario& scenario,
                                const MissionLabel& label,
                                const sim::MissionResult& result);
 
@@ -46,7 +46,9 @@ TrajectoryTable ReadTrajectoryCsv(const std::string& path);
 
 /// Returns manifest.json: program version, git commit, compiler, build type, scenario hash, seed
 /// and the command line.
-std::string ManifestJson(const Scenario& scenario, std::uint64_t seed, const std::string& command);
+std::string ManifestJson(const config::Scenario& scenario,
+                         std::uint64_t seed,
+                         const std::string& command);
 
 /// How gains.csv begins: `ltsg gains` replaces only a file that begins so.
 inline constexpr std::string_view kGainsCsvHeaderStart = "phase_s,K00,";

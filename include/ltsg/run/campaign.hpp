@@ -12,19 +12,19 @@
 #include <string>
 #include <vector>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/io/campaign_files.hpp"
 #include "ltsg/io/results_file.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/learn/predictor_model.hpp"
 #include "ltsg/run/worker_pool.hpp"
 
 namespace ltsg::run {
 
+using config::Scenario;
 using io::Retain;
 using io::RunRecord;
-using io::Scenario;
 
 struct CampaignOptions {
   int runs = 100;                                ///< run indices 0 .. runs-1

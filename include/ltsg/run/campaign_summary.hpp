@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/io/campaign_summary.hpp"
 #include "ltsg/io/run_record.hpp"
-#include "ltsg/io/scenario_config.hpp"
 
 namespace ltsg::run {
 
@@ -19,7 +19,7 @@ void SortRecords(std::vector<io::RunRecord>* records, const std::vector<std::str
 
 /// Rates, Wilson intervals, means, percentiles and counter totals per governor, and
 /// results_sha256, of `records` (any order) of a campaign of `runs` runs.
-io::CampaignSummary SummarizeCampaign(const io::Scenario& scenario,
+io::CampaignSummary SummarizeCampaign(const config::Scenario& scenario,
                                       std::uint64_t seed,
                                       int runs,
                                       const std::vector<std::string>& governors,

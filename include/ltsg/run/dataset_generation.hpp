@@ -10,10 +10,10 @@
 #include <functional>
 #include <string>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/io/dataset.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/learn/predictor_model.hpp"
 #include "ltsg/run/worker_pool.hpp"
 
@@ -36,7 +36,7 @@ struct DatasetOptions {
 };
 
 /// Flies trajectory `index` of `seed` under the TSG and returns its samples.
-io::TrajectorySamples SampleTrajectory(const io::Scenario& scenario,
+io::TrajectorySamples SampleTrajectory(const config::Scenario& scenario,
                                        const governor::ClosedLoopModel& model,
                                        const governor::TerminalCertificate* certificate,
                                        std::uint64_t seed,
@@ -46,7 +46,7 @@ io::TrajectorySamples SampleTrajectory(const io::Scenario& scenario,
 /// `predictor`, and labels every sample with the TSG's answer from that state and shift in force
 /// (governor::ExpertShadow): the shift the TSG would command, also where it verifies nothing
 /// one horizon ahead (then it keeps the shift in force, as in its own flights).
-io::TrajectorySamples RelabelTrajectory(const io::Scenario& scenario,
+io::TrajectorySamples RelabelTrajectory(const config::Scenario& scenario,
                                         const governor::ClosedLoopModel& model,
                                         const governor::TerminalCertificate* certificate,
                                         const learn::PredictorModel& predictor,
@@ -54,12 +54,12 @@ io::TrajectorySamples RelabelTrajectory(const io::Scenario& scenario,
                                         std::uint64_t index);
 
 /// What a relabelled dataset records about the governor that flew it.
-io::RelabelProvenance RelabelProvenanceOf(const io::Scenario& scenario,
+io::RelabelProvenance RelabelProvenanceOf(const config::Scenario& scenario,
                                           const std::string& models_dir,
                                           int round);
 
 /// Generates (or resumes) this shard's parts, then assembles the file if every part exists.
-io::DatasetResult GenerateDataset(const io::Scenario& scenario,
+io::DatasetResult GenerateDataset(const config::Scenario& scenario,
                                   const DatasetOptions& options,
                                   const std::function<void(const Progress&)>& progress = {},
                                   const std::atomic<bool>* cancel = nullptr);

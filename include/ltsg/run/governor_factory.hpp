@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/governor/shift_governor.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/learn/predictor_model.hpp"
 #include "ltsg/sim/dispersion.hpp"
 
@@ -24,7 +24,7 @@ namespace ltsg::run {
 /// and shared by every run; not movable, since the certificate refers to the model.
 class ScenarioModel {
  public:
-  explicit ScenarioModel(const io::Scenario& scenario);
+  explicit ScenarioModel(const config::Scenario& scenario);
   ScenarioModel(const ScenarioModel&) = delete;
   ScenarioModel& operator=(const ScenarioModel&) = delete;
   ~ScenarioModel();
@@ -39,7 +39,7 @@ class ScenarioModel {
 /// The dispersed start `index` of `seed` (SPEC §2), drawn through the feasibility filter. Throws
 /// InputError naming dispersion.max_draws when no draw passes, and Interrupted (worker_pool.hpp)
 /// when `cancel` is set meanwhile.
-sim::DispersedStart DispersedStartOf(const io::Scenario& scenario,
+sim::DispersedStart DispersedStartOf(const config::Scenario& scenario,
                                      const governor::ClosedLoopModel& model,
                                      std::uint64_t seed,
                                      std::uint64_t index,
@@ -57,7 +57,7 @@ class GovernorInstance {
 
  private:
   friend GovernorInstance MakeGovernor(const std::string&,
-                                       const io::Scenario&,
+                                       const config::Scenario&,
                                        const governor::ClosedLoopModel&,
                                        const governor::TerminalCertificate*,
                                        const learn::PredictorModel*);
@@ -71,7 +71,7 @@ void CheckGovernorName(const std::string& name);
 /// Builds a governor from the scenario's options. "ltsg" needs `predictor_model` (ReadModel);
 /// `model` and `certificate` must outlive the instance.
 GovernorInstance MakeGovernor(const std::string& name,
-                              const io::Scenario& scenario,
+                              const config::Scenario& scenario,
                               const governor::ClosedLoopModel& model,
                               const governor::TerminalCertificate* certificate,
                               const learn::PredictorModel* predictor_model = nullptr);
@@ -79,7 +79,7 @@ GovernorInstance MakeGovernor(const std::string& name,
 /// The predictor model "ltsg" flies when `governors` name it: read from models_dir ("" =
 /// the scenario's default) and checked against the scenario; empty otherwise.
 std::optional<learn::PredictorModel> PredictorModelFor(const std::vector<std::string>& governors,
-                                                       const io::Scenario& scenario,
+                                                       const config::Scenario& scenario,
                                                        const std::string& models_dir);
 
 }  // namespace ltsg::run

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/io/campaign_summary.hpp"
 #include "ltsg/io/results_file.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/sim/mission_counters.hpp"
 
 namespace ltsg::run {
@@ -68,7 +68,7 @@ struct ReportRow {
 struct ReportData {
   std::string kind;    ///< "campaign" or "mission"
   std::string source;  ///< the directory as given
-  io::Scenario scenario;
+  config::Scenario scenario;
   std::vector<ReportRow> rows;
   std::vector<ReportInput> inputs;          ///< the runs to plot, per governor
   std::vector<io::GovernorSummary> spread;  ///< campaign: per governor
@@ -87,8 +87,8 @@ std::string SpreadMarkdown(const ReportData& report);
 /// report.json: the metadata, tables and runs that scripts/report_html.py reads.
 std::string ReportJson(const ReportData& report);
 /// The approach side as the scripts take it: "+vbar" or "-vbar".
-std::string ApproachName(const io::Scenario& scenario);
+std::string ApproachName(const config::Scenario& scenario);
 /// The cone half-angle, degrees.
-double ConeHalfAngleDeg(const io::Scenario& scenario);
+double ConeHalfAngleDeg(const config::Scenario& scenario);
 
 }  // namespace ltsg::run

@@ -6,26 +6,26 @@
 
 #include <cstdint>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/governor/hybrid_governor.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::run {
 
 /// The governors' model: the scenario's model under the tightened constraints of [faults] (the
 /// same model when no tightening is set).
-governor::ClosedLoopModel GovernorModelOf(const io::Scenario& s,
+governor::ClosedLoopModel GovernorModelOf(const config::Scenario& s,
                                           const governor::ClosedLoopModel& nominal);
 
 /// The mission options of a run: the scenario's, the faults' random stream set for the run and
 /// the executed trajectory judged with the scenario's (untightened) constraints.
-sim::MissionOptions MissionOptionsOf(const io::Scenario& s,
+sim::MissionOptions MissionOptionsOf(const config::Scenario& s,
                                      std::uint64_t seed,
                                      std::uint64_t run_index);
 
 /// The L-TSG options of a scenario: its [learning] parameters with its current TSG options
 /// (so that a TSG option changed after loading reaches the hybrid governor's fallback too).
-governor::HybridOptions HybridOptionsOf(const io::Scenario& s);
+governor::HybridOptions HybridOptionsOf(const config::Scenario& s);
 
 }  // namespace ltsg::run

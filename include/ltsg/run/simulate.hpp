@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "ltsg/common/types.hpp"
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/io/results.hpp"
-#include "ltsg/io/scenario_config.hpp"
 #include "ltsg/learn/predictor_model.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/sim/mission.hpp"
@@ -36,7 +36,7 @@ struct FlownMission {
 /// state violates a constraint, no feasible draw within dispersion.max_draws, or no feasible
 /// initial shift) and for an unknown or repeated governor name. A mission that fails in flight
 /// is a result, not an error (MissionResult::status).
-std::vector<FlownMission> Simulate(const io::Scenario& scenario,
+std::vector<FlownMission> Simulate(const config::Scenario& scenario,
                                    const ScenarioModel& model,
                                    const SimulateOptions& options,
                                    const learn::PredictorModel* predictor_model = nullptr);
@@ -48,7 +48,7 @@ struct DeputyStart {
   State deputy_eci;
   int draws = 1;
 };
-DeputyStart StartOf(const io::Scenario& scenario,
+DeputyStart StartOf(const config::Scenario& scenario,
                     const governor::ClosedLoopModel& model,
                     std::uint64_t seed,
                     std::optional<std::uint64_t> run_index);
@@ -63,7 +63,7 @@ bool IsSimulateOutput(const std::filesystem::path& dir);
 /// several, and one results.h5; staged and replacing `dir` as a whole (io::StagingDir).
 /// `command` is the command line the manifest records.
 void WriteSimulateOutputs(const std::string& dir,
-                          const io::Scenario& scenario,
+                          const config::Scenario& scenario,
                           std::uint64_t seed,
                           const std::string& command,
                           const std::vector<FlownMission>& flown);

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "ltsg/io/scenario_config.hpp"
-#include "ltsg/io/train_config.hpp"
+#include "ltsg/config/scenario.hpp"
+#include "ltsg/config/train_config.hpp"
 
 namespace ltsg::run {
 
@@ -22,7 +22,7 @@ struct TrainPredictorOptions {
   std::vector<std::string> data;
   std::string out;   ///< model directory to write; checkpoints go to <out>.work/
   std::string grid;  ///< hyperparameter grid TOML; empty: no grid search
-  io::TrainConfig config;
+  config::TrainConfig config;
   int jobs = 1;         ///< parallel trainings (each single-threaded)
   int shard_index = 0;  ///< grid search: configurations with index mod shard_count
   int shard_count = 1;
@@ -56,7 +56,7 @@ struct TrainPredictorSummary {
 /// Trains the predictor of `scenario` (the scenario the dataset was flown with). Throws
 /// InputError for a dataset of another scenario, bad options, an output of another training
 /// (unless force) or grid records of another search.
-TrainPredictorSummary TrainPredictor(const io::Scenario& scenario,
+TrainPredictorSummary TrainPredictor(const config::Scenario& scenario,
                                      const TrainPredictorOptions& options);
 
 }  // namespace ltsg::run

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/io/scenario_config.hpp"
+#include "ltsg/config/scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,14 +10,17 @@
 #include <numbers>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/config_files.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "testing/fixtures.hpp"
 
-namespace ltsg::io {
+namespace ltsg::config {
 
 // The run-time options a scenario implies live in run (scenario_options.hpp).
 using run::GovernorModelOf;
 using run::MissionOptionsOf;
+// Reading the file is io's (config_files.hpp).
+using io::LoadScenario;
 namespace {
 
 std::string ReadFile(const std::string& path) {
@@ -230,4 +233,4 @@ TEST(ScenarioConfig, FaultsAreParsedValidatedAndKeptOutOfTheModelHash) {
 }
 
 }  // namespace
-}  // namespace ltsg::io
+}  // namespace ltsg::config

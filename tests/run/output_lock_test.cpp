@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/io/output_lock.hpp"
+#include "ltsg/run/output_lock.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -8,11 +8,13 @@
 #include <fstream>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
 
-namespace ltsg::io {
+namespace ltsg::run {
 namespace {
 
 namespace fs = std::filesystem;
+using io::StagingDir;
 
 class OutputLockTest : public ::testing::Test {
  protected:
@@ -83,4 +85,4 @@ TEST_F(OutputLockTest, AStagingDirectoryReplacesTheOutputWhole) {
 }
 
 }  // namespace
-}  // namespace ltsg::io
+}  // namespace ltsg::run

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/io/output_lock.hpp"
+#include "ltsg/run/output_lock.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -14,21 +14,12 @@
 #include <filesystem>
 
 #include "ltsg/common/errors.hpp"
+#include "ltsg/io/files.hpp"
 
-namespace ltsg::io {
+namespace ltsg::run {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path Sibling(const std::string& output, const std::string& suffix) {
-  fs::path p = fs::path(output).lexically_normal();
-  if (p.filename().empty()) p = p.parent_path();  // "out/" names "out"
-  const fs::path parent = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  std::string name(1, '.');  // appended, not "." + ...: GCC 12 warns falsely (-Wrestrict)
-  name += p.filename().string();
-  name += suffix;
-  return parent / name;
-}
 
 std::string Host() {
   char buf[256] = {};
@@ -60,7 +51,7 @@ OutputLock::OutputLock(const std::string& output,
                        const std::string& role) {
   std::string suffix = role.empty() ? std::string() : fmt::format(".{}", role);
   suffix += ".lock";
-  const fs::path lock = Sibling(output, suffix);
+  const fs::path lock = io::SiblingPath(output, suffix);
   std::error_code ec;
   fs::create_directories(lock.parent_path(), ec);
   path_ = lock.string();
@@ -91,35 +82,4 @@ OutputLock::~OutputLock() {
   if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the flock
 }
 
-StagingDir::StagingDir(const std::string& dir) : dir_(dir) {
-  const fs::path tmp = Sibling(dir, fmt::format(".tmp.{}", ::getpid()));
-  std::error_code ec;
-  fs::remove_all(tmp, ec);  // left by a killed run of ours
-  fs::create_directories(tmp);
-  path_ = tmp.string();
-}
-
-StagingDir::~StagingDir() {
-  if (committed_) return;
-  std::error_code ec;
-  fs::remove_all(path_, ec);
-}
-
-void StagingDir::Commit() {
-  std::error_code ec;
-  const fs::path target = fs::path(dir_).lexically_normal();
-  if (fs::exists(target, ec)) {
-    if (::renameat2(AT_FDCWD, path_.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0)
-      throw IoError(
-          fmt::format("{}: cannot replace it by {}: {}", dir_, path_, std::strerror(errno)));
-    committed_ = true;
-    fs::remove_all(path_, ec);  // now the old content
-    return;
-  }
-  if (!target.parent_path().empty()) fs::create_directories(target.parent_path());
-  if (std::rename(path_.c_str(), target.c_str()) != 0)
-    throw IoError(fmt::format("{}: cannot rename {} to it: {}", dir_, path_, std::strerror(errno)));
-  committed_ = true;
-}
-
-}  // namespace ltsg::io
+}  // namespace ltsg::run

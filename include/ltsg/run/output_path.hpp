@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace ltsg::io {
+namespace ltsg::run {
 
 /// What a command writes at its output path.
 enum class OutputShape { kFile, kDirectory };
@@ -35,4 +35,4 @@ void CheckInputsOutside(const std::string& dir,
 /// True when `dir` does not exist or is an empty directory.
 bool AbsentOrEmpty(const std::string& dir);
 
-}  // namespace ltsg::io
+}  // namespace ltsg::run

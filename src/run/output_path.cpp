@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/io/output_path.hpp"
+#include "ltsg/run/output_path.hpp"
 
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -11,7 +11,7 @@
 
 #include "ltsg/common/errors.hpp"
 
-namespace ltsg::io {
+namespace ltsg::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -97,4 +97,4 @@ bool AbsentOrEmpty(const std::string& dir) {
   return !fs::exists(dir, ec) || (fs::is_directory(dir, ec) && fs::is_empty(dir, ec));
 }
 
-}  // namespace ltsg::io
+}  // namespace ltsg::run

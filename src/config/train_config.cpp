@@ -1,37 +1,18 @@
 // SPDX-License-Identifier: MIT
-#include "ltsg/io/train_config.hpp"
+#include "ltsg/config/train_config.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <cmath>
-#include <filesystem>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <set>
 
-#include "io/json_read.hpp"
+#include "config/scenario_internal.hpp"
 #include "ltsg/common/errors.hpp"
-#include "ltsg/io/files.hpp"
 
-namespace ltsg::io {
+namespace ltsg::config {
 namespace {
-
-toml::table ParseFile(const std::string& path) {
-  std::error_code ec;
-  CheckExists(path, ExitCode::kInput);
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, "", "is a directory, expected a TOML file");
-  const std::string text = ReadTextFile(path);
-  try {
-    return toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw InputError(path, "",
-                     fmt::format("TOML syntax error at line {}, column {}: {}", b.line, b.column,
-                                 e.description()));
-  }
-}
 
 // Reads keys of one table, rejecting unknown ones.
 class Table {
@@ -111,10 +92,10 @@ learn::HyperParams ReadHyper(const Table& t, const learn::HyperParams& d) {
 
 }  // namespace
 
-TrainConfig LoadTrainConfig(const std::string& path) {
+TrainConfig ParseTrainConfig(std::string_view text, const std::string& path) {
   TrainConfig c;
   c.source = path;
-  const toml::table root = ParseFile(path);
+  const toml::table root = internal::ParseToml(text, path);
   const std::set<std::string> hyper_keys{"hidden", "dropout", "batch", "learning_rate", "eta"};
   const Table top(path, "", &root, {"training", "initial", "far", "near"});
   const Table tr(path, "training.", root["training"].as_table(),
@@ -171,8 +152,8 @@ learn::HyperParams HyperGrid::At(std::size_t i) const {
   return h;
 }
 
-HyperGrid LoadHyperGrid(const std::string& path) {
-  const toml::table root = ParseFile(path);
+HyperGrid ParseHyperGrid(std::string_view text, const std::string& path) {
+  const toml::table root = internal::ParseToml(text, path);
   const Table t(path, "", &root, {"hidden", "dropout", "batch", "learning_rate", "eta"});
   HyperGrid g;
   g.source = path;
@@ -184,63 +165,4 @@ HyperGrid LoadHyperGrid(const std::string& path) {
   return g;
 }
 
-namespace {
-
-nlohmann::ordered_json HyperJson(const learn::HyperParams& h) {
-  return {{"hidden", h.hidden},
-          {"dropout", h.dropout},
-          {"batch", h.batch},
-          {"learning_rate", h.learning_rate},
-          {"eta", h.eta}};
-}
-
-}  // namespace
-
-std::string GridRecordJson(const GridRecord& r) {
-  const nlohmann::ordered_json j{{"phase", r.phase},
-                                 {"window", r.window},
-                                 {"setup", r.setup},
-                                 {"config", r.config},
-                                 {"hyperparameters", HyperJson(r.hyper)},
-                                 {"folds", r.folds},
-                                 {"mean_validation_loss", r.mean_validation_loss},
-                                 {"fold_validation_loss", r.fold_validation_loss},
-                                 {"fold_best_epoch", r.fold_best_epoch}};
-  return j.dump(2) + "\n";
-}
-
-GridRecord ReadGridRecord(const std::string& path,
-                          const std::string& setup,
-                          int window,
-                          const learn::HyperParams& hyper,
-                          std::size_t config,
-                          const std::string& grid_path,
-                          const std::string& work_grid_dir) {
-  using json = nlohmann::ordered_json;
-  const json j = internal::ParseJson(ReadTextFile(path), path);
-  const std::size_t w = static_cast<std::size_t>(window);
-  if (!j.is_object() || !j.contains("setup") || j["setup"] != setup || !j.contains("window") ||
-      j["window"] != w)
-    throw InputError(
-        path, "setup",
-        fmt::format("grid record of another search ({}), this one is {} "
-                    "window={}: use another --out or delete {}",
-                    j.is_object() && j.contains("setup") ? j["setup"].dump() : "no setup recorded",
-                    setup, w, work_grid_dir));
-  if (!j.contains("hyperparameters") || j["hyperparameters"] != HyperJson(hyper))
-    throw InputError(
-        path, "hyperparameters",
-        fmt::format("differ from configuration {} of {}: the grid changed", config, grid_path));
-  GridRecord r;
-  r.setup = setup;
-  r.window = window;
-  r.hyper = hyper;
-  r.config = config;
-  if (!j.contains("mean_validation_loss") || !j["mean_validation_loss"].is_number())
-    throw InputError(path, "mean_validation_loss", "expected a number");
-  r.mean_validation_loss = j["mean_validation_loss"].get<double>();
-  r.phase = j.value("phase", std::string());
-  return r;
-}
-
-}  // namespace ltsg::io
+}  // namespace ltsg::config

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Validated TOML scenario files (README "Scenario file format"): every key is checked for type,
-// finiteness and range, unknown keys are rejected with the closest known key, and the resolved
-// configuration (defaults filled in) is canonical TOML whose SHA-256 identifies the scenario.
+// The scenario (README "Scenario file format"): its values and their TOML text. Every key is
+// checked for type, finiteness and range, unknown keys are rejected with the closest known key,
+// and the resolved configuration (defaults filled in) is canonical TOML whose SHA-256
+// identifies the scenario.
 #pragma once
 
 #include <string>
@@ -18,7 +19,7 @@
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
-namespace ltsg::io {
+namespace ltsg::config {
 
 /// Everything a scenario file says, converted to SI-like project units (SPEC §1). The member
 /// initializers are the defaults of the scenario keys (`ltsg keys`): the library's own, except
@@ -50,7 +51,7 @@ struct Scenario {
   }();
   sim::DispersionOptions dispersion;
   learn::PhaseLayout phases;          ///< PA-SW: the phase models and when each is used
-  governor::HybridOptions hybrid;     ///< L-TSG parameters (tsg = the fields above)
+  governor::HybridRule hybrid;        ///< the L-TSG's rule; it verifies with `tsg`
   learn::InferenceOptions inference;  ///< the networks' precision and kernels (eigen_net.hpp)
   std::string models_dir;             ///< learning.models_dir as written ("" = default)
   std::string resolved_toml;          ///< canonical TOML of every key, defaults included
@@ -62,12 +63,10 @@ struct Scenario {
   bool has_faults() const { return !faults_hash.empty(); }
 };
 
-/// Loads and validates a scenario file, then applies `overrides` ("dotted.key=VALUE", VALUE in
-/// TOML syntax; a bare word is taken as a string), validated exactly like the file.
-/// Throws InputError naming the file, the key and the reason for any problem.
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
-
-/// Same from text; `source` names it in error messages.
+/// Parses and validates a scenario's TOML text, then applies `overrides` ("dotted.key=VALUE",
+/// VALUE in TOML syntax; a bare word is taken as a string), validated exactly like the text.
+/// Throws InputError naming `source`, the key and the reason for any problem. Reading the file
+/// is io::LoadScenario (ltsg/io/config_files.hpp).
 Scenario ParseScenario(std::string_view text,
                        const std::string& source,
                        const std::vector<std::string>& overrides = {});
@@ -82,4 +81,4 @@ struct ScenarioKey {
 };
 std::vector<ScenarioKey> ScenarioKeys();
 
-}  // namespace ltsg::io
+}  // namespace ltsg::config
