@@ -38,19 +38,19 @@ BENCHMARK(BM_RecordedMission)->Unit(benchmark::kMillisecond)->Iterations(3);
 // Arg 0: the former path (CSV text, software SHA-256); 1: streamed binary values, OpenSSL.
 void BM_RunRecordBeyondMission(benchmark::State& state) {
   const sim::MissionResult& m = LeoMission();
-  const io::MissionLabel label{"tsg", 1, 0, 1};
+  const record::MissionLabel label{"tsg", 1, 0, 1};
   for (auto _ : state) {
-    io::RunRecord r;
+    record::RunRecord r;
     if (state.range(0) == 0) {
-      r = io::RecordOfMission(Scenario("leo").hash, label, m);
+      r = record::RecordOfMission(Scenario("leo").hash, label, m);
       r.trajectory_sha256 = reference::Sha256Hex(io::TrajectoryCsv(m));
     } else {
-      r = io::RecordOfMission(Scenario("leo").hash, label, m);
+      r = record::RecordOfMission(Scenario("leo").hash, label, m);
     }
     std::string text = io::RunRecordFileText(r);
     benchmark::DoNotOptimize(text);
   }
-  const double bytes = static_cast<double>(m.trajectory.size()) * io::kTrajectoryColumns * 8.0;
+  const double bytes = static_cast<double>(m.trajectory.size()) * record::kTrajectoryColumns * 8.0;
   state.counters["trajectory_rows"] = static_cast<double>(m.trajectory.size());
   state.counters["hashed_MB"] = bytes / 1e6;
   state.SetLabel(state.range(0) == 0 ? "before: CSV + software SHA-256"
@@ -62,12 +62,12 @@ BENCHMARK(BM_RunRecordBeyondMission)->Arg(0)->Arg(1)->Unit(benchmark::kMilliseco
 void BM_TrajectoryHash(benchmark::State& state) {
   const sim::MissionResult& m = LeoMission();
   for (auto _ : state) {
-    std::string h = io::TrajectorySha256(m.trajectory);
+    std::string h = record::TrajectorySha256(m.trajectory);
     benchmark::DoNotOptimize(h);
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
-                          static_cast<std::int64_t>(m.trajectory.size()) * io::kTrajectoryColumns *
-                          8);
+                          static_cast<std::int64_t>(m.trajectory.size()) *
+                          record::kTrajectoryColumns * 8);
 }
 BENCHMARK(BM_TrajectoryHash)->Unit(benchmark::kMillisecond);
 

@@ -10,7 +10,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const ltsg::io::RunRecord r = ltsg::io::ParseRunRecord(text, "fuzz.json");
+    const ltsg::record::RunRecord r = ltsg::io::ParseRunRecord(text, "fuzz.json");
     (void)ltsg::io::DeterministicJson(r);
   } catch (const ltsg::InputError&) {
   }

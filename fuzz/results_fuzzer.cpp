@@ -30,11 +30,11 @@ constexpr int kRows = 20;  // rows of the template's one trajectory
 fs::path Template() {
   const fs::path path =
       fs::temp_directory_path() / ("ltsg_results_fuzzer_" + std::to_string(::getpid()) + ".h5");
-  ltsg::io::TrajectoryTable t;
-  t.values.assign(static_cast<std::size_t>(kRows) * ltsg::io::kTrajectoryColumns, 0.0);
+  ltsg::record::TrajectoryTable t;
+  t.values.assign(static_cast<std::size_t>(kRows) * ltsg::record::kTrajectoryColumns, 0.0);
   const double mu = 398600.4418, r = 7000.0, v = std::sqrt(mu / r);
   for (int i = 0; i < kRows; ++i) {
-    double* row = t.values.data() + static_cast<std::size_t>(i) * ltsg::io::kTrajectoryColumns;
+    double* row = t.values.data() + static_cast<std::size_t>(i) * ltsg::record::kTrajectoryColumns;
     const double a = 1e-3 * i;
     row[0] = i;
     const double chief[6] = {r * std::cos(a),  r * std::sin(a), 0,
@@ -45,12 +45,12 @@ fs::path Template() {
       row[13 + k] = chief[k];
     }
   }
-  ltsg::io::RunRecord rec;
+  ltsg::record::RunRecord rec;
   rec.governor = "tsg";
   rec.status = ltsg::sim::MissionStatus::kSuccess;
   rec.success = true;
   rec.scenario_hash = std::string(64, 'a');
-  rec.trajectory_sha256 = ltsg::io::TrajectorySha256(t);
+  rec.trajectory_sha256 = ltsg::record::TrajectorySha256(t);
   ltsg::io::ResultsInfo info;
   info.kind = "mission";
   info.scenario = "fuzz";

@@ -1,6 +1,6 @@
 # Modules depend downward only (docs/architecture.md): common <- astro <- control, constraints
-# <- governor <- sim, learn <- config (the user's inputs) <- io (file formats) <- run
-# (orchestration) <- apps.
+# <- governor <- sim, learn <- config (the user's inputs), record (what a flight produced) <- io
+# (file formats) <- run (orchestration) <- apps.
 ltsg_add_module(common COMPONENT governor
   SOURCES common/check.cpp common/random.cpp common/statistics.cpp
   DEPENDS Eigen3::Eigen)
@@ -40,6 +40,11 @@ ltsg_add_module(config COMPONENT io
           config/scenario_loader.cpp config/train_config.cpp
   DEPENDS ltsg::sim ltsg::learn ltsg::digest
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus fmt::fmt)
+# record: what a flight produced, as data: run records, the campaign summary and its field
+# table, the trajectory as a table and its hash. Written and read by io, computed by sim and run.
+ltsg_add_module(record COMPONENT io
+  SOURCES record/run_record.cpp record/campaign_summary.cpp record/trajectory_table.cpp
+  DEPENDS ltsg::sim ltsg::digest)
 # io: the file formats (records, datasets, model files, results, the input files), nothing flown.
 ltsg_add_module(io
   SOURCES io/config_files.cpp io/grid_record.cpp io/results.cpp io/campaign_files.cpp io/run_record.cpp
@@ -47,7 +52,7 @@ ltsg_add_module(io
           io/dataset.cpp io/files.cpp io/model_file.cpp
           io/results_file.cpp
           ${PROJECT_BINARY_DIR}/generated/build_info.cpp
-  DEPENDS ltsg::config
+  DEPENDS ltsg::config ltsg::record
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
 # run: flying missions from scenarios: governors by name, campaigns, dataset generation.
 ltsg_add_module(run
@@ -61,7 +66,7 @@ ltsg_add_module(run
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)
 target_link_libraries(ltsg INTERFACE ltsg::common ltsg::astro ltsg::control ltsg::constraints
-                                     ltsg::governor ltsg::sim ltsg::learn ltsg::digest ltsg::config ltsg::io
+                                     ltsg::governor ltsg::sim ltsg::learn ltsg::digest ltsg::config ltsg::record ltsg::io
                                      ltsg::run)
 install(TARGETS ltsg EXPORT ltsg-run-targets)
 

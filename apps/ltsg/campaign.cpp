@@ -92,10 +92,10 @@ Runner AddCampaignCommand(CLI::App& app) {
     o.seed = a->seed;
     o.resume = a->resume;
     if (retain_option->count() > 0)  // else the manifest's when resuming (never downgraded)
-      o.retain = a->retain == "none"   ? io::Retain::kNone
-                 : a->retain == "full" ? io::Retain::kFull
-                                       : io::Retain::kSummary;
-    if (format_option->count() > 0) o.format = io::ParseFormat(a->format);
+      o.retain = a->retain == "none"   ? run::Retain::kNone
+                 : a->retain == "full" ? run::Retain::kFull
+                                       : run::Retain::kSummary;
+    if (format_option->count() > 0) o.format = run::ParseFormat(a->format);
     o.command = CommandLine();
     run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
     const std::string out = run::ResolveOutput(

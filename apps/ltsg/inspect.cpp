@@ -20,7 +20,7 @@ Runner AddInspectCommand(CLI::App& app) {
   app.add_option("path", *path, "Dataset or results file (.h5), or run record (.json)")->required();
   return [path]() {
     if (std::filesystem::path(*path).extension() == ".json") {
-      const io::RunRecord r = io::ReadRunRecord(*path);
+      const record::RunRecord r = io::ReadRunRecord(*path);
       fmt::print("{}: run {} ({}), {}, violations {}, delta-V {:.6f} km/s\n", *path, r.run_index,
                  r.governor, sim::ToString(r.status), r.violations, r.delta_v_km_s);
       // A kept CSV trajectory beside it (--format csv) must be this record's.

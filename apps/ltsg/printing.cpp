@@ -139,13 +139,13 @@ void PrintComparison(const std::vector<run::FlownMission>& flown) {
 
 // The campaign's summary as a table, one column per governor (as simulate's comparison).
 void PrintCampaignSummary(const std::string& dir) {
-  const io::CampaignSummary s =
+  const record::CampaignSummary s =
       io::ReadCampaignSummary((std::filesystem::path(dir) / "summary.json").string());
   fmt::print("\n{} runs of {} (seed {}), {} drawn, {} rejected by the feasibility filter\n  {:<28}",
              s.runs, s.scenario, s.seed, s.drawn, s.rejected, "");
-  for (const io::GovernorSummary& g : s.governors) fmt::print("{:>22}", g.governor);
+  for (const record::GovernorSummary& g : s.governors) fmt::print("{:>22}", g.governor);
   fmt::print("\n");
-  using G = io::GovernorSummary;
+  using G = record::GovernorSummary;
   auto row = [&](const std::string& name, auto value) {
     fmt::print("  {:<32}", name);
     for (const G& g : s.governors) fmt::print("{:>22}", value(g));
@@ -153,11 +153,11 @@ void PrintCampaignSummary(const std::string& dir) {
   };
   auto ms = [](double v) { return fmt::format("{:.3f}", 1e3 * v); };
   // One row per percentile of `p`, in `format` after scaling by `scale`.
-  auto percentile_rows = [&](const std::string& label, std::optional<io::Percentiles> G::*p,
+  auto percentile_rows = [&](const std::string& label, std::optional<record::Percentiles> G::*p,
                              auto format) {
     for (auto [name, q] :
-         {std::pair{"p50", &io::Percentiles::p50}, std::pair{"p95", &io::Percentiles::p95},
-          std::pair{"p99", &io::Percentiles::p99}, std::pair{"max", &io::Percentiles::max}})
+         {std::pair{"p50", &record::Percentiles::p50}, std::pair{"p95", &record::Percentiles::p95},
+          std::pair{"p99", &record::Percentiles::p99}, std::pair{"max", &record::Percentiles::max}})
       row(fmt::format(fmt::runtime(label), name),
           [&, q = q](const G& g) { return (g.*p) ? format((*(g.*p)).*q) : std::string("-"); });
   };

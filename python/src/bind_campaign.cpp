@@ -102,24 +102,24 @@ void BindCampaign(py::module_& m) {
       .def_property(
           "retain",
           [](const run::CampaignOptions& o) -> py::object {
-            return o.retain ? py::cast(std::string(io::RetainName(*o.retain))) : py::none();
+            return o.retain ? py::cast(std::string(run::RetainName(*o.retain))) : py::none();
           },
           [](run::CampaignOptions& o, const std::optional<std::string>& name) {
             if (!name) {
               o.retain.reset();
               return;
             }
-            const auto r = io::ParseRetain(*name);
+            const auto r = run::ParseRetain(*name);
             if (!r) throw InputError("retain", *name, "expected none, summary or full");
             o.retain = *r;
           })
       .def_property(
           "format",
           [](const run::CampaignOptions& o) -> py::object {
-            return o.format ? py::cast(std::string(io::FormatName(*o.format))) : py::none();
+            return o.format ? py::cast(std::string(run::FormatName(*o.format))) : py::none();
           },
           [](run::CampaignOptions& o, const std::optional<std::string>& name) {
-            o.format = name ? io::ParseFormat(*name) : std::nullopt;
+            o.format = name ? run::ParseFormat(*name) : std::nullopt;
             if (name && !o.format) throw InputError("format", *name, "expected h5 or csv");
           });
   m.def("campaign", &Campaign, py::arg("scenario"), py::arg("options"), py::arg("progress"));

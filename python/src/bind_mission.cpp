@@ -15,7 +15,7 @@ struct Mission {
     return io::MissionSummaryJson(scenario->scenario(), flown.label, flown.result);
   }
 
-  py::dict trajectory() const { return TableDict(io::TableOf(flown.result.trajectory)); }
+  py::dict trajectory() const { return TableDict(record::TableOf(flown.result.trajectory)); }
 
   py::dict updates() const {
     const auto& u = flown.result.updates;

@@ -76,7 +76,7 @@ void BindReaders(py::module_& m) {
   m.def(
       "read_results_trajectory",
       [](const std::string& path, const std::string& governor, std::uint64_t run_index) {
-        io::TrajectoryTable t;
+        record::TrajectoryTable t;
         {
           py::gil_scoped_release release;
           const io::ResultsFile f(path);

@@ -37,7 +37,7 @@ void BindScenario(py::module_& m) {
                              [](ScenarioHandle& s) { return s.scenario().update_period_s; })
       .def_property_readonly("model_built", &ScenarioHandle::model_built)
       .def_property_readonly("default_models_dir",
-                             [](ScenarioHandle& s) { return io::DefaultModelDir(s.scenario()); })
+                             [](ScenarioHandle& s) { return run::DefaultModelDir(s.scenario()); })
       .def(
           "deputy_start",
           [](ScenarioHandle& s, std::uint64_t seed, std::optional<std::uint64_t> run_index) {

@@ -3,10 +3,10 @@
 
 namespace ltsg::python {
 
-py::dict TableDict(const io::TrajectoryTable& t) {
+py::dict TableDict(const record::TrajectoryTable& t) {
   const std::size_t n = t.rows();
   py::dict d;
-  for (const io::TrajectoryColumn& c : io::TrajectoryColumns()) {
+  for (const record::TrajectoryColumn& c : record::TrajectoryColumns()) {
     if (c.first < 0) continue;  // derived (VNB): results.h5 only
     const std::string name(c.name);
     d[name == "target_eci" ? "virtual_target_eci" : name.c_str()] =

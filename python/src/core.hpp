@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // What the bindings of `ltsg._core` share (docs/python.md): the scenario handle, numpy
-// conversions, the trajectory dicts (io::TrajectoryColumns()) and the error translator. Each
+// conversions, the trajectory dicts (record::TrajectoryColumns()) and the error translator. Each
 // bind_*.cpp binds one concept; module.cpp puts them together.
 #pragma once
 
@@ -37,6 +37,7 @@
 #include "ltsg/run/campaign.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/output_path.hpp"
+#include "ltsg/run/scenario_options.hpp"
 #include "ltsg/run/simulate.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -67,7 +68,7 @@ class ScenarioHandle {
 
   // The predictor model of "ltsg" from `dir` ("" = the scenario's default), read once.
   const learn::PredictorModel& predictor(const std::string& dir) {
-    const std::string path = dir.empty() ? io::DefaultModelDir(scenario_) : dir;
+    const std::string path = dir.empty() ? run::DefaultModelDir(scenario_) : dir;
     std::lock_guard lock(mutex_);
     auto it = predictors_.find(path);
     if (it == predictors_.end())
@@ -123,9 +124,9 @@ inline State FiniteState(const py::array_t<double, py::array::c_style | py::arra
   return x;
 }
 
-/// The trajectory arrays of a table, named as results.h5 names them (io::TrajectoryColumns();
+/// The trajectory arrays of a table, named as results.h5 names them (record::TrajectoryColumns();
 /// the virtual target is "virtual_target_eci"), without the derived VNB arrays.
-py::dict TableDict(const io::TrajectoryTable& t);
+py::dict TableDict(const record::TrajectoryTable& t);
 py::dict UpdateDict(const governor::UpdateSummary& s);
 py::dict InitialDict(const governor::InitialShiftSummary& s);
 /// Errors become the Python classes of ltsg.errors.

@@ -16,30 +16,11 @@
 namespace ltsg::io {
 namespace fs = std::filesystem;
 
-const char* RetainName(Retain r) {
-  return r == Retain::kNone ? "none" : r == Retain::kFull ? "full" : "summary";
-}
-
-std::optional<Retain> ParseRetain(const std::string& name) {
-  if (name == "none") return Retain::kNone;
-  if (name == "summary") return Retain::kSummary;
-  if (name == "full") return Retain::kFull;
-  return std::nullopt;
-}
-
-const char* FormatName(TrajectoryFormat f) { return f == TrajectoryFormat::kCsv ? "csv" : "h5"; }
-
-std::optional<TrajectoryFormat> ParseFormat(const std::string& name) {
-  if (name == "h5") return TrajectoryFormat::kH5;
-  if (name == "csv") return TrajectoryFormat::kCsv;
-  return std::nullopt;
-}
-
 // Writes results.h5, runs.csv, failures.csv and summary.json (last).
 void WriteCampaignAggregates(const std::filesystem::path& dir,
                              const config::Scenario& sc,
-                             const CampaignSummary& summary,
-                             const std::vector<RunRecord>& records,
+                             const record::CampaignSummary& summary,
+                             const std::vector<record::RunRecord>& records,
                              const std::string& retain,
                              const TrajectorySource& trajectories) {
   // runs.csv: the run's identity, its outcome (sim::OutcomeFields()), its trajectory hash and
@@ -74,15 +55,15 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
   info.scenario_hash = sc.hash;
   info.seed = summary.seed;
   info.runs = static_cast<int>(summary.runs);
-  for (const GovernorSummary& g : summary.governors) info.governors.push_back(g.governor);
+  for (const record::GovernorSummary& g : summary.governors) info.governors.push_back(g.governor);
   info.mu_km3_s2 = sc.closed_loop.mu_km3_s2;
   info.results_sha256 = summary.results_sha256;
   info.retain = retain;
   {
     ResultsWriter h5(dir / "results.h5", info);
     for (const auto& r : records) {
-      const std::optional<TrajectoryTable> t =
-          trajectories ? trajectories(r) : std::optional<TrajectoryTable>();
+      const std::optional<record::TrajectoryTable> t =
+          trajectories ? trajectories(r) : std::optional<record::TrajectoryTable>();
       h5.Add(r, t ? &*t : nullptr);
     }
     h5.Commit();

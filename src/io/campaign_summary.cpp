@@ -15,47 +15,16 @@ namespace ltsg::io {
 namespace {
 
 using json = nlohmann::ordered_json;
-using G = GovernorSummary;
+using G = record::GovernorSummary;
 
-constexpr GovernorField kFields[] = {
-    {"runs", "", &G::runs, false, "runs flown"},
-    {"success_rate", "1", &G::success_rate, false, "successes / runs"},
-    {"failures", "", &G::failures, false, "runs that did not succeed"},
-    {"violations_total", "", &G::violations_total, false, "violating steps over every run"},
-    {"delta_v_mean_km_s", "km/s", &G::delta_v_mean_km_s, false, "mean delta-V of a run"},
-    {"update_time_mean_s", "s", &G::update_time_mean_s, true, "mean active update"},
-    {"update_time_max_s", "s", &G::update_time_max_s, true, "worst active update"},
-    {"bisections_avoided", "1", &G::bisections_avoided, false,
-     "1 - bisection updates / active updates"},
-    {"fallback_rate", "1", &G::fallback_rate, false, "bisection updates / active updates"},
-    {"inference_time_mean_s", "s", &G::inference_time_mean_s, true,
-     "in the predictor, per active update"},
-    {"verification_time_mean_s", "s", &G::verification_time_mean_s, true,
-     "verifying predicted shifts, per active update"},
-    {"bisection_time_mean_s", "s", &G::bisection_time_mean_s, true,
-     "in bisections, per active update"},
-    {"max_h1", "1", &G::max_h1, false, "worst line-of-sight cone value over the runs"},
-    {"max_h3_km_s", "km/s", &G::max_h3_km_s, false, "worst soft-docking value over the runs"},
-    {"successes", "", &G::successes, false, "runs that succeeded"},
-    {"success_rate_wilson95", "1", &G::success_rate_wilson95, false,
-     "95 % Wilson score interval of the success rate"},
-    {"delta_v_km_s_percentiles", "km/s", &G::delta_v_km_s_percentiles, false, "delta-V over runs"},
-    {"update_time_mean_s_percentiles", "s", &G::update_time_mean_s_percentiles, true,
-     "each run's mean update, over runs"},
-    {"update_time_max_s_percentiles", "s", &G::update_time_max_s_percentiles, true,
-     "each run's worst update, over runs"},
-    {"update_time_s_percentiles", "s", &G::update_time_s_percentiles, true,
-     "every active update of every run"},
-};
-
-json PercentilesJson(const std::optional<Percentiles>& p) {
+json PercentilesJson(const std::optional<record::Percentiles>& p) {
   if (!p) return json(nullptr);
   return json{{"p50", p->p50}, {"p95", p->p95}, {"p99", p->p99}, {"max", p->max}};
 }
 
-json GovernorJson(const GovernorSummary& g) {
+json GovernorJson(const record::GovernorSummary& g) {
   json j;
-  for (const GovernorField& f : kFields) {
+  for (const record::GovernorField& f : record::GovernorFields()) {
     const std::string key(f.name);
     std::visit(
         [&](auto m) {
@@ -65,7 +34,7 @@ json GovernorJson(const GovernorSummary& g) {
             j[key] = v ? json(*v) : json(nullptr);
           } else if constexpr (std::is_same_v<T, std::pair<double, double>>) {
             j[key] = {v.first, v.second};
-          } else if constexpr (std::is_same_v<T, std::optional<Percentiles>>) {
+          } else if constexpr (std::is_same_v<T, std::optional<record::Percentiles>>) {
             j[key] = PercentilesJson(v);
           } else {
             j[key] = v;
@@ -92,10 +61,10 @@ struct Reader {
     if (!j.contains(key) || !j[key].is_string()) throw InputError(source, key, "expected a string");
     return j[key].get<std::string>();
   }
-  std::optional<Percentiles> Pct(const json& v, const std::string& key) const {
+  std::optional<record::Percentiles> Pct(const json& v, const std::string& key) const {
     if (v.is_null()) return std::nullopt;
     if (!v.is_object()) throw InputError(source, key, "expected an object or null");
-    Percentiles p;
+    record::Percentiles p;
     for (auto [name, out] : {std::pair{"p50", &p.p50}, std::pair{"p95", &p.p95},
                              std::pair{"p99", &p.p99}, std::pair{"max", &p.max}}) {
       if (!v.contains(name)) throw InputError(source, key + "." + name, "missing");
@@ -103,13 +72,13 @@ struct Reader {
     }
     return p;
   }
-  GovernorSummary Governor(const std::string& name, const json& j) const {
-    GovernorSummary g;
+  record::GovernorSummary Governor(const std::string& name, const json& j) const {
+    record::GovernorSummary g;
     g.governor = name;
     const std::string prefix = "governors." + name + ".";
     if (!j.is_object()) throw InputError(source, "governors." + name, "expected an object");
     if (!j.contains("runs")) throw InputError(source, prefix + "runs", "missing");
-    for (const GovernorField& f : kFields) {
+    for (const record::GovernorField& f : record::GovernorFields()) {
       const std::string key(f.name);
       if (!j.contains(key)) continue;  // written by an ltsg without this field: its default
       const json& v = j[key];
@@ -142,17 +111,9 @@ struct Reader {
 
 }  // namespace
 
-const GovernorSummary* CampaignSummary::Find(std::string_view governor) const {
-  for (const GovernorSummary& g : governors)
-    if (g.governor == governor) return &g;
-  return nullptr;
-}
+std::string GovernorSummaryJson(const record::GovernorSummary& g) { return GovernorJson(g).dump(); }
 
-std::span<const GovernorField> GovernorFields() { return kFields; }
-
-std::string GovernorSummaryJson(const GovernorSummary& g) { return GovernorJson(g).dump(); }
-
-std::string CampaignSummaryJson(const CampaignSummary& s) {
+std::string CampaignSummaryJson(const record::CampaignSummary& s) {
   json j;
   j["scenario"] = s.scenario;
   j["scenario_hash"] = s.scenario_hash;
@@ -162,16 +123,16 @@ std::string CampaignSummaryJson(const CampaignSummary& s) {
   j["drawn"] = s.drawn;
   j["rejected"] = s.rejected;
   json govs = json::object();
-  for (const GovernorSummary& g : s.governors) govs[g.governor] = GovernorJson(g);
+  for (const record::GovernorSummary& g : s.governors) govs[g.governor] = GovernorJson(g);
   j["governors"] = govs;
   j["results_sha256"] = s.results_sha256;
   return j.dump(2) + "\n";
 }
 
-CampaignSummary ParseCampaignSummary(const std::string& text, const std::string& source) {
+record::CampaignSummary ParseCampaignSummary(const std::string& text, const std::string& source) {
   const json j = internal::ParseJsonObject(text, source);
   const Reader rd{source};
-  CampaignSummary s;
+  record::CampaignSummary s;
   s.scenario = rd.Text(j, "scenario");
   s.scenario_hash = rd.Text(j, "scenario_hash");
   if (j.contains("faults_hash")) s.faults_hash = rd.Text(j, "faults_hash");
@@ -190,7 +151,7 @@ CampaignSummary ParseCampaignSummary(const std::string& text, const std::string&
   return s;
 }
 
-CampaignSummary ReadCampaignSummary(const std::string& path) {
+record::CampaignSummary ReadCampaignSummary(const std::string& path) {
   return ParseCampaignSummary(ReadTextFile(path), path);
 }
 

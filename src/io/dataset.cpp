@@ -21,7 +21,6 @@
 #include <thread>
 
 #include "io/hdf5_internal.hpp"
-#include "ltsg/astro/kepler.hpp"
 #include "ltsg/build_info.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/common/random.hpp"
@@ -402,36 +401,6 @@ Dataset ReadDataset(const std::string& path) {
     Bad(path, "attribute content_sha256",
         "does not match the data: the file was modified or corrupted");
   return d;
-}
-
-void CheckDatasetMatchesScenario(const Dataset& d, const config::Scenario& sc) {
-  if (d.scenario_hash != sc.hash)
-    Bad(d.path, "attribute scenario_hash",
-        fmt::format("dataset flown with scenario \"{}\" ({}), not {} ({})", d.scenario_name,
-                    d.scenario_hash.substr(0, 12), sc.source, sc.hash.substr(0, 12)));
-  const double period = astro::KeplerOrbit(sc.chief, sc.closed_loop.mu_km3_s2).period_s();
-  if (!(std::abs(d.period_s - period) <= 1e-9 * period))
-    Bad(d.path, "attribute period_s",
-        fmt::format("= {} s, but the scenario's Chief period is {} s: the file was edited",
-                    d.period_s, period));
-  if (d.p_tsg_s != sc.update_period_s)
-    Bad(d.path, "attribute p_tsg_s",
-        fmt::format(
-            "= {} s, but the scenario's governor.update_period_s is {} s: the file was edited",
-            d.p_tsg_s, sc.update_period_s));
-  const double sign = constraints::SideSign(sc.closed_loop.constraints.approach);
-  for (std::size_t i = 0; i < d.t_back_s.size(); ++i) {
-    if (sign * d.t_back_s[i] < 0.0)
-      Bad(d.path, "/samples/t_back_s",
-          fmt::format("row {}: label {} is on the other side of 0 than the scenario's approach "
-                      "({})",
-                      i, d.t_back_s[i], sign < 0.0 ? "-vbar" : "+vbar"));
-    if (d.relabel && sign * d.t_back_prev_s[i] < 0.0)
-      Bad(d.path, "/samples/t_back_prev_s",
-          fmt::format("row {}: shift {} is on the other side of 0 than the scenario's approach "
-                      "({})",
-                      i, d.t_back_prev_s[i], sign < 0.0 ? "-vbar" : "+vbar"));
-  }
 }
 
 DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {

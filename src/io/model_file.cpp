@@ -495,15 +495,4 @@ learn::PredictorModel ReadModel(const std::string& dir, const config::Scenario* 
   return m;
 }
 
-std::string DefaultModelDir(const config::Scenario& sc) {
-  const fs::path scen_dir = fs::path(sc.source).parent_path();
-  if (!sc.models_dir.empty()) {
-    const fs::path p(sc.models_dir);
-    return (p.is_absolute() ? p : scen_dir / p).lexically_normal().string();
-  }
-  return ((scen_dir.empty() ? fs::path(".") : scen_dir) / ".." / "models" / sc.name)
-      .lexically_normal()
-      .string();
-}
-
 }  // namespace ltsg::io

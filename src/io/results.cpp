@@ -29,7 +29,7 @@ json StateJson(const State& x) {
 bool ParseRow(const std::string& line, double* v) {
   const char* p = line.data();
   const char* end = p + line.size();
-  for (int c = 0; c < kTrajectoryColumns; ++c) {
+  for (int c = 0; c < record::kTrajectoryColumns; ++c) {
     if (end - p >= 3 && p[0] == 'n' && p[1] == 'a' && p[2] == 'n') {
       v[c] = std::nan("");
       p += 3;
@@ -38,7 +38,7 @@ bool ParseRow(const std::string& line, double* v) {
       if (r.ec != std::errc()) return false;
       p = r.ptr;
     }
-    if (c + 1 < kTrajectoryColumns) {
+    if (c + 1 < record::kTrajectoryColumns) {
       if (p == end || *p != ',') return false;
       ++p;
     }
@@ -48,7 +48,7 @@ bool ParseRow(const std::string& line, double* v) {
 
 }  // namespace
 
-TrajectoryTable ReadTrajectoryCsv(const std::string& path) {
+record::TrajectoryTable ReadTrajectoryCsv(const std::string& path) {
   std::ifstream file(path);
   if (!file)
     throw InputError(path, "", "cannot be opened (was the campaign run with --retain full?)");
@@ -56,17 +56,17 @@ TrajectoryTable ReadTrajectoryCsv(const std::string& path) {
   std::getline(file, line);  // header
   if (line.rfind("t_s,chief_x_km", 0) != 0)
     throw InputError(path, "header", "not a trajectory CSV");
-  TrajectoryTable t;
-  double v[kTrajectoryColumns];
+  record::TrajectoryTable t;
+  double v[record::kTrajectoryColumns];
   for (long n = 2; std::getline(file, line); ++n) {
     if (!ParseRow(line, v)) throw InputError(path, fmt::format("line {}", n), "malformed row");
-    t.values.insert(t.values.end(), v, v + kTrajectoryColumns);
+    t.values.insert(t.values.end(), v, v + record::kTrajectoryColumns);
   }
   return t;
 }
 
 std::string MissionSummaryJson(const config::Scenario& scenario,
-                               const MissionLabel& label,
+                               const record::MissionLabel& label,
                                const sim::MissionResult& r) {
   json j;
   j["scenario"] = scenario.name;
@@ -100,10 +100,10 @@ std::string MissionSummaryJson(const config::Scenario& scenario,
 }
 
 std::string TrajectoryCsv(const sim::MissionResult& r) {
-  return TrajectoryCsv(TableOf(r.trajectory));
+  return TrajectoryCsv(record::TableOf(r.trajectory));
 }
 
-std::string TrajectoryCsv(const TrajectoryTable& table) {
+std::string TrajectoryCsv(const record::TrajectoryTable& table) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out),
                  "t_s,"
@@ -113,7 +113,7 @@ std::string TrajectoryCsv(const TrajectoryTable& table) {
                  "ux_km_s2,uy_km_s2,uz_km_s2,t_back_s,h1,h2_km_s2,h3_km_s\n");
   for (std::size_t i = 0; i < table.rows(); ++i) {
     const double* row = table.row(i);
-    for (int c = 0; c < kTrajectoryColumns; ++c) {
+    for (int c = 0; c < record::kTrajectoryColumns; ++c) {
       if (c > 0) out.push_back(',');
       if (std::isnan(row[c])) {
         fmt::format_to(std::back_inserter(out), "nan");

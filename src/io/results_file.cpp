@@ -35,29 +35,10 @@ using internal::H5Handle;
 using internal::WriteAttr;
 using internal::WriteStringAttr;
 
-static_assert(std::endian::native == std::endian::little,
-              "the trajectory hash hashes the in-memory doubles as little-endian bytes");
-static_assert(std::numeric_limits<double>::is_iec559);
-
 constexpr int kResultsSchemaVersion = 1;
 constexpr char kFormat[] = "ltsg-results";
 constexpr char kStagedMagic[8] = {'L', 'T', 'S', 'G', 'T', 'R', 'J', '1'};
 constexpr hsize_t kChunkRows = 4096;
-
-double Canonical(double v) { return std::isnan(v) ? std::numeric_limits<double>::quiet_NaN() : v; }
-
-// Fills the 26 values of one row (kTrajectoryColumns, trajectory.csv's order).
-void FillRow(const sim::TrajectorySample& s, double* out) {
-  int c = 0;
-  out[c++] = Canonical(s.t_s);
-  for (const State* x : {&s.chief, &s.deputy, &s.virtual_target})
-    for (int i = 0; i < 6; ++i) out[c++] = Canonical((*x)[i]);
-  for (int i = 0; i < 3; ++i) out[c++] = Canonical(s.u_km_s2[i]);
-  out[c++] = Canonical(s.t_back_s);
-  out[c++] = Canonical(s.h.h1);
-  out[c++] = Canonical(s.h.h2);
-  out[c++] = Canonical(s.h.h3);
-}
 
 // ---- the runs table: one descriptor per compound member ----
 
@@ -68,8 +49,8 @@ struct Member {
   Kind kind;
   std::string units;
   bool required;
-  std::function<void(const RunRecord&, void*)> put;  // record -> member bytes
-  std::function<void(RunRecord&, const void*)> get;  // member bytes -> record
+  std::function<void(const record::RunRecord&, void*)> put;  // record -> member bytes
+  std::function<void(record::RunRecord&, const void*)> get;  // member bytes -> record
 };
 
 std::size_t SizeOf(Kind k) {
@@ -133,34 +114,34 @@ std::optional<double> OptOf(double v) {
 
 // Strings are written from pointers into the record (valid while the record lives) and read
 // into std::string before the file's buffers are reclaimed.
-Member Str(const char* name, std::string RunRecord::*m) {
+Member Str(const char* name, std::string record::RunRecord::*m) {
   return {name,
           Kind::kStr,
           "",
           true,
-          [m](const RunRecord& r, void* p) { Put<const char*>(p, (r.*m).c_str()); },
-          [m](RunRecord& r, const void* p) {
+          [m](const record::RunRecord& r, void* p) { Put<const char*>(p, (r.*m).c_str()); },
+          [m](record::RunRecord& r, const void* p) {
             const char* s = Get<const char*>(p);
             r.*m = s != nullptr ? s : "";
           }};
 }
 // An integer member stored as `Stored` (int32, uint64) in the file.
 template <typename Stored, typename T>
-Member Integer(const char* name, Kind kind, T RunRecord::*m) {
+Member Integer(const char* name, Kind kind, T record::RunRecord::*m) {
   return {name,
           kind,
           "",
           true,
-          [m](const RunRecord& r, void* p) { Put<Stored>(p, static_cast<Stored>(r.*m)); },
-          [m](RunRecord& r, const void* p) { r.*m = static_cast<T>(Get<Stored>(p)); }};
+          [m](const record::RunRecord& r, void* p) { Put<Stored>(p, static_cast<Stored>(r.*m)); },
+          [m](record::RunRecord& r, const void* p) { r.*m = static_cast<T>(Get<Stored>(p)); }};
 }
-Member StateMember(const std::string& name, const char* units, State RunRecord::*m, int i) {
+Member StateMember(const std::string& name, const char* units, State record::RunRecord::*m, int i) {
   return {name,
           Kind::kF64,
           units,
           true,
-          [m, i](const RunRecord& r, void* p) { Put<double>(p, (r.*m)[i]); },
-          [m, i](RunRecord& r, const void* p) { (r.*m)[i] = Get<double>(p); }};
+          [m, i](const record::RunRecord& r, void* p) { Put<double>(p, (r.*m)[i]); },
+          [m, i](record::RunRecord& r, const void* p) { (r.*m)[i] = Get<double>(p); }};
 }
 
 // The /runs member of one outcome field (sim::OutcomeFields()): reals and optional reals (NaN
@@ -172,42 +153,42 @@ Member OutcomeMember(const sim::OutcomeField& f) {
   const bool required = internal::InFirstVersion(f) && f.counter == nullptr;
   return std::visit(
       [&](auto m) -> Member {
-        using T = std::remove_cvref_t<decltype(std::declval<RunRecord&>().*m)>;
+        using T = std::remove_cvref_t<decltype(std::declval<record::RunRecord&>().*m)>;
         if constexpr (std::is_same_v<T, double>) {
           return {name,
                   Kind::kF64,
                   units,
                   required,
-                  [m](const RunRecord& r, void* p) { Put<double>(p, r.*m); },
-                  [m](RunRecord& r, const void* p) { r.*m = Get<double>(p); }};
+                  [m](const record::RunRecord& r, void* p) { Put<double>(p, r.*m); },
+                  [m](record::RunRecord& r, const void* p) { r.*m = Get<double>(p); }};
         } else if constexpr (std::is_same_v<T, std::optional<double>>) {
           return {name,
                   Kind::kF64,
                   units,
                   required,
-                  [m](const RunRecord& r, void* p) { Put<double>(p, OptValue(r.*m)); },
-                  [m](RunRecord& r, const void* p) { r.*m = OptOf(Get<double>(p)); }};
+                  [m](const record::RunRecord& r, void* p) { Put<double>(p, OptValue(r.*m)); },
+                  [m](record::RunRecord& r, const void* p) { r.*m = OptOf(Get<double>(p)); }};
         } else if constexpr (std::is_same_v<T, long>) {
           return {name,
                   Kind::kI64,
                   "",
                   required,
-                  [m](const RunRecord& r, void* p) { Put<std::int64_t>(p, r.*m); },
-                  [m](RunRecord& r, const void* p) { r.*m = Get<std::int64_t>(p); }};
+                  [m](const record::RunRecord& r, void* p) { Put<std::int64_t>(p, r.*m); },
+                  [m](record::RunRecord& r, const void* p) { r.*m = Get<std::int64_t>(p); }};
         } else if constexpr (std::is_same_v<T, bool>) {
           return {name,
                   Kind::kU8,
                   "",
                   required,
-                  [m](const RunRecord& r, void* p) { Put<std::uint8_t>(p, r.*m ? 1 : 0); },
-                  [m](RunRecord& r, const void* p) { r.*m = Get<std::uint8_t>(p) != 0; }};
+                  [m](const record::RunRecord& r, void* p) { Put<std::uint8_t>(p, r.*m ? 1 : 0); },
+                  [m](record::RunRecord& r, const void* p) { r.*m = Get<std::uint8_t>(p) != 0; }};
         } else if constexpr (std::is_same_v<T, std::string>) {
           return {name,
                   Kind::kStr,
                   "",
                   required,
-                  [m](const RunRecord& r, void* p) { Put<const char*>(p, (r.*m).c_str()); },
-                  [m](RunRecord& r, const void* p) {
+                  [m](const record::RunRecord& r, void* p) { Put<const char*>(p, (r.*m).c_str()); },
+                  [m](record::RunRecord& r, const void* p) {
                     const char* c = Get<const char*>(p);
                     r.*m = c != nullptr ? c : "";
                   }};
@@ -217,8 +198,10 @@ Member OutcomeMember(const sim::OutcomeField& f) {
                   Kind::kStr,
                   "",
                   required,
-                  [m](const RunRecord& r, void* p) { Put<const char*>(p, sim::ToString(r.*m)); },
-                  [m](RunRecord& r, const void* p) {
+                  [m](const record::RunRecord& r, void* p) {
+                    Put<const char*>(p, sim::ToString(r.*m));
+                  },
+                  [m](record::RunRecord& r, const void* p) {
                     const char* c = Get<const char*>(p);
                     const std::optional<sim::MissionStatus> st =
                         sim::ParseMissionStatus(c != nullptr ? c : "");
@@ -236,28 +219,28 @@ Member OutcomeMember(const sim::OutcomeField& f) {
 const std::vector<Member>& Members() {
   static const std::vector<Member> members = [] {
     std::vector<Member> m;
-    m.push_back(Integer<std::uint64_t>("run_index", Kind::kU64, &RunRecord::run_index));
-    m.push_back(Integer<std::uint64_t>("seed", Kind::kU64, &RunRecord::seed));
-    m.push_back(Str("governor", &RunRecord::governor));
-    m.push_back(Str("scenario_hash", &RunRecord::scenario_hash));
-    m.push_back(Integer<std::int32_t>("draws", Kind::kI32, &RunRecord::draws));
-    m.push_back(Integer<std::int32_t>("rejected", Kind::kI32, &RunRecord::rejected));
+    m.push_back(Integer<std::uint64_t>("run_index", Kind::kU64, &record::RunRecord::run_index));
+    m.push_back(Integer<std::uint64_t>("seed", Kind::kU64, &record::RunRecord::seed));
+    m.push_back(Str("governor", &record::RunRecord::governor));
+    m.push_back(Str("scenario_hash", &record::RunRecord::scenario_hash));
+    m.push_back(Integer<std::int32_t>("draws", Kind::kI32, &record::RunRecord::draws));
+    m.push_back(Integer<std::int32_t>("rejected", Kind::kI32, &record::RunRecord::rejected));
     const char* axes[] = {"x", "y", "z", "vx", "vy", "vz"};
     for (int i = 0; i < 6; ++i) {
       const char* u = i < 3 ? "km" : "km/s";
       const std::string suffix = i < 3 ? "_km" : "_km_s";
-      m.push_back(
-          StateMember(std::string("rel_") + axes[i] + suffix, u, &RunRecord::relative_eci, i));
+      m.push_back(StateMember(std::string("rel_") + axes[i] + suffix, u,
+                              &record::RunRecord::relative_eci, i));
     }
     for (int i = 0; i < 6; ++i) {
       const char* u = i < 3 ? "km" : "km/s";
       const std::string suffix = i < 3 ? "_km" : "_km_s";
-      m.push_back(
-          StateMember(std::string("deputy_") + axes[i] + suffix, u, &RunRecord::deputy_eci, i));
+      m.push_back(StateMember(std::string("deputy_") + axes[i] + suffix, u,
+                              &record::RunRecord::deputy_eci, i));
     }
     for (const sim::OutcomeField& f : sim::OutcomeFields())
       if (internal::Selected(f, {sim::kInRecord, false})) m.push_back(OutcomeMember(f));
-    m.push_back(Str("trajectory_sha256", &RunRecord::trajectory_sha256));
+    m.push_back(Str("trajectory_sha256", &record::RunRecord::trajectory_sha256));
     for (const sim::OutcomeField& f : sim::OutcomeFields())
       if (internal::Selected(f, {sim::kInRecord, true})) m.push_back(OutcomeMember(f));
     return m;
@@ -311,38 +294,6 @@ Layout MakeLayout(std::vector<bool> present) {
 
 // ---- trajectory arrays ----
 
-constexpr char kVnbFrame[] =
-    "Chief's rotating VNB: x along the Chief's velocity, y along the orbit normal r x v, "
-    "z = x cross y (paper Sec. II.A)";
-
-const std::vector<TrajectoryColumn>& TheColumns() {
-  static const std::vector<TrajectoryColumn> c = {
-      {"t_s", 1, 0, "s", "none", "time since the start of the mission"},
-      {"chief_eci", 6, 1, "km, km/s", "ECI", "Chief state [x y z vx vy vz]"},
-      {"deputy_eci", 6, 7, "km, km/s", "ECI", "Deputy state [x y z vx vy vz]"},
-      {"target_eci", 6, 13, "km, km/s", "ECI", "virtual target X_c(t + t_back)"},
-      {"u_km_s2", 3, 19, "km/s^2", "ECI", "commanded acceleration (saturated)"},
-      {"t_back_s", 1, 22, "s", "none", "time shift flown"},
-      {"h1", 1, 23, "1", "none", "line-of-sight cone constraint value (<= 0 satisfied)"},
-      {"h2_km_s2", 1, 24, "km/s^2", "none", "thrust constraint value (<= 0 satisfied)"},
-      {"h3_km_s", 1, 25, "km/s", "none", "soft-docking constraint value (<= 0 satisfied)"},
-      {"rel_position_vnb_km", 3, -1, "km", kVnbFrame, "Deputy minus Chief, position"},
-      {"rel_velocity_vnb_km_s", 3, -2, "km/s", kVnbFrame,
-       "Deputy minus Chief, velocity as seen in the rotating frame"},
-  };
-  return c;
-}
-
-// The Deputy relative to the Chief in the rotating VNB frame, of one trajectory row.
-State VnbOfRow(const double* row, double mu_km3_s2) {
-  State chief, deputy;
-  for (int k = 0; k < 6; ++k) {
-    chief[k] = row[1 + k];
-    deputy[k] = row[7 + k];
-  }
-  return astro::ToRotatingVnb(chief, deputy, mu_km3_s2);
-}
-
 // The attributes of the runs table.
 constexpr const char* kRunsFrame =
     "rel_* : Deputy minus Chief at t0, ECI; deputy_* : Deputy at t0, ECI";
@@ -365,7 +316,7 @@ std::vector<std::string> UnitEntries(const std::string& units) {
   return e;
 }
 
-void SetDatasetAttrs(hid_t ds, const TrajectoryColumn& c) {
+void SetDatasetAttrs(hid_t ds, const record::TrajectoryColumn& c) {
   WriteStringAttr(ds, "units", c.units);
   WriteStringAttr(ds, "frame", c.frame);
   WriteStringAttr(ds, "description", c.description);
@@ -383,62 +334,10 @@ std::string JoinNames(const std::vector<std::string>& v) {
 
 }  // namespace
 
-std::span<const TrajectoryColumn> TrajectoryColumns() { return TheColumns(); }
-
-// ---- tables and hashes ----
-
-TrajectoryTable TableOf(const std::vector<sim::TrajectorySample>& trajectory) {
-  TrajectoryTable t;
-  t.values.resize(trajectory.size() * kTrajectoryColumns);
-  for (std::size_t i = 0; i < trajectory.size(); ++i)
-    FillRow(trajectory[i], t.values.data() + i * kTrajectoryColumns);
-  return t;
-}
-
-std::string TrajectorySha256(const TrajectoryTable& table) {
-  digest::Sha256 h;
-  h.Update(table.values.data(), table.values.size() * sizeof(double));
-  return h.HexDigest();
-}
-
-std::string TrajectorySha256(const std::vector<sim::TrajectorySample>& trajectory) {
-  // Rows are gathered into a 64 KB block before hashing: one OpenSSL call per block.
-  constexpr std::size_t kRowsPerBlock = 315;
-  std::vector<double> block(kRowsPerBlock * kTrajectoryColumns);
-  digest::Sha256 h;
-  std::size_t n = 0;
-  for (const sim::TrajectorySample& s : trajectory) {
-    FillRow(s, block.data() + n * kTrajectoryColumns);
-    if (++n == kRowsPerBlock) {
-      h.Update(block.data(), n * kTrajectoryColumns * sizeof(double));
-      n = 0;
-    }
-  }
-  h.Update(block.data(), n * kTrajectoryColumns * sizeof(double));
-  return h.HexDigest();
-}
-
-RunRecord RecordOfMission(const std::string& scenario_hash,
-                          const MissionLabel& label,
-                          const sim::MissionResult& m) {
-  RunRecord r;
-  r.run_index = label.run_index.value_or(0);
-  r.seed = label.seed;
-  r.governor = label.governor;
-  r.scenario_hash = scenario_hash;
-  r.draws = label.draws;
-  r.deputy_eci = m.initial_deputy;
-  if (!m.trajectory.empty()) r.relative_eci = m.initial_deputy - m.trajectory.front().chief;
-  static_cast<sim::MissionOutcome&>(r) = m;
-  r.trajectory_sha256 = TrajectorySha256(m.trajectory);
-  for (const auto& u : m.updates) r.update_time_histogram.Add(u.time_s);
-  return r;
-}
-
-TrajectoryTable CheckedTrajectory(TrajectoryTable t,
-                                  const RunRecord& r,
-                                  const std::string& source) {
-  if (TrajectorySha256(t) != r.trajectory_sha256)
+record::TrajectoryTable CheckedTrajectory(record::TrajectoryTable t,
+                                          const record::RunRecord& r,
+                                          const std::string& source) {
+  if (record::TrajectorySha256(t) != r.trajectory_sha256)
     Bad(source, fmt::format("run {} ({}) trajectory_sha256", r.run_index, r.governor),
         "differs from the run's record: the trajectory was damaged, truncated or belongs to "
         "another run; delete it and its record, then --resume");
@@ -451,7 +350,7 @@ fs::path StagedTrajectoryPath(const fs::path& dir, const std::string& gov, std::
   return dir / "runs" / gov / fmt::format("run_{:06d}.trajectory.bin", k);
 }
 
-void WriteStagedTrajectory(const fs::path& path, const TrajectoryTable& table) {
+void WriteStagedTrajectory(const fs::path& path, const record::TrajectoryTable& table) {
   std::string bytes(kStagedMagic, sizeof kStagedMagic);
   const std::uint64_t rows = table.rows();
   bytes.append(reinterpret_cast<const char*>(&rows), sizeof rows);
@@ -460,21 +359,21 @@ void WriteStagedTrajectory(const fs::path& path, const TrajectoryTable& table) {
   WriteFileAtomic(path.string(), bytes);
 }
 
-TrajectoryTable ReadStagedTrajectory(const fs::path& path) {
+record::TrajectoryTable ReadStagedTrajectory(const fs::path& path) {
   const std::string bytes = ReadTextFile(path.string());
   constexpr std::size_t kHeader = sizeof kStagedMagic + sizeof(std::uint64_t);
   if (bytes.size() < kHeader || std::memcmp(bytes.data(), kStagedMagic, sizeof kStagedMagic) != 0)
     throw InputError(path.string(), "", "not a staged ltsg trajectory (bad header)");
   std::uint64_t rows = 0;
   std::memcpy(&rows, bytes.data() + sizeof kStagedMagic, sizeof rows);
-  constexpr std::size_t kRowBytes = kTrajectoryColumns * sizeof(double);
+  constexpr std::size_t kRowBytes = record::kTrajectoryColumns * sizeof(double);
   const std::size_t values = bytes.size() - kHeader;
   if (rows > values / kRowBytes || rows * kRowBytes != values)
     throw InputError(
         path.string(), "",
         fmt::format("declares {} rows but holds {} bytes of values: truncated", rows, values));
-  TrajectoryTable t;
-  t.values.resize(rows * kTrajectoryColumns);
+  record::TrajectoryTable t;
+  t.values.resize(rows * record::kTrajectoryColumns);
   std::memcpy(t.values.data(), bytes.data() + kHeader, values);
   return t;
 }
@@ -485,9 +384,10 @@ struct ResultsWriter::Impl {
   fs::path path, tmp;
   ResultsInfo info;
   hid_t file = -1;
-  std::vector<hid_t> datasets;  // one per TrajectoryColumns() entry, closed in the destructor
+  std::vector<hid_t>
+      datasets;  // one per record::TrajectoryColumns() entry, closed in the destructor
   hsize_t rows = 0;
-  std::vector<RunRecord> records;
+  std::vector<record::RunRecord> records;
   std::vector<std::int64_t> offsets, counts;
   bool committed = false;
 
@@ -531,7 +431,7 @@ ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
                   "(offset -1: not kept); docs/results.md");
   H5Handle tg{CreateGroup(f, "trajectories"), H5Gclose};
   const bool deflate = H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0;
-  for (const TrajectoryColumn& c : TrajectoryColumns()) {
+  for (const record::TrajectoryColumn& c : record::TrajectoryColumns()) {
     const int rank = c.width == 1 ? 1 : 2;
     const hsize_t dims[2] = {0, static_cast<hsize_t>(c.width)};
     const hsize_t maxdims[2] = {H5S_UNLIMITED, static_cast<hsize_t>(c.width)};
@@ -554,7 +454,8 @@ ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
 
 ResultsWriter::~ResultsWriter() = default;
 
-void ResultsWriter::Add(const RunRecord& record, const TrajectoryTable* trajectory) {
+void ResultsWriter::Add(const record::RunRecord& record,
+                        const record::TrajectoryTable* trajectory) {
   try {
     AddUnnamed(record, trajectory);
   } catch (const IoError& e) {
@@ -563,7 +464,8 @@ void ResultsWriter::Add(const RunRecord& record, const TrajectoryTable* trajecto
   }
 }
 
-void ResultsWriter::AddUnnamed(const RunRecord& record, const TrajectoryTable* trajectory) {
+void ResultsWriter::AddUnnamed(const record::RunRecord& record,
+                               const record::TrajectoryTable* trajectory) {
   Impl& w = *impl_;
   w.records.push_back(record);
   if (trajectory == nullptr) {
@@ -576,9 +478,9 @@ void ResultsWriter::AddUnnamed(const RunRecord& record, const TrajectoryTable* t
   w.counts.push_back(static_cast<std::int64_t>(n));
   if (n == 0) return;
   std::vector<double> buf;
-  const auto& cols = TrajectoryColumns();
+  const auto& cols = record::TrajectoryColumns();
   for (std::size_t c = 0; c < cols.size(); ++c) {
-    const TrajectoryColumn& col = cols[c];
+    const record::TrajectoryColumn& col = cols[c];
     buf.resize(n * static_cast<std::size_t>(col.width));
     for (hsize_t i = 0; i < n; ++i) {
       const double* row = trajectory->row(i);
@@ -586,8 +488,8 @@ void ResultsWriter::AddUnnamed(const RunRecord& record, const TrajectoryTable* t
       if (col.first >= 0) {
         std::copy(row + col.first, row + col.first + col.width, out);
       } else {
-        const State rel = VnbOfRow(row, w.info.mu_km3_s2);
-        for (int k = 0; k < 3; ++k) out[k] = Canonical(rel[(col.first == -1 ? 0 : 3) + k]);
+        const State rel = record::RelativeVnbOfRow(row, w.info.mu_km3_s2);
+        for (int k = 0; k < 3; ++k) out[k] = record::Canonical(rel[(col.first == -1 ? 0 : 3) + k]);
       }
     }
     const int rank = col.width == 1 ? 1 : 2;
@@ -662,20 +564,19 @@ struct ResultsFile::Impl {
   ~Impl() {
     if (file >= 0) H5Fclose(file);
   }
+  // The root attributes: an ltsg results file of a schema this ltsg reads.
+  void ReadInfo(const internal::H5Reader& rd);
+  // The runs table: every required member present, rows read through Members().
+  void ReadRuns();
+  // The runs table is what ltsg wrote: its attributes, and its rows hash to results_sha256.
+  void CheckRunsBound(const internal::H5Reader& rd) const;
+  // Trajectory arrays: shapes and attributes agree, offsets stay inside.
+  void CheckTrajectoryArrays(const internal::H5Reader& rd);
 };
 
-ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>()) {
-  internal::QuietHdf5();
-  Impl& r = *impl_;
-  r.path = path;
-  std::error_code ec;
-  CheckExists(path.string(), ExitCode::kDataset);
-  if (!fs::is_regular_file(path, ec)) Bad(path, "", "is not a regular file");
-  if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file");
-  r.file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (r.file < 0) Bad(path, "", "cannot open as HDF5");
-  const hid_t f = r.file;
-  const internal::H5Reader rd(path.string(), ExitCode::kDataset);
+void ResultsFile::Impl::ReadInfo(const internal::H5Reader& rd) {
+  const hid_t f = file;
+  ResultsInfo& i = info;
   if (!rd.HasAttr(f, "format") || rd.StringAttr(f, "format") != kFormat)
     Bad(path, "attribute format", "missing or not \"ltsg-results\": not an ltsg results file");
   const std::int64_t version =
@@ -684,21 +585,25 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
     Bad(path, "attribute schema_version",
         fmt::format("unsupported version {} (this ltsg reads 1 .. {})", version,
                     kResultsSchemaVersion));
-  r.info.kind = rd.StringAttr(f, "kind");
-  r.info.scenario = rd.StringAttr(f, "scenario");
-  r.info.scenario_hash = rd.StringAttr(f, "scenario_hash");
-  r.info.seed = rd.NumberAttr<std::uint64_t>(f, "seed", H5T_NATIVE_UINT64, H5T_INTEGER);
-  r.info.runs = rd.NumberAttr<int>(f, "runs", H5T_NATIVE_INT, H5T_INTEGER);
+  i.kind = rd.StringAttr(f, "kind");
+  i.scenario = rd.StringAttr(f, "scenario");
+  i.scenario_hash = rd.StringAttr(f, "scenario_hash");
+  i.seed = rd.NumberAttr<std::uint64_t>(f, "seed", H5T_NATIVE_UINT64, H5T_INTEGER);
+  i.runs = rd.NumberAttr<int>(f, "runs", H5T_NATIVE_INT, H5T_INTEGER);
   const std::string govs = rd.StringAttr(f, "governors");
   for (std::size_t a = 0; a <= govs.size();) {
     const std::size_t b = std::min(govs.find(',', a), govs.size());
-    if (b > a) r.info.governors.push_back(govs.substr(a, b - a));
+    if (b > a) i.governors.push_back(govs.substr(a, b - a));
     a = b + 1;
   }
-  r.info.retain = rd.StringAttr(f, "retain");
-  r.info.mu_km3_s2 = rd.NumberAttr<double>(f, "mu_km3_s2", H5T_NATIVE_DOUBLE, H5T_FLOAT);
-  r.info.results_sha256 = rd.StringAttr(f, "results_sha256");
+  i.retain = rd.StringAttr(f, "retain");
+  i.mu_km3_s2 = rd.NumberAttr<double>(f, "mu_km3_s2", H5T_NATIVE_DOUBLE, H5T_FLOAT);
+  i.results_sha256 = rd.StringAttr(f, "results_sha256");
+}
 
+void ResultsFile::Impl::ReadRuns() {
+  const hid_t f = file;
+  Impl& r = *this;
   if (H5Lexists(f, "runs", H5P_DEFAULT) <= 0) Bad(path, "runs", "missing dataset");
   H5Handle ds{H5Dopen2(f, "runs", H5P_DEFAULT), H5Dclose};
   H5Handle ftype{H5Dget_type(ds.id), H5Tclose};
@@ -745,6 +650,11 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
     r.index[{run.record.governor, run.record.run_index}] = k;
   }
   if (n > 0) H5Dvlen_reclaim(mtype.id, space.id, H5P_DEFAULT, buf.data());
+}
+
+void ResultsFile::Impl::CheckRunsBound(const internal::H5Reader& rd) const {
+  const Impl& r = *this;
+  H5Handle ds{H5Dopen2(file, "runs", H5P_DEFAULT), H5Dclose};
   // The runs table and its attributes are bound: the attributes are what ltsg writes, the rows
   // hash to results_sha256 (campaign_files.hpp, ResultsSha256).
   for (const auto& [a, want] : {std::pair<const char*, std::string>{"units", RunsUnits()},
@@ -760,7 +670,7 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
                       want));
   }
   {
-    std::vector<RunRecord> records;
+    std::vector<record::RunRecord> records;
     records.reserve(r.runs.size());
     for (const ResultsRun& run : r.runs) records.push_back(run.record);
     const std::string h = ResultsSha256(records, r.info.governors);
@@ -773,11 +683,14 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
                             "edited or damaged",
                             h.substr(0, 12), r.info.results_sha256.substr(0, 12)));
   }
+}
 
+void ResultsFile::Impl::CheckTrajectoryArrays(const internal::H5Reader& rd) {
+  const hid_t f = file;
   // Trajectory arrays: shapes agree, offsets stay inside.
   hsize_t rows = 0;
   bool first = true;
-  for (const TrajectoryColumn& c : TrajectoryColumns()) {
+  for (const record::TrajectoryColumn& c : record::TrajectoryColumns()) {
     const std::string name = std::string("trajectories/") + c.name;
     if (H5Lexists(f, "trajectories", H5P_DEFAULT) <= 0 ||
         H5Lexists(f, name.c_str(), H5P_DEFAULT) <= 0)
@@ -806,8 +719,8 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
             fmt::format("is \"{}\", ltsg writes \"{}\": the file was edited", have, want));
     }
   }
-  r.total_rows = rows;
-  for (const ResultsRun& run : r.runs) {
+  total_rows = rows;
+  for (const ResultsRun& run : runs) {
     if (run.offset == -1 && run.rows == 0) continue;
     if (run.offset < 0 || run.rows < 0 ||
         static_cast<hsize_t>(run.offset) + static_cast<hsize_t>(run.rows) > rows)
@@ -815,6 +728,23 @@ ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>())
           fmt::format("run {} ({}): rows {} .. {} outside the {} stored", run.record.run_index,
                       run.record.governor, run.offset, run.offset + run.rows, rows));
   }
+}
+
+ResultsFile::ResultsFile(const fs::path& path) : impl_(std::make_unique<Impl>()) {
+  internal::QuietHdf5();
+  Impl& r = *impl_;
+  r.path = path;
+  std::error_code ec;
+  CheckExists(path.string(), ExitCode::kDataset);
+  if (!fs::is_regular_file(path, ec)) Bad(path, "", "is not a regular file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) Bad(path, "", "not an HDF5 file");
+  r.file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (r.file < 0) Bad(path, "", "cannot open as HDF5");
+  const internal::H5Reader rd(path.string(), ExitCode::kDataset);
+  r.ReadInfo(rd);
+  r.ReadRuns();
+  r.CheckRunsBound(rd);
+  r.CheckTrajectoryArrays(rd);
 }
 
 ResultsFile::~ResultsFile() = default;
@@ -829,7 +759,7 @@ long ResultsFile::Find(const std::string& governor, std::uint64_t run_index) con
   return it == impl_->index.end() ? -1 : static_cast<long>(it->second);
 }
 
-TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
+record::TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
   const Impl& r = *impl_;
   const ResultsRun& run = r.runs.at(i);
   if (run.offset < 0)
@@ -839,11 +769,11 @@ TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
                                  "with --retain full",
                                  r.info.retain));
   const hsize_t n = static_cast<hsize_t>(run.rows);
-  TrajectoryTable t;
-  t.values.resize(n * kTrajectoryColumns);
+  record::TrajectoryTable t;
+  t.values.resize(n * record::kTrajectoryColumns);
   std::vector<double> buf;
   std::vector<std::vector<double>> vnb;  // the stored VNB columns, checked below
-  for (const TrajectoryColumn& c : TrajectoryColumns()) {
+  for (const record::TrajectoryColumn& c : record::TrajectoryColumns()) {
     if (n == 0) continue;
     const std::string name = std::string("trajectories/") + c.name;
     H5Handle d{H5Dopen2(r.file, name.c_str(), H5P_DEFAULT), H5Dclose};
@@ -862,26 +792,26 @@ TrajectoryTable ResultsFile::Trajectory(std::size_t i) const {
     }
     for (hsize_t k = 0; k < n; ++k)
       std::copy(buf.data() + k * c.width, buf.data() + (k + 1) * c.width,
-                t.values.data() + k * kTrajectoryColumns + c.first);
+                t.values.data() + k * record::kTrajectoryColumns + c.first);
   }
   // Every reader gets what inspect approves: the ECI columns hash to the record's
   // trajectory_sha256, and the VNB columns are their rotation, bit for bit.
   const std::string where =
       fmt::format("trajectories (run {}, {})", run.record.run_index, run.record.governor);
-  const std::string h = TrajectorySha256(t);
+  const std::string h = record::TrajectorySha256(t);
   if (h != run.record.trajectory_sha256)
     Bad(r.path, where,
         fmt::format("hash {} differs from the record's trajectory_sha256 {}: the values were "
                     "changed or damaged",
                     h.substr(0, 12), run.record.trajectory_sha256.substr(0, 12)));
   std::size_t v = 0;
-  for (const TrajectoryColumn& c : TrajectoryColumns()) {
+  for (const record::TrajectoryColumn& c : record::TrajectoryColumns()) {
     if (c.first >= 0 || n == 0) continue;
     const std::vector<double>& stored = vnb[v++];
     for (hsize_t k = 0; k < n; ++k) {
-      const State rel = VnbOfRow(t.row(k), r.info.mu_km3_s2);
+      const State rel = record::RelativeVnbOfRow(t.row(k), r.info.mu_km3_s2);
       for (int e = 0; e < 3; ++e) {
-        const double want = Canonical(rel[(c.first == -1 ? 0 : 3) + e]);
+        const double want = record::Canonical(rel[(c.first == -1 ? 0 : 3) + e]);
         const double have = stored[k * 3 + static_cast<std::size_t>(e)];
         if (std::bit_cast<std::uint64_t>(want) != std::bit_cast<std::uint64_t>(have))
           Bad(r.path, fmt::format("{} {}", where, c.name),

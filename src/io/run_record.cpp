@@ -38,7 +38,7 @@ json StateJson(const State& x) {
 
 // The run's identity, its outcome (sim::OutcomeFields()), its trajectory hash, then (with
 // timings) the wall-clock fields and the update-time histogram. This order is results_sha256's.
-json RecordJson(const RunRecord& r, bool with_timings) {
+json RecordJson(const record::RunRecord& r, bool with_timings) {
   json j;
   j["schema_version"] = kRecordSchemaVersion;
   j["run_index"] = r.run_index;
@@ -68,7 +68,7 @@ std::string RecordChecksum(nlohmann::json j) {
 }
 
 // The update-time histogram of a record (since results.h5; older records have none).
-void ReadHistogram(const json& j, const std::string& path, RunRecord* r) {
+void ReadHistogram(const json& j, const std::string& path, record::RunRecord* r) {
   if (!j.contains("update_time_histogram")) return;
   constexpr long long kLongMax = std::numeric_limits<long>::max();
   const json& h = j["update_time_histogram"];
@@ -117,21 +117,23 @@ std::filesystem::path TrajectoryPath(const std::filesystem::path& dir,
   return dir / "runs" / gov / fmt::format("run_{:06d}.trajectory.csv", k);
 }
 
-std::string RunRecordFileText(const RunRecord& r) {
+std::string RunRecordFileText(const record::RunRecord& r) {
   json j = RecordJson(r, true);
   j[kRecordChecksumKey] = RecordChecksum(nlohmann::json::parse(j.dump()));
   return j.dump(2) + "\n";
 }
 
-std::string DeterministicJson(const RunRecord& r) { return RecordJson(r, false).dump(); }
+std::string DeterministicJson(const record::RunRecord& r) { return RecordJson(r, false).dump(); }
 
-RunRecord ReadRunRecord(const std::string& path, bool require_checksum) {
+record::RunRecord ReadRunRecord(const std::string& path, bool require_checksum) {
   return ParseRunRecord(ReadTextFile(path), path, require_checksum);
 }
 
-RunRecord ParseRunRecord(const std::string& text, const std::string& path, bool require_checksum) {
+record::RunRecord ParseRunRecord(const std::string& text,
+                                 const std::string& path,
+                                 bool require_checksum) {
   const json j = internal::ParseJsonObject(text, path);
-  RunRecord r;
+  record::RunRecord r;
   // Every field is type- and range-checked before conversion: nlohmann's get<> of a float into
   // an integer is undefined behaviour (found by record_fuzzer).
   auto field = [&](const char* key) -> const json& {
@@ -183,7 +185,7 @@ RunRecord ParseRunRecord(const std::string& text, const std::string& path, bool 
   return r;
 }
 
-std::string ResultsSha256(const std::vector<RunRecord>& records,
+std::string ResultsSha256(const std::vector<record::RunRecord>& records,
                           const std::vector<std::string>& governors) {
   digest::Sha256 h;
   for (const auto& g : governors)
@@ -192,9 +194,9 @@ std::string ResultsSha256(const std::vector<RunRecord>& records,
   return h.HexDigest();
 }
 
-std::vector<RunRecord> ReadAllRecords(const std::filesystem::path& dir,
-                                      const std::vector<std::string>& governors) {
-  std::vector<RunRecord> out;
+std::vector<record::RunRecord> ReadAllRecords(const std::filesystem::path& dir,
+                                              const std::vector<std::string>& governors) {
+  std::vector<record::RunRecord> out;
   for (const auto& g : governors) {
     const fs::path gdir = dir / "runs" / g;
     if (!fs::exists(gdir)) continue;

@@ -27,6 +27,26 @@
 #include "run/json_file.hpp"
 
 namespace ltsg::run {
+
+const char* RetainName(Retain r) {
+  return r == Retain::kNone ? "none" : r == Retain::kFull ? "full" : "summary";
+}
+
+std::optional<Retain> ParseRetain(const std::string& name) {
+  if (name == "none") return Retain::kNone;
+  if (name == "summary") return Retain::kSummary;
+  if (name == "full") return Retain::kFull;
+  return std::nullopt;
+}
+
+const char* FormatName(TrajectoryFormat f) { return f == TrajectoryFormat::kCsv ? "csv" : "h5"; }
+
+std::optional<TrajectoryFormat> ParseFormat(const std::string& name) {
+  if (name == "h5") return TrajectoryFormat::kH5;
+  if (name == "csv") return TrajectoryFormat::kCsv;
+  return std::nullopt;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -39,18 +59,16 @@ using io::ReadAllRecords;
 using io::ReadRunRecord;
 using io::RecordPath;
 using io::RemoveStaleTemporaries;
-using io::Retain;
-using io::RetainName;
-using io::RunRecord;
 using io::TrajectoryPath;
 using io::WriteFileAtomic;
+using record::RunRecord;
 
 std::string ReadText(const fs::path& p) { return io::ReadTextFile(p.string()); }
 
 json Manifest(const Scenario& sc,
               const CampaignOptions& o,
               Retain retain,
-              io::TrajectoryFormat format) {
+              TrajectoryFormat format) {
   json m = json::parse(io::ProgramIdentityJson());
   m["kind"] = "campaign";
   m["scenario"] = sc.name;
@@ -67,10 +85,10 @@ json Manifest(const Scenario& sc,
   m["governors"] = o.governors;
   m["shard"] = fmt::format("{}/{}", o.shard_index, o.shard_count);
   m["retain"] = RetainName(retain);
-  m["format"] = io::FormatName(format);
+  m["format"] = FormatName(format);
   if (std::find(o.governors.begin(), o.governors.end(), "ltsg") != o.governors.end()) {
     const fs::path models =
-        fs::absolute(o.models_dir.empty() ? io::DefaultModelDir(sc) : o.models_dir);
+        fs::absolute(o.models_dir.empty() ? run::DefaultModelDir(sc) : o.models_dir);
     m["models"] = models.lexically_normal().string();
     std::error_code ec;
     m["models_sha256"] =
@@ -109,11 +127,13 @@ void CheckCompatible(const fs::path& dir, const json& want) {
 
 // A trajectory read from `source` for results.h5, checked against its record: a damaged or
 // foreign one is never copied.
-io::TrajectoryTable Checked(io::TrajectoryTable t, const RunRecord& r, const std::string& source) {
+record::TrajectoryTable Checked(record::TrajectoryTable t,
+                                const RunRecord& r,
+                                const std::string& source) {
   return io::CheckedTrajectory(std::move(t), r, source);
 }
 
-io::TrajectoryTable StagedTrajectory(const fs::path& dir, const RunRecord& r) {
+record::TrajectoryTable StagedTrajectory(const fs::path& dir, const RunRecord& r) {
   const fs::path p = io::StagedTrajectoryPath(dir, r.governor, r.run_index);
   return Checked(io::ReadStagedTrajectory(p), r, p.string());
 }
@@ -126,17 +146,17 @@ RunRecord FlyCase(const Scenario& sc,
                   const std::string& gov_name,
                   std::uint64_t seed,
                   std::uint64_t run_index,
-                  io::TrajectoryTable* trajectory,
+                  record::TrajectoryTable* trajectory,
                   const learn::PredictorModel* predictor_model,
                   const std::atomic<bool>* cancel) {
   const sim::DispersedStart d = DispersedStartOf(sc, model, seed, run_index, cancel);
   const GovernorInstance gov = MakeGovernor(gov_name, sc, model, certificate, predictor_model);
   const sim::MissionResult m =
       sim::RunMission(model, gov.get(), d.deputy_eci, MissionOptionsOf(sc, seed, run_index));
-  RunRecord r = io::RecordOfMission(sc.hash, {gov_name, seed, run_index, d.draws}, m);
+  RunRecord r = record::RecordOfMission(sc.hash, {gov_name, seed, run_index, d.draws}, m);
   r.rejected = d.rejected;
   r.relative_eci = d.relative_eci;
-  if (trajectory != nullptr) *trajectory = io::TableOf(m.trajectory);
+  if (trajectory != nullptr) *trajectory = record::TableOf(m.trajectory);
   return r;
 }
 
@@ -147,9 +167,9 @@ namespace {
 struct KeptFiles {
   fs::path dir;
   Retain retain = Retain::kSummary;
-  io::TrajectoryFormat format = io::TrajectoryFormat::kH5;
-  bool full_h5() const { return retain == Retain::kFull && format == io::TrajectoryFormat::kH5; }
-  bool full_csv() const { return retain == Retain::kFull && format == io::TrajectoryFormat::kCsv; }
+  TrajectoryFormat format = TrajectoryFormat::kH5;
+  bool full_h5() const { return retain == Retain::kFull && format == TrajectoryFormat::kH5; }
+  bool full_csv() const { return retain == Retain::kFull && format == TrajectoryFormat::kCsv; }
   fs::path Trajectory(const std::string& g, std::uint64_t k) const {
     return full_h5() ? io::StagedTrajectoryPath(dir, g, k) : TrajectoryPath(dir, g, k);
   }
@@ -160,7 +180,7 @@ struct KeptFiles {
 bool OpenCampaignDirectory(const Scenario& sc, const CampaignOptions& o, KeptFiles* kept) {
   const fs::path& dir = kept->dir;
   kept->retain = o.retain.value_or(Retain::kSummary);
-  kept->format = o.format.value_or(io::TrajectoryFormat::kH5);
+  kept->format = o.format.value_or(TrajectoryFormat::kH5);
   if (!fs::exists(dir / "manifest.json")) {
     if (fs::exists(dir) && !fs::is_empty(dir))
       throw InputError(dir.string(), "--out",
@@ -177,15 +197,15 @@ bool OpenCampaignDirectory(const Scenario& sc, const CampaignOptions& o, KeptFil
                      fmt::format("the campaign keeps \"{}\" and its runs so far were kept that "
                                  "way; resume without --retain (or with --retain {})",
                                  retain, retain));
-  kept->retain = io::ParseRetain(retain).value_or(Retain::kSummary);
+  kept->retain = ParseRetain(retain).value_or(Retain::kSummary);
   // Campaigns of an ltsg without results.h5 kept CSV trajectories.
   const std::string format = have.value("format", std::string("csv"));
-  if (o.format && format != io::FormatName(*o.format))
+  if (o.format && format != FormatName(*o.format))
     throw InputError((dir / "manifest.json").string(), "--format",
                      fmt::format("the campaign keeps its trajectories as \"{}\"; resume "
                                  "without --format (or with --format {})",
                                  format, format));
-  kept->format = io::ParseFormat(format).value_or(io::TrajectoryFormat::kCsv);
+  kept->format = ParseFormat(format).value_or(TrajectoryFormat::kCsv);
   CheckCompatible(dir, Manifest(sc, o, kept->retain, kept->format));
   RemoveStaleTemporaries(dir);
   if (!fs::exists(dir / "summary.json")) return false;  // written last: complete when present
@@ -263,15 +283,15 @@ void WriteAggregates(const Scenario& sc, const CampaignOptions& o, const KeptFil
            r.run_index >= static_cast<std::uint64_t>(o.runs);
   });
   SortRecords(&records, o.governors);
-  io::WriteCampaignAggregates(dir, sc, SummarizeCampaign(sc, o.seed, o.runs, o.governors, records),
-                              records,
-                              kept.full_h5()    ? "full"
-                              : kept.full_csv() ? "csv"
-                                                : RetainName(kept.retain),
-                              kept.full_h5() ? io::TrajectorySource([&](const RunRecord& r) {
-                                return std::optional<io::TrajectoryTable>(StagedTrajectory(dir, r));
-                              })
-                                             : io::TrajectorySource());
+  io::WriteCampaignAggregates(
+      dir, sc, SummarizeCampaign(sc, o.seed, o.runs, o.governors, records), records,
+      kept.full_h5()    ? "full"
+      : kept.full_csv() ? "csv"
+                        : RetainName(kept.retain),
+      kept.full_h5() ? io::TrajectorySource([&](const RunRecord& r) {
+        return std::optional<record::TrajectoryTable>(StagedTrajectory(dir, r));
+      })
+                     : io::TrajectorySource());
   // results.h5 holds the trajectories now (summary.json, written last, says it is complete).
   if (kept.full_h5())
     for (const RunRecord& r : records)
@@ -316,7 +336,7 @@ CampaignResult RunCampaign(const Scenario& sc,
   const std::size_t finished = RunTasks(
       todo.size(), o.jobs, cancel, resumed, total,
       [&](std::size_t i) {
-        io::TrajectoryTable traj;
+        record::TrajectoryTable traj;
         const RunRecord r = FlyCase(sc, flight.model(), flight.certificate(), todo[i].gov, o.seed,
                                     todo[i].run, kept.retain == Retain::kFull ? &traj : nullptr,
                                     predictor_model ? &*predictor_model : nullptr, cancel);
@@ -460,7 +480,7 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
   const bool full_h5 = first.value("retain", std::string()) == "full" &&
                        first.value("format", std::string("csv")) == "h5";
   std::map<std::string, io::ResultsFile> shard_results;
-  auto trajectory = [&](const RunRecord& r) -> std::optional<io::TrajectoryTable> {
+  auto trajectory = [&](const RunRecord& r) -> std::optional<record::TrajectoryTable> {
     const fs::path d = shard_of.at({r.run_index, r.governor});
     if (fs::exists(io::StagedTrajectoryPath(d, r.governor, r.run_index)))
       return StagedTrajectory(d, r);
@@ -537,7 +557,7 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
   const bool csv_hashes = !m.contains("format");
   std::vector<RunRecord> out;
   for (const auto& g : m["governors"].get<std::vector<std::string>>()) {
-    io::TrajectoryTable traj;
+    record::TrajectoryTable traj;
     RunRecord fresh = FlyCase(sc, model, flight.certificate(), g, m["seed"].get<std::uint64_t>(), k,
                               &traj, predictor_model ? &*predictor_model : nullptr);
     if (csv_hashes) fresh.trajectory_sha256 = Sha256Hex(io::TrajectoryCsv(traj));

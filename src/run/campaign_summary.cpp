@@ -9,15 +9,15 @@
 namespace ltsg::run {
 namespace {
 
-std::optional<io::Percentiles> PercentilesOf(const std::vector<double>& v) {
+std::optional<record::Percentiles> PercentilesOf(const std::vector<double>& v) {
   if (v.empty()) return std::nullopt;
-  return io::Percentiles{Percentile(v, 0.50), Percentile(v, 0.95), Percentile(v, 0.99),
-                         Percentile(v, 1.0)};
+  return record::Percentiles{Percentile(v, 0.50), Percentile(v, 0.95), Percentile(v, 0.99),
+                             Percentile(v, 1.0)};
 }
 
-io::GovernorSummary SummarizeGovernor(const std::string& g,
-                                      const std::vector<io::RunRecord>& records) {
-  io::GovernorSummary s;
+record::GovernorSummary SummarizeGovernor(const std::string& g,
+                                          const std::vector<record::RunRecord>& records) {
+  record::GovernorSummary s;
   s.governor = g;
   double dv = 0.0, tsum = 0.0, tinf = 0.0, tver = 0.0, tbis = 0.0;
   auto worst = [](std::optional<double>* w, const std::optional<double>& v) {
@@ -25,7 +25,7 @@ io::GovernorSummary SummarizeGovernor(const std::string& g,
   };
   std::vector<double> dvs, tmeans, tmaxes;  // per run: the percentiles' samples
   LogHistogram every_update;                // every active update of every run
-  for (const io::RunRecord& r : records) {
+  for (const record::RunRecord& r : records) {
     if (r.governor != g) continue;
     ++s.runs;
     s.successes += r.success ? 1 : 0;
@@ -68,36 +68,38 @@ io::GovernorSummary SummarizeGovernor(const std::string& g,
   // histogram (written by an older ltsg).
   if (every_update.count() > 0 && every_update.count() == s.totals.active_updates)
     s.update_time_s_percentiles =
-        io::Percentiles{every_update.Quantile(0.50), every_update.Quantile(0.95),
-                        every_update.Quantile(0.99), s.update_time_max_s};
+        record::Percentiles{every_update.Quantile(0.50), every_update.Quantile(0.95),
+                            every_update.Quantile(0.99), s.update_time_max_s};
   return s;
 }
 
 }  // namespace
 
-void SortRecords(std::vector<io::RunRecord>* records, const std::vector<std::string>& governors) {
-  std::sort(records->begin(), records->end(), [&](const io::RunRecord& a, const io::RunRecord& b) {
-    if (a.run_index != b.run_index) return a.run_index < b.run_index;
-    const auto ia = std::find(governors.begin(), governors.end(), a.governor);
-    const auto ib = std::find(governors.begin(), governors.end(), b.governor);
-    return ia < ib;
-  });
+void SortRecords(std::vector<record::RunRecord>* records,
+                 const std::vector<std::string>& governors) {
+  std::sort(records->begin(), records->end(),
+            [&](const record::RunRecord& a, const record::RunRecord& b) {
+              if (a.run_index != b.run_index) return a.run_index < b.run_index;
+              const auto ia = std::find(governors.begin(), governors.end(), a.governor);
+              const auto ib = std::find(governors.begin(), governors.end(), b.governor);
+              return ia < ib;
+            });
 }
 
-io::CampaignSummary SummarizeCampaign(const config::Scenario& sc,
-                                      std::uint64_t seed,
-                                      int runs,
-                                      const std::vector<std::string>& governors,
-                                      std::vector<io::RunRecord> records) {
+record::CampaignSummary SummarizeCampaign(const config::Scenario& sc,
+                                          std::uint64_t seed,
+                                          int runs,
+                                          const std::vector<std::string>& governors,
+                                          std::vector<record::RunRecord> records) {
   SortRecords(&records, governors);
-  io::CampaignSummary s;
+  record::CampaignSummary s;
   s.scenario = sc.name;
   s.scenario_hash = sc.hash;
   if (sc.has_faults()) s.faults_hash = sc.faults_hash;
   s.seed = seed;
   s.runs = runs;
   std::set<std::uint64_t> counted;
-  for (const io::RunRecord& r : records) {
+  for (const record::RunRecord& r : records) {
     if (counted.insert(r.run_index).second) {  // the dispersion is per run, not per governor
       s.drawn += r.draws;
       s.rejected += r.rejected;

@@ -103,7 +103,7 @@ io::RelabelProvenance RelabelProvenanceOf(const Scenario& sc,
                                           const std::string& models_dir,
                                           int round) {
   if (round < 1) throw InputError("--round", std::to_string(round), "must be >= 1");
-  const std::string dir = models_dir.empty() ? io::DefaultModelDir(sc) : models_dir;
+  const std::string dir = models_dir.empty() ? run::DefaultModelDir(sc) : models_dir;
   const governor::HybridOptions h = HybridOptionsOf(sc);
   io::RelabelProvenance p;
   fs::path name = fs::path(dir).lexically_normal();

@@ -69,7 +69,7 @@ std::optional<learn::PredictorModel> PredictorModelFor(const std::vector<std::st
                                                        const config::Scenario& sc,
                                                        const std::string& models_dir) {
   if (std::find(governors.begin(), governors.end(), "ltsg") == governors.end()) return std::nullopt;
-  return io::ReadModel(models_dir.empty() ? io::DefaultModelDir(sc) : models_dir, &sc);
+  return io::ReadModel(models_dir.empty() ? run::DefaultModelDir(sc) : models_dir, &sc);
 }
 
 }  // namespace ltsg::run

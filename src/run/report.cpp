@@ -56,15 +56,15 @@ struct RunSource {
   static ReportRun FromCsv(const fs::path& p,
                            long k,
                            const std::string& status,
-                           const std::optional<io::RunRecord>& record = std::nullopt) {
+                           const std::optional<record::RunRecord>& record = std::nullopt) {
     return ReportRun{k, status, [p, record]() {
-                       io::TrajectoryTable t = io::ReadTrajectoryCsv(p.string());
+                       record::TrajectoryTable t = io::ReadTrajectoryCsv(p.string());
                        return record ? io::CheckedTrajectory(std::move(t), *record, p.string()) : t;
                      }};
   }
 };
 
-ReportRow RowOf(const io::GovernorSummary& g, const std::string& inference) {
+ReportRow RowOf(const record::GovernorSummary& g, const std::string& inference) {
   ReportRow r;
   r.governor = g.governor;
   r.runs = g.runs;
@@ -105,7 +105,7 @@ ReportRow RowOf(const io::MissionSummary& s) {
 void ReadCampaign(const fs::path& dir, int max_runs, ReportData* out) {
   out->kind = "campaign";
   const json m = internal::ReadJsonFile(dir / "manifest.json");
-  const io::CampaignSummary s = io::ReadCampaignSummary((dir / "summary.json").string());
+  const record::CampaignSummary s = io::ReadCampaignSummary((dir / "summary.json").string());
   const std::string scenario_toml = (dir / "config.resolved.toml").string();
   out->scenario = config::ParseScenario(io::ReadTextFile(scenario_toml), scenario_toml);
   const RunSource source(dir);
@@ -125,12 +125,12 @@ void ReadCampaign(const fs::path& dir, int max_runs, ReportData* out) {
       if (!fs::exists(p))
         throw InputError((dir / "results.h5").string(), fmt::format("run {} ({})", k, g),
                          "no trajectory kept: run the campaign with --retain full");
-      const io::RunRecord record =
+      const record::RunRecord record =
           io::ReadRunRecord(io::RecordPath(dir, g, static_cast<std::uint64_t>(k)).string());
       in.runs.push_back(RunSource::FromCsv(p, k, sim::ToString(record.status), record));
     }
     out->inputs.push_back(std::move(in));
-    const io::GovernorSummary* gs = s.Find(g);
+    const record::GovernorSummary* gs = s.Find(g);
     if (gs == nullptr)
       throw InputError((dir / "summary.json").string(), "governors." + g, "missing");
     out->spread.push_back(*gs);
@@ -190,7 +190,7 @@ void WriteReportData(const std::vector<ReportInput>& inputs,
                    "run,t_s,v_km,n_km,b_km,dist_chief_km,speed_chief_km_s,dist_target_km,"
                    "speed_target_km_s,u_km_s2,t_back_s,h1,h2_km_s2,h3_km_s\n");
     for (const ReportRun& run : in.runs) {
-      const io::TrajectoryTable table = run.load();
+      const record::TrajectoryTable table = run.load();
       const std::size_t n = table.rows();
       const std::size_t k = std::max<std::size_t>(
           1, (n + static_cast<std::size_t>(max_rows) - 1) / static_cast<std::size_t>(max_rows));
@@ -305,12 +305,12 @@ std::string SpreadMarkdown(const ReportData& report) {
       "## Spread over runs\n\n| governor | success rate (Wilson 95 %) | delta-V p50 / p95 / p99 / "
       "max (km/s) | update p50 / p95 / p99 / max, every update (ms) | worst update of a run p50 / "
       "p95 / p99 / max (ms) |\n|---|---|---|---|---|\n";
-  auto pct = [](const std::optional<io::Percentiles>& p, double scale, const char* f) {
+  auto pct = [](const std::optional<record::Percentiles>& p, double scale, const char* f) {
     if (!p) return std::string("-");
     return fmt::format(fmt::runtime(fmt::format("{{:{0}}} / {{:{0}}} / {{:{0}}} / {{:{0}}}", f)),
                        scale * p->p50, scale * p->p95, scale * p->p99, scale * p->max);
   };
-  for (const io::GovernorSummary& g : report.spread)
+  for (const record::GovernorSummary& g : report.spread)
     s += fmt::format("| {} | {}/{} [{:.3f}, {:.3f}] | {} | {} | {} |\n", g.governor, g.successes,
                      g.runs, g.success_rate_wilson95.first, g.success_rate_wilson95.second,
                      pct(g.delta_v_km_s_percentiles, 1.0, ".4f"),

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/run/scenario_options.hpp"
 
+#include <filesystem>
+
 namespace ltsg::run {
 
 governor::ClosedLoopModel GovernorModelOf(const config::Scenario& s,
@@ -25,6 +27,17 @@ governor::HybridOptions HybridOptionsOf(const config::Scenario& s) {
   static_cast<governor::HybridRule&>(o) = s.hybrid;
   o.tsg = s.tsg;
   return o;
+}
+
+std::string DefaultModelDir(const config::Scenario& sc) {
+  const std::filesystem::path scen_dir = std::filesystem::path(sc.source).parent_path();
+  if (!sc.models_dir.empty()) {
+    const std::filesystem::path p(sc.models_dir);
+    return (p.is_absolute() ? p : scen_dir / p).lexically_normal().string();
+  }
+  return ((scen_dir.empty() ? std::filesystem::path(".") : scen_dir) / ".." / "models" / sc.name)
+      .lexically_normal()
+      .string();
 }
 
 }  // namespace ltsg::run

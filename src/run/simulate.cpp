@@ -71,8 +71,8 @@ void WriteSimulateOutputs(const std::string& dir,
   info.mu_km3_s2 = sc.closed_loop.mu_km3_s2;
   io::ResultsWriter h5(std::filesystem::path(staging.path()) / "results.h5", info);
   for (const auto& [label, r] : flown) {
-    const io::TrajectoryTable t = io::TableOf(r.trajectory);
-    h5.Add(io::RecordOfMission(sc.hash, label, r), &t);
+    const record::TrajectoryTable t = record::TableOf(r.trajectory);
+    h5.Add(record::RecordOfMission(sc.hash, label, r), &t);
   }
   h5.Commit();
   staging.Commit();
@@ -132,7 +132,7 @@ std::vector<FlownMission> Simulate(const config::Scenario& sc,
     if (r.status == sim::MissionStatus::kInfeasibleStart)
       throw InputError(sc.source, options.run_index ? "dispersion" : "deputy.dr_eci_km", r.message);
     flown.push_back(
-        {io::MissionLabel{g, options.seed, options.run_index, start.draws}, std::move(r)});
+        {record::MissionLabel{g, options.seed, options.run_index, start.draws}, std::move(r)});
   }
   return flown;
 }

@@ -174,7 +174,7 @@ TrainingData LoadTrainingData(const config::Scenario& sc, const TrainPredictorOp
                          fmt::format("is the same dataset as {} (content_sha256 {}): each "
                                      "dataset is given once, or its windows would count twice",
                                      o.data[i], d.datasets.back().content_sha256.substr(0, 12)));
-    io::CheckDatasetMatchesScenario(d.datasets.back(), sc);
+    CheckDatasetMatchesScenario(d.datasets.back(), sc);
     d.files += (d.files.empty() ? "" : ", ") + path;
     d.hashes += (d.hashes.empty() ? "" : "+") + d.datasets.back().content_sha256;
   }

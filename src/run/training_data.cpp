@@ -7,7 +7,9 @@
 #include <string>
 #include <utility>
 
+#include "ltsg/astro/kepler.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/constraints/constraint_set.hpp"
 
 namespace ltsg::run {
 
@@ -63,6 +65,50 @@ learn::TrajectoryTable TrainingTable(const std::vector<io::Dataset>& datasets,
                                  time, chief, deputy, t_back, prev);
   table.start = std::move(start);
   return table;
+}
+
+namespace {
+
+[[noreturn]] void BadDataset(const std::string& file,
+                             const std::string& field,
+                             const std::string& why) {
+  throw InputError(file, field, why, ExitCode::kDataset);
+}
+
+}  // namespace
+
+void CheckDatasetMatchesScenario(const io::Dataset& d, const config::Scenario& sc) {
+  if (d.scenario_hash != sc.hash)
+    BadDataset(d.path, "attribute scenario_hash",
+               fmt::format("dataset flown with scenario \"{}\" ({}), not {} ({})", d.scenario_name,
+                           d.scenario_hash.substr(0, 12), sc.source, sc.hash.substr(0, 12)));
+  const double period = astro::KeplerOrbit(sc.chief, sc.closed_loop.mu_km3_s2).period_s();
+  if (!(std::abs(d.period_s - period) <= 1e-9 * period))
+    BadDataset(d.path, "attribute period_s",
+               fmt::format("= {} s, but the scenario's Chief period is {} s: the file was edited",
+                           d.period_s, period));
+  if (d.p_tsg_s != sc.update_period_s)
+    BadDataset(
+        d.path, "attribute p_tsg_s",
+        fmt::format(
+            "= {} s, but the scenario's governor.update_period_s is {} s: the file was edited",
+            d.p_tsg_s, sc.update_period_s));
+  const double sign = constraints::SideSign(sc.closed_loop.constraints.approach);
+  for (std::size_t i = 0; i < d.t_back_s.size(); ++i) {
+    if (sign * d.t_back_s[i] < 0.0)
+      BadDataset(d.path, "/samples/t_back_s",
+                 fmt::format(
+                     "row {}: label {} is on the other side of 0 than the scenario's approach "
+                     "({})",
+                     i, d.t_back_s[i], constraints::ToString(sc.closed_loop.constraints.approach)));
+    if (d.relabel && sign * d.t_back_prev_s[i] < 0.0)
+      BadDataset(
+          d.path, "/samples/t_back_prev_s",
+          fmt::format("row {}: shift {} is on the other side of 0 than the scenario's approach "
+                      "({})",
+                      i, d.t_back_prev_s[i],
+                      constraints::ToString(sc.closed_loop.constraints.approach)));
+  }
 }
 
 }  // namespace ltsg::run

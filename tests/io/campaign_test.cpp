@@ -23,6 +23,7 @@ using run::FlyCase;
 using run::MergeCampaigns;
 using run::ParseShard;
 using run::RerunCase;
+using run::Retain;
 using run::RunCampaign;
 namespace {
 
@@ -146,8 +147,8 @@ TEST_F(CampaignTest, EitherVerificationFliesTheSameRuns) {
   ASSERT_TRUE(RunCampaign(full, of).complete);
   for (int k = 0; k < 3; ++k) {
     const std::string run = "runs/tsg/run_00000" + std::to_string(k) + ".json";
-    const RunRecord c = ReadRunRecord((fs::path(oc.out_dir) / run).string());
-    const RunRecord f = ReadRunRecord((fs::path(of.out_dir) / run).string());
+    const record::RunRecord c = ReadRunRecord((fs::path(oc.out_dir) / run).string());
+    const record::RunRecord f = ReadRunRecord((fs::path(of.out_dir) / run).string());
     EXPECT_FALSE(c.trajectory_sha256.empty());
     EXPECT_EQ(c.trajectory_sha256, f.trajectory_sha256) << run;
     EXPECT_EQ(c.delta_v_km_s, f.delta_v_km_s) << run;
@@ -170,15 +171,16 @@ TEST_F(CampaignTest, StoredInitialStateIsTheStateFlownAndRerunReproducesIt) {
   o.runs = 3;
   o.retain = Retain::kFull;
   ASSERT_TRUE(RunCampaign(sc, o).complete);
-  const RunRecord r = ReadRunRecord((fs::path(o.out_dir) / "runs/tsg/run_000002.json").string());
+  const record::RunRecord r =
+      ReadRunRecord((fs::path(o.out_dir) / "runs/tsg/run_000002.json").string());
   // The first trajectory row (results.h5) holds the Deputy state actually integrated.
   const io::ResultsFile results(fs::path(o.out_dir) / "results.h5");
   const long i2 = results.Find("tsg", 2);
   ASSERT_GE(i2, 0);
-  const io::TrajectoryTable traj = results.Trajectory(static_cast<std::size_t>(i2));
+  const record::TrajectoryTable traj = results.Trajectory(static_cast<std::size_t>(i2));
   ASSERT_GT(traj.rows(), 0u);
   for (int i = 0; i < 6; ++i) EXPECT_EQ(traj.row(0)[7 + i], r.deputy_eci[i]) << i;
-  EXPECT_EQ(io::TrajectorySha256(traj), r.trajectory_sha256);
+  EXPECT_EQ(record::TrajectorySha256(traj), r.trajectory_sha256);
   EXPECT_FALSE(fs::exists(io::StagedTrajectoryPath(o.out_dir, "tsg", 2)));
   // And it is the dispersed draw of (seed, run index).
   const auto& model = testing::ShippedModel("leo");
@@ -211,16 +213,16 @@ TEST_F(CampaignTest, ShardsMergeIntoOneResultsFileWithEveryTrajectory) {
   EXPECT_EQ(m.info().results_sha256, ResultsHash(whole.out_dir));
   ASSERT_EQ(m.runs().size(), 6u);  // 3 runs x (tsg, none)
   for (std::size_t i = 0; i < m.runs().size(); ++i) {
-    const RunRecord& r = m.runs()[i].record;
+    const record::RunRecord& r = m.runs()[i].record;
     const long j = w.Find(r.governor, r.run_index);
     ASSERT_GE(j, 0);
     EXPECT_EQ(DeterministicJson(r),
               DeterministicJson(w.runs()[static_cast<std::size_t>(j)].record));
     // Bit for bit (NaN included, hence the hash rather than ==).
-    EXPECT_EQ(TrajectorySha256(m.Trajectory(i)),
-              TrajectorySha256(w.Trajectory(static_cast<std::size_t>(j))))
+    EXPECT_EQ(record::TrajectorySha256(m.Trajectory(i)),
+              record::TrajectorySha256(w.Trajectory(static_cast<std::size_t>(j))))
         << i;
-    EXPECT_EQ(TrajectorySha256(m.Trajectory(i)), r.trajectory_sha256) << i;
+    EXPECT_EQ(record::TrajectorySha256(m.Trajectory(i)), r.trajectory_sha256) << i;
   }
   EXPECT_NO_THROW(m.Validate());
   // Every update's time travels in the records: percentiles over all of them.
@@ -232,7 +234,7 @@ TEST_F(CampaignTest, ShardsMergeIntoOneResultsFileWithEveryTrajectory) {
   EXPECT_LE(q["p95"].get<double>(), q["p99"].get<double>());
   EXPECT_LE(q["p99"].get<double>(), 1.01 * q["max"].get<double>());
   EXPECT_EQ(q["max"], g["update_time_max_s"]);
-  const RunRecord r0 = ReadRunRecord(RecordPath(merged, "tsg", 0).string());
+  const record::RunRecord r0 = ReadRunRecord(RecordPath(merged, "tsg", 0).string());
   EXPECT_EQ(r0.update_time_histogram.count(), r0.active_updates);
   EXPECT_EQ(ParseRunRecord(RunRecordFileText(r0), "copy").update_time_histogram.bins(),
             r0.update_time_histogram.bins());

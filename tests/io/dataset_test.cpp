@@ -25,6 +25,7 @@
 namespace ltsg::io {
 namespace {
 using run::CampaignProgress;
+using run::CheckDatasetMatchesScenario;
 using run::DatasetOptions;
 using run::GenerateDataset;
 

@@ -41,8 +41,10 @@ std::vector<sim::TrajectorySample> Samples(std::size_t n) {
   return v;
 }
 
-RunRecord Record(const std::string& gov, std::uint64_t k, const TrajectoryTable* t) {
-  RunRecord r;
+record::RunRecord Record(const std::string& gov,
+                         std::uint64_t k,
+                         const record::TrajectoryTable* t) {
+  record::RunRecord r;
   r.governor = gov;
   r.run_index = k;
   r.seed = 9;
@@ -57,7 +59,7 @@ RunRecord Record(const std::string& gov, std::uint64_t k, const TrajectoryTable*
   r.delta_v_km_s = 1.25;
   r.relative_eci << 1, 2, 3, 4, 5, 6;
   r.update_time_mean_s = 1e-4;
-  if (t != nullptr) r.trajectory_sha256 = TrajectorySha256(*t);
+  if (t != nullptr) r.trajectory_sha256 = record::TrajectorySha256(*t);
   return r;
 }
 
@@ -90,32 +92,32 @@ class ResultsFileTest : public ::testing::Test {
 
 TEST(TrajectoryHash, IsOfTheBinaryValuesAndStreamsLikeTheTable) {
   const auto s = Samples(1000);  // more than one 315-row block
-  const TrajectoryTable t = TableOf(s);
-  EXPECT_EQ(TrajectorySha256(s), TrajectorySha256(t));
-  EXPECT_EQ(TrajectorySha256(t),
+  const record::TrajectoryTable t = record::TableOf(s);
+  EXPECT_EQ(record::TrajectorySha256(s), record::TrajectorySha256(t));
+  EXPECT_EQ(record::TrajectorySha256(t),
             digest::Sha256Hex(std::string_view(reinterpret_cast<const char*>(t.values.data()),
                                                t.values.size() * sizeof(double))));
   auto changed = s;
   changed[999].deputy[0] = std::nextafter(changed[999].deputy[0], 1e9);  // one ulp
-  EXPECT_NE(TrajectorySha256(changed), TrajectorySha256(s));
+  EXPECT_NE(record::TrajectorySha256(changed), record::TrajectorySha256(s));
   // NaN payloads do not enter the hash.
   auto payload = s;
   std::uint64_t bits = 0x7ff8000000000abcULL;
   std::memcpy(&payload[3].h.h3, &bits, sizeof bits);
-  EXPECT_EQ(TrajectorySha256(payload), TrajectorySha256(s));
-  EXPECT_EQ(TrajectorySha256(std::vector<sim::TrajectorySample>{}),
+  EXPECT_EQ(record::TrajectorySha256(payload), record::TrajectorySha256(s));
+  EXPECT_EQ(record::TrajectorySha256(std::vector<sim::TrajectorySample>{}),
             "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
 TEST(TrajectoryCsv, OfTheTableIsTheMissionsCsv) {
   sim::MissionResult m;
   m.trajectory = Samples(20);
-  EXPECT_EQ(TrajectoryCsv(m), TrajectoryCsv(TableOf(m.trajectory)));
+  EXPECT_EQ(TrajectoryCsv(m), TrajectoryCsv(record::TableOf(m.trajectory)));
   EXPECT_NE(TrajectoryCsv(m).find(",nan\n"), std::string::npos);
 }
 
 TEST_F(ResultsFileTest, RoundTripsRecordsAndTrajectories) {
-  const TrajectoryTable a = TableOf(Samples(5000)), b = TableOf(Samples(7));
+  const record::TrajectoryTable a = record::TableOf(Samples(5000)), b = record::TableOf(Samples(7));
   {
     ResultsWriter w(dir_ / "results.h5", Info());
     w.Add(Record("tsg", 0, &a), &a);
@@ -129,12 +131,12 @@ TEST_F(ResultsFileTest, RoundTripsRecordsAndTrajectories) {
   EXPECT_EQ(f.info().governors, (std::vector<std::string>{"tsg", "ltsg"}));
   // The writer hashes what it holds: the runs table binds results_sha256, whatever info said.
   EXPECT_NE(f.info().results_sha256, "def");
-  std::vector<RunRecord> records;
+  std::vector<record::RunRecord> records;
   for (const ResultsRun& run : f.runs()) records.push_back(run.record);
   EXPECT_EQ(f.info().results_sha256, ResultsSha256(records, f.info().governors));
   ASSERT_EQ(f.runs().size(), 3u);
-  const RunRecord want = Record("tsg", 1, nullptr);
-  const RunRecord& got = f.runs()[2].record;
+  const record::RunRecord want = Record("tsg", 1, nullptr);
+  const record::RunRecord& got = f.runs()[2].record;
   EXPECT_EQ(DeterministicJson(got), DeterministicJson(want));
   EXPECT_FALSE(got.dock_time_s.has_value());
   EXPECT_EQ(got.message, want.message);
@@ -143,8 +145,9 @@ TEST_F(ResultsFileTest, RoundTripsRecordsAndTrajectories) {
   EXPECT_EQ(f.Find("ltsg", 0), 1);
   EXPECT_EQ(f.Find("ltsg", 1), -1);
   EXPECT_EQ(f.Trajectory(0).values.size(), a.values.size());
-  EXPECT_EQ(TrajectorySha256(f.Trajectory(0)), TrajectorySha256(a));  // NaN included
-  EXPECT_EQ(TrajectorySha256(f.Trajectory(1)), TrajectorySha256(b));
+  EXPECT_EQ(record::TrajectorySha256(f.Trajectory(0)),
+            record::TrajectorySha256(a));  // NaN included
+  EXPECT_EQ(record::TrajectorySha256(f.Trajectory(1)), record::TrajectorySha256(b));
   EXPECT_THROW(f.Trajectory(2), InputError);
   EXPECT_NE(f.Validate().find("every kept trajectory"), std::string::npos);
 }
@@ -155,7 +158,7 @@ TEST_F(ResultsFileTest, AnUncommittedWriterLeavesNothing) {
 }
 
 TEST_F(ResultsFileTest, ValidateFindsAChangedValue) {
-  const TrajectoryTable a = TableOf(Samples(50));
+  const record::TrajectoryTable a = record::TableOf(Samples(50));
   {
     ResultsWriter w(dir_ / "results.h5", Info());
     w.Add(Record("tsg", 0, &a), &a);
@@ -203,11 +206,11 @@ TEST_F(ResultsFileTest, OtherFilesAreRefusedWithTheirReason) {
 }
 
 TEST_F(ResultsFileTest, StagedTrajectoriesRoundTripAndRefuseTruncation) {
-  const TrajectoryTable a = TableOf(Samples(33));
+  const record::TrajectoryTable a = record::TableOf(Samples(33));
   const fs::path p = dir_ / "run.trajectory.bin";
   WriteStagedTrajectory(p, a);
   EXPECT_EQ(ReadStagedTrajectory(p).values.size(), a.values.size());
-  EXPECT_EQ(TrajectorySha256(ReadStagedTrajectory(p)), TrajectorySha256(a));
+  EXPECT_EQ(record::TrajectorySha256(ReadStagedTrajectory(p)), record::TrajectorySha256(a));
   fs::resize_file(p, fs::file_size(p) - 8);
   EXPECT_THROW(ReadStagedTrajectory(p), InputError);
   {

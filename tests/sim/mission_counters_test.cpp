@@ -38,12 +38,12 @@ TEST(MissionCounters, AddSumsAndKeepsTheLargestMaximum) {
 }
 
 TEST(MissionCounters, RecordsWriteAndReadEveryCounter) {
-  io::RunRecord r;
+  record::RunRecord r;
   r.governor = "tsg";
   r.status = sim::MissionStatus::kSuccess;
   long next = 1;
   for (const CounterField& f : CounterFields()) r.*f.member = next++;
-  const io::RunRecord back = io::ParseRunRecord(io::RunRecordFileText(r), "test.json");
+  const record::RunRecord back = io::ParseRunRecord(io::RunRecordFileText(r), "test.json");
   EXPECT_EQ(static_cast<const MissionCounters&>(back), static_cast<const MissionCounters&>(r));
 }
 
@@ -51,8 +51,8 @@ TEST(MissionCounters, RecordsWriteAndReadEveryCounter) {
 // about one period ahead (docs/performance.md): counted as a recovered update.
 TEST(MissionCounters, RecoveredUpdatesAreTheUpdatesThatBackedOff) {
   const auto& sc = testing::ShippedScenario("leo");
-  const io::RunRecord r = run::FlyCase(sc, testing::ShippedModel("leo"),
-                                       &testing::ShippedCertificate("leo"), "tsg", 7, 15, nullptr);
+  const record::RunRecord r = run::FlyCase(
+      sc, testing::ShippedModel("leo"), &testing::ShippedCertificate("leo"), "tsg", 7, 15, nullptr);
   EXPECT_GT(r.recovered_updates, 0);
   EXPECT_LT(r.recovered_updates, r.active_updates);
   EXPECT_EQ(r.violations, 0);

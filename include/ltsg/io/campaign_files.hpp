@@ -20,24 +20,14 @@
 #include "ltsg/config/scenario.hpp"
 #include "ltsg/io/campaign_summary.hpp"
 #include "ltsg/io/run_record.hpp"
+#include "ltsg/record/trajectory_table.hpp"
 
 namespace ltsg::io {
 
-/// Per-run files a campaign keeps.
-enum class Retain { kNone, kSummary, kFull };
-const char* RetainName(Retain r);  ///< "none", "summary", "full"
-std::optional<Retain> ParseRetain(const std::string& name);
-
-/// Where kept trajectories go: into results.h5 (kH5) or one CSV per run (kCsv).
-enum class TrajectoryFormat { kH5, kCsv };
-const char* FormatName(TrajectoryFormat f);  ///< "h5", "csv"
-std::optional<TrajectoryFormat> ParseFormat(const std::string& name);
-
-struct TrajectoryTable;
-
 /// The kept trajectory of a record for results.h5, or nullopt when it goes elsewhere (CSV) or
 /// is not kept.
-using TrajectorySource = std::function<std::optional<TrajectoryTable>(const RunRecord&)>;
+using TrajectorySource =
+    std::function<std::optional<record::TrajectoryTable>(const record::RunRecord&)>;
 
 /// Writes results.h5, runs.csv, failures.csv and summary.json (atomically, summary.json last)
 /// for `records`, sorted as run::SortRecords sorts them, and their `summary`
@@ -45,8 +35,8 @@ using TrajectorySource = std::function<std::optional<TrajectoryTable>(const RunR
 /// holds ("full" when `trajectories` gives them); `trajectories` may be empty (none kept).
 void WriteCampaignAggregates(const std::filesystem::path& dir,
                              const config::Scenario& scenario,
-                             const CampaignSummary& summary,
-                             const std::vector<RunRecord>& records,
+                             const record::CampaignSummary& summary,
+                             const std::vector<record::RunRecord>& records,
                              const std::string& retain = "summary",
                              const TrajectorySource& trajectories = {});
 

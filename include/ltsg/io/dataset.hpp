@@ -84,11 +84,6 @@ struct DatasetResult {
 /// Returns the split of each of `n` trajectories: 60/20/20, a permutation seeded by `seed`.
 std::vector<std::uint8_t> SplitTrajectories(std::size_t n, std::uint64_t seed);
 
-/// Checks that a dataset was flown with this scenario: its scenario hash, and the attributes
-/// outside its content hash that a model depends on (the Chief period and P_TSG, against the
-/// scenario's own) and the side of its labels. Throws InputError (exit 4) naming the attribute.
-void CheckDatasetMatchesScenario(const Dataset& d, const config::Scenario& sc);
-
 /// Assembles `<path>.parts/` into the HDF5 file (atomically) under an exclusive lock file, so
 /// that of several shards finishing together exactly one assembles. Returns assembled = false
 /// while parts are missing or another process holds the lock; throws InputError when a previous

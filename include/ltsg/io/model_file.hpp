@@ -32,9 +32,4 @@ learn::PredictorModel ParseModelManifest(std::string_view text,
                                          const std::string& source,
                                          std::vector<std::string>* weights_sha256 = nullptr);
 
-/// The directory --governor ltsg uses for `scenario` without --models: learning.models_dir,
-/// or models/<scenario.name> beside the scenario file's directory; relative paths are taken
-/// from the scenario file's directory.
-std::string DefaultModelDir(const config::Scenario& scenario);
-
 }  // namespace ltsg::io

@@ -11,13 +11,14 @@
 #include "ltsg/config/scenario.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/io/run_record.hpp"
+#include "ltsg/record/trajectory_table.hpp"
 #include "ltsg/sim/mission.hpp"
 
 namespace ltsg::io {
 
 /// Returns summary.json: the keys the README lists, then the initial shift and the work done.
 std::string MissionSummaryJson(const config::Scenario& scenario,
-                               const MissionLabel& label,
+                               const record::MissionLabel& label,
                                const sim::MissionResult& result);
 
 /// A mission's summary.json, read back: its identity, its outcome (the fields of
@@ -27,7 +28,7 @@ std::string MissionSummaryJson(const config::Scenario& scenario,
 struct MissionSummary {
   std::string scenario;
   std::string scenario_hash;
-  MissionLabel label;
+  record::MissionLabel label;
   sim::MissionOutcome outcome;
   std::string inference_precision;  ///< "" when not recorded
   std::string inference_isa;
@@ -37,12 +38,12 @@ MissionSummary ReadMissionSummary(const std::string& path);
 
 /// Returns trajectory.csv: one row per control step, units in the header, ECI.
 std::string TrajectoryCsv(const sim::MissionResult& result);
-struct TrajectoryTable;
+
 /// The same from a table (results_file.hpp) of the same values.
-std::string TrajectoryCsv(const TrajectoryTable& table);
+std::string TrajectoryCsv(const record::TrajectoryTable& table);
 
 /// Reads a trajectory.csv. Throws InputError naming the file and line on a malformed row.
-TrajectoryTable ReadTrajectoryCsv(const std::string& path);
+record::TrajectoryTable ReadTrajectoryCsv(const std::string& path);
 
 /// Returns manifest.json: program version, git commit, compiler, build type, scenario hash, seed
 /// and the command line.

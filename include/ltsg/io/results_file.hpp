@@ -14,66 +14,24 @@
 #include <vector>
 
 #include "ltsg/io/run_record.hpp"
-#include "ltsg/sim/mission.hpp"
+#include "ltsg/record/trajectory_table.hpp"
 
 namespace ltsg::io {
-
-/// Values per trajectory row, in trajectory.csv's column order: t_s, chief ECI (6), deputy ECI
-/// (6), virtual target ECI (6), u_km_s2 (3), t_back_s, h1, h2_km_s2, h3_km_s.
-inline constexpr int kTrajectoryColumns = 26;
-
-/// A trajectory as row-major rows of kTrajectoryColumns doubles. NaN is stored as one quiet NaN
-/// (0x7ff8000000000000) so that its hash does not depend on a payload.
-struct TrajectoryTable {
-  std::vector<double> values;
-  std::size_t rows() const { return values.size() / kTrajectoryColumns; }
-  const double* row(std::size_t i) const { return values.data() + i * kTrajectoryColumns; }
-};
-
-TrajectoryTable TableOf(const std::vector<sim::TrajectorySample>& trajectory);
-
-/// One array of a trajectory as results.h5 names it (docs/results.md): `width` values of each
-/// row from value `first` of a TrajectoryTable row, or derived from the row (first < 0: the
-/// relative state in the Chief's rotating VNB frame, -1 position, -2 velocity). Python's
-/// trajectory dicts use the same table.
-struct TrajectoryColumn {
-  const char* name;
-  int width;  ///< columns of the array (1: a vector)
-  int first;
-  const char* units;
-  const char* frame;
-  const char* description;
-};
-std::span<const TrajectoryColumn> TrajectoryColumns();
-
-/// SHA-256 of the table's values as IEEE-754 binary64, little-endian, row after row
-/// (docs/results.md, "Trajectory hash"). Equal tables, equal hashes; nothing is formatted.
-std::string TrajectorySha256(const TrajectoryTable& table);
 
 /// `table`, read from `source`, when it is `record`'s trajectory (its TrajectorySha256 is the
 /// record's trajectory_sha256); otherwise InputError (exit 4) naming the source and the run: a
 /// truncated, edited or foreign trajectory is never used.
-TrajectoryTable CheckedTrajectory(TrajectoryTable table,
-                                  const RunRecord& record,
-                                  const std::string& source);
-/// The same hash streamed from the samples, without building the table.
-std::string TrajectorySha256(const std::vector<sim::TrajectorySample>& trajectory);
-
-/// The record of a flown mission: every counter, outcome and timing, and the trajectory hash.
-/// relative_eci is X_d(t0) - X_c(t0) when the trajectory was recorded; `rejected` stays 0 (the
-/// caller knows the dispersion).
-RunRecord RecordOfMission(const std::string& scenario_hash,
-                          const MissionLabel& label,
-                          const sim::MissionResult& mission);
-
+record::TrajectoryTable CheckedTrajectory(record::TrajectoryTable table,
+                                          const record::RunRecord& record,
+                                          const std::string& source);
 /// A campaign run's trajectory until results.h5 holds it (runs/<gov>/run_<K>.trajectory.bin):
 /// "LTSGTRJ1", the row count (uint64), then the values. Written atomically.
 std::filesystem::path StagedTrajectoryPath(const std::filesystem::path& dir,
                                            const std::string& governor,
                                            std::uint64_t run_index);
-void WriteStagedTrajectory(const std::filesystem::path& path, const TrajectoryTable& table);
+void WriteStagedTrajectory(const std::filesystem::path& path, const record::TrajectoryTable& table);
 /// Throws InputError naming the file on a bad header or size.
-TrajectoryTable ReadStagedTrajectory(const std::filesystem::path& path);
+record::TrajectoryTable ReadStagedTrajectory(const std::filesystem::path& path);
 
 /// What the root attributes of results.h5 say.
 struct ResultsInfo {
@@ -101,11 +59,11 @@ class ResultsWriter {
 
   /// Adds one record and, when given, its trajectory (whose hash must be the record's).
   /// Errors are IoError naming the file and the free space on its disk.
-  void Add(const RunRecord& record, const TrajectoryTable* trajectory);
+  void Add(const record::RunRecord& record, const record::TrajectoryTable* trajectory);
   void Commit();
 
  private:
-  void AddUnnamed(const RunRecord& record, const TrajectoryTable* trajectory);
+  void AddUnnamed(const record::RunRecord& record, const record::TrajectoryTable* trajectory);
   void CommitUnnamed();
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -113,7 +71,7 @@ class ResultsWriter {
 
 /// One row of the runs table as results.h5 holds it, for readers of the file.
 struct ResultsRun {
-  RunRecord record;
+  record::RunRecord record;
   std::int64_t offset = 0;  ///< first trajectory row, or -1 when the trajectory is not kept
   std::int64_t rows = 0;
 };
@@ -132,7 +90,7 @@ class ResultsFile {
   /// Index into runs() of (governor, run_index), or -1.
   long Find(const std::string& governor, std::uint64_t run_index) const;
   /// The trajectory of runs()[i]; throws InputError when it is not kept.
-  TrajectoryTable Trajectory(std::size_t i) const;
+  record::TrajectoryTable Trajectory(std::size_t i) const;
   /// Every check of `ltsg inspect`: schema, shapes, offsets, attributes, and each kept
   /// trajectory's hash against its record. Returns a human-readable description.
   std::string Validate() const;

@@ -23,8 +23,17 @@
 namespace ltsg::run {
 
 using config::Scenario;
-using io::Retain;
-using io::RunRecord;
+using record::RunRecord;
+
+/// Per-run files a campaign keeps.
+enum class Retain { kNone, kSummary, kFull };
+const char* RetainName(Retain r);  ///< "none", "summary", "full"
+std::optional<Retain> ParseRetain(const std::string& name);
+
+/// Where kept trajectories go: into results.h5 (kH5) or one CSV per run (kCsv).
+enum class TrajectoryFormat { kH5, kCsv };
+const char* FormatName(TrajectoryFormat f);  ///< "h5", "csv"
+std::optional<TrajectoryFormat> ParseFormat(const std::string& name);
 
 struct CampaignOptions {
   int runs = 100;                                ///< run indices 0 .. runs-1
@@ -41,7 +50,7 @@ struct CampaignOptions {
   std::optional<Retain> retain;
   /// Where --retain full keeps trajectories: results.h5 (default) or one CSV per run. Resuming
   /// with another value than the manifest's is refused, like retain.
-  std::optional<io::TrajectoryFormat> format;
+  std::optional<TrajectoryFormat> format;
   std::string command;  ///< recorded in the manifest
 };
 
@@ -62,7 +71,7 @@ RunRecord FlyCase(const Scenario& scenario,
                   const std::string& governor,
                   std::uint64_t seed,
                   std::uint64_t run_index,
-                  io::TrajectoryTable* trajectory,
+                  record::TrajectoryTable* trajectory,
                   const learn::PredictorModel* predictor_model = nullptr,
                   const std::atomic<bool>* cancel = nullptr);
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The statistics of a campaign (docs/campaigns.md, "Summary statistics"): from the records to
-// io::CampaignSummary, which io writes as summary.json.
+// record::CampaignSummary, which io writes as summary.json.
 #pragma once
 
 #include <cstdint>
@@ -15,14 +15,15 @@ namespace ltsg::run {
 
 /// Orders records by run index, then by the order of `governors` (the order of runs.csv,
 /// results.h5 and results_sha256).
-void SortRecords(std::vector<io::RunRecord>* records, const std::vector<std::string>& governors);
+void SortRecords(std::vector<record::RunRecord>* records,
+                 const std::vector<std::string>& governors);
 
 /// Rates, Wilson intervals, means, percentiles and counter totals per governor, and
 /// results_sha256, of `records` (any order) of a campaign of `runs` runs.
-io::CampaignSummary SummarizeCampaign(const config::Scenario& scenario,
-                                      std::uint64_t seed,
-                                      int runs,
-                                      const std::vector<std::string>& governors,
-                                      std::vector<io::RunRecord> records);
+record::CampaignSummary SummarizeCampaign(const config::Scenario& scenario,
+                                          std::uint64_t seed,
+                                          int runs,
+                                          const std::vector<std::string>& governors,
+                                          std::vector<record::RunRecord> records);
 
 }  // namespace ltsg::run

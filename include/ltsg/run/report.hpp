@@ -21,8 +21,8 @@ namespace ltsg::run {
 /// The plotted runs of one governor, each read when its turn comes (memory: one run).
 struct ReportRun {
   long run_index = 0;
-  std::string status;                         ///< the record's ("success", "not_docked", ...)
-  std::function<io::TrajectoryTable()> load;  ///< read when its turn comes (memory: one run)
+  std::string status;                             ///< the record's ("success", "not_docked", ...)
+  std::function<record::TrajectoryTable()> load;  ///< read when its turn comes (memory: one run)
 };
 
 struct ReportInput {
@@ -70,9 +70,9 @@ struct ReportData {
   std::string source;  ///< the directory as given
   config::Scenario scenario;
   std::vector<ReportRow> rows;
-  std::vector<ReportInput> inputs;          ///< the runs to plot, per governor
-  std::vector<io::GovernorSummary> spread;  ///< campaign: per governor
-  std::vector<std::string> summaries_json;  ///< per governor: what report.json carries
+  std::vector<ReportInput> inputs;              ///< the runs to plot, per governor
+  std::vector<record::GovernorSummary> spread;  ///< campaign: per governor
+  std::vector<std::string> summaries_json;      ///< per governor: what report.json carries
 };
 
 /// Reads a campaign directory (results.h5 with --retain full, or trajectory CSVs) or a

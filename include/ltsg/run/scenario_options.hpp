@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "ltsg/config/scenario.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
@@ -27,5 +28,10 @@ sim::MissionOptions MissionOptionsOf(const config::Scenario& s,
 /// The L-TSG options of a scenario: its [learning] parameters with its current TSG options
 /// (so that a TSG option changed after loading reaches the hybrid governor's fallback too).
 governor::HybridOptions HybridOptionsOf(const config::Scenario& s);
+
+/// The directory --governor ltsg uses for `scenario` without --models: learning.models_dir,
+/// or models/<scenario.name> beside the scenario file's directory; relative paths are taken
+/// from the scenario file's directory.
+std::string DefaultModelDir(const config::Scenario& scenario);
 
 }  // namespace ltsg::run

@@ -26,7 +26,7 @@ struct SimulateOptions {
 };
 
 struct FlownMission {
-  io::MissionLabel label;  ///< governor, seed, run index and draws, as summary.json has them
+  record::MissionLabel label;  ///< governor, seed, run index and draws, as summary.json has them
   sim::MissionResult result;
 };
 

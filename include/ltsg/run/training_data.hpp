@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "ltsg/config/scenario.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/learn/training_set.hpp"
 
@@ -18,5 +19,10 @@ namespace ltsg::run {
 learn::TrajectoryTable TrainingTable(const std::vector<io::Dataset>& datasets,
                                      learn::FeatureSet features,
                                      double shift_sign);
+
+/// Checks that a dataset was flown with this scenario: its scenario hash, and the attributes
+/// outside its content hash that a model depends on (the Chief period and P_TSG, against the
+/// scenario's own) and the side of its labels. Throws InputError (exit 4) naming the attribute.
+void CheckDatasetMatchesScenario(const io::Dataset& d, const config::Scenario& sc);
 
 }  // namespace ltsg::run
