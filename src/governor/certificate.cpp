@@ -89,135 +89,157 @@ double ContractionFactor(const ClosedLoopModel& model,
   return rho;
 }
 
-}  // namespace
-
-void CertificateOptions::Validate() const {
-  LTSG_CHECK_ARG(max_shift_s > 0.0 && std::isfinite(max_shift_s), "max_shift_s must be > 0");
-  LTSG_CHECK_ARG(min_shift_s > 0.0 && min_shift_s < max_shift_s, "min_shift_s in (0, max_shift_s)");
-  LTSG_CHECK_ARG(shift_ratio > 1.0 && std::isfinite(shift_ratio), "shift_ratio must be > 1");
-  LTSG_CHECK_ARG(phase_step_s > 0.0 && std::isfinite(phase_step_s), "phase_step_s must be > 0");
-  LTSG_CHECK_ARG(floor_safety >= 1.0, "floor_safety must be >= 1");
-  LTSG_CHECK_ARG(rho_margin >= 0.0, "rho_margin must be >= 0");
-  LTSG_CHECK_ARG(check_every_steps >= 1, "check_every_steps must be >= 1");
-}
-
-TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
-                                         const CertificateOptions& options)
-    : options_(options) {
-  options.Validate();
-  const auto start = std::chrono::steady_clock::now();
-  const astro::ChiefEphemeris& eph = model.ephemeris();
-  const int n = eph.size();
-  const double dt = model.dt_s();
-  const double mu = model.options().mu_km3_s2;
-  const auto& c = model.constraints().options();
-
-  // 1. Jacobians of the closed-loop step at every node.
-  std::vector<Matrix6> jx(static_cast<std::size_t>(n));
-  std::vector<Matrix63> ju(static_cast<std::size_t>(n));
+// The Chief's orbit over the table's nodes (step 1 of the construction): extremes widened by
+// kExtremaSlack, and the perigee and apogee nodes.
+struct OrbitExtrema {
   double r_min = std::numeric_limits<double>::infinity();
+  double r_max = 0.0;
   double v_max = 0.0, a_max = 0.0, turn_max = 0.0, jerk_max = 0.0;
   int perigee = 0, apogee = 0;
-  double r_max = 0.0;
+};
+
+// 1. Jacobians of the closed-loop step at every node, and the orbit's extremes.
+OrbitExtrema ScanNodes(const ClosedLoopModel& model,
+                       std::vector<Matrix6>* jx,
+                       std::vector<Matrix63>* ju) {
+  const astro::ChiefEphemeris& eph = model.ephemeris();
+  const int n = eph.size();
+  const double mu = model.options().mu_km3_s2;
+  jx->assign(static_cast<std::size_t>(n), Matrix6::Zero());
+  ju->assign(static_cast<std::size_t>(n), Matrix63::Zero());
+  OrbitExtrema o;
   for (int j = 0; j < n; ++j) {
     const State x = eph.NodeState(j);
-    StepJacobians(model, x, &jx[j], &ju[j]);
+    StepJacobians(model, x, &(*jx)[j], &(*ju)[j]);
     const Vector3 r = Position(x), v = Velocity(x);
     const Vector3 a = astro::TwoBodyAcceleration(r, mu);
     const double rn = r.norm();
-    if (rn < r_min) {
-      r_min = rn;
-      perigee = j;
+    if (rn < o.r_min) {
+      o.r_min = rn;
+      o.perigee = j;
     }
-    if (rn > r_max) {
-      r_max = rn;
-      apogee = j;
+    if (rn > o.r_max) {
+      o.r_max = rn;
+      o.apogee = j;
     }
-    v_max = std::max(v_max, v.norm());
-    a_max = std::max(a_max, a.norm());
-    turn_max = std::max(turn_max, v.cross(a).norm() / v.squaredNorm());
-    jerk_max = std::max(jerk_max, (astro::GravityGradient(r, mu) * v).norm());
+    o.v_max = std::max(o.v_max, v.norm());
+    o.a_max = std::max(o.a_max, a.norm());
+    o.turn_max = std::max(o.turn_max, v.cross(a).norm() / v.squaredNorm());
+    o.jerk_max = std::max(o.jerk_max, (astro::GravityGradient(r, mu) * v).norm());
   }
-  v_max *= kExtremaSlack;
-  a_max *= kExtremaSlack;
-  turn_max *= kExtremaSlack;
-  jerk_max *= kExtremaSlack;
+  o.v_max *= kExtremaSlack;
+  o.a_max *= kExtremaSlack;
+  o.turn_max *= kExtremaSlack;
+  o.jerk_max *= kExtremaSlack;
+  return o;
+}
 
-  // 2. Common Lyapunov matrix: the DARE solution at a few characteristic nodes; keep the one
-  //    whose worst-case contraction over the whole orbit is smallest.
-  summary_.rho = std::numeric_limits<double>::infinity();
-  for (int node : {0, perigee, apogee, n / 4, n / 2, 3 * n / 4}) {
+// 2. Common Lyapunov matrix: the DARE solution at a few characteristic nodes; keep the one
+//    whose worst-case contraction over the whole orbit is smallest. Fills rho, kappa_r,
+//    kappa_v, sigma, kappa_u and r_saturation.
+Matrix6 CommonLyapunov(const ClosedLoopModel& model,
+                       const std::vector<Matrix6>& jx,
+                       const std::vector<Matrix63>& ju,
+                       const OrbitExtrema& o,
+                       double rho_margin,
+                       CertificateSummary* summary) {
+  const int n = model.ephemeris().size();
+  Matrix6 best = Matrix6::Zero();
+  summary->rho = std::numeric_limits<double>::infinity();
+  for (int node : {0, o.perigee, o.apogee, n / 4, n / 2, 3 * n / 4}) {
     const Matrix6 S = SolveNodeDare(model, node);
     const double rho = ContractionFactor(model, S, jx, ju);
-    if (rho < summary_.rho) {
-      summary_.rho = rho;
-      S_ = S;
+    if (rho < summary->rho) {
+      summary->rho = rho;
+      best = S;
     }
   }
-  summary_.rho += options.rho_margin;
-  const Matrix6 S_inv = S_.inverse();
-  summary_.kappa_r = std::sqrt(MaxEigenvalue(S_inv.topLeftCorner<3, 3>()));
-  summary_.kappa_v = std::sqrt(MaxEigenvalue(S_inv.bottomRightCorner<3, 3>()));
-  summary_.sigma = std::sqrt(MaxEigenvalue(S_));
+  summary->rho += rho_margin;
+  const Matrix6 S_inv = best.inverse();
+  summary->kappa_r = std::sqrt(MaxEigenvalue(S_inv.topLeftCorner<3, 3>()));
+  summary->kappa_v = std::sqrt(MaxEigenvalue(S_inv.bottomRightCorner<3, 3>()));
+  summary->sigma = std::sqrt(MaxEigenvalue(best));
   for (int j = 0; j < n; ++j) {
     const GainMatrix& K = model.gains().NodeGain(j);
     const Matrix3 m = K * S_inv * K.transpose();
-    summary_.kappa_u = std::max(summary_.kappa_u, std::sqrt(MaxEigenvalue(m)));
+    summary->kappa_u = std::max(summary->kappa_u, std::sqrt(MaxEigenvalue(m)));
   }
-  summary_.r_saturation = c.u_max_km_s2 / summary_.kappa_u;
+  summary->r_saturation = model.constraints().options().u_max_km_s2 / summary->kappa_u;
+  return best;
+}
 
-  // 3. Per-step floor: one RK4 step from the tabulated virtual target against the table one
-  //    step later (RK4 truncation + Hermite interpolation), at mid-node phases where the
-  //    interpolation error peaks, times a safety factor.
+// 3. Per-step floor, km: one RK4 step from the tabulated virtual target against the table one
+//    step later (RK4 truncation + Hermite interpolation), at mid-node phases where the
+//    interpolation error peaks.
+double StepFloor(const ClosedLoopModel& model) {
+  const astro::ChiefEphemeris& eph = model.ephemeris();
   double floor = 0.0;
-  for (int j = 0; j < n; ++j) {
+  for (int j = 0; j < eph.size(); ++j) {
     const double t = (j + 0.5) * eph.step_s();
     const State xv = eph.StateAt(t);
-    floor = std::max(floor, (model.Propagate(xv, Vector3::Zero()) - eph.StateAt(t + dt)).norm());
+    floor = std::max(floor,
+                     (model.Propagate(xv, Vector3::Zero()) - eph.StateAt(t + model.dt_s())).norm());
   }
-  summary_.floor_km = options.floor_safety * floor;
+  return floor;
+}
 
-  // 4. Invariance: rho r + sigma (floor + c2 (a r)^2) <= r, where a r bounds the stage
-  //    deviation from the virtual target and c2 the second-order remainder per step.
-  const double a_dev =
-      kStageSlack * (summary_.kappa_r + dt * summary_.kappa_v + dt * dt * summary_.kappa_u);
-  const double e_max = a_dev * summary_.r_saturation;
+// 4. Invariance: rho r + sigma (floor + c2 (a r)^2) <= r, where a r bounds the stage deviation
+//    from the virtual target and c2 the second-order remainder per step. Fills r_invariant_lo
+//    and _hi; false (with the message) when no level is invariant.
+bool InvariantLevels(const ClosedLoopModel& model, double r_min, CertificateSummary* s) {
+  const double dt = model.dt_s();
+  const double mu = model.options().mu_km3_s2;
+  const double a_dev = kStageSlack * (s->kappa_r + dt * s->kappa_v + dt * dt * s->kappa_u);
+  const double e_max = a_dev * s->r_saturation;
   const double r_low = r_min - e_max;
   const double c2 = (dt + dt * dt) * kGravityHessianHalf * mu / std::pow(r_low, 4);
-  const double qa = summary_.sigma * c2 * a_dev * a_dev;
-  const double qb = -(1.0 - summary_.rho);
-  const double qc = summary_.sigma * summary_.floor_km;
+  const double qa = s->sigma * c2 * a_dev * a_dev;
+  const double qb = -(1.0 - s->rho);
+  const double qc = s->sigma * s->floor_km;
   const double disc = qb * qb - 4.0 * qa * qc;
-  if (summary_.rho >= 1.0 || disc <= 0.0) {
-    summary_.available = false;
-    summary_.message = "no invariant Lyapunov level: rho = " + std::to_string(summary_.rho);
-    summary_.build_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return;
+  if (s->rho >= 1.0 || disc <= 0.0) {
+    s->message = "no invariant Lyapunov level: rho = " + std::to_string(s->rho);
+    return false;
   }
-  summary_.r_invariant_lo = (-qb - std::sqrt(disc)) / (2.0 * qa);
-  summary_.r_invariant_hi = (-qb + std::sqrt(disc)) / (2.0 * qa);
+  s->r_invariant_lo = (-qb - std::sqrt(disc)) / (2.0 * qa);
+  s->r_invariant_hi = (-qb + std::sqrt(disc)) / (2.0 * qa);
   // Guard against cancellation in the small root.
-  summary_.r_invariant_lo = std::max(summary_.r_invariant_lo, qc / (-qb));
-  r_cap_ = std::min(summary_.r_saturation, summary_.r_invariant_hi);
+  s->r_invariant_lo = std::max(s->r_invariant_lo, qc / (-qb));
+  return true;
+}
 
-  // 5. Geometry of the tube around the shifted Chief orbit, tabulated over |s|.
+// 5. Geometry of the tube around the shifted Chief orbit, tabulated over |s|.
+struct TubeTable {
+  double radius_at_zero = 0.0;
+  double log_ratio = 0.0;
+  std::vector<double> radius;  // radius_ of TerminalCertificate
+};
+
+TubeTable TabulateTube(const ClosedLoopModel& model,
+                       const CertificateOptions& options,
+                       const OrbitExtrema& o,
+                       double kr,
+                       double kv,
+                       double r_cap) {
+  TubeTable tube;
+  const astro::ChiefEphemeris& eph = model.ephemeris();
+  const auto& c = model.constraints().options();
+  const double v_max = o.v_max, a_max = o.a_max, turn_max = o.turn_max, jerk_max = o.jerk_max;
   const double axis_sign = constraints::SideSign(c.approach);
-  shift_sign_ = model.shift_sign();  // the table covers shifts on the approach side
-  const double kr = summary_.kappa_r, kv = summary_.kappa_v;
+  const double shift_sign = model.shift_sign();  // shifts on the approach side
   const double h3_scale = kv + c.g2_1_s * kr;
-  const double tube_r_km = kr * r_cap_;  // largest position deviation the tube can have
+  const double tube_r_km = kr * r_cap;  // largest position deviation the tube can have
   const int n_phase = static_cast<int>(std::ceil(eph.period_s() / options.phase_step_s));
   const double dphase = eph.period_s() / n_phase;
   // Each cell [m_i, m_i * ratio] of |s| gets a radius valid for every shift in it and every
   // phase: each term is evaluated at the cell's midpoint and phase samples, then lowered by its
   // own Lipschitz bound over half the cell width (in s) and half the phase gap (in t).
-  radius_at_zero_ = std::max(0.0, (c.r_contact_km - v_max * options.min_shift_s) / kr);
-  log_ratio_ = std::log(options.shift_ratio);
+  tube.radius_at_zero = std::max(0.0, (c.r_contact_km - v_max * options.min_shift_s) / kr);
+  tube.log_ratio = std::log(options.shift_ratio);
   const int nodes = static_cast<int>(std::floor(
-                        std::log(options.max_shift_s / options.min_shift_s) / log_ratio_)) +
+                        std::log(options.max_shift_s / options.min_shift_s) / tube.log_ratio)) +
                     1;
-  radius_.resize(static_cast<std::size_t>(nodes));
+  tube.radius.resize(static_cast<std::size_t>(nodes));
   const double cos_a = std::cos(c.cone_half_angle_rad);
   // The Chief at each phase sample and its approach axis: the same for every shift cell.
   struct PhaseSample {
@@ -232,7 +254,7 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
   for (int i = 0; i < nodes; ++i) {
     const double m_lo = options.min_shift_s * std::pow(options.shift_ratio, i);
     const double m_hi = m_lo * options.shift_ratio;
-    const double s = shift_sign_ * (0.5 * (m_lo + m_hi));
+    const double s = shift_sign * (0.5 * (m_lo + m_hi));
     const double ds = 0.5 * (m_hi - m_lo);  // half width in s
     const double dp = 0.5 * dphase;         // half gap in phase
     // Lipschitz corrections (radius units) of each term over the cell and the phase gap.
@@ -265,13 +287,51 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
       }
       worst = std::min(worst, std::max(dock, inside));
     }
-    radius_[static_cast<std::size_t>(i)] = std::max(0.0, worst);
+    tube.radius[static_cast<std::size_t>(i)] = std::max(0.0, worst);
   }
-  summary_.shift_nodes = nodes;
+  return tube;
+}
+
+}  // namespace
+
+void CertificateOptions::Validate() const {
+  LTSG_CHECK_ARG(max_shift_s > 0.0 && std::isfinite(max_shift_s), "max_shift_s must be > 0");
+  LTSG_CHECK_ARG(min_shift_s > 0.0 && min_shift_s < max_shift_s, "min_shift_s in (0, max_shift_s)");
+  LTSG_CHECK_ARG(shift_ratio > 1.0 && std::isfinite(shift_ratio), "shift_ratio must be > 1");
+  LTSG_CHECK_ARG(phase_step_s > 0.0 && std::isfinite(phase_step_s), "phase_step_s must be > 0");
+  LTSG_CHECK_ARG(floor_safety >= 1.0, "floor_safety must be >= 1");
+  LTSG_CHECK_ARG(rho_margin >= 0.0, "rho_margin must be >= 0");
+  LTSG_CHECK_ARG(check_every_steps >= 1, "check_every_steps must be >= 1");
+}
+
+TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
+                                         const CertificateOptions& options)
+    : options_(options) {
+  options.Validate();
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::vector<Matrix6> jx;
+  std::vector<Matrix63> ju;
+  const OrbitExtrema orbit = ScanNodes(model, &jx, &ju);
+  S_ = CommonLyapunov(model, jx, ju, orbit, options.rho_margin, &summary_);
+  summary_.floor_km = options.floor_safety * StepFloor(model);
+  if (!InvariantLevels(model, orbit.r_min, &summary_)) {
+    summary_.available = false;
+    summary_.build_time_s = elapsed_s();
+    return;
+  }
+  r_cap_ = std::min(summary_.r_saturation, summary_.r_invariant_hi);
+  shift_sign_ = model.shift_sign();  // the table covers shifts on the approach side
+  TubeTable tube = TabulateTube(model, options, orbit, summary_.kappa_r, summary_.kappa_v, r_cap_);
+  radius_at_zero_ = tube.radius_at_zero;
+  log_ratio_ = tube.log_ratio;
+  radius_ = std::move(tube.radius);
+  summary_.shift_nodes = static_cast<int>(radius_.size());
   summary_.available = true;
   summary_.message = "available";
-  summary_.build_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary_.build_time_s = elapsed_s();
 }
 
 double TerminalCertificate::TableRadius(double t_back_s) const {

@@ -347,6 +347,129 @@ double CustomLoss(const std::vector<double>& y_hat,
   return mse / n + eta * pen / n;
 }
 
+// Where a phase's training stands: restored from a checkpoint or fresh.
+struct TrainingState {
+  int start_epoch = 1;
+  int best_epoch = 0;
+  int bad_epochs = 0;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<torch::Tensor> best_state;
+};
+
+// Restores the network, the optimizer and the state from a checkpoint of this training
+// (`fingerprint`); InputError naming the checkpoint when it is of another.
+void LoadCheckpoint(const fs::path& ckpt,
+                    const std::string& fingerprint,
+                    Net& net,
+                    torch::optim::Adam& opt,
+                    TrainingState* st,
+                    TrainResult* result) {
+  const std::string archive = ReadCheckpoint(ckpt);
+  torch::serialize::InputArchive a;
+  a.load_from(archive.data(), archive.size());
+  c10::IValue fp;
+  a.read("fingerprint", fp);
+  if (!fp.isString() || fp.toStringRef() != fingerprint)
+    throw InputError(ckpt.string(), "fingerprint",
+                     "checkpoint of a different training (" +
+                         (fp.isString() ? fp.toStringRef() : std::string("?")) + "), expected " +
+                         fingerprint);
+  torch::serialize::InputArchive am, ao, ab;
+  a.read("model", am);
+  net->load(am);
+  a.read("optimizer", ao);
+  opt.load(ao);
+  a.read("best", ab);
+  std::size_t i = 0;
+  for (torch::Tensor& t : st->best_state) ab.read(std::to_string(i++), t);
+  // A fresh tensor per key: reading into a defined tensor keeps its dtype.
+  auto get = [&](const char* key) {
+    torch::Tensor t;
+    a.read(key, t);
+    return t;
+  };
+  st->start_epoch = static_cast<int>(get("epoch").item<std::int64_t>()) + 1;
+  st->best_epoch = static_cast<int>(get("best_epoch").item<std::int64_t>());
+  st->bad_epochs = static_cast<int>(get("bad_epochs").item<std::int64_t>());
+  st->best = get("best_loss").item<double>();
+  const torch::Tensor th = get("train_history"), vh = get("validation_history");
+  result->train_history.assign(th.data_ptr<double>(), th.data_ptr<double>() + th.numel());
+  result->validation_history.assign(vh.data_ptr<double>(), vh.data_ptr<double>() + vh.numel());
+  result->resumed = true;
+  c10::IValue seconds;  // absent from checkpoints written before it was recorded
+  if (a.try_read("epoch_seconds", seconds) && seconds.isDouble())
+    result->epoch_seconds = seconds.toDouble();
+}
+
+// Writes the checkpoint after `epoch` (atomically, WriteCheckpoint).
+void SaveCheckpoint(const fs::path& ckpt,
+                    const std::string& fingerprint,
+                    Net& net,
+                    torch::optim::Adam& opt,
+                    const TrainingState& st,
+                    int epoch,
+                    int bad_epochs_recorded,
+                    const TrainResult& result) {
+  torch::serialize::OutputArchive a, am, ao, ab;
+  net->save(am);
+  opt.save(ao);
+  for (std::size_t i = 0; i < st.best_state.size(); ++i)
+    ab.write(std::to_string(i), st.best_state[i]);
+  a.write("fingerprint", c10::IValue(fingerprint));
+  a.write("model", am);
+  a.write("optimizer", ao);
+  a.write("best", ab);
+  a.write("epoch", torch::tensor(static_cast<std::int64_t>(epoch)));
+  a.write("best_epoch", torch::tensor(static_cast<std::int64_t>(st.best_epoch)));
+  a.write("bad_epochs", torch::tensor(static_cast<std::int64_t>(bad_epochs_recorded)));
+  a.write("best_loss", torch::tensor(st.best, torch::kDouble));
+  a.write("train_history", torch::tensor(result.train_history, torch::kDouble));
+  a.write("validation_history", torch::tensor(result.validation_history, torch::kDouble));
+  a.write("epoch_seconds", c10::IValue(result.epoch_seconds));
+  WriteCheckpoint(a, ckpt);
+}
+
+// One epoch over every train_stride-th training window, in an order drawn from (seed, epoch);
+// returns the mean training loss.
+double TrainEpoch(Net& net,
+                  torch::optim::Adam& opt,
+                  const TrajectoryTable& table,
+                  const std::vector<std::int64_t>& train_ends,
+                  int epoch,
+                  const HyperParams& hyper,
+                  const PhaseModel& m,
+                  const TrainOptions& options) {
+  const int w = m.spec.window;
+  const torch::ScalarType dtype = DtypeOf(options.precision);
+  std::vector<std::int64_t> epoch_ends;
+  // The epoch's generator is a function of (seed, epoch): a resumed run draws the same.
+  at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(EpochSeed(options.seed, epoch));
+  const std::size_t s = static_cast<std::size_t>(options.train_stride);
+  for (std::size_t i = static_cast<std::size_t>(epoch) % s; i < train_ends.size(); i += s)
+    epoch_ends.push_back(train_ends[i]);
+  const std::int64_t n = static_cast<std::int64_t>(epoch_ends.size());
+  const torch::Tensor perm = torch::randperm(n, gen, torch::TensorOptions().dtype(torch::kLong));
+  const std::int64_t* order = perm.data_ptr<std::int64_t>();
+  net->train();
+  double sum = 0.0;
+  std::int64_t counted = 0;
+  for (std::int64_t b = 0; b < n; b += hyper.batch) {
+    const std::int64_t count = std::min<std::int64_t>(hyper.batch, n - b);
+    if (count * w < 2) continue;  // BatchNorm needs two values per feature
+    const torch::Tensor x =
+        Gather(table, epoch_ends, order + b, static_cast<std::size_t>(count), w).to(dtype);
+    const torch::Tensor y =
+        Labels(table, epoch_ends, order + b, static_cast<std::size_t>(count), m).to(dtype);
+    opt.zero_grad();
+    torch::Tensor loss = Loss(net->forward(x, &gen), y, hyper.eta, options.penalty);
+    loss.backward();
+    opt.step();
+    sum += loss.item<double>() * static_cast<double>(count);
+    counted += count;
+  }
+  return counted > 0 ? sum / static_cast<double>(counted) : 0.0;
+}
+
 TrainResult TrainPhase(const TrajectoryTable& table,
                        const PhaseLayout& layout,
                        int phase,
@@ -392,89 +515,25 @@ TrainResult TrainPhase(const TrajectoryTable& table,
 
   Net net = MakeNet(options.architecture, table.feature_count, hyper.hidden, w, hyper.dropout,
                     options.precision);
-  const torch::ScalarType dtype = DtypeOf(options.precision);
   at::Generator init_gen = at::make_generator<at::CPUGeneratorImpl>(EpochSeed(options.seed, 0));
   InitParameters(net, init_gen);
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(hyper.learning_rate));
 
-  int start_epoch = 1, best_epoch = 0, bad_epochs = 0;
-  double best = std::numeric_limits<double>::infinity();
-  std::vector<torch::Tensor> best_state = StateOf(net);
+  TrainingState st;
+  st.best_state = StateOf(net);
   const std::string fingerprint = Fingerprint(table, phase, hyper, train_ends, options);
   const fs::path ckpt(options.checkpoint_path);
-  if (options.resume && !ckpt.empty() && fs::exists(ckpt)) {
-    const std::string archive = ReadCheckpoint(ckpt);
-    torch::serialize::InputArchive a;
-    a.load_from(archive.data(), archive.size());
-    c10::IValue fp;
-    a.read("fingerprint", fp);
-    if (!fp.isString() || fp.toStringRef() != fingerprint)
-      throw InputError(ckpt.string(), "fingerprint",
-                       "checkpoint of a different training (" +
-                           (fp.isString() ? fp.toStringRef() : std::string("?")) + "), expected " +
-                           fingerprint);
-    torch::serialize::InputArchive am, ao, ab;
-    a.read("model", am);
-    net->load(am);
-    a.read("optimizer", ao);
-    opt.load(ao);
-    a.read("best", ab);
-    std::size_t i = 0;
-    for (torch::Tensor& t : best_state) ab.read(std::to_string(i++), t);
-    // A fresh tensor per key: reading into a defined tensor keeps its dtype.
-    auto get = [&](const char* key) {
-      torch::Tensor t;
-      a.read(key, t);
-      return t;
-    };
-    start_epoch = static_cast<int>(get("epoch").item<std::int64_t>()) + 1;
-    best_epoch = static_cast<int>(get("best_epoch").item<std::int64_t>());
-    bad_epochs = static_cast<int>(get("bad_epochs").item<std::int64_t>());
-    best = get("best_loss").item<double>();
-    const torch::Tensor th = get("train_history"), vh = get("validation_history");
-    result.train_history.assign(th.data_ptr<double>(), th.data_ptr<double>() + th.numel());
-    result.validation_history.assign(vh.data_ptr<double>(), vh.data_ptr<double>() + vh.numel());
-    result.resumed = true;
-    c10::IValue seconds;  // absent from checkpoints written before it was recorded
-    if (a.try_read("epoch_seconds", seconds) && seconds.isDouble())
-      result.epoch_seconds = seconds.toDouble();
-  }
+  if (options.resume && !ckpt.empty() && fs::exists(ckpt))
+    LoadCheckpoint(ckpt, fingerprint, net, opt, &st, &result);
 
-  std::vector<std::int64_t> epoch_ends;
-  bool stopped = bad_epochs >= options.patience;
-  for (int epoch = start_epoch; epoch <= options.max_epochs && !stopped; ++epoch) {
+  bool stopped = st.bad_epochs >= options.patience;
+  for (int epoch = st.start_epoch; epoch <= options.max_epochs && !stopped; ++epoch) {
     if (options.cancel != nullptr && options.cancel->load()) {
       result.interrupted = true;
       break;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    // The epoch's generator is a function of (seed, epoch): a resumed run draws the same.
-    at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(EpochSeed(options.seed, epoch));
-    epoch_ends.clear();
-    const std::size_t s = static_cast<std::size_t>(options.train_stride);
-    for (std::size_t i = static_cast<std::size_t>(epoch) % s; i < train_ends.size(); i += s)
-      epoch_ends.push_back(train_ends[i]);
-    const std::int64_t n = static_cast<std::int64_t>(epoch_ends.size());
-    const torch::Tensor perm = torch::randperm(n, gen, torch::TensorOptions().dtype(torch::kLong));
-    const std::int64_t* order = perm.data_ptr<std::int64_t>();
-    net->train();
-    double sum = 0.0;
-    std::int64_t counted = 0;
-    for (std::int64_t b = 0; b < n; b += hyper.batch) {
-      const std::int64_t count = std::min<std::int64_t>(hyper.batch, n - b);
-      if (count * w < 2) continue;  // BatchNorm needs two values per feature
-      const torch::Tensor x =
-          Gather(table, epoch_ends, order + b, static_cast<std::size_t>(count), w).to(dtype);
-      const torch::Tensor y =
-          Labels(table, epoch_ends, order + b, static_cast<std::size_t>(count), m).to(dtype);
-      opt.zero_grad();
-      torch::Tensor loss = Loss(net->forward(x, &gen), y, hyper.eta, options.penalty);
-      loss.backward();
-      opt.step();
-      sum += loss.item<double>() * static_cast<double>(count);
-      counted += count;
-    }
-    const double train_loss = counted > 0 ? sum / static_cast<double>(counted) : 0.0;
+    const double train_loss = TrainEpoch(net, opt, table, train_ends, epoch, hyper, m, options);
     const double val_loss = EvalLoss(net, table, val_ends, w, m, options.penalty);
     const double epoch_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -482,54 +541,37 @@ TrainResult TrainPhase(const TrajectoryTable& table,
     result.train_history.push_back(train_loss);
     result.validation_history.push_back(val_loss);
     // A non-finite loss means divergence: stop and keep the best epoch so far.
-    const bool improved = std::isfinite(val_loss) && val_loss < best;
+    const bool improved = std::isfinite(val_loss) && val_loss < st.best;
     if (improved) {
-      best = val_loss;
-      best_epoch = epoch;
-      best_state = StateOf(net);
-      bad_epochs = 0;
+      st.best = val_loss;
+      st.best_epoch = epoch;
+      st.best_state = StateOf(net);
+      st.bad_epochs = 0;
     }
-    stopped = !std::isfinite(val_loss) || (!improved && ++bad_epochs >= options.patience);
-    if (!ckpt.empty()) {
-      torch::serialize::OutputArchive a, am, ao, ab;
-      net->save(am);
-      opt.save(ao);
-      for (std::size_t i = 0; i < best_state.size(); ++i)
-        ab.write(std::to_string(i), best_state[i]);
-      a.write("fingerprint", c10::IValue(fingerprint));
-      a.write("model", am);
-      a.write("optimizer", ao);
-      a.write("best", ab);
-      a.write("epoch", torch::tensor(static_cast<std::int64_t>(epoch)));
-      a.write("best_epoch", torch::tensor(static_cast<std::int64_t>(best_epoch)));
-      a.write("bad_epochs",
-              torch::tensor(static_cast<std::int64_t>(stopped ? options.patience : bad_epochs)));
-      a.write("best_loss", torch::tensor(best, torch::kDouble));
-      a.write("train_history", torch::tensor(result.train_history, torch::kDouble));
-      a.write("validation_history", torch::tensor(result.validation_history, torch::kDouble));
-      a.write("epoch_seconds", c10::IValue(result.epoch_seconds));
-      WriteCheckpoint(a, ckpt);
-    }
+    stopped = !std::isfinite(val_loss) || (!improved && ++st.bad_epochs >= options.patience);
+    if (!ckpt.empty())
+      SaveCheckpoint(ckpt, fingerprint, net, opt, st, epoch,
+                     stopped ? options.patience : st.bad_epochs, result);
     if (progress) {
       EpochReport r;
       r.epoch = epoch;
       r.max_epochs = options.max_epochs;
       r.train_loss = train_loss;
       r.validation_loss = val_loss;
-      r.best_validation_loss = best;
-      r.best_epoch = best_epoch;
+      r.best_validation_loss = st.best;
+      r.best_epoch = st.best_epoch;
       r.seconds = epoch_s;
       progress(r);
     }
   }
-  Restore(net, best_state);
+  Restore(net, st.best_state);
   net->eval();
   m.weights = ExportWeights(net);
-  m.metrics.best_epoch = best_epoch;
+  m.metrics.best_epoch = st.best_epoch;
   m.metrics.epochs_run = static_cast<int>(result.validation_history.size());
   m.metrics.train_windows = static_cast<long>(train_ends.size());
   m.metrics.validation_windows = static_cast<long>(val_ends.size());
-  m.metrics.validation_loss = best;
+  m.metrics.validation_loss = st.best;
   std::vector<std::int64_t> train_sample;  // the loss over every stride-th training window
   for (std::size_t i = 0; i < train_ends.size();
        i += static_cast<std::size_t>(options.train_stride))
