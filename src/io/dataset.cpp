@@ -56,8 +56,6 @@ fs::path PartPath(const std::string& out, std::uint64_t k) {
   return PartsDir(out) / fmt::format("traj_{:06d}.bin", k);
 }
 
-std::string ReadText(const fs::path& p) { return ReadTextFile(p.string()); }
-
 [[noreturn]] void Bad(const std::string& file, const std::string& field, const std::string& why) {
   throw InputError(file, field, why, ExitCode::kDataset);
 }
@@ -141,7 +139,7 @@ namespace {
 
 // Decodes part `p`, which must hold trajectory `index`, and checks its SHA-256 trailer.
 TrajectorySamples DecodePart(const fs::path& p, std::uint64_t index) {
-  return ParseDatasetPart(ReadText(p), p.string(), index);
+  return ParseDatasetPart(ReadTextFile(p), p.string(), index);
 }
 
 std::vector<double> Flatten(const std::vector<State>& v) {
@@ -405,7 +403,7 @@ Dataset ReadDataset(const std::string& path) {
 
 DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
   const fs::path parts = PartsDir(path);
-  const json m = json::parse(ReadText(parts / "manifest.json"));
+  const json m = json::parse(ReadTextFile(parts / "manifest.json"));
   const int total = m["trajectories"].get<int>();
   DatasetResult res;
   res.path = path;
@@ -444,7 +442,7 @@ DatasetResult AssembleDataset(const std::string& path, bool keep_parts) {
     if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
       fs::remove(e.path());
   }
-  const config::Scenario sc = config::ParseScenario(ReadText(parts / "config.resolved.toml"),
+  const config::Scenario sc = config::ParseScenario(ReadTextFile(parts / "config.resolved.toml"),
                                                     (parts / "config.resolved.toml").string());
   Dataset d;
   d.scenario_name = sc.name;
@@ -505,7 +503,7 @@ void OpenDatasetParts(const config::Scenario& sc,
   const fs::path parts = PartsDir(out_path);
   const json manifest = PartsManifest(sc, seed, trajectories, relabel);
   if (fs::exists(parts / "manifest.json")) {
-    const json have = json::parse(ReadText(parts / "manifest.json"));
+    const json have = json::parse(ReadTextFile(parts / "manifest.json"));
     for (const char* key : {"scenario_hash", "seed", "trajectories", "relabel"})
       if (have.value(key, json()) != manifest.value(key, json()))
         throw InputError((parts / "manifest.json").string(), key,

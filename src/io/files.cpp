@@ -70,7 +70,8 @@ void CheckRegularFile(const std::string& path, ExitCode code, std::uintmax_t max
                      code);
 }
 
-std::string ReadTextFile(const std::string& path, ExitCode code) {
+std::string ReadTextFile(const std::filesystem::path& file, ExitCode code) {
+  const std::string path = file.string();
   CheckRegularFile(path, code);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path + ": cannot be opened for reading");

@@ -57,13 +57,12 @@ using internal::ReadJsonFile;
 using io::DeterministicJson;
 using io::ReadAllRecords;
 using io::ReadRunRecord;
+using io::ReadTextFile;
 using io::RecordPath;
 using io::RemoveStaleTemporaries;
 using io::TrajectoryPath;
 using io::WriteFileAtomic;
 using record::RunRecord;
-
-std::string ReadText(const fs::path& p) { return io::ReadTextFile(p.string()); }
 
 json Manifest(const Scenario& sc,
               const CampaignOptions& o,
@@ -92,7 +91,7 @@ json Manifest(const Scenario& sc,
     m["models"] = models.lexically_normal().string();
     std::error_code ec;
     m["models_sha256"] =
-        fs::exists(models / "model.json", ec) ? Sha256Hex(ReadText(models / "model.json")) : "";
+        fs::exists(models / "model.json", ec) ? Sha256Hex(ReadTextFile(models / "model.json")) : "";
     // The hybrid rule is not in the scenario hash (it does not touch datasets or models), but it
     // decides the L-TSG's runs: resume and merge must not mix two rules.
     m["hybrid_rule"] = fmt::format("n1={} n2={} eps_s={} extrapolate={} near_distance_km={}",
@@ -450,10 +449,11 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
         WriteFileAtomic(RecordPath(target, r.governor, r.run_index).string(),
                         io::RunRecordFileText(r));
       } else if (fs::absolute(src) != fs::absolute(RecordPath(target, r.governor, r.run_index))) {
-        WriteFileAtomic(RecordPath(target, r.governor, r.run_index).string(), ReadText(src));
+        WriteFileAtomic(RecordPath(target, r.governor, r.run_index).string(), ReadTextFile(src));
         const fs::path traj = TrajectoryPath(d, r.governor, r.run_index);
         if (fs::exists(traj))
-          WriteFileAtomic(TrajectoryPath(target, r.governor, r.run_index).string(), ReadText(traj));
+          WriteFileAtomic(TrajectoryPath(target, r.governor, r.run_index).string(),
+                          ReadTextFile(traj));
       }
       shard_of[{r.run_index, r.governor}] = d;
       all.push_back(std::move(r));
@@ -467,7 +467,7 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
         throw InputError(out_dir, fmt::format("run {} ({})", k, g),
                          "missing from every shard: run the missing shard (or --resume it) first");
   const Scenario sc =
-      config::ParseScenario(ReadText(fs::path(first_dir) / "config.resolved.toml"),
+      config::ParseScenario(ReadTextFile(fs::path(first_dir) / "config.resolved.toml"),
                             (fs::path(first_dir) / "config.resolved.toml").string());
   fs::create_directories(target);
   json m = first;
@@ -530,7 +530,7 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
     }
   }
   const json m = ReadJsonFile(dir / "manifest.json");
-  const Scenario sc = config::ParseScenario(ReadText(dir / "config.resolved.toml"),
+  const Scenario sc = config::ParseScenario(ReadTextFile(dir / "config.resolved.toml"),
                                             (dir / "config.resolved.toml").string());
   if (m.value("scenario_hash", std::string()) != sc.hash ||
       m.value("faults_hash", std::string()) != sc.faults_hash)
@@ -547,7 +547,7 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
   if (m.contains("models")) {
     predictor_model = io::ReadModel(m["models"].get<std::string>(), &sc);
     if (m.value("models_sha256", std::string()) !=
-        Sha256Hex(ReadText(fs::path(m["models"].get<std::string>()) / "model.json")))
+        Sha256Hex(ReadTextFile(fs::path(m["models"].get<std::string>()) / "model.json")))
       throw InputError(m["models"].get<std::string>(), "model.json",
                        "differs from the model the campaign was flown with (models_sha256)",
                        ExitCode::kModel);
@@ -567,7 +567,7 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
                    DeterministicJson(ReadRunRecord(stored.string())) == DeterministicJson(fresh);
     } else {
       // --retain none: compare with the aggregate row instead (trajectory hash identifies it).
-      const std::string csv = ReadText(dir / "runs.csv");
+      const std::string csv = ReadTextFile(dir / "runs.csv");
       *identical =
           *identical && csv.find(fmt::format(",{},", fresh.trajectory_sha256)) != std::string::npos;
     }

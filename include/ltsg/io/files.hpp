@@ -31,7 +31,7 @@ void CheckExists(const std::string& path, ExitCode code);
 void WriteFileAtomic(const std::string& path, std::string_view content);
 
 /// Reads a whole regular file (CheckRegularFile first). Throws IoError when it cannot be opened.
-std::string ReadTextFile(const std::string& path, ExitCode code = ExitCode::kInput);
+std::string ReadTextFile(const std::filesystem::path& path, ExitCode code = ExitCode::kInput);
 
 /// For a failed write to `path`: "; N MB free of M MB on the file system of DIR" (the disk
 /// named, so that a full one is recognized), or "" when that cannot be told.
