@@ -61,8 +61,12 @@ test: build
 # SANITIZE_SCOPE=ON adds ASan's stack-use-after-scope check, which makes the suite about 4x
 # slower (README "Development"); the fuzz targets always have it.
 SANITIZE_SCOPE ?= OFF
+# Line tables only (-g1): reports keep function, file and line; objects are 3.5x smaller and
+# compile 29 % faster than with -g (README "Development").
+SAN_DEBUG_FLAGS ?= -O2 -g1 -DNDEBUG
 test-sanitize: deps
 	cmake -S . -B $(SAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLTSG_WARNINGS_AS_ERRORS=$(WERROR) \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(SAN_DEBUG_FLAGS)" -DCMAKE_C_FLAGS_RELWITHDEBINFO="$(SAN_DEBUG_FLAGS)" \
 	  -DLTSG_SANITIZE="address;undefined" -DLTSG_SANITIZE_SCOPE=$(SANITIZE_SCOPE) \
 	  -DLTSG_BUILD_BENCHMARKS=OFF -DLTSG_TEST_SHARDS=ON
 	cmake --build $(SAN_DIR) --parallel $(JOBS)
@@ -75,6 +79,7 @@ FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 30
 fuzz: deps
 	CC=clang-14 CXX=clang++-14 cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(SAN_DEBUG_FLAGS)" -DCMAKE_C_FLAGS_RELWITHDEBINFO="$(SAN_DEBUG_FLAGS)" \
 	  -DLTSG_FUZZ=ON -DLTSG_SANITIZE="address;undefined;fuzzer-no-link" -DLTSG_BUILD_TESTS=OFF \
 	  -DLTSG_BUILD_BENCHMARKS=OFF -DLTSG_BUILD_APPS=OFF -DLTSG_WITH_TORCH=OFF
 	cmake --build $(FUZZ_DIR) --parallel $(JOBS) --target scenario_fuzzer record_fuzzer model_fuzzer \

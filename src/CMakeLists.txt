@@ -25,7 +25,7 @@ ltsg_add_module(sim
   DEPENDS ltsg::governor)
 # learn: features, windows, the Eigen network and the predictor (no LibTorch).
 ltsg_add_module(learn
-  SOURCES learn/features.cpp learn/eigen_net.cpp learn/lstm_kernel.cpp learn/network_predictor.cpp
+  SOURCES learn/features.cpp learn/net_weights.cpp learn/eigen_net.cpp learn/lstm_kernel.cpp learn/network_predictor.cpp
           learn/training_set.cpp
   DEPENDS ltsg::governor
   PRIVATE_DEPENDS fmt::fmt)

@@ -10,7 +10,8 @@
 #include <memory>
 #include <new>
 
-#include "ltsg/learn/eigen_net.hpp"
+#include "ltsg/learn/instruction_set.hpp"
+#include "ltsg/learn/net_weights.hpp"
 
 namespace ltsg::learn::internal {
 

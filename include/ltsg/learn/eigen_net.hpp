@@ -12,14 +12,10 @@
 #include <string>
 #include <string_view>
 
-namespace ltsg::learn {
+#include "ltsg/learn/instruction_set.hpp"
+#include "ltsg/learn/net_weights.hpp"
 
-enum class Architecture : std::uint8_t {
-  kLstm,  ///< the paper's sequence model
-  kMlp,   ///< feed-forward over the flattened window (w = 1: the current state only)
-};
-const char* ToString(Architecture a);  ///< "lstm", "mlp"
-bool ParseArchitecture(std::string_view name, Architecture* out);
+namespace ltsg::learn {
 
 /// Arithmetic of the LSTM recurrence at inference (docs/performance.md, "Inference"): double
 /// matches LibTorch to 1e-12; single halves the bytes streamed and doubles the vector width, at
@@ -28,42 +24,10 @@ enum class Precision : std::uint8_t { kDouble, kSingle };
 const char* ToString(Precision p);  ///< "double", "single"
 bool ParsePrecision(std::string_view name, Precision* out);
 
-/// The instruction sets the LSTM kernels are compiled for (x86-64; elsewhere only kPortable).
-enum class InstructionSet : std::uint8_t { kPortable, kAvx2, kAvx512 };
-const char* ToString(InstructionSet isa);  ///< "portable", "avx2", "avx512"
-/// Returns true when this CPU and build run `isa`'s kernels.
-bool Supports(InstructionSet isa);
-/// The widest supported set, or LTSG_ISA=portable|avx2|avx512 when set (and supported): pin it to
-/// have bit-identical inference across CPU families (fused multiply-adds differ between sets).
-InstructionSet BestInstructionSet();
-
 struct InferenceOptions {
   Precision precision = Precision::kDouble;
   /// Kernels to run (a set the CPU lacks falls back to the widest it has); default: the best.
   InstructionSet isa = BestInstructionSet();
-};
-
-/// Every parameter of one network, in LibTorch's layout (LSTM gate order i, f, g, o).
-struct NetWeights {
-  Architecture architecture = Architecture::kLstm;
-  int features = 0;  ///< F
-  int hidden = 0;    ///< h
-  int window = 0;    ///< w: the MLP's input is w F values; the LSTM takes any length (0)
-  double bn_eps = 1e-5;
-  Eigen::VectorXd bn_weight, bn_bias, bn_running_mean, bn_running_var;  ///< dim F
-  Eigen::MatrixXd weight_ih;                                            ///< LSTM: 4h x F
-  Eigen::MatrixXd weight_hh;                                            ///< LSTM: 4h x h
-  Eigen::VectorXd bias_ih, bias_hh;                                     ///< LSTM: 4h
-  Eigen::MatrixXd l1_weight;                                            ///< MLP: h x wF
-  Eigen::VectorXd l1_bias;                                              ///< MLP: h
-  Eigen::MatrixXd l2_weight;                                            ///< MLP: h x h
-  Eigen::VectorXd l2_bias;                                              ///< MLP: h
-  Eigen::MatrixXd fc_weight;                                            ///< 1 x h
-  double fc_bias = 0.0;
-  /// Returns "" when every shape matches (architecture, features, hidden, window) and every
-  /// value is finite and running_var > 0; otherwise a message naming the parameter,
-  /// "expected N, got M".
-  std::string Check() const;
 };
 
 /// Inference with preallocated buffers: Forward never allocates. Not thread-safe (one per
