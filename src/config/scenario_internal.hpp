@@ -121,6 +121,9 @@ class Loader {
  private:
   void RejectUnknown(const toml::table& table, const std::string& prefix) const;
   double ReadNumber(const std::string& path, const toml::node& node) const;
+  std::vector<double> ReadVector(const std::string& path,
+                                 const toml::array& arr,
+                                 std::size_t n) const;
   Value Read(const KeySpec& spec, const toml::node& node) const;
 
   std::string source_;

@@ -75,6 +75,16 @@ double Loader::ReadNumber(const std::string& path, const toml::node& node) const
   return d;
 }
 
+std::vector<double> Loader::ReadVector(const std::string& path,
+                                       const toml::array& arr,
+                                       std::size_t n) const {
+  if (arr.size() != n) Fail(path, fmt::format("expected {} entries, got {}", n, arr.size()));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n; ++i)
+    out.push_back(ReadNumber(fmt::format("{}[{}]", path, i), *arr.get(i)));
+  return out;
+}
+
 Value Loader::Read(const KeySpec& spec, const toml::node& node) const {
   const std::string path = spec.path;
   switch (spec.kind) {
@@ -92,15 +102,9 @@ Value Loader::Read(const KeySpec& spec, const toml::node& node) const {
     case Kind::kVec3:
     case Kind::kVec6: {
       const std::size_t n = spec.kind == Kind::kVec3 ? 3 : 6;
-      const toml::array* arr = node.as_array();
-      if (arr == nullptr)
-        Fail(path, fmt::format("wrong type: expected an {}, got a {}", KindName(spec.kind),
-                               TomlTypeName(node)));
-      if (arr->size() != n) Fail(path, fmt::format("expected {} entries, got {}", n, arr->size()));
-      std::vector<double> out;
-      for (std::size_t i = 0; i < n; ++i)
-        out.push_back(ReadNumber(fmt::format("{}[{}]", path, i), *arr->get(i)));
-      return out;
+      if (const toml::array* arr = node.as_array()) return ReadVector(path, *arr, n);
+      Fail(path, fmt::format("wrong type: expected an {}, got a {}", KindName(spec.kind),
+                             TomlTypeName(node)));
     }
   }
   Fail(path, "unsupported kind");
