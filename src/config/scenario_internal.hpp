@@ -52,7 +52,8 @@ toml::table ParseToml(std::string_view text, const std::string& source);
 
 // ---- the key table (scenario_keys.cpp) ----
 // Where a key's value goes in the Scenario and where its default comes from: the Scenario
-// struct's own initializers (the library's defaults, scenario_config.hpp), one source for both.
+// struct's own initializers (the library's defaults, ltsg/config/scenario.hpp), one source for
+// both.
 struct Binding {
   std::function<void(Scenario&, const Value&)> set;
   std::function<Value(const Scenario&)> get;

@@ -656,7 +656,7 @@ void ResultsFile::Impl::CheckRunsBound(const internal::H5Reader& rd) const {
   const Impl& r = *this;
   H5Handle ds{H5Dopen2(file, "runs", H5P_DEFAULT), H5Dclose};
   // The runs table and its attributes are bound: the attributes are what ltsg writes, the rows
-  // hash to results_sha256 (campaign_files.hpp, ResultsSha256).
+  // hash to results_sha256 (run_record.hpp, ResultsSha256).
   for (const auto& [a, want] : {std::pair<const char*, std::string>{"units", RunsUnits()},
                                 {"frame", kRunsFrame},
                                 {"missing", kRunsMissing}}) {
