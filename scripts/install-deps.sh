@@ -16,6 +16,7 @@ packages=(
   python3-nbclient python3-nbformat python3-ipykernel  # executes examples/python/*.ipynb
   libssl-dev                        # SHA-256 through OpenSSL's EVP (trajectory hashes)
   python3-h5py python3-plotly       # ltsg report reads results.h5, writes report.html
+  python3-pandas                    # Mission.to_pandas() and its test (skipped without it)
   chromium                          # the report test opens report.html in a headless browser
 )
 
