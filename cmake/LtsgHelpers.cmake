@@ -63,6 +63,8 @@ function(ltsg_add_module name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(ltsg_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
+  # The headers are C++20: a client of the package compiles them as such without being told.
+  target_compile_features(ltsg_${name} PUBLIC cxx_std_20)
   ltsg_register_layer(${name} ${name} SOURCES ${ARG_SOURCES} DEPENDS ${ARG_DEPENDS} ${ARG_PRIVATE_DEPENDS})
   ltsg_set_warnings(ltsg_${name})
   ltsg_apply_sanitizers(ltsg_${name})

@@ -4,8 +4,7 @@
 #     find_package(ltsg COMPONENTS governor) needs Eigen and nothing else
 cmake_minimum_required(VERSION 3.22)
 project(ltsg_examples LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No CMAKE_CXX_STANDARD: the package's targets carry C++20 (cxx_std_20) to their users.
 option(GOVERNOR_ONLY "Find and link the governor component only" OFF)
 if(GOVERNOR_ONLY)
   find_package(ltsg 0.1 REQUIRED COMPONENTS governor)
