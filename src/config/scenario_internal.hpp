@@ -16,6 +16,7 @@
 #include <variant>
 #include <vector>
 
+#include "config/toml_internal.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/config/scenario.hpp"
 
@@ -46,9 +47,6 @@ inline constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 Check OneOf(std::vector<std::string> options);
 Check NonEmpty();
 Check Any();
-
-/// Parses TOML text; a syntax error is an InputError naming `source`, the line and the column.
-toml::table ParseToml(std::string_view text, const std::string& source);
 
 // ---- the key table (scenario_keys.cpp) ----
 // Where a key's value goes in the Scenario and where its default comes from: the Scenario

@@ -8,7 +8,7 @@
 #include <limits>
 #include <set>
 
-#include "config/scenario_internal.hpp"
+#include "config/toml_internal.hpp"
 #include "ltsg/common/errors.hpp"
 
 namespace ltsg::config {

@@ -220,13 +220,13 @@ TubeTable TabulateTube(const ClosedLoopModel& model,
                        const OrbitExtrema& o,
                        double kr,
                        double kv,
-                       double r_cap) {
+                       double r_cap,
+                       double shift_sign) {
   TubeTable tube;
   const astro::ChiefEphemeris& eph = model.ephemeris();
   const auto& c = model.constraints().options();
   const double v_max = o.v_max, a_max = o.a_max, turn_max = o.turn_max, jerk_max = o.jerk_max;
   const double axis_sign = constraints::SideSign(c.approach);
-  const double shift_sign = model.shift_sign();  // shifts on the approach side
   const double h3_scale = kv + c.g2_1_s * kr;
   const double tube_r_km = kr * r_cap;  // largest position deviation the tube can have
   const int n_phase = static_cast<int>(std::ceil(eph.period_s() / options.phase_step_s));
@@ -324,7 +324,8 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
   }
   r_cap_ = std::min(summary_.r_saturation, summary_.r_invariant_hi);
   shift_sign_ = model.shift_sign();  // the table covers shifts on the approach side
-  TubeTable tube = TabulateTube(model, options, orbit, summary_.kappa_r, summary_.kappa_v, r_cap_);
+  TubeTable tube =
+      TabulateTube(model, options, orbit, summary_.kappa_r, summary_.kappa_v, r_cap_, shift_sign_);
   radius_at_zero_ = tube.radius_at_zero;
   log_ratio_ = tube.log_ratio;
   radius_ = std::move(tube.radius);

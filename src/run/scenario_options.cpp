@@ -22,12 +22,7 @@ sim::MissionOptions MissionOptionsOf(const config::Scenario& s,
   return o;
 }
 
-governor::HybridOptions HybridOptionsOf(const config::Scenario& s) {
-  governor::HybridOptions o;
-  static_cast<governor::HybridRule&>(o) = s.hybrid;
-  o.tsg = s.tsg;
-  return o;
-}
+governor::HybridOptions HybridOptionsOf(const config::Scenario& s) { return {s.hybrid, s.tsg}; }
 
 std::string DefaultModelDir(const config::Scenario& sc) {
   const std::filesystem::path scen_dir = std::filesystem::path(sc.source).parent_path();
