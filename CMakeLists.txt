@@ -112,12 +112,12 @@ if(LTSG_BUILD_PYTHON AND NOT LTSG_SANITIZE AND NOT LTSG_FUZZ)
   endif()
 endif()
 
-# Package config: find_package(ltsg [COMPONENTS governor sim learn io run]) (docs/install.md).
+# Package config: find_package(ltsg [COMPONENTS governor sim learn mpc io run]) (docs/install.md).
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ltsg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/ltsg/build_info.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ltsg)
-foreach(_component governor sim learn io run)
+foreach(_component governor sim learn mpc io run)
   install(EXPORT ltsg-${_component}-targets NAMESPACE ltsg::
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
 endforeach()

@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(ltsg_benchmarks governor_benchmark.cpp sim_benchmark.cpp learn_benchmark.cpp
-                               record_benchmark.cpp)
+                               record_benchmark.cpp mpc_benchmark.cpp)
 target_link_libraries(ltsg_benchmarks PRIVATE ltsg::ltsg ltsg::learn_torch fmt::fmt
                                               benchmark::benchmark_main)
 target_compile_definitions(ltsg_benchmarks PRIVATE LTSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

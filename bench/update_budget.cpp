@@ -57,7 +57,7 @@ Run Fly(const config::Scenario& sc,
       run::MakeGovernor(pm != nullptr ? "ltsg" : "tsg", sc, model, &cert, pm);
   sim::MissionOptions mo = run::MissionOptionsOf(sc, seed, index);
   mo.record_trajectory = false;
-  const sim::MissionResult m = sim::RunMission(model, gov.get(), d.deputy_eci, mo);
+  const sim::MissionResult m = gov.Fly(model, d.deputy_eci, mo);
   Run r;
   r.success = m.success;
   r.violations = m.violations;

@@ -18,6 +18,7 @@ packages=(
   python3-h5py python3-plotly       # ltsg report reads results.h5, writes report.html
   python3-pandas                    # Mission.to_pandas() and its test (skipped without it)
   chromium                          # the report test opens report.html in a headless browser
+  coinor-libclp-dev                 # the MPC peer's LP solver (ltsg::mpc, docs/peers.md)
 )
 
 missing=()

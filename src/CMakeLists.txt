@@ -1,5 +1,5 @@
 # Modules depend downward only (docs/architecture.md): common <- astro <- control, constraints
-# <- governor <- sim, learn <- config (the user's inputs), record (what a flight produced) <- io
+# <- governor <- sim, learn; sim <- mpc; <- config (the user's inputs), record (what a flight produced) <- io
 # (file formats) <- run (orchestration) <- apps.
 ltsg_add_module(common COMPONENT governor
   SOURCES common/check.cpp common/random.cpp common/statistics.cpp
@@ -23,6 +23,15 @@ ltsg_add_module(sim
   SOURCES sim/mission_counters.cpp sim/mission_outcome.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp
           sim/fault_plant.cpp
   DEPENDS ltsg::governor)
+# mpc: the fuel-optimal MPC peer (docs/peers.md), the only module that links COIN-OR CLP (its
+# own package component, so governor-only users never need CLP).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LTSG_CLP REQUIRED IMPORTED_TARGET GLOBAL clp)
+ltsg_add_module(mpc
+  SOURCES mpc/mpc_options.cpp mpc/polytopes.cpp mpc/linear_program.cpp mpc/lp_solver.cpp
+          mpc/mpc_guidance.cpp
+  DEPENDS ltsg::sim
+  PRIVATE_DEPENDS PkgConfig::LTSG_CLP)
 # learn: features, windows, the Eigen network and the predictor (no LibTorch).
 ltsg_add_module(learn
   SOURCES learn/features.cpp learn/net_weights.cpp learn/eigen_net.cpp learn/lstm_kernel.cpp learn/network_predictor.cpp
@@ -38,7 +47,7 @@ ltsg_add_module(digest COMPONENT io
 ltsg_add_module(config COMPONENT io
   SOURCES config/scenario_values.cpp config/scenario_keys.cpp config/scenario_checks.cpp
           config/scenario_loader.cpp config/train_config.cpp
-  DEPENDS ltsg::sim ltsg::learn ltsg::digest
+  DEPENDS ltsg::sim ltsg::learn ltsg::mpc ltsg::digest
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus fmt::fmt)
 # record: what a flight produced, as data: run records, the campaign summary and its field
 # table, the trajectory as a table and its hash. Written and read by io, computed by sim and run.
@@ -66,7 +75,7 @@ ltsg_add_module(run
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)
 target_link_libraries(ltsg INTERFACE ltsg::common ltsg::astro ltsg::control ltsg::constraints
-                                     ltsg::governor ltsg::sim ltsg::learn ltsg::digest ltsg::config ltsg::record ltsg::io
+                                     ltsg::governor ltsg::sim ltsg::mpc ltsg::learn ltsg::digest ltsg::config ltsg::record ltsg::io
                                      ltsg::run)
 install(TARGETS ltsg EXPORT ltsg-run-targets)
 

@@ -49,7 +49,8 @@ Runner AddCampaignCommand(CLI::App& app) {
   app.add_option("--runs", a->runs, "Number of dispersed runs")
       ->check(IntegerIn<int>(1))
       ->capture_default_str();
-  app.add_option("--governor", a->governors, "Comma-separated governors: tsg, ltsg, none")
+  app.add_option("--governor", a->governors,
+                 "Comma-separated governors: tsg, ltsg, none, mpc (the MPC peer)")
       ->capture_default_str();
   app.add_option("--models", a->models,
                  "Model directory of ltsg (default: learning.models_dir, else models/<scenario>)");

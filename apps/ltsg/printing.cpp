@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "ltsg/io/campaign_summary.hpp"
+#include "ltsg/mpc/linear_program.hpp"
 
 namespace ltsg::apps {
 
@@ -20,19 +21,24 @@ void PrintMission(const config::Scenario& sc,
       run_index ? fmt::format("dispersed draw {} of seed {}", *run_index, seed) : "nominal";
   fmt::print("ltsg simulate: {} (governor {}, {} start)\n", sc.name, gov, start);
   fmt::print("  status           {} ({})\n", sim::ToString(r.status), r.message);
-  if (gov != "none") {
+  const bool shift = gov != "none" && gov != "mpc";  // a time-shift governor
+  if (shift) {
     fmt::print("  assurance        {}\n",
                r.flagged()
                    ? fmt::format("FLAGGED: {} updates had no verified shift", r.unverified_updates)
                    : std::string("every shift flown was verified one horizon ahead"));
   }
-  if (gov != "none") {
+  if (shift) {
     fmt::print("  initial shift    {:.4f} s (closest point {:.4f} s at {:.3f} km)\n",
                r.t_back_initial_s, r.initial_shift.closest_shift_s,
                r.initial_shift.closest_distance_km);
   }
-  fmt::print("  dock time        {}\n",
-             r.dock_time_s ? fmt::format("{:.1f} s (t_back = 0)", *r.dock_time_s) : "never");
+  if (gov != "mpc")
+    fmt::print("  dock time        {}\n",
+               r.dock_time_s ? fmt::format("{:.1f} s (t_back = 0)", *r.dock_time_s) : "never");
+  fmt::print(
+      "  contact          {}\n",
+      r.contact_time_s ? fmt::format("{:.1f} s (soft contact)", *r.contact_time_s) : "never");
   fmt::print("  final state      {:.3e} km, {:.3e} km/s from the Chief\n", r.final_distance_km,
              r.final_rel_speed_km_s);
   auto max_or_dash = [](const std::optional<double>& v) {
@@ -83,7 +89,22 @@ void PrintMission(const config::Scenario& sc,
           1e3 * r.bisection_time_sum_s / n);
     }
   }
-  if (sc.tsg.max_prediction_steps > 0) {
+  if (r.lp_solves > 0) {
+    fmt::print(
+        "  plans            {} LPs ({} columns, {} rows), {:.1f} iterations each, worst {}\n",
+        r.lp_solves, mpc::kColsPerStep * sc.mpc.horizon,
+        mpc::RowsPerStep(sc.mpc.cone_faces) * sc.mpc.horizon,
+        static_cast<double>(r.lp_iterations) / static_cast<double>(r.lp_solves),
+        r.lp_iterations_max);
+    fmt::print("  plan time        mean {:.3f} ms, max {:.3f} ms\n", 1e3 * r.update_time_mean_s,
+               1e3 * r.update_time_max_s);
+    fmt::print(
+        "  plan failures    {} infeasible, {} at the iteration limit, {} abandoned: {} "
+        "updates flew the fallback; {} outside the linearization's range\n",
+        r.lp_infeasible, r.lp_iteration_limit, r.lp_failed, r.plan_fallbacks,
+        r.outside_linearization);
+  }
+  if (sc.tsg.max_prediction_steps > 0 && shift) {
     fmt::print(
         "  budget           {} prediction steps per update: {} updates ran out and kept the "
         "best shift verified so far\n",
@@ -124,17 +145,27 @@ void PrintComparison(const std::vector<run::FlownMission>& flown) {
   row("violations", [](const R& r) { return std::to_string(r.violations); });
   row("unverified updates", [](const R& r) { return std::to_string(r.unverified_updates); });
   row("dock time (s)",
-      [](const R& r) { return r.dock_time_s ? fmt::format("{:.1f}", *r.dock_time_s) : "never"; });
+      [](const R& r) { return r.dock_time_s ? fmt::format("{:.1f}", *r.dock_time_s) : "-"; });
+  row("contact time (s)", [](const R& r) {
+    return r.contact_time_s ? fmt::format("{:.1f}", *r.contact_time_s) : "never";
+  });
   row("delta-V (km/s)", [](const R& r) { return fmt::format("{:.4f}", r.delta_v_km_s); });
   row("active updates", [](const R& r) { return std::to_string(r.active_updates); });
   row("bisection updates", [](const R& r) { return std::to_string(r.bisection_updates); });
-  row("bisections avoided (%)",
-      [](const R& r) { return fmt::format("{:.1f}", 100.0 * r.bisections_avoided()); });
+  row("bisections avoided (%)", [](const R& r) {
+    return r.active_updates > 0 ? fmt::format("{:.1f}", 100.0 * r.bisections_avoided()) : "-";
+  });
+  row("LP solves (iterations)", [](const R& r) {
+    return r.lp_solves > 0 ? fmt::format("{} ({})", r.lp_solves, r.lp_iterations) : "-";
+  });
   row("predictions", [](const R& r) { return std::to_string(r.predictions); });
-  row("update mean (ms)",
-      [](const R& r) { return fmt::format("{:.3f}", 1e3 * r.update_time_mean_s); });
-  row("update max (ms)",
-      [](const R& r) { return fmt::format("{:.3f}", 1e3 * r.update_time_max_s); });
+  auto timed = [](const R& r) { return r.active_updates > 0 || r.lp_solves > 0; };
+  row("update mean (ms)", [&](const R& r) {
+    return timed(r) ? fmt::format("{:.3f}", 1e3 * r.update_time_mean_s) : "-";
+  });
+  row("update max (ms)", [&](const R& r) {
+    return timed(r) ? fmt::format("{:.3f}", 1e3 * r.update_time_max_s) : "-";
+  });
 }
 
 // The campaign's summary as a table, one column per governor (as simulate's comparison).
@@ -171,9 +202,29 @@ void PrintCampaignSummary(const std::string& dir) {
   row("delta-V mean (km/s)", [](const G& g) { return fmt::format("{:.4f}", g.delta_v_mean_km_s); });
   auto km_s = [](double v) { return fmt::format("{:.4f}", v); };
   percentile_rows("delta-V {} (km/s)", &G::delta_v_km_s_percentiles, km_s);
-  row("bisections avoided (%)",
-      [](const G& g) { return fmt::format("{:.1f}", 100.0 * g.bisections_avoided); });
-  row("update mean (ms)", [&](const G& g) { return ms(g.update_time_mean_s); });
+  row("contact time mean (s)", [](const G& g) {
+    return g.contact_time_s_percentiles ? fmt::format("{:.0f}", g.contact_time_mean_s) : "-";
+  });
+  percentile_rows("contact time {} (s)", &G::contact_time_s_percentiles,
+                  [](double v) { return fmt::format("{:.0f}", v); });
+  row("bisections avoided (%)", [](const G& g) {
+    return g.totals.active_updates > 0 ? fmt::format("{:.1f}", 100.0 * g.bisections_avoided)
+                                       : std::string("-");
+  });
+  row("LP iterations mean (worst)", [](const G& g) {
+    return g.totals.lp_solves > 0 ? fmt::format("{:.1f} ({})",
+                                                static_cast<double>(g.totals.lp_iterations) /
+                                                    static_cast<double>(g.totals.lp_solves),
+                                                g.totals.lp_iterations_max)
+                                  : std::string("-");
+  });
+  row("plan fallbacks", [](const G& g) {
+    return g.totals.lp_solves > 0 ? std::to_string(g.totals.plan_fallbacks) : std::string("-");
+  });
+  row("update mean (ms)", [&](const G& g) {
+    return g.totals.active_updates + g.totals.lp_solves > 0 ? ms(g.update_time_mean_s)
+                                                            : std::string("-");
+  });
   percentile_rows("update {} (ms)", &G::update_time_s_percentiles, ms);
   percentile_rows("worst update of a run {} (ms)", &G::update_time_max_s_percentiles, ms);
   fmt::print("  results_sha256 {}\n", s.results_sha256);

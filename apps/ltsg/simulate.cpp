@@ -43,8 +43,9 @@ Runner AddSimulateCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
   app.add_option("--governor", a->governor,
-                 "Time-shift governor: tsg, ltsg (learned, hybrid), none (t_back = 0), or a "
-                 "comma list (e.g. ltsg,tsg) to fly each from the same start and compare")
+                 "Time-shift governor: tsg, ltsg (learned, hybrid), none (t_back = 0), the peer "
+                 "mpc (fuel-optimal MPC, docs/peers.md), or a comma list (e.g. tsg,ltsg,mpc) to "
+                 "fly each from the same start and compare")
       ->capture_default_str();
   app.add_option("--models", a->models,
                  "Model directory of ltsg (default: learning.models_dir, else models/<scenario>)");

@@ -15,6 +15,10 @@ class Governor {
   Governor(ScenarioPtr sc, const std::string& kind, const std::string& models_dir)
       : sc_(std::move(sc)), kind_(kind) {
     run::CheckGovernorName(kind);
+    if (kind == "mpc")
+      throw py::value_error(
+          "Governor steps a time-shift governor (tsg, ltsg, none); the MPC peer commands the "
+          "thrust itself: fly it with simulate(..., governor='mpc') or campaign()");
     const learn::PredictorModel* pm = nullptr;
     {
       py::gil_scoped_release release;

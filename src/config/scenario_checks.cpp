@@ -132,6 +132,24 @@ void CheckFaults(const Scenario& s, const Loader& loader) {
   }
 }
 
+namespace {
+
+// [mpc] against the controller and the cone (docs/peers.md).
+void CheckMpc(const Scenario& s, const Loader& loader) {
+  const double ratio = s.mpc.sample_s / s.closed_loop.dt_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * std::max(1.0, ratio) || std::round(ratio) < 1.0)
+    loader.Fail("mpc.sample_s",
+                fmt::format("= {}: must be a positive integer multiple of controller.dt_s = {}",
+                            FormatDouble(s.mpc.sample_s), FormatDouble(s.closed_loop.dt_s)));
+  const double half_deg = s.closed_loop.constraints.cone_half_angle_rad * 180.0 / std::numbers::pi;
+  if (!(s.mpc.cone_margin_deg < half_deg))
+    loader.Fail("mpc.cone_margin_deg",
+                fmt::format("= {}: leaves no cone inside constraints.cone_half_angle_deg = {}",
+                            FormatDouble(s.mpc.cone_margin_deg), FormatDouble(half_deg)));
+}
+
+}  // namespace
+
 void CheckAcrossKeys(const Scenario& s, const Loader& loader) {
   const auto& cl = s.closed_loop;
   const double ratio = s.update_period_s / cl.dt_s;
@@ -149,6 +167,7 @@ void CheckAcrossKeys(const Scenario& s, const Loader& loader) {
                             "update verifies",
                             FormatDouble(s.update_period_s), period_s));
   CheckWeights(s, loader);
+  CheckMpc(s, loader);
   if (!(cl.constraints.r_contact_km < cl.constraints.g1_km))
     loader.Fail(
         "constraints.r_contact_km",

@@ -189,10 +189,11 @@ std::string ApplyOverride(toml::table& root,
 // Which sections ResolvedToml writes.
 enum class Sections {
   kAll,
-  kNominal,  ///< without [learning], [faults] and the verification keys: what datasets and
+  kNominal,  ///< without [learning], [faults], [mpc] and the verification keys: what datasets and
              ///< models depend on, so hybrid parameters, faults and the verification procedure
              ///< (same verdicts either way, docs/certificate.md) change without invalidating them
   kFaults,   ///< [faults] only
+  kMpc,      ///< [mpc] only: the MPC peer's options, bound by campaigns that fly it
 };
 
 std::string ResolvedToml(const std::map<std::string, Value>& values, Sections which) {
@@ -202,9 +203,10 @@ std::string ResolvedToml(const std::map<std::string, Value>& values, Sections wh
     const std::string path = spec.path;
     const std::string sec = path.substr(0, path.find('.'));
     if (which == Sections::kNominal &&
-        (sec == "learning" || sec == "faults" || IsVerificationKey(path)))
+        (sec == "learning" || sec == "faults" || sec == "mpc" || IsVerificationKey(path)))
       continue;
     if (which == Sections::kFaults && sec != "faults") continue;
+    if (which == Sections::kMpc && sec != "mpc") continue;
     if (sec != section) {
       out += "\n[" + sec + "]\n";
       section = sec;
@@ -234,6 +236,7 @@ Scenario Build(const std::map<std::string, Value>& v,
   s.phases.phases.push_back({learn::PhaseKind::kNear, i("learning.window_near")});
   s.resolved_toml = ResolvedToml(v, Sections::kAll);
   s.hash = digest::Sha256Hex(ResolvedToml(v, Sections::kNominal));
+  s.mpc_hash = digest::Sha256Hex(ResolvedToml(v, Sections::kMpc));
   const auto& f = s.mission.faults;
   if (f.PlantFaulty() || f.Tightens())
     s.faults_hash = digest::Sha256Hex(ResolvedToml(v, Sections::kFaults));

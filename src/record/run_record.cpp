@@ -19,6 +19,7 @@ RunRecord RecordOfMission(const std::string& scenario_hash,
   static_cast<sim::MissionOutcome&>(r) = m;
   r.trajectory_sha256 = TrajectorySha256(m.trajectory);
   for (const auto& u : m.updates) r.update_time_histogram.Add(u.time_s);
+  for (const auto& p : m.plans) r.update_time_histogram.Add(p.time_s);
   return r;
 }
 

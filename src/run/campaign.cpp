@@ -103,6 +103,10 @@ json Manifest(const Scenario& sc,
     m["inference_precision"] = learn::ToString(sc.inference.precision);
     m["inference_isa"] = learn::ToString(sc.inference.isa);
   }
+  // [mpc] is not in the scenario hash (no dataset or model uses it), but it decides the MPC's
+  // runs: resume and merge check it.
+  if (std::find(o.governors.begin(), o.governors.end(), "mpc") != o.governors.end())
+    m["mpc_hash"] = sc.mpc_hash;
   m["command"] = o.command;
   return m;
 }
@@ -112,7 +116,7 @@ void CheckCompatible(const fs::path& dir, const json& want) {
   const json have = ReadJsonFile(dir / "manifest.json");
   for (const char* key :
        {"scenario_hash", "faults_hash", "verification", "max_prediction_steps", "seed", "runs",
-        "governors", "shard", "models_sha256", "hybrid_rule", "inference_precision"}) {
+        "governors", "shard", "models_sha256", "hybrid_rule", "inference_precision", "mpc_hash"}) {
     if (!have.contains(key) && !want.contains(key)) continue;
     if (!have.contains(key) || !want.contains(key) || have[key] != want[key]) {
       throw InputError((dir / "manifest.json").string(), key,
@@ -150,8 +154,7 @@ RunRecord FlyCase(const Scenario& sc,
                   const std::atomic<bool>* cancel) {
   const sim::DispersedStart d = DispersedStartOf(sc, model, seed, run_index, cancel);
   const GovernorInstance gov = MakeGovernor(gov_name, sc, model, certificate, predictor_model);
-  const sim::MissionResult m =
-      sim::RunMission(model, gov.get(), d.deputy_eci, MissionOptionsOf(sc, seed, run_index));
+  const sim::MissionResult m = gov.Fly(model, d.deputy_eci, MissionOptionsOf(sc, seed, run_index));
   RunRecord r = record::RecordOfMission(sc.hash, {gov_name, seed, run_index, d.draws}, m);
   r.rejected = d.rejected;
   r.relative_eci = d.relative_eci;
@@ -409,7 +412,7 @@ void MergeCampaigns(const std::vector<std::string>& dirs,
       first_dir = d;
     }
     for (const char* key : {"scenario_hash", "faults_hash", "verification", "max_prediction_steps",
-                            "seed", "runs", "governors", "hybrid_rule"}) {
+                            "seed", "runs", "governors", "hybrid_rule", "mpc_hash"}) {
       if (!m.contains(key) && !first.contains(key)) continue;
       if (!m.contains(key) || !first.contains(key) || m[key] != first[key])
         throw InputError((fs::path(d) / "manifest.json").string(), key,

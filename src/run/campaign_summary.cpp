@@ -23,14 +23,15 @@ record::GovernorSummary SummarizeGovernor(const std::string& g,
   auto worst = [](std::optional<double>* w, const std::optional<double>& v) {
     if (v && (!*w || *v > **w)) *w = v;
   };
-  std::vector<double> dvs, tmeans, tmaxes;  // per run: the percentiles' samples
-  LogHistogram every_update;                // every active update of every run
+  std::vector<double> dvs, tmeans, tmaxes, contacts;  // per run: the percentiles' samples
+  LogHistogram every_update;                          // every active update of every run
   for (const record::RunRecord& r : records) {
     if (r.governor != g) continue;
     ++s.runs;
     s.successes += r.success ? 1 : 0;
     dvs.push_back(r.delta_v_km_s);
-    if (r.active_updates > 0) {
+    if (r.contact_time_s) contacts.push_back(*r.contact_time_s);
+    if (r.active_updates > 0 || r.lp_solves > 0) {  // a governor's active updates, or plans
       tmeans.push_back(r.update_time_mean_s);
       tmaxes.push_back(r.update_time_max_s);
     }
@@ -52,8 +53,16 @@ record::GovernorSummary SummarizeGovernor(const std::string& g,
   s.failures = s.runs - s.successes;
   s.violations_total = s.totals.violations;
   s.delta_v_mean_km_s = s.runs > 0 ? dv / n : 0.0;
+  // Timed updates: a shift governor's active updates or a thrust guidance's plans.
+  const double timed = active + static_cast<double>(s.totals.lp_solves);
+  if (timed > 0) s.update_time_mean_s = tsum / timed;
+  if (!contacts.empty()) {
+    double sum = 0.0;
+    for (const double t : contacts) sum += t;
+    s.contact_time_mean_s = sum / static_cast<double>(contacts.size());
+  }
+  s.contact_time_s_percentiles = PercentilesOf(contacts);
   if (active > 0) {
-    s.update_time_mean_s = tsum / active;
     s.bisections_avoided = 1.0 - bisect / active;
     s.fallback_rate = bisect / active;
     s.inference_time_mean_s = tinf / active;
@@ -66,7 +75,8 @@ record::GovernorSummary SummarizeGovernor(const std::string& g,
   s.update_time_max_s_percentiles = PercentilesOf(tmaxes);
   // Over every active update (1 % bins; the maximum is exact). Absent when the records hold no
   // histogram (written by an older ltsg).
-  if (every_update.count() > 0 && every_update.count() == s.totals.active_updates)
+  if (every_update.count() > 0 &&
+      every_update.count() == s.totals.active_updates + s.totals.lp_solves)
     s.update_time_s_percentiles =
         record::Percentiles{every_update.Quantile(0.50), every_update.Quantile(0.95),
                             every_update.Quantile(0.99), s.update_time_max_s};

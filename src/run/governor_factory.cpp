@@ -9,6 +9,7 @@
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/learn/network_predictor.hpp"
+#include "ltsg/mpc/mpc_guidance.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/run/worker_pool.hpp"
 
@@ -26,6 +27,13 @@ GovernorInstance::GovernorInstance(GovernorInstance&&) noexcept = default;
 GovernorInstance& GovernorInstance::operator=(GovernorInstance&&) noexcept = default;
 GovernorInstance::~GovernorInstance() = default;
 
+sim::MissionResult GovernorInstance::Fly(const governor::ClosedLoopModel& model,
+                                         const State& deputy0,
+                                         const sim::MissionOptions& options) const {
+  if (guidance_) return sim::RunMission(model, *guidance_, deputy0, options);
+  return sim::RunMission(model, governor_.get(), deputy0, options);
+}
+
 sim::DispersedStart DispersedStartOf(const config::Scenario& sc,
                                      const governor::ClosedLoopModel& model,
                                      std::uint64_t seed,
@@ -42,8 +50,8 @@ sim::DispersedStart DispersedStartOf(const config::Scenario& sc,
 }
 
 void CheckGovernorName(const std::string& name) {
-  if (name != "tsg" && name != "ltsg" && name != "none")
-    throw InputError("--governor", name, "unknown governor (available: tsg, ltsg, none)");
+  if (name != "tsg" && name != "ltsg" && name != "none" && name != "mpc")
+    throw InputError("--governor", name, "unknown governor (available: tsg, ltsg, none, mpc)");
 }
 
 GovernorInstance MakeGovernor(const std::string& name,
@@ -61,6 +69,12 @@ GovernorInstance MakeGovernor(const std::string& name,
     g.predictor_ = std::make_unique<learn::NetworkPredictor>(*predictor_model, sc.inference);
     g.governor_ = std::make_unique<governor::HybridGovernor>(model, *g.predictor_,
                                                              HybridOptionsOf(sc), certificate);
+  } else if (name == "mpc") {
+    if (sc.mission.faults.PlantFaulty())
+      throw InputError(sc.source, "faults",
+                       "--governor mpc flies the nominal plant only; remove the plant faults or "
+                       "fly tsg, ltsg (docs/peers.md)");
+    g.guidance_ = std::make_unique<mpc::MpcGuidance>(model, sc.mpc);
   }
   return g;
 }

@@ -128,7 +128,7 @@ std::vector<FlownMission> Simulate(const config::Scenario& sc,
   for (const std::string& g : options.governors) {
     const GovernorInstance gov =
         MakeGovernor(g, sc, model, scenario_model.certificate(), predictor_model);
-    sim::MissionResult r = sim::RunMission(model, gov.get(), start.deputy_eci, mission);
+    sim::MissionResult r = gov.Fly(model, start.deputy_eci, mission);
     if (r.status == sim::MissionStatus::kInfeasibleStart)
       throw InputError(sc.source, options.run_index ? "dispersion" : "deputy.dr_eci_km", r.message);
     flown.push_back(

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "ltsg/astro/frames.hpp"
 #include "ltsg/astro/j2.hpp"
@@ -131,6 +132,17 @@ bool HardContact(const constraints::ConstraintSet& cs,
   return true;
 }
 
+// Records the first soft contact; true when (xc, xd) is one.
+bool RecordContact(const constraints::ConstraintSet& cs,
+                   double t_s,
+                   const State& chief,
+                   const State& deputy,
+                   MissionResult* r) {
+  if (!cs.SoftContact(chief, deputy)) return false;
+  if (!r->contact_time_s) r->contact_time_s = t_s;
+  return true;
+}
+
 // Judges one executed control step; returns its constraint values. After capture only the
 // thrust limit applies (h1, h3 are undefined once docked).
 constraints::ConstraintValues RecordStep(const constraints::ConstraintSet& cs,
@@ -167,7 +179,8 @@ void Conclude(const constraints::ConstraintSet& cs,
               const MissionOptions& options,
               double time_sum,
               MissionResult* r,
-              bool captured = false) {
+              bool captured = false,
+              bool guided = false) {
   if (!x.allFinite()) {
     r->status = MissionStatus::kNonFinite;
     r->message = "deputy state is not finite at the end";
@@ -179,10 +192,11 @@ void Conclude(const constraints::ConstraintSet& cs,
   }
   r->final_distance_km = (Position(x) - Position(chief_end)).norm();
   r->final_rel_speed_km_s = (Velocity(x) - Velocity(chief_end)).norm();
-  if (r->active_updates > 0)
-    r->update_time_mean_s = time_sum / static_cast<double>(r->active_updates);
+  const long timed = guided ? r->lp_solves : r->active_updates;
+  if (timed > 0) r->update_time_mean_s = time_sum / static_cast<double>(timed);
 
-  const bool docked = r->dock_time_s.has_value();
+  // A shift governor has docked once t_back = 0; a thrust guidance once it made contact.
+  const bool docked = guided ? r->contact_time_s.has_value() : r->dock_time_s.has_value();
   const bool close = r->final_distance_km <= options.success_distance_km &&
                      r->final_rel_speed_km_s <= options.success_speed_km_s;
   // What the governor said before it happened (SPEC §5: never an unflagged unverified shift).
@@ -203,7 +217,7 @@ void Conclude(const constraints::ConstraintSet& cs,
     r->message = std::to_string(r->violations) + " control steps violated a constraint";
   } else if (!docked) {
     r->status = MissionStatus::kNotDocked;
-    r->message = "t_back never reached 0";
+    r->message = guided ? "no contact with the Chief" : "t_back never reached 0";
   } else if (!close) {
     r->status = MissionStatus::kNotDocked;
     r->message = "end state outside the success thresholds";
@@ -211,8 +225,26 @@ void Conclude(const constraints::ConstraintSet& cs,
     r->status = MissionStatus::kSuccess;
     r->message = "docked";
   }
+  if (r->plan_fallbacks > 0)
+    flagged += "; " + std::to_string(r->plan_fallbacks) + " updates flew the fallback thrust";
   r->message += flagged;
   r->success = r->status == MissionStatus::kSuccess;
+}
+
+// Adds one planning update of a thrust guidance to the mission totals.
+void RecordPlan(const GuidanceUpdate& g, MissionResult* r, double* time_sum) {
+  ++r->lp_solves;
+  r->lp_iterations += g.iterations;
+  r->lp_iterations_max = std::max(r->lp_iterations_max, g.iterations);
+  if (g.solve == GuidanceUpdate::Solve::kInfeasible) ++r->lp_infeasible;
+  if (g.solve == GuidanceUpdate::Solve::kIterationLimit) ++r->lp_iteration_limit;
+  if (g.solve == GuidanceUpdate::Solve::kFailed) ++r->lp_failed;
+  if (g.fallback) ++r->plan_fallbacks;
+  if (g.outside_validity) ++r->outside_linearization;
+  *time_sum += g.time_s;
+  r->update_time_sum_s += g.time_s;
+  r->update_time_max_s = std::max(r->update_time_max_s, g.time_s);
+  r->plans.push_back(g);
 }
 
 // Initializes the governor; returns false (status set) when no initial shift is feasible.
@@ -279,6 +311,7 @@ MissionResult RunNominal(const governor::ClosedLoopModel& model,
     const Vector3 u = model.Control(k, x, t_back, &xv);
     const constraints::ConstraintValues h = RecordStep(cs, model.TimeOfStep(k), chief, x, u, &r);
     HardContact(cs, model.TimeOfStep(k), chief, x, &r);
+    RecordContact(cs, model.TimeOfStep(k), chief, x, &r);
     if (options.record_trajectory)
       r.trajectory.push_back({model.TimeOfStep(k), chief, x, xv, u, t_back, h});
     r.delta_v_km_s += u.norm() * dt;
@@ -345,7 +378,7 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model,
     // Capture: the first contact docks the vehicles; the free-flying loop that follows is not
     // judged by h1, h3 (what it would violate is counted apart).
     if (!captured && !HardContact(cs, model.TimeOfStep(k), xc, xd, &r))
-      captured = cs.SoftContact(xc, xd);
+      captured = RecordContact(cs, model.TimeOfStep(k), xc, xd, &r);
     const constraints::ConstraintValues h =
         RecordStep(cs, model.TimeOfStep(k), xc, xd, u_cmd, &r, captured);
     if (options.record_trajectory)
@@ -363,7 +396,69 @@ MissionResult RunFaulty(const governor::ClosedLoopModel& model,
   return r;
 }
 
+// A thrust guidance on the nominal plant: it plans every period_steps(), the plan's first input
+// is held in between, and the executed trajectory is judged like a governor's. There is no
+// shift: t_back is 0 and the virtual target is the Chief throughout.
+MissionResult RunGuided(const governor::ClosedLoopModel& model,
+                        ThrustGuidance& guidance,
+                        const State& deputy0,
+                        const MissionOptions& options,
+                        const constraints::ConstraintSet& cs) {
+  const double dt = model.dt_s();
+  const long total = static_cast<long>(std::ceil(options.duration_periods * model.period_s() / dt));
+  MissionResult r;
+  r.initial_deputy = deputy0;
+  if (options.record_trajectory) r.trajectory.reserve(static_cast<std::size_t>(total));
+  if (HardContact(cs, 0.0, model.ChiefAt(0), deputy0, &r))
+    return StoppedAtStart(model.ChiefAt(0), deputy0, &r);
+  const int every = guidance.period_steps();
+  LTSG_CHECK_ARG(every >= 1, "guidance update period must be >= 1 control step");
+  r.plans.reserve(static_cast<std::size_t>(total / every + 1));
+  double time_sum = 0.0;
+  State x = deputy0;
+  Vector3 u = Vector3::Zero();
+  for (long k = 0; k < total; ++k) {
+    if (!x.allFinite()) {
+      r.status = MissionStatus::kNonFinite;
+      r.message = "deputy state is not finite at t = " + std::to_string(model.TimeOfStep(k)) + " s";
+      return r;
+    }
+    if (k % every == 0) {
+      const GuidanceUpdate g = guidance.Update(k, x);
+      u = g.u_km_s2;
+      RecordPlan(g, &r, &time_sum);
+    }
+    const State chief = model.ChiefAt(k);
+    const constraints::ConstraintValues h = RecordStep(cs, model.TimeOfStep(k), chief, x, u, &r);
+    HardContact(cs, model.TimeOfStep(k), chief, x, &r);
+    RecordContact(cs, model.TimeOfStep(k), chief, x, &r);
+    if (options.record_trajectory)
+      r.trajectory.push_back({model.TimeOfStep(k), chief, x, chief, u, 0.0, h});
+    r.delta_v_km_s += u.norm() * dt;
+    x = model.Propagate(x, u);
+    r.steps = k + 1;
+  }
+  Conclude(cs, model.TimeOfStep(total), model.ChiefAt(total), x, options, time_sum, &r, false,
+           true);
+  return r;
+}
+
 }  // namespace
+
+MissionResult RunMission(const governor::ClosedLoopModel& model,
+                         ThrustGuidance& guidance,
+                         const State& deputy0,
+                         const MissionOptions& options) {
+  options.Validate();
+  if (options.faults.PlantFaulty())
+    throw std::invalid_argument(
+        "a thrust guidance flies the nominal plant only: [faults] that change the plant are not "
+        "supported (docs/peers.md)");
+  const constraints::ConstraintSet judge =
+      options.judge_constraints ? constraints::ConstraintSet(*options.judge_constraints)
+                                : model.constraints();
+  return RunGuided(model, guidance, deputy0, options, judge);
+}
 
 MissionResult RunMission(const governor::ClosedLoopModel& model,
                          governor::ShiftGovernor* gov,

@@ -35,6 +35,14 @@ constexpr std::array kFields = {
     CounterField{"extrapolated_verified", &M::extrapolated_verified, kSum, true},
     CounterField{"extrapolated_rejected", &M::extrapolated_rejected, kSum, true},
     CounterField{"update_steps_max", &M::update_steps_max, kMax, false},
+    CounterField{"lp_solves", &M::lp_solves, kSum, true},
+    CounterField{"lp_iterations", &M::lp_iterations, kSum, true},
+    CounterField{"lp_iterations_max", &M::lp_iterations_max, kMax, true},
+    CounterField{"lp_infeasible", &M::lp_infeasible, kSum, true},
+    CounterField{"lp_iteration_limit", &M::lp_iteration_limit, kSum, true},
+    CounterField{"lp_failed", &M::lp_failed, kSum, true},
+    CounterField{"plan_fallbacks", &M::plan_fallbacks, kSum, true},
+    CounterField{"outside_linearization", &M::outside_linearization, kSum, true},
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "ltsg/governor/tsg_bisection.hpp"
 #include "ltsg/learn/eigen_net.hpp"
 #include "ltsg/learn/features.hpp"
+#include "ltsg/mpc/mpc_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "ltsg/sim/mission.hpp"
 
@@ -54,12 +55,15 @@ struct Scenario {
   governor::HybridRule hybrid;        ///< the L-TSG's rule; it verifies with `tsg`
   learn::InferenceOptions inference;  ///< the networks' precision and kernels (eigen_net.hpp)
   std::string models_dir;             ///< learning.models_dir as written ("" = default)
+  mpc::MpcOptions mpc;                ///< the MPC peer (docs/peers.md)
   std::string resolved_toml;          ///< canonical TOML of every key, defaults included
   /// SHA-256 (hex) of resolved_toml without [learning] and [faults]: what datasets and models
   /// depend on.
   std::string hash;
   /// SHA-256 (hex) of the resolved [faults] section; empty when no fault or tightening is on.
   std::string faults_hash;
+  /// SHA-256 (hex) of the resolved [mpc] section (not in `hash`: no dataset or model uses it).
+  std::string mpc_hash;
   bool has_faults() const { return !faults_hash.empty(); }
 };
 

@@ -41,6 +41,9 @@ struct GovernorSummary {
   double inference_time_mean_s = 0.0;
   double verification_time_mean_s = 0.0;
   double bisection_time_mean_s = 0.0;
+  /// Over the runs that made contact (MissionOutcome::contact_time_s); 0 and absent when none.
+  double contact_time_mean_s = 0.0;
+  std::optional<Percentiles> contact_time_s_percentiles;
   std::optional<double> max_h1;  ///< worst over the runs
   std::optional<double> max_h3_km_s;
   sim::MissionCounters totals;  ///< summed (maxima: the largest) over the runs

@@ -35,7 +35,7 @@ struct RunRecord : sim::MissionOutcome {
   State relative_eci = State::Zero();  ///< dispersed X_d(t0) - X_c(t0)
   State deputy_eci = State::Zero();    ///< X_d(t0) flown
   std::string trajectory_sha256;       ///< of the trajectory's values (TrajectorySha256): identity
-  LogHistogram update_time_histogram;  ///< every active update's time (percentiles; wall clock)
+  LogHistogram update_time_histogram;  ///< every active update's (or plan's) time (wall clock)
 };
 
 /// The record of a flown mission: every counter, outcome and timing, and the trajectory hash.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Governors by name, as every command and campaign names them: "tsg" (the bisection TSG,
-// SPEC §5), "ltsg" (the hybrid learned governor, SPEC §6) and "none" (t_back = 0 throughout).
+// SPEC §5), "ltsg" (the hybrid learned governor, SPEC §6), "none" (t_back = 0 throughout) and
+// the peer "mpc" (fuel-optimal linear MPC commanding the thrust itself, docs/peers.md).
 #pragma once
 
 #include <atomic>
@@ -16,6 +17,8 @@
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/learn/predictor_model.hpp"
 #include "ltsg/sim/dispersion.hpp"
+#include "ltsg/sim/mission.hpp"
+#include "ltsg/sim/thrust_guidance.hpp"
 
 namespace ltsg::run {
 
@@ -45,15 +48,22 @@ sim::DispersedStart DispersedStartOf(const config::Scenario& scenario,
                                      std::uint64_t index,
                                      const std::atomic<bool>* cancel = nullptr);
 
-/// A governor and what it owns (the hybrid governor's predictor). Movable, not copyable.
+/// A governor and what it owns (the hybrid governor's predictor), or the thrust guidance of
+/// "mpc". Movable, not copyable.
 class GovernorInstance {
  public:
   GovernorInstance();
   GovernorInstance(GovernorInstance&&) noexcept;
   GovernorInstance& operator=(GovernorInstance&&) noexcept;
   ~GovernorInstance();
-  /// The governor to fly; nullptr for "none".
+  /// The shift governor to fly; nullptr for "none" and "mpc".
   governor::ShiftGovernor* get() const { return governor_.get(); }
+  /// The thrust guidance of "mpc"; nullptr otherwise.
+  sim::ThrustGuidance* guidance() const { return guidance_.get(); }
+  /// Flies one mission from `deputy0` with whichever this is (sim::RunMission).
+  sim::MissionResult Fly(const governor::ClosedLoopModel& model,
+                         const State& deputy0,
+                         const sim::MissionOptions& options) const;
 
  private:
   friend GovernorInstance MakeGovernor(const std::string&,
@@ -63,13 +73,15 @@ class GovernorInstance {
                                        const learn::PredictorModel*);
   std::unique_ptr<governor::ShiftPredictor> predictor_;
   std::unique_ptr<governor::ShiftGovernor> governor_;
+  std::unique_ptr<sim::ThrustGuidance> guidance_;
 };
 
-/// Throws InputError("--governor", name) unless name is "tsg", "ltsg" or "none".
+/// Throws InputError("--governor", name) unless name is "tsg", "ltsg", "none" or "mpc".
 void CheckGovernorName(const std::string& name);
 
 /// Builds a governor from the scenario's options. "ltsg" needs `predictor_model` (ReadModel);
-/// `model` and `certificate` must outlive the instance.
+/// `model` and `certificate` must outlive the instance. "mpc" throws InputError naming
+/// [faults] when the scenario's faults change the plant (it flies the nominal plant only).
 GovernorInstance MakeGovernor(const std::string& name,
                               const config::Scenario& scenario,
                               const governor::ClosedLoopModel& model,

@@ -13,6 +13,7 @@
 #include "ltsg/governor/shift_governor.hpp"
 #include "ltsg/sim/faults.hpp"
 #include "ltsg/sim/mission_outcome.hpp"
+#include "ltsg/sim/thrust_guidance.hpp"
 
 namespace ltsg::sim {
 
@@ -56,6 +57,7 @@ struct MissionResult : MissionOutcome {
   State initial_deputy;
   governor::InitialShiftSummary initial_shift;
   std::vector<governor::UpdateSummary> updates;  ///< active updates, in order
+  std::vector<GuidanceUpdate> plans;             ///< a thrust guidance's updates, in order
   std::vector<TrajectorySample> trajectory;      ///< if recorded
 };
 
@@ -66,6 +68,14 @@ struct MissionResult : MissionOutcome {
 /// controller and governor see the navigation estimate mapped into the model (faults.hpp).
 MissionResult RunMission(const governor::ClosedLoopModel& model,
                          governor::ShiftGovernor* governor,
+                         const State& deputy0,
+                         const MissionOptions& options);
+
+/// Flies one mission under a thrust guidance (the MPC peer) on the nominal plant: no shift,
+/// t_back = 0 and the virtual target is the Chief; docked means contact (contact_time_s).
+/// Throws std::invalid_argument when options.faults change the plant.
+MissionResult RunMission(const governor::ClosedLoopModel& model,
+                         ThrustGuidance& guidance,
                          const State& deputy0,
                          const MissionOptions& options);
 

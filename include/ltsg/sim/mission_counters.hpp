@@ -36,6 +36,15 @@ struct MissionCounters {
   long extrapolated_verified = 0;  ///< hybrid: extrapolated shifts verified and used
   long extrapolated_rejected = 0;  ///< hybrid: extrapolated shifts that failed verification
   long update_steps_max = 0;       ///< largest steps + extension_steps of an active update
+  // Thrust guidance (thrust_guidance.hpp, the MPC peer): its planning updates.
+  long lp_solves = 0;              ///< planning updates (one LP each)
+  long lp_iterations = 0;          ///< simplex iterations, summed
+  long lp_iterations_max = 0;      ///< of the worst update
+  long lp_infeasible = 0;          ///< LPs proven infeasible
+  long lp_iteration_limit = 0;     ///< LPs stopped at the iteration limit
+  long lp_failed = 0;              ///< LPs abandoned by the solver (numerical trouble)
+  long plan_fallbacks = 0;         ///< updates that flew the fallback thrust instead of a plan
+  long outside_linearization = 0;  ///< updates from a state outside the linear model's range
 
   /// Adds another mission's (or update's) counters: sums, and the largest of the maxima.
   MissionCounters& operator+=(const MissionCounters& other);

@@ -19,7 +19,8 @@ namespace ltsg::sim {
 enum class MissionStatus {
   kSuccess,
   kInfeasibleStart,  ///< no feasible initial shift
-  kNotDocked,        ///< t_back never reached 0, or the end state is outside the thresholds
+  kNotDocked,        ///< t_back never reached 0 (thrust guidance: no contact), or the end
+                     ///< state is outside the thresholds
   kViolation,        ///< a constraint was violated on the executed trajectory
   kNonFinite,        ///< the state became NaN or infinite; the mission was stopped
   kHardContact,      ///< contact faster than the soft-docking bound: a collision, not a docking
@@ -37,7 +38,10 @@ struct MissionOutcome : MissionCounters {
   std::optional<double> max_h2_km_s2;
   std::optional<double> max_h3_km_s;
   double delta_v_km_s = 0.0;          ///< sum |u_k| dt
-  std::optional<double> dock_time_s;  ///< first time t_back = 0
+  std::optional<double> dock_time_s;  ///< first time t_back = 0 (shift governors only)
+  /// First soft contact (ConstraintSet::SoftContact): inside r_contact at up to the contact
+  /// speed. Empty for a run that never makes contact.
+  std::optional<double> contact_time_s;
   double t_back_initial_s = 0.0;
   double final_distance_km = 0.0;
   double final_rel_speed_km_s = 0.0;
