@@ -77,6 +77,27 @@ TEST_F(CampaignTest, ResultsAreIdenticalWhateverTheThreadsAndShards) {
   EXPECT_NE(ResultsHash(s0.out_dir), h);  // a shard alone is a different result set
 }
 
+TEST_F(CampaignTest, MpcResultsAreIdenticalWhateverTheThreadsAndBindTheMpcSection) {
+  const config::Scenario sc = ShortLeo();
+  CampaignOptions o1 = Options("m1", 1), o2 = Options("m2", 2);
+  o1.governors = o2.governors = {"tsg", "mpc"};
+  ASSERT_TRUE(RunCampaign(sc, o1).complete);
+  ASSERT_TRUE(RunCampaign(sc, o2).complete);
+  EXPECT_EQ(ResultsHash(o1.out_dir), ResultsHash(o2.out_dir));
+  std::ifstream in(fs::path(o1.out_dir) / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["governors"]["mpc"]["lp_solves"].get<long>() > 0, true);
+  // [mpc] is outside the scenario hash but decides the runs: a resume under other MPC keys is
+  // another campaign.
+  const config::Scenario other =
+      LoadScenario(testing::SourcePath("scenarios/leo.toml"),
+                   {"mission.duration_periods=0.25", "mpc.tracking_m_s_per_km=0.3"});
+  EXPECT_EQ(other.hash, sc.hash);
+  EXPECT_NE(other.mpc_hash, sc.mpc_hash);
+  o1.resume = true;
+  EXPECT_THROW(RunCampaign(other, o1), InputError);
+}
+
 TEST_F(CampaignTest, ResumeAfterAnInterruptionLosesAndDuplicatesNothing) {
   const config::Scenario sc = ShortLeo();
   ASSERT_TRUE(RunCampaign(sc, Options("ref", 2)).complete);
