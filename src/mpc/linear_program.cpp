@@ -13,6 +13,8 @@ namespace {
 
 constexpr double kMetres = 1000.0;  // the LP's velocities are m/s, its positions km
 
+std::size_t At(int i) { return static_cast<std::size_t>(i); }
+
 struct Entry {
   int row;
   int col;
@@ -60,13 +62,13 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
   lp.rows = rows_per * n;
   const double inf = LinearProgram::kInf;
   const double box = ThrustBoxHalfWidth(p.u_max_km_s2) / p.u_max_km_s2;
-  lp.col_lb.assign(static_cast<std::size_t>(lp.cols), -inf);
-  lp.col_ub.assign(static_cast<std::size_t>(lp.cols), inf);
-  lp.obj.assign(static_cast<std::size_t>(lp.cols), 0.0);
-  lp.row_lb.assign(static_cast<std::size_t>(lp.rows), -inf);
-  lp.row_ub.assign(static_cast<std::size_t>(lp.rows), inf);
+  lp.col_lb.assign(At(lp.cols), -inf);
+  lp.col_ub.assign(At(lp.cols), inf);
+  lp.obj.assign(At(lp.cols), 0.0);
+  lp.row_lb.assign(At(lp.rows), -inf);
+  lp.row_ub.assign(At(lp.rows), inf);
   std::vector<Entry> e;
-  e.reserve(static_cast<std::size_t>(n) * (6 * 13 + 3 * faces + 12 * 4));
+  e.reserve(At(n) * (6 * 13 + 3 * faces + 12 * 4));
 
   Matrix6 scale = Matrix6::Identity();
   scale.bottomRightCorner<3, 3>() *= kMetres;
@@ -75,7 +77,7 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
   const double sqrt3 = std::sqrt(3.0);
   const double fuel = p.u_max_km_s2 * p.sample_s * kMetres;  // m/s per unit of u+ or u-
   for (int j = 0; j < n; ++j) {
-    const auto J = static_cast<std::size_t>(j);
+    const auto J = At(j);
     const int c = kColsPerStep * j;   // u+ c..c+2, u- c+3..c+5, p c+6..c+8, v c+9..c+11
     const int cp = c - kColsPerStep;  // the previous state's columns (j >= 1)
     const int r = rows_per * j;
@@ -93,13 +95,13 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
       } else {
         for (int q = 0; q < 6; ++q) e.push_back({r + i, cp + 6 + q, -m(i, q)});
       }
-      lp.row_lb[static_cast<std::size_t>(r + i)] = rhs;
-      lp.row_ub[static_cast<std::size_t>(r + i)] = rhs;
+      lp.row_lb[At(r + i)] = rhs;
+      lp.row_ub[At(r + i)] = rhs;
     }
     for (int f = 0; f < faces; ++f) {  // n_f . p_{j+1} >= 0
-      const Vector3& nf = p.faces[J][static_cast<std::size_t>(f)];
+      const Vector3& nf = p.faces[J][At(f)];
       for (int l = 0; l < 3; ++l) e.push_back({r + 6 + f, c + 6 + l, nf[l]});
-      lp.row_lb[static_cast<std::size_t>(r + 6 + f)] = 0.0;
+      lp.row_lb[At(r + 6 + f)] = 0.0;
     }
     // sqrt(3) |v_i| <= v0 + gain (d . p): an inner approximation of |v| <= v0 + gain |p|
     // (|v| <= sqrt(3) max |v_i| and d . p <= |p|), for soft docking and the approach bound.
@@ -111,30 +113,30 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
         for (const double sign : {1.0, -1.0}) {
           e.push_back({row, c + 9 + i, sign * sqrt3});
           for (int l = 0; l < 3; ++l) e.push_back({row, c + 6 + l, -kMetres * b[1] * d[l]});
-          lp.row_ub[static_cast<std::size_t>(row)] = kMetres * b[0];
+          lp.row_ub[At(row)] = kMetres * b[0];
           ++row;
         }
       }
     }
     for (int l = 0; l < 6; ++l) {
-      lp.col_lb[static_cast<std::size_t>(c + l)] = 0.0;
-      lp.col_ub[static_cast<std::size_t>(c + l)] = box;
-      lp.obj[static_cast<std::size_t>(c + l)] = fuel;
+      lp.col_lb[At(c + l)] = 0.0;
+      lp.col_ub[At(c + l)] = box;
+      lp.obj[At(c + l)] = fuel;
     }
     const double w = p.tracking_m_s_per_km * (j == n - 1 ? p.terminal_factor : 1.0);
-    for (int l = 0; l < 3; ++l) lp.obj[static_cast<std::size_t>(c + 6 + l)] = w * d[l];
+    for (int l = 0; l < 3; ++l) lp.obj[At(c + 6 + l)] = w * d[l];
   }
   Compress(e, &lp);
   return lp;
 }
 
 Vector3 FirstInput(const std::vector<double>& x, double u_max_km_s2) {
-  if (x.size() < static_cast<std::size_t>(kColsPerStep))
+  if (x.size() < At(kColsPerStep))
     throw std::invalid_argument("FirstInput: the solution has fewer columns than one step");
   const double box = ThrustBoxHalfWidth(u_max_km_s2);
   Vector3 u;
   for (int l = 0; l < 3; ++l) {
-    const double w = x[static_cast<std::size_t>(l)] - x[static_cast<std::size_t>(3 + l)];
+    const double w = x[At(l)] - x[At(3 + l)];
     u[l] = std::clamp(w * u_max_km_s2, -box, box);  // the LP's tolerance never leaves the box
   }
   return u;
