@@ -14,8 +14,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-COLORS = {"tsg": "tab:blue", "ltsg": "tab:orange", "none": "tab:gray"}
-LABELS = {"tsg": "TSG (bisection)", "ltsg": "L-TSG (hybrid)", "none": "no governor"}
+COLORS = {"tsg": "tab:blue", "ltsg": "tab:orange", "none": "tab:gray", "mpc": "tab:green"}
+LABELS = {"tsg": "TSG (bisection)", "ltsg": "L-TSG (hybrid)", "none": "no governor",
+          "mpc": "MPC (fuel-optimal peer)"}
 
 
 def load(path):

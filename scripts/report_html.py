@@ -17,8 +17,9 @@ import plotly.io as pio
 import plotly.offline
 from plotly.subplots import make_subplots
 
-COLORS = {"tsg": "#1f77b4", "ltsg": "#ff7f0e", "none": "#7f7f7f"}
-LABELS = {"tsg": "TSG (bisection)", "ltsg": "L-TSG (hybrid)", "none": "no governor"}
+COLORS = {"tsg": "#1f77b4", "ltsg": "#ff7f0e", "none": "#7f7f7f", "mpc": "#2ca02c"}
+LABELS = {"tsg": "TSG (bisection)", "ltsg": "L-TSG (hybrid)", "none": "no governor",
+          "mpc": "MPC (fuel-optimal peer)"}
 # Points per run: the time histories keep every k-th; the 3-D view keeps every k-th of about
 # THREE_D_POINTS and every point that brings the Deputy 7 % closer (the last metres resolved).
 TIME_POINTS = 400
@@ -186,19 +187,21 @@ def table_html(meta):
     paper = meta.get("paper")
     head = ("<tr><th>governor</th><th>runs</th><th>successes</th><th>violations</th>"
             "<th>mean update (ms)</th><th>worst update (ms)</th><th>mean delta-V (km/s)</th>"
-            "<th>bisections avoided</th></tr>")
+            "<th>mean contact (s)</th><th>bisections avoided</th></tr>")
     body = ""
     for r in rows:
+        contact, avoided = r.get("mean_contact_time_s"), r.get("bisections_avoided")
         body += ("<tr><td>{} (ours)</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3f}</td>"
-                 "<td>{:.3f}</td><td>{:.4f}</td><td>{:.1f} %</td></tr>").format(
+                 "<td>{:.3f}</td><td>{:.4f}</td><td>{}</td><td>{}</td></tr>").format(
             html.escape(r["governor"]), r["runs"], r["successes"], r["violations"],
             r["mean_update_ms"], r["worst_update_ms"], r["mean_delta_v_km_s"],
-            100 * r["bisections_avoided"])
+            "-" if contact is None else f"{contact:.0f}",
+            "-" if avoided is None else f"{100 * avoided:.1f} %")
     if paper:
         for p in paper:
             g, avoided = p["governor"], p.get("bisections_avoided")
             body += ("<tr class=paper><td>{} (paper)</td><td>100</td><td>100</td><td>0</td>"
-                     "<td>{:.1f}</td><td>{:.1f}</td><td>{:.4f}</td><td>{}</td></tr>").format(
+                     "<td>{:.1f}</td><td>{:.1f}</td><td>{:.4f}</td><td>-</td><td>{}</td></tr>").format(
                 "TSG" if g == "tsg" else "L-TSG", p["mean_update_ms"], p["worst_update_ms"],
                 p["mean_delta_v_km_s"], f"{100 * avoided:.1f} %" if avoided else "0 %")
     out = f"<table>{head}{body}</table>"

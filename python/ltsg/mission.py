@@ -9,7 +9,7 @@ from . import _core
 from .errors import integer
 from .scenario import as_scenario
 
-_GOVERNORS = ("tsg", "ltsg", "none")
+_GOVERNORS = ("tsg", "ltsg", "none", "mpc")
 
 
 class Mission:
@@ -81,7 +81,7 @@ def simulate(scenario, governor="tsg", models=None, seed=1, run_index=None,
     """Flies one mission and returns a :class:`Mission`.
 
     scenario: an :class:`ltsg.Scenario`, a path or a dict. governor: "tsg", "ltsg", "none",
-    or several ("ltsg,tsg" or a list): each is flown from the same start and a dict
+    "mpc" (the fuel-optimal MPC peer, docs/peers.md), or several ("ltsg,tsg" or a list): each is flown from the same start and a dict
     {name: Mission} is returned. models: model directory of "ltsg" (default: the scenario's).
     seed, run_index: fly dispersed draw run_index of seed (None: the nominal start). The
     mission runs without the GIL. Raises ltsg.InputError (infeasible start, bad name) and

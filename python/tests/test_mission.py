@@ -115,3 +115,24 @@ def test_to_pandas_has_the_csv_columns(leo):
 def test_a_run_index_that_is_not_an_exact_integer_is_refused(leo, run_index):
     with pytest.raises(ltsg.InputError, match="run_index"):
         ltsg.simulate(leo, run_index=run_index, record_trajectory=False)
+
+
+def test_the_mpc_peer_flies_beside_the_governors_and_matches_the_cli(cli, leo, tmp_path):
+    sc = leo.with_overrides({"mission.duration_periods": 0.6})
+    out = tmp_path / "cli"
+    run_cli(cli, "simulate", LEO, "--governor", "tsg,mpc", "--set", "mission.duration_periods=0.6",
+            "--out", str(out), "--quiet")
+    flown = ltsg.simulate(sc, governor=["tsg", "mpc"])
+    m = flown["mpc"]
+    assert without_timings(m.summary) == without_timings(read_json(out / "mpc" / "summary.json"))
+    assert m.success and m.summary["violations"] == 0
+    assert m.summary["contact_time_s"] is not None and m.summary["dock_time_s"] is None
+    assert m.summary["lp_solves"] == -(-m.summary["steps"] // 30)  # one plan per 30 s
+    assert np.all(m.trajectory["t_back_s"] == 0.0)
+    # The MPC burns a fraction of the TSG's fuel on this start (docs/peers.md).
+    assert m.summary["delta_v_km_s"] < 0.5 * flown["tsg"].summary["delta_v_km_s"]
+
+
+def test_the_step_by_step_governor_refuses_the_mpc(leo):
+    with pytest.raises(ValueError, match="thrust itself"):
+        ltsg.Governor(leo, "mpc")

@@ -74,6 +74,7 @@ ReportRow RowOf(const record::GovernorSummary& g, const std::string& inference) 
   r.worst_update_s = g.update_time_max_s;
   r.delta_v_mean_km_s = g.delta_v_mean_km_s;
   r.bisections_avoided = g.bisections_avoided;
+  if (g.contact_time_s_percentiles) r.contact_time_mean_s = g.contact_time_mean_s;
   r.inference_s = g.inference_time_mean_s;
   r.verification_s = g.verification_time_mean_s;
   r.bisection_s = g.bisection_time_mean_s;
@@ -92,6 +93,7 @@ ReportRow RowOf(const io::MissionSummary& s) {
   r.worst_update_s = o.update_time_max_s;
   r.delta_v_mean_km_s = o.delta_v_km_s;
   r.bisections_avoided = o.bisections_avoided();
+  r.contact_time_mean_s = o.contact_time_s;
   r.inference = InferenceOf(s.inference_precision, s.inference_isa);
   const double active = static_cast<double>(o.active_updates);
   if (active > 0) {
@@ -251,19 +253,25 @@ std::string Table3Markdown(const ReportData& report) {
   const std::string& scenario = report.scenario.name;
   std::string s =
       "| governor | runs | successes | violations | mean update (ms) | worst update (ms) | "
-      "mean delta-V (km/s) | bisections avoided |\n|---|---|---|---|---|---|---|---|\n";
+      "mean delta-V (km/s) | mean contact (s) | bisections avoided |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
   for (const ReportRow& r : report.rows)
-    s += fmt::format("| {} (ours) | {} | {} | {} | {:.3f} | {:.3f} | {:.4f} | {:.1f} % |\n",
+    s += fmt::format("| {} (ours) | {} | {} | {} | {:.3f} | {:.3f} | {:.4f} | {} | {} |\n",
                      r.governor, r.runs, r.successes, r.counters.violations, 1e3 * r.mean_update_s,
-                     1e3 * r.worst_update_s, r.delta_v_mean_km_s, 100.0 * r.bisections_avoided);
+                     1e3 * r.worst_update_s, r.delta_v_mean_km_s,
+                     r.contact_time_mean_s ? fmt::format("{:.0f}", *r.contact_time_mean_s) : "-",
+                     r.counters.active_updates > 0
+                         ? fmt::format("{:.1f} %", 100.0 * r.bisections_avoided)
+                         : "-");
   const PaperTable3Row* pt = FindPaperRow(scenario, "tsg");
   const PaperTable3Row* pl = FindPaperRow(scenario, "ltsg");
   if (pt != nullptr && pl != nullptr) {
-    s += fmt::format("| TSG (paper) | 100 | 100 | 0 | {:.1f} | {:.1f} | {:.4f} | 0 % |\n",
+    s += fmt::format("| TSG (paper) | 100 | 100 | 0 | {:.1f} | {:.1f} | {:.4f} | - | 0 % |\n",
                      1e3 * pt->mean_update_s, 1e3 * pt->worst_update_s, pt->delta_v_mean_km_s);
-    s += fmt::format("| L-TSG (paper) | 100 | 100 | 0 | {:.1f} | {:.1f} | {:.4f} | {:.1f} % |\n",
-                     1e3 * pl->mean_update_s, 1e3 * pl->worst_update_s, pl->delta_v_mean_km_s,
-                     100.0 * pl->bisections_avoided.value_or(0.0));
+    s +=
+        fmt::format("| L-TSG (paper) | 100 | 100 | 0 | {:.1f} | {:.1f} | {:.4f} | - | {:.1f} % |\n",
+                    1e3 * pl->mean_update_s, 1e3 * pl->worst_update_s, pl->delta_v_mean_km_s,
+                    100.0 * pl->bisections_avoided.value_or(0.0));
   }
   const ReportRow* t = FindRow(report, "tsg");
   const ReportRow* l = FindRow(report, "ltsg");
@@ -340,7 +348,10 @@ std::string ReportJson(const ReportData& report) {
                      {"mean_update_ms", 1e3 * r.mean_update_s},
                      {"worst_update_ms", 1e3 * r.worst_update_s},
                      {"mean_delta_v_km_s", r.delta_v_mean_km_s},
-                     {"bisections_avoided", r.bisections_avoided}});
+                     {"mean_contact_time_s",
+                      r.contact_time_mean_s ? json(*r.contact_time_mean_s) : json(nullptr)},
+                     {"bisections_avoided",
+                      r.counters.active_updates > 0 ? json(r.bisections_avoided) : json(nullptr)}});
   meta["table"] = table;
   json paper = json::array();
   for (const PaperTable3Row& p : kPaperTable3) {

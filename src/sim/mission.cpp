@@ -226,20 +226,25 @@ void Conclude(const constraints::ConstraintSet& cs,
     r->message = "docked";
   }
   if (r->plan_fallbacks > 0)
-    flagged += "; " + std::to_string(r->plan_fallbacks) + " updates flew the fallback thrust";
+    flagged += "; " + std::to_string(r->plan_fallbacks) +
+               " plan updates flew the fallback thrust, the first at t = " +
+               FormatSeconds(r->first_fallback_time_s.value_or(0.0)) + " s";
   r->message += flagged;
   r->success = r->status == MissionStatus::kSuccess;
 }
 
 // Adds one planning update of a thrust guidance to the mission totals.
-void RecordPlan(const GuidanceUpdate& g, MissionResult* r, double* time_sum) {
+void RecordPlan(const GuidanceUpdate& g, double t_s, MissionResult* r, double* time_sum) {
   ++r->lp_solves;
   r->lp_iterations += g.iterations;
   r->lp_iterations_max = std::max(r->lp_iterations_max, g.iterations);
   if (g.solve == GuidanceUpdate::Solve::kInfeasible) ++r->lp_infeasible;
   if (g.solve == GuidanceUpdate::Solve::kIterationLimit) ++r->lp_iteration_limit;
   if (g.solve == GuidanceUpdate::Solve::kFailed) ++r->lp_failed;
-  if (g.fallback) ++r->plan_fallbacks;
+  if (g.fallback) {
+    ++r->plan_fallbacks;
+    if (!r->first_fallback_time_s) r->first_fallback_time_s = t_s;
+  }
   if (g.outside_validity) ++r->outside_linearization;
   *time_sum += g.time_s;
   r->update_time_sum_s += g.time_s;
@@ -426,7 +431,7 @@ MissionResult RunGuided(const governor::ClosedLoopModel& model,
     if (k % every == 0) {
       const GuidanceUpdate g = guidance.Update(k, x);
       u = g.u_km_s2;
-      RecordPlan(g, &r, &time_sum);
+      RecordPlan(g, model.TimeOfStep(k), &r, &time_sum);
     }
     const State chief = model.ChiefAt(k);
     const constraints::ConstraintValues h = RecordStep(cs, model.TimeOfStep(k), chief, x, u, &r);

@@ -75,6 +75,8 @@ std::vector<OutcomeField> MakeFields() {
             "first update flagged no verified shift"),
       Field("predicted_violation_time_s", "s", &O::predicted_violation_time_s, kSummaryOnly,
             "the violation that flagged update predicted"),
+      Field("first_fallback_time_s", "s", &O::first_fallback_time_s, kSummaryOnly,
+            "first plan update that flew the fallback thrust"),
       Field("first_violation_time_s", "s", &O::first_violation_time_s, kSummaryOnly,
             "first executed step with a violation"),
       Field("hard_contact_time_s", "s", &O::hard_contact_time_s, kSummaryOnly,

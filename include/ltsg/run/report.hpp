@@ -62,6 +62,7 @@ struct ReportRow {
   double mean_update_s = 0, worst_update_s = 0, delta_v_mean_km_s = 0, bisections_avoided = 0;
   double inference_s = 0, verification_s = 0, bisection_s = 0;  ///< per active update
   sim::MissionCounters counters;                                ///< summed over the runs
+  std::optional<double> contact_time_mean_s;                    ///< over the runs that made contact
   std::string inference;  ///< "single, avx512": how the network ran ("" when not recorded)
 };
 

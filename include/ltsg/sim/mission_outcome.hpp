@@ -50,6 +50,8 @@ struct MissionOutcome : MissionCounters {
   /// status, apart from the outcome: flagged() or verified throughout.
   std::optional<double> first_unverified_time_s;
   std::optional<double> predicted_violation_time_s;
+  /// The first planning update of a thrust guidance that flew its fallback (a failed solve).
+  std::optional<double> first_fallback_time_s;
   /// Time of the first executed step that violated a constraint.
   std::optional<double> first_violation_time_s;
   /// The first contact faster than the soft-docking bound (ConstraintSet::SoftContact): its time
