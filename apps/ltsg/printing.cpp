@@ -99,9 +99,10 @@ void PrintMission(const config::Scenario& sc,
     fmt::print("  plan time        mean {:.3f} ms, max {:.3f} ms\n", 1e3 * r.update_time_mean_s,
                1e3 * r.update_time_max_s);
     fmt::print(
-        "  plan failures    {} infeasible, {} at the iteration limit, {} abandoned: {} "
-        "updates flew the fallback; {} outside the linearization's range\n",
-        r.lp_infeasible, r.lp_iteration_limit, r.lp_failed, r.plan_fallbacks,
+        "  plan failures    {} infeasible ({} flew the relaxed plan), {} at the iteration "
+        "limit, {} abandoned: {} updates flew the fallback; {} outside the linearization's "
+        "range\n",
+        r.lp_infeasible, r.lp_relaxed, r.lp_iteration_limit, r.lp_failed, r.plan_fallbacks,
         r.outside_linearization);
   }
   if (sc.tsg.max_prediction_steps > 0 && shift) {

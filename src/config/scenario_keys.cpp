@@ -275,6 +275,10 @@ const std::vector<KeySpec>& Specs() {
        To([](auto& s) -> auto& { return s.mpc.contact_speed_km_s; })},
       {"mpc.speed_gain_1_s", Kind::kDouble, kOptional, Ge(0), "slope of the approach bound, 1/s",
        To([](auto& s) -> auto& { return s.mpc.speed_gain_1_s; })},
+      {"mpc.relax_m_s_per_km", Kind::kDouble, kOptional, Ge(0),
+       "an infeasible plan is re-solved with its cone rows priced at this, m/s per km (0: "
+       "never; the update flies the fallback)",
+       To([](auto& s) -> auto& { return s.mpc.relax_m_s_per_km; })},
       {"mpc.max_iterations", Kind::kInt, kOptional, IntIn(1, kIntMax),
        "simplex iterations per plan; beyond, the update flies the fallback thrust",
        To([](auto& s) -> auto& { return s.mpc.max_iterations; })},

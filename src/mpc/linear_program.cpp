@@ -58,7 +58,9 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
   const int faces = static_cast<int>(p.faces.front().size());
   const int rows_per = RowsPerStep(faces);
   LinearProgram lp;
-  lp.cols = kColsPerStep * n;
+  const bool relaxed = p.relax_m_s_per_km > 0.0;
+  const int slack0 = kColsPerStep * n;  // the relaxed plan's slack columns, one per step
+  lp.cols = kColsPerStep * n + (relaxed ? n : 0);
   lp.rows = rows_per * n;
   const double inf = LinearProgram::kInf;
   const double box = ThrustBoxHalfWidth(p.u_max_km_s2) / p.u_max_km_s2;
@@ -101,7 +103,12 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
     for (int f = 0; f < faces; ++f) {  // n_f . p_{j+1} >= 0
       const Vector3& nf = p.faces[J][At(f)];
       for (int l = 0; l < 3; ++l) e.push_back({r + 6 + f, c + 6 + l, nf[l]});
+      if (relaxed) e.push_back({r + 6 + f, slack0 + j, 1.0});
       lp.row_lb[At(r + 6 + f)] = 0.0;
+    }
+    if (relaxed) {
+      lp.col_lb[At(slack0 + j)] = 0.0;
+      lp.obj[At(slack0 + j)] = p.relax_m_s_per_km;
     }
     // sqrt(3) |v_i| <= v0 + gain (d . p): an inner approximation of |v| <= v0 + gain |p|
     // (|v| <= sqrt(3) max |v_i| and d . p <= |p|), for soft docking and the approach bound.
@@ -113,6 +120,8 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
         for (const double sign : {1.0, -1.0}) {
           e.push_back({row, c + 9 + i, sign * sqrt3});
           for (int l = 0; l < 3; ++l) e.push_back({row, c + 6 + l, -kMetres * b[1] * d[l]});
+          // relaxed: the bound of a point sigma_j farther along the axis
+          if (relaxed) e.push_back({row, slack0 + j, -kMetres * b[1]});
           lp.row_ub[At(row)] = kMetres * b[0];
           ++row;
         }

@@ -37,7 +37,8 @@ MpcGuidance::MpcGuidance(const governor::ClosedLoopModel& model, const MpcOption
     : model_(model),
       options_(options),
       period_steps_(PeriodSteps(model, options)),
-      solver_(options.max_iterations) {}
+      solver_(options.max_iterations),
+      relaxed_solver_(options.max_iterations) {}
 
 PlanProblem MpcGuidance::ProblemAt(long k, const State& deputy) const {
   const auto& c = model_.constraints().options();
@@ -81,36 +82,55 @@ PlanProblem MpcGuidance::ProblemAt(long k, const State& deputy) const {
   return p;
 }
 
+namespace {
+
+sim::GuidanceUpdate::Solve SolveOf(LpResult::Status s) {
+  switch (s) {
+    case LpResult::Status::kOptimal:
+      return sim::GuidanceUpdate::Solve::kOptimal;
+    case LpResult::Status::kInfeasible:
+      return sim::GuidanceUpdate::Solve::kInfeasible;
+    case LpResult::Status::kIterationLimit:
+      return sim::GuidanceUpdate::Solve::kIterationLimit;
+    case LpResult::Status::kFailed:
+      break;
+  }
+  return sim::GuidanceUpdate::Solve::kFailed;
+}
+
+// The inputs of every step of an optimal plan, km/s^2.
+std::vector<Vector3> InputsOf(const LpResult& r, int steps, double u_max_km_s2) {
+  std::vector<Vector3> plan;
+  for (int j = 0; j < steps; ++j) {
+    const auto first = r.x.begin() + static_cast<std::ptrdiff_t>(j) * kColsPerStep;
+    plan.push_back(FirstInput(std::vector<double>(first, first + kColsPerStep), u_max_km_s2));
+  }
+  return plan;
+}
+
+}  // namespace
+
 sim::GuidanceUpdate MpcGuidance::Update(long k, const State& deputy) {
   const auto start = std::chrono::steady_clock::now();
   sim::GuidanceUpdate g;
-  const PlanProblem p = ProblemAt(k, deputy);
+  PlanProblem p = ProblemAt(k, deputy);
   g.outside_validity = !(p.x0.head<3>().norm() <= options_.max_range_km);
-  const LinearProgram lp = BuildPlanLp(p);
   const int faces = static_cast<int>(p.faces.front().size());
-  const LpResult r = solver_.Solve(lp, have_basis_, kColsPerStep, RowsPerStep(faces));
+  LpResult r = solver_.Solve(BuildPlanLp(p), have_basis_, kColsPerStep, RowsPerStep(faces));
   g.iterations = r.iterations;
-  switch (r.status) {
-    case LpResult::Status::kOptimal:
-      g.solve = sim::GuidanceUpdate::Solve::kOptimal;
-      break;
-    case LpResult::Status::kInfeasible:
-      g.solve = sim::GuidanceUpdate::Solve::kInfeasible;
-      break;
-    case LpResult::Status::kIterationLimit:
-      g.solve = sim::GuidanceUpdate::Solve::kIterationLimit;
-      break;
-    case LpResult::Status::kFailed:
-      g.solve = sim::GuidanceUpdate::Solve::kFailed;
-      break;
-  }
+  g.solve = SolveOf(r.status);
   if (r.status == LpResult::Status::kOptimal) {
     have_basis_ = true;
-    plan_.clear();
-    for (int j = 0; j < p.steps(); ++j) {
-      const auto first = r.x.begin() + static_cast<std::ptrdiff_t>(j) * kColsPerStep;
-      plan_.push_back(FirstInput(std::vector<double>(first, first + kColsPerStep), p.u_max_km_s2));
-    }
+  } else if (r.status == LpResult::Status::kInfeasible && options_.relax_m_s_per_km > 0.0) {
+    // Infeasible (a start between the pyramid and the cone): the relaxed plan prices the
+    // pyramid rows instead (docs/peers.md, "When it goes wrong").
+    p.relax_m_s_per_km = options_.relax_m_s_per_km;
+    r = relaxed_solver_.Solve(BuildPlanLp(p), false);
+    g.iterations += r.iterations;
+    g.relaxed = r.status == LpResult::Status::kOptimal;
+  }
+  if (r.status == LpResult::Status::kOptimal) {
+    plan_ = InputsOf(r, p.steps(), p.u_max_km_s2);
     plan_next_ = 1;
     g.u_km_s2 = plan_.front();
   } else {  // fallback (docs/peers.md): the last plan's next input while it lasts, then none

@@ -21,6 +21,8 @@ void MpcOptions::Validate() const {
                  "mpc.contact_speed_km_s must be > 0");
   LTSG_CHECK_ARG(speed_gain_1_s >= 0.0 && std::isfinite(speed_gain_1_s),
                  "mpc.speed_gain_1_s must be >= 0");
+  LTSG_CHECK_ARG(relax_m_s_per_km >= 0.0 && std::isfinite(relax_m_s_per_km),
+                 "mpc.relax_m_s_per_km must be >= 0");
   LTSG_CHECK_ARG(max_iterations >= 1, "mpc.max_iterations must be >= 1");
   LTSG_CHECK_ARG(max_range_km > 0.0, "mpc.max_range_km must be > 0");
 }

@@ -225,6 +225,9 @@ void Conclude(const constraints::ConstraintSet& cs,
     r->status = MissionStatus::kSuccess;
     r->message = "docked";
   }
+  if (r->lp_relaxed > 0)
+    flagged += "; " + std::to_string(r->lp_relaxed) +
+               " plans were infeasible and flew the relaxed plan (cone rows priced)";
   if (r->plan_fallbacks > 0)
     flagged += "; " + std::to_string(r->plan_fallbacks) +
                " plan updates flew the fallback thrust, the first at t = " +
@@ -241,6 +244,7 @@ void RecordPlan(const GuidanceUpdate& g, double t_s, MissionResult* r, double* t
   if (g.solve == GuidanceUpdate::Solve::kInfeasible) ++r->lp_infeasible;
   if (g.solve == GuidanceUpdate::Solve::kIterationLimit) ++r->lp_iteration_limit;
   if (g.solve == GuidanceUpdate::Solve::kFailed) ++r->lp_failed;
+  if (g.relaxed) ++r->lp_relaxed;
   if (g.fallback) {
     ++r->plan_fallbacks;
     if (!r->first_fallback_time_s) r->first_fallback_time_s = t_s;

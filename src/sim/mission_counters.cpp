@@ -41,6 +41,7 @@ constexpr std::array kFields = {
     CounterField{"lp_infeasible", &M::lp_infeasible, kSum, true},
     CounterField{"lp_iteration_limit", &M::lp_iteration_limit, kSum, true},
     CounterField{"lp_failed", &M::lp_failed, kSum, true},
+    CounterField{"lp_relaxed", &M::lp_relaxed, kSum, true},
     CounterField{"plan_fallbacks", &M::plan_fallbacks, kSum, true},
     CounterField{"outside_linearization", &M::outside_linearization, kSum, true},
 };

@@ -56,35 +56,61 @@ TEST(MpcGuidance, SameStartSameMission) {
   EXPECT_EQ(a.delta_v_km_s, b.delta_v_km_s);
 }
 
-TEST(MpcGuidance, InfeasiblePlanIsFlaggedAndFliesTheFallback) {
-  const auto& sc = testing::ShippedScenario("leo");
+// A state on the wrong side of the Chief (ahead, for a -V-bar approach): the cone and every
+// pyramid exclude it and no thrust within the box brings it back in one plan step.
+State WrongSide(long k) {
   const auto& model = testing::ShippedModel("leo");
-  MpcGuidance g(model, sc.mpc);
-  // First a plan from the nominal start, then one from the wrong side of the Chief: the cone
-  // (and every pyramid) excludes it and no thrust within the box brings it back in one step.
-  const State x0 = testing::NominalDeputy("leo");
-  const sim::GuidanceUpdate first = g.Update(0, x0);
-  ASSERT_EQ(first.solve, sim::GuidanceUpdate::Solve::kOptimal);
-  EXPECT_FALSE(first.fallback);
-  const double range = 2.0 * (x0.head<3>() - model.ChiefAt(0).head<3>()).norm();
-  auto wrong = [&](long k) {  // ahead of the Chief at step k, on the +V-bar side
-    State x = model.ChiefAt(k);
-    x.head<3>() += range * x.tail<3>().normalized();
-    return x;
-  };
-  const sim::GuidanceUpdate second = g.Update(30, wrong(30));
+  const double range =
+      2.0 * (testing::NominalDeputy("leo").head<3>() - model.ChiefAt(0).head<3>()).norm();
+  State x = model.ChiefAt(k);
+  x.head<3>() += range * x.tail<3>().normalized();
+  return x;
+}
+
+TEST(MpcGuidance, InfeasiblePlanIsFlaggedAndFliesTheRelaxedPlan) {
+  const auto& sc = testing::ShippedScenario("leo");
+  MpcGuidance g(testing::ShippedModel("leo"), sc.mpc);
+  ASSERT_EQ(g.Update(0, testing::NominalDeputy("leo")).solve, sim::GuidanceUpdate::Solve::kOptimal);
+  const sim::GuidanceUpdate u = g.Update(30, WrongSide(30));
+  EXPECT_EQ(u.solve, sim::GuidanceUpdate::Solve::kInfeasible);
+  EXPECT_TRUE(u.relaxed);
+  EXPECT_FALSE(u.fallback);
+  EXPECT_GT(u.u_km_s2.norm(), 0.0);
+  EXPECT_LE(u.u_km_s2.norm(), sc.closed_loop.constraints.u_max_km_s2);
+}
+
+TEST(MpcGuidance, UnsolvedPlanIsFlaggedAndFliesTheFallback) {
+  const auto& sc = testing::ShippedScenario("leo");
+  MpcOptions o = sc.mpc;
+  o.relax_m_s_per_km = 0.0;  // no relaxed plan: an infeasible plan flies the fallback
+  MpcGuidance g(testing::ShippedModel("leo"), o);
+  ASSERT_EQ(g.Update(0, testing::NominalDeputy("leo")).solve, sim::GuidanceUpdate::Solve::kOptimal);
+  const sim::GuidanceUpdate second = g.Update(30, WrongSide(30));
   EXPECT_EQ(second.solve, sim::GuidanceUpdate::Solve::kInfeasible);
   EXPECT_TRUE(second.fallback);
+  EXPECT_FALSE(second.relaxed);
   // The fallback is the first plan's next inputs, inside the thrust ball, until they run out
   // (horizon - 1 of them); then zero thrust.
   EXPECT_LE(second.u_km_s2.norm(), sc.closed_loop.constraints.u_max_km_s2);
-  for (long k = 2; k < sc.mpc.horizon; ++k) {
-    const sim::GuidanceUpdate u = g.Update(30 * k, wrong(30 * k));
+  for (long k = 2; k < o.horizon; ++k) {
+    const sim::GuidanceUpdate u = g.Update(30 * k, WrongSide(30 * k));
     ASSERT_TRUE(u.fallback) << k;
     ASSERT_LE(u.u_km_s2.norm(), sc.closed_loop.constraints.u_max_km_s2);
   }
-  const long last = 30L * sc.mpc.horizon;
-  EXPECT_EQ(g.Update(last, wrong(last)).u_km_s2, Vector3::Zero());
+  const long last = 30L * o.horizon;
+  EXPECT_EQ(g.Update(last, WrongSide(last)).u_km_s2, Vector3::Zero());
+}
+
+TEST(MpcGuidance, AnIterationLimitIsFlaggedAndFliesTheFallback) {
+  const auto& sc = testing::ShippedScenario("leo");
+  MpcOptions o = sc.mpc;
+  o.max_iterations = 3;  // a cold plan needs about a thousand
+  MpcGuidance g(testing::ShippedModel("leo"), o);
+  const sim::GuidanceUpdate u = g.Update(0, testing::NominalDeputy("leo"));
+  EXPECT_EQ(u.solve, sim::GuidanceUpdate::Solve::kIterationLimit);
+  EXPECT_TRUE(u.fallback);
+  EXPECT_EQ(u.u_km_s2, Vector3::Zero());  // no plan yet
+  EXPECT_LE(u.iterations, 3);
 }
 
 TEST(MpcGuidance, RejectsASampleThatIsNotAMultipleOfTheControlPeriod) {

@@ -40,6 +40,10 @@ struct PlanProblem {
   double speed_gain_1_s = 5e-3;
   double tracking_m_s_per_km = 0.2;
   double terminal_factor = 10.0;
+  /// > 0: the relaxed plan. Each step's pyramid rows may be missed by a slack sigma_j >= 0 (km,
+  /// one column per step after the others, priced at this, m/s per km), and its speed rows
+  /// bound the speed of a point sigma_j farther along the axis; 0: the hard plan.
+  double relax_m_s_per_km = 0.0;
   int steps() const { return static_cast<int>(phi.size()); }
 };
 
@@ -48,7 +52,8 @@ struct PlanProblem {
 constexpr int kColsPerStep = 12;
 int RowsPerStep(int faces);
 
-/// Builds the LP of a plan. Throws std::invalid_argument when the sizes disagree.
+/// Builds the LP of a plan (with p.relax_m_s_per_km > 0, kColsPerStep x N + N columns). Throws
+/// std::invalid_argument when the sizes disagree.
 LinearProgram BuildPlanLp(const PlanProblem& p);
 
 /// The first input of a solution x of BuildPlanLp's LP, km/s^2, clamped to the thrust box.

@@ -31,6 +31,7 @@ class MpcGuidance final : public sim::ThrustGuidance {
   MpcOptions options_;
   int period_steps_;
   LpSolver solver_;
+  LpSolver relaxed_solver_;  ///< the relaxed plans (another shape, solved cold)
   bool have_basis_ = false;
   std::vector<Vector3> plan_;  ///< the last optimal plan's inputs, km/s^2
   std::size_t plan_next_ = 0;  ///< its next unused input

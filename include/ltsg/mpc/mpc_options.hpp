@@ -26,6 +26,10 @@ struct MpcOptions {
   /// docking axis), km/s: contact at most this fast (the soft-contact bound is 0.01 km/s).
   double contact_speed_km_s = 0.001;
   double speed_gain_1_s = 0.005;
+  /// An infeasible plan is solved again with its pyramid rows priced at this, m/s per km of
+  /// the largest miss per step, instead of imposed (a start between the pyramid and the cone,
+  /// docs/peers.md); 0: never, the update flies the fallback.
+  double relax_m_s_per_km = 1e4;
   /// Simplex iterations per plan (>= 1); beyond, the update flies the fallback thrust.
   int max_iterations = 20000;
   /// Farther than this from the Chief, km, the linearized relative dynamics are flagged as

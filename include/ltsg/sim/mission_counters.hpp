@@ -43,6 +43,7 @@ struct MissionCounters {
   long lp_infeasible = 0;          ///< LPs proven infeasible
   long lp_iteration_limit = 0;     ///< LPs stopped at the iteration limit
   long lp_failed = 0;              ///< LPs abandoned by the solver (numerical trouble)
+  long lp_relaxed = 0;             ///< infeasible plans replaced by the relaxed plan
   long plan_fallbacks = 0;         ///< updates that flew the fallback thrust instead of a plan
   long outside_linearization = 0;  ///< updates from a state outside the linear model's range
 

@@ -14,6 +14,8 @@ struct GuidanceUpdate {
   enum class Solve { kOptimal, kInfeasible, kIterationLimit, kFailed };
   Vector3 u_km_s2 = Vector3::Zero();  ///< thrust to hold until the next update, |u| <= u_max
   Solve solve = Solve::kOptimal;
+  /// The plan was infeasible and u is the relaxed plan's (its cone rows priced, not imposed).
+  bool relaxed = false;
   /// The solve failed and u is the documented fallback (the previous plan's next input, or 0).
   bool fallback = false;
   /// The state is outside the range where the planner's linear model holds (counted, flown).
