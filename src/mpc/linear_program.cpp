@@ -41,16 +41,20 @@ void Compress(std::vector<Entry>& e, LinearProgram* lp) {
 
 void CheckSizes(const PlanProblem& p) {
   const std::size_t n = p.phi.size();
-  if (n < 1 || p.gamma.size() != n || p.axis.size() != n || p.faces.size() != n)
-    throw std::invalid_argument("BuildPlanLp: phi, gamma, axis and faces need one entry per step");
-  for (const auto& f : p.faces)
-    if (f.size() != p.faces.front().size() || f.size() < 3)
-      throw std::invalid_argument("BuildPlanLp: every step needs the same number (>= 3) of faces");
+  if (n < 1 || p.gamma.size() != n || p.axis.size() != n || p.faces.size() != n ||
+      p.phi_half.size() != n || p.gamma_half.size() != n || p.mid_faces.size() != n)
+    throw std::invalid_argument(
+        "BuildPlanLp: phi, gamma, their halves, axis, faces and mid_faces need one entry per step");
+  for (const auto* all : {&p.faces, &p.mid_faces})
+    for (const auto& f : *all)
+      if (f.size() != p.faces.front().size() || f.size() < 3)
+        throw std::invalid_argument(
+            "BuildPlanLp: every step needs the same number (>= 3) of faces");
 }
 
 }  // namespace
 
-int RowsPerStep(int faces) { return 6 + faces + 12; }
+int RowsPerStep(int faces) { return 6 + 2 * faces + 12; }
 
 LinearProgram BuildPlanLp(const PlanProblem& p) {
   CheckSizes(p);
@@ -106,6 +110,26 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
       if (relaxed) e.push_back({r + 6 + f, slack0 + j, 1.0});
       lp.row_lb[At(r + 6 + f)] = 0.0;
     }
+    // The midpoint: n_f . (Phi_half x_j + Gamma_half u_j)_p >= 0, x_j known for j = 0.
+    const Eigen::Matrix<double, 3, 6> ph = p.phi_half[J].topRows<3>() * unscale;
+    const Eigen::Matrix<double, 3, 3> gh = p.gamma_half[J].topRows<3>() * p.u_max_km_s2;
+    for (int f = 0; f < faces; ++f) {
+      const Vector3& nf = p.mid_faces[J][At(f)];
+      const int row = r + 6 + faces + f;
+      const Eigen::Matrix<double, 1, 6> on_x = nf.transpose() * ph;
+      const Eigen::Matrix<double, 1, 3> on_u = nf.transpose() * gh;
+      for (int l = 0; l < 3; ++l) {
+        e.push_back({row, c + l, on_u[l]});
+        e.push_back({row, c + 3 + l, -on_u[l]});
+      }
+      if (j == 0) {
+        lp.row_lb[At(row)] = -on_x.dot(x0);
+      } else {
+        for (int q = 0; q < 6; ++q) e.push_back({row, cp + 6 + q, on_x[q]});
+        lp.row_lb[At(row)] = 0.0;
+      }
+      if (relaxed) e.push_back({row, slack0 + j, 1.0});
+    }
     if (relaxed) {
       lp.col_lb[At(slack0 + j)] = 0.0;
       lp.obj[At(slack0 + j)] = p.relax_m_s_per_km;
@@ -114,7 +138,7 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
     // (|v| <= sqrt(3) max |v_i| and d . p <= |p|), for soft docking and the approach bound.
     const Vector3& d = p.axis[J];
     const double bounds[2][2] = {{p.g3_km_s, p.g2_1_s}, {p.contact_speed_km_s, p.speed_gain_1_s}};
-    int row = r + 6 + faces;
+    int row = r + 6 + 2 * faces;
     for (const auto& b : bounds) {
       for (int i = 0; i < 3; ++i) {
         for (const double sign : {1.0, -1.0}) {

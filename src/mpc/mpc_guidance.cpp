@@ -70,6 +70,20 @@ PlanProblem MpcGuidance::ProblemAt(long k, const State& deputy) const {
         control::LinearizeTwoBody(mid.head<3>(), model_.options().mu_km3_s2), ts);
     p.phi.push_back(d.A_d);
     p.gamma.push_back(d.B_d);
+    // To the step's midpoint, about the Chief a quarter of the step in, and the pyramid there:
+    // its chords reach back to x_j and on to x_{j+1}.
+    const State quarter = model_.ephemeris().StateAt(t0 + (static_cast<double>(j) + 0.25) * ts);
+    const control::DiscreteSystem h = control::DiscretizeZoh(
+        control::LinearizeTwoBody(quarter.head<3>(), model_.options().mu_km3_s2), 0.5 * ts);
+    p.phi_half.push_back(h.A_d);
+    p.gamma_half.push_back(h.B_d);
+    const Vector3 a_mid = sign * mid.tail<3>().normalized();
+    const double turn_mid = std::max(Angle(a_mid, axis[J]), Angle(a_mid, axis[J + 1]));
+    p.mid_faces.push_back(InscribedPyramid(
+        a_mid, mid.head<3>(),
+        std::max(c.cone_half_angle_rad - options_.cone_margin_deg * kDeg - turn_mid,
+                 0.05 * c.cone_half_angle_rad),
+        options_.cone_faces));
     // The state x_{j+1}: a pyramid narrower than the cone by the margin and by the axis's turn
     // to either neighbouring plan point, so the chords on both sides stay inside.
     const Vector3& a = axis[J + 1];

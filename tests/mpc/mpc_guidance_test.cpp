@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "ltsg/run/governor_factory.hpp"
 #include "ltsg/sim/mission.hpp"
 #include "testing/fixtures.hpp"
 
@@ -45,6 +46,22 @@ TEST(MpcGuidance, NominalLeoDocksWithoutViolation) {
     }
   }
   EXPECT_NEAR(dv, r.delta_v_km_s, 1e-12);
+}
+
+// Molniya draw 92 of seed 1 once left the cone 14 m from the Chief (h1 = 3e-3 for 10 steps):
+// its final braking bulged the flown path off the chord between two plan points. The midpoint
+// rows keep it inside.
+TEST(MpcGuidance, TheFinalBrakingStaysInTheConeBetweenPlanPoints) {
+  const auto& sc = testing::ShippedScenario("molniya");
+  const auto& model = testing::ShippedModel("molniya");
+  const sim::DispersedStart d = run::DispersedStartOf(sc, model, 1, 92);
+  sim::MissionOptions o = sc.mission;
+  o.duration_periods = 0.06;  // 2600 s: contact is at 1706 s
+  MpcGuidance g(model, sc.mpc);
+  const sim::MissionResult r = sim::RunMission(model, g, d.deputy_eci, o);
+  EXPECT_EQ(r.violations, 0);
+  ASSERT_TRUE(r.contact_time_s.has_value());
+  EXPECT_LT(*r.max_h1, -1e-3);
 }
 
 TEST(MpcGuidance, SameStartSameMission) {

@@ -24,14 +24,19 @@ struct LinearProgram {
 };
 
 /// One plan's data: the relative state now and, for plan steps j = 0 .. N-1, the transition
-/// x_{j+1} = Phi_j x_j + Gamma_j u_j (x = [p km; v km/s], u km/s^2), and for the states
-/// x_1 .. x_N the docking axis and the faces of the cone's inner pyramid.
+/// x_{j+1} = Phi_j x_j + Gamma_j u_j (x = [p km; v km/s], u km/s^2) and the one to the step's
+/// midpoint, x_{j+1/2} = Phi_half_j x_j + Gamma_half_j u_j; for the states x_1 .. x_N the
+/// docking axis and the faces of the cone's inner pyramid, and the faces at each midpoint (the
+/// flown path bulges from the chords between plan points by a dt^2 / 8; a midpoint quarters it).
 struct PlanProblem {
   State x0;
   std::vector<Matrix6> phi;
   std::vector<Matrix63> gamma;
-  std::vector<Vector3> axis;                ///< unit, at x_1 .. x_N
-  std::vector<std::vector<Vector3>> faces;  ///< inward normals, at x_1 .. x_N
+  std::vector<Matrix6> phi_half;
+  std::vector<Matrix63> gamma_half;
+  std::vector<Vector3> axis;                    ///< unit, at x_1 .. x_N
+  std::vector<std::vector<Vector3>> faces;      ///< inward normals, at x_1 .. x_N
+  std::vector<std::vector<Vector3>> mid_faces;  ///< inward normals, at x_{1/2} .. x_{N-1/2}
   double sample_s = 30.0;
   double u_max_km_s2 = 5e-4;
   double g2_1_s = 20.0;  ///< soft docking: |v| <= g2 |p| + g3
@@ -48,7 +53,8 @@ struct PlanProblem {
 };
 
 /// Columns per plan step: u+ (3), u- (3) in units of u_max, then p_{j+1} (3, km) and
-/// v_{j+1} (3, m/s). Rows per step: 6 dynamics, the faces, 6 soft-docking, 6 approach-speed.
+/// v_{j+1} (3, m/s). Rows per step: 6 dynamics, the faces at x_{j+1} and at the midpoint,
+/// 6 soft-docking, 6 approach-speed.
 constexpr int kColsPerStep = 12;
 int RowsPerStep(int faces);
 
