@@ -37,14 +37,15 @@ struct PlanProblem {
   std::vector<Vector3> axis;                    ///< unit, at x_1 .. x_N
   std::vector<std::vector<Vector3>> faces;      ///< inward normals, at x_1 .. x_N
   std::vector<std::vector<Vector3>> mid_faces;  ///< inward normals, at x_{1/2} .. x_{N-1/2}
-  double sample_s = 30.0;
-  double u_max_km_s2 = 5e-4;
-  double g2_1_s = 20.0;  ///< soft docking: |v| <= g2 |p| + g3
-  double g3_km_s = 1e-3;
-  double contact_speed_km_s = 1e-3;  ///< approach: |v| <= v0 + kappa (axis . p)
-  double speed_gain_1_s = 5e-3;
-  double tracking_m_s_per_km = 0.2;
-  double terminal_factor = 10.0;
+  // Set by MpcGuidance::ProblemAt from the constraints and MpcOptions (their one home).
+  double sample_s = 0.0;
+  double u_max_km_s2 = 0.0;
+  double g2_1_s = 0.0;  ///< soft docking: |v| <= g2 |p| + g3
+  double g3_km_s = 0.0;
+  double contact_speed_km_s = 0.0;  ///< approach: |v| <= v0 + kappa (axis . p)
+  double speed_gain_1_s = 0.0;
+  double tracking_m_s_per_km = 0.0;
+  double terminal_factor = 1.0;
   /// > 0: the relaxed plan. Each step's pyramid rows may be missed by a slack sigma_j >= 0 (km,
   /// one column per step after the others, priced at this, m/s per km), and its speed rows
   /// bound the speed of a point sigma_j farther along the axis; 0: the hard plan.
