@@ -40,10 +40,12 @@ Runner AddRerunCommand(CLI::App& app) {
     const auto records = run::RerunCase(*dir, *k, *out, &identical);
     for (const auto& r : records) {
       fmt::print(
-          "run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, dock {}, trajectory {}\n",
+          "run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, dock {}, contact {}, "
+          "trajectory {}\n",
           r.run_index, r.governor, r.success ? "success" : "failure", sim::ToString(r.status),
           r.violations, r.delta_v_km_s,
-          r.dock_time_s ? fmt::format("{:.1f} s", *r.dock_time_s) : "never",
+          r.dock_time_s ? fmt::format("{:.1f} s", *r.dock_time_s) : "-",
+          r.contact_time_s ? fmt::format("{:.1f} s", *r.contact_time_s) : "never",
           r.trajectory_sha256.substr(0, 16));
     }
     fmt::print("{}\n", identical ? "reproduced bit for bit (timings excluded)"

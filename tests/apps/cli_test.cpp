@@ -96,6 +96,34 @@ TEST_F(CliTest, SimulateWritesTheSummaryTrajectoryConfigAndManifest) {
   EXPECT_TRUE(m.contains("git_commit"));
 }
 
+// The peer beside the governor: the comparison, the report's table and its keys.
+TEST_F(CliTest, TheMpcFliesBesideTheTsgAndTheReportShowsBoth) {
+  const std::string out = (dir_ / "peers").string();
+  const CliRun r = RunCli("simulate " + Leo() + " --governor tsg,mpc --out " + out +
+                          " --set mission.duration_periods=0.6");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* line : {"contact time (s)", "LP solves (iterations)", "plans            "})
+    EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
+  std::ifstream in(out + "/mpc/summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["success"].get<bool>()) << j["message"];
+  EXPECT_TRUE(j["dock_time_s"].is_null());
+  EXPECT_GT(j["contact_time_s"].get<double>(), 0.0);
+  EXPECT_GT(j["lp_solves"].get<long>(), 0);
+  const CliRun rep = RunCli("report " + out);
+  ASSERT_EQ(rep.exit_code, 0) << rep.output;
+  std::ifstream md(out + "/report.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  for (const char* cell :
+       {"| mpc (ours) | 1 | 1 | 0 |", "| tsg (ours) | 1 | 1 | 0 |", "mean contact"})
+    EXPECT_NE(report.find(cell), std::string::npos) << cell << "\n" << report;
+  const CliRun keys = RunCli("keys");
+  EXPECT_NE(keys.output.find("mpc.sample_s"), std::string::npos);
+  // A plant the MPC does not fly: refused, naming [faults].
+  ExpectInputError("simulate " + Leo() + " --governor mpc --set faults.thrust_scale=0.9", "faults",
+                   "nominal plant");
+}
+
 TEST_F(CliTest, DispersedRunIsReproducible) {
   const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string();
   const std::string args =
