@@ -163,7 +163,7 @@ LinearProgram BuildPlanLp(const PlanProblem& p) {
   return lp;
 }
 
-Vector3 FirstInput(const std::vector<double>& x, double u_max_km_s2) {
+Vector3 FirstInput(std::span<const double> x, double u_max_km_s2) {
   if (x.size() < At(kColsPerStep))
     throw std::invalid_argument("FirstInput: the solution has fewer columns than one step");
   const double box = ThrustBoxHalfWidth(u_max_km_s2);

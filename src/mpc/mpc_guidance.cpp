@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -62,6 +63,11 @@ PlanProblem MpcGuidance::ProblemAt(long k, const State& deputy) const {
   p.speed_gain_1_s = options_.speed_gain_1_s;
   p.tracking_m_s_per_km = options_.tracking_m_s_per_km;
   p.terminal_factor = options_.terminal_factor;
+  // A pyramid narrower than the cone by the margin and by the axis's turn over its chords.
+  auto half_angle = [&](double turn) {
+    return std::max(c.cone_half_angle_rad - options_.cone_margin_deg * kDeg - turn,
+                    0.05 * c.cone_half_angle_rad);
+  };
   for (int j = 0; j < n; ++j) {
     const auto J = static_cast<std::size_t>(j);
     // Transition over one plan step about the Chief at its midpoint (second order in ts).
@@ -79,45 +85,28 @@ PlanProblem MpcGuidance::ProblemAt(long k, const State& deputy) const {
     p.gamma_half.push_back(h.B_d);
     const Vector3 a_mid = sign * mid.tail<3>().normalized();
     const double turn_mid = std::max(Angle(a_mid, axis[J]), Angle(a_mid, axis[J + 1]));
-    p.mid_faces.push_back(InscribedPyramid(
-        a_mid, mid.head<3>(),
-        std::max(c.cone_half_angle_rad - options_.cone_margin_deg * kDeg - turn_mid,
-                 0.05 * c.cone_half_angle_rad),
-        options_.cone_faces));
+    p.mid_faces.push_back(
+        InscribedPyramid(a_mid, mid.head<3>(), half_angle(turn_mid), options_.cone_faces));
     // The state x_{j+1}: a pyramid narrower than the cone by the margin and by the axis's turn
     // to either neighbouring plan point, so the chords on both sides stay inside.
     const Vector3& a = axis[J + 1];
     const double turn = std::max(Angle(a, axis[J]), Angle(a, axis[J + 2]));
-    const double half = std::max(c.cone_half_angle_rad - options_.cone_margin_deg * kDeg - turn,
-                                 0.05 * c.cone_half_angle_rad);
     p.axis.push_back(a);
-    p.faces.push_back(InscribedPyramid(a, chief[J + 1].head<3>(), half, options_.cone_faces));
+    p.faces.push_back(
+        InscribedPyramid(a, chief[J + 1].head<3>(), half_angle(turn), options_.cone_faces));
   }
   return p;
 }
 
 namespace {
 
-sim::GuidanceUpdate::Solve SolveOf(LpResult::Status s) {
-  switch (s) {
-    case LpResult::Status::kOptimal:
-      return sim::GuidanceUpdate::Solve::kOptimal;
-    case LpResult::Status::kInfeasible:
-      return sim::GuidanceUpdate::Solve::kInfeasible;
-    case LpResult::Status::kIterationLimit:
-      return sim::GuidanceUpdate::Solve::kIterationLimit;
-    case LpResult::Status::kFailed:
-      break;
-  }
-  return sim::GuidanceUpdate::Solve::kFailed;
-}
-
 // The inputs of every step of an optimal plan, km/s^2.
 std::vector<Vector3> InputsOf(const LpResult& r, int steps, double u_max_km_s2) {
   std::vector<Vector3> plan;
   for (int j = 0; j < steps; ++j) {
-    const auto first = r.x.begin() + static_cast<std::ptrdiff_t>(j) * kColsPerStep;
-    plan.push_back(FirstInput(std::vector<double>(first, first + kColsPerStep), u_max_km_s2));
+    const std::span<const double> step(r.x.data() + static_cast<std::ptrdiff_t>(j) * kColsPerStep,
+                                       kColsPerStep);
+    plan.push_back(FirstInput(step, u_max_km_s2));
   }
   return plan;
 }
@@ -132,7 +121,7 @@ sim::GuidanceUpdate MpcGuidance::Update(long k, const State& deputy) {
   const int faces = static_cast<int>(p.faces.front().size());
   LpResult r = solver_.Solve(BuildPlanLp(p), have_basis_, kColsPerStep, RowsPerStep(faces));
   g.iterations = r.iterations;
-  g.solve = SolveOf(r.status);
+  g.solve = r.status;
   if (r.status == LpResult::Status::kOptimal) {
     have_basis_ = true;
   } else if (r.status == LpResult::Status::kInfeasible && options_.relax_m_s_per_km > 0.0) {

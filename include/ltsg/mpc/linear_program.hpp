@@ -5,9 +5,11 @@
 
 #include <limits>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "ltsg/common/types.hpp"
+#include "ltsg/sim/thrust_guidance.hpp"
 
 namespace ltsg::mpc {
 
@@ -63,11 +65,12 @@ int RowsPerStep(int faces);
 /// std::invalid_argument when the sizes disagree.
 LinearProgram BuildPlanLp(const PlanProblem& p);
 
-/// The first input of a solution x of BuildPlanLp's LP, km/s^2, clamped to the thrust box.
-Vector3 FirstInput(const std::vector<double>& x, double u_max_km_s2);
+/// The first input of a solution x of BuildPlanLp's LP (or of the columns of any of its steps),
+/// km/s^2, clamped to the thrust box.
+Vector3 FirstInput(std::span<const double> x, double u_max_km_s2);
 
 struct LpResult {
-  enum class Status { kOptimal, kInfeasible, kIterationLimit, kFailed };
+  using Status = sim::GuidanceUpdate::Solve;  ///< the guidance reports it as it is
   Status status = Status::kFailed;
   double objective = 0.0;
   long iterations = 0;
