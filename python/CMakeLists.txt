@@ -5,13 +5,14 @@
 # NO_EXTRAS: no LTO (the static libraries it links are not LTO objects, and clang-tidy cannot
 # read GCC's LTO flags) and no strip.
 set(_bindings src/module.cpp src/core.cpp src/bind_scenario.cpp src/bind_mission.cpp
-              src/bind_campaign.cpp src/bind_governor.cpp src/bind_readers.cpp)
+              src/bind_campaign.cpp src/bind_governor.cpp src/bind_readers.cpp src/bind_frames.cpp)
 pybind11_add_module(ltsg_python MODULE NO_EXTRAS ${_bindings})
 set_target_properties(ltsg_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ltsg)
 target_link_libraries(ltsg_python PRIVATE ltsg::run)
 ltsg_register_layer(python "" SOURCES ${_bindings} src/core.hpp DEPENDS ltsg::run)
 target_include_directories(ltsg_python PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(ltsg_python PRIVATE LTSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ltsg_set_warnings(ltsg_python)
 
 file(GLOB _py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ltsg/*.py)

@@ -16,7 +16,9 @@ packages=(
   python3-nbclient python3-nbformat python3-ipykernel  # executes examples/python/*.ipynb
   libssl-dev                        # SHA-256 through OpenSSL's EVP (trajectory hashes)
   python3-h5py python3-plotly       # ltsg report reads results.h5, writes report.html
-  python3-pandas                    # Mission.to_pandas() and its test (skipped without it)
+  python3-pandas python3-xarray     # Mission.to_pandas(), Campaign.to_xarray() and their tests
+  python3-astropy                   # the OEM test checks its time tags against astropy
+  python3-mypy                      # make test type-checks the Python API's stubs
   chromium                          # the report test opens report.html in a headless browser
   coinor-libclp-dev                 # the MPC peer's LP solver (ltsg::mpc, docs/peers.md)
 )

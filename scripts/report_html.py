@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """report.html of `ltsg report`: one self-contained page (plotly.js inlined, no network).
 
-Usage: report_html.py DATA_DIR OUT_HTML GOV[,GOV...]
-Reads DATA_DIR/report.json and DATA_DIR/<GOV>.csv (written by ltsg report). Units: km, s.
+Usage: report_html.py DATA_DIR OUT_HTML [GOV[,GOV...]]
+Reads DATA_DIR/report.json and DATA_DIR/<GOV>.csv (written by ltsg report) for each plotted
+governor; with none (a campaign kept without trajectories), the page has the tables and the
+distributions of every run's outcome. Units: km, s.
 Needs Debian's python3-plotly (5.x) and python3-numpy; run with /usr/bin/python3.
 """
 import html
@@ -143,6 +145,22 @@ def dock_time(data):
     return latest
 
 
+def keep_extremes(y, step):
+    """Indices of a time history kept for plotting: every step-th, the last, and in each bucket
+    of `step` samples the smallest and the largest (NaN ignored), so that the plotted extremes
+    are the flown ones (a constraint's worst value is never decimated away)."""
+    n = len(y)
+    keep = [np.arange(0, n, step), [n - 1]]
+    if step > 1 and n > 0:
+        pad = (-n) % step
+        b = np.r_[np.asarray(y, dtype=float), np.full(pad, np.nan)].reshape(-1, step)
+        valid = ~np.all(np.isnan(b), axis=1)
+        rows = np.nonzero(valid)[0]
+        base = rows * step
+        keep += [base + np.nanargmin(b[valid], axis=1), base + np.nanargmax(b[valid], axis=1)]
+    return np.unique(np.concatenate(keep).astype(int))
+
+
 def figure_time(data, meta):
     panels = [("dist_chief_km", "distance to Chief (km)", True, 1.0),
               ("speed_chief_km_s", "speed rel. Chief (km/s)", True, 1.0),
@@ -156,9 +174,9 @@ def figure_time(data, meta):
         for j, (k, r) in enumerate(runs_of(d)):
             st = status_of(meta, g, k)
             step = max(1, len(r) // TIME_POINTS)
-            idx = np.unique(np.r_[np.arange(0, len(r), step), len(r) - 1])
-            t = signif(r["t_s"][idx])
             for p, (key, label, log, scale) in enumerate(panels):
+                idx = keep_extremes(r[key], step)
+                t = signif(r["t_s"][idx])
                 y = signif(scale * r[key][idx])
                 if log:
                     y = np.where(y > 0, y, np.nan)
@@ -189,12 +207,17 @@ def table_html(meta):
             "<th>mean update (ms)</th><th>worst update (ms)</th><th>mean delta-V (km/s)</th>"
             "<th>mean contact (s)</th><th>bisections avoided</th></tr>")
     body = ""
+
+    def ms(x):
+        return "-" if x is None else f"{x:.3f}"
+
     for r in rows:
         contact, avoided = r.get("mean_contact_time_s"), r.get("bisections_avoided")
-        body += ("<tr><td>{} (ours)</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3f}</td>"
-                 "<td>{:.3f}</td><td>{:.4f}</td><td>{}</td><td>{}</td></tr>").format(
-            html.escape(r["governor"]), r["runs"], r["successes"], r["violations"],
-            r["mean_update_ms"], r["worst_update_ms"], r["mean_delta_v_km_s"],
+        body += ("<tr><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+                 "<td>{}</td><td>{:.4f}</td><td>{}</td><td>{}</td></tr>").format(
+            html.escape(r["governor"]), " (ours)" if paper else "", r["runs"], r["successes"],
+            r["violations"], ms(r["mean_update_ms"]), ms(r["worst_update_ms"]),
+            r["mean_delta_v_km_s"],
             "-" if contact is None else f"{contact:.0f}",
             "-" if avoided is None else f"{100 * avoided:.1f} %")
     if paper:
@@ -213,6 +236,30 @@ def table_html(meta):
     elif not paper:
         out += "<p>No published figures for this scenario (the paper flies leo and molniya).</p>"
     return out
+
+
+def parameters_html(meta):
+    rows = "".join(f"<tr><td>{html.escape(k)}</td><td class=text>{html.escape(v)}</td></tr>"
+                   for k, v in meta.get("parameters", []))
+    return f"<h2>Scenario</h2><table><tr><th>parameter</th><th class=text>value</th></tr>{rows}</table>"
+
+
+def figure_outcomes(meta):
+    """Distributions of every run's outcome (delta-V, contact time, worst update), kept
+    trajectory or not."""
+    panels = [("delta_v_km_s", "delta-V (km/s)"), ("contact_time_s", "contact time (s)"),
+              ("update_time_max_ms", "worst update of a run (ms)")]
+    fig = make_subplots(rows=1, cols=len(panels), subplot_titles=[p[1] for p in panels])
+    for g, o in meta.get("outcomes", {}).items():
+        for p, (key, _) in enumerate(panels):
+            x = np.array([np.nan if v is None else v for v in o[key]], dtype=float)
+            fig.add_trace(go.Histogram(x=x[np.isfinite(x)], name=LABELS.get(g, g),
+                                       legendgroup=g, showlegend=p == 0, opacity=0.6,
+                                       marker={"color": COLORS.get(g, "black")}),
+                          row=1, col=p + 1)
+    fig.update_layout(barmode="overlay", height=380, margin={"t": 60},
+                      title="Every run's outcome")
+    return fig
 
 
 def spread_html(meta):
@@ -244,18 +291,71 @@ body { font-family: sans-serif; margin: 1.5em; color: #222; }
 table { border-collapse: collapse; margin: 0.5em 0; }
 td, th { border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: right; }
 td:first-child, th:first-child { text-align: left; }
+td.text, th.text { text-align: left; }
 tr.paper td { color: #555; font-style: italic; }
 p.caveat { color: #a40; }
 """
 
 
+def table_title(meta):
+    return ("Table 3 (paper &sect;V.C): ours beside the paper's" if meta.get("paper_scenario")
+            else "Results")
+
+
+def times_note(meta):
+    note = "Times are wall-clock per active governor update on this machine (single thread per run)"
+    if meta.get("paper_scenario"):
+        note += "; the paper's were measured on its own hardware with its own implementation"
+    return note + "."
+
+
+def write_page(out_html, page):
+    tmp = out_html + ".tmp.%d" % os.getpid()
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(page)
+    os.replace(tmp, out_html)
+    return 0
+
+
+def write_summary_page(meta, out_html):
+    """The page of a campaign kept without trajectories: tables, parameters, distributions."""
+    config = {"displaylogo": False, "responsive": True}
+    divo = pio.to_html(figure_outcomes(meta), include_plotlyjs=False, full_html=False,
+                       config=config)
+    retain = html.escape(meta.get("retain") or "summary")
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>ltsg report: {html.escape(meta['scenario'])} ({html.escape(meta['kind'])})</title>
+<style>{STYLE}</style>
+<script type="text/javascript">{plotly.offline.get_plotlyjs()}</script>
+</head><body>
+<h1>ltsg report: {html.escape(meta['scenario'])} ({html.escape(meta['kind'])})</h1>
+<p>Source <code>{html.escape(meta['source'])}</code>, scenario hash
+<code>{html.escape(meta['scenario_hash'][:16])}</code>. The campaign kept no trajectory
+(--retain {retain}): tables and distributions only; fly it with --retain full for the 3-D view
+and the time histories.</p>
+<h2>{table_title(meta)}</h2>
+{table_html(meta)}
+{spread_html(meta)}
+<p>{times_note(meta)}</p>
+{parameters_html(meta)}
+<h2>Distributions</h2>
+<div id="outcomes">{divo}</div>
+</body></html>
+"""
+    return write_page(out_html, page)
+
+
 def main(argv):
-    if len(argv) != 4:
+    if len(argv) not in (3, 4):
         sys.stderr.write(__doc__)
         return 2
-    data_dir, out_html, govs = argv[1], argv[2], argv[3].split(",")
+    data_dir, out_html = argv[1], argv[2]
+    govs = [g for g in (argv[3] if len(argv) == 4 else "").split(",") if g]
     with open(os.path.join(data_dir, "report.json")) as f:
         meta = json.load(f)
+    if not govs:
+        return write_summary_page(meta, out_html)
     data = {g: load(os.path.join(data_dir, g + ".csv")) for g in govs}
     fig3 = figure_3d(data, meta)
     extent = fig3.layout.scene.xaxis.range[1] - fig3.layout.scene.xaxis.range[0]
@@ -281,11 +381,11 @@ def main(argv):
 links: <a href="#last-1km">#last-1km</a>, <a href="#last-10m">#last-10m</a>). Hover a curve for
 its governor, run and outcome; click a legend entry to hide a governor.</p>
 <div id="view3d">{div3}</div>
-<h2>Table 3</h2>
+<h2>{table_title(meta)}</h2>
 {table_html(meta)}
 {spread_html(meta)}
-<p>Times are wall-clock per active governor update on this machine (single thread per run);
-the paper's were measured on its own hardware with its own implementation.</p>
+<p>{times_note(meta)}</p>
+{parameters_html(meta)}
 <h2>Time histories</h2>
 <div id="history">{divt}</div>
 <script type="text/javascript">
@@ -305,11 +405,7 @@ the paper's were measured on its own hardware with its own implementation.</p>
 </script>
 </body></html>
 """
-    tmp = out_html + ".tmp.%d" % os.getpid()
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(page)
-    os.replace(tmp, out_html)
-    return 0
+    return write_page(out_html, page)
 
 
 if __name__ == "__main__":

@@ -6,7 +6,7 @@ ltsg_add_module(common COMPONENT governor
   DEPENDS Eigen3::Eigen)
 ltsg_add_module(astro COMPONENT governor
   SOURCES astro/two_body.cpp astro/kepler.cpp astro/orbital_elements.cpp astro/frames.cpp
-          astro/ephemeris.cpp
+          astro/ephemeris.cpp astro/epoch.cpp
   DEPENDS ltsg::common)
 ltsg_add_module(control COMPONENT governor
   SOURCES control/linearization.cpp control/zoh.cpp control/dare.cpp control/gain_schedule.cpp
@@ -45,7 +45,8 @@ ltsg_add_module(digest COMPONENT io
 # config: what a user writes (the scenario, the training configuration): values, checks, the key
 # table and the TOML text; reading the files is io's.
 ltsg_add_module(config COMPONENT io
-  SOURCES config/scenario_values.cpp config/scenario_keys.cpp config/scenario_checks.cpp
+  SOURCES config/scenario_values.cpp config/scenario_keys.cpp config/scenario_start.cpp
+          config/scenario_checks.cpp
           config/scenario_loader.cpp config/train_config.cpp
   DEPENDS ltsg::sim ltsg::learn ltsg::mpc ltsg::digest
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus fmt::fmt)
@@ -59,7 +60,7 @@ ltsg_add_module(io
   SOURCES io/config_files.cpp io/grid_record.cpp io/results.cpp io/campaign_files.cpp io/run_record.cpp
           io/outcome_io.cpp io/campaign_summary.cpp
           io/dataset.cpp io/files.cpp io/model_file.cpp
-          io/results_file.cpp
+          io/results_file.cpp io/oem.cpp
           ${PROJECT_BINARY_DIR}/generated/build_info.cpp
   DEPENDS ltsg::config ltsg::record
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt HDF5::HDF5)
@@ -67,10 +68,13 @@ ltsg_add_module(io
 ltsg_add_module(run
   SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp
           run/dataset_generation.cpp run/simulate.cpp run/training_data.cpp
-          run/campaign_summary.cpp run/report.cpp
+          run/campaign_summary.cpp run/report.cpp run/report_writer.cpp
           run/scenario_options.cpp run/output_lock.cpp run/output_path.cpp
   DEPENDS ltsg::io
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt)
+# Where the report's scripts and interpreter are found when nothing else says (report_writer).
+set_source_files_properties(run/report_writer.cpp PROPERTIES COMPILE_DEFINITIONS
+  "LTSG_SCRIPTS_DIR=\"${PROJECT_SOURCE_DIR}/scripts\";LTSG_DEFAULT_PYTHON=\"${LTSG_PYTHON}\"")
 
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)

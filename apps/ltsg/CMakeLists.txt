@@ -23,10 +23,7 @@ ltsg_register_layer(cli "" SOURCES main.cpp simulate.cpp printing.cpp gains.cpp 
 ltsg_set_warnings(ltsg_cli)
 ltsg_apply_sanitizers(ltsg_cli)
 # ltsg report runs scripts/report_figures.py and report_html.py (installed to share/ltsg/scripts)
-# with LTSG_PYTHON
-# (top-level CMakeLists.txt).
-target_compile_definitions(ltsg_cli PRIVATE LTSG_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
-                                            LTSG_DEFAULT_PYTHON="${LTSG_PYTHON}")
+# with LTSG_PYTHON (top-level CMakeLists.txt; run/report_writer.cpp).
 install(TARGETS ltsg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/report_figures.py
               ${PROJECT_SOURCE_DIR}/scripts/report_html.py

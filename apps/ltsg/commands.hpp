@@ -56,7 +56,6 @@ int RunProgram(const char* program,
 /// process's environment, without a shell, and waits. Returns its exit status; throws
 /// std::runtime_error when it cannot start. The only subprocess of the CLI (`ltsg report`'s
 /// plotting scripts; `ltsg train` replaces the process instead).
-int RunSubprocess(const std::vector<std::string>& argv, const std::vector<std::string>& env = {});
 
 /// The exit codes and where the documentation is, printed under every --help.
 const char* HelpFooter();

@@ -14,10 +14,15 @@ Runner AddKeysCommand(CLI::App& app) {
     const auto keys = config::ScenarioKeys();
     if (*markdown) fmt::print("| key | type | default | meaning |\n|---|---|---|---|\n");
     for (const auto& k : keys) {
-      const std::string def = k.required ? "required" : k.default_value;
+      const std::string def = k.required     ? "required"
+                              : k.start_form ? "start form"
+                                             : k.default_value;
       if (*markdown) {
         fmt::print("| `{}` | {} | {} | {} |\n", k.path, k.type,
-                   k.required ? "**required**" : "`" + def + "`", k.description);
+                   k.required     ? "**required**"
+                   : k.start_form ? "**one start form**"
+                                  : "`" + def + "`",
+                   k.description);
       } else {
         fmt::print("{:<36} {:<18} {:<28} {}\n", k.path, k.type, def, k.description);
       }

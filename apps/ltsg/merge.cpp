@@ -40,7 +40,7 @@ Runner AddRerunCommand(CLI::App& app) {
     const auto records = run::RerunCase(*dir, *k, *out, &identical);
     for (const auto& r : records) {
       fmt::print(
-          "run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, dock {}, contact {}, "
+          "run {} ({}): {} ({}), violations {}, delta-V {:.6f} km/s, shift at zero {}, contact {}, "
           "trajectory {}\n",
           r.run_index, r.governor, r.success ? "success" : "failure", sim::ToString(r.status),
           r.violations, r.delta_v_km_s,

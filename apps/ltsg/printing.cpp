@@ -33,9 +33,10 @@ void PrintMission(const config::Scenario& sc,
                r.t_back_initial_s, r.initial_shift.closest_shift_s,
                r.initial_shift.closest_distance_km);
   }
-  if (gov != "mpc")
-    fmt::print("  dock time        {}\n",
-               r.dock_time_s ? fmt::format("{:.1f} s (t_back = 0)", *r.dock_time_s) : "never");
+  if (shift)  // dock_time_s: when the shift reached 0 (the Deputy then tracks the Chief itself)
+    fmt::print("  shift at zero    {}\n",
+               r.dock_time_s ? fmt::format("{:.1f} s (t_back = 0 from then on)", *r.dock_time_s)
+                             : "never");
   fmt::print(
       "  contact          {}\n",
       r.contact_time_s ? fmt::format("{:.1f} s (soft contact)", *r.contact_time_s) : "never");
@@ -145,8 +146,9 @@ void PrintComparison(const std::vector<run::FlownMission>& flown) {
   row("status", [](const R& r) { return std::string(sim::ToString(r.status)); });
   row("violations", [](const R& r) { return std::to_string(r.violations); });
   row("unverified updates", [](const R& r) { return std::to_string(r.unverified_updates); });
-  row("dock time (s)",
-      [](const R& r) { return r.dock_time_s ? fmt::format("{:.1f}", *r.dock_time_s) : "-"; });
+  row("shift at zero (s)", [](const R& r) {
+    return r.dock_time_s && r.active_updates > 0 ? fmt::format("{:.1f}", *r.dock_time_s) : "-";
+  });
   row("contact time (s)", [](const R& r) {
     return r.contact_time_s ? fmt::format("{:.1f}", *r.contact_time_s) : "never";
   });

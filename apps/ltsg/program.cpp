@@ -2,8 +2,6 @@
 // What the ltsg and ltsg-train programs share: the command line, the cancel flag, the progress
 // line, and the one catch site that maps error classes to exit codes (STYLE §4).
 #include <fmt/core.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -22,27 +20,6 @@ std::string g_command_line;
 }  // namespace
 
 const std::string& CommandLine() { return g_command_line; }
-
-int RunSubprocess(const std::vector<std::string>& argv, const std::vector<std::string>& env) {
-  std::vector<char*> args;
-  args.reserve(argv.size() + 1);
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  std::vector<std::string> vars = env;
-  for (char** e = environ; *e != nullptr; ++e) vars.emplace_back(*e);  // later entries lose
-  std::vector<char*> envp;
-  envp.reserve(vars.size() + 1);
-  for (std::string& v : vars) envp.push_back(v.data());
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  const int err = posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), envp.data());
-  if (err != 0)
-    throw std::runtime_error(fmt::format("cannot run {}: {}", argv[0], std::strerror(err)));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error(fmt::format("waiting for {} failed", argv[0]));
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 std::atomic<bool> g_cancel{false};
 extern "C" void OnSignal(int) { g_cancel.store(true); }

@@ -41,8 +41,10 @@ class Mission:
     @property
     def trajectory(self):
         """Time histories (numpy): t_s (n,), chief_eci, deputy_eci, virtual_target_eci (n, 6),
-        u_km_s2 (n, 3), t_back_s, h1, h2_km_s2, h3_km_s (n,). Empty with
-        record_trajectory=False."""
+        u_km_s2 (n, 3), t_back_s, h1, h2_km_s2, h3_km_s (n,), and the Deputy relative to the
+        Chief in its rotating frames (n, 3): rel_position_vnb_km, rel_velocity_vnb_km_s,
+        rel_position_lvlh_km, rel_velocity_lvlh_km_s (velocities as seen in the rotating
+        frame, ltsg.frames). Empty with record_trajectory=False."""
         if self._trajectory is None:
             self._trajectory = self._core.trajectory()
         return self._trajectory
@@ -58,6 +60,22 @@ class Mission:
         """Deputy minus Chief, ECI (n, 6): km and km/s."""
         t = self.trajectory
         return t["deputy_eci"] - t["chief_eci"]
+
+    def oem_text(self):
+        """The CCSDS OEM (KVN) of the Chief, the Deputy and the virtual target: time tags from
+        the scenario's ``scenario.epoch`` (raises ltsg.InputError naming it when unset)."""
+        return self._core.oem_text()
+
+    def write_oem(self, path):
+        """Writes :meth:`oem_text` to ``path`` atomically (temporary file, then rename); returns
+        the path. Read it back with ``ltsg.read_oem``."""
+        path = os.fspath(path)
+        text = self.oem_text()
+        tmp = f"{path}.tmp.{os.getpid()}"
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+        return path
 
     def to_pandas(self):
         """The trajectory as a pandas DataFrame with the CSV's column names (needs pandas)."""
@@ -77,23 +95,29 @@ def _governor_list(governor):
 
 
 def simulate(scenario, governor="tsg", models=None, seed=1, run_index=None,
-             record_trajectory=True):
+             record_trajectory=True, out=None):
     """Flies one mission and returns a :class:`Mission`.
 
     scenario: an :class:`ltsg.Scenario`, a path or a dict. governor: "tsg", "ltsg", "none",
     "mpc" (the fuel-optimal MPC peer, docs/peers.md), or several ("ltsg,tsg" or a list): each is flown from the same start and a dict
     {name: Mission} is returned. models: model directory of "ltsg" (default: the scenario's).
     seed, run_index: fly dispersed draw run_index of seed (None: the nominal start). The
-    mission runs without the GIL. Raises ltsg.InputError (infeasible start, bad name) and
-    ltsg.ModelError.
+    mission runs without the GIL. out: a directory to write what ``ltsg simulate --out`` writes
+    (trajectory.csv, summary.json, results.h5, ephemeris.oem with an epoch; one subdirectory per
+    governor when several fly), ready for ``ltsg.report(out)``; it belongs to this call while it
+    runs and is replaced as a whole. Raises ltsg.InputError (infeasible start, bad name, an
+    out= holding other files) and ltsg.ModelError.
     """
     t0 = time.perf_counter()
     sc = as_scenario(scenario)
     names = _governor_list(governor)
+    if out is not None and not record_trajectory:
+        raise ValueError("out= writes the trajectories: keep record_trajectory=True")
     missions, core_s = _core.simulate(sc._core, names, os.fspath(models) if models else "",
                                       integer("seed", seed),
                                       None if run_index is None else integer("run_index", run_index),
-                                      bool(record_trajectory))
+                                      bool(record_trajectory),
+                                      os.fspath(out) if out is not None else "")
     out = {m.governor: Mission(m, sc, None) for m in missions}
     total = time.perf_counter() - t0
     for m in out.values():

@@ -5,6 +5,7 @@ campaign directories, datasets."""
 import csv
 import json
 import os
+import tomllib
 
 import numpy as np
 
@@ -60,7 +61,7 @@ def read_trajectory(path):
     def cols(names):
         return np.ascontiguousarray(data[:, [col[n] for n in names]])
 
-    return {
+    out = {
         "t_s": data[:, col["t_s"]].copy(),
         "chief_eci": cols([f"chief_{s}" for s in _STATE]),
         "deputy_eci": cols([f"deputy_{s}" for s in _STATE]),
@@ -71,6 +72,30 @@ def read_trajectory(path):
         "h2_km_s2": data[:, col["h2_km_s2"]].copy(),
         "h3_km_s": data[:, col["h3_km_s"]].copy(),
     }
+    return with_relative_states(out, _mu_beside(path))
+
+
+def _mu_beside(path):
+    """mu of the config.resolved.toml beside a trajectory.csv, else the Earth's."""
+    from .frames import MU_EARTH_KM3_S2
+    config = os.path.join(os.path.dirname(os.path.abspath(path)), "config.resolved.toml")
+    try:
+        with open(config, "rb") as f:
+            return float(tomllib.load(f)["chief"]["mu_km3_s2"])
+    except (OSError, KeyError, ValueError, tomllib.TOMLDecodeError):
+        return MU_EARTH_KM3_S2
+
+
+def with_relative_states(t, mu_km3_s2):
+    """Adds the Deputy relative to the Chief in the rotating VNB and LVLH frames (n, 3), as
+    :attr:`ltsg.Mission.trajectory` has them."""
+    from . import frames
+    n = len(t["t_s"])
+    vnb = frames.to_vnb(t["chief_eci"], t["deputy_eci"], mu_km3_s2) if n else np.zeros((0, 6))
+    lvlh = frames.to_lvlh(t["chief_eci"], t["deputy_eci"]) if n else np.zeros((0, 6))
+    t["rel_position_vnb_km"], t["rel_velocity_vnb_km_s"] = vnb[:, :3].copy(), vnb[:, 3:].copy()
+    t["rel_position_lvlh_km"], t["rel_velocity_lvlh_km_s"] = lvlh[:, :3].copy(), lvlh[:, 3:].copy()
+    return t
 
 
 def trajectory_frame(trajectory):

@@ -15,7 +15,15 @@ struct Mission {
     return io::MissionSummaryJson(scenario->scenario(), flown.label, flown.result);
   }
 
-  py::dict trajectory() const { return TableDict(record::TableOf(flown.result.trajectory)); }
+  py::dict trajectory() const {
+    return TableDict(record::TableOf(flown.result.trajectory),
+                     scenario->scenario().closed_loop.mu_km3_s2);
+  }
+
+  std::string oem_text() const {
+    return io::OemText(scenario->scenario(), flown.label.governor,
+                       record::TableOf(flown.result.trajectory));
+  }
 
   py::dict updates() const {
     const auto& u = flown.result.updates;
@@ -51,12 +59,25 @@ py::tuple Simulate(const ScenarioPtr& sc,
                    const std::string& models_dir,
                    std::uint64_t seed,
                    std::optional<std::uint64_t> run_index,
-                   bool record_trajectory) {
+                   bool record_trajectory,
+                   const std::string& out) {
   std::vector<run::FlownMission> flown;
   double core_s = 0.0;
   {
     py::gil_scoped_release release;
     const auto t0 = Clock::now();
+    // As `ltsg simulate --out`: the directory is this job's before anything flies, and is
+    // replaced as a whole once every mission has flown.
+    std::optional<run::OutputLock> lock;
+    std::string base;
+    if (!out.empty()) {
+      base = run::ResolveOutput(out, "out", run::OutputShape::kDirectory);
+      lock.emplace(base, "python ltsg.simulate(out=...)");
+      if (!run::IsSimulateOutput(base))
+        throw InputError(base, "out",
+                         "holds other content than an ltsg simulate output (a campaign, or "
+                         "files of yours); choose another out=");
+    }
     run::SimulateOptions o;
     o.governors = governors;
     o.seed = seed;
@@ -66,6 +87,8 @@ py::tuple Simulate(const ScenarioPtr& sc,
     if (std::find(governors.begin(), governors.end(), "ltsg") != governors.end())
       pm = &sc->predictor(models_dir);
     flown = run::Simulate(sc->scenario(), sc->model(), o, pm);
+    if (!base.empty())
+      run::WriteSimulateOutputs(base, sc->scenario(), seed, "python ltsg.simulate(out=...)", flown);
     core_s = Seconds(Clock::now() - t0);
   }
   py::list missions;
@@ -83,9 +106,10 @@ void BindMission(py::module_& m) {
       .def_property_readonly("success", [](const Mission& x) { return x.flown.result.success; })
       .def("summary_json", &Mission::summary_json)
       .def("trajectory", &Mission::trajectory)
+      .def("oem_text", &Mission::oem_text)
       .def("updates", &Mission::updates);
   m.def("simulate", &Simulate, py::arg("scenario"), py::arg("governors"), py::arg("models_dir"),
-        py::arg("seed"), py::arg("run_index"), py::arg("record_trajectory"));
+        py::arg("seed"), py::arg("run_index"), py::arg("record_trajectory"), py::arg("out"));
 }
 
 }  // namespace ltsg::python

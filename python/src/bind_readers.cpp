@@ -77,6 +77,7 @@ void BindReaders(py::module_& m) {
       "read_results_trajectory",
       [](const std::string& path, const std::string& governor, std::uint64_t run_index) {
         record::TrajectoryTable t;
+        double mu = 0.0;
         {
           py::gil_scoped_release release;
           const io::ResultsFile f(path);
@@ -85,10 +86,34 @@ void BindReaders(py::module_& m) {
             throw InputError(path, "run " + std::to_string(run_index) + " (" + governor + ")",
                              "not in the runs table", ExitCode::kDataset);
           t = f.Trajectory(static_cast<std::size_t>(i));
+          mu = f.info().mu_km3_s2;
         }
-        return TableDict(t);
+        return TableDict(t, mu);
       },
       py::arg("path"), py::arg("governor"), py::arg("run_index"));
+  m.def(
+      "write_report",
+      [](const std::string& dir, int max_rows, int max_runs, const std::string& python,
+         const std::string& scripts_dir) {
+        run::ReportOptions o;
+        o.max_rows = max_rows;
+        o.max_runs = max_runs;
+        o.python = python;
+        o.scripts_dir = scripts_dir;
+        o.command = "python ltsg.report()";
+        run::ReportFiles f;
+        {
+          py::gil_scoped_release release;
+          f = run::WriteReport(dir, o);
+        }
+        py::dict d;
+        d["markdown"] = f.markdown;
+        d["html"] = f.html;
+        d["figures"] = f.figures.empty() ? py::object(py::none()) : py::cast(f.figures);
+        return d;
+      },
+      py::arg("dir"), py::arg("max_rows"), py::arg("max_runs"), py::arg("python"),
+      py::arg("scripts_dir"));
   m.def(
       "read_dataset",
       [](const std::string& path) {

@@ -3,11 +3,26 @@
 
 namespace ltsg::python {
 
-py::dict TableDict(const record::TrajectoryTable& t) {
+py::dict TableDict(const record::TrajectoryTable& t, double mu_km3_s2) {
   const std::size_t n = t.rows();
   py::dict d;
+  std::vector<State> vnb(n), lvlh(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    vnb[i] = record::RelativeVnbOfRow(t.row(i), mu_km3_s2);
+    lvlh[i] = record::RelativeLvlhOfRow(t.row(i));
+  }
+  const auto part = [&](const std::vector<State>& s, int first) {
+    return Rows(n, 3, [&](std::size_t i, double* o) {
+      for (int k = 0; k < 3; ++k) o[k] = record::Canonical(s[i][first + k]);
+    });
+  };
+  d["rel_position_lvlh_km"] = part(lvlh, 0);
+  d["rel_velocity_lvlh_km_s"] = part(lvlh, 3);
   for (const record::TrajectoryColumn& c : record::TrajectoryColumns()) {
-    if (c.first < 0) continue;  // derived (VNB): results.h5 only
+    if (c.first < 0) {  // derived: the rotating VNB frame
+      d[c.name] = part(vnb, c.first == -1 ? 0 : 3);
+      continue;
+    }
     const std::string name(c.name);
     d[name == "target_eci" ? "virtual_target_eci" : name.c_str()] =
         Rows(n, static_cast<std::size_t>(c.width), [&](std::size_t i, double* o) {

@@ -32,11 +32,14 @@
 #include "ltsg/io/config_files.hpp"
 #include "ltsg/io/dataset.hpp"
 #include "ltsg/io/model_file.hpp"
+#include "ltsg/io/oem.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/run/campaign.hpp"
 #include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/output_lock.hpp"
 #include "ltsg/run/output_path.hpp"
+#include "ltsg/run/report_writer.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/run/simulate.hpp"
 #include "ltsg/sim/mission.hpp"
@@ -125,14 +128,16 @@ inline State FiniteState(const py::array_t<double, py::array::c_style | py::arra
 }
 
 /// The trajectory arrays of a table, named as results.h5 names them (record::TrajectoryColumns();
-/// the virtual target is "virtual_target_eci"), without the derived VNB arrays.
-py::dict TableDict(const record::TrajectoryTable& t);
+/// the virtual target is "virtual_target_eci"), the derived VNB arrays included, and the same
+/// relative state in the rotating LVLH frame (rel_position_lvlh_km, rel_velocity_lvlh_km_s).
+py::dict TableDict(const record::TrajectoryTable& t, double mu_km3_s2);
 py::dict UpdateDict(const governor::UpdateSummary& s);
 py::dict InitialDict(const governor::InitialShiftSummary& s);
 /// Errors become the Python classes of ltsg.errors.
 void TranslateErrors(std::exception_ptr p);
 
 void BindScenario(py::module_& m);
+void BindFrames(py::module_& m);
 void BindMission(py::module_& m);
 void BindCampaign(py::module_& m);
 void BindGovernor(py::module_& m);

@@ -11,10 +11,12 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "ltsg C++ core (use the ltsg package, docs/python.md)";
   m.attr("version") = kVersion;
   m.attr("git_commit") = GitCommit();
+  m.attr("source_dir") = LTSG_SOURCE_DIR;  // ltsg.data's last resort: the tree it was built from
   py::register_exception_translator(&TranslateErrors);
   BindScenario(m);
   BindMission(m);
   BindCampaign(m);
   BindGovernor(m);
   BindReaders(m);
+  BindFrames(m);
 }

@@ -63,6 +63,49 @@ State FromRotatingVnb(const State& chief, const State& rel, double mu_km3_s2) {
   return x;
 }
 
+Matrix3 LvlhRotationFromEci(const State& chief) {
+  const Vector3 r = Position(chief);
+  const Vector3 h = r.cross(Velocity(chief));
+  LTSG_CHECK_ARG(r.norm() > 0.0 && h.norm() > 0.0,
+                 "chief position and velocity must be non-zero and not parallel");
+  const Vector3 x = r.normalized();
+  const Vector3 z = h.normalized();
+  Matrix3 lvlh_R_eci;
+  lvlh_R_eci.row(0) = x.transpose();
+  lvlh_R_eci.row(1) = z.cross(x).transpose();
+  lvlh_R_eci.row(2) = z.transpose();
+  return lvlh_R_eci;
+}
+
+namespace {
+
+// Rate of the LVLH frame: r x v / |r|^2 (the radial direction's turn; exact for any motion
+// whose orbit plane is fixed, as under two-body gravity).
+Vector3 LvlhRate(const State& chief) {
+  const Vector3 r = Position(chief);
+  return r.cross(Velocity(chief)) / r.squaredNorm();
+}
+
+}  // namespace
+
+State ToRotatingLvlh(const State& chief, const State& x) {
+  const Matrix3 C = LvlhRotationFromEci(chief);
+  const Vector3 rho = Position(x) - Position(chief);
+  State rel;
+  rel.head<3>() = C * rho;
+  rel.tail<3>() = C * (Velocity(x) - Velocity(chief) - LvlhRate(chief).cross(rho));
+  return rel;
+}
+
+State FromRotatingLvlh(const State& chief, const State& rel) {
+  const Matrix3 C = LvlhRotationFromEci(chief);
+  const Vector3 rho = C.transpose() * rel.head<3>();
+  State x;
+  x.head<3>() = Position(chief) + rho;
+  x.tail<3>() = Velocity(chief) + C.transpose() * rel.tail<3>() + LvlhRate(chief).cross(rho);
+  return x;
+}
+
 double ArgumentOfLatitude(const State& x) {
   const Vector3 r = Position(x);
   const Vector3 h = r.cross(Velocity(x)).normalized();

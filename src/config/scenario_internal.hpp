@@ -57,9 +57,12 @@ struct Binding {
   std::function<Value(const Scenario&)> get;
 };
 
-enum class Need { kRequired, kOptional };
+// kStart: one of the Deputy's start forms (ECI, VNB, LVLH, elements); exactly one form is given,
+// and the resolved scenario holds the ECI values it makes (ResolveStart).
+enum class Need { kRequired, kOptional, kStart };
 constexpr Need kRequired = Need::kRequired;
 constexpr Need kOptional = Need::kOptional;
+constexpr Need kStart = Need::kStart;
 
 struct Default {
   Default(Need n) : need(n) {}  // NOLINT(google-explicit-constructor): the table reads better
@@ -85,6 +88,11 @@ const std::vector<KeySpec>& Specs();
 /// Why a key that existed once went, or nullptr.
 const char* RetiredKeyReason(const std::string& path);
 bool IsRequired(const KeySpec& spec);
+inline bool IsStartForm(const KeySpec& spec) { return spec.need.need == kStart; }
+/// The ECI start keys, which the resolved scenario always holds.
+inline bool IsEciStartKey(const std::string& path) {
+  return path == "deputy.dr_eci_km" || path == "deputy.dv_eci_km_s";
+}
 /// The default of an optional key: the default Scenario's value, or the literal of a key that
 /// Build assembles. Returned by value, never as an optional<Value> (GCC 12 warns wrongly
 /// about the variant's vector under the sanitizers).
@@ -97,7 +105,8 @@ bool IsSection(const std::string& path);
 // accept and reject the same shifts (property-tested), at any check period or table extent.
 // The prediction budget is a flight rule like the hybrid rule: campaigns record it in their
 // manifest, and datasets refuse it (labels are the unbounded bisection's).
-// The body radius only validates the orbit: it changes no flight. The contact speed only judges
+// The body radius only validates the orbit, and the epoch only labels the clock (Keplerian
+// motion, no Earth rotation): they change no flight. The contact speed only judges
 // the flown outcome (docked or hard contact): no prediction reads it.
 bool IsVerificationKey(const std::string& path);
 
@@ -114,8 +123,14 @@ class Loader {
         overridden_.count(field) ? source_ + " (--set " + field + ")" : source_;
     throw InputError(where, field, reason);
   }
-  /// Every key's value: read, defaulted or refused, then checked.
+  /// Every key's value: read, defaulted or refused, then checked; the start converted to ECI.
   std::map<std::string, Value> Resolve(const toml::table& root) const;
+  /// A --set of a start form's key replaces the file's start: the keys of the other forms are
+  /// dropped from `root` (scenario_start.cpp).
+  static void LetOverriddenStartWin(toml::table& root, const std::set<std::string>& overridden);
+  /// Checks that exactly one start form is given, whole, and sets the ECI start keys from it
+  /// (scenario_start.cpp). Returns the form: "eci", "vnb", "lvlh" or "elements".
+  std::string ResolveStart(std::map<std::string, Value>& values) const;
 
  private:
   void RejectUnknown(const toml::table& table, const std::string& prefix) const;

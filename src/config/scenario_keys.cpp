@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <numbers>
+#include <stdexcept>
 
 #include "config/scenario_internal.hpp"
+#include "ltsg/astro/epoch.hpp"
 
 namespace ltsg::config {
 namespace internal {
@@ -72,6 +74,21 @@ Binding PrecisionKey() {
       [](const Scenario& s) { return Value(std::string(learn::ToString(s.inference.precision))); }};
 }
 
+Check EpochCheck() {
+  return [](const Value& v) -> std::string {
+    const auto& text = std::get<std::string>(v);
+    if (text.empty()) return "";
+    try {
+      astro::ParseEpoch(text);
+    } catch (const std::invalid_argument& e) {  // "epoch "TEXT": why": the value is named
+      const std::string why = e.what();
+      const std::size_t colon = why.find("\": ");
+      return colon == std::string::npos ? why : why.substr(colon + 3);
+    }
+    return "";
+  };
+}
+
 }  // namespace
 
 const std::vector<KeySpec>& Specs() {
@@ -80,6 +97,17 @@ const std::vector<KeySpec>& Specs() {
        To([](auto& s) -> auto& { return s.name; })},
       {"scenario.description", Kind::kString, kOptional, Any(), "free text",
        To([](auto& s) -> auto& { return s.description; })},
+      {"scenario.epoch",
+       Kind::kString,
+       kOptional,
+       EpochCheck(),
+       "calendar time of t = 0 with its scale, \"YYYY-MM-DDThh:mm:ss[.fff] UTC\" or \"... TDB\" "
+       "(empty: none; needed for the CCSDS OEM files); changes no flight",
+       {[](Scenario& s, const Value& v) {
+          s.epoch = std::get<std::string>(v);
+          if (!s.epoch.empty()) s.epoch_value = astro::ParseEpoch(s.epoch);
+        },
+        [](const Scenario& s) { return Value(s.epoch); }}},
       {"chief.a_km", Kind::kDouble, kRequired, Gt(0), "semi-major axis, km",
        To([](auto& s) -> auto& { return s.chief.a_km; })},
       {"chief.e", Kind::kDouble, kRequired, Closed(0.0, 0.99), "eccentricity",
@@ -97,12 +125,31 @@ const std::vector<KeySpec>& Specs() {
       {"chief.body_radius_km", Kind::kDouble, kOptional, Gt(0),
        "radius of the central body (Earth's equatorial); the perigee must clear it, km",
        To([](auto& s) -> auto& { return s.body_radius_km; })},
-      {"deputy.dr_eci_km", Kind::kVec3, kRequired, Any(),
+      {"deputy.dr_eci_km", Kind::kVec3, kStart, Any(),
        "mean initial position relative to the Chief, ECI, km",
        To([](auto& s) -> auto& { return s.deputy_mean.dr_eci_km; })},
-      {"deputy.dv_eci_km_s", Kind::kVec3, kRequired, Any(),
+      {"deputy.dv_eci_km_s", Kind::kVec3, kStart, Any(),
        "mean initial velocity relative to the Chief, ECI, km/s",
        To([](auto& s) -> auto& { return s.deputy_mean.dv_eci_km_s; })},
+      {"deputy.dr_vnb_km", Kind::kVec3, kStart, Any(),
+       "or: mean initial position in the Chief's VNB frame (x along v, y along r x v, z = x "
+       "cross y), km"},
+      {"deputy.dv_vnb_km_s", Kind::kVec3, kStart, Any(),
+       "with dr_vnb_km: mean initial velocity seen in the rotating VNB frame, km/s"},
+      {"deputy.dr_lvlh_km", Kind::kVec3, kStart, Any(),
+       "or: mean initial position in the Chief's LVLH (Hill) frame (x radial out, z along r x "
+       "v, y = z cross x), km"},
+      {"deputy.dv_lvlh_km_s", Kind::kVec3, kStart, Any(),
+       "with dr_lvlh_km: mean initial velocity seen in the rotating LVLH frame, km/s"},
+      {"deputy.elements.a_km", Kind::kDouble, kStart, Gt(0),
+       "or: the Deputy's own osculating elements at t = 0: semi-major axis, km"},
+      {"deputy.elements.e", Kind::kDouble, kStart, Closed(0.0, 0.99), "eccentricity"},
+      {"deputy.elements.i_rad", Kind::kDouble, kStart, Closed(0.0, std::numbers::pi),
+       "inclination, rad"},
+      {"deputy.elements.raan_rad", Kind::kDouble, kStart, Any(),
+       "right ascension of the node, rad"},
+      {"deputy.elements.argp_rad", Kind::kDouble, kStart, Any(), "argument of periapsis, rad"},
+      {"deputy.elements.nu0_rad", Kind::kDouble, kStart, Any(), "true anomaly at t = 0, rad"},
       {"deputy.u_max_km_s2", Kind::kDouble, kRequired, Gt(0), "thrust limit, km/s^2",
        To([](auto& s) -> auto& { return s.closed_loop.constraints.u_max_km_s2; })},
       {"controller.dt_s", Kind::kDouble, kRequired, Gt(0), "control period, s",
@@ -354,7 +401,7 @@ bool IsSection(const std::string& path) {
 bool IsVerificationKey(const std::string& path) {
   return path == "governor.verification" || path.rfind("governor.certificate_", 0) == 0 ||
          path == "governor.max_prediction_steps" || path == "chief.body_radius_km" ||
-         path == "constraints.contact_speed_km_s";
+         path == "constraints.contact_speed_km_s" || path == "scenario.epoch";
 }
 
 }  // namespace internal
@@ -364,8 +411,10 @@ std::vector<ScenarioKey> ScenarioKeys() {
   std::vector<ScenarioKey> out;
   for (const auto& s : Specs()) {
     const bool required = IsRequired(s);
-    out.push_back({s.path, KindName(s.kind), required,
-                   required ? std::string() : FormatValue(DefaultValue(s)), s.description});
+    const bool start = IsStartForm(s);
+    out.push_back({s.path, KindName(s.kind), required, start,
+                   required || start ? std::string() : FormatValue(DefaultValue(s)),
+                   s.description});
   }
   return out;
 }

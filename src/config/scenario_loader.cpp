@@ -117,6 +117,7 @@ std::map<std::string, Value> Loader::Resolve(const toml::table& root) const {
     const toml::node* node = root.at_path(spec.path).node();
     Value v;
     if (node == nullptr) {
+      if (IsStartForm(spec)) continue;  // ResolveStart
       if (IsRequired(spec)) Fail(spec.path, "missing required key");
       v = DefaultValue(spec);
     } else {
@@ -126,6 +127,7 @@ std::map<std::string, Value> Loader::Resolve(const toml::table& root) const {
       Fail(spec.path, fmt::format("= {}: {}", FormatValue(v), why));
     values[spec.path] = v;
   }
+  values["deputy.start_form"] = ResolveStart(values);
   return values;
 }
 
@@ -207,11 +209,19 @@ std::string ResolvedToml(const std::map<std::string, Value>& values, Sections wh
       continue;
     if (which == Sections::kFaults && sec != "faults") continue;
     if (which == Sections::kMpc && sec != "mpc") continue;
+    const auto value = values.find(path);
+    if (value == values.end()) continue;  // a start form not given
     if (sec != section) {
       out += "\n[" + sec + "]\n";
       section = sec;
     }
-    out += path.substr(path.find('.') + 1) + " = " + FormatValue(values.at(path)) + "\n";
+    const std::string line =
+        path.substr(path.find('.') + 1) + " = " + FormatValue(value->second) + "\n";
+    if (!IsStartForm(spec) || IsEciStartKey(path)) {
+      out += line;
+    } else if (which == Sections::kAll) {  // the form given, as a comment: ECI is what flies
+      out += "# given, made dr_eci_km and dv_eci_km_s: " + line;
+    }
   }
   return out;
 }
@@ -226,6 +236,7 @@ Scenario Build(const std::map<std::string, Value>& v,
   for (const KeySpec& spec : Specs())
     if (spec.bind.set) spec.bind.set(s, v.at(spec.path));
   s.source = source;
+  s.start_form = std::get<std::string>(v.at("deputy.start_form"));
   s.closed_loop.gains.dt_s = s.closed_loop.dt_s;
   CheckAcrossKeys(s, loader);
   s.mission.update_every_steps =
@@ -253,6 +264,7 @@ Scenario ParseScenario(std::string_view text,
   toml::table root = ParseToml(text, source);
   std::set<std::string> overridden;
   for (const auto& o : overrides) overridden.insert(ApplyOverride(root, o, source));
+  Loader::LetOverriddenStartWin(root, overridden);
   Loader loader(source, overridden);
   return Build(loader.Resolve(root), source, loader);
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/constraints/constraint_set.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "ltsg/common/check.hpp"
@@ -57,6 +59,19 @@ ConstraintSet::ConstraintSet(const ConstraintOptions& options) : options_(option
   g1_2_ = options.g1_km * options.g1_km;
   const double u_limit = options.u_max_km_s2 * (1.0 + options.thrust_rel_tol);
   u_limit2_ = u_limit * u_limit;
+}
+
+std::string ConstraintSet::DescribeGeometry(const State& chief, const State& deputy) const {
+  const Vector3 p = deputy.head<3>() - chief.head<3>();
+  const Vector3 axis = axis_sign_ * chief.tail<3>().normalized();
+  const double off_deg = std::atan2(p.cross(axis).norm(), p.dot(axis)) * 180.0 / std::numbers::pi;
+  char text[200];  // the governor component needs Eigen only: no fmt here
+  std::snprintf(text, sizeof text,
+                "the docking axis is %s (%sv_c), the cone's half-angle %.4g deg; the Deputy is "
+                "%.4g deg off the axis, %.4g km from the Chief",
+                ToString(options_.approach), axis_sign_ < 0 ? "-" : "+",
+                options_.cone_half_angle_rad * 180.0 / std::numbers::pi, off_deg, p.norm());
+  return text;
 }
 
 ConstraintValues ConstraintSet::Evaluate(const State& chief,

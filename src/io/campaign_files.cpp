@@ -57,6 +57,7 @@ void WriteCampaignAggregates(const std::filesystem::path& dir,
   info.runs = static_cast<int>(summary.runs);
   for (const record::GovernorSummary& g : summary.governors) info.governors.push_back(g.governor);
   info.mu_km3_s2 = sc.closed_loop.mu_km3_s2;
+  info.epoch = sc.epoch;
   info.results_sha256 = summary.results_sha256;
   info.retain = retain;
   {

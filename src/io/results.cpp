@@ -71,6 +71,7 @@ std::string MissionSummaryJson(const config::Scenario& scenario,
   json j;
   j["scenario"] = scenario.name;
   j["scenario_hash"] = scenario.hash;
+  if (!scenario.epoch.empty()) j["epoch"] = scenario.epoch;
   j["governor"] = label.governor;
   j["seed"] = label.seed;
   j["run_index"] = label.run_index ? json(*label.run_index) : json(nullptr);
@@ -134,6 +135,7 @@ std::string ManifestJson(const config::Scenario& scenario,
   j["scenario"] = scenario.name;
   j["scenario_source"] = scenario.source;
   j["scenario_hash"] = scenario.hash;
+  if (!scenario.epoch.empty()) j["epoch"] = scenario.epoch;
   j["seed"] = seed;
   j["command"] = command;
   return j.dump(2) + "\n";

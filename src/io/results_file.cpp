@@ -424,6 +424,7 @@ ResultsWriter::ResultsWriter(const fs::path& path, const ResultsInfo& info)
   WriteStringAttr(f, "governors", JoinNames(info.governors));
   WriteStringAttr(f, "retain", info.retain);
   WriteAttr(f, "mu_km3_s2", H5T_NATIVE_DOUBLE, &info.mu_km3_s2);
+  if (!info.epoch.empty()) WriteStringAttr(f, "epoch", info.epoch);
   WriteStringAttr(f, "program", fmt::format("ltsg {} ({})", kVersion, GitCommit()));
   WriteStringAttr(f, "layout",
                   "runs: one row per (run, governor); trajectories/<array>: rows "
@@ -599,6 +600,7 @@ void ResultsFile::Impl::ReadInfo(const internal::H5Reader& rd) {
   i.retain = rd.StringAttr(f, "retain");
   i.mu_km3_s2 = rd.NumberAttr<double>(f, "mu_km3_s2", H5T_NATIVE_DOUBLE, H5T_FLOAT);
   i.results_sha256 = rd.StringAttr(f, "results_sha256");
+  if (rd.HasAttr(f, "epoch")) i.epoch = rd.StringAttr(f, "epoch");
 }
 
 void ResultsFile::Impl::ReadRuns() {

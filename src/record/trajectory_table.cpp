@@ -63,6 +63,15 @@ State RelativeVnbOfRow(const double* row, double mu_km3_s2) {
   return astro::ToRotatingVnb(chief, deputy, mu_km3_s2);
 }
 
+State RelativeLvlhOfRow(const double* row) {
+  State chief, deputy;
+  for (int k = 0; k < 6; ++k) {
+    chief[k] = row[1 + k];
+    deputy[k] = row[7 + k];
+  }
+  return astro::ToRotatingLvlh(chief, deputy);
+}
+
 std::span<const TrajectoryColumn> TrajectoryColumns() { return TheColumns(); }
 
 // ---- tables and hashes ----

@@ -15,6 +15,7 @@
 #include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
+#include "ltsg/io/oem.hpp"
 #include "ltsg/io/results.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/run/campaign_summary.hpp"
@@ -581,6 +582,9 @@ std::vector<RunRecord> RerunCase(const std::string& dir_s,
           io::TrajectoryCsv(traj));
       WriteFileAtomic((fs::path(out_dir) / fmt::format("run_{:06d}_{}.json", k, g)).string(),
                       io::RunRecordFileText(fresh));
+      if (sc.epoch_value)
+        WriteFileAtomic((fs::path(out_dir) / fmt::format("run_{:06d}_{}.oem", k, g)).string(),
+                        io::OemText(sc, g, traj));
     }
     out.push_back(std::move(fresh));
   }

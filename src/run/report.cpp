@@ -2,6 +2,7 @@
 #include "ltsg/run/report.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <numbers>
 
 #include "ltsg/astro/frames.hpp"
+#include "ltsg/astro/orbital_elements.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/results.hpp"
@@ -30,6 +32,14 @@ constexpr PaperTable3Row kPaperTable3[] = {
     {"molniya", "tsg", 0.0852, 0.1665, 0.3558, std::nullopt},
     {"molniya", "ltsg", 0.0256, 0.0323, 0.9889, 0.951},
 };
+
+// The paper's orbits (SPEC §2): semi-major axis and eccentricity of its Chiefs.
+struct PaperOrbit {
+  const char* name;
+  double a_km, e;
+};
+constexpr PaperOrbit kPaperOrbits[] = {{"leo", 6798.281637, 0.000551},
+                                       {"molniya", 26646.680769, 0.74}};
 
 std::string InferenceOf(const std::string& precision, const std::string& isa) {
   return precision.empty() ? "" : precision + ", " + isa;
@@ -116,9 +126,24 @@ void ReadCampaign(const fs::path& dir, int max_runs, ReportData* out) {
           ? InferenceOf(m.value("inference_precision", ""), m.value("inference_isa", ""))
           : "";
   const int runs = m.at("runs").get<int>();
-  for (const std::string& g : m.at("governors").get<std::vector<std::string>>()) {
+  const auto governors = m.at("governors").get<std::vector<std::string>>();
+  // Every run's outcome from the runs table (kept whatever --retain was).
+  if (fs::exists(dir / "results.h5")) {
+    const io::ResultsFile all(dir / "results.h5");
+    out->retain = all.info().retain;
+    for (const io::ResultsRun& run : all.runs())
+      out->outcomes.push_back({run.record.governor, run.record.delta_v_km_s,
+                               run.record.contact_time_s, run.record.update_time_max_s,
+                               run.record.success});
+  }
+  // A campaign kept without trajectories (--retain summary or none) gets its tables and
+  // distributions, and no figure of a trajectory.
+  const bool kept =
+      source.results != nullptr ||
+      (!governors.empty() && runs > 0 && fs::exists(io::TrajectoryPath(dir, governors.front(), 0)));
+  for (const std::string& g : governors) {
     ReportInput in{g, {}};
-    for (int k = 0; k < runs && static_cast<int>(in.runs.size()) < max_runs; ++k) {
+    for (int k = 0; kept && k < runs && static_cast<int>(in.runs.size()) < max_runs; ++k) {
       if (std::optional<ReportRun> r = source.FromResults(g, k)) {
         in.runs.push_back(std::move(*r));
         continue;
@@ -131,7 +156,7 @@ void ReadCampaign(const fs::path& dir, int max_runs, ReportData* out) {
           io::ReadRunRecord(io::RecordPath(dir, g, static_cast<std::uint64_t>(k)).string());
       in.runs.push_back(RunSource::FromCsv(p, k, sim::ToString(record.status), record));
     }
-    out->inputs.push_back(std::move(in));
+    if (kept) out->inputs.push_back(std::move(in));
     const record::GovernorSummary* gs = s.Find(g);
     if (gs == nullptr)
       throw InputError((dir / "summary.json").string(), "governors." + g, "missing");
@@ -182,6 +207,37 @@ constexpr double kCloser = 0.97;
 
 }  // namespace
 
+namespace {
+
+// Rows per bucket so that a run keeps about `max_rows` buckets.
+std::size_t BucketRows(std::size_t n, int max_rows) {
+  const auto m = static_cast<std::size_t>(max_rows);
+  return std::max<std::size_t>(1, (n + m - 1) / m);
+}
+
+}  // namespace
+
+std::vector<bool> ExtremeRows(const record::TrajectoryTable& table, std::size_t bucket_rows) {
+  constexpr int kConstraints[] = {23, 24, 25};  // h1, h2, h3 in a table row
+  const std::size_t n = table.rows();
+  std::vector<bool> keep(n, false);
+  for (std::size_t b = 0; b < n; b += bucket_rows) {
+    const std::size_t e = std::min(n, b + bucket_rows);
+    for (const int c : kConstraints) {
+      std::size_t lo = n, hi = n;
+      for (std::size_t i = b; i < e; ++i) {
+        const double x = table.row(i)[c];
+        if (std::isnan(x)) continue;
+        if (lo == n || x < table.row(lo)[c]) lo = i;
+        if (hi == n || x > table.row(hi)[c]) hi = i;
+      }
+      if (lo < n) keep[lo] = true;
+      if (hi < n) keep[hi] = true;
+    }
+  }
+  return keep;
+}
+
 void WriteReportData(const std::vector<ReportInput>& inputs,
                      const std::string& out_dir,
                      int max_rows) {
@@ -194,8 +250,8 @@ void WriteReportData(const std::vector<ReportInput>& inputs,
     for (const ReportRun& run : in.runs) {
       const record::TrajectoryTable table = run.load();
       const std::size_t n = table.rows();
-      const std::size_t k = std::max<std::size_t>(
-          1, (n + static_cast<std::size_t>(max_rows) - 1) / static_cast<std::size_t>(max_rows));
+      const std::vector<bool> extreme = ExtremeRows(table, BucketRows(n, max_rows));
+      const std::size_t k = BucketRows(n, max_rows);
       double last_kept = INFINITY;
       for (std::size_t i = 0; i < n; ++i) {
         const double* v = table.row(i);
@@ -206,7 +262,7 @@ void WriteReportData(const std::vector<ReportInput>& inputs,
           t[j] = v[13 + j];
         }
         const double dist = (Position(d) - Position(c)).norm();
-        if (i % k != 0 && i + 1 != n && !(dist < kCloser * last_kept)) continue;
+        if (i % k != 0 && i + 1 != n && !extreme[i] && !(dist < kCloser * last_kept)) continue;
         last_kept = dist;
         const State rel = astro::RelativeStateVnb(c, d);
         const double u = std::sqrt(v[19] * v[19] + v[20] * v[20] + v[21] * v[21]);
@@ -251,20 +307,25 @@ ReportData BuildReport(const fs::path& dir, const std::string& source, int max_r
 
 std::string Table3Markdown(const ReportData& report) {
   const std::string& scenario = report.scenario.name;
+  const bool paper = IsPaperScenario(report.scenario);
+  const auto ms = [](const ReportRow& r, double s) {
+    return r.counters.active_updates > 0 || s > 0 ? fmt::format("{:.3f}", 1e3 * s)
+                                                  : std::string("-");
+  };
   std::string s =
       "| governor | runs | successes | violations | mean update (ms) | worst update (ms) | "
       "mean delta-V (km/s) | mean contact (s) | bisections avoided |\n"
       "|---|---|---|---|---|---|---|---|---|\n";
   for (const ReportRow& r : report.rows)
-    s += fmt::format("| {} (ours) | {} | {} | {} | {:.3f} | {:.3f} | {:.4f} | {} | {} |\n",
-                     r.governor, r.runs, r.successes, r.counters.violations, 1e3 * r.mean_update_s,
-                     1e3 * r.worst_update_s, r.delta_v_mean_km_s,
+    s += fmt::format("| {}{} | {} | {} | {} | {} | {} | {:.4f} | {} | {} |\n", r.governor,
+                     paper ? " (ours)" : "", r.runs, r.successes, r.counters.violations,
+                     ms(r, r.mean_update_s), ms(r, r.worst_update_s), r.delta_v_mean_km_s,
                      r.contact_time_mean_s ? fmt::format("{:.0f}", *r.contact_time_mean_s) : "-",
                      r.counters.active_updates > 0
                          ? fmt::format("{:.1f} %", 100.0 * r.bisections_avoided)
                          : "-");
-  const PaperTable3Row* pt = FindPaperRow(scenario, "tsg");
-  const PaperTable3Row* pl = FindPaperRow(scenario, "ltsg");
+  const PaperTable3Row* pt = paper ? FindPaperRow(scenario, "tsg") : nullptr;
+  const PaperTable3Row* pl = paper ? FindPaperRow(scenario, "ltsg") : nullptr;
   if (pt != nullptr && pl != nullptr) {
     s += fmt::format("| TSG (paper) | 100 | 100 | 0 | {:.1f} | {:.1f} | {:.4f} | - | 0 % |\n",
                      1e3 * pt->mean_update_s, 1e3 * pt->worst_update_s, pt->delta_v_mean_km_s);
@@ -339,14 +400,17 @@ std::string ReportJson(const ReportData& report) {
                {"cone_half_angle_deg", ConeHalfAngleDeg(sc)},
                {"approach", ApproachName(sc)},
                {"summaries", summaries}};
+  const auto timed = [](const ReportRow& r) {
+    return r.counters.active_updates > 0 || r.mean_update_s > 0;
+  };
   json table = json::array();
   for (const ReportRow& r : report.rows)
     table.push_back({{"governor", r.governor},
                      {"runs", r.runs},
                      {"successes", r.successes},
                      {"violations", r.counters.violations},
-                     {"mean_update_ms", 1e3 * r.mean_update_s},
-                     {"worst_update_ms", 1e3 * r.worst_update_s},
+                     {"mean_update_ms", timed(r) ? json(1e3 * r.mean_update_s) : json(nullptr)},
+                     {"worst_update_ms", timed(r) ? json(1e3 * r.worst_update_s) : json(nullptr)},
                      {"mean_delta_v_km_s", r.delta_v_mean_km_s},
                      {"mean_contact_time_s",
                       r.contact_time_mean_s ? json(*r.contact_time_mean_s) : json(nullptr)},
@@ -355,7 +419,7 @@ std::string ReportJson(const ReportData& report) {
   meta["table"] = table;
   json paper = json::array();
   for (const PaperTable3Row& p : kPaperTable3) {
-    if (sc.name != p.scenario) continue;
+    if (sc.name != p.scenario || !IsPaperScenario(sc)) continue;
     json row = {{"governor", p.governor},
                 {"mean_update_ms", 1e3 * p.mean_update_s},
                 {"worst_update_ms", 1e3 * p.worst_update_s},
@@ -372,7 +436,117 @@ std::string ReportJson(const ReportData& report) {
   }
   meta["runs"] = runs_meta;
   meta["table3_markdown"] = Table3Markdown(report);
+  meta["paper_scenario"] = IsPaperScenario(sc);
+  meta["retain"] = report.retain;
+  meta["trajectories"] = !report.inputs.empty();
+  json parameters = json::array();
+  for (const auto& [name, value] : ScenarioParameters(sc)) parameters.push_back({name, value});
+  meta["parameters"] = parameters;
+  json outcomes = json::object();
+  for (const ReportOutcome& o : report.outcomes) {
+    json& g = outcomes[o.governor];
+    g["delta_v_km_s"].push_back(o.delta_v_km_s);
+    g["contact_time_s"].push_back(o.contact_time_s ? json(*o.contact_time_s) : json(nullptr));
+    g["update_time_max_ms"].push_back(1e3 * o.update_time_max_s);
+    g["success"].push_back(o.success);
+  }
+  meta["outcomes"] = outcomes;
   return meta.dump(1) + "\n";
+}
+
+bool IsPaperScenario(const config::Scenario& sc) {
+  for (const PaperOrbit& o : kPaperOrbits)
+    if (sc.name == o.name && std::abs(sc.chief.a_km - o.a_km) < 1e-6 &&
+        std::abs(sc.chief.e - o.e) < 1e-9)
+      return true;
+  return false;
+}
+
+std::vector<std::pair<std::string, std::string>> ScenarioParameters(const config::Scenario& sc) {
+  const auto deg = [](double rad) { return rad * 180.0 / std::numbers::pi; };
+  const auto& c = sc.closed_loop.constraints;
+  const double period_s =
+      2.0 * std::numbers::pi * std::sqrt(std::pow(sc.chief.a_km, 3) / sc.closed_loop.mu_km3_s2);
+  const State chief = astro::ElementsToState(sc.chief, sc.closed_loop.mu_km3_s2);
+  State deputy;
+  deputy << chief.head<3>() + sc.deputy_mean.dr_eci_km,
+      chief.tail<3>() + sc.deputy_mean.dv_eci_km_s;
+  const State vnb = astro::ToRotatingVnb(chief, deputy, sc.closed_loop.mu_km3_s2);
+  std::vector<std::pair<std::string, std::string>> p = {
+      {"Chief orbit",
+       fmt::format("a {:.3f} km, e {:.6g}, i {:.4f} deg, RAAN {:.4f} deg, argp "
+                   "{:.4f} deg, nu0 {:.4f} deg",
+                   sc.chief.a_km, sc.chief.e, deg(sc.chief.i_rad), deg(sc.chief.raan_rad),
+                   deg(sc.chief.argp_rad), deg(sc.chief.nu_rad))},
+      {"period", fmt::format("{:.1f} s ({:.2f} h)", period_s, period_s / 3600.0)},
+      {"Deputy mean start",
+       fmt::format("VNB [{:.4g}, {:.4g}, {:.4g}] km, [{:.4g}, {:.4g}, {:.4g}] m/s (rotating "
+                   "frame); ECI [{:.6g}, {:.6g}, {:.6g}] km",
+                   vnb[0], vnb[1], vnb[2], 1e3 * vnb[3], 1e3 * vnb[4], 1e3 * vnb[5],
+                   sc.deputy_mean.dr_eci_km[0], sc.deputy_mean.dr_eci_km[1],
+                   sc.deputy_mean.dr_eci_km[2])},
+      {"epoch", sc.epoch.empty() ? std::string("-") : sc.epoch},
+      {"approach",
+       fmt::format("{}, cone half-angle {:.4g} deg", ApproachName(sc), ConeHalfAngleDeg(sc))},
+      {"thrust limit", fmt::format("{:.4g} m/s^2", 1e3 * c.u_max_km_s2)},
+      {"soft docking", fmt::format("within {:.4g} km: |v| <= {:.4g} 1/s x d + {:.4g} m/s; contact "
+                                   "radius {:.4g} m",
+                                   c.g1_km, c.g2_1_s, 1e3 * c.g3_km_s, 1e3 * c.r_contact_km)},
+      {"controller", fmt::format("dt {:.4g} s, LQR Q diag [{}], R diag [{}]", sc.closed_loop.dt_s,
+                                 fmt::join(sc.closed_loop.gains.q_diag, ", "),
+                                 fmt::join(sc.closed_loop.gains.r_diag, ", "))},
+      {"governor",
+       fmt::format("update every {:.4g} s, tolerance {:.4g} s, {} verification", sc.update_period_s,
+                   sc.tsg.tolerance_s, governor::ToString(sc.tsg.verification))},
+      {"L-TSG rule", fmt::format("N1 = {}, N2 = {}, extrapolation {}", sc.hybrid.n1, sc.hybrid.n2,
+                                 sc.hybrid.extrapolate ? "on" : "off")},
+      {"dispersion",
+       fmt::format("position sigma {:.4g} x |dr|, velocity sigma {:.4g} x |dv|",
+                   sc.dispersion.position_sigma_frac, sc.dispersion.velocity_sigma_frac)},
+      {"mission", fmt::format("{:.4g} Chief periods", sc.mission.duration_periods)},
+      {"faults", sc.has_faults() ? std::string("on (hash ") + sc.faults_hash.substr(0, 12) + ")"
+                                 : std::string("none")},
+  };
+  return p;
+}
+
+std::string ReportMarkdown(const ReportData& r) {
+  const bool campaign = r.kind == "campaign";
+  const bool paper = IsPaperScenario(r.scenario);
+  std::string md =
+      fmt::format("# ltsg report: {} ({})\n\nSource: `{}` ({} {}), scenario hash `{}`.\n\n",
+                  r.scenario.name, r.kind, r.source, campaign ? "campaign" : "mission",
+                  campaign ? fmt::format("of {} runs", r.rows.empty() ? 0 : r.rows[0].runs) : "",
+                  r.scenario.hash.substr(0, 16));
+  md += paper ? "## Table 3 (paper §V.C): ours beside the paper's\n\n" : "## Results\n\n";
+  md += Table3Markdown(r) + "\n";
+  md += "Times are wall-clock per active governor update on this machine (single thread per run)" +
+        std::string(paper ? "; the paper's were measured on its own hardware with its own "
+                            "implementation.\n\n"
+                          : ".\n\n");
+  if (campaign) md += SpreadMarkdown(r) + "\n";
+  md += "## Scenario\n\n| parameter | value |\n|---|---|\n";
+  for (const auto& [name, value] : ScenarioParameters(r.scenario)) {
+    std::string cell;  // a '|' inside a cell would end it
+    for (const char ch : value) cell += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    md += fmt::format("| {} | {} |\n", name, cell);
+  }
+  md += "\n";
+  if (r.inputs.empty()) {
+    md += fmt::format(
+        "## Figures\n\nThe campaign kept no trajectory (--retain {}): [report.html](report.html) "
+        "has the distributions of every run's delta-V, contact time and worst update. Fly it "
+        "with --retain full for the trajectory figures.\n",
+        r.retain.empty() ? "summary" : r.retain);
+    return md;
+  }
+  md +=
+      "## Figures\n\nInteractive: [report.html](report.html) (3-D view in the VNB frame, "
+      "every run, linked time histories).\n\n";
+  for (const char* f :
+       {"trajectories_vnb", "relative_state", "constraints", "control_and_time_shift"})
+    md += fmt::format("![{}](figures/{}.png)\n\n", f, f);
+  return md;
 }
 
 }  // namespace ltsg::run

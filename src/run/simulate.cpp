@@ -8,6 +8,7 @@
 
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
+#include "ltsg/io/oem.hpp"
 #include "ltsg/io/results_file.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
@@ -56,6 +57,9 @@ void WriteSimulateOutputs(const std::string& dir,
         flown.size() == 1 ? staging.path() : fmt::format("{}/{}", staging.path(), label.governor);
     std::filesystem::create_directories(sub);
     io::WriteFileAtomic(sub + "/trajectory.csv", io::TrajectoryCsv(r));
+    if (sc.epoch_value)
+      io::WriteFileAtomic(sub + "/ephemeris.oem",
+                          io::OemText(sc, label.governor, record::TableOf(r.trajectory)));
     io::WriteFileAtomic(sub + "/config.resolved.toml", sc.resolved_toml);
     io::WriteFileAtomic(sub + "/manifest.json", io::ManifestJson(sc, seed, command));
     io::WriteFileAtomic(sub + "/summary.json", io::MissionSummaryJson(sc, label, r));
@@ -69,6 +73,7 @@ void WriteSimulateOutputs(const std::string& dir,
   for (const FlownMission& f : flown) info.governors.push_back(f.label.governor);
   info.retain = "full";
   info.mu_km3_s2 = sc.closed_loop.mu_km3_s2;
+  info.epoch = sc.epoch;
   io::ResultsWriter h5(std::filesystem::path(staging.path()) / "results.h5", info);
   for (const auto& [label, r] : flown) {
     const record::TrajectoryTable t = record::TableOf(r.trajectory);
@@ -97,6 +102,16 @@ std::vector<std::string> ParseGovernorList(const std::string& list) {
   return out;
 }
 
+namespace {
+
+// The key of the start the file gave (README "The Deputy's start").
+std::string StartKey(const config::Scenario& sc) {
+  if (sc.start_form == "elements") return "deputy.elements";
+  return "deputy.dr_" + sc.start_form + "_km";
+}
+
+}  // namespace
+
 DeputyStart StartOf(const config::Scenario& sc,
                     const governor::ClosedLoopModel& model,
                     std::uint64_t seed,
@@ -109,8 +124,9 @@ DeputyStart StartOf(const config::Scenario& sc,
   const auto v = model.constraints().CheckState(model.ChiefAt(0), deputy);
   if (v != constraints::Violation::kNone) {
     throw InputError(
-        sc.source, "deputy.dr_eci_km",
-        fmt::format("the nominal initial state violates {} at t = 0", constraints::ToString(v)));
+        sc.source, StartKey(sc),
+        fmt::format("the nominal initial state violates {} at t = 0: {}", constraints::ToString(v),
+                    model.constraints().DescribeGeometry(model.ChiefAt(0), deputy)));
   }
   return {deputy, 1};
 }
@@ -130,7 +146,10 @@ std::vector<FlownMission> Simulate(const config::Scenario& sc,
         MakeGovernor(g, sc, model, scenario_model.certificate(), predictor_model);
     sim::MissionResult r = gov.Fly(model, start.deputy_eci, mission);
     if (r.status == sim::MissionStatus::kInfeasibleStart)
-      throw InputError(sc.source, options.run_index ? "dispersion" : "deputy.dr_eci_km", r.message);
+      throw InputError(
+          sc.source, options.run_index ? "dispersion" : StartKey(sc),
+          fmt::format("{}: {}", r.message,
+                      model.constraints().DescribeGeometry(model.ChiefAt(0), start.deputy_eci)));
     flown.push_back(
         {record::MissionLabel{g, options.seed, options.run_index, start.draws}, std::move(r)});
   }

@@ -187,6 +187,48 @@ TEST_F(CliTest, InfeasibleInitialStateIsAnInputError) {
                    "leo.toml", "violates h1");
 }
 
+// A user's own orbit and a start in VNB, from a TOML file: flies, and with an epoch writes the
+// CCSDS OEM of the Chief, the Deputy and the virtual target (docs/results.md).
+TEST_F(CliTest, AVnbStartOnAnOrbitOfMyOwnFliesAndWritesItsEphemeris) {
+  std::ifstream leo(Leo());
+  std::string text((std::istreambuf_iterator<char>(leo)), std::istreambuf_iterator<char>());
+  const auto replace = [&](const std::string& line, const std::string& with) {
+    const std::size_t at = text.find(line);
+    ASSERT_NE(at, std::string::npos) << line;
+    text.replace(at, text.find('\n', at) - at, with);
+  };
+  replace("a_km = ", "a_km = 7078.0");
+  replace("e = 0.000551", "e = 0.012");
+  replace("i_rad = ", "i_rad = 1.7209");
+  replace("name = \"leo\"", "name = \"mine\"\nepoch = \"2027-03-01T12:00:00 UTC\"");
+  replace("dr_eci_km = ", "dr_vnb_km = [-20.0, 0.0, -1.0]");
+  replace("dv_eci_km_s = ", "dv_vnb_km_s = [0.0, 0.0, 0.0]");
+  const std::string file = (dir_ / "mine.toml").string();
+  std::ofstream(file) << text;
+  const std::string out = (dir_ / "mine").string();
+  const CliRun r = RunCli("simulate " + file + " --governor tsg --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream s(out + "/summary.json");
+  const auto j = nlohmann::json::parse(s);
+  EXPECT_EQ(j["status"], "success");
+  EXPECT_EQ(j["epoch"], "2027-03-01T12:00:00 UTC");
+  std::ifstream oem(out + "/ephemeris.oem");
+  const std::string e((std::istreambuf_iterator<char>(oem)), std::istreambuf_iterator<char>());
+  for (const char* line :
+       {"CCSDS_OEM_VERS = 2.0", "OBJECT_NAME = DEPUTY", "TIME_SYSTEM = UTC",
+        "START_TIME = 2027-03-01T12:00:00.000000", "OBJECT_NAME = VIRTUAL TARGET"})
+    EXPECT_NE(e.find(line), std::string::npos) << line;
+  std::ifstream cfg(out + "/config.resolved.toml");
+  const std::string c((std::istreambuf_iterator<char>(cfg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(c.find("# given, made dr_eci_km and dv_eci_km_s: dr_vnb_km = [-20.0, 0.0, -1.0]"),
+            std::string::npos)
+      << c;
+  // Ahead instead of behind: outside the -V-bar cone, and the error says where the start is.
+  ExpectInputError("simulate " + file + " --set 'deputy.dr_vnb_km=[20.0, 0.0, -1.0]'", "mine.toml",
+                   "the docking axis is -vbar (-v_c), the cone's half-angle 20 deg; the Deputy is "
+                   "177.1 deg off the axis");
+}
+
 TEST_F(CliTest, ThePlusVbarApproachDocksWithAPositiveShift) {
   const std::string out = (dir_ / "pv").string();
   const CliRun r = RunCli("simulate " + testing::SourcePath("scenarios/leo_plus_vbar.toml") +

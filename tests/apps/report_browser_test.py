@@ -8,6 +8,7 @@ it with no console errors and draws the 3-D view (whole approach and #last-10m).
 Usage: report_browser_test.py LTSG_CLI WORK_DIR. Exit 77 (skipped) when Chromium is missing,
 unless CI is set (CI installs it: scripts/install-deps.sh).
 """
+import json
 import os
 import re
 import shutil
@@ -91,6 +92,34 @@ own = re.sub(r"<script[^>]*>.*?</script>", "", page, flags=re.S)
 check(re.search(r"(href|src)=\"(https?:)?//", own) is None, "no network reference in the page")
 check("Only 2 run(s) here" in page, "caveat when fewer than 100 runs")
 check("Wilson" in page and "p95" in page, "Table 3 with spread (Wilson, percentiles)")
+
+# The plotted extremes are the flown ones: the time-history figure the page draws, rebuilt by
+# the script's own functions from the data it read, has per run the worst (largest) and best h1,
+# h2 and h3 of results.h5, to the 6 significant digits the page keeps (signif).
+sys.path.insert(0, os.path.join(SOURCE, "scripts"))
+import report_html  # noqa: E402
+
+data_dir = os.path.join(out, "figures", "data")
+meta = json.load(open(os.path.join(data_dir, "report.json")))
+data = {g: report_html.load(os.path.join(data_dir, g + ".csv")) for g in ("tsg", "ltsg")}
+fig = report_html.figure_time(data, meta)
+panels = {"y3": "h1", "y4": "h2_km_s2", "y5": "h3_km_s"}
+with h5py.File(os.path.join(out, "results.h5"), "r") as f:
+    runs = f["runs"][:]
+    tr = f["trajectories"]
+    for row, (g, k) in enumerate(zip([x.decode() for x in runs["governor"]], runs["run_index"])):
+        i0, i1 = int(runs["trajectory_offset"][row]), int(runs["trajectory_offset"][row]
+                                                         + runs["trajectory_rows"][row])
+        traces = [t for t in fig.data if t.legendgroup == g and f"run {k} " in t.hovertemplate]
+        for axis, key in panels.items():
+            flown = tr[key][i0:i1]
+            plotted = np.concatenate([np.asarray(t.y, dtype=float) for t in traces
+                                      if (t.yaxis or "y") == axis])
+            ok = (report_html.signif(np.nanmax(flown)) == np.nanmax(plotted)
+                  and report_html.signif(np.nanmin(flown)) == np.nanmin(plotted))
+            check(ok, f"run {k} {g}: plotted {key} extremes {np.nanmin(plotted):.6g} .. "
+                      f"{np.nanmax(plotted):.6g} are the flown {np.nanmin(flown):.6g} .. "
+                      f"{np.nanmax(flown):.6g}")
 
 chromium = shutil.which("chromium") or shutil.which("chromium-browser")
 if chromium is None:

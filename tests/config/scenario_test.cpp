@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/config/scenario.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 #include <map>
 #include <numbers>
 
+#include "ltsg/astro/frames.hpp"
+#include "ltsg/astro/orbital_elements.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/config_files.hpp"
 #include "ltsg/run/scenario_options.hpp"
@@ -84,6 +87,97 @@ TEST(ScenarioConfig, ResolvedTomlRoundTripsToTheSameHash) {
   EXPECT_EQ(a.hash, b.hash);
   EXPECT_EQ(a.resolved_toml, b.resolved_toml);
   EXPECT_NE(a.resolved_toml.find("initial_search_step_s = 0.1"), std::string::npos);  // default
+}
+
+// The LEO file with its start replaced by `start` (TOML lines inside [deputy]).
+std::string LeoStartingAt(const std::string& start) {
+  return WithLine(WithLine(Leo(), "dr_eci_km", start), "dv_eci_km_s", "");
+}
+
+std::string Vec(const Vector3& x) {
+  return fmt::format("[{:.17g}, {:.17g}, {:.17g}]", x[0], x[1], x[2]);
+}
+
+// A start given in VNB, LVLH or elements flies the ECI start it makes: the same as the shipped
+// ECI start to rounding, and its resolved scenario (ECI, the given form as a comment) parses to
+// the same hash.
+TEST(ScenarioConfig, StartsInVnbLvlhAndElementsMakeTheEciStart) {
+  const Scenario eci = ParseScenario(Leo(), "leo.toml");
+  const double mu = eci.closed_loop.mu_km3_s2;
+  const State chief = astro::ElementsToState(eci.chief, mu);
+  State deputy;
+  deputy << chief.head<3>() + eci.deputy_mean.dr_eci_km,
+      chief.tail<3>() + eci.deputy_mean.dv_eci_km_s;
+  const State vnb = astro::ToRotatingVnb(chief, deputy, mu);
+  const State lvlh = astro::ToRotatingLvlh(chief, deputy);
+  const astro::OrbitalElements el = astro::StateToElements(deputy, mu);
+  const std::vector<std::pair<std::string, std::string>> forms = {
+      {"vnb",
+       fmt::format("dr_vnb_km = {}\ndv_vnb_km_s = {}", Vec(vnb.head<3>()), Vec(vnb.tail<3>()))},
+      {"lvlh",
+       fmt::format("dr_lvlh_km = {}\ndv_lvlh_km_s = {}", Vec(lvlh.head<3>()), Vec(lvlh.tail<3>()))},
+      {"elements", fmt::format("elements = {{ a_km = {:.17g}, e = {:.17g}, i_rad = {:.17g}, "
+                               "raan_rad = {:.17g}, argp_rad = {:.17g}, nu0_rad = {:.17g} }}",
+                               el.a_km, el.e, el.i_rad, el.raan_rad, el.argp_rad, el.nu_rad)}};
+  for (const auto& [form, lines] : forms) {
+    const Scenario s = ParseScenario(LeoStartingAt(lines), "user.toml");
+    EXPECT_EQ(s.start_form, form);
+    EXPECT_LT((s.deputy_mean.dr_eci_km - eci.deputy_mean.dr_eci_km).norm(), 1e-8) << form;
+    EXPECT_LT((s.deputy_mean.dv_eci_km_s - eci.deputy_mean.dv_eci_km_s).norm(), 1e-11) << form;
+    EXPECT_NE(s.resolved_toml.find("dr_eci_km = ["), std::string::npos) << s.resolved_toml;
+    EXPECT_NE(s.resolved_toml.find("# given, made dr_eci_km and dv_eci_km_s: "), std::string::npos);
+    const Scenario again = ParseScenario(s.resolved_toml, "config.toml");
+    EXPECT_EQ(again.start_form, "eci");
+    EXPECT_EQ(again.hash, s.hash) << form;
+    EXPECT_EQ(again.deputy_mean.dr_eci_km, s.deputy_mean.dr_eci_km) << form;
+  }
+  // The ECI file's resolved text has no comment and no other form.
+  EXPECT_EQ(eci.resolved_toml.find("given"), std::string::npos);
+  EXPECT_EQ(eci.resolved_toml.find("vnb"), std::string::npos);
+}
+
+// "20 km behind, 1 km below" in VNB on an orbit in no scenario file: behind along -v, below
+// radially, and the start lies in the -V-bar cone.
+TEST(ScenarioConfig, AVnbStartIsBehindAndBelowOnAnyOrbit) {
+  std::string text = WithLine(Leo(), "a_km", "a_km = 7078.0");
+  text = WithLine(text, "e", "e = 0.012");
+  text = WithLine(text, "i_rad", "i_rad = 1.7209");
+  const Scenario s =
+      ParseScenario(WithLine(WithLine(text, "dr_eci_km", "dr_vnb_km = [-20.0, 0.0, -1.0]"),
+                             "dv_eci_km_s", "dv_vnb_km_s = [0.01, 0.0, 0.0]"),
+                    "mine.toml");
+  const State chief = astro::ElementsToState(s.chief, s.closed_loop.mu_km3_s2);
+  const Vector3 v = chief.tail<3>().normalized();
+  const Vector3 up = chief.head<3>().normalized();
+  EXPECT_NEAR(s.deputy_mean.dr_eci_km.dot(v), -20.0, 1e-9);
+  EXPECT_NEAR(s.deputy_mean.dr_eci_km.norm(), std::sqrt(401.0), 1e-9);
+  EXPECT_LT(s.deputy_mean.dr_eci_km.dot(up), -0.9);
+}
+
+TEST(ScenarioConfig, TheStartIsGivenInExactlyOneWholeForm) {
+  ExpectInputError(
+      WithLine(Leo(), "dr_eci_km", "dr_eci_km = [1.0, 2.0, 3.0]\ndr_vnb_km = [-20.0, 0.0, 0.0]"),
+      "deputy.dr_vnb_km", "given twice, in ECI and in VNB");
+  ExpectInputError(LeoStartingAt("dr_vnb_km = [-20.0, 0.0, 0.0]"), "deputy.dv_vnb_km_s",
+                   "a start in VNB needs deputy.dr_vnb_km, deputy.dv_vnb_km_s");
+  ExpectInputError(LeoStartingAt(""), "deputy.dr_eci_km",
+                   "missing required key: the Deputy's start");
+  ExpectInputError(LeoStartingAt("elements = { a_km = 6800.0, e = 0.001 }"),
+                   "deputy.elements.i_rad", "a start in elements needs");
+  ExpectInputError(
+      LeoStartingAt("elements = { a_km = 6800.0, e = 1.5, i_rad = 0.9, raan_rad = 0.0, "
+                    "argp_rad = 0.0, nu0_rad = 0.0 }"),
+      "deputy.elements.e", "= 1.5");
+  // A --set of another form replaces the file's start; both forms set is a conflict.
+  ExpectInputError(Leo(), "deputy.dv_vnb_km_s", "a start in VNB needs",
+                   {"deputy.dr_vnb_km=[-20.0, 0.0, 0.0]"});
+  const Scenario over =
+      ParseScenario(Leo(), "test.toml",
+                    {"deputy.dr_vnb_km=[-20.0, 0.0, -1.0]", "deputy.dv_vnb_km_s=[0.0, 0.0, 0.0]"});
+  EXPECT_EQ(over.start_form, "vnb");
+  EXPECT_NEAR(over.deputy_mean.dr_eci_km.norm(), std::sqrt(401.0), 1e-9);
+  ExpectInputError(Leo(), "deputy.dr_vnb_km", "given twice",
+                   {"deputy.dr_eci_km=[1.0, 2.0, 3.0]", "deputy.dr_vnb_km=[-20.0, 0.0, 0.0]"});
 }
 
 TEST(ScenarioConfig, SyntaxErrorNamesTheLine) {
@@ -168,7 +262,7 @@ TEST(ScenarioConfig, EveryKeyIsDocumented) {
   EXPECT_GT(keys.size(), 30u);
   for (const auto& k : keys) {
     EXPECT_FALSE(k.description.empty()) << k.path;
-    EXPECT_EQ(k.required, k.default_value.empty()) << k.path;
+    EXPECT_EQ(k.required || k.start_form, k.default_value.empty()) << k.path;
   }
 }
 
@@ -177,9 +271,10 @@ TEST(ScenarioConfig, EveryKeyIsDocumented) {
 TEST(ScenarioConfig, DefaultsComeFromTheScenarioStructAndRequiredKeysHaveNone) {
   std::map<std::string, ScenarioKey> keys;
   for (const auto& k : ScenarioKeys()) keys[k.path] = k;
-  for (const char* required : {"scenario.name", "chief.a_km", "deputy.dr_eci_km",
-                               "constraints.cone_half_angle_deg", "governor.update_period_s"})
+  for (const char* required : {"scenario.name", "chief.a_km", "constraints.cone_half_angle_deg",
+                               "governor.update_period_s"})
     EXPECT_TRUE(keys.at(required).required) << required;
+  EXPECT_TRUE(keys.at("deputy.dr_eci_km").start_form);
   EXPECT_EQ(keys.at("governor.verification").default_value, "\"certified\"");
   EXPECT_EQ(keys.at("faults.reanchor_every_s").default_value, "60.0");
   EXPECT_EQ(keys.at("governor.tolerance_s").default_value, "0.001");

@@ -5,10 +5,12 @@
 // identifies the scenario.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "ltsg/astro/epoch.hpp"
 #include "ltsg/astro/orbital_elements.hpp"
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
@@ -29,10 +31,18 @@ struct Scenario {
   std::string source;  ///< file the scenario came from
   std::string name;
   std::string description;
+  /// scenario.epoch as written ("" = none) and parsed: the calendar time of t = 0.
+  std::string epoch;
+  std::optional<astro::Epoch> epoch_value;
   astro::OrbitalElements chief;  ///< elements at t = 0 (nu = nu0)
   /// Radius of the central body (Earth's equatorial), km: the perigee must clear it.
   double body_radius_km = 6378.137;
+  /// The Deputy's mean start, ECI: given so, or made from the form the file used.
   sim::RelativeStart deputy_mean;
+  /// The form the file gave the start in: "eci", "vnb", "lvlh" or "elements" (README "The
+  /// Deputy's start"); the resolved scenario holds the ECI values, so the hash does not depend on
+  /// it.
+  std::string start_form = "eci";
   governor::ClosedLoopOptions closed_loop;
   /// Scenario default: certified verification (a scenario always builds its certificate; same
   /// verdicts as full, docs/certificate.md).
@@ -80,7 +90,8 @@ struct ScenarioKey {
   std::string path;
   std::string type;
   bool required;
-  std::string default_value;  ///< empty when required
+  bool start_form = false;    ///< one of the Deputy's start forms: exactly one form is given
+  std::string default_value;  ///< empty when required or a start form
   std::string description;
 };
 std::vector<ScenarioKey> ScenarioKeys();

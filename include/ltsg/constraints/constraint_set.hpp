@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 
 #include "ltsg/common/types.hpp"
 
@@ -88,6 +89,12 @@ class ConstraintSet {
 
   /// Returns all values for recording (NaN where inactive: docked, or outside g1 for h3).
   ConstraintValues Evaluate(const State& chief, const State& deputy, const Vector3& u) const;
+
+  /// Where the Deputy stands against the cone, for an error message: the docking axis, the
+  /// half-angle, the Deputy's angle off the axis and its distance, e.g. "the docking axis is
+  /// -V-bar (-v_c), the cone's half-angle 20 deg; the Deputy is 37.2 deg off the axis, 53.3 km
+  /// from the Chief".
+  std::string DescribeGeometry(const State& chief, const State& deputy) const;
 
   /// Returns the first state constraint (h1, h3) violated by the pair, or kNone. A non-finite
   /// deputy state is a violation (kNonFinite), never a pass. Hot path: one or two square roots.

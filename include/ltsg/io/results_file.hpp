@@ -44,6 +44,7 @@ struct ResultsInfo {
   std::string retain;          ///< "full" when the trajectories group holds every run's, else the
                                ///< campaign's --retain ("summary", "none") or "csv" (CSV files)
   double mu_km3_s2 = 0.0;      ///< of the rotating VNB frame
+  std::string epoch;           ///< scenario.epoch: calendar time of t = 0 ("" = none)
   std::string results_sha256;  ///< ResultsSha256 of the runs table (the writer computes it)
 };
 

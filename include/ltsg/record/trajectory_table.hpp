@@ -51,6 +51,9 @@ std::string TrajectorySha256(const std::vector<sim::TrajectorySample>& trajector
 /// The Deputy relative to the Chief in the Chief's rotating VNB frame, of one table row.
 State RelativeVnbOfRow(const double* row, double mu_km3_s2);
 
+/// The same in the Chief's rotating LVLH frame (astro::ToRotatingLvlh).
+State RelativeLvlhOfRow(const double* row);
+
 /// One quiet NaN for every NaN, the value itself otherwise: what a table stores.
 double Canonical(double v);
 

@@ -34,9 +34,14 @@ struct ReportInput {
 /// and speeds to the Chief and to the virtual target, |u|, t_back, h1..h3).
 /// Writes `<out_dir>/<governor>.csv` with columns run,t_s,v_km,n_km,b_km,dist_chief_km,
 /// speed_chief_km_s,dist_target_km,speed_target_km_s,u_km_s2,t_back_s,h1,h2_km_s2,h3_km_s.
-/// Rows kept: every k-th (so that a run has about `max_rows`), every row that brings the Deputy
-/// 3 % closer to the Chief than the last kept one (log-spaced in distance down to docking),
-/// and the last.
+/// Rows kept: every k-th (so that a run has about `max_rows` buckets of k rows), the rows where
+/// h1, h2 and h3 reach their minimum and maximum in each bucket (ExtremeRows: the plotted worst
+/// of every constraint is the flown worst), every row that brings the Deputy 3 % closer to the
+/// Chief than the last kept one (log-spaced in distance down to docking), and the last.
+/// The rows of each bucket of `bucket_rows` rows where h1, h2 or h3 is smallest or largest
+/// (NaN, an inactive constraint, ignored).
+std::vector<bool> ExtremeRows(const record::TrajectoryTable& table, std::size_t bucket_rows);
+
 void WriteReportData(const std::vector<ReportInput>& inputs,
                      const std::string& out_dir,
                      int max_rows);
@@ -66,12 +71,23 @@ struct ReportRow {
   std::string inference;  ///< "single, avx512": how the network ran ("" when not recorded)
 };
 
+/// One run's outcome, for the distributions of a report (every run, kept trajectory or not).
+struct ReportOutcome {
+  std::string governor;
+  double delta_v_km_s = 0;
+  std::optional<double> contact_time_s;
+  double update_time_max_s = 0;
+  bool success = false;
+};
+
 struct ReportData {
   std::string kind;    ///< "campaign" or "mission"
   std::string source;  ///< the directory as given
   config::Scenario scenario;
   std::vector<ReportRow> rows;
-  std::vector<ReportInput> inputs;              ///< the runs to plot, per governor
+  std::vector<ReportInput> inputs;      ///< the runs to plot, per governor (none: summary only)
+  std::string retain;                   ///< a campaign's --retain ("full", "summary", "none")
+  std::vector<ReportOutcome> outcomes;  ///< every run of a campaign, for distributions
   std::vector<record::GovernorSummary> spread;  ///< campaign: per governor
   std::vector<std::string> summaries_json;      ///< per governor: what report.json carries
 };
@@ -81,8 +97,17 @@ struct ReportData {
 /// the file and the reason (no trajectory kept, neither a campaign nor a simulate output).
 ReportData BuildReport(const std::filesystem::path& dir, const std::string& source, int max_runs);
 
-/// Table 3 in Markdown, our rows and the paper's, then the ratios and the L-TSG's breakdown.
+/// Table 3 in Markdown, our rows and, where the scenario is the paper's, the paper's; then the
+/// ratios and the L-TSG's breakdown. A governor without active updates shows "-" for times.
 std::string Table3Markdown(const ReportData& report);
+/// True when the scenario flies one of the paper's orbits (its name and Chief elements):
+/// only then does the report set the paper's Table 3 beside ours.
+bool IsPaperScenario(const config::Scenario& scenario);
+/// The scenario's parameters as (name, value) rows: orbit, approach, constraints, governor,
+/// start, epoch, dispersion, duration.
+std::vector<std::pair<std::string, std::string>> ScenarioParameters(const config::Scenario& s);
+/// report.md: the tables, the parameters and the figures (or why there are none).
+std::string ReportMarkdown(const ReportData& report);
 /// The campaign's spread in Markdown (empty for a mission).
 std::string SpreadMarkdown(const ReportData& report);
 /// report.json: the metadata, tables and runs that scripts/report_html.py reads.

@@ -1,0 +1,26 @@
+# SPDX-License-Identifier: MIT
+"""``ltsg.report(dir)``: the report of a campaign or simulate output directory, the same files as
+``ltsg report DIR`` (report.md, report.html, figures/*.png; README "Report")."""
+
+import os
+import sys
+
+from . import _core
+
+
+def _scripts_dir():
+    from .data import data_dir
+    try:
+        d = os.path.join(data_dir(), "scripts")
+    except Exception:  # noqa: BLE001 - no data found: the library's own fallback
+        return ""
+    return d if os.path.isfile(os.path.join(d, "report_html.py")) else ""
+
+
+def report(dir, max_rows=2000, max_runs=100, python=None):
+    """Writes the report into ``dir`` and returns {"markdown", "html", "figures"} (figures is
+    None for a campaign kept without trajectories: tables and distributions only). The plots
+    run in ``python`` (default: this interpreter; needs numpy, matplotlib and plotly). Raises
+    ltsg.InputError for a directory that is neither a campaign nor a simulate output."""
+    return _core.write_report(os.fspath(dir), int(max_rows), int(max_runs),
+                              python or sys.executable, _scripts_dir())
