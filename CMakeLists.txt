@@ -125,7 +125,14 @@ endforeach()
 # Relocatable: the prefix is found from the .pc file's own directory.
 file(RELATIVE_PATH LTSG_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(cmake/ltsg-governor.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc
+# ...and for the whole library (ltsg.pc): the modules in link order, dependents first.
+set(LTSG_PC_LIBS "")
+foreach(_m run io record config digest mpc learn sim governor constraints control astro common)
+  string(APPEND LTSG_PC_LIBS " -lltsg_${_m}")
+endforeach()
+string(STRIP "${LTSG_PC_LIBS}" LTSG_PC_LIBS)
+configure_file(cmake/ltsg.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltsg.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc ${CMAKE_CURRENT_BINARY_DIR}/ltsg.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 configure_package_config_file(cmake/ltsgConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake
@@ -144,3 +151,23 @@ install(DIRECTORY scenarios models DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg)
 get_property(_layers GLOBAL PROPERTY LTSG_LAYERS)
 string(JOIN "" _layers ${_layers})
 file(WRITE ${PROJECT_BINARY_DIR}/layers.cmake "${_layers}")
+
+# `make package`: one Debian package of everything `cmake --install` puts in place (the CLI,
+# libraries, headers, CMake and pkg-config files, the Python module, man pages, scenarios and
+# models), for /usr (docs/install.md, "Debian package"). Runtime libraries come from
+# dpkg-shlibdeps; building a client needs the -dev packages of the headers' dependencies.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME ltsg)
+set(CPACK_PACKAGE_VENDOR "ltsg")
+set(CPACK_PACKAGE_CONTACT "ltsg maintainers <maintainers@users.noreply.github.com>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "constraint-enforcing rendezvous and docking guidance with a learning-based Time Shift Governor")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libeigen3-dev, libfmt-dev, libtomlplusplus-dev, nlohmann-json3-dev, libhdf5-dev, coinor-libclp-dev, libssl-dev, pkg-config")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-numpy, python3-matplotlib, python3-plotly, python3-h5py")
+set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)
+include(CPack)

@@ -7,7 +7,7 @@ BUILD_TYPE ?= Release
 WERROR := $(if $(filter true,$(CI)),ON,OFF)
 LTSG := $(BUILD_DIR)/apps/ltsg/ltsg
 
-.PHONY: all deps configure build demo models test test-sanitize fuzz lint bench bench-budget bench-startup format format-check clean
+.PHONY: all deps configure build demo models package test test-sanitize fuzz lint bench bench-budget bench-startup format format-check clean
 
 all: build
 
@@ -47,6 +47,10 @@ models: build
 	  --out data/models/molniya --jobs $(JOBS) --install models/molniya
 	$(LTSG) train --data data/molniya-500.h5 --scenario scenarios/molniya.toml \
 	  --config configs/molniya-mlp.toml --out models/molniya-mlp --jobs $(JOBS) --resume --force
+
+# A Debian package of the whole install (CPack, CMakeLists.txt): $(BUILD_DIR)/ltsg_<version>_<arch>.deb.
+package: build
+	cd $(BUILD_DIR) && cpack -G DEB
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --parallel $(JOBS) --timeout 900

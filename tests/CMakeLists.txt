@@ -104,6 +104,20 @@ add_test(NAME install.embed_governor_against_installed_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install.embed_governor_against_installed_package PROPERTIES
                      LABELS install TIMEOUT 600)
+# The Debian package of `make package`, unpacked into a scratch root (tests/install/deb_test.cmake).
+find_program(LTSG_DPKG_DEB dpkg-deb)
+if(LTSG_DPKG_DEB)
+  add_test(NAME install.debian_package_flies_and_serves_a_client
+           COMMAND ${CMAKE_COMMAND}
+                   -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/deb_test
+                   -DPYTHON=${LTSG_PYTHON}
+                   "-DPYTHON_INSTALL_DIR=$<$<TARGET_EXISTS:ltsg_python>:${LTSG_PYTHON_INSTALL_DIR}>"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.cmake)
+  set_tests_properties(install.debian_package_flies_and_serves_a_client PROPERTIES
+                       LABELS install TIMEOUT 900)
+endif()
 
 # No module includes a header of a module it does not link (docs/architecture.md).
 add_test(NAME Layering.EveryIncludeIsWithinTheModulesDependencies

@@ -58,6 +58,16 @@ run(${CXX} -std=c++20 -O2 ${SOURCE_DIR}/examples/governor_only.cpp ${pc}
 run(${WORK_DIR}/governor_only_pc)
 expect_governor_only(${WORK_DIR}/governor_only_pc "")
 
+# 2b. A full client through pkg-config (ltsg.pc): every module and its libraries.
+execute_process(COMMAND pkg-config --cflags --libs ltsg OUTPUT_VARIABLE pc_full
+                RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "pkg-config ltsg failed (${rc})")
+endif()
+separate_arguments(pc_full UNIX_COMMAND "${pc_full}")
+run(${CXX} -O2 ${SOURCE_DIR}/examples/embed_governor.cpp ${pc_full} -o ${WORK_DIR}/embed_pc)
+run(${WORK_DIR}/embed_pc ${prefix}/share/ltsg/scenarios/leo.toml)
+
 # 3. A full client (every component), also C++ only.
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/full
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${CONFIG})
