@@ -18,6 +18,7 @@ option(LTSG_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(LTSG_WITH_TORCH "Build LibTorch training (ltsg::learn_torch, ltsg-train, their tests)" ON)
 option(LTSG_TEST_SHARDS "One CTest test per gtest shard instead of per test case (cmake/LtsgHelpers.cmake)" OFF)
 option(LTSG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (ON in CI)" OFF)
+option(LTSG_SHARED_LIBS "Build the ltsg modules as shared libraries (docs/install.md)" OFF)
 set(LTSG_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address;undefined")
 option(LTSG_SANITIZE_SCOPE "With ASan, also detect stack use after scope (4x slower missions)" ON)
 option(LTSG_BUILD_PYTHON "Build the Python module when pybind11 is found (not with sanitizers or fuzzing)" ON)
@@ -47,6 +48,10 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
+if(LTSG_SHARED_LIBS)
+  # Installed programs find the installed libraries beside them, wherever the prefix is.
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
 include(LtsgHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -113,13 +118,16 @@ if(LTSG_BUILD_PYTHON AND NOT LTSG_SANITIZE AND NOT LTSG_FUZZ)
 endif()
 
 # Package config: find_package(ltsg [COMPONENTS governor sim learn mpc io run]) (docs/install.md).
+# Install components: each package component's libraries and export file, and "devel" (headers,
+# CMake and pkg-config files): `cmake --install B --component governor --component devel`
+# installs what flight code needs.
 include(CMakePackageConfigHelpers)
-install(DIRECTORY include/ltsg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/ltsg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT devel)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/ltsg/build_info.hpp
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ltsg)
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ltsg COMPONENT devel)
 foreach(_component governor sim learn mpc io run)
   install(EXPORT ltsg-${_component}-targets NAMESPACE ltsg::
-          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg COMPONENT ${_component})
 endforeach()
 # pkg-config for the governor component (flight code built without CMake).
 # Relocatable: the prefix is found from the .pc file's own directory.
@@ -133,7 +141,7 @@ endforeach()
 string(STRIP "${LTSG_PC_LIBS}" LTSG_PC_LIBS)
 configure_file(cmake/ltsg.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltsg.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc ${CMAKE_CURRENT_BINARY_DIR}/ltsg.pc
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT devel)
 configure_package_config_file(cmake/ltsgConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
@@ -141,7 +149,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ltsgConfigVersion.c
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg COMPONENT devel)
 # share/ltsg: the scenarios and, beside them, the shipped models they name (models/<scenario>,
 # as DefaultModelDir looks for them), so the installed ltsg flies --governor ltsg as is.
 install(DIRECTORY scenarios models DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg)

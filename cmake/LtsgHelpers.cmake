@@ -1,5 +1,6 @@
 # ltsg_add_module(NAME SOURCES... [DEPENDS targets...] [PRIVATE_DEPENDS targets...])
-# Builds static library ltsg_<NAME> with alias ltsg::<NAME>, exported with the package.
+# Builds library ltsg_<NAME> (static, or shared with LTSG_SHARED_LIBS) with alias ltsg::<NAME>,
+# exported with the package and installed in the install component of its package component.
 function(ltsg_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                          -Wno-sign-conversion)
@@ -54,7 +55,11 @@ function(ltsg_add_module name)
   if(NOT ARG_COMPONENT)
     set(ARG_COMPONENT ${name})
   endif()
-  add_library(ltsg_${name} STATIC ${ARG_SOURCES})
+  if(LTSG_SHARED_LIBS)
+    add_library(ltsg_${name} SHARED ${ARG_SOURCES})
+  else()
+    add_library(ltsg_${name} STATIC ${ARG_SOURCES})
+  endif()
   add_library(ltsg::${name} ALIAS ltsg_${name})
   set_target_properties(ltsg_${name} PROPERTIES EXPORT_NAME ${name})
   target_include_directories(ltsg_${name} PUBLIC
@@ -70,7 +75,8 @@ function(ltsg_add_module name)
   ltsg_apply_sanitizers(ltsg_${name})
   # One export set per package component (cmake/ltsgConfig.cmake.in).
   install(TARGETS ltsg_${name} EXPORT ltsg-${ARG_COMPONENT}-targets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT ${ARG_COMPONENT}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT ${ARG_COMPONENT})
 endfunction()
 
 # ltsg_add_test(MODULE FILE [LIBS targets...] [LABELS ...] [SHARDS n]):

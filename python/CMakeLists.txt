@@ -13,6 +13,9 @@ target_link_libraries(ltsg_python PRIVATE ltsg::run)
 ltsg_register_layer(python "" SOURCES ${_bindings} src/core.hpp DEPENDS ltsg::run)
 target_include_directories(ltsg_python PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(ltsg_python PRIVATE LTSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(LTSG_SHARED_LIBS)  # <prefix>/lib/python3.X/dist-packages/ltsg -> <prefix>/lib
+  set_target_properties(ltsg_python PROPERTIES INSTALL_RPATH "$ORIGIN/../../..")
+endif()
 ltsg_set_warnings(ltsg_python)
 
 file(GLOB _py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ltsg/*.py)

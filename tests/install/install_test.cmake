@@ -106,6 +106,34 @@ print('python: ltsg', ltsg.__version__, 'from', ltsg.__file__)")
   run(${PYTHON} -c "${_py}")
   unset(ENV{PYTHONPATH})
 endif()
+# 6. The governor component as shared libraries (LTSG_SHARED_LIBS): a second build of that
+#    component only, installed by its install components, serves the same flight client, which
+#    links the .so files and prints what the static build's client printed.
+run(${WORK_DIR}/governor_only/governor_only)
+set(_static_output "${run_output}")
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/shared -DCMAKE_BUILD_TYPE=${CONFIG}
+    -DLTSG_SHARED_LIBS=ON -DLTSG_BUILD_TESTS=OFF -DLTSG_BUILD_BENCHMARKS=OFF
+    -DLTSG_BUILD_APPS=OFF -DLTSG_WITH_TORCH=OFF -DLTSG_BUILD_PYTHON=OFF)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/shared --parallel 2 --target ltsg_governor)
+set(shared_prefix ${WORK_DIR}/shared_prefix)
+run(${CMAKE_COMMAND} --install ${WORK_DIR}/shared --prefix ${shared_prefix} --component governor)
+run(${CMAKE_COMMAND} --install ${WORK_DIR}/shared --prefix ${shared_prefix} --component devel)
+if(NOT EXISTS ${shared_prefix}/lib/libltsg_governor.so OR EXISTS ${shared_prefix}/lib/libltsg_governor.a)
+  message(FATAL_ERROR "the shared build installed no libltsg_governor.so (or a static one)")
+endif()
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/governor_shared -DGOVERNOR_ONLY=ON
+    -DCMAKE_PREFIX_PATH=${shared_prefix} -DCMAKE_BUILD_TYPE=${CONFIG})
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/governor_shared --parallel 2)
+execute_process(COMMAND readelf -d ${WORK_DIR}/governor_shared/governor_only OUTPUT_VARIABLE needed)
+if(NOT needed MATCHES "libltsg_governor.so")
+  message(FATAL_ERROR "the client does not link the shared governor:\n${needed}")
+endif()
+expect_governor_only(${WORK_DIR}/governor_shared/governor_only "")
+run(${WORK_DIR}/governor_shared/governor_only)
+if(NOT run_output STREQUAL _static_output)
+  message(FATAL_ERROR "shared and static governors differ:\n${run_output}\nvs\n${_static_output}")
+endif()
+
 file(GLOB_RECURSE _installed RELATIVE ${prefix} ${prefix}/*)
 list(LENGTH _installed _count)
 message(STATUS "installed ${_count} files under ${prefix}")
