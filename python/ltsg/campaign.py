@@ -25,12 +25,13 @@ def print_progress(p):
         print(file=sys.stderr)
 
 
-def campaign(scenario, runs=100, governors=("tsg",), jobs=0, seed=1, out=None, resume=False,
-             retain=None, models=None, progress=None, format=None):
+def campaign(scenario, runs=100, governor="tsg", jobs=0, seed=1, out=None, resume=False,
+             retain=None, models=None, progress=None, format=None, governors=None):
     """Runs (or with resume=True continues) a campaign into ``out`` and returns its
     :class:`ltsg.readers.Campaign`.
 
-    governors: names or "ltsg,tsg". jobs: worker threads (0: every core). out: the campaign
+    governor: a name, "ltsg,tsg" or a list, as for :func:`ltsg.simulate` (``governors=`` is
+    the same, the name of ltsg 0.1). jobs: worker threads (0: every core). out: the campaign
     directory (default out/campaign-<scenario>, as the CLI). retain: "none", "summary" or
     "full" (every run's trajectory, in results.h5; format="csv": one CSV per run). progress: called with a Progress(done, total, resumed,
     elapsed_s) after every record, on the calling thread; ``print_progress`` prints a line.
@@ -38,7 +39,8 @@ def campaign(scenario, runs=100, governors=("tsg",), jobs=0, seed=1, out=None, r
     runs in flight write their records and re-raises: resume=True continues from there.
     """
     sc = as_scenario(scenario)
-    names = governors.split(",") if isinstance(governors, str) else list(governors)
+    chosen = governor if governors is None else governors
+    names = chosen.split(",") if isinstance(chosen, str) else list(chosen)
     o = _core.CampaignOptions()
     o.runs = integer("runs", runs, 1, 2**31 - 1)
     o.governors = names

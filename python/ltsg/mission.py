@@ -40,7 +40,9 @@ class Mission:
 
     @property
     def trajectory(self):
-        """Time histories (numpy): t_s (n,), chief_eci, deputy_eci, virtual_target_eci (n, 6),
+        """Time histories (numpy), named as results.h5 names them: t_s (n,), chief_eci,
+        deputy_eci, target_eci (the virtual target; also under its old key virtual_target_eci)
+        (n, 6),
         u_km_s2 (n, 3), t_back_s, h1, h2_km_s2, h3_km_s (n,), and the Deputy relative to the
         Chief in its rotating frames (n, 3): rel_position_vnb_km, rel_velocity_vnb_km_s,
         rel_position_lvlh_km, rel_velocity_lvlh_km_s (velocities as seen in the rotating
@@ -51,7 +53,9 @@ class Mission:
 
     @property
     def updates(self):
-        """Active governor updates (numpy columns and lists of names)."""
+        """Active governor updates (numpy columns and lists of names): t_s (mission time of the
+        update, s), step, t_back_s, predictions, steps, wall_time_s (the update's wall-clock
+        time, s; also under its old key time_s), bisection, unverified, termination, learned."""
         if self._updates is None:
             self._updates = self._core.updates()
         return self._updates
@@ -76,6 +80,24 @@ class Mission:
             f.write(text)
         os.replace(tmp, path)
         return path
+
+    def to_xarray(self):
+        """The trajectory as an xarray Dataset on dimension time (coordinate t_s, s), each array
+        with its units (needs xarray)."""
+        import xarray as xr
+        t = self.trajectory
+        units = {name: u for name, _, _, u, *_ in _core.trajectory_columns()}
+        data = {}
+        for name, values in t.items():
+            if name in ("t_s", "virtual_target_eci"):
+                continue
+            dims = ("time",) if values.ndim == 1 else ("time", f"axis{values.shape[1]}")
+            data[name] = (dims, values, {"units": units.get(name, "km" if name.endswith("_km")
+                                                               else "km/s")})
+        ds = xr.Dataset(data, coords={"time": t["t_s"]})
+        ds.attrs.update({"governor": self.governor, "status": self.status,
+                         "scenario": self.scenario.name})
+        return ds
 
     def to_pandas(self):
         """The trajectory as a pandas DataFrame with the CSV's column names (needs pandas)."""

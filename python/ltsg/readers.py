@@ -12,9 +12,6 @@ import numpy as np
 from . import _core
 from .errors import InputError, integer
 
-_STATE = ("x_km", "y_km", "z_km", "vx_km_s", "vy_km_s", "vz_km_s")
-
-
 def _file_in(path, name):
     path = os.fspath(path)
     return os.path.join(path, name) if os.path.isdir(path) else path
@@ -49,29 +46,20 @@ def read_trajectory(path):
     except ValueError as e:
         raise InputError(f"{path}: not a trajectory CSV ({e})", path, "", str(e)) from None
     col = {name: i for i, name in enumerate(header)}
-    expected = ["t_s"] + [f"{p}_{s}" for p in ("chief", "deputy", "target") for s in _STATE] + \
-        ["ux_km_s2", "uy_km_s2", "uz_km_s2", "t_back_s", "h1", "h2_km_s2", "h3_km_s"]
+    expected = _core.csv_column_names()  # the one table of column names (docs/results.md)
     missing = [c for c in expected if c not in col]
     if missing:
         raise InputError(f"{path}: header: missing columns {missing}", path, "header",
                          f"missing columns {missing}")
     if data.size == 0:
         data = np.zeros((0, len(header)))
-
-    def cols(names):
-        return np.ascontiguousarray(data[:, [col[n] for n in names]])
-
-    out = {
-        "t_s": data[:, col["t_s"]].copy(),
-        "chief_eci": cols([f"chief_{s}" for s in _STATE]),
-        "deputy_eci": cols([f"deputy_{s}" for s in _STATE]),
-        "virtual_target_eci": cols([f"target_{s}" for s in _STATE]),
-        "u_km_s2": cols(["ux_km_s2", "uy_km_s2", "uz_km_s2"]),
-        "t_back_s": data[:, col["t_back_s"]].copy(),
-        "h1": data[:, col["h1"]].copy(),
-        "h2_km_s2": data[:, col["h2_km_s2"]].copy(),
-        "h3_km_s": data[:, col["h3_km_s"]].copy(),
-    }
+    out = {}
+    for name, width, first, *_ in _core.trajectory_columns():
+        if first < 0:
+            continue  # derived: with_relative_states
+        idx = [col[c] for c in expected[first:first + width]]
+        out[name] = np.ascontiguousarray(data[:, idx[0]] if width == 1 else data[:, idx])
+    out["virtual_target_eci"] = out["target_eci"]  # the name of ltsg 0.1 (one array, two keys)
     return with_relative_states(out, _mu_beside(path))
 
 
@@ -101,16 +89,14 @@ def with_relative_states(t, mu_km3_s2):
 def trajectory_frame(trajectory):
     """A trajectory dict as a pandas DataFrame with the CSV's column names (needs pandas)."""
     import pandas as pd  # optional dependency
-    t = trajectory
-    columns = {"t_s": t["t_s"]}
-    for key, prefix in (("chief_eci", "chief"), ("deputy_eci", "deputy"),
-                        ("virtual_target_eci", "target")):
-        for i, s in enumerate(_STATE):
-            columns[f"{prefix}_{s}"] = t[key][:, i]
-    for i, a in enumerate("xyz"):
-        columns[f"u{a}_km_s2"] = t["u_km_s2"][:, i]
-    for k in ("t_back_s", "h1", "h2_km_s2", "h3_km_s"):
-        columns[k] = t[k]
+    names = _core.csv_column_names()
+    columns = {}
+    for name, width, first, *_ in _core.trajectory_columns():
+        if first < 0:
+            continue
+        values = trajectory[name]
+        for j in range(width):
+            columns[names[first + j]] = values if width == 1 else values[:, j]
     return pd.DataFrame(columns)
 
 
@@ -163,6 +149,11 @@ class Campaign:
     def trajectory(self, run_index, governor):
         """The retained trajectory of one run (retain="full"): from results.h5, or from the
         run's CSV (format="csv", or a campaign of an ltsg before results.h5)."""
+        retain = self.manifest.get("retain", "full")
+        if retain != "full":
+            raise InputError(f"{self.out_dir}: the campaign kept no trajectory (retain={retain!r}): "
+                             "fly it with ltsg.campaign(..., retain='full')", self.out_dir,
+                             "retain", f"retain={retain!r}: no trajectory kept")
         path = os.path.join(self.out_dir, "runs", governor,
                             f"run_{integer('run_index', run_index):06d}.trajectory.csv")
         if os.path.exists(path):
@@ -174,6 +165,57 @@ class Campaign:
         """Every record as a pandas DataFrame (needs pandas)."""
         import pandas as pd
         return pd.DataFrame(self.records())
+
+    def to_xarray(self, trajectories=True, runs=None):
+        """The campaign as an xarray Dataset (needs xarray): every numeric record field on
+        dimensions (run, governor), and with ``trajectories`` (when the campaign kept them) each
+        trajectory array on (run, governor, time[, axis]), NaN past a run's last sample. The time
+        coordinate is t_s (s); ``runs`` (a list of run indices) bounds the memory: a 100-run LEO
+        campaign of two governors holds about 460 MB of trajectories."""
+        import xarray as xr
+        govs = self.governors
+        run_ids = sorted({r["run_index"] for r in self.records()}) if runs is None else \
+            [integer("runs[]", k) for k in runs]
+        data = {}
+        for key in self.table(govs[0]):
+            grid = np.full((len(run_ids), len(govs)), np.nan)
+            for j, g in enumerate(govs):
+                col = self.table(g)
+                index = {int(k): i for i, k in enumerate(col["run_index"])}
+                for i, k in enumerate(run_ids):
+                    if k in index:
+                        grid[i, j] = col[key][index[k]]
+            data[key] = (("run", "governor"), grid)
+        coords = {"run": run_ids, "governor": govs}
+        if trajectories and self.manifest.get("retain", "full") == "full":
+            loaded = {(k, g): self.trajectory(k, g) for k in run_ids for g in govs}
+            longest = max(loaded.values(), key=lambda t: len(t["t_s"]))
+            n = len(longest["t_s"])
+            coords["time"] = longest["t_s"]  # every run samples the same control steps
+            for name, width, first, units, *_ in _core.trajectory_columns():
+                if name == "t_s":
+                    continue
+                shape = (len(run_ids), len(govs), n) + (() if width == 1 else (width,))
+                grid = np.full(shape, np.nan)
+                for i, k in enumerate(run_ids):
+                    for j, g in enumerate(govs):
+                        a = loaded[(k, g)][name]
+                        grid[i, j, :len(a)] = a
+                dims = ("run", "governor", "time") + (() if width == 1 else (f"axis{width}",))
+                data[name] = (dims, grid, {"units": units})
+            for name in ("rel_position_lvlh_km", "rel_velocity_lvlh_km_s"):
+                grid = np.full((len(run_ids), len(govs), n, 3), np.nan)
+                for i, k in enumerate(run_ids):
+                    for j, g in enumerate(govs):
+                        a = loaded[(k, g)][name]
+                        grid[i, j, :len(a)] = a
+                data[name] = (("run", "governor", "time", "axis3"), grid,
+                              {"units": "km" if name.endswith("_km") else "km/s"})
+        ds = xr.Dataset(data, coords=coords)
+        ds.attrs.update({"scenario": self.summary.get("scenario", ""),
+                         "results_sha256": self.results_sha256,
+                         "seed": self.summary.get("seed", 0)})
+        return ds
 
     def __repr__(self):
         parts = ", ".join(f"{g} {v['success_rate'] * 100:.0f} % success"

@@ -39,7 +39,8 @@ struct Mission {
     d["t_back_s"] = col([](const U& s) { return s.t_back_s; });
     d["predictions"] = col([](const U& s) { return s.predictions; });
     d["steps"] = col([](const U& s) { return s.steps; });
-    d["time_s"] = col([](const U& s) { return s.time_s; });
+    d["wall_time_s"] = col([](const U& s) { return s.time_s; });
+    d["time_s"] = d["wall_time_s"];  // the name of ltsg 0.1 (one array, two keys)
     d["bisection"] = col([](const U& s) { return s.ran_bisection ? 1.0 : 0.0; });
     d["unverified"] = col([](const U& s) { return s.unverified ? 1.0 : 0.0; });
     py::list termination, learned;

@@ -91,6 +91,14 @@ void BindReaders(py::module_& m) {
         return TableDict(t, mu);
       },
       py::arg("path"), py::arg("governor"), py::arg("run_index"));
+  // The one table of trajectory column names (record::TrajectoryColumns()).
+  m.def("trajectory_columns", [] {
+    py::list out;
+    for (const record::TrajectoryColumn& c : record::TrajectoryColumns())
+      out.append(py::make_tuple(c.name, c.width, c.first, c.units, c.frame, c.description));
+    return out;
+  });
+  m.def("csv_column_names", [] { return record::CsvColumnNames(); });
   m.def(
       "write_report",
       [](const std::string& dir, int max_rows, int max_runs, const std::string& python,

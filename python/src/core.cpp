@@ -23,12 +23,11 @@ py::dict TableDict(const record::TrajectoryTable& t, double mu_km3_s2) {
       d[c.name] = part(vnb, c.first == -1 ? 0 : 3);
       continue;
     }
-    const std::string name(c.name);
-    d[name == "target_eci" ? "virtual_target_eci" : name.c_str()] =
-        Rows(n, static_cast<std::size_t>(c.width), [&](std::size_t i, double* o) {
-          for (int j = 0; j < c.width; ++j) o[j] = t.row(i)[c.first + j];
-        });
+    d[c.name] = Rows(n, static_cast<std::size_t>(c.width), [&](std::size_t i, double* o) {
+      for (int j = 0; j < c.width; ++j) o[j] = t.row(i)[c.first + j];
+    });
   }
+  d["virtual_target_eci"] = d["target_eci"];  // the name of ltsg 0.1 (one array, two keys)
   return d;
 }
 

@@ -17,7 +17,7 @@ def test_results_are_the_clis_whatever_the_jobs(cli, leo, tmp_path):
     run_cli(cli, "campaign", LEO, "--runs", "4", "--governor", "tsg,ltsg", "--seed", "3",
             "--jobs", "2", "--out", str(tmp_path / "cli"), "--quiet")
     seen = []
-    c = ltsg.campaign(leo, runs=4, governors="tsg,ltsg", seed=3, jobs=1,
+    c = ltsg.campaign(leo, runs=4, governor="tsg,ltsg", seed=3, jobs=1,
                       out=tmp_path / "py", progress=seen.append)
     assert c.results_sha256 == read_json(tmp_path / "cli" / "summary.json")["results_sha256"]
     assert [p.done for p in seen] == list(range(0, 9)) and seen[-1].total == 8  # 0: the start

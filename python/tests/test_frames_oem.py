@@ -83,7 +83,7 @@ def test_a_vnb_start_on_my_orbit_flies_and_its_oem_reads_back(tmp_path):
     assert oem.header["CCSDS_OEM_VERS"] == "2.0"
     assert [s.name for s in oem.segments] == ["CHIEF", "DEPUTY", "VIRTUAL TARGET"]
     for name, key in (("CHIEF", "chief_eci"), ("DEPUTY", "deputy_eci"),
-                      ("VIRTUAL TARGET", "virtual_target_eci")):
+                      ("VIRTUAL TARGET", "target_eci")):
         seg = oem[name]
         assert seg.meta["TIME_SYSTEM"] == "UTC" and seg.meta["CENTER_NAME"] == "EARTH"
         np.testing.assert_array_equal(seg.states, t[key])  # shortest round-trip decimals

@@ -76,3 +76,28 @@ def test_a_tampered_results_trajectory_is_refused_as_inspect_refuses_it(cli, tmp
         f["trajectories"][array][5, 0] += 1.0  # one km
     with pytest.raises(ltsg.DatasetError, match="changed or damaged"):
         ltsg.read_results_trajectory(path, "none", 0)
+
+
+def test_to_xarray_has_the_run_governor_and_time_dimensions(leo, tmp_path):
+    xr = pytest.importorskip("xarray")
+    c = ltsg.campaign(leo.with_overrides({"mission.duration_periods": 0.3}), runs=2,
+                      governor="tsg,none", seed=2, jobs=2, retain="full", out=tmp_path / "c")
+    ds = c.to_xarray()
+    assert isinstance(ds, xr.Dataset)
+    assert ds["delta_v_km_s"].dims == ("run", "governor")
+    assert list(ds["governor"].values) == ["tsg", "none"]
+    assert ds["deputy_eci"].dims == ("run", "governor", "time", "axis6")
+    assert ds["h1"].attrs["units"] == "1"
+    t = c.trajectory(1, "none")
+    np.testing.assert_array_equal(ds["deputy_eci"].sel(run=1, governor="none").values[:len(t["t_s"])],
+                                  t["deputy_eci"])
+    np.testing.assert_array_equal(ds["time"].values[:len(t["t_s"])], t["t_s"])
+    assert float(ds["delta_v_km_s"].sel(run=0, governor="tsg")) == c.table("tsg")["delta_v_km_s"][0]
+    m = ltsg.simulate(leo, governor="none")
+    mx = m.to_xarray()
+    assert mx["rel_position_vnb_km"].dims == ("time", "axis3") and len(mx["time"]) == len(m.trajectory["t_s"])
+    # Without trajectories: the records only, and trajectory() says how to keep them.
+    s = ltsg.campaign(leo, runs=1, governor="none", seed=2, out=tmp_path / "s")
+    assert "time" not in s.to_xarray().dims
+    with pytest.raises(ltsg.InputError, match="retain='full'"):
+        s.trajectory(0, "none")

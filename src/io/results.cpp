@@ -2,6 +2,7 @@
 #include "ltsg/io/results.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <charconv>
 #include <cmath>
@@ -106,12 +107,7 @@ std::string TrajectoryCsv(const sim::MissionResult& r) {
 
 std::string TrajectoryCsv(const record::TrajectoryTable& table) {
   fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out),
-                 "t_s,"
-                 "chief_x_km,chief_y_km,chief_z_km,chief_vx_km_s,chief_vy_km_s,chief_vz_km_s,"
-                 "deputy_x_km,deputy_y_km,deputy_z_km,deputy_vx_km_s,deputy_vy_km_s,deputy_vz_km_s,"
-                 "target_x_km,target_y_km,target_z_km,target_vx_km_s,target_vy_km_s,target_vz_km_s,"
-                 "ux_km_s2,uy_km_s2,uz_km_s2,t_back_s,h1,h2_km_s2,h3_km_s\n");
+  fmt::format_to(std::back_inserter(out), "{}\n", fmt::join(record::CsvColumnNames(), ","));
   for (std::size_t i = 0; i < table.rows(); ++i) {
     const double* row = table.row(i);
     for (int c = 0; c < record::kTrajectoryColumns; ++c) {

@@ -74,6 +74,26 @@ State RelativeLvlhOfRow(const double* row) {
 
 std::span<const TrajectoryColumn> TrajectoryColumns() { return TheColumns(); }
 
+std::vector<std::string> CsvColumnNames() {
+  std::vector<std::string> names;
+  for (const TrajectoryColumn& c : TheColumns()) {
+    if (c.first < 0) continue;
+    const std::string name = c.name;
+    if (c.width == 1) {
+      names.push_back(name);
+    } else if (c.width == 6) {  // "<object>_eci": position km, velocity km/s
+      const std::string object = name.substr(0, name.rfind('_'));
+      for (const char* s : {"x_km", "y_km", "z_km", "vx_km_s", "vy_km_s", "vz_km_s"})
+        names.push_back(object + "_" + s);
+    } else {  // "u_km_s2": one column per axis
+      const std::size_t unit = name.find('_');
+      for (const char* a : {"x", "y", "z"})
+        names.push_back(name.substr(0, unit) + a + name.substr(unit));
+    }
+  }
+  return names;
+}
+
 // ---- tables and hashes ----
 
 TrajectoryTable TableOf(const std::vector<sim::TrajectorySample>& trajectory) {

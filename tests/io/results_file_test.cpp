@@ -109,6 +109,19 @@ TEST(TrajectoryHash, IsOfTheBinaryValuesAndStreamsLikeTheTable) {
             "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
+// The CSV's header is made from the column table results.h5 and Python name their arrays from;
+// it is the header every trajectory.csv has had (readers of older files keep working).
+TEST(TrajectoryCsv, TheHeaderComesFromTheColumnTable) {
+  const std::string header = io::TrajectoryCsv(record::TrajectoryTable{});
+  EXPECT_EQ(header,
+            "t_s,"
+            "chief_x_km,chief_y_km,chief_z_km,chief_vx_km_s,chief_vy_km_s,chief_vz_km_s,"
+            "deputy_x_km,deputy_y_km,deputy_z_km,deputy_vx_km_s,deputy_vy_km_s,deputy_vz_km_s,"
+            "target_x_km,target_y_km,target_z_km,target_vx_km_s,target_vy_km_s,target_vz_km_s,"
+            "ux_km_s2,uy_km_s2,uz_km_s2,t_back_s,h1,h2_km_s2,h3_km_s\n");
+  EXPECT_EQ(record::CsvColumnNames().size(), static_cast<std::size_t>(record::kTrajectoryColumns));
+}
+
 TEST(TrajectoryCsv, OfTheTableIsTheMissionsCsv) {
   sim::MissionResult m;
   m.trajectory = Samples(20);

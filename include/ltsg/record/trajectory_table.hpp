@@ -41,6 +41,12 @@ struct TrajectoryColumn {
 };
 std::span<const TrajectoryColumn> TrajectoryColumns();
 
+/// trajectory.csv's column names, made from TrajectoryColumns() (the one table every writer and
+/// reader names columns from: results.h5's arrays, the CSV, Python's dicts): a state array
+/// "chief_eci" gives chief_x_km .. chief_vz_km_s, "u_km_s2" gives ux_km_s2 .. uz_km_s2, a
+/// scalar keeps its name. Derived arrays (first < 0) are not in the CSV.
+std::vector<std::string> CsvColumnNames();
+
 /// SHA-256 of the table's values as IEEE-754 binary64, little-endian, row after row
 /// (docs/results.md, "Trajectory hash"). Equal tables, equal hashes; nothing is formatted.
 std::string TrajectorySha256(const TrajectoryTable& table);
