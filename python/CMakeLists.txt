@@ -18,7 +18,8 @@ if(LTSG_SHARED_LIBS)  # <prefix>/lib/python3.X/dist-packages/ltsg -> <prefix>/li
 endif()
 ltsg_set_warnings(ltsg_python)
 
-file(GLOB _py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ltsg/*.py)
+file(GLOB _py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ltsg/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/ltsg/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/ltsg/py.typed)
 foreach(_f ${_py_sources})
   get_filename_component(_name ${_f} NAME)
   configure_file(${_f} ${CMAKE_CURRENT_BINARY_DIR}/ltsg/${_name} COPYONLY)

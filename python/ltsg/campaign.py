@@ -2,20 +2,26 @@
 """Monte Carlo campaigns (``ltsg campaign``): dispersed runs flown in parallel, resumable, with
 the same records and ``results_sha256`` as the CLI for the same scenario and seed."""
 
-import collections
 import json
 import os
 import sys
+from typing import Callable, NamedTuple, Optional, Sequence, Union
 
 from . import _core
-from .readers import read_campaign
+from .readers import Campaign, read_campaign
 from .errors import integer
-from .scenario import as_scenario
+from .scenario import PathLike, ScenarioLike, as_scenario
 
-Progress = collections.namedtuple("Progress", "done total resumed elapsed_s")
+class Progress(NamedTuple):
+    """A campaign's progress: runs done (resumed ones included) of total, s since the start."""
+
+    done: int
+    total: int
+    resumed: int
+    elapsed_s: float
 
 
-def print_progress(p):
+def print_progress(p: "Progress") -> None:
     """A progress callback that prints one line per finished run to stderr."""
     rate = (p.done - p.resumed) / p.elapsed_s if p.elapsed_s > 0 else 0.0
     eta = (p.total - p.done) / rate if rate > 0 else float("nan")
@@ -25,8 +31,11 @@ def print_progress(p):
         print(file=sys.stderr)
 
 
-def campaign(scenario, runs=100, governor="tsg", jobs=0, seed=1, out=None, resume=False,
-             retain=None, models=None, progress=None, format=None, governors=None):
+def campaign(scenario: ScenarioLike, runs: int = 100, governor: Union[str, Sequence[str]] = "tsg",
+             jobs: int = 0, seed: int = 1, out: Optional[PathLike] = None, resume: bool = False,
+             retain: Optional[str] = None, models: Optional[PathLike] = None,
+             progress: Optional[Callable[["Progress"], None]] = None, format: Optional[str] = None,
+             governors: Union[str, Sequence[str], None] = None) -> Campaign:
     """Runs (or with resume=True continues) a campaign into ``out`` and returns its
     :class:`ltsg.readers.Campaign`.
 
@@ -54,10 +63,13 @@ def campaign(scenario, runs=100, governor="tsg", jobs=0, seed=1, out=None, resum
     o.models_dir = os.fspath(models) if models else ""
     o.command = (f"python: ltsg.campaign({sc.source!r}, runs={runs}, governors={names}, "
                  f"seed={seed}, out={o.out_dir!r})")
-    callback = None
+    callback: Optional[Callable[[int, int, int, float], None]] = None
     if progress is not None:
-        def callback(done, total, resumed, elapsed_s):
-            progress(Progress(done, total, resumed, elapsed_s))
+        report = progress
+
+        def forward(done: int, total: int, resumed: int, elapsed_s: float) -> None:
+            report(Progress(done, total, resumed, elapsed_s))
+        callback = forward
     r = _core.campaign(sc._core, o, callback)
     if not r["complete"]:
         raise RuntimeError(f"campaign in {r['out_dir']} is not complete ({r['done']} of "

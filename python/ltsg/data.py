@@ -5,12 +5,13 @@ directory. Looked up in $LTSG_DATA_DIR, then share/ltsg of the installed tree (b
 package's prefix), then the source tree the module was built from."""
 
 import os
+from typing import Iterator
 
 from . import _core
 from .errors import InputError
 
 
-def _roots():
+def _roots() -> Iterator[str]:
     env = os.environ.get("LTSG_DATA_DIR")
     if env:
         yield env
@@ -24,7 +25,7 @@ def _roots():
         yield _core.source_dir
 
 
-def data_dir():
+def data_dir() -> str:
     """The directory holding scenarios/ and models/."""
     for root in _roots():
         if os.path.isdir(os.path.join(root, "scenarios")):
@@ -33,13 +34,13 @@ def data_dir():
                      "no scenarios/ found")
 
 
-def scenarios():
+def scenarios() -> list[str]:
     """Names of the shipped scenarios."""
     d = os.path.join(data_dir(), "scenarios")
     return sorted(f[:-5] for f in os.listdir(d) if f.endswith(".toml"))
 
 
-def scenario(name):
+def scenario(name: str) -> str:
     """Path of the shipped scenario ``name`` ("leo", "molniya", ...)."""
     path = os.path.join(data_dir(), "scenarios", name + ".toml")
     if not os.path.isfile(path):
@@ -48,7 +49,7 @@ def scenario(name):
     return path
 
 
-def models(name):
+def models(name: str) -> str:
     """Directory of the shipped models of scenario ``name``."""
     path = os.path.join(data_dir(), "models", name)
     if not os.path.isdir(path):

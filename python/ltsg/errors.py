@@ -7,6 +7,8 @@ key or field) and ``reason``. ``exit_code`` is the code the ``ltsg`` program exi
 same error (README "Exit codes").
 """
 
+from typing import Any
+
 
 class Error(Exception):
     """Base class of every ltsg error."""
@@ -17,7 +19,8 @@ class Error(Exception):
 class InputError(Error, ValueError):
     """Bad scenario, option or initial condition (CLI exit code 2)."""
 
-    def __init__(self, message, file="", key="", reason="", exit_code=2):
+    def __init__(self, message: str, file: str = "", key: str = "", reason: str = "",
+                 exit_code: int = 2) -> None:
         super().__init__(message)
         self.file = file
         self.key = key
@@ -33,7 +36,7 @@ class DatasetError(InputError):
     """A dataset file with the wrong schema or content (4)."""
 
 
-def integer(name, value, lo=0, hi=2**64 - 1):
+def integer(name: str, value: Any, lo: int = 0, hi: int = 2**64 - 1) -> int:
     """``value`` as an int in [lo, hi], exactly: a float (1.5, or even 2.0), a bool or a string
     is refused, never truncated, and so is a value outside the range (never saturated).
     Raises InputError naming ``name``."""

@@ -3,10 +3,13 @@
 
 import os
 
+from typing import Any, Optional
+
 import numpy as np
+import numpy.typing as npt
 
 from . import _core
-from .scenario import as_scenario
+from .scenario import Array, PathLike, ScenarioLike, as_scenario
 
 
 class Governor:
@@ -26,7 +29,8 @@ class Governor:
             x = your_plant(x, u)
     """
 
-    def __init__(self, scenario, kind="tsg", models=None):
+    def __init__(self, scenario: ScenarioLike, kind: str = "tsg",
+                 models: Optional[PathLike] = None) -> None:
         self.scenario = as_scenario(scenario)
         self._core = _core.Governor(self.scenario._core, kind, os.fspath(models) if models else "")
 
@@ -39,38 +43,39 @@ class Governor:
     mu_km3_s2 = property(lambda self: self._core.mu_km3_s2, doc="the model's gravity parameter")
 
     @property
-    def update_every_steps(self):
+    def update_every_steps(self) -> int:
         """Control steps between governor updates (P_TSG / dt)."""
         return int(round(self.scenario.update_period_s / self.dt_s))
 
-    def initialize(self, k, state):
+    def initialize(self, k: int, state: npt.ArrayLike) -> dict[str, Any]:
         """The initial shift at step k: a dict (feasible, t_back_s, message, ...)."""
         return self._core.initialize(int(k), np.asarray(state, dtype=float))
 
-    def update(self, k, state):
+    def update(self, k: int, state: npt.ArrayLike) -> dict[str, Any]:
         """One governor update at step k: a dict (t_back_s, termination, unverified, ...)."""
         return self._core.update(int(k), np.asarray(state, dtype=float))
 
-    def control(self, k, state):
+    def control(self, k: int, state: npt.ArrayLike) -> Array:
         """The saturated DTLQ control at step k for the shift in force, km/s^2 (3,)."""
         return self._core.control(int(k), np.asarray(state, dtype=float))
 
-    def chief(self, k):
+    def chief(self, k: int) -> Array:
         """The Chief's ECI state at step k (the model's Keplerian orbit)."""
         return self._core.chief(int(k))
 
-    def virtual_target(self, k):
+    def virtual_target(self, k: int) -> Array:
         """X_c(t_k + t_back) for the shift in force."""
         return self._core.virtual_target(int(k))
 
-    def propagate(self, state, u):
+    def propagate(self, state: npt.ArrayLike, u: npt.ArrayLike) -> Array:
         """The model's own plant: one control period of two-body motion under u (RK4)."""
         return self._core.propagate(np.asarray(state, dtype=float), np.asarray(u, dtype=float))
 
-    def constraints(self, k, state, u):
+    def constraints(self, k: int, state: npt.ArrayLike,
+                    u: npt.ArrayLike) -> tuple[float, float, float]:
         """(h1, h2 km/s^2, h3 km/s) at step k; each <= 0 when satisfied (SPEC §3)."""
         return self._core.constraints(int(k), np.asarray(state, dtype=float),
                                       np.asarray(u, dtype=float))
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"<ltsg.Governor {self.kind} on {self.scenario.name!r}, t_back {self.t_back_s} s>"

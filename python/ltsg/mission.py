@@ -4,10 +4,11 @@
 import json
 import os
 import time
+from typing import Any, Literal, Optional, Sequence, Union, overload
 
 from . import _core
 from .errors import integer
-from .scenario import as_scenario
+from .scenario import Array, PathLike, Scenario, ScenarioLike, as_scenario
 
 _GOVERNORS = ("tsg", "ltsg", "none", "mpc")
 
@@ -17,12 +18,13 @@ class Mission:
     arrays, one row per control step, ECI, km, km/s, km/s^2, s) and ``updates`` (one entry per
     active governor update)."""
 
-    def __init__(self, core, scenario, overhead):
+    def __init__(self, core: _core.Mission, scenario: Scenario,
+                 overhead: Optional[dict[str, float]]) -> None:
         self._core = core
         self.scenario = scenario
-        self._summary = None
-        self._trajectory = None
-        self._updates = None
+        self._summary: Optional[dict[str, Any]] = None
+        self._trajectory: Optional[dict[str, Array]] = None
+        self._updates: Optional[dict[str, Any]] = None
         self.timing = overhead  # {"core_s": ..., "total_s": ...}: see docs/python.md
 
     governor = property(lambda self: self._core.governor)
@@ -32,14 +34,14 @@ class Mission:
     success = property(lambda self: self._core.success)
 
     @property
-    def summary(self):
+    def summary(self) -> dict[str, Any]:
         """summary.json as a dict: the same keys and values as ``ltsg simulate`` writes."""
         if self._summary is None:
             self._summary = json.loads(self._core.summary_json())
         return self._summary
 
     @property
-    def trajectory(self):
+    def trajectory(self) -> dict[str, Array]:
         """Time histories (numpy), named as results.h5 names them: t_s (n,), chief_eci,
         deputy_eci, target_eci (the virtual target; also under its old key virtual_target_eci)
         (n, 6),
@@ -52,7 +54,7 @@ class Mission:
         return self._trajectory
 
     @property
-    def updates(self):
+    def updates(self) -> dict[str, Any]:
         """Active governor updates (numpy columns and lists of names): t_s (mission time of the
         update, s), step, t_back_s, predictions, steps, wall_time_s (the update's wall-clock
         time, s; also under its old key time_s), bisection, unverified, termination, learned."""
@@ -60,17 +62,17 @@ class Mission:
             self._updates = self._core.updates()
         return self._updates
 
-    def relative_state(self):
+    def relative_state(self) -> Array:
         """Deputy minus Chief, ECI (n, 6): km and km/s."""
         t = self.trajectory
         return t["deputy_eci"] - t["chief_eci"]
 
-    def oem_text(self):
+    def oem_text(self) -> str:
         """The CCSDS OEM (KVN) of the Chief, the Deputy and the virtual target: time tags from
         the scenario's ``scenario.epoch`` (raises ltsg.InputError naming it when unset)."""
         return self._core.oem_text()
 
-    def write_oem(self, path):
+    def write_oem(self, path: PathLike) -> str:
         """Writes :meth:`oem_text` to ``path`` atomically (temporary file, then rename); returns
         the path. Read it back with ``ltsg.read_oem``."""
         path = os.fspath(path)
@@ -81,7 +83,7 @@ class Mission:
         os.replace(tmp, path)
         return path
 
-    def to_xarray(self):
+    def to_xarray(self) -> Any:
         """The trajectory as an xarray Dataset on dimension time (coordinate t_s, s), each array
         with its units (needs xarray)."""
         import xarray as xr
@@ -99,25 +101,49 @@ class Mission:
                          "scenario": self.scenario.name})
         return ds
 
-    def to_pandas(self):
+    def to_pandas(self) -> Any:
         """The trajectory as a pandas DataFrame with the CSV's column names (needs pandas)."""
         from .readers import trajectory_frame
         return trajectory_frame(self.trajectory)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         s = self.summary
         return (f"<ltsg.Mission {self.governor}: {self.status}, delta-V "
                 f"{s['delta_v_km_s']:.4f} km/s, {s['violations']} violations>")
 
 
-def _governor_list(governor):
+def _governor_list(governor: Union[str, Sequence[str]]) -> list[str]:
     if isinstance(governor, str):
         return governor.split(",")
     return list(governor)
 
 
-def simulate(scenario, governor="tsg", models=None, seed=1, run_index=None,
-             record_trajectory=True, out=None):
+GovernorName = Literal["tsg", "ltsg", "none", "mpc"]
+
+
+@overload
+def simulate(scenario: ScenarioLike, governor: GovernorName = ..., models: Optional[PathLike] = ...,
+             seed: int = ..., run_index: Optional[int] = ..., record_trajectory: bool = ...,
+             out: Optional[PathLike] = ...) -> "Mission": ...
+
+
+@overload
+def simulate(scenario: ScenarioLike, governor: Union[list[str], tuple[str, ...]],
+             models: Optional[PathLike] = ..., seed: int = ..., run_index: Optional[int] = ...,
+             record_trajectory: bool = ...,
+             out: Optional[PathLike] = ...) -> dict[str, "Mission"]: ...
+
+
+@overload  # a str known at run time only: one name gives a Mission, "a,b" a dict
+def simulate(scenario: ScenarioLike, governor: str, models: Optional[PathLike] = ...,
+             seed: int = ..., run_index: Optional[int] = ..., record_trajectory: bool = ...,
+             out: Optional[PathLike] = ...) -> Union["Mission", dict[str, "Mission"]]: ...
+
+
+def simulate(scenario: ScenarioLike, governor: Union[str, Sequence[str]] = "tsg",
+             models: Optional[PathLike] = None, seed: int = 1, run_index: Optional[int] = None,
+             record_trajectory: bool = True,
+             out: Optional[PathLike] = None) -> Union["Mission", dict[str, "Mission"]]:
     """Flies one mission and returns a :class:`Mission`.
 
     scenario: an :class:`ltsg.Scenario`, a path or a dict. governor: "tsg", "ltsg", "none",
@@ -140,10 +166,10 @@ def simulate(scenario, governor="tsg", models=None, seed=1, run_index=None,
                                       None if run_index is None else integer("run_index", run_index),
                                       bool(record_trajectory),
                                       os.fspath(out) if out is not None else "")
-    out = {m.governor: Mission(m, sc, None) for m in missions}
+    flown = {m.governor: Mission(m, sc, None) for m in missions}
     total = time.perf_counter() - t0
-    for m in out.values():
-        m.timing = {"core_s": core_s, "total_s": total}
+    for mission in flown.values():
+        mission.timing = {"core_s": core_s, "total_s": total}
     if isinstance(governor, str) and "," not in governor:
-        return out[governor]
-    return out
+        return flown[governor]
+    return flown

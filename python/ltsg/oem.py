@@ -5,7 +5,10 @@
 
 import os
 
+from typing import Any, NoReturn, Optional, Union
+
 import numpy as np
+import numpy.typing as npt
 
 from .errors import InputError
 
@@ -14,12 +17,13 @@ class OemSegment:
     """One segment: ``meta`` (the metadata keywords as strings), ``epochs`` (the time tags as
     written, in meta["TIME_SYSTEM"]), ``states`` (n, 6) km and km/s, ``comments``."""
 
-    def __init__(self, meta, epochs, states, comments):
+    def __init__(self, meta: dict[str, str], epochs: list[str], states: npt.NDArray[np.float64],
+                 comments: list[str]) -> None:
         self.meta, self.epochs, self.states, self.comments = meta, epochs, states, comments
 
     name = property(lambda self: self.meta.get("OBJECT_NAME", ""))
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"<OemSegment {self.name}: {len(self.epochs)} states, "
                 f"{self.meta.get('START_TIME')} .. {self.meta.get('STOP_TIME')} "
                 f"{self.meta.get('TIME_SYSTEM')}>")
@@ -29,10 +33,10 @@ class Oem:
     """An OEM: ``header`` (CCSDS_OEM_VERS, CREATION_DATE, ORIGINATOR, ...) and ``segments``;
     ``oem["DEPUTY"]`` is the segment of that object."""
 
-    def __init__(self, header, segments):
+    def __init__(self, header: dict[str, Any], segments: list[OemSegment]) -> None:
         self.header, self.segments = header, segments
 
-    def __getitem__(self, name):
+    def __getitem__(self, name: str) -> OemSegment:
         for s in self.segments:
             if s.name == name:
                 return s
@@ -43,12 +47,12 @@ _REQUIRED_META = ("OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME", "TIME_
                   "START_TIME", "STOP_TIME")
 
 
-def read_oem(path):
+def read_oem(path_given: Union[str, "os.PathLike[str]"]) -> Oem:
     """Parses an OEM file (KVN). Raises ltsg.InputError naming the file, the line and the reason
     for anything that is not an OEM."""
-    path = os.fspath(path)
+    path = os.fspath(path_given)
 
-    def bad(line_no, why):
+    def bad(line_no: int, why: str) -> NoReturn:
         where = f"line {line_no}" if line_no else ""
         raise InputError(f"{path}: {where}: {why}", path, where, why)
 
@@ -57,8 +61,13 @@ def read_oem(path):
             lines = f.read().splitlines()
     except FileNotFoundError:
         raise InputError(f"{path}: no such file", path, "", "no such file") from None
-    header, segments = {}, []
-    meta, rows, epochs, comments, state = None, [], [], [], "header"
+    header: dict[str, Any] = {}
+    segments: list[OemSegment] = []
+    meta: Optional[dict[str, str]] = None
+    rows: list[list[float]] = []
+    epochs: list[str] = []
+    comments: list[str] = []
+    state = "header"
     for n, raw in enumerate(lines, 1):
         line = raw.strip()
         if not line:
@@ -75,6 +84,7 @@ def read_oem(path):
         if line == "META_STOP":
             if state != "meta":
                 bad(n, "META_STOP outside a metadata block")
+            assert meta is not None  # state "meta" follows META_START
             missing = [k for k in _REQUIRED_META if k not in meta]
             if missing:
                 bad(n, f"metadata lacks {missing}")
@@ -84,7 +94,8 @@ def read_oem(path):
             if "=" not in line:
                 bad(n, f"expected KEYWORD = value, got {line!r}")
             key, value = (s.strip() for s in line.split("=", 1))
-            (header if state == "header" else meta)[key] = value
+            target = header if state == "header" or meta is None else meta
+            target[key] = value
             continue
         fields = line.split()
         if len(fields) not in (7, 10):

@@ -7,17 +7,23 @@ import json
 import os
 import tomllib
 
+from typing import Any, Optional, Sequence, Union
+
 import numpy as np
+import numpy.typing as npt
 
 from . import _core
 from .errors import InputError, integer
 
-def _file_in(path, name):
+PathLike = Union[str, "os.PathLike[str]"]
+Array = npt.NDArray[np.float64]
+
+def _file_in(path: PathLike, name: str) -> str:
     path = os.fspath(path)
     return os.path.join(path, name) if os.path.isdir(path) else path
 
 
-def _read_json(path, what):
+def _read_json(path: str, what: str) -> Any:
     try:
         with open(path, encoding="utf-8") as f:
             return json.load(f)
@@ -27,12 +33,12 @@ def _read_json(path, what):
         raise InputError(f"{path}: not JSON ({e})", path, "", f"not JSON ({e})") from None
 
 
-def read_summary(path):
+def read_summary(path: PathLike) -> dict[str, Any]:
     """summary.json of a mission (a file, or the directory ``ltsg simulate`` wrote) as a dict."""
     return _read_json(_file_in(path, "summary.json"), "summary.json")
 
 
-def read_trajectory(path):
+def read_trajectory(path: PathLike) -> dict[str, Array]:
     """trajectory.csv (a file or a mission directory) as numpy arrays, with the keys of
     :attr:`ltsg.Mission.trajectory`."""
     path = _file_in(path, "trajectory.csv")
@@ -63,7 +69,7 @@ def read_trajectory(path):
     return with_relative_states(out, _mu_beside(path))
 
 
-def _mu_beside(path):
+def _mu_beside(path: str) -> float:
     """mu of the config.resolved.toml beside a trajectory.csv, else the Earth's."""
     from .frames import MU_EARTH_KM3_S2
     config = os.path.join(os.path.dirname(os.path.abspath(path)), "config.resolved.toml")
@@ -74,7 +80,7 @@ def _mu_beside(path):
         return MU_EARTH_KM3_S2
 
 
-def with_relative_states(t, mu_km3_s2):
+def with_relative_states(t: dict[str, Array], mu_km3_s2: float) -> dict[str, Array]:
     """Adds the Deputy relative to the Chief in the rotating VNB and LVLH frames (n, 3), as
     :attr:`ltsg.Mission.trajectory` has them."""
     from . import frames
@@ -86,7 +92,7 @@ def with_relative_states(t, mu_km3_s2):
     return t
 
 
-def trajectory_frame(trajectory):
+def trajectory_frame(trajectory: dict[str, Array]) -> Any:
     """A trajectory dict as a pandas DataFrame with the CSV's column names (needs pandas)."""
     import pandas as pd  # optional dependency
     names = _core.csv_column_names()
@@ -105,7 +111,7 @@ class Campaign:
     (summary.json), manifest, one record per (run, governor), and per-run trajectories when it
     was run with retain="full"."""
 
-    def __init__(self, out_dir):
+    def __init__(self, out_dir: PathLike) -> None:
         self.out_dir = os.fspath(out_dir)
         path = os.path.join(self.out_dir, "summary.json")
         if not os.path.exists(path):
@@ -114,25 +120,26 @@ class Campaign:
         # Read and checked by the C++ reader (io::ReadCampaignSummary): the keys of summary.json.
         self.summary = json.loads(_core.read_campaign_summary(path))
         self.manifest = _read_json(os.path.join(self.out_dir, "manifest.json"), "manifest.json")
-        self._records = None
+        self._records: Optional[list[dict[str, Any]]] = None
 
     governors = property(lambda self: list(self.summary["governors"]))
     runs = property(lambda self: self.summary["runs"])
     results_sha256 = property(lambda self: self.summary["results_sha256"],
                               doc="hash of every record, timings excluded (bit-reproducibility)")
 
-    def records(self, governor=None):
+    def records(self, governor: Optional[str] = None) -> list[dict[str, Any]]:
         """The run records (dicts, as runs/<governor>/<run>.json), ordered by run index."""
         if self._records is None:
             texts = _core.read_run_records(self.out_dir, self.governors)
             order = {g: i for i, g in enumerate(self.governors)}
             self._records = sorted((json.loads(t) for t in texts),
                                    key=lambda r: (r["run_index"], order[r["governor"]]))
+        records = self._records
         if governor is None:
-            return list(self._records)
-        return [r for r in self._records if r["governor"] == governor]
+            return list(records)
+        return [r for r in records if r["governor"] == governor]
 
-    def table(self, governor):
+    def table(self, governor: str) -> dict[str, Array]:
         """One governor's runs as numpy columns (numbers and booleans; None reads as NaN)."""
         recs = self.records(governor)
         if not recs:
@@ -146,7 +153,7 @@ class Campaign:
                                     dtype=bool if isinstance(value, bool) else float)
         return out
 
-    def trajectory(self, run_index, governor):
+    def trajectory(self, run_index: int, governor: str) -> dict[str, Array]:
         """The retained trajectory of one run (retain="full"): from results.h5, or from the
         run's CSV (format="csv", or a campaign of an ltsg before results.h5)."""
         retain = self.manifest.get("retain", "full")
@@ -161,12 +168,12 @@ class Campaign:
         return read_results_trajectory(os.path.join(self.out_dir, "results.h5"), governor,
                                        run_index)
 
-    def to_pandas(self):
+    def to_pandas(self) -> Any:
         """Every record as a pandas DataFrame (needs pandas)."""
         import pandas as pd
         return pd.DataFrame(self.records())
 
-    def to_xarray(self, trajectories=True, runs=None):
+    def to_xarray(self, trajectories: bool = True, runs: Optional[Sequence[int]] = None) -> Any:
         """The campaign as an xarray Dataset (needs xarray): every numeric record field on
         dimensions (run, governor), and with ``trajectories`` (when the campaign kept them) each
         trajectory array on (run, governor, time[, axis]), NaN past a run's last sample. The time
@@ -176,7 +183,7 @@ class Campaign:
         govs = self.governors
         run_ids = sorted({r["run_index"] for r in self.records()}) if runs is None else \
             [integer("runs[]", k) for k in runs]
-        data = {}
+        data: dict[str, tuple[Any, ...]] = {}
         for key in self.table(govs[0]):
             grid = np.full((len(run_ids), len(govs)), np.nan)
             for j, g in enumerate(govs):
@@ -217,25 +224,26 @@ class Campaign:
                          "seed": self.summary.get("seed", 0)})
         return ds
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         parts = ", ".join(f"{g} {v['success_rate'] * 100:.0f} % success"
                           for g, v in self.summary["governors"].items())
         return f"<ltsg.Campaign {self.out_dir}: {self.runs} runs, {parts}>"
 
 
-def read_results_trajectory(path, governor, run_index=0):
+def read_results_trajectory(path: PathLike, governor: str,
+                            run_index: int = 0) -> dict[str, Array]:
     """One run's trajectory from a results.h5 (docs/results.md), validated, with the keys of
     :attr:`ltsg.Mission.trajectory`. h5py reads the file too; this needs nothing but ltsg."""
     return _core.read_results_trajectory(os.fspath(path), governor,
                                          integer("run_index", run_index))
 
 
-def read_campaign(path):
+def read_campaign(path: PathLike) -> Campaign:
     """A finished campaign directory as a :class:`Campaign`."""
     return Campaign(path)
 
 
-def read_dataset(path):
+def read_dataset(path: PathLike) -> dict[str, Array]:
     """An HDF5 training dataset (docs/dataset.md), validated like ``ltsg inspect``, as a dict of
     numpy arrays: per trajectory (trajectory_index, split, success, initial_deputy_eci),
     ``offset`` (samples of trajectory t are offset[t]:offset[t+1]) and per sample (time_s,
@@ -243,7 +251,7 @@ def read_dataset(path):
     return _core.read_dataset(os.fspath(path))
 
 
-def read_runs_csv(path):
+def read_runs_csv(path: PathLike) -> list[dict[str, str]]:
     """runs.csv of a campaign as a list of dicts of strings."""
     with open(_file_in(path, "runs.csv"), encoding="utf-8", newline="") as f:
         return list(csv.DictReader(f))

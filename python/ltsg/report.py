@@ -4,11 +4,12 @@
 
 import os
 import sys
+from typing import Optional, Union
 
 from . import _core
 
 
-def _scripts_dir():
+def _scripts_dir() -> str:
     from .data import data_dir
     try:
         d = os.path.join(data_dir(), "scripts")
@@ -17,7 +18,8 @@ def _scripts_dir():
     return d if os.path.isfile(os.path.join(d, "report_html.py")) else ""
 
 
-def report(dir, max_rows=2000, max_runs=100, python=None):
+def report(dir: Union[str, "os.PathLike[str]"], max_rows: int = 2000, max_runs: int = 100,
+           python: Optional[str] = None) -> dict[str, Optional[str]]:
     """Writes the report into ``dir`` and returns {"markdown", "html", "figures"} (figures is
     None for a campaign kept without trajectories: tables and distributions only). The plots
     run in ``python`` (default: this interpreter; needs numpy, matplotlib and plotly). Raises

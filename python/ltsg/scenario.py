@@ -6,11 +6,21 @@ import math
 import os
 import tomllib
 
+from typing import Any, Mapping, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
 from . import _core
 from .errors import InputError, integer
 
+PathLike = Union[str, "os.PathLike[str]"]
+Array = npt.NDArray[np.float64]
+# Overrides: {"dotted.key": value} or ["dotted.key=VALUE", ...] (validated like --set).
+Overrides = Union[Mapping[str, Any], Sequence[str], None]
 
-def _toml_value(key, value):
+
+def _toml_value(key: str, value: Any) -> str:
     """A Python value in TOML syntax, as ``--set KEY=VALUE`` takes it."""
     if hasattr(value, "tolist"):  # numpy scalars and arrays
         value = value.tolist()
@@ -34,7 +44,7 @@ def _toml_value(key, value):
                      f"cannot write a {type(value).__name__} as a TOML value")
 
 
-def _override_list(overrides):
+def _override_list(overrides: Overrides) -> list[str]:
     if overrides is None:
         return []
     if isinstance(overrides, dict):
@@ -42,7 +52,7 @@ def _override_list(overrides):
     return [str(o) for o in overrides]  # already "key=value"
 
 
-def _to_toml(table, prefix=""):
+def _to_toml(table: Mapping[str, Any], prefix: str = "") -> str:
     """A nested dict as TOML text: scalars of a table first, then its sub-tables."""
     lines = []
     for k, v in table.items():
@@ -63,12 +73,12 @@ class Scenario:
     with :meth:`with_overrides`.
     """
 
-    def __init__(self, core, origin):
+    def __init__(self, core: _core.Scenario, origin: tuple[Any, ...]) -> None:
         self._core = core
         self._origin = origin  # ("file", path, overrides) or ("text", text, source, overrides)
 
     @classmethod
-    def load(cls, path, overrides=None):
+    def load(cls, path: PathLike, overrides: Overrides = None) -> "Scenario":
         """Loads a scenario file; ``overrides`` maps dotted keys to values (or is a list of
         ``"key=value"``) and is validated exactly like ``--set``."""
         path = os.fspath(path)
@@ -76,19 +86,21 @@ class Scenario:
         return cls(_core.load_scenario(path, ov), ("file", path, ov))
 
     @classmethod
-    def from_toml(cls, text, source="<string>", overrides=None):
+    def from_toml(cls, text: str, source: str = "<string>",
+                  overrides: Overrides = None) -> "Scenario":
         """A scenario from TOML text; ``source`` names it in errors and locates relative paths
         (learning.models_dir) as if it were a file."""
         ov = _override_list(overrides)
         return cls(_core.parse_scenario(text, source, ov), ("text", text, source, ov))
 
     @classmethod
-    def from_dict(cls, tables, source="<dict>", overrides=None):
+    def from_dict(cls, tables: Mapping[str, Any], source: str = "<dict>",
+                  overrides: Overrides = None) -> "Scenario":
         """A scenario from nested dicts with the file's tables and keys
         (``{"chief": {...}, "deputy": {...}, ...}``)."""
         return cls.from_toml(_to_toml(tables), source, overrides)
 
-    def with_overrides(self, overrides):
+    def with_overrides(self, overrides: Overrides) -> "Scenario":
         """A new scenario: this one with more overrides applied (later ones win)."""
         ov = _override_list(overrides)
         if self._origin[0] == "file":
@@ -105,26 +117,30 @@ class Scenario:
     update_period_s = property(lambda self: self._core.update_period_s, doc="P_TSG, s")
     default_models_dir = property(lambda self: self._core.default_models_dir)
 
-    def deputy_start(self, seed=1, run_index=None):
+    def deputy_start(self, seed: int = 1, run_index: Optional[int] = None) -> Array:
         """The Deputy's ECI state at t = 0 that simulate flies: the nominal start, or dispersed
         draw run_index of seed (km, km/s)."""
         return self._core.deputy_start(
             integer("seed", seed), None if run_index is None else integer("run_index", run_index))
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """Every key of the resolved scenario as nested dicts."""
         return tomllib.loads(self.resolved_toml)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"<ltsg.Scenario {self.name!r} from {self.source!r}>"
 
 
-def load_scenario(path, overrides=None):
+# What every function taking a scenario accepts: a Scenario, a path or nested dicts.
+ScenarioLike = Union[Scenario, str, "os.PathLike[str]", Mapping[str, Any]]
+
+
+def load_scenario(path: PathLike, overrides: Overrides = None) -> Scenario:
     """Loads and validates a scenario file (see :meth:`Scenario.load`)."""
     return Scenario.load(path, overrides)
 
 
-def as_scenario(scenario):
+def as_scenario(scenario: ScenarioLike) -> Scenario:
     """A Scenario from a Scenario, a path or a dict."""
     if isinstance(scenario, Scenario):
         return scenario
