@@ -128,8 +128,8 @@ inline State FiniteState(const py::array_t<double, py::array::c_style | py::arra
 }
 
 /// The trajectory arrays of a table, named as results.h5 names them (record::TrajectoryColumns();
-/// "virtual_target_eci" is kept as a second key of "target_eci"), the derived VNB arrays, and the same
-/// relative state in the rotating LVLH frame (rel_position_lvlh_km, rel_velocity_lvlh_km_s).
+/// "virtual_target_eci" is kept as a second key of "target_eci"), the derived VNB arrays, and the
+/// same relative state in the rotating LVLH frame (rel_position_lvlh_km, rel_velocity_lvlh_km_s).
 py::dict TableDict(const record::TrajectoryTable& t, double mu_km3_s2);
 py::dict UpdateDict(const governor::UpdateSummary& s);
 py::dict InitialDict(const governor::InitialShiftSummary& s);

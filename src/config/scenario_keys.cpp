@@ -60,6 +60,7 @@ Binding Approach() {
 }
 Binding VerificationKey() {
   return {[](Scenario& s, const Value& v) {
+            // "auto" (the default): a scenario always has its certificate, so certified.
             s.tsg.verification = std::get<std::string>(v) == "full"
                                      ? governor::Verification::kFull
                                      : governor::Verification::kCertified;
@@ -197,7 +198,8 @@ const std::vector<KeySpec>& Specs() {
       {"governor.initial_search_step_s", Kind::kDouble, kOptional, Gt(0),
        "step of the initial-shift search away from 0, s",
        To([](auto& s) -> auto& { return s.tsg.initial_search_step_s; })},
-      {"governor.verification", Kind::kString, kOptional, OneOf({"full", "certified"}),
+      {"governor.verification", Kind::kString, kOptional, OneOf({"auto", "full", "certified"}),
+       "auto (the library's default too): certified, since a scenario builds its certificate; "
        "full: simulate the whole horizon to accept; certified: accept early (same verdicts)",
        VerificationKey()},
       {"governor.certificate_check_every_steps", Kind::kInt, kOptional, IntIn(1, kIntMax),

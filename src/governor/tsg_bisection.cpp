@@ -43,7 +43,17 @@ void TsgOptions::Validate() const {
   LTSG_CHECK_ARG(max_prediction_steps >= 0, "governor.max_prediction_steps must be >= 0");
 }
 
-const char* ToString(Verification v) { return v == Verification::kFull ? "full" : "certified"; }
+const char* ToString(Verification v) {
+  switch (v) {
+    case Verification::kFull:
+      return "full";
+    case Verification::kCertified:
+      return "certified";
+    case Verification::kAuto:
+      return "auto";
+  }
+  return "?";
+}
 
 const char* ToString(UpdateSummary::Termination t) {
   switch (t) {
@@ -229,10 +239,11 @@ TsgBisection::TsgBisection(const ClosedLoopModel& model,
                            const TerminalCertificate* certificate)
     : model_(&model),
       options_(options),
-      certificate_(options.verification == Verification::kCertified ? certificate : nullptr) {
+      certificate_(options.verification == Verification::kFull ? nullptr : certificate) {
   options.Validate();
-  LTSG_CHECK_ARG(options.verification == Verification::kFull || certificate != nullptr,
+  LTSG_CHECK_ARG(options.verification != Verification::kCertified || certificate != nullptr,
                  "certified verification needs a TerminalCertificate");
+  options_.verification = certificate_ != nullptr ? Verification::kCertified : Verification::kFull;
 }
 
 bool TsgBisection::Verify(

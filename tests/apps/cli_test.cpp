@@ -414,6 +414,31 @@ TEST_F(CampaignCliTest, RerunReproducesACase) {
   EXPECT_EQ(RunCli("rerun " + (dir_ / "ref").string() + " --case 99").exit_code, 2);
 }
 
+// A campaign kept with the default --retain summary gets its report: the tables, the scenario's
+// parameters and every run's distribution, no trajectory figure; with an epoch, rerun --out
+// writes the re-flown run's OEM.
+TEST_F(CampaignCliTest, ASummaryOnlyCampaignGetsAReportAndRerunWritesItsEphemeris) {
+  ASSERT_EQ(RunCli(Args("sum") + " --set 'scenario.epoch=2027-03-01T12:00:00 UTC'").exit_code, 0);
+  const CliRun rep = RunCli("report " + (dir_ / "sum").string());
+  ASSERT_EQ(rep.exit_code, 0) << rep.output;
+  EXPECT_NE(rep.output.find("no trajectory kept"), std::string::npos) << rep.output;
+  std::ifstream md(dir_ / "sum" / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  for (const char* text :
+       {"| tsg (ours) | 8 |", "## Scenario", "| epoch | 2027-03-01T12:00:00 UTC |",
+        "kept no trajectory (--retain summary)"})
+    EXPECT_NE(report.find(text), std::string::npos) << text << "\n" << report;
+  EXPECT_GT(fs::file_size(dir_ / "sum" / "report.html"), 1000000u);
+  EXPECT_FALSE(fs::exists(dir_ / "sum" / "figures" / "constraints.png"));
+  const CliRun re =
+      RunCli("rerun " + (dir_ / "sum").string() + " --case 2 --out " + (dir_ / "re").string());
+  ASSERT_EQ(re.exit_code, 0) << re.output;
+  std::ifstream oem(dir_ / "re" / "run_000002_tsg.oem");
+  std::string line;
+  std::getline(oem, line);
+  EXPECT_EQ(line, "CCSDS_OEM_VERS = 2.0");
+}
+
 TEST_F(CampaignCliTest, BadCampaignFlagsAreInputErrors) {
   EXPECT_EQ(RunCli(Args("a") + " --shard 3/2").exit_code, 2);
   EXPECT_EQ(RunCli(Args("b") + " --governor magic").exit_code, 2);

@@ -275,7 +275,10 @@ TEST(ScenarioConfig, DefaultsComeFromTheScenarioStructAndRequiredKeysHaveNone) {
                                "governor.update_period_s"})
     EXPECT_TRUE(keys.at(required).required) << required;
   EXPECT_TRUE(keys.at("deputy.dr_eci_km").start_form);
-  EXPECT_EQ(keys.at("governor.verification").default_value, "\"certified\"");
+  // One default for the library and the scenario: auto (certified with a certificate, which a
+  // scenario always builds).
+  EXPECT_EQ(keys.at("governor.verification").default_value, "\"auto\"");
+  EXPECT_EQ(governor::TsgOptions{}.verification, governor::Verification::kAuto);
   EXPECT_EQ(keys.at("faults.reanchor_every_s").default_value, "60.0");
   EXPECT_EQ(keys.at("governor.tolerance_s").default_value, "0.001");
   EXPECT_EQ(keys.at("controller.q_diag").default_value, "[10.0, 10.0, 10.0, 1.0, 1.0, 1.0]");

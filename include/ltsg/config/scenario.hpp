@@ -44,13 +44,10 @@ struct Scenario {
   /// it.
   std::string start_form = "eci";
   governor::ClosedLoopOptions closed_loop;
-  /// Scenario default: certified verification (a scenario always builds its certificate; same
-  /// verdicts as full, docs/certificate.md).
-  governor::TsgOptions tsg = [] {
-    governor::TsgOptions o;
-    o.verification = governor::Verification::kCertified;
-    return o;
-  }();
+  /// The library's options; verification "auto" (the default of both) is resolved at loading:
+  /// a scenario builds its certificate, so it verifies certified (same verdicts as full,
+  /// docs/certificate.md). After ParseScenario it is kFull or kCertified, never kAuto.
+  governor::TsgOptions tsg;
   governor::CertificateOptions certificate;  ///< used when tsg.verification is kCertified
   double update_period_s = 10.0;             ///< P_TSG; an integer multiple of dt_s
   /// Scenario default: the fault plant re-anchors the Chief model's phase every 60 s

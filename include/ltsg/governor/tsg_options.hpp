@@ -8,11 +8,13 @@ namespace ltsg::governor {
 enum class Verification {
   kFull,       ///< simulate the whole horizon to accept (the paper's method)
   kCertified,  ///< accept as soon as the terminal certificate holds (same verdicts)
+  kAuto,       ///< certified when a certificate is given, else full: the one default
 };
 
 struct TsgOptions {
-  /// kFull (paper) or kCertified (early acceptance); verdicts are identical.
-  Verification verification = Verification::kFull;
+  /// kAuto (the default of the library and of scenario files), kFull (paper) or kCertified
+  /// (early acceptance); verdicts are identical.
+  Verification verification = Verification::kAuto;
   /// Bisection stops when the bracket is narrower than this, s (> 0). SPEC §5: 1e-3 s; the
   /// strict-docking scenario needs 1e-5 s (README).
   double tolerance_s = 1e-3;
@@ -31,6 +33,6 @@ struct TsgOptions {
   void Validate() const;
 };
 
-const char* ToString(Verification v);  ///< "full" or "certified", as in the scenario file
+const char* ToString(Verification v);  ///< "full", "certified" or "auto", as in the scenario file
 
 }  // namespace ltsg::governor
