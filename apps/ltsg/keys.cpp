@@ -16,11 +16,13 @@ Runner AddKeysCommand(CLI::App& app) {
     for (const auto& k : keys) {
       const std::string def = k.required     ? "required"
                               : k.start_form ? "start form"
+                              : k.when_given ? "unset"
                                              : k.default_value;
       if (*markdown) {
         fmt::print("| `{}` | {} | {} | {} |\n", k.path, k.type,
                    k.required     ? "**required**"
                    : k.start_form ? "**one start form**"
+                   : k.when_given ? "unset"
                                   : "`" + def + "`",
                    k.description);
       } else {

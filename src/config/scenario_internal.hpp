@@ -59,10 +59,13 @@ struct Binding {
 
 // kStart: one of the Deputy's start forms (ECI, VNB, LVLH, elements); exactly one form is given,
 // and the resolved scenario holds the ECI values it makes (ResolveStart).
-enum class Need { kRequired, kOptional, kStart };
+// kWhenGiven: optional without a default; absent, it is in neither the resolved scenario nor
+// its hash (a key added so keeps every earlier hash).
+enum class Need { kRequired, kOptional, kStart, kWhenGiven };
 constexpr Need kRequired = Need::kRequired;
 constexpr Need kOptional = Need::kOptional;
 constexpr Need kStart = Need::kStart;
+constexpr Need kWhenGiven = Need::kWhenGiven;
 
 struct Default {
   Default(Need n) : need(n) {}  // NOLINT(google-explicit-constructor): the table reads better
@@ -89,6 +92,7 @@ const std::vector<KeySpec>& Specs();
 const char* RetiredKeyReason(const std::string& path);
 bool IsRequired(const KeySpec& spec);
 inline bool IsStartForm(const KeySpec& spec) { return spec.need.need == kStart; }
+inline bool IsWhenGiven(const KeySpec& spec) { return spec.need.need == kWhenGiven; }
 /// The ECI start keys, which the resolved scenario always holds.
 inline bool IsEciStartKey(const std::string& path) {
   return path == "deputy.dr_eci_km" || path == "deputy.dv_eci_km_s";

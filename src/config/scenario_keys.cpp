@@ -48,6 +48,15 @@ Binding Degrees(Field field) {
           },
           [field](const Scenario& s) { return Value(field(s) * 180.0 / std::numbers::pi); }};
 }
+// A VNB sigma key: the vector, and the dispersion drawn in VNB.
+template <typename Field>
+Binding VnbSigma(Field field) {
+  return {[field](Scenario& s, const Value& v) {
+            Assign(field(s), v);
+            s.dispersion.in_vnb = true;
+          },
+          [field](const Scenario& s) { return AsValue(field(s)); }};
+}
 Binding Approach() {
   return {[](Scenario& s, const Value& v) {
             s.closed_loop.constraints.approach = std::get<std::string>(v) == "+vbar"
@@ -226,6 +235,13 @@ const std::vector<KeySpec>& Specs() {
       {"dispersion.velocity_sigma_frac", Kind::kDouble, kOptional, Ge(0),
        "velocity sigma / |dv_mean|",
        To([](auto& s) -> auto& { return s.dispersion.velocity_sigma_frac; })},
+      {"dispersion.position_sigma_vnb_km", Kind::kVec3, kWhenGiven, AllGe(0),
+       "or: position sigmas per axis of the Chief's rotating VNB frame, km (replaces the "
+       "fractions; with velocity_sigma_vnb_km_s)",
+       VnbSigma([](auto& s) -> auto& { return s.dispersion.position_sigma_vnb_km; })},
+      {"dispersion.velocity_sigma_vnb_km_s", Kind::kVec3, kWhenGiven, AllGe(0),
+       "velocity sigmas per VNB axis, as seen in the rotating frame, km/s",
+       VnbSigma([](auto& s) -> auto& { return s.dispersion.velocity_sigma_vnb_km_s; })},
       {"dispersion.max_draws", Kind::kInt, kOptional,
        IntIn(1, 10000,
              "every draw runs the feasibility filter, about 40 ms in LEO: 10000 draws already "
@@ -414,8 +430,9 @@ std::vector<ScenarioKey> ScenarioKeys() {
   for (const auto& s : Specs()) {
     const bool required = IsRequired(s);
     const bool start = IsStartForm(s);
-    out.push_back({s.path, KindName(s.kind), required, start,
-                   required || start ? std::string() : FormatValue(DefaultValue(s)),
+    const bool when_given = IsWhenGiven(s);
+    out.push_back({s.path, KindName(s.kind), required, start, when_given,
+                   required || start || when_given ? std::string() : FormatValue(DefaultValue(s)),
                    s.description});
   }
   return out;

@@ -117,7 +117,7 @@ std::map<std::string, Value> Loader::Resolve(const toml::table& root) const {
     const toml::node* node = root.at_path(spec.path).node();
     Value v;
     if (node == nullptr) {
-      if (IsStartForm(spec)) continue;  // ResolveStart
+      if (IsStartForm(spec) || IsWhenGiven(spec)) continue;  // ResolveStart; or absent
       if (IsRequired(spec)) Fail(spec.path, "missing required key");
       v = DefaultValue(spec);
     } else {
@@ -128,6 +128,12 @@ std::map<std::string, Value> Loader::Resolve(const toml::table& root) const {
     values[spec.path] = v;
   }
   values["deputy.start_form"] = ResolveStart(values);
+  const bool p = values.count("dispersion.position_sigma_vnb_km") > 0;
+  const bool v = values.count("dispersion.velocity_sigma_vnb_km_s") > 0;
+  if (p != v)
+    Fail(p ? "dispersion.velocity_sigma_vnb_km_s" : "dispersion.position_sigma_vnb_km",
+         "missing: a dispersion in VNB needs both dispersion.position_sigma_vnb_km and "
+         "dispersion.velocity_sigma_vnb_km_s");
   return values;
 }
 
@@ -234,7 +240,7 @@ Scenario Build(const std::map<std::string, Value>& v,
   auto i = [&](const char* k) { return static_cast<int>(std::get<std::int64_t>(v.at(k))); };
   Scenario s;
   for (const KeySpec& spec : Specs())
-    if (spec.bind.set) spec.bind.set(s, v.at(spec.path));
+    if (spec.bind.set && v.count(spec.path) > 0) spec.bind.set(s, v.at(spec.path));
   s.source = source;
   s.start_form = std::get<std::string>(v.at("deputy.start_form"));
   s.closed_loop.gains.dt_s = s.closed_loop.dt_s;

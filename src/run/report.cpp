@@ -501,8 +501,12 @@ std::vector<std::pair<std::string, std::string>> ScenarioParameters(const config
       {"L-TSG rule", fmt::format("N1 = {}, N2 = {}, extrapolation {}", sc.hybrid.n1, sc.hybrid.n2,
                                  sc.hybrid.extrapolate ? "on" : "off")},
       {"dispersion",
-       fmt::format("position sigma {:.4g} x |dr|, velocity sigma {:.4g} x |dv|",
-                   sc.dispersion.position_sigma_frac, sc.dispersion.velocity_sigma_frac)},
+       sc.dispersion.in_vnb
+           ? fmt::format("VNB sigmas [{}] km, [{}] m/s (rotating frame)",
+                         fmt::join(sc.dispersion.position_sigma_vnb_km, ", "),
+                         fmt::join(Vector3(1e3 * sc.dispersion.velocity_sigma_vnb_km_s), ", "))
+           : fmt::format("position sigma {:.4g} x |dr|, velocity sigma {:.4g} x |dv|",
+                         sc.dispersion.position_sigma_frac, sc.dispersion.velocity_sigma_frac)},
       {"mission", fmt::format("{:.4g} Chief periods", sc.mission.duration_periods)},
       {"faults", sc.has_faults() ? std::string("on (hash ") + sc.faults_hash.substr(0, 12) + ")"
                                  : std::string("none")},

@@ -154,6 +154,26 @@ TEST(ScenarioConfig, AVnbStartIsBehindAndBelowOnAnyOrbit) {
   EXPECT_LT(s.deputy_mean.dr_eci_km.dot(up), -0.9);
 }
 
+// A dispersion in VNB: in the scenario and its hash only when given (every earlier hash stays),
+// given as a pair.
+TEST(ScenarioConfig, VnbDispersionSigmasAreHashedOnlyWhenGiven) {
+  const Scenario plain = ParseScenario(Leo(), "leo.toml");
+  EXPECT_FALSE(plain.dispersion.in_vnb);
+  EXPECT_EQ(plain.resolved_toml.find("sigma_vnb"), std::string::npos);
+  const Scenario vnb = ParseScenario(Leo(), "leo.toml",
+                                     {"dispersion.position_sigma_vnb_km=[1.0, 0.1, 0.2]",
+                                      "dispersion.velocity_sigma_vnb_km_s=[1e-4, 0.0, 1e-4]"});
+  EXPECT_TRUE(vnb.dispersion.in_vnb);
+  EXPECT_EQ(vnb.dispersion.position_sigma_vnb_km, Vector3(1.0, 0.1, 0.2));
+  EXPECT_NE(vnb.hash, plain.hash);
+  EXPECT_EQ(ParseScenario(vnb.resolved_toml, "config.toml").hash, vnb.hash);
+  ExpectInputError(Leo(), "dispersion.velocity_sigma_vnb_km_s", "needs both",
+                   {"dispersion.position_sigma_vnb_km=[1.0, 0.1, 0.2]"});
+  ExpectInputError(Leo(), "dispersion.position_sigma_vnb_km", "= [-1.0, 0.1, 0.2]",
+                   {"dispersion.position_sigma_vnb_km=[-1.0, 0.1, 0.2]",
+                    "dispersion.velocity_sigma_vnb_km_s=[0.0, 0.0, 0.0]"});
+}
+
 TEST(ScenarioConfig, TheStartIsGivenInExactlyOneWholeForm) {
   ExpectInputError(
       WithLine(Leo(), "dr_eci_km", "dr_eci_km = [1.0, 2.0, 3.0]\ndr_vnb_km = [-20.0, 0.0, 0.0]"),
@@ -262,7 +282,7 @@ TEST(ScenarioConfig, EveryKeyIsDocumented) {
   EXPECT_GT(keys.size(), 30u);
   for (const auto& k : keys) {
     EXPECT_FALSE(k.description.empty()) << k.path;
-    EXPECT_EQ(k.required || k.start_form, k.default_value.empty()) << k.path;
+    EXPECT_EQ(k.required || k.start_form || k.when_given, k.default_value.empty()) << k.path;
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "ltsg/astro/frames.hpp"
 #include "ltsg/common/random.hpp"
 #include "testing/fixtures.hpp"
 
@@ -47,21 +48,57 @@ TEST(Dispersion, UnfilteredDrawsHaveTheSpecMeanAndSpread) {
   const int n = 400;
   const double s_p = opts.position_sigma_frac * sc.deputy_mean.dr_eci_km.norm();
   const double s_v = opts.velocity_sigma_frac * sc.deputy_mean.dv_eci_km_s.norm();
-  // Draw through the same generator without the feasibility filter.
+  // The library's draw without the feasibility filter; its deviation from the mean is the SPEC's
+  // formula, bit for bit (the draw every campaign so far made).
   Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero(), sum2 = sum;
+  State mean;
+  mean << sc.deputy_mean.dr_eci_km, sc.deputy_mean.dv_eci_km_s;
   for (int i = 0; i < n; ++i) {
-    Random rng(17, static_cast<std::uint64_t>(i));
-    State rel;
-    for (int k = 0; k < 3; ++k) rel[k] = s_p * rng.Normal();
-    for (int k = 3; k < 6; ++k) rel[k] = s_v * rng.Normal();
+    Random rng(17, static_cast<std::uint64_t>(i)), same(17, static_cast<std::uint64_t>(i));
+    const State drawn = DrawRelativeStart(model, 0, sc.deputy_mean, opts, rng);
+    State spec = mean;
+    for (int k = 0; k < 3; ++k) spec[k] += s_p * same.Normal();
+    for (int k = 3; k < 6; ++k) spec[k] += s_v * same.Normal();
+    ASSERT_EQ(drawn, spec) << i;
+    const State rel = drawn - mean;
     sum += rel;
     sum2 += rel.cwiseProduct(rel);
   }
-  (void)model;
   for (int k = 0; k < 6; ++k) {
     const double sigma = k < 3 ? s_p : s_v;
     EXPECT_NEAR(sum[k] / n, 0.0, 5.0 * sigma / std::sqrt(n)) << k;
     EXPECT_NEAR(std::sqrt(sum2[k] / n), sigma, 5.0 * sigma / std::sqrt(2.0 * n)) << k;
+  }
+}
+
+// Per-axis sigmas in the rotating VNB frame (beyond the SPEC): the draws, seen in that frame,
+// are centred on the mean's VNB state with the sigmas asked for, axis by axis.
+TEST(Dispersion, VnbSigmasAreThoseOfTheRotatingFrame) {
+  const auto& sc = testing::ShippedScenario("molniya");
+  const auto& model = testing::ShippedModel("molniya");
+  DispersionOptions opts = sc.dispersion;
+  opts.in_vnb = true;
+  opts.position_sigma_vnb_km = Vector3(0.5, 0.05, 0.2);
+  opts.velocity_sigma_vnb_km_s = Vector3(1e-4, 0.0, 3e-4);
+  const double mu = model.options().mu_km3_s2;
+  const State chief = model.ChiefAt(0);
+  const State mean_vnb = astro::ToRotatingVnb(chief, NominalStart(model, 0, sc.deputy_mean), mu);
+  const int n = 2000;
+  State sum = State::Zero(), sum2 = State::Zero();
+  for (int i = 0; i < n; ++i) {
+    Random rng(5, static_cast<std::uint64_t>(i));
+    const State rel = DrawRelativeStart(model, 0, sc.deputy_mean, opts, rng);
+    const State d = astro::ToRotatingVnb(chief, chief + rel, mu) - mean_vnb;
+    sum += d;
+    sum2 += d.cwiseProduct(d);
+  }
+  State sigma;
+  sigma << opts.position_sigma_vnb_km, opts.velocity_sigma_vnb_km_s;
+  for (int k = 0; k < 6; ++k) {
+    const double rounding = k < 3 ? 1e-9 : 1e-12;  // chief + rel - chief in a 7000 km state
+    EXPECT_NEAR(sum[k] / n, 0.0, 5.0 * sigma[k] / std::sqrt(n) + rounding) << k;
+    EXPECT_NEAR(std::sqrt(sum2[k] / n), sigma[k], 5.0 * sigma[k] / std::sqrt(2.0 * n) + rounding)
+        << k;
   }
 }
 

@@ -88,7 +88,8 @@ struct ScenarioKey {
   std::string type;
   bool required;
   bool start_form = false;    ///< one of the Deputy's start forms: exactly one form is given
-  std::string default_value;  ///< empty when required or a start form
+  bool when_given = false;    ///< optional without a default: absent means not used
+  std::string default_value;  ///< empty when required, a start form or when_given
   std::string description;
 };
 std::vector<ScenarioKey> ScenarioKeys();

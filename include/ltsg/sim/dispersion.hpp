@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Monte Carlo dispersion of the Deputy's initial state and its feasibility filter (SPEC §2):
 // X_d(t0) = X_c(t0) + mean + dX, dr ~ N(0, s_p^2 I), dv ~ N(0, s_v^2 I), s_p = f_p |dr|,
-// s_v = f_v |dv|; draws that violate a constraint or have no feasible initial shift are redrawn.
+// s_v = f_v |dv|; or, beyond the SPEC, per-axis sigmas in the Chief's rotating VNB frame about
+// the mean's VNB state. Draws that violate a constraint or have no feasible initial shift are
+// redrawn.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 
+#include "ltsg/common/random.hpp"
 #include "ltsg/common/types.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
 #include "ltsg/governor/tsg_bisection.hpp"
@@ -20,6 +23,12 @@ struct DispersionOptions {
   double velocity_sigma_frac = 0.01;
   /// Draws allowed per run before giving up (>= 1).
   int max_draws = 1000;
+  /// When set, the draw is per axis in the Chief's rotating VNB frame instead: position sigmas
+  /// (km) and velocity sigmas (km/s, as seen in the rotating frame), each >= 0; the fractions
+  /// above are then unused.
+  bool in_vnb = false;
+  Vector3 position_sigma_vnb_km = Vector3::Zero();
+  Vector3 velocity_sigma_vnb_km_s = Vector3::Zero();
   void Validate() const;
 };
 
@@ -42,6 +51,14 @@ struct DispersedStart {
 
 /// Returns the Deputy's nominal ECI state at step k0 (no dispersion).
 State NominalStart(const governor::ClosedLoopModel& model, long k0, const RelativeStart& mean);
+
+/// One unfiltered draw of X_d(t0) - X_c(t0) (ECI) at step k0 from `rng`: six normals, position
+/// then velocity, scaled as the options say (ECI fractions, or VNB per-axis sigmas).
+State DrawRelativeStart(const governor::ClosedLoopModel& model,
+                        long k0,
+                        const RelativeStart& mean,
+                        const DispersionOptions& options,
+                        Random& rng);
 
 /// Returns true when the state satisfies h1 and h3 at step k0.
 bool SatisfiesConstraints(const governor::ClosedLoopModel& model, long k0, const State& deputy);
