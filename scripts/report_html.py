@@ -309,6 +309,18 @@ def times_note(meta):
     return note + "."
 
 
+def page_head(meta):
+    """The page's head (plotly.js inlined) and its title line."""
+    title = f"ltsg report: {html.escape(meta['scenario'])} ({html.escape(meta['kind'])})"
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>{title}</title>
+<style>{STYLE}</style>
+<script type="text/javascript">{plotly.offline.get_plotlyjs()}</script>
+</head><body>
+<h1>{title}</h1>"""
+
+
 def write_page(out_html, page):
     tmp = out_html + ".tmp.%d" % os.getpid()
     with open(tmp, "w", encoding="utf-8") as f:
@@ -323,13 +335,7 @@ def write_summary_page(meta, out_html):
     divo = pio.to_html(figure_outcomes(meta), include_plotlyjs=False, full_html=False,
                        config=config)
     retain = html.escape(meta.get("retain") or "summary")
-    page = f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8">
-<title>ltsg report: {html.escape(meta['scenario'])} ({html.escape(meta['kind'])})</title>
-<style>{STYLE}</style>
-<script type="text/javascript">{plotly.offline.get_plotlyjs()}</script>
-</head><body>
-<h1>ltsg report: {html.escape(meta['scenario'])} ({html.escape(meta['kind'])})</h1>
+    page = f"""{page_head(meta)}
 <p>Source <code>{html.escape(meta['source'])}</code>, scenario hash
 <code>{html.escape(meta['scenario_hash'][:16])}</code>. The campaign kept no trajectory
 (--retain {retain}): tables and distributions only; fly it with --retain full for the 3-D view
@@ -366,13 +372,7 @@ def main(argv):
     div3 = pio.to_html(fig3, include_plotlyjs=False, full_html=False, config=config)
     divt = pio.to_html(figt, include_plotlyjs=False, full_html=False, config=config)
     n_runs = {g: len(runs_of(d)) for g, d in data.items()}
-    page = f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8">
-<title>ltsg report: {html.escape(meta['scenario'])} ({html.escape(meta['kind'])})</title>
-<style>{STYLE}</style>
-<script type="text/javascript">{plotly.offline.get_plotlyjs()}</script>
-</head><body>
-<h1>ltsg report: {html.escape(meta['scenario'])} ({html.escape(meta['kind'])})</h1>
+    page = f"""{page_head(meta)}
 <p>Source <code>{html.escape(meta['source'])}</code>, scenario hash
 <code>{html.escape(meta['scenario_hash'][:16])}</code>; runs shown:
 {", ".join(f"{html.escape(g)} {n}" for g, n in n_runs.items())}.</p>

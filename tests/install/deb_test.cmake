@@ -4,15 +4,8 @@
 # finds its own shipped data (ltsg.data).
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
-                  WORKING_DIRECTORY ${WORK_DIR})
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "command failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  message(STATUS "${out}")
-  set(run_output "${out}" PARENT_SCOPE)
-endfunction()
+set(RUN_DIR ${WORK_DIR})
+include(${CMAKE_CURRENT_LIST_DIR}/run_command.cmake)
 
 run(cpack -G DEB --config ${BUILD_DIR}/CPackConfig.cmake -B ${WORK_DIR}/pkg)
 file(GLOB deb ${WORK_DIR}/pkg/ltsg_*.deb)
