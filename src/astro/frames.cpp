@@ -41,26 +41,33 @@ Vector3 VnbRate(const State& chief, double mu_km3_s2) {
   return v.cross(a) / v.squaredNorm();
 }
 
-}  // namespace
-
-State ToRotatingVnb(const State& chief, const State& x, double mu_km3_s2) {
-  const Matrix3 C = VnbRotationFromEci(chief);
+// x - chief in a frame of rows C turning at rate w (ECI): position, and velocity as seen in it.
+State ToRotating(const Matrix3& C, const Vector3& w, const State& chief, const State& x) {
   const Vector3 rho = Position(x) - Position(chief);
-  const Vector3 rho_dot = Velocity(x) - Velocity(chief) - VnbRate(chief, mu_km3_s2).cross(rho);
+  const Vector3 rho_dot = Velocity(x) - Velocity(chief) - w.cross(rho);
   State rel;
   rel.head<3>() = C * rho;
   rel.tail<3>() = C * rho_dot;
   return rel;
 }
 
-State FromRotatingVnb(const State& chief, const State& rel, double mu_km3_s2) {
-  const Matrix3 C = VnbRotationFromEci(chief);
+// The inverse of ToRotating.
+State FromRotating(const Matrix3& C, const Vector3& w, const State& chief, const State& rel) {
   const Vector3 rho = C.transpose() * rel.head<3>();
   State x;
   x.head<3>() = Position(chief) + rho;
-  x.tail<3>() =
-      Velocity(chief) + C.transpose() * rel.tail<3>() + VnbRate(chief, mu_km3_s2).cross(rho);
+  x.tail<3>() = Velocity(chief) + C.transpose() * rel.tail<3>() + w.cross(rho);
   return x;
+}
+
+}  // namespace
+
+State ToRotatingVnb(const State& chief, const State& x, double mu_km3_s2) {
+  return ToRotating(VnbRotationFromEci(chief), VnbRate(chief, mu_km3_s2), chief, x);
+}
+
+State FromRotatingVnb(const State& chief, const State& rel, double mu_km3_s2) {
+  return FromRotating(VnbRotationFromEci(chief), VnbRate(chief, mu_km3_s2), chief, rel);
 }
 
 Matrix3 LvlhRotationFromEci(const State& chief) {
@@ -89,21 +96,11 @@ Vector3 LvlhRate(const State& chief) {
 }  // namespace
 
 State ToRotatingLvlh(const State& chief, const State& x) {
-  const Matrix3 C = LvlhRotationFromEci(chief);
-  const Vector3 rho = Position(x) - Position(chief);
-  State rel;
-  rel.head<3>() = C * rho;
-  rel.tail<3>() = C * (Velocity(x) - Velocity(chief) - LvlhRate(chief).cross(rho));
-  return rel;
+  return ToRotating(LvlhRotationFromEci(chief), LvlhRate(chief), chief, x);
 }
 
 State FromRotatingLvlh(const State& chief, const State& rel) {
-  const Matrix3 C = LvlhRotationFromEci(chief);
-  const Vector3 rho = C.transpose() * rel.head<3>();
-  State x;
-  x.head<3>() = Position(chief) + rho;
-  x.tail<3>() = Velocity(chief) + C.transpose() * rel.tail<3>() + LvlhRate(chief).cross(rho);
-  return x;
+  return FromRotating(LvlhRotationFromEci(chief), LvlhRate(chief), chief, rel);
 }
 
 double ArgumentOfLatitude(const State& x) {

@@ -55,21 +55,11 @@ const std::vector<TrajectoryColumn>& TheColumns() {
 double Canonical(double v) { return std::isnan(v) ? std::numeric_limits<double>::quiet_NaN() : v; }
 
 State RelativeVnbOfRow(const double* row, double mu_km3_s2) {
-  State chief, deputy;
-  for (int k = 0; k < 6; ++k) {
-    chief[k] = row[1 + k];
-    deputy[k] = row[7 + k];
-  }
-  return astro::ToRotatingVnb(chief, deputy, mu_km3_s2);
+  return astro::ToRotatingVnb(State(row + 1), State(row + 7), mu_km3_s2);  // Chief, Deputy
 }
 
 State RelativeLvlhOfRow(const double* row) {
-  State chief, deputy;
-  for (int k = 0; k < 6; ++k) {
-    chief[k] = row[1 + k];
-    deputy[k] = row[7 + k];
-  }
-  return astro::ToRotatingLvlh(chief, deputy);
+  return astro::ToRotatingLvlh(State(row + 1), State(row + 7));
 }
 
 std::span<const TrajectoryColumn> TrajectoryColumns() { return TheColumns(); }

@@ -86,8 +86,8 @@ ReportFiles WriteReport(const std::string& given, const ReportOptions& options) 
   const fs::path figures = dir / "figures";
   const fs::path data = figures / "data";
   WriteReportData(report.inputs, data.string(), options.max_rows);
-  std::vector<std::string> governors;
-  for (const auto& row : report.rows) governors.push_back(row.governor);
+  std::vector<std::string> plotted;  // the governors with trajectories to plot
+  for (const auto& in : report.inputs) plotted.push_back(in.governor);
   const std::string python = PythonInterpreter(options);
   std::vector<std::string> figures_cmd = {python,
                                           ReportScript(options, "report_figures.py"),
@@ -96,8 +96,8 @@ ReportFiles WriteReport(const std::string& given, const ReportOptions& options) 
                                           report.scenario.name,
                                           fmt::format("{}", ConeHalfAngleDeg(report.scenario)),
                                           ApproachName(report.scenario)};
-  if (!report.inputs.empty()) {
-    for (const auto& in : report.inputs) figures_cmd.push_back(in.governor);
+  if (!plotted.empty()) {
+    figures_cmd.insert(figures_cmd.end(), plotted.begin(), plotted.end());
     if (RunSubprocess(figures_cmd, {"MPLBACKEND=Agg"}) != 0)
       throw std::runtime_error(fmt::format(
           "plotting failed: {} (needs {} with numpy and matplotlib, Debian python3-matplotlib; "
@@ -107,8 +107,6 @@ ReportFiles WriteReport(const std::string& given, const ReportOptions& options) 
   io::WriteFileAtomic((dir / "report.md").string(), ReportMarkdown(report));
   // report.html: the same data and tables, interactive (scripts/report_html.py, plotly).
   io::WriteFileAtomic((data / "report.json").string(), ReportJson(report));
-  std::vector<std::string> plotted;
-  for (const auto& in : report.inputs) plotted.push_back(in.governor);
   const std::vector<std::string> html_cmd = {python, ReportScript(options, "report_html.py"),
                                              data.string(), (dir / "report.html").string(),
                                              fmt::format("{}", fmt::join(plotted, ","))};
