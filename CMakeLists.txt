@@ -125,7 +125,7 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ltsg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT devel)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/ltsg/build_info.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ltsg COMPONENT devel)
-foreach(_component governor sim learn mpc io run)
+foreach(_component governor sim learn flight mpc io run)
   install(EXPORT ltsg-${_component}-targets NAMESPACE ltsg::
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg COMPONENT ${_component})
 endforeach()
@@ -135,7 +135,7 @@ file(RELATIVE_PATH LTSG_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CM
 configure_file(cmake/ltsg-governor.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc @ONLY)
 # ...and for the whole library (ltsg.pc): the modules in link order, dependents first.
 set(LTSG_PC_LIBS "")
-foreach(_m run io record config digest mpc learn sim governor constraints control astro common)
+foreach(_m run io record config digest mpc flight learn sim governor constraints control astro common)
   string(APPEND LTSG_PC_LIBS " -lltsg_${_m}")
 endforeach()
 string(STRIP "${LTSG_PC_LIBS}" LTSG_PC_LIBS)

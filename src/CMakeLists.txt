@@ -1,23 +1,13 @@
 # Modules depend downward only (docs/architecture.md): common <- astro <- control, constraints
 # <- governor <- sim, learn; sim <- mpc; <- config (the user's inputs), record (what a flight produced) <- io
 # (file formats) <- run (orchestration) <- apps.
-ltsg_add_module(common COMPONENT governor
-  SOURCES common/check.cpp common/random.cpp common/statistics.cpp
-  DEPENDS Eigen3::Eigen)
-ltsg_add_module(astro COMPONENT governor
-  SOURCES astro/two_body.cpp astro/kepler.cpp astro/orbital_elements.cpp astro/frames.cpp
-          astro/ephemeris.cpp astro/epoch.cpp
-  DEPENDS ltsg::common)
-ltsg_add_module(control COMPONENT governor
-  SOURCES control/linearization.cpp control/zoh.cpp control/dare.cpp control/gain_schedule.cpp
+include(${PROJECT_SOURCE_DIR}/cmake/governor_sources.cmake)
+ltsg_add_module(common COMPONENT governor SOURCES ${LTSG_SOURCES_common} DEPENDS Eigen3::Eigen)
+ltsg_add_module(astro COMPONENT governor SOURCES ${LTSG_SOURCES_astro} DEPENDS ltsg::common)
+ltsg_add_module(control COMPONENT governor SOURCES ${LTSG_SOURCES_control} DEPENDS ltsg::astro)
+ltsg_add_module(constraints COMPONENT governor SOURCES ${LTSG_SOURCES_constraints}
   DEPENDS ltsg::astro)
-ltsg_add_module(constraints COMPONENT governor
-  SOURCES constraints/constraint_set.cpp
-  DEPENDS ltsg::astro)
-ltsg_add_module(governor
-  SOURCES governor/closed_loop_model.cpp governor/prediction.cpp governor/tsg_bisection.cpp
-          governor/certificate.cpp governor/hybrid_governor.cpp governor/verified_shift.cpp
-          governor/expert_shadow.cpp
+ltsg_add_module(governor SOURCES ${LTSG_SOURCES_governor}
   DEPENDS ltsg::control ltsg::constraints)
 ltsg_add_module(sim
   SOURCES sim/mission_counters.cpp sim/mission_outcome.cpp sim/dispersion.cpp sim/mission.cpp sim/faults.cpp
@@ -32,12 +22,10 @@ ltsg_add_module(mpc
           mpc/mpc_guidance.cpp
   DEPENDS ltsg::sim
   PRIVATE_DEPENDS PkgConfig::LTSG_CLP)
-# learn: features, windows, the Eigen network and the predictor (no LibTorch).
-ltsg_add_module(learn
-  SOURCES learn/features.cpp learn/net_weights.cpp learn/eigen_net.cpp learn/lstm_kernel.cpp learn/network_predictor.cpp
-          learn/training_set.cpp
-  DEPENDS ltsg::governor
-  PRIVATE_DEPENDS fmt::fmt)
+# learn: features, windows, the Eigen network and the predictor (no LibTorch; Eigen only).
+ltsg_add_module(learn SOURCES ${LTSG_SOURCES_learn} DEPENDS ltsg::governor)
+# flight: the governor file and the C interface (docs/flight.md); Eigen only, like learn.
+ltsg_add_module(flight SOURCES ${LTSG_SOURCES_flight} DEPENDS ltsg::learn)
 # digest: SHA-256 (OpenSSL) for every content hash; below learn and io, which both hash.
 ltsg_add_module(digest COMPONENT io
   SOURCES digest/sha256.cpp
@@ -69,8 +57,8 @@ ltsg_add_module(run
   SOURCES run/governor_factory.cpp run/worker_pool.cpp run/campaign.cpp
           run/dataset_generation.cpp run/simulate.cpp run/training_data.cpp
           run/campaign_summary.cpp run/report.cpp run/report_writer.cpp
-          run/scenario_options.cpp run/output_lock.cpp run/output_path.cpp
-  DEPENDS ltsg::io
+          run/scenario_options.cpp run/output_lock.cpp run/output_path.cpp run/export_governor.cpp
+  DEPENDS ltsg::io ltsg::flight
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json fmt::fmt)
 # Where the report's scripts and interpreter are found when nothing else says (report_writer).
 set_source_files_properties(run/report_writer.cpp PROPERTIES COMPILE_DEFINITIONS
@@ -79,7 +67,7 @@ set_source_files_properties(run/report_writer.cpp PROPERTIES COMPILE_DEFINITIONS
 add_library(ltsg INTERFACE)
 add_library(ltsg::ltsg ALIAS ltsg)
 target_link_libraries(ltsg INTERFACE ltsg::common ltsg::astro ltsg::control ltsg::constraints
-                                     ltsg::governor ltsg::sim ltsg::mpc ltsg::learn ltsg::digest ltsg::config ltsg::record ltsg::io
+                                     ltsg::governor ltsg::sim ltsg::mpc ltsg::learn ltsg::flight ltsg::digest ltsg::config ltsg::record ltsg::io
                                      ltsg::run)
 install(TARGETS ltsg EXPORT ltsg-run-targets)
 

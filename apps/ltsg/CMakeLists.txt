@@ -14,11 +14,11 @@ ltsg_set_warnings(ltsg_cli_common)
 ltsg_apply_sanitizers(ltsg_cli_common)
 
 add_executable(ltsg_cli main.cpp simulate.cpp printing.cpp gains.cpp keys.cpp campaign.cpp
-                        merge.cpp dataset.cpp inspect.cpp report.cpp)
+                        merge.cpp dataset.cpp inspect.cpp report.cpp export_governor.cpp)
 set_target_properties(ltsg_cli PROPERTIES OUTPUT_NAME ltsg)
 target_link_libraries(ltsg_cli PRIVATE ltsg_cli_common ltsg::ltsg nlohmann_json::nlohmann_json)
 ltsg_register_layer(cli "" SOURCES main.cpp simulate.cpp printing.cpp gains.cpp keys.cpp
-                    campaign.cpp merge.cpp dataset.cpp inspect.cpp report.cpp
+                    campaign.cpp merge.cpp dataset.cpp inspect.cpp report.cpp export_governor.cpp
                     DEPENDS ltsg::cli_common ltsg::run)
 ltsg_set_warnings(ltsg_cli)
 ltsg_apply_sanitizers(ltsg_cli)

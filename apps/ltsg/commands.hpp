@@ -27,6 +27,7 @@ Runner AddDatasetCommand(CLI::App& app);
 Runner AddInspectCommand(CLI::App& app);
 Runner AddTrainCommand(CLI::App& app);
 Runner AddReportCommand(CLI::App& app);
+Runner AddExportGovernorCommand(CLI::App& app);
 
 /// Checks an integer option on its text, before CLI11 converts it (a conversion saturates
 /// 2^64 to 2^64 - 1): the value must be an integer in [min, max], named in the message.

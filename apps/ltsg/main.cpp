@@ -66,6 +66,9 @@ int Run(int argc, char** argv) {
   add("inspect", "Validate a dataset or a run record and print what it holds",
       apps::AddInspectCommand);
   add("keys", "List every scenario-file key with its type and default", apps::AddKeysCommand);
+  add("export-governor",
+      "Write the scenario's governor as one governor file for flight code (C API, docs/flight.md)",
+      apps::AddExportGovernorCommand);
   return apps::RunProgram("ltsg", app, commands, argc, argv);
 }
 

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "ltsg/common/check.hpp"
+
 namespace ltsg::astro {
 namespace {
 
@@ -68,7 +70,7 @@ unsigned DaysInMonth(std::int64_t y, unsigned m) {
 }
 
 [[noreturn]] void Bad(std::string_view text, const std::string& why) {
-  throw std::invalid_argument("epoch \"" + std::string(text) + "\": " + why);
+  ::ltsg::internal::ThrowInvalidArgument("epoch \"" + std::string(text) + "\": " + why);
 }
 
 int Digits(std::string_view text, std::size_t at, std::size_t n) {
@@ -139,8 +141,8 @@ Epoch ParseEpoch(std::string_view text) {
 }
 
 std::string CalendarAfter(const Epoch& epoch, double elapsed_s, int decimals) {
-  if (decimals < 0 || decimals > 9) throw std::invalid_argument("decimals must be 0 to 9");
-  if (!std::isfinite(elapsed_s)) throw std::invalid_argument("elapsed time must be finite");
+  if (decimals < 0 || decimals > 9) ::ltsg::internal::ThrowInvalidArgument("decimals must be 0 to 9");
+  if (!std::isfinite(elapsed_s)) ::ltsg::internal::ThrowInvalidArgument("elapsed time must be finite");
   // Whole days and the seconds into the day, rounded to the digits printed, then carried.
   const double unit = std::pow(10.0, decimals);
   std::int64_t mjd = epoch.mjd;

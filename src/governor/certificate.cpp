@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "ltsg/astro/two_body.hpp"
@@ -43,7 +44,7 @@ Matrix6 SolveNodeDare(const ClosedLoopModel& model, int node) {
   const Matrix6 Q = g.q_diag.asDiagonal();
   const Matrix3 R = g.r_diag.asDiagonal();
   const control::DareSummary s = control::SolveDare(d.A_d, d.B_d, Q, R, g.dare, &S, &K);
-  if (!s.converged()) throw std::runtime_error("certificate: DARE failed: " + s.message);
+  if (!s.converged()) ::ltsg::internal::ThrowRuntimeError("certificate: DARE failed: " + s.message);
   return S;
 }
 
@@ -333,6 +334,31 @@ TerminalCertificate::TerminalCertificate(const ClosedLoopModel& model,
   summary_.available = true;
   summary_.message = "available";
   summary_.build_time_s = elapsed_s();
+}
+
+TerminalCertificate::TerminalCertificate(Tables t)
+    : options_(t.options),
+      summary_(std::move(t.summary)),
+      S_(t.S),
+      shift_sign_(t.shift_sign),
+      r_cap_(t.r_cap),
+      radius_at_zero_(t.radius_at_zero),
+      log_ratio_(t.log_ratio),
+      radius_(std::move(t.radius)) {
+  options_.Validate();
+  LTSG_CHECK_ARG(shift_sign_ == 1.0 || shift_sign_ == -1.0, "certificate: shift sign must be +-1");
+  LTSG_CHECK_ARG(S_.allFinite() && std::isfinite(r_cap_) && r_cap_ >= 0.0 &&
+                     std::isfinite(radius_at_zero_) && radius_at_zero_ >= 0.0,
+                 "certificate: S and the radii must be finite, radii >= 0");
+  LTSG_CHECK_ARG(!summary_.available || (log_ratio_ > 0.0 && std::isfinite(log_ratio_)),
+                 "certificate: log ratio must be > 0");
+  for (const double r : radius_)
+    LTSG_CHECK_ARG(std::isfinite(r) && r >= 0.0, "certificate: radii must be finite, >= 0");
+  summary_.shift_nodes = static_cast<int>(radius_.size());
+}
+
+TerminalCertificate::Tables TerminalCertificate::tables() const {
+  return {options_, summary_, S_, shift_sign_, r_cap_, radius_at_zero_, log_ratio_, radius_};
 }
 
 double TerminalCertificate::TableRadius(double t_back_s) const {

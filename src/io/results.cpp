@@ -6,6 +6,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -103,6 +104,24 @@ std::string MissionSummaryJson(const config::Scenario& scenario,
 
 std::string TrajectoryCsv(const sim::MissionResult& r) {
   return TrajectoryCsv(record::TableOf(r.trajectory));
+}
+
+std::string DecisionsCsv(const sim::MissionResult& r) {
+  std::string out = "step,t_back_s,termination,learned,bisection,unverified,budget_limited,"
+                    "predictions,steps\n";
+  char line[256];
+  const governor::InitialShiftSummary& i = r.initial_shift;
+  std::snprintf(line, sizeof line, "0,%.17g,initial,%s,0,%d,0,%d,%ld\n", i.t_back_s,
+                i.learned ? "verified" : "not_used", i.unverified ? 1 : 0, i.predictions, i.steps);
+  out += line;
+  for (const governor::UpdateSummary& u : r.updates) {
+    std::snprintf(line, sizeof line, "%ld,%.17g,%s,%s,%d,%d,%d,%d,%ld\n", u.step, u.t_back_s,
+                  governor::ToString(u.termination), governor::ToString(u.learned),
+                  u.ran_bisection ? 1 : 0, u.unverified ? 1 : 0, u.budget_limited ? 1 : 0,
+                  u.predictions, u.steps);
+    out += line;
+  }
+  return out;
 }
 
 std::string TrajectoryCsv(const record::TrajectoryTable& table) {

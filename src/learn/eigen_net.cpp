@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/learn/eigen_net.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "learn/lstm_kernel_internal.hpp"
+#include "ltsg/common/check.hpp"
 
 namespace ltsg::learn {
 namespace {
@@ -39,7 +38,7 @@ EigenNet::EigenNet(const NetWeights& w, const InferenceOptions& options)
   while (!Supports(options_.isa))
     options_.isa = static_cast<InstructionSet>(static_cast<int>(options_.isa) - 1);
   const std::string e = w.Check();
-  if (!e.empty()) throw std::invalid_argument("EigenNet: " + e);
+  if (!e.empty()) ::ltsg::internal::ThrowInvalidArgument("EigenNet: " + e);
   bn_scale_ = w_.bn_weight.array() / (w_.bn_running_var.array() + w_.bn_eps).sqrt();
   bn_shift_ = w_.bn_bias.array() - w_.bn_running_mean.array() * bn_scale_.array();
   h_.resize(w_.hidden);

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/learn/net_weights.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
+#include <string>
 
 namespace ltsg::learn {
 namespace {
@@ -11,8 +10,9 @@ namespace {
 template <typename M>
 std::string CheckMatrix(const char* name, const M& m, Eigen::Index rows, Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols)
-    return fmt::format("{}: expected {} x {}, got {} x {}", name, rows, cols, m.rows(), m.cols());
-  if (!m.allFinite()) return fmt::format("{}: holds a NaN or infinite value", name);
+    return std::string(name) + ": expected " + std::to_string(rows) + " x " + std::to_string(cols) +
+           ", got " + std::to_string(m.rows()) + " x " + std::to_string(m.cols());
+  if (!m.allFinite()) return std::string(name) + ": holds a NaN or infinite value";
   return "";
 }
 
@@ -31,10 +31,10 @@ bool ParseArchitecture(std::string_view name, Architecture* out) {
 }
 
 std::string NetWeights::Check() const {
-  if (features < 1) return fmt::format("features: expected >= 1, got {}", features);
-  if (hidden < 1) return fmt::format("hidden: expected >= 1, got {}", hidden);
+  if (features < 1) return "features: expected >= 1, got " + std::to_string(features);
+  if (hidden < 1) return "hidden: expected >= 1, got " + std::to_string(hidden);
   const bool mlp = architecture == Architecture::kMlp;
-  if (mlp && window < 1) return fmt::format("window: expected >= 1 for an MLP, got {}", window);
+  if (mlp && window < 1) return "window: expected >= 1 for an MLP, got " + std::to_string(window);
   const Eigen::Index f = features, h = hidden, h4 = 4 * h;
   std::string e;
   auto check = [&](const char* name, const auto& m, Eigen::Index r, Eigen::Index c) {

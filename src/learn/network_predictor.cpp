@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "ltsg/common/check.hpp"
+
 namespace ltsg::learn {
 
 const char* ToString(LabelKind k) {
@@ -23,7 +25,7 @@ bool ParseLabelKind(std::string_view name, LabelKind* out) {
 
 void HyperParams::Validate() const {
   auto bad = [](const std::string& f, const std::string& why) {
-    throw std::invalid_argument("HyperParams." + f + ": " + why);
+    ::ltsg::internal::ThrowInvalidArgument("HyperParams." + f + ": " + why);
   };
   if (hidden < 1) bad("hidden", "must be >= 1");
   if (!(dropout >= 0.0 && dropout < 1.0)) bad("dropout", "must be in [0, 1)");
@@ -52,12 +54,12 @@ NetworkPredictor::NetworkPredictor(const PredictorModel& model, const InferenceO
       max_window_(model.max_window()) {
   for (const PhaseModel& p : model_.phases) {
     if (p.weights.features != features_)
-      throw std::invalid_argument("NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) +
+      ::ltsg::internal::ThrowInvalidArgument("NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) +
                                   " has " + std::to_string(p.weights.features) +
                                   " input features, the feature set has " +
                                   std::to_string(features_));
     if (p.weights.architecture == Architecture::kMlp && p.weights.window != p.spec.window)
-      throw std::invalid_argument("NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) +
+      ::ltsg::internal::ThrowInvalidArgument("NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) +
                                   " is an MLP over " + std::to_string(p.weights.window) +
                                   " samples, its window is " + std::to_string(p.spec.window));
     nets_.emplace_back(p.weights, inference);

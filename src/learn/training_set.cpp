@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "ltsg/common/random.hpp"
+#include "ltsg/common/check.hpp"
 
 namespace ltsg::learn {
 
@@ -24,9 +25,9 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
   if (offset.size() != split.size() + 1 || time_s.size() != n || chief_eci.size() != n ||
       deputy_eci.size() != n || offset.back() != static_cast<std::int64_t>(n) ||
       (!t_back_prev_s.empty() && t_back_prev_s.size() != n))
-    throw std::invalid_argument("MakeTrajectoryTable: inconsistent array sizes");
+    ::ltsg::internal::ThrowInvalidArgument("MakeTrajectoryTable: inconsistent array sizes");
   if (shift_sign != -1.0 && shift_sign != 1.0)
-    throw std::invalid_argument("MakeTrajectoryTable: shift_sign must be -1 or +1");
+    ::ltsg::internal::ThrowInvalidArgument("MakeTrajectoryTable: shift_sign must be -1 or +1");
   TrajectoryTable t;
   t.features = features;
   t.feature_count = FeatureCount(features);
@@ -97,7 +98,7 @@ std::vector<int> AssignFolds(const std::vector<int>& trajectories,
                              int folds,
                              std::uint64_t seed,
                              const std::vector<std::uint64_t>& start) {
-  if (folds < 2) throw std::invalid_argument("AssignFolds: folds must be >= 2");
+  if (folds < 2) ::ltsg::internal::ThrowInvalidArgument("AssignFolds: folds must be >= 2");
   if (!start.empty()) {  // folds of the distinct starts, in order of first appearance
     std::vector<int> first;
     std::map<std::uint64_t, int> group;

@@ -57,6 +57,8 @@ void WriteSimulateOutputs(const std::string& dir,
         flown.size() == 1 ? staging.path() : fmt::format("{}/{}", staging.path(), label.governor);
     std::filesystem::create_directories(sub);
     io::WriteFileAtomic(sub + "/trajectory.csv", io::TrajectoryCsv(r));
+    if (label.governor == "tsg" || label.governor == "ltsg")
+      io::WriteFileAtomic(sub + "/decisions.csv", io::DecisionsCsv(r));
     if (sc.epoch_value)
       io::WriteFileAtomic(sub + "/ephemeris.oem",
                           io::OemText(sc, label.governor, record::TableOf(r.trajectory)));

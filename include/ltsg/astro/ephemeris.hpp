@@ -4,12 +4,18 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "ltsg/astro/kepler.hpp"
 #include "ltsg/common/types.hpp"
 
 namespace ltsg::astro {
+
+/// How a table (ephemeris, gains) holds its node values in memory (docs/flight.md, "Memory").
+/// Interpolation always computes in double; single halves the table and rounds every node.
+enum class TablePrecision : std::uint8_t { kDouble = 0, kSingle = 1 };
+const char* ToString(TablePrecision p);  ///< "double", "single"
 
 /// Exact Kepler states at N equally spaced nodes of one period, interpolated with cubic
 /// Hermite polynomials (position from r and v, velocity from v and the two-body acceleration).
@@ -26,6 +32,14 @@ class ChiefEphemeris {
   /// Tabulates `orbit` at N = ceil(period / max_step_s) nodes. Precondition: max_step_s > 0.
   ChiefEphemeris(const KeplerOrbit& orbit, double max_step_s);
 
+  /// Rebuilds a table from NodeValues() of one (docs/flight.md): `n` intervals, (n + 1) x 9
+  /// values row-major (r km, v km/s, a km/s^2), held in `precision`. Throws
+  /// std::invalid_argument when n < 1 or the count is not (n + 1) x 9.
+  ChiefEphemeris(const KeplerOrbit& orbit,
+                 int n,
+                 const std::vector<double>& node_values,
+                 TablePrecision precision = TablePrecision::kDouble);
+
   /// Returns the table location of time t_s (any t, reduced modulo the period).
   Location Locate(double t_s) const {
     double u = t_s * inv_step_;
@@ -38,6 +52,7 @@ class ChiefEphemeris {
 
   /// Returns the interpolated ECI state at a location. Allocates nothing.
   State Interpolate(Location loc) const {
+    if (precision_ == TablePrecision::kSingle) return InterpolateSingle(loc);
     // Each node stores [r, v, a] contiguously, so [r, v] and [v, a] are overlapping 6-vectors:
     // x = h00 [r;v]_a + h10 [v;a]_a + h01 [r;v]_b + h11 [v;a]_b (vectorizes).
     const double* a = nodes_[loc.index].x;
@@ -52,11 +67,34 @@ class ChiefEphemeris {
     return h00 * Map6(a) + h10 * Map6(a + 3) + h01 * Map6(b) + h11 * Map6(b + 3);
   }
 
+  /// The single-precision table: widened to double node by node, then the same formula.
+  State InterpolateSingle(Location loc) const {
+    double a[9], b[9];
+    for (int k = 0; k < 9; ++k) {
+      a[k] = single_[static_cast<std::size_t>(loc.index) * 9 + static_cast<std::size_t>(k)];
+      b[k] = single_[static_cast<std::size_t>(loc.index + 1) * 9 + static_cast<std::size_t>(k)];
+    }
+    const double f = loc.frac;
+    const double g = 1.0 - f;
+    const double h00 = (1.0 + 2.0 * f) * g * g;
+    const double h10 = f * g * g * step_s_;
+    const double h01 = f * f * (3.0 - 2.0 * f);
+    const double h11 = -f * f * g * step_s_;
+    using Map6 = Eigen::Map<const State>;
+    return h00 * Map6(a) + h10 * Map6(a + 3) + h01 * Map6(b) + h11 * Map6(b + 3);
+  }
+
   /// Returns the interpolated ECI state at time t_s.
   State StateAt(double t_s) const { return Interpolate(Locate(t_s)); }
 
-  /// Returns the exact state of node i in [0, size()].
+  /// Returns the state of node i in [0, size()] (exact Kepler, or as the table was given).
   State NodeState(int i) const;
+
+  /// The node values as held, widened to double: (size() + 1) x 9, row-major.
+  std::vector<double> NodeValues() const;
+  TablePrecision precision() const { return precision_; }
+  /// Bytes of node values held in memory.
+  std::size_t table_bytes() const;
 
   int size() const { return n_; }
   double step_s() const { return step_s_; }
@@ -72,7 +110,9 @@ class ChiefEphemeris {
   double step_s_;
   double inv_step_;
   double inv_n_;
-  std::vector<Node> nodes_;  // n_ + 1 nodes; the last repeats the first one period later
+  TablePrecision precision_ = TablePrecision::kDouble;
+  std::vector<Node> nodes_;    // n_ + 1 nodes; the last repeats the first one period later
+  std::vector<float> single_;  // the same, 9 per node, when precision_ is kSingle
 };
 
 }  // namespace ltsg::astro

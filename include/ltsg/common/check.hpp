@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Precondition checks for the public API (STYLE §4.2): throw std::invalid_argument, never abort.
+// Built without exceptions (-fno-exceptions, the flight profile, docs/flight.md) they print the
+// message to stderr and abort instead; the flight loader checks its inputs before any of them.
 #pragma once
 
 #include <stdexcept>
@@ -10,6 +12,10 @@ namespace ltsg::internal {
                                        const std::string& message,
                                        const char* file,
                                        int line);
+/// Throws std::invalid_argument(message) (without exceptions: prints it and aborts).
+[[noreturn]] void ThrowInvalidArgument(const std::string& message);
+/// Throws std::runtime_error(message) (without exceptions: prints it and aborts).
+[[noreturn]] void ThrowRuntimeError(const std::string& message);
 }  // namespace ltsg::internal
 
 /// Throws std::invalid_argument naming the condition when it does not hold.

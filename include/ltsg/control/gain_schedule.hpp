@@ -42,15 +42,37 @@ class GainSchedule {
   /// is not stable (spectral radius >= 1). Cost: one 6x6 DARE per node.
   GainSchedule(const astro::ChiefEphemeris& ephemeris, const GainScheduleOptions& options);
 
+  /// Rebuilds a table from NodeValues() of one (docs/flight.md): `n` intervals of `step_s`,
+  /// (n + 1) x 18 values (each K row-major), held in `precision`. No DARE is solved; the summary
+  /// says only the node count. Throws std::invalid_argument when a size or value is wrong.
+  GainSchedule(const GainScheduleOptions& options,
+               int n,
+               double step_s,
+               const std::vector<double>& node_values,
+               astro::TablePrecision precision = astro::TablePrecision::kDouble);
+
   /// Returns K at a table location (same indexing as ChiefEphemeris::Locate). Allocates nothing.
   GainMatrix Interpolate(astro::ChiefEphemeris::Location loc) const {
+    if (precision_ == astro::TablePrecision::kSingle) {
+      using MapF = Eigen::Map<const Eigen::Matrix<float, 3, 6, Eigen::RowMajor>>;
+      const float* p = single_.data() + static_cast<std::size_t>(loc.index) * 18;
+      const GainMatrix a = MapF(p).cast<double>();
+      const GainMatrix b = MapF(p + 18).cast<double>();
+      return a + loc.frac * (b - a);
+    }
     const GainMatrix& a = gains_[loc.index];
     const GainMatrix& b = gains_[loc.index + 1];
     return a + loc.frac * (b - a);
   }
 
-  const GainMatrix& NodeGain(int i) const { return gains_[static_cast<std::size_t>(i)]; }
-  int size() const { return static_cast<int>(gains_.size()) - 1; }
+  /// K at node i in [0, size()].
+  GainMatrix NodeGain(int i) const;
+  /// The node gains as held, widened to double: (size() + 1) x 18, each K row-major.
+  std::vector<double> NodeValues() const;
+  astro::TablePrecision precision() const { return precision_; }
+  /// Bytes of node values held in memory.
+  std::size_t table_bytes() const;
+  int size() const { return n_; }
   double node_step_s() const { return step_s_; }
   const GainScheduleOptions& options() const { return options_; }
   const GainScheduleSummary& summary() const { return summary_; }
@@ -58,7 +80,10 @@ class GainSchedule {
  private:
   GainScheduleOptions options_;
   double step_s_;
-  std::vector<GainMatrix> gains_;  // size() + 1 entries, the last repeats the first
+  int n_ = 0;
+  astro::TablePrecision precision_ = astro::TablePrecision::kDouble;
+  std::vector<GainMatrix> gains_;  // n_ + 1 entries, the last repeats the first
+  std::vector<float> single_;      // the same, 18 per node row-major, when precision_ is kSingle
   GainScheduleSummary summary_;
 };
 

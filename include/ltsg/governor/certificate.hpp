@@ -64,6 +64,22 @@ class TerminalCertificate {
   /// run in full).
   TerminalCertificate(const ClosedLoopModel& model, const CertificateOptions& options);
 
+  /// What the certificate computed: everything Radius() and SquaredNorm() read.
+  struct Tables {
+    CertificateOptions options;
+    CertificateSummary summary;
+    Matrix6 S = Matrix6::Zero();
+    double shift_sign = -1.0;
+    double r_cap = 0.0;
+    double radius_at_zero = 0.0;
+    double log_ratio = 0.0;
+    std::vector<double> radius;
+  };
+  /// Rebuilds a certificate from tables() of one (a governor file, docs/flight.md). Throws
+  /// std::invalid_argument when a value is out of range.
+  explicit TerminalCertificate(Tables tables);
+  Tables tables() const;
+
   /// Returns the S-norm radius r such that e' S e <= r^2 certifies every later step for shift
   /// t_back_s held; 0 when no certificate exists for this shift (or it is on the wrong side).
   double Radius(double t_back_s) const;

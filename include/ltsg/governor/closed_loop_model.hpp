@@ -42,6 +42,12 @@ class ClosedLoopModel {
   /// Throws std::invalid_argument for bad options, std::runtime_error if a DARE fails.
   ClosedLoopModel(const astro::OrbitalElements& chief, const ClosedLoopOptions& options);
 
+  /// The model over tables built elsewhere (a governor file, docs/flight.md): no DARE solved.
+  /// Throws std::invalid_argument for bad options or when the tables do not share one node grid.
+  ClosedLoopModel(const ClosedLoopOptions& options,
+                  std::shared_ptr<const astro::ChiefEphemeris> ephemeris,
+                  std::shared_ptr<const control::GainSchedule> gains);
+
   /// Returns the same model (tables shared, no recomputation) under other constraints, e.g.
   /// tightened ones for the governor's verification. Throws std::invalid_argument if invalid.
   ClosedLoopModel WithConstraints(const constraints::ConstraintOptions& c) const;

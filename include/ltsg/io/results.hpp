@@ -39,6 +39,11 @@ MissionSummary ReadMissionSummary(const std::string& path);
 /// Returns trajectory.csv: one row per control step, units in the header, ECI.
 std::string TrajectoryCsv(const sim::MissionResult& result);
 
+/// Returns decisions.csv (docs/flight.md, "Decision logs"): the initial shift and one row per
+/// active update (those that did not just keep t_back = 0), the shift as %.17g, the verdict and
+/// the work. The C example writes the same text from the C API, so the two are compared as text.
+std::string DecisionsCsv(const sim::MissionResult& result);
+
 /// The same from a table (results_file.hpp) of the same values.
 std::string TrajectoryCsv(const record::TrajectoryTable& table);
 
