@@ -11,3 +11,8 @@ add_executable(ltsg_update_budget update_budget.cpp)
 target_link_libraries(ltsg_update_budget PRIVATE ltsg::ltsg fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(ltsg_update_budget PRIVATE LTSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ltsg_set_warnings(ltsg_update_budget)
+
+# What single-precision or coarser governor tables do to the verdicts (docs/flight.md, "Memory").
+add_executable(ltsg_table_effect table_effect.cpp)
+target_link_libraries(ltsg_table_effect PRIVATE ltsg::ltsg fmt::fmt)
+ltsg_set_warnings(ltsg_table_effect)

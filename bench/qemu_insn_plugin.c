@@ -17,19 +17,30 @@ typedef struct qemu_info_t qemu_info_t;
 struct qemu_plugin_tb;
 enum qemu_plugin_op { QEMU_PLUGIN_INLINE_ADD_U64 };
 typedef void (*tb_trans_cb)(qemu_plugin_id_t, struct qemu_plugin_tb*);
-typedef void (*syscall_cb)(qemu_plugin_id_t, unsigned int, int64_t, uint64_t, uint64_t, uint64_t,
-                           uint64_t, uint64_t, uint64_t, uint64_t, uint64_t);
+typedef void (*syscall_cb)(qemu_plugin_id_t,
+                           unsigned int,
+                           int64_t,
+                           uint64_t,
+                           uint64_t,
+                           uint64_t,
+                           uint64_t,
+                           uint64_t,
+                           uint64_t,
+                           uint64_t,
+                           uint64_t);
 typedef void (*udata_cb)(qemu_plugin_id_t, void*);
 void qemu_plugin_register_vcpu_tb_trans_cb(qemu_plugin_id_t id, tb_trans_cb cb);
-void qemu_plugin_register_vcpu_tb_exec_inline(struct qemu_plugin_tb* tb, enum qemu_plugin_op op,
-                                              void* ptr, uint64_t imm);
+void qemu_plugin_register_vcpu_tb_exec_inline(struct qemu_plugin_tb* tb,
+                                              enum qemu_plugin_op op,
+                                              void* ptr,
+                                              uint64_t imm);
 size_t qemu_plugin_tb_n_insns(const struct qemu_plugin_tb* tb);
 void qemu_plugin_register_vcpu_syscall_cb(qemu_plugin_id_t id, syscall_cb cb);
 void qemu_plugin_register_atexit_cb(qemu_plugin_id_t id, udata_cb cb, void* userdata);
 
 __attribute__((visibility("default"))) int qemu_plugin_version = 1;
 
-static uint64_t g_insns;  /* guest instructions executed so far (single-threaded guest) */
+static uint64_t g_insns; /* guest instructions executed so far (single-threaded guest) */
 static uint64_t g_start;
 static uint64_t* g_counts;
 static size_t g_n, g_cap;
@@ -41,9 +52,17 @@ static void on_tb(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
                                            qemu_plugin_tb_n_insns(tb));
 }
 
-static void on_syscall(qemu_plugin_id_t id, unsigned int vcpu, int64_t num, uint64_t a1,
-                       uint64_t a2, uint64_t a3, uint64_t a4, uint64_t a5, uint64_t a6,
-                       uint64_t a7, uint64_t a8) {
+static void on_syscall(qemu_plugin_id_t id,
+                       unsigned int vcpu,
+                       int64_t num,
+                       uint64_t a1,
+                       uint64_t a2,
+                       uint64_t a3,
+                       uint64_t a4,
+                       uint64_t a5,
+                       uint64_t a6,
+                       uint64_t a7,
+                       uint64_t a8) {
   (void)id, (void)vcpu, (void)a2, (void)a3, (void)a4, (void)a5, (void)a6, (void)a7, (void)a8;
   if (num != 23130) return;
   if (a1 == 1) {
@@ -68,7 +87,8 @@ static void on_exit(qemu_plugin_id_t id, void* p) {
 }
 
 __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t id,
-                                                               const qemu_info_t* info, int argc,
+                                                               const qemu_info_t* info,
+                                                               int argc,
                                                                char** argv) {
   (void)info;
   for (int i = 0; i < argc; ++i)

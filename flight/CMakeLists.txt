@@ -23,6 +23,9 @@ if(NOT EXISTS ${LTSG_EIGEN_INCLUDE_DIR}/Eigen/Core)
   message(FATAL_ERROR "Eigen not found in LTSG_EIGEN_INCLUDE_DIR=${LTSG_EIGEN_INCLUDE_DIR}")
 endif()
 option(LTSG_FLIGHT_NO_EXCEPTIONS "Build with -fno-exceptions -fno-rtti (docs/flight.md)" OFF)
+# armhf (ARMv7 VFP/NEON) has no double-precision SIMD, so Eigen runs its reductions in scalar
+# order there; an x86-64 build with this option takes the same order (docs/flight.md, "Targets").
+option(LTSG_FLIGHT_SCALAR_EIGEN "Define EIGEN_DONT_VECTORIZE (scalar reductions)" OFF)
 
 set(_sources "")
 foreach(_m IN LISTS LTSG_FLIGHT_MODULES)
@@ -36,11 +39,19 @@ target_include_directories(ltsg_flight_governor PUBLIC ${LTSG_ROOT}/include
 target_include_directories(ltsg_flight_governor SYSTEM PUBLIC ${LTSG_EIGEN_INCLUDE_DIR})
 target_compile_features(ltsg_flight_governor PUBLIC cxx_std_20)
 target_compile_options(ltsg_flight_governor PRIVATE -Wall -Wextra)
+# Eigen's NEON packets fuse their multiply-adds (vfmaq) when the target has FMA; without the
+# feature macro they multiply and add, as SSE2 does.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+  target_compile_options(ltsg_flight_governor PUBLIC -U__ARM_FEATURE_FMA)
+endif()
 foreach(_s IN LISTS _sources)
   if(NOT (_s MATCHES "lstm_kernel.cpp$" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64"))
     set_source_files_properties(${_s} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
   endif()
 endforeach()
+if(LTSG_FLIGHT_SCALAR_EIGEN)
+  target_compile_definitions(ltsg_flight_governor PUBLIC EIGEN_DONT_VECTORIZE)
+endif()
 if(LTSG_FLIGHT_NO_EXCEPTIONS)
   target_compile_options(ltsg_flight_governor PRIVATE -fno-exceptions -fno-rtti)
 endif()

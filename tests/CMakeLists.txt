@@ -48,6 +48,7 @@ ltsg_add_test(run report)
 ltsg_add_test(learn features)
 ltsg_add_test(learn lstm_predictor)
 ltsg_add_test(learn inference_decisions)
+ltsg_add_test(flight governor_file)
 # Targets linking LibTorch: LeakSanitizer reports LibTorch's own static allocations, so leak
 # checks are off for them only (ASan and UBSan stay on).
 if(LTSG_WITH_TORCH)
@@ -124,3 +125,49 @@ add_test(NAME Layering.EveryIncludeIsWithinTheModulesDependencies
          COMMAND ${CMAKE_COMMAND} -DLAYERS=${PROJECT_BINARY_DIR}/layers.cmake
                  -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
 set_tests_properties(Layering.EveryIncludeIsWithinTheModulesDependencies PROPERTIES LABELS layering)
+
+# The flight profile (docs/flight.md): the C99 example against the in-tree library, its decisions
+# against ltsg simulate's, and the ARM builds under qemu-user against x86-64's.
+add_executable(fly_mission ${PROJECT_SOURCE_DIR}/examples/c/fly_mission.c)
+set_target_properties(fly_mission PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF)
+target_compile_options(fly_mission PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(fly_mission PRIVATE ltsg::flight)
+ltsg_apply_sanitizers(fly_mission)
+if(TARGET ltsg_cli)
+  add_test(NAME flight.c_example_matches_simulate
+           COMMAND ${CMAKE_COMMAND} -DLTSG=$<TARGET_FILE:ltsg_cli> -DFLY=$<TARGET_FILE:fly_mission>
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/c_example
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/flight/c_example_test.cmake)
+  set_tests_properties(flight.c_example_matches_simulate PROPERTIES LABELS flight TIMEOUT 600)
+  foreach(_t aarch64-linux-gnu:qemu-aarch64:ON:OFF arm-linux-gnueabihf:qemu-arm:OFF:ON)
+    string(REPLACE ":" ";" _p ${_t})
+    list(GET _p 0 _target)
+    list(GET _p 1 _qemu)
+    list(GET _p 2 _noexc)
+    list(GET _p 3 _scalar)
+    add_test(NAME flight.${_target}_decisions_equal_x86_64
+             COMMAND ${CMAKE_COMMAND} -DTARGET=${_target} -DQEMU=${_qemu} -DNO_EXCEPTIONS=${_noexc}
+                     -DSCALAR=${_scalar}
+                     -DLTSG=$<TARGET_FILE:ltsg_cli> -DFLY=$<TARGET_FILE:fly_mission>
+                     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cross_${_target}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/flight/cross_test.cmake)
+    set_tests_properties(flight.${_target}_decisions_equal_x86_64 PROPERTIES
+                         LABELS "flight;cross" TIMEOUT 1200 SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+# The cFS-style application skeleton with its desktop shim (examples/cfs).
+add_executable(ltsg_gov_app ${PROJECT_SOURCE_DIR}/examples/cfs/ltsg_gov_app.c)
+set_target_properties(ltsg_gov_app PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF)
+target_compile_options(ltsg_gov_app PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(ltsg_gov_app PRIVATE ltsg::flight)
+ltsg_apply_sanitizers(ltsg_gov_app)
+if(TARGET ltsg_cli)
+  add_test(NAME flight.cfs_app_skeleton_docks
+           COMMAND ${CMAKE_COMMAND} -E env sh -c
+                   "$<TARGET_FILE:ltsg_cli> export-governor ${PROJECT_SOURCE_DIR}/scenarios/leo.toml --out ${CMAKE_CURRENT_BINARY_DIR}/cfs_leo.bin --quiet && $<TARGET_FILE:ltsg_gov_app> ${CMAKE_CURRENT_BINARY_DIR}/cfs_leo.bin")
+  set_tests_properties(flight.cfs_app_skeleton_docks PROPERTIES LABELS flight TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "done: t_back = 0.000000 s, 0 unverified updates")
+endif()

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // ltsg export-governor: the scenario's governor as one governor file for flight code
 // (docs/flight.md), and the footprint of each of its tables.
+#include "ltsg/run/export_governor.hpp"
+
 #include <fmt/core.h>
 
 #include <filesystem>
@@ -10,7 +12,6 @@
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/config_files.hpp"
 #include "ltsg/io/files.hpp"
-#include "ltsg/run/export_governor.hpp"
 #include "ltsg/run/output_lock.hpp"
 #include "ltsg/run/output_path.hpp"
 
@@ -76,12 +77,13 @@ Runner AddExportGovernorCommand(CLI::App& app) {
     const run::OutputLock lock(out, CommandLine());
     // Only a governor file is replaced (nothing else is overwritten without being asked).
     if (std::filesystem::exists(out) && io::ReadTextFile(out).rfind("LTSGGOV", 0) != 0)
-      throw InputError(out, "--out", "holds a file that is not a governor file; choose another --out");
+      throw InputError(out, "--out",
+                       "holds a file that is not a governor file; choose another --out");
     const run::ExportedGovernor g = run::ExportGovernor(scenario, o);
     const auto parent = std::filesystem::path(out).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
-    io::WriteFileAtomic(out, std::string_view(reinterpret_cast<const char*>(g.bytes.data()),
-                                              g.bytes.size()));
+    io::WriteFileAtomic(
+        out, std::string_view(reinterpret_cast<const char*>(g.bytes.data()), g.bytes.size()));
     if (args->quiet) return 0;
     fmt::print("{}: {} governor, {} bytes, built in {:.2f} s -> {}\n", scenario.name, o.governor,
                g.bytes.size(), g.build_time_s, out);

@@ -45,8 +45,9 @@ int main(int argc, char** argv) {
     ltsg_governor_destroy(gov);
     return 1;
   }
-  fprintf(out, "step,t_back_s,termination,learned,bisection,unverified,budget_limited,"
-               "predictions,steps\n");
+  fprintf(out,
+          "step,t_back_s,termination,learned,bisection,unverified,budget_limited,"
+          "predictions,steps\n");
   fprintf(out, "0,%.17g,initial,%s,0,0,0,%d,%lld\n", init.t_back_s,
           init.learned ? "verified" : "not_used", (int)init.predictions, (long long)init.steps);
 
@@ -62,12 +63,11 @@ int main(int argc, char** argv) {
       if (u.t_back_s == 0.0 && zero_at < 0) zero_at = k;
       /* Rows are the active updates: an update that only keeps t_back = 0 is not listed. */
       if (!(u.t_back_prev_s == 0.0 && u.t_back_s == 0.0))
-        fprintf(out, "%lld,%.17g,%s,%s,%d,%d,%d,%d,%lld\n", (long long)k, u.t_back_s,
-                kTermination[u.termination], kLearned[u.learned],
-                (u.flags & LTSG_FLAG_RAN_BISECTION) ? 1 : 0,
-                (u.flags & LTSG_FLAG_UNVERIFIED) ? 1 : 0,
-                (u.flags & LTSG_FLAG_BUDGET_LIMITED) ? 1 : 0, (int)u.predictions,
-                (long long)u.steps);
+        fprintf(
+            out, "%lld,%.17g,%s,%s,%d,%d,%d,%d,%lld\n", (long long)k, u.t_back_s,
+            kTermination[u.termination], kLearned[u.learned],
+            (u.flags & LTSG_FLAG_RAN_BISECTION) ? 1 : 0, (u.flags & LTSG_FLAG_UNVERIFIED) ? 1 : 0,
+            (u.flags & LTSG_FLAG_BUDGET_LIMITED) ? 1 : 0, (int)u.predictions, (long long)u.steps);
     }
     double u_km_s2[3], next[6];
     ltsg_governor_control(gov, k, x, u_km_s2, NULL);

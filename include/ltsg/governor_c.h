@@ -74,11 +74,11 @@ typedef struct ltsg_initial {
 } ltsg_initial;
 
 typedef struct ltsg_info {
-  int32_t kind;                /* 0 TSG, 1 L-TSG */
-  double dt_s;                 /* control period */
-  double period_s;             /* the Chief's orbit period */
-  int32_t horizon_steps;       /* steps of one prediction horizon (one period) */
-  double shift_sign;           /* -1: -V-bar (t_back <= 0), +1: +V-bar */
+  int32_t kind;                 /* 0 TSG, 1 L-TSG */
+  double dt_s;                  /* control period */
+  double period_s;              /* the Chief's orbit period */
+  int32_t horizon_steps;        /* steps of one prediction horizon (one period) */
+  double shift_sign;            /* -1: -V-bar (t_back <= 0), +1: +V-bar */
   int64_t max_prediction_steps; /* work bound of one update (0: none) */
   /* The reference mission of the file (the scenario's nominal start), for replays. */
   double deputy0[6];
@@ -89,37 +89,47 @@ typedef struct ltsg_info {
 
 /* Loads a governor file. On failure *out is NULL and `message` (if not NULL) holds the reason,
  * naming the file and the part of it at fault, truncated to message_size - 1 characters. */
-ltsg_status ltsg_governor_create(const char* path, ltsg_governor** out, char* message,
+ltsg_status ltsg_governor_create(const char* path,
+                                 ltsg_governor** out,
+                                 char* message,
                                  size_t message_size);
 /* The same from bytes in memory (the caller keeps them; they are copied into tables). */
-ltsg_status ltsg_governor_create_from_memory(const void* data, size_t size, ltsg_governor** out,
-                                             char* message, size_t message_size);
+ltsg_status ltsg_governor_create_from_memory(
+    const void* data, size_t size, ltsg_governor** out, char* message, size_t message_size);
 void ltsg_governor_destroy(ltsg_governor* governor); /* NULL is allowed */
 
 ltsg_status ltsg_governor_info(const ltsg_governor* governor, ltsg_info* out);
 
 /* The initial shift search at control step `step` (t = step dt from the Chief's epoch). */
-ltsg_status ltsg_governor_initialize(ltsg_governor* governor, int64_t step,
-                                     const double deputy_eci[6], ltsg_initial* out);
+ltsg_status ltsg_governor_initialize(ltsg_governor* governor,
+                                     int64_t step,
+                                     const double deputy_eci[6],
+                                     ltsg_initial* out);
 /* One update at step `step` (call every update period while not finished). A non-finite state
  * is reported as an unverified update, never as an error. */
-ltsg_status ltsg_governor_update(ltsg_governor* governor, int64_t step,
-                                 const double deputy_eci[6], ltsg_update* out);
+ltsg_status ltsg_governor_update(ltsg_governor* governor,
+                                 int64_t step,
+                                 const double deputy_eci[6],
+                                 ltsg_update* out);
 
 double ltsg_governor_shift(const ltsg_governor* governor); /* the shift in force, s */
 int ltsg_governor_finished(const ltsg_governor* governor); /* 1: no more updates needed */
 
 /* The saturated DTLQ control for the shift in force at step `step`, km/s^2 (the controller
  * the governor's predictions assume); also writes the virtual target when `target` is not NULL. */
-ltsg_status ltsg_governor_control(const ltsg_governor* governor, int64_t step,
-                                  const double deputy_eci[6], double u_km_s2[3],
+ltsg_status ltsg_governor_control(const ltsg_governor* governor,
+                                  int64_t step,
+                                  const double deputy_eci[6],
+                                  double u_km_s2[3],
                                   double target_eci[6]);
 /* The Chief's ECI state at step `step`, from the governor's ephemeris table. */
 ltsg_status ltsg_governor_chief(const ltsg_governor* governor, int64_t step, double chief_eci[6]);
 /* The governor's own plant model: the Deputy one control period on under u held (two-body,
  * RK4). For simulations and replays; a flight plant is the vehicle. */
-ltsg_status ltsg_governor_propagate(const ltsg_governor* governor, const double deputy_eci[6],
-                                    const double u_km_s2[3], double next_eci[6]);
+ltsg_status ltsg_governor_propagate(const ltsg_governor* governor,
+                                    const double deputy_eci[6],
+                                    const double u_km_s2[3],
+                                    double next_eci[6]);
 
 const char* ltsg_status_string(ltsg_status status);
 

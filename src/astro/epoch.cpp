@@ -141,8 +141,10 @@ Epoch ParseEpoch(std::string_view text) {
 }
 
 std::string CalendarAfter(const Epoch& epoch, double elapsed_s, int decimals) {
-  if (decimals < 0 || decimals > 9) ::ltsg::internal::ThrowInvalidArgument("decimals must be 0 to 9");
-  if (!std::isfinite(elapsed_s)) ::ltsg::internal::ThrowInvalidArgument("elapsed time must be finite");
+  if (decimals < 0 || decimals > 9)
+    ::ltsg::internal::ThrowInvalidArgument("decimals must be 0 to 9");
+  if (!std::isfinite(elapsed_s))
+    ::ltsg::internal::ThrowInvalidArgument("elapsed time must be finite");
   // Whole days and the seconds into the day, rounded to the digits printed, then carried.
   const double unit = std::pow(10.0, decimals);
   std::int64_t mjd = epoch.mjd;

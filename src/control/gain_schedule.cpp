@@ -35,13 +35,14 @@ GainSchedule::GainSchedule(const astro::ChiefEphemeris& ephemeris,
     Matrix6 S;
     const DareSummary s = SolveDare(d.A_d, d.B_d, Q, R, options.dare, &S, &gains_[i]);
     if (!s.converged()) {
-      ::ltsg::internal::ThrowRuntimeError("gain schedule: DARE at node " + std::to_string(i) + " (phase " +
-                               std::to_string(i * step_s_) + " s) failed: " + s.message);
+      ::ltsg::internal::ThrowRuntimeError("gain schedule: DARE at node " + std::to_string(i) +
+                                          " (phase " + std::to_string(i * step_s_) +
+                                          " s) failed: " + s.message);
     }
     if (s.spectral_radius >= 1.0) {
-      ::ltsg::internal::ThrowRuntimeError("gain schedule: closed loop at node " + std::to_string(i) +
-                               " is not stable (spectral radius " +
-                               std::to_string(s.spectral_radius) + ")");
+      ::ltsg::internal::ThrowRuntimeError("gain schedule: closed loop at node " +
+                                          std::to_string(i) + " is not stable (spectral radius " +
+                                          std::to_string(s.spectral_radius) + ")");
     }
     summary_.max_relative_residual = std::max(summary_.max_relative_residual, s.relative_residual);
     summary_.max_spectral_radius = std::max(summary_.max_spectral_radius, s.spectral_radius);
@@ -71,7 +72,8 @@ GainSchedule::GainSchedule(const GainScheduleOptions& options,
   }
   gains_.resize(static_cast<std::size_t>(n) + 1);
   for (std::size_t i = 0; i < gains_.size(); ++i)
-    gains_[i] = Eigen::Map<const Eigen::Matrix<double, 3, 6, Eigen::RowMajor>>(&node_values[i * 18]);
+    gains_[i] =
+        Eigen::Map<const Eigen::Matrix<double, 3, 6, Eigen::RowMajor>>(&node_values[i * 18]);
 }
 
 GainMatrix GainSchedule::NodeGain(int i) const {

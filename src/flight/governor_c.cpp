@@ -83,8 +83,7 @@ ltsg_status ltsg_governor_create(const char* path,
   return Guard([&] {
     std::FILE* f = std::fopen(path, "rb");
     if (f == nullptr) {
-      Message(message, message_size,
-              std::string(path) + ": cannot open: " + std::strerror(errno));
+      Message(message, message_size, std::string(path) + ": cannot open: " + std::strerror(errno));
       return LTSG_ERROR_IO;
     }
     std::vector<std::uint8_t> bytes;
@@ -101,11 +100,8 @@ ltsg_status ltsg_governor_create(const char* path,
   });
 }
 
-ltsg_status ltsg_governor_create_from_memory(const void* data,
-                                             size_t size,
-                                             ltsg_governor** out,
-                                             char* message,
-                                             size_t message_size) {
+ltsg_status ltsg_governor_create_from_memory(
+    const void* data, size_t size, ltsg_governor** out, char* message, size_t message_size) {
   if (out == nullptr) return LTSG_ERROR_ARGUMENT;
   *out = nullptr;
   if (data == nullptr) {
@@ -206,7 +202,8 @@ ltsg_status ltsg_governor_control(const ltsg_governor* governor,
     return LTSG_ERROR_ARGUMENT;
   const ltsg::flight::FlightGovernor& g = *governor->impl;
   State xv;
-  const ltsg::Vector3 u = g.model().Control(static_cast<long>(step), x, g.governor().t_back_s(), &xv);
+  const ltsg::Vector3 u =
+      g.model().Control(static_cast<long>(step), x, g.governor().t_back_s(), &xv);
   for (int i = 0; i < 3; ++i) u_km_s2[i] = u[i];
   if (target_eci != nullptr)
     for (int i = 0; i < 6; ++i) target_eci[i] = xv[i];

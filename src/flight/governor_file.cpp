@@ -32,7 +32,8 @@ constexpr std::uint32_t kMeta = Tag("META"), kLoop = Tag("LOOP"), kOrbit = Tag("
 
 std::string TagName(std::uint32_t t) {
   std::string s(4, ' ');
-  for (int i = 0; i < 4; ++i) s[static_cast<std::size_t>(i)] = static_cast<char>((t >> (8 * i)) & 0xff);
+  for (int i = 0; i < 4; ++i)
+    s[static_cast<std::size_t>(i)] = static_cast<char>((t >> (8 * i)) & 0xff);
   return s;
 }
 
@@ -97,16 +98,16 @@ void WriteLoop(Writer& w, const governor::ClosedLoopOptions& o) {
   w.F64(o.gains.dare.max_relative_residual);
   const constraints::ConstraintOptions& c = o.constraints;
   w.U32(c.approach == constraints::ApproachSide::kPlusVbar ? 1u : 0u);
-  for (const double v : {c.cone_half_angle_rad, c.u_max_km_s2, c.g1_km, c.g2_1_s, c.g3_km_s,
-                         c.r_contact_km, c.contact_speed_km_s, c.cone_margin_km, c.violation_tol,
-                         c.thrust_rel_tol})
+  for (const double v :
+       {c.cone_half_angle_rad, c.u_max_km_s2, c.g1_km, c.g2_1_s, c.g3_km_s, c.r_contact_km,
+        c.contact_speed_km_s, c.cone_margin_km, c.violation_tol, c.thrust_rel_tol})
     w.F64(v);
 }
 
 void WriteCertificate(Writer& w, const governor::TerminalCertificate::Tables& t) {
   const governor::CertificateOptions& o = t.options;
-  for (const double v : {o.max_shift_s, o.min_shift_s, o.shift_ratio, o.phase_step_s,
-                         o.floor_safety, o.rho_margin})
+  for (const double v :
+       {o.max_shift_s, o.min_shift_s, o.shift_ratio, o.phase_step_s, o.floor_safety, o.rho_margin})
     w.F64(v);
   w.I32(o.check_every_steps);
   const governor::CertificateSummary& s = t.summary;
@@ -140,8 +141,7 @@ void WriteWeights(Writer& w, const learn::NetWeights& n) {
   w.I32(n.hidden);
   w.I32(n.window);
   w.F64(n.bn_eps);
-  for (const Eigen::VectorXd* v : {&n.bn_weight, &n.bn_bias, &n.bn_running_mean,
-                                   &n.bn_running_var})
+  for (const Eigen::VectorXd* v : {&n.bn_weight, &n.bn_bias, &n.bn_running_mean, &n.bn_running_var})
     w.Mat(*v);
   w.Mat(n.weight_ih);
   w.Mat(n.weight_hh);
@@ -230,7 +230,8 @@ class Reader {
   template <typename M>
   bool Mat(M* m, Eigen::Index rows, Eigen::Index cols) {
     const std::uint32_t r = U32(), c = U32();
-    if (!ok_ || r != rows || c != cols) return ok_ = false;
+    if (!ok_ || static_cast<Eigen::Index>(r) != rows || static_cast<Eigen::Index>(c) != cols)
+      return ok_ = false;
     if (!Need(static_cast<std::size_t>(r) * c * 8)) return false;
     m->resize(rows, cols);
     for (Eigen::Index i = 0; i < rows; ++i)
@@ -292,10 +293,11 @@ bool ReadLoop(Reader& r, governor::ClosedLoopOptions* o) {
   o->gains.dare.max_relative_residual = r.F64();
   constraints::ConstraintOptions& c = o->constraints;
   const std::uint32_t side = r.U32();
-  c.approach = side == 1 ? constraints::ApproachSide::kPlusVbar : constraints::ApproachSide::kMinusVbar;
-  for (double* v : {&c.cone_half_angle_rad, &c.u_max_km_s2, &c.g1_km, &c.g2_1_s, &c.g3_km_s,
-                    &c.r_contact_km, &c.contact_speed_km_s, &c.cone_margin_km, &c.violation_tol,
-                    &c.thrust_rel_tol})
+  c.approach =
+      side == 1 ? constraints::ApproachSide::kPlusVbar : constraints::ApproachSide::kMinusVbar;
+  for (double* v :
+       {&c.cone_half_angle_rad, &c.u_max_km_s2, &c.g1_km, &c.g2_1_s, &c.g3_km_s, &c.r_contact_km,
+        &c.contact_speed_km_s, &c.cone_margin_km, &c.violation_tol, &c.thrust_rel_tol})
     *v = r.F64();
   return r.ok() && side <= 1 && o->mu_km3_s2 > 0.0 && o->dt_s > 0.0 && o->table_step_s > 0.0 &&
          o->substeps >= 1 && AllFinite({o->mu_km3_s2, o->dt_s, o->table_step_s}) &&
@@ -320,12 +322,11 @@ bool ReadCertificate(Reader& r, governor::TerminalCertificate::Tables* t) {
   for (double* v : {&t->shift_sign, &t->r_cap, &t->radius_at_zero, &t->log_ratio}) *v = r.F64();
   const std::uint32_t n = r.U32();
   if (!r.Values(n, astro::TablePrecision::kDouble, &t->radius)) return false;
-  bool ok = r.ok() && o.min_shift_s > 0.0 && o.max_shift_s > o.min_shift_s &&
-            o.shift_ratio > 1.0 && o.phase_step_s > 0.0 && o.floor_safety >= 1.0 &&
-            o.rho_margin >= 0.0 && o.check_every_steps >= 1 &&
-            (t->shift_sign == 1.0 || t->shift_sign == -1.0) && t->S.allFinite() &&
-            AllFinite({t->r_cap, t->radius_at_zero, t->log_ratio}) && t->r_cap >= 0.0 &&
-            t->radius_at_zero >= 0.0 && (!s.available || t->log_ratio > 0.0);
+  bool ok = r.ok() && o.min_shift_s > 0.0 && o.max_shift_s > o.min_shift_s && o.shift_ratio > 1.0 &&
+            o.phase_step_s > 0.0 && o.floor_safety >= 1.0 && o.rho_margin >= 0.0 &&
+            o.check_every_steps >= 1 && (t->shift_sign == 1.0 || t->shift_sign == -1.0) &&
+            t->S.allFinite() && AllFinite({t->r_cap, t->radius_at_zero, t->log_ratio}) &&
+            t->r_cap >= 0.0 && t->radius_at_zero >= 0.0 && (!s.available || t->log_ratio > 0.0);
   for (const double x : t->radius) ok = ok && std::isfinite(x) && x >= 0.0;
   return ok;
 }
@@ -357,8 +358,7 @@ bool ReadWeights(Reader& r, learn::NetWeights* n) {
   n->hidden = r.I32();
   n->window = r.I32();
   n->bn_eps = r.F64();
-  for (Eigen::VectorXd* v : {&n->bn_weight, &n->bn_bias, &n->bn_running_mean,
-                             &n->bn_running_var})
+  for (Eigen::VectorXd* v : {&n->bn_weight, &n->bn_bias, &n->bn_running_mean, &n->bn_running_var})
     r.AnyMat(v, kMaxValues);
   r.AnyMat(&n->weight_ih, kMaxValues);
   r.AnyMat(&n->weight_hh, kMaxValues);
@@ -444,9 +444,9 @@ std::vector<std::uint8_t> EncodeGovernorFile(const governor::ClosedLoopModel& mo
                                              const GovernorFileSettings& s) {
   LTSG_CHECK_ARG(s.kind != GovernorKind::kLtsg || s.predictor != nullptr,
                  "an L-TSG governor file needs its predictor model");
-  LTSG_CHECK_ARG(s.options.tsg.verification != governor::Verification::kCertified ||
-                     certificate != nullptr,
-                 "certified verification needs the certificate");
+  LTSG_CHECK_ARG(
+      s.options.tsg.verification != governor::Verification::kCertified || certificate != nullptr,
+      "certified verification needs the certificate");
   s.options.Validate();
   std::vector<std::pair<std::uint32_t, std::vector<std::uint8_t>>> sections;
   auto section = [&](std::uint32_t tag, auto&& fill) {
@@ -486,10 +486,9 @@ std::vector<std::uint8_t> EncodeGovernorFile(const governor::ClosedLoopModel& mo
     w.I64(s.mission.total_steps);
   });
   if (s.kind == GovernorKind::kLtsg)
-    section(kPredictor,
-            [&](Writer& w) {
-              WritePredictor(w, *s.predictor, s.inference_precision, s.portable_inference);
-            });
+    section(kPredictor, [&](Writer& w) {
+      WritePredictor(w, *s.predictor, s.inference_precision, s.portable_inference);
+    });
 
   Writer body;
   for (auto& [tag, bytes] : sections) {
@@ -553,7 +552,7 @@ std::unique_ptr<FlightGovernor> FlightGovernor::Load(const std::uint8_t* data,
   governor::HybridOptions options;
   std::optional<learn::PredictorModel> predictor;
   learn::InferenceOptions inference;
-  std::uint32_t seen = 0;  // bit per required section
+  std::uint32_t seen = 0;                    // bit per required section
   std::size_t file_bytes[4] = {0, 0, 0, 0};  // ephemeris, gains, certificate, network
 
   Reader body(data + kHeaderBytes, size - kHeaderBytes);
@@ -579,8 +578,8 @@ std::unique_ptr<FlightGovernor> FlightGovernor::Load(const std::uint8_t* data,
       ok = ReadLoop(r, &loop);
       seen |= 2u;
     } else if (tag == kOrbit) {
-      for (double* v : {&chief.a_km, &chief.e, &chief.i_rad, &chief.raan_rad, &chief.argp_rad,
-                        &chief.nu_rad})
+      for (double* v :
+           {&chief.a_km, &chief.e, &chief.i_rad, &chief.raan_rad, &chief.argp_rad, &chief.nu_rad})
         *v = r.F64();
       ok = r.ok() && chief.a_km > 0.0 && chief.e >= 0.0 && chief.e < 1.0 &&
            AllFinite({chief.i_rad, chief.raan_rad, chief.argp_rad, chief.nu_rad});
@@ -626,11 +625,13 @@ std::unique_ptr<FlightGovernor> FlightGovernor::Load(const std::uint8_t* data,
       continue;  // a section this version does not know: skipped (docs/flight.md)
     }
     if (!ok || !r.done())
-      return fail(name + ": " + (why.empty() ? (ok ? std::string("longer than its contents")
-                                                    : std::string("malformed or out of range"))
-                                             : why));
+      return fail(name + ": " +
+                  (why.empty() ? (ok ? std::string("longer than its contents")
+                                     : std::string("malformed or out of range"))
+                               : why));
   }
-  if (!body.ok() || !body.done()) return fail("sections: the file has bytes after its last section");
+  if (!body.ok() || !body.done())
+    return fail("sections: the file has bytes after its last section");
   static const char* kRequired[] = {"META", "LOOP", "ORBT", "EPHM", "GAIN", "GOVR", "MISN"};
   for (int b = 0; b < 7; ++b)
     if ((seen & (1u << b)) == 0) return fail(std::string("section ") + kRequired[b] + ": missing");
@@ -649,7 +650,7 @@ std::unique_ptr<FlightGovernor> FlightGovernor::Load(const std::uint8_t* data,
       return fail("section GAIN: node step " + std::to_string(gain_step) +
                   " s differs from the ephemeris' " + std::to_string(eph->step_s()) + " s");
     auto gains = std::make_shared<const control::GainSchedule>(loop.gains, gain_n, eph->step_s(),
-                                                                gain_values, gain_p);
+                                                               gain_values, gain_p);
     g->model_ = std::make_unique<governor::ClosedLoopModel>(loop, eph, gains);
     g->options_ = options;
     if (cert) g->certificate_ = std::make_unique<governor::TerminalCertificate>(std::move(*cert));
@@ -658,8 +659,8 @@ std::unique_ptr<FlightGovernor> FlightGovernor::Load(const std::uint8_t* data,
       g->governor_ = std::make_unique<governor::HybridGovernor>(*g->model_, *g->predictor_, options,
                                                                 g->certificate_.get());
     } else {
-      g->governor_ = std::make_unique<governor::TsgGovernor>(*g->model_, options.tsg,
-                                                             g->certificate_.get());
+      g->governor_ =
+          std::make_unique<governor::TsgGovernor>(*g->model_, options.tsg, g->certificate_.get());
     }
 #if defined(__cpp_exceptions)
   } catch (const std::exception& e) {
@@ -671,8 +672,8 @@ std::unique_ptr<FlightGovernor> FlightGovernor::Load(const std::uint8_t* data,
   const control::GainSchedule& k = g->model_->gains();
   g->footprint_.push_back({"ephemeris", Detail(e.size() + 1, "nodes x 9", e.precision()),
                            file_bytes[0], e.table_bytes()});
-  g->footprint_.push_back({"gains", Detail(k.size() + 1, "nodes x 18", k.precision()),
-                           file_bytes[1], k.table_bytes()});
+  g->footprint_.push_back(
+      {"gains", Detail(k.size() + 1, "nodes x 18", k.precision()), file_bytes[1], k.table_bytes()});
   if (g->certificate_) {
     const std::size_t n = g->certificate_->tables().radius.size();
     g->footprint_.push_back({"certificate", std::to_string(n) + " shift nodes + S, double",

@@ -40,9 +40,9 @@ ClosedLoopModel::ClosedLoopModel(const ClosedLoopOptions& options,
   options.Validate();
   options_.gains.dt_s = options.dt_s;
   LTSG_CHECK_ARG(ephemeris_ != nullptr && gains_ != nullptr, "closed loop: tables missing");
-  LTSG_CHECK_ARG(gains_->size() == ephemeris_->size() &&
-                     gains_->node_step_s() == ephemeris_->step_s(),
-                 "closed loop: the gain table and the ephemeris must share one node grid");
+  LTSG_CHECK_ARG(
+      gains_->size() == ephemeris_->size() && gains_->node_step_s() == ephemeris_->step_s(),
+      "closed loop: the gain table and the ephemeris must share one node grid");
   horizon_steps_ = static_cast<int>(std::ceil(ephemeris_->period_s() / dt_s_));
 }
 

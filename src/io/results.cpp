@@ -107,8 +107,9 @@ std::string TrajectoryCsv(const sim::MissionResult& r) {
 }
 
 std::string DecisionsCsv(const sim::MissionResult& r) {
-  std::string out = "step,t_back_s,termination,learned,bisection,unverified,budget_limited,"
-                    "predictions,steps\n";
+  std::string out =
+      "step,t_back_s,termination,learned,bisection,unverified,budget_limited,"
+      "predictions,steps\n";
   char line[256];
   const governor::InitialShiftSummary& i = r.initial_shift;
   std::snprintf(line, sizeof line, "0,%.17g,initial,%s,0,%d,0,%d,%ld\n", i.t_back_s,

@@ -124,7 +124,7 @@ class FlushSubnormals {
 
 template <typename T>
 LTSG_INLINE void Forward(LstmPlan<T>* p, const double* x, int steps, double* h_out) {
-  const FlushSubnormals flush;
+  [[maybe_unused]] const FlushSubnormals flush;
   const int f = p->features, h = p->hidden;
   T* __restrict in = p->input.data();
   T* __restrict c = p->c.data();

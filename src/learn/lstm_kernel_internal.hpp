@@ -25,7 +25,11 @@ class AlignedArray {
   explicit AlignedArray(std::size_t n) : n_(n) {
     const std::size_t bytes = ((n * sizeof(T) + 63) / 64) * 64;
     p_.reset(static_cast<T*>(std::aligned_alloc(64, bytes == 0 ? 64 : bytes)));
+#if defined(__cpp_exceptions)
     if (!p_) throw std::bad_alloc();
+#else
+    if (!p_) std::abort();  // built without exceptions (docs/flight.md)
+#endif
     for (std::size_t i = 0; i < n; ++i) p_.get()[i] = T(0);
   }
   T* data() { return p_.get(); }

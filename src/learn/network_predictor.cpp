@@ -54,14 +54,15 @@ NetworkPredictor::NetworkPredictor(const PredictorModel& model, const InferenceO
       max_window_(model.max_window()) {
   for (const PhaseModel& p : model_.phases) {
     if (p.weights.features != features_)
-      ::ltsg::internal::ThrowInvalidArgument("NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) +
-                                  " has " + std::to_string(p.weights.features) +
-                                  " input features, the feature set has " +
-                                  std::to_string(features_));
+      ::ltsg::internal::ThrowInvalidArgument(
+          "NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) + " has " +
+          std::to_string(p.weights.features) + " input features, the feature set has " +
+          std::to_string(features_));
     if (p.weights.architecture == Architecture::kMlp && p.weights.window != p.spec.window)
-      ::ltsg::internal::ThrowInvalidArgument("NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) +
-                                  " is an MLP over " + std::to_string(p.weights.window) +
-                                  " samples, its window is " + std::to_string(p.spec.window));
+      ::ltsg::internal::ThrowInvalidArgument(
+          "NetworkPredictor: phase " + std::string(ToString(p.spec.kind)) + " is an MLP over " +
+          std::to_string(p.weights.window) + " samples, its window is " +
+          std::to_string(p.spec.window));
     nets_.emplace_back(p.weights, inference);
   }
   history_.assign(static_cast<std::size_t>(max_window_) * static_cast<std::size_t>(features_), 0.0);

@@ -6,8 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "ltsg/common/random.hpp"
 #include "ltsg/common/check.hpp"
+#include "ltsg/common/random.hpp"
 
 namespace ltsg::learn {
 

@@ -64,8 +64,9 @@ std::vector<std::uint8_t> EncodeGovernorFile(const governor::ClosedLoopModel& mo
                                              const governor::TerminalCertificate* certificate,
                                              const GovernorFileSettings& settings);
 
-/// A governor loaded from a file (FlightGovernor::Load): it owns its model, certificate, predictor and governor, and
-/// allocates nothing after Load (Initialize aside, which writes a message when infeasible).
+/// A governor loaded from a file (FlightGovernor::Load): it owns its model, certificate, predictor
+/// and governor, and allocates nothing after Load (Initialize aside, which writes a message when
+/// infeasible).
 class FlightGovernor {
  public:
   /// Parses and checks `size` bytes (magic, version, size, CRC-32, every section's length,
