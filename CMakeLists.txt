@@ -133,6 +133,7 @@ endforeach()
 # Relocatable: the prefix is found from the .pc file's own directory.
 file(RELATIVE_PATH LTSG_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(cmake/ltsg-governor.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc @ONLY)
+configure_file(cmake/ltsg-flight.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltsg-flight.pc @ONLY)
 # ...and for the whole library (ltsg.pc): the modules in link order, dependents first.
 set(LTSG_PC_LIBS "")
 foreach(_m run io record config digest mpc flight learn sim governor constraints control astro common)
@@ -140,7 +141,8 @@ foreach(_m run io record config digest mpc flight learn sim governor constraints
 endforeach()
 string(STRIP "${LTSG_PC_LIBS}" LTSG_PC_LIBS)
 configure_file(cmake/ltsg.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ltsg.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc ${CMAKE_CURRENT_BINARY_DIR}/ltsg.pc
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsg-governor.pc ${CMAKE_CURRENT_BINARY_DIR}/ltsg-flight.pc
+              ${CMAKE_CURRENT_BINARY_DIR}/ltsg.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT devel)
 configure_package_config_file(cmake/ltsgConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake

@@ -76,7 +76,7 @@ test-sanitize: deps
 	cmake --build $(SAN_DIR) --parallel $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LTSG_TEST_SCALE=0.1 GTEST_FILTER='-*.Mpirun*' ctest --test-dir $(SAN_DIR) \
-	  --output-on-failure --parallel $(JOBS) --timeout 1800 -LE 'install|browser|python'
+	  --output-on-failure --parallel $(JOBS) --timeout 1800 -LE 'install|browser|python|cross'
 
 # libFuzzer smoke run (clang 14): each target for FUZZ_SECONDS on a copy of the seed corpus.
 FUZZ_DIR ?= build-fuzz

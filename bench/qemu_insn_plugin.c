@@ -77,7 +77,7 @@ static void on_syscall(qemu_plugin_id_t id,
   }
 }
 
-static void on_exit(qemu_plugin_id_t id, void* p) {
+static void at_exit(qemu_plugin_id_t id, void* p) {
   (void)id, (void)p;
   FILE* f = fopen(g_out, "w");
   if (f == NULL) return;
@@ -95,6 +95,6 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
     if (strncmp(argv[i], "out=", 4) == 0) snprintf(g_out, sizeof g_out, "%s", argv[i] + 4);
   qemu_plugin_register_vcpu_tb_trans_cb(id, on_tb);
   qemu_plugin_register_vcpu_syscall_cb(id, on_syscall);
-  qemu_plugin_register_atexit_cb(id, on_exit, NULL);
+  qemu_plugin_register_atexit_cb(id, at_exit, NULL);
   return 0;
 }

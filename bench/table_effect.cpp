@@ -7,11 +7,13 @@
 // the largest difference, violations of the executed trajectory, docked runs, delta-V.
 //
 //   ltsg_table_effect SCENARIO [--governor tsg|ltsg] [--runs 100] [--seed 1]
+//                     [--variants "gains single,step x2"]  (default: all)
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,10 +46,12 @@ int main(int argc, char** argv) {
   std::string governor = "tsg";
   int runs = 100;
   std::uint64_t seed = 1;
+  std::string only;
   for (int i = 2; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--governor") == 0) governor = argv[i + 1];
     if (std::strcmp(argv[i], "--runs") == 0) runs = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--seed") == 0) seed = std::strtoull(argv[i + 1], nullptr, 10);
+    if (std::strcmp(argv[i], "--variants") == 0) only = argv[i + 1];
   }
   const config::Scenario sc = io::LoadScenario(argv[1], {});
   const run::ScenarioModel plant(sc);
@@ -69,6 +73,11 @@ int main(int argc, char** argv) {
   add("step x2", P::kDouble, P::kDouble, 2 * base);
   add("step x4", P::kDouble, P::kDouble, 4 * base);
   add("step x8", P::kDouble, P::kDouble, 8 * base);
+  if (!only.empty())
+    std::erase_if(variants, [&](const Variant& v) {
+      return v.name != "default" &&
+             ("," + only + ",").find("," + v.name + ",") == std::string::npos;
+    });
 
   std::vector<sim::DispersedStart> starts;
   for (int r = 0; r < runs; ++r)
@@ -83,6 +92,7 @@ int main(int argc, char** argv) {
     const governor::TerminalCertificate cert(model, sc.certificate);
     long changed = 0, updates = 0, violations = 0, docked = 0;
     double largest = 0.0, dv = 0.0;
+    double worst_h1 = -std::numeric_limits<double>::infinity(), worst_h3 = worst_h1;
     for (int r = 0; r < runs; ++r) {
       const run::GovernorInstance g = run::MakeGovernor(governor, sc, model, &cert, pmp);
       sim::MissionOptions mo = run::MissionOptionsOf(sc, seed, static_cast<std::uint64_t>(r));
@@ -92,6 +102,8 @@ int main(int argc, char** argv) {
       violations += m.violations;
       docked += m.contact_time_s ? 1 : 0;
       dv += m.delta_v_km_s;
+      if (m.max_h1) worst_h1 = std::max(worst_h1, *m.max_h1);
+      if (m.max_h3_km_s) worst_h3 = std::max(worst_h3, *m.max_h3_km_s);
       auto& ref = reference[static_cast<std::size_t>(r)];
       if (v.name == "default") {
         ref = m.updates;

@@ -11,6 +11,7 @@
 # governor file exported with --inference-isa portable runs the portable kernel everywhere.
 cmake_minimum_required(VERSION 3.22)
 project(ltsg_flight LANGUAGES C CXX)
+set(CMAKE_CXX_EXTENSIONS OFF)
 
 get_filename_component(LTSG_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 include(${LTSG_ROOT}/cmake/governor_sources.cmake)

@@ -21,6 +21,7 @@ packages=(
   python3-mypy                      # make test type-checks the Python API's stubs
   chromium                          # the report test opens report.html in a headless browser
   coinor-libclp-dev                 # the MPC peer's LP solver (ltsg::mpc, docs/peers.md)
+  g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user  # flight targets, run under qemu (docs/flight.md)
 )
 
 missing=()

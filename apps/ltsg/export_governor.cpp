@@ -47,7 +47,7 @@ Runner AddExportGovernorCommand(CLI::App& app) {
   app.add_option("--models", args->models,
                  "Model directory of ltsg (default: learning.models_dir, else models/<scenario>)");
   app.add_option("--ephemeris-precision", args->ephemeris_precision,
-                 "double or single: how the Chief ephemeris table is held (docs/flight.md)")
+                 "double (single is refused: measured unsafe, docs/flight.md)")
       ->capture_default_str();
   app.add_option("--gains-precision", args->gains_precision,
                  "double or single: how the gain table is held")
@@ -68,6 +68,13 @@ Runner AddExportGovernorCommand(CLI::App& app) {
     o.governor = args->governor;
     o.models_dir = args->models;
     o.ephemeris_precision = PrecisionOf(args->ephemeris_precision, "--ephemeris-precision");
+    // Measured (docs/flight.md, "Memory"): float32 holds the Chief to ~0.4 m, and against the true
+    // Chief the plant violated a constraint at 1166 steps of 100 LEO runs.
+    if (o.ephemeris_precision == astro::TablePrecision::kSingle)
+      throw InputError("--ephemeris-precision", "single",
+                       "a single-precision ephemeris is not safe: it holds the Chief to ~0.4 m "
+                       "and the plant violated the constraints in LEO (docs/flight.md, "
+                       "\"Memory\"); use --gains-precision single or --table-step instead");
     o.gains_precision = PrecisionOf(args->gains_precision, "--gains-precision");
     o.table_step_s = args->table_step_s;
     if (args->inference_isa != "best" && args->inference_isa != "portable")

@@ -120,7 +120,7 @@ ltsg_status ltsg_governor_info(const ltsg_governor* governor, ltsg_info* out) {
   if (governor == nullptr || out == nullptr) return LTSG_ERROR_ARGUMENT;
   const ltsg::flight::FlightGovernor& g = *governor->impl;
   const ltsg::governor::ClosedLoopModel& m = g.model();
-  std::memset(out, 0, sizeof *out);
+  *out = ltsg_info{};
   out->kind = g.kind() == ltsg::flight::GovernorKind::kLtsg ? 1 : 0;
   out->dt_s = m.dt_s();
   out->period_s = m.period_s();
@@ -144,7 +144,7 @@ ltsg_status ltsg_governor_initialize(ltsg_governor* governor,
   return Guard([&] {
     const ltsg::governor::InitialShiftSummary s =
         governor->impl->governor().Initialize(static_cast<long>(step), x);
-    std::memset(out, 0, sizeof *out);
+    *out = ltsg_initial{};
     out->feasible = s.feasible ? 1 : 0;
     out->learned = s.learned ? 1 : 0;
     out->t_back_s = s.feasible ? s.t_back_s : 0.0;

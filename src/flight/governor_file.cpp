@@ -18,7 +18,6 @@ namespace {
 constexpr std::array<char, 8> kMagic = {'L', 'T', 'S', 'G', 'G', 'O', 'V', '\0'};
 constexpr std::uint32_t kEndianMarker = 0x01020304u;
 constexpr std::size_t kHeaderBytes = 32;
-constexpr std::size_t kSectionHeaderBytes = 16;
 
 constexpr std::uint32_t Tag(const char (&t)[5]) {
   return static_cast<std::uint32_t>(static_cast<unsigned char>(t[0])) |

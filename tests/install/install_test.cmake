@@ -51,6 +51,37 @@ run(${CXX} -std=c++20 -O2 ${SOURCE_DIR}/examples/governor_only.cpp ${pc}
 run(${WORK_DIR}/governor_only_pc)
 expect_governor_only(${WORK_DIR}/governor_only_pc "")
 
+# 2a. The C99 flight example (examples/c) against the flight component, with CMake and with
+#     pkg-config (ltsg-flight.pc): it decides as the installed ltsg simulate does.
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/flight_c -DFLIGHT_C=ON
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${CONFIG})
+if(run_output MATCHES "HDF5|tomlplusplus|nlohmann|fmt")
+  message(FATAL_ERROR "the flight component looked for more than Eigen:\n${run_output}")
+endif()
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/flight_c --parallel 2)
+find_program(CC NAMES cc gcc REQUIRED)
+execute_process(COMMAND pkg-config --cflags --libs ltsg-flight OUTPUT_VARIABLE pc_flight
+                RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "pkg-config ltsg-flight failed (${rc})")
+endif()
+separate_arguments(pc_flight UNIX_COMMAND "${pc_flight}")
+run(${CC} -std=c99 -Wall -Werror -O2 ${SOURCE_DIR}/examples/c/fly_mission.c ${pc_flight}
+    -o ${WORK_DIR}/fly_mission_pc)
+run(${prefix}/bin/ltsg export-governor ${prefix}/share/ltsg/scenarios/leo.toml --governor ltsg
+    --out ${WORK_DIR}/run/leo-ltsg.bin --quiet)
+run(${prefix}/bin/ltsg simulate ${prefix}/share/ltsg/scenarios/leo.toml --governor ltsg --quiet
+    --out ${WORK_DIR}/run/flight_leo)
+file(READ ${WORK_DIR}/run/flight_leo/decisions.csv _expected)
+foreach(_fly ${WORK_DIR}/flight_c/fly_mission ${WORK_DIR}/fly_mission_pc)
+  expect_governor_only(${_fly} "")
+  run(${_fly} ${WORK_DIR}/run/leo-ltsg.bin ${WORK_DIR}/run/flight_c.csv)
+  file(READ ${WORK_DIR}/run/flight_c.csv _got)
+  if(NOT _got STREQUAL _expected)
+    message(FATAL_ERROR "${_fly}: decisions differ from the installed ltsg simulate's")
+  endif()
+endforeach()
+
 # 2b. A full client through pkg-config (ltsg.pc): every module and its libraries.
 execute_process(COMMAND pkg-config --cflags --libs ltsg OUTPUT_VARIABLE pc_full
                 RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
