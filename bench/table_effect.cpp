@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
   std::vector<std::vector<governor::UpdateSummary>> reference(static_cast<std::size_t>(runs));
   fmt::print(
       "| tables | memory (eph + gains) | updates changed | largest shift change (s) | "
-      "violations | docked | delta-V / default |\n|---|---|---|---|---|---|---|\n");
+      "violating steps | worst h1, h3 (> 0: violated) | docked | delta-V / default |\n"
+      "|---|---|---|---|---|---|---|---|\n");
   double dv_default = 0.0;
   for (const Variant& v : variants) {
     const governor::ClosedLoopModel model = run::ExportedModelOf(sc, v.options);
@@ -122,10 +123,10 @@ int main(int argc, char** argv) {
     }
     if (v.name == "default") dv_default = dv;
     fmt::print(
-        "| {} | {:.2f} MB | {} | {:.3g} | {} | {}/{} | {:.4f} |\n", v.name,
+        "| {} | {:.2f} MB | {} | {:.3g} | {} | {:.2g}, {:.2g} | {}/{} | {:.4f} |\n", v.name,
         static_cast<double>(model.ephemeris().table_bytes() + model.gains().table_bytes()) / 1e6,
         v.name == "default" ? std::string("-") : fmt::format("{} of {}", changed, updates), largest,
-        violations, docked, runs, dv / dv_default);
+        violations, worst_h1, worst_h3, docked, runs, dv / dv_default);
     std::fflush(stdout);
   }
   return 0;

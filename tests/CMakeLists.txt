@@ -128,12 +128,15 @@ set_tests_properties(Layering.EveryIncludeIsWithinTheModulesDependencies PROPERT
 
 # The flight profile (docs/flight.md): the C99 example against the in-tree library, its decisions
 # against ltsg simulate's, and the ARM builds under qemu-user against x86-64's.
-add_executable(fly_mission ${PROJECT_SOURCE_DIR}/examples/c/fly_mission.c)
-set_target_properties(fly_mission PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-                      C_EXTENSIONS OFF)
-target_compile_options(fly_mission PRIVATE -Wall -Wextra -Werror)
-target_link_libraries(fly_mission PRIVATE ltsg::flight)
-ltsg_apply_sanitizers(fly_mission)
+# A C99 program of examples/ on the flight component, built as flight users build it.
+function(ltsg_add_c_example name source)
+  add_executable(${name} ${PROJECT_SOURCE_DIR}/examples/${source})
+  set_target_properties(${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
+  target_link_libraries(${name} PRIVATE ltsg::flight)
+  ltsg_apply_sanitizers(${name})
+endfunction()
+ltsg_add_c_example(fly_mission c/fly_mission.c)
 if(TARGET ltsg_cli)
   add_test(NAME flight.c_example_matches_simulate
            COMMAND ${CMAKE_COMMAND} -DLTSG=$<TARGET_FILE:ltsg_cli> -DFLY=$<TARGET_FILE:fly_mission>
@@ -158,12 +161,7 @@ if(TARGET ltsg_cli)
   endforeach()
 endif()
 # The cFS-style application skeleton with its desktop shim (examples/cfs).
-add_executable(ltsg_gov_app ${PROJECT_SOURCE_DIR}/examples/cfs/ltsg_gov_app.c)
-set_target_properties(ltsg_gov_app PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-                      C_EXTENSIONS OFF)
-target_compile_options(ltsg_gov_app PRIVATE -Wall -Wextra -Werror)
-target_link_libraries(ltsg_gov_app PRIVATE ltsg::flight)
-ltsg_apply_sanitizers(ltsg_gov_app)
+ltsg_add_c_example(ltsg_gov_app cfs/ltsg_gov_app.c)
 if(TARGET ltsg_cli)
   add_test(NAME flight.cfs_app_skeleton_docks
            COMMAND ${CMAKE_COMMAND} -E env sh -c

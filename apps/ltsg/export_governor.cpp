@@ -5,6 +5,7 @@
 
 #include <fmt/core.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <string_view>
 
@@ -86,6 +87,13 @@ Runner AddExportGovernorCommand(CLI::App& app) {
     if (std::filesystem::exists(out) && io::ReadTextFile(out).rfind("LTSGGOV", 0) != 0)
       throw InputError(out, "--out",
                        "holds a file that is not a governor file; choose another --out");
+    if (o.table_step_s != 0.0 && o.table_step_s != scenario.closed_loop.table_step_s)
+      std::fprintf(stderr,
+                   "ltsg: warning: --table-step %g s: the governor predicts on tables coarser than "
+                   "the plant's; the TSG rides the constraints' boundary, so a plant on the exact "
+                   "tables can exceed it by the interpolation error (LEO, 100 runs: x2 none, x4 "
+                   "7 steps by 1e-10, x8 60 steps by 2e-8 of h1: docs/flight.md, \"Memory\")\n",
+                   o.table_step_s);
     const run::ExportedGovernor g = run::ExportGovernor(scenario, o);
     const auto parent = std::filesystem::path(out).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);

@@ -52,36 +52,16 @@ class ChiefEphemeris {
 
   /// Returns the interpolated ECI state at a location. Allocates nothing.
   State Interpolate(Location loc) const {
-    if (precision_ == TablePrecision::kSingle) return InterpolateSingle(loc);
-    // Each node stores [r, v, a] contiguously, so [r, v] and [v, a] are overlapping 6-vectors:
-    // x = h00 [r;v]_a + h10 [v;a]_a + h01 [r;v]_b + h11 [v;a]_b (vectorizes).
-    const double* a = nodes_[loc.index].x;
-    const double* b = nodes_[loc.index + 1].x;
-    const double f = loc.frac;
-    const double g = 1.0 - f;
-    const double h00 = (1.0 + 2.0 * f) * g * g;
-    const double h10 = f * g * g * step_s_;
-    const double h01 = f * f * (3.0 - 2.0 * f);
-    const double h11 = -f * f * g * step_s_;
-    using Map6 = Eigen::Map<const State>;
-    return h00 * Map6(a) + h10 * Map6(a + 3) + h01 * Map6(b) + h11 * Map6(b + 3);
-  }
-
-  /// The single-precision table: widened to double node by node, then the same formula.
-  State InterpolateSingle(Location loc) const {
-    double a[9], b[9];
-    for (int k = 0; k < 9; ++k) {
-      a[k] = single_[static_cast<std::size_t>(loc.index) * 9 + static_cast<std::size_t>(k)];
-      b[k] = single_[static_cast<std::size_t>(loc.index + 1) * 9 + static_cast<std::size_t>(k)];
+    if (precision_ == TablePrecision::kSingle) {  // widened to double node by node
+      double a[9], b[9];
+      const float* p = single_.data() + static_cast<std::size_t>(loc.index) * 9;
+      for (int k = 0; k < 9; ++k) {
+        a[k] = p[k];
+        b[k] = p[9 + k];
+      }
+      return Hermite(a, b, loc.frac);
     }
-    const double f = loc.frac;
-    const double g = 1.0 - f;
-    const double h00 = (1.0 + 2.0 * f) * g * g;
-    const double h10 = f * g * g * step_s_;
-    const double h01 = f * f * (3.0 - 2.0 * f);
-    const double h11 = -f * f * g * step_s_;
-    using Map6 = Eigen::Map<const State>;
-    return h00 * Map6(a) + h10 * Map6(a + 3) + h01 * Map6(b) + h11 * Map6(b + 3);
+    return Hermite(nodes_[loc.index].x, nodes_[loc.index + 1].x, loc.frac);
   }
 
   /// Returns the interpolated ECI state at time t_s.
@@ -105,6 +85,18 @@ class ChiefEphemeris {
   struct Node {
     double x[9];  // r km, v km/s, a km/s^2
   };
+  // Cubic Hermite between nodes a and b at fraction f. Each node stores [r, v, a] contiguously,
+  // so [r, v] and [v, a] are overlapping 6-vectors:
+  // x = h00 [r;v]_a + h10 [v;a]_a + h01 [r;v]_b + h11 [v;a]_b (vectorizes).
+  State Hermite(const double* a, const double* b, double f) const {
+    const double g = 1.0 - f;
+    const double h00 = (1.0 + 2.0 * f) * g * g;
+    const double h10 = f * g * g * step_s_;
+    const double h01 = f * f * (3.0 - 2.0 * f);
+    const double h11 = -f * f * g * step_s_;
+    using Map6 = Eigen::Map<const State>;
+    return h00 * Map6(a) + h10 * Map6(a + 3) + h01 * Map6(b) + h11 * Map6(b + 3);
+  }
   KeplerOrbit orbit_;
   int n_;
   double step_s_;
