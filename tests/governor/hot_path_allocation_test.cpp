@@ -4,7 +4,9 @@
 // the global operator new to count heap allocations while the code under test runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <memory>
@@ -16,8 +18,10 @@
 #include "ltsg/governor/hybrid_governor.hpp"
 #include "ltsg/governor/prediction.hpp"
 #include "ltsg/governor/shift_governor.hpp"
+#include "ltsg/governor_c.h"
 #include "ltsg/io/model_file.hpp"
 #include "ltsg/learn/network_predictor.hpp"
+#include "ltsg/run/export_governor.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/dispersion.hpp"
 #include "testing/fixtures.hpp"
@@ -97,6 +101,45 @@ TEST(HotPath, TsgUpdatesAllocateNothing) {
   EXPECT_EQ(n, 0);
   EXPECT_GE(gov.t_back_s(), t0);
   EXPECT_GT(extension_steps, 0);  // the kept shift's prediction was followed too
+}
+
+// The C API on a governor file (docs/flight.md): after create and initialize, the loop's calls
+// (update, control, shift, finished, propagate) allocate nothing, TSG and L-TSG.
+TEST(HotPath, TheCInterfacesLoopAllocatesNothing) {
+  for (const char* name : {"tsg", "ltsg"}) {
+    run::ExportGovernorOptions o;
+    o.governor = name;
+    const std::vector<std::uint8_t> file =
+        run::ExportGovernor(testing::ShippedScenario("leo"), o).bytes;
+    ltsg_governor* g = nullptr;
+    char message[256];
+    ASSERT_EQ(
+        ltsg_governor_create_from_memory(file.data(), file.size(), &g, message, sizeof message),
+        LTSG_OK)
+        << message;
+    ltsg_info info;
+    ltsg_governor_info(g, &info);
+    double x[6], next[6], u[3];
+    std::copy(info.deputy0, info.deputy0 + 6, x);
+    ltsg_initial init;
+    ASSERT_EQ(ltsg_governor_initialize(g, 0, x, &init), LTSG_OK);
+    ASSERT_TRUE(init.feasible);
+    long updates = 0;
+    const long n = Allocations([&] {
+      for (std::int64_t k = 0; k <= 300; ++k) {
+        if (k > 0 && k % info.update_every_steps == 0 && !ltsg_governor_finished(g)) {
+          ltsg_update r;
+          if (ltsg_governor_update(g, k, x, &r) == LTSG_OK) ++updates;
+        }
+        ltsg_governor_control(g, k, x, u, nullptr);
+        ltsg_governor_propagate(g, x, u, next);
+        std::copy(next, next + 6, x);
+      }
+    });
+    EXPECT_EQ(n, 0) << name;
+    EXPECT_EQ(updates, 30) << name;
+    ltsg_governor_destroy(g);
+  }
 }
 
 TEST(HotPath, UpdatesOnANonFiniteStateAllocateNothing) {
