@@ -3,19 +3,18 @@
 // and one bisection update, for both orbits.
 #include <benchmark/benchmark.h>
 
-#include <memory>
 #include <string>
 
 #include "bench_fixtures.hpp"
 #include "ltsg/governor/prediction.hpp"
 #include "ltsg/governor/tsg_bisection.hpp"
+#include "ltsg/run/export_governor.hpp"
 
 namespace ltsg::bench {
 namespace {
 
 // A Deputy on its virtual target X_c(0 + s): every step is simulated (accepted, full horizon).
-void BM_PredictionFullHorizon(benchmark::State& state) {
-  const auto& model = Model(kScenarioNames[state.range(0)]);
+void FullHorizon(benchmark::State& state, const governor::ClosedLoopModel& model) {
   const double s = -6.0;
   const State x0 = model.ephemeris().StateAt(s);
   long steps = 0;
@@ -25,41 +24,28 @@ void BM_PredictionFullHorizon(benchmark::State& state) {
     if (!p.feasible) state.SkipWithError("prediction unexpectedly infeasible");
     steps += p.steps;
   }
-  state.SetLabel(kScenarioNames[state.range(0)]);
   state.counters["steps"] = model.horizon_steps();
   state.counters["ns_per_step"] = benchmark::Counter(
       static_cast<double>(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_PredictionFullHorizon(benchmark::State& state) {
+  FullHorizon(state, Model(kScenarioNames[state.range(0)]));
+  state.SetLabel(kScenarioNames[state.range(0)]);
 }
 BENCHMARK(BM_PredictionFullHorizon)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The same prediction on tables held in single precision (docs/flight.md, "Memory"): range(1)
 // 0 = double (the default path), 1 = single gains, 2 = single gains and ephemeris.
 void BM_PredictionTablePrecision(benchmark::State& state) {
-  const auto& base = Model(kScenarioNames[state.range(0)]);
   using P = astro::TablePrecision;
-  const P eph_p = state.range(1) == 2 ? P::kSingle : P::kDouble;
-  const P gain_p = state.range(1) >= 1 ? P::kSingle : P::kDouble;
-  const astro::ChiefEphemeris& e = base.ephemeris();
-  const control::GainSchedule& g = base.gains();
-  const governor::ClosedLoopModel model(
-      base.options(),
-      std::make_shared<const astro::ChiefEphemeris>(e.orbit(), e.size(), e.NodeValues(), eph_p),
-      std::make_shared<const control::GainSchedule>(base.options().gains, g.size(), g.node_step_s(),
-                                                    g.NodeValues(), gain_p));
-  const double s = -6.0;
-  const State x0 = model.ephemeris().StateAt(s);
-  long steps = 0;
-  for (auto _ : state) {
-    const governor::PredictionResult p = governor::PredictClosedLoop(model, 0, x0, s);
-    benchmark::DoNotOptimize(p);
-    steps += p.steps;
-  }
-  state.SetLabel(std::string(kScenarioNames[state.range(0)]) + (state.range(1) == 0 ? " double"
-                                                                : state.range(1) == 1
-                                                                    ? " gains single"
-                                                                    : " all single"));
-  state.counters["ns_per_step"] = benchmark::Counter(
-      static_cast<double>(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  run::ExportGovernorOptions o;
+  o.ephemeris_precision = state.range(1) == 2 ? P::kSingle : P::kDouble;
+  o.gains_precision = state.range(1) >= 1 ? P::kSingle : P::kDouble;
+  const char* name = kScenarioNames[state.range(0)];
+  FullHorizon(state, run::ExportedModelOf(Scenario(name), o));
+  static const char* const kLabels[] = {" double", " gains single", " all single"};
+  state.SetLabel(std::string(name) + kLabels[state.range(1)]);
 }
 BENCHMARK(BM_PredictionTablePrecision)
     ->ArgsProduct({{0, 1}, {0, 1, 2}})

@@ -15,14 +15,9 @@ foreach(scenario leo molniya)
     run(${LTSG} export-governor ${SOURCE_DIR}/scenarios/${scenario}.toml --governor ${governor}
         --out ${gov} --quiet)
     run(${FLY} ${gov} ${WORK_DIR}/${scenario}-${governor}.csv)
-    file(READ ${WORK_DIR}/${scenario}/${governor}/decisions.csv expected)
-    file(READ ${WORK_DIR}/${scenario}-${governor}.csv got)
-    if(NOT got STREQUAL expected)
-      message(FATAL_ERROR "${scenario} ${governor}: the C example's decisions differ from "
-                          "ltsg simulate's (${WORK_DIR}/${scenario}-${governor}.csv)")
-    endif()
-    string(REGEX MATCHALL "\n" rows "${got}")
-    list(LENGTH rows n)
-    message(STATUS "${scenario} ${governor}: ${n} rows equal")
+    expect_same_file(${WORK_DIR}/${scenario}/${governor}/decisions.csv
+                     ${WORK_DIR}/${scenario}-${governor}.csv
+                     "${scenario} ${governor}: the C example's decisions against ltsg simulate's")
+    message(STATUS "${scenario} ${governor}: ${same_file_rows} rows equal")
   endforeach()
 endforeach()

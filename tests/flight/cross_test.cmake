@@ -48,13 +48,9 @@ foreach(case leo:tsg leo:ltsg molniya:tsg molniya:ltsg)
   run(${QEMU} ${WORK_DIR}/build/fly_mission ${gov} ${WORK_DIR}/${scenario}-${governor}-${TARGET}.csv)
   string(TIMESTAMP t1 "%s")
   math(EXPR run_s "${t1} - ${t0}")
-  file(READ ${WORK_DIR}/${scenario}-${governor}-x86_64.csv expected)
-  file(READ ${WORK_DIR}/${scenario}-${governor}-${TARGET}.csv got)
-  if(NOT got STREQUAL expected)
-    message(FATAL_ERROR "${scenario} ${governor}: ${TARGET}'s decisions differ from x86-64's "
-                        "(${WORK_DIR}/${scenario}-${governor}-*.csv)")
-  endif()
-  string(REGEX MATCHALL "\n" rows "${got}")
-  list(LENGTH rows n)
-  message(STATUS "${scenario} ${governor}: ${n} rows equal on ${TARGET} (${run_s} s under qemu)")
+  expect_same_file(${WORK_DIR}/${scenario}-${governor}-x86_64.csv
+                   ${WORK_DIR}/${scenario}-${governor}-${TARGET}.csv
+                   "${scenario} ${governor}: ${TARGET}'s decisions against x86-64's")
+  message(STATUS "${scenario} ${governor}: ${same_file_rows} rows equal on ${TARGET} "
+                 "(${run_s} s under qemu)")
 endforeach()

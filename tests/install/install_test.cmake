@@ -72,14 +72,11 @@ run(${prefix}/bin/ltsg export-governor ${prefix}/share/ltsg/scenarios/leo.toml -
     --out ${WORK_DIR}/run/leo-ltsg.bin --quiet)
 run(${prefix}/bin/ltsg simulate ${prefix}/share/ltsg/scenarios/leo.toml --governor ltsg --quiet
     --out ${WORK_DIR}/run/flight_leo)
-file(READ ${WORK_DIR}/run/flight_leo/decisions.csv _expected)
 foreach(_fly ${WORK_DIR}/flight_c/fly_mission ${WORK_DIR}/fly_mission_pc)
   expect_governor_only(${_fly} "")
   run(${_fly} ${WORK_DIR}/run/leo-ltsg.bin ${WORK_DIR}/run/flight_c.csv)
-  file(READ ${WORK_DIR}/run/flight_c.csv _got)
-  if(NOT _got STREQUAL _expected)
-    message(FATAL_ERROR "${_fly}: decisions differ from the installed ltsg simulate's")
-  endif()
+  expect_same_file(${WORK_DIR}/run/flight_leo/decisions.csv ${WORK_DIR}/run/flight_c.csv
+                   "${_fly}: decisions against the installed ltsg simulate's")
 endforeach()
 
 # 2b. A full client through pkg-config (ltsg.pc): every module and its libraries.
