@@ -16,3 +16,8 @@ ltsg_set_warnings(ltsg_update_budget)
 add_executable(ltsg_table_effect table_effect.cpp)
 target_link_libraries(ltsg_table_effect PRIVATE ltsg::ltsg fmt::fmt)
 ltsg_set_warnings(ltsg_table_effect)
+
+# The network's share of the lanes' figures (docs/learning.md, "Candidates in lanes").
+add_executable(ltsg_lanes_ablation lanes_ablation.cpp)
+target_link_libraries(ltsg_lanes_ablation PRIVATE ltsg::ltsg fmt::fmt)
+ltsg_set_warnings(ltsg_lanes_ablation)

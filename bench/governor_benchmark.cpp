@@ -51,6 +51,34 @@ BENCHMARK(BM_PredictionTablePrecision)
     ->ArgsProduct({{0, 1}, {0, 1, 2}})
     ->Unit(benchmark::kMicrosecond);
 
+// k candidate shifts from the same state in k lanes (PredictClosedLoopLanes), every lane the
+// whole horizon: range(1) = k. ns_per_lane_step against BM_PredictionFullHorizon's ns_per_step
+// is what a lane costs next to a prediction of its own (docs/learning.md, "Candidates in lanes").
+void BM_PredictionLanes(benchmark::State& state) {
+  const auto& model = Model(kScenarioNames[state.range(0)]);
+  const int n = static_cast<int>(state.range(1));
+  double shifts[governor::kMaxLanes];
+  for (int i = 0; i < n; ++i) shifts[i] = -6.0 + 1e-3 * i;  // all verify: no lane stops early
+  const State x0 = model.ephemeris().StateAt(shifts[0]);
+  governor::PredictionResult results[governor::kMaxLanes];
+  long steps = 0;
+  for (auto _ : state) {
+    governor::PredictClosedLoopLanes(model, 0, x0, {shifts, static_cast<std::size_t>(n)},
+                                     model.horizon_steps(), nullptr,
+                                     {results, static_cast<std::size_t>(n)});
+    benchmark::DoNotOptimize(results);
+    for (int i = 0; i < n; ++i) {
+      if (!results[i].feasible) state.SkipWithError("lane unexpectedly infeasible");
+      steps += results[i].steps;
+    }
+  }
+  state.counters["lanes"] = n;
+  state.counters["ns_per_lane_step"] = benchmark::Counter(
+      static_cast<double>(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(kScenarioNames[state.range(0)]);
+}
+BENCHMARK(BM_PredictionLanes)->ArgsProduct({{0, 1}, {1, 2, 4, 8}})->Unit(benchmark::kMicrosecond);
+
 // The nominal start with t_back = 0: the LQR heads straight for the Chief and leaves the cone.
 void BM_PredictionRejected(benchmark::State& state) {
   const auto& model = Model(kScenarioNames[state.range(0)]);

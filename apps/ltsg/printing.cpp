@@ -82,6 +82,14 @@ void PrintMission(const config::Scenario& sc,
         fmt::print("  extrapolated     {} verified, {} rejected\n", r.extrapolated_verified,
                    r.extrapolated_rejected);
       }
+      if (r.lane_closer_verified + r.lane_farther_verified > 0) {
+        fmt::print("  lanes            {} flown closer to 0 than proposed, {} farther\n",
+                   r.lane_closer_verified, r.lane_farther_verified);
+      }
+      if (r.ladder_verified + r.ladder_rejected > 0) {
+        fmt::print("  ladder           {} verified, {} rejected\n", r.ladder_verified,
+                   r.ladder_rejected);
+      }
       const double n = static_cast<double>(r.active_updates);
       fmt::print(
           "  time per update  inference {:.3f} ms, verification {:.3f} ms, bisection "

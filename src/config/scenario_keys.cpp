@@ -316,6 +316,11 @@ const std::vector<KeySpec>& Specs() {
       {"learning.hybrid_extrapolate", Kind::kBool, kOptional, Any(),
        "when the network leaves the shift unchanged, verify its trend once (beyond the paper)",
        To([](auto& s) -> auto& { return s.hybrid.extrapolate; })},
+      {"learning.hybrid_lanes", Kind::kInt, kOptional, IntIn(1, 8),
+       "candidates verified side by side: lane i of L at 2 i / L of the proposed change, and a "
+       "ladder from the tolerance to 0 when the network gives no change (beyond the paper; 1: "
+       "the proposal alone)",
+       To([](auto& s) -> auto& { return s.hybrid.lanes; })},
       {"mpc.sample_s", Kind::kDouble, kOptional, Gt(0),
        "MPC plan step and re-solve period, s (a multiple of dt_s; the cone axis turns <= 2.5 "
        "deg per step on the shipped orbits)",

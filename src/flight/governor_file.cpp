@@ -132,6 +132,7 @@ void WriteGovernor(Writer& w, GovernorKind kind, const governor::HybridOptions& 
   w.I32(o.n2);
   w.F64(o.eps_s);
   w.U8(o.extrapolate ? 1 : 0);
+  w.I32(o.lanes);  // absent from files written before lanes: 1
 }
 
 void WriteWeights(Writer& w, const learn::NetWeights& n) {
@@ -344,7 +345,9 @@ bool ReadGovernor(Reader& r, GovernorKind* kind, governor::HybridOptions* o) {
   o->n2 = r.I32();
   o->eps_s = r.F64();
   o->extrapolate = r.U8() == 1;
-  return r.ok() && k <= 1 && v <= 1 && o->tsg.tolerance_s > 0.0 && o->tsg.max_iterations >= 1 &&
+  o->lanes = r.left() >= 4 ? r.I32() : 1;
+  return r.ok() && o->lanes >= 1 && o->lanes <= governor::kMaxLanes && k <= 1 && v <= 1 &&
+         o->tsg.tolerance_s > 0.0 && o->tsg.max_iterations >= 1 &&
          o->tsg.initial_search_step_s > 0.0 && o->tsg.max_prediction_steps >= 0 && o->n1 >= 1 &&
          o->n2 >= 1 && o->eps_s >= 0.0 &&
          AllFinite({o->tsg.tolerance_s, o->tsg.initial_search_step_s, o->eps_s});

@@ -26,6 +26,7 @@ void HybridRule::Validate() const {
   LTSG_CHECK_ARG(n1 >= 1, "learning.hybrid_n1 must be >= 1");
   LTSG_CHECK_ARG(n2 >= 1, "learning.hybrid_n2 must be >= 1");
   LTSG_CHECK_ARG(eps_s >= 0.0 && std::isfinite(eps_s), "learning.hybrid_eps_s must be >= 0");
+  LTSG_CHECK_ARG(lanes >= 1 && lanes <= kMaxLanes, "learning.hybrid_lanes must be in [1, 8]");
 }
 
 HybridGovernor::HybridGovernor(const ClosedLoopModel& model,
@@ -117,9 +118,11 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
       s.learned = UpdateSummary::Learned::kUnchanged;
       rejected_ = 0;
       ++unchanged_;
-    } else if (VerifyTimed(k, deputy, cand, &s, &accepted)) {
+    } else if (const double best = VerifyCandidates(k, deputy, prev, cand, &s, &accepted);
+               best != prev) {
       s.learned = UpdateSummary::Learned::kVerified;
-      s.t_back_s = cand;
+      s.t_back_s = best;
+      s.candidate_scale = (best - prev) / (cand - prev);
       unchanged_ = rejected_ = 0;
     } else {
       s.learned = UpdateSummary::Learned::kRejected;
@@ -127,7 +130,9 @@ UpdateSummary HybridGovernor::Update(long k, const State& deputy) {
       ++rejected_;
     }
   }
-  if (options_.extrapolate && p.available && s.t_back_s == prev) {
+  if (options_.lanes >= 3 && s.t_back_s == prev) {
+    TryLadder(k, deputy, prev, &s, &accepted);
+  } else if (options_.extrapolate && p.available && s.t_back_s == prev) {
     TryExtrapolation(k, deputy, prev, &s, &accepted);
   }
   bool fallback = unchanged_ >= options_.n1 || rejected_ >= options_.n2;
@@ -179,6 +184,81 @@ bool HybridGovernor::VerifyTimed(
   const bool ok = bisection_.Verify(k, deputy, t_back_s, s, p);
   s->verification_time_s += SecondsSince(start);
   return ok;
+}
+
+double HybridGovernor::VerifyCandidates(long k,
+                                        const State& deputy,
+                                        double prev,
+                                        double cand,
+                                        UpdateSummary* s,
+                                        PredictionResult* accepted) {
+  const int lanes = options_.lanes;
+  if (lanes == 1) return VerifyTimed(k, deputy, cand, s, accepted) ? cand : prev;
+  const double sign = model_->shift_sign();
+  double shifts[kMaxLanes];
+  int n = 0;
+  for (int i = 1; i <= lanes; ++i) {
+    const double c = prev + (cand - prev) * (2.0 * i / lanes);
+    const double t = SnapToZero(sign < 0.0 ? std::min(0.0, c) : std::max(0.0, c));
+    if (n > 0 && t == shifts[n - 1]) break;  // the rest clip to 0 as well
+    shifts[n++] = t;
+  }
+  PredictionResult results[kMaxLanes];
+  const auto start = Clock::now();
+  const unsigned verified = bisection_.VerifyLanes(k, deputy, {shifts, static_cast<std::size_t>(n)},
+                                                   s, {results, static_cast<std::size_t>(n)});
+  s->verification_time_s += SecondsSince(start);
+  for (int i = n - 1; i >= 0; --i) {  // the lanes grow toward 0
+    if ((verified >> i & 1U) != 0) {
+      *accepted = results[i];
+      return shifts[i];
+    }
+  }
+  return prev;
+}
+
+void HybridGovernor::TryLadder(
+    long k, const State& deputy, double prev, UpdateSummary* s, PredictionResult* accepted) {
+  const int lanes = options_.lanes;
+  double shifts[kMaxLanes];
+  int n = 0;
+  // Rung i < L moves the shift toward 0 by tol 2^floor(e (i - 1) / (L - 1)), where 2^e bounds
+  // |prev| / tol: geometric from the bisection's tolerance to |prev|, in exact arithmetic (the
+  // same rungs on every target, docs/flight.md). Rung L is 0.
+  const double tol = options_.tsg.tolerance_s;
+  int e = 0;
+  std::frexp(std::abs(prev) / tol, &e);
+  bool finest_at_tolerance = false;  // rung 1 (tol from prev, or 0) is in the ladder
+  for (int i = 1; i <= lanes; ++i) {
+    const double d = i == lanes ? std::abs(prev) : std::ldexp(tol, e * (i - 1) / (lanes - 1));
+    const double t = SnapToZero(d >= std::abs(prev) ? 0.0 : prev - std::copysign(d, prev));
+    if (n > 0 && t == shifts[n - 1]) continue;
+    if (std::abs(t - prev) < options_.eps_s) continue;
+    finest_at_tolerance = finest_at_tolerance || i == 1;
+    shifts[n++] = t;
+  }
+  if (n == 0) return;
+  PredictionResult results[kMaxLanes];
+  const auto start = Clock::now();
+  const unsigned verified = bisection_.VerifyLanes(k, deputy, {shifts, static_cast<std::size_t>(n)},
+                                                   s, {results, static_cast<std::size_t>(n)});
+  s->verification_time_s += SecondsSince(start);
+  s->ladder = UpdateSummary::Ladder::kRejected;
+  for (int i = n - 1; i >= 0; --i) {  // the lanes grow toward 0
+    if ((verified >> i & 1U) != 0) {
+      s->ladder = UpdateSummary::Ladder::kVerified;
+      s->t_back_s = shifts[i];
+      *accepted = results[i];
+      unchanged_ = rejected_ = 0;
+      return;
+    }
+  }
+  // Rungs 4x apart down to within the tolerance of prev leave the bisection nothing it could
+  // resolve (its midpoints between the rungs fail too, when feasibility is monotone): the
+  // failed ladder stands in for a bisection that found nothing, and the counts restart.
+  if (!s->budget_limited && finest_at_tolerance) {
+    unchanged_ = rejected_ = 0;
+  }
 }
 
 void HybridGovernor::TryExtrapolation(

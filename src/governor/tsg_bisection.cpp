@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "ltsg/governor/tsg_bisection.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -246,20 +247,11 @@ TsgBisection::TsgBisection(const ClosedLoopModel& model,
   options_.verification = certificate_ != nullptr ? Verification::kCertified : Verification::kFull;
 }
 
-bool TsgBisection::Verify(
-    long k, const State& deputy, double t_back_s, UpdateSummary* s, PredictionResult* out) const {
-  const int horizon = model_->horizon_steps();
-  int n = horizon;
-  if (options_.max_prediction_steps > 0) {
-    const long left = options_.max_prediction_steps - s->steps;
-    if (left <= 0) {
-      s->budget_limited = true;
-      return false;
-    }
-    n = static_cast<int>(std::min<long>(horizon, left));
-  }
-  const PredictionResult p = PredictClosedLoop(*model_, k, deputy, t_back_s, n, certificate_);
-  if (out != nullptr) *out = p;
+namespace {
+
+// Adds one finished prediction of at most n steps (n < horizon: cut by the budget) to *s;
+// returns whether it verified.
+bool Account(const PredictionResult& p, int n, int horizon, UpdateSummary* s) {
   ++s->predictions;
   s->steps += p.steps;
   if (p.feasible && !p.certified && n < horizon) {  // cut by the budget: nothing verified
@@ -275,6 +267,41 @@ bool TsgBisection::Verify(
     s->rejected_steps += p.steps;
   }
   return p.feasible;
+}
+
+}  // namespace
+
+int TsgBisection::StepsLeft(int lanes, UpdateSummary* s) const {
+  const int horizon = model_->horizon_steps();
+  if (options_.max_prediction_steps == 0) return horizon;
+  const long left = (options_.max_prediction_steps - s->steps) / lanes;
+  if (left <= 0) s->budget_limited = true;
+  return static_cast<int>(std::clamp<long>(left, 0, horizon));
+}
+
+bool TsgBisection::Verify(
+    long k, const State& deputy, double t_back_s, UpdateSummary* s, PredictionResult* out) const {
+  const int n = StepsLeft(1, s);
+  if (n == 0) return false;
+  const PredictionResult p = PredictClosedLoop(*model_, k, deputy, t_back_s, n, certificate_);
+  if (out != nullptr) *out = p;
+  return Account(p, n, model_->horizon_steps(), s);
+}
+
+unsigned TsgBisection::VerifyLanes(long k,
+                                   const State& deputy,
+                                   std::span<const double> shifts,
+                                   UpdateSummary* s,
+                                   std::span<PredictionResult> results) const {
+  const int lanes = static_cast<int>(shifts.size());
+  const int n = StepsLeft(lanes, s);
+  if (n == 0) return 0;
+  PredictClosedLoopLanes(*model_, k, deputy, shifts, n, certificate_, results);
+  unsigned verified = 0;
+  for (int i = 0; i < lanes; ++i) {
+    if (Account(results[i], n, model_->horizon_steps(), s)) verified |= 1U << i;
+  }
+  return verified;
 }
 
 double TsgBisection::Bisect(

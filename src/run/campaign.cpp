@@ -95,9 +95,11 @@ json Manifest(const Scenario& sc,
         fs::exists(models / "model.json", ec) ? Sha256Hex(ReadTextFile(models / "model.json")) : "";
     // The hybrid rule is not in the scenario hash (it does not touch datasets or models), but it
     // decides the L-TSG's runs: resume and merge must not mix two rules.
-    m["hybrid_rule"] = fmt::format("n1={} n2={} eps_s={} extrapolate={} near_distance_km={}",
+    std::string rule = fmt::format("n1={} n2={} eps_s={} extrapolate={} near_distance_km={}",
                                    sc.hybrid.n1, sc.hybrid.n2, sc.hybrid.eps_s,
                                    sc.hybrid.extrapolate, sc.phases.near_distance_km);
+    if (sc.hybrid.lanes > 1) rule += fmt::format(" lanes={}", sc.hybrid.lanes);
+    m["hybrid_rule"] = rule;
     // The precision decides the last bits of a prediction, so resume and merge check it; the
     // instruction set (fused multiply-adds) is recorded, not checked: shards may run on
     // different CPUs, at the price of bit identity across them (docs/performance.md).

@@ -112,6 +112,7 @@ io::RelabelProvenance RelabelProvenanceOf(const Scenario& sc,
   p.model_sha256 = digest::Sha256Hex(io::ReadTextFile((fs::path(dir) / "model.json").string()));
   p.rule = fmt::format("n1={} n2={} eps_s={:g} extrapolate={}", h.n1, h.n2, h.eps_s,
                        h.extrapolate ? 1 : 0);
+  if (h.lanes > 1) p.rule += fmt::format(" lanes={}", h.lanes);
   p.round = round;
   return p;
 }

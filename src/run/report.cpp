@@ -362,6 +362,14 @@ std::string Table3Markdown(const ReportData& report) {
         " Extrapolated shifts (learning.hybrid_extrapolate): {} verified, {} "
         "rejected.",
         c.extrapolated_verified, c.extrapolated_rejected);
+  if (c.lane_closer_verified + c.lane_farther_verified > 0)
+    s += fmt::format(
+        " Candidates in lanes (learning.hybrid_lanes): {} flown closer to 0 than proposed, {} "
+        "farther.",
+        c.lane_closer_verified, c.lane_farther_verified);
+  if (c.ladder_verified + c.ladder_rejected > 0)
+    s += fmt::format(" Ladders of lanes (no change from the network): {} verified, {} rejected.",
+                     c.ladder_verified, c.ladder_rejected);
   return s + "\n";
 }
 
@@ -498,8 +506,9 @@ std::vector<std::pair<std::string, std::string>> ScenarioParameters(const config
       {"governor",
        fmt::format("update every {:.4g} s, tolerance {:.4g} s, {} verification", sc.update_period_s,
                    sc.tsg.tolerance_s, governor::ToString(sc.tsg.verification))},
-      {"L-TSG rule", fmt::format("N1 = {}, N2 = {}, extrapolation {}", sc.hybrid.n1, sc.hybrid.n2,
-                                 sc.hybrid.extrapolate ? "on" : "off")},
+      {"L-TSG rule", fmt::format("N1 = {}, N2 = {}, extrapolation {}, {} lane{}", sc.hybrid.n1,
+                                 sc.hybrid.n2, sc.hybrid.extrapolate ? "on" : "off",
+                                 sc.hybrid.lanes, sc.hybrid.lanes > 1 ? "s" : "")},
       {"dispersion",
        sc.dispersion.in_vnb
            ? fmt::format("VNB sigmas [{}] km, [{}] m/s (rotating frame)",

@@ -88,6 +88,10 @@ void RecordUpdate(const governor::UpdateSummary& u,
   using Extrapolation = governor::UpdateSummary::Extrapolation;
   if (u.extrapolation == Extrapolation::kVerified) ++r->extrapolated_verified;
   if (u.extrapolation == Extrapolation::kRejected) ++r->extrapolated_rejected;
+  if (u.ladder == governor::UpdateSummary::Ladder::kVerified) ++r->ladder_verified;
+  if (u.ladder == governor::UpdateSummary::Ladder::kRejected) ++r->ladder_rejected;
+  if (u.candidate_scale > 1.0) ++r->lane_closer_verified;
+  if (u.candidate_scale > 0.0 && u.candidate_scale < 1.0) ++r->lane_farther_verified;
   r->inference_time_sum_s += u.inference_time_s;
   r->verification_time_sum_s += u.verification_time_s;
   r->bisection_time_sum_s +=

@@ -188,18 +188,21 @@ TEST(HotPath, PredictorsAndHybridUpdatesAllocateNothing) {
     });
     EXPECT_EQ(n, 0) << dir;
     EXPECT_GT(available, 0) << dir;
-    learn::NetworkPredictor p2(m, inference);
-    governor::HybridGovernor gov(model, p2, run::HybridOptionsOf(sc),
-                                 &testing::ShippedCertificate(name));
-    State x = x0;
-    ASSERT_TRUE(gov.Initialize(0, x).feasible) << dir;
-    n = Allocations([&] {
-      for (long k = 0; k <= 10L * (m.max_window() + 3); ++k) {
-        if (k > 0 && k % 10 == 0) gov.Update(k, x);
-        x = model.Propagate(x, model.Control(k, x, gov.t_back_s()));
-      }
-    });
-    EXPECT_EQ(n, 0) << dir;
+    for (const int lanes : {1, 4}) {  // one proposal; candidates and ladders in lanes
+      learn::NetworkPredictor p2(m, inference);
+      governor::HybridOptions o = run::HybridOptionsOf(sc);
+      o.lanes = lanes;
+      governor::HybridGovernor gov(model, p2, o, &testing::ShippedCertificate(name));
+      State x = x0;
+      ASSERT_TRUE(gov.Initialize(0, x).feasible) << dir;
+      n = Allocations([&] {
+        for (long k = 0; k <= 10L * (m.max_window() + 3); ++k) {
+          if (k > 0 && k % 10 == 0) gov.Update(k, x);
+          x = model.Propagate(x, model.Control(k, x, gov.t_back_s()));
+        }
+      });
+      EXPECT_EQ(n, 0) << dir << ", " << lanes << " lanes";
+    }
   }
 }
 

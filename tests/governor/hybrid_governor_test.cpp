@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 
+#include "ltsg/governor/tsg_bisection.hpp"
 #include "ltsg/run/scenario_options.hpp"
 #include "ltsg/sim/mission.hpp"
 #include "testing/fixtures.hpp"
@@ -38,13 +39,15 @@ sim::MissionResult Fly(ShiftPredictor& p,
                        int n1 = 5,
                        int n2 = 3,
                        double tolerance_s = 0.0,
-                       bool extrapolate = false) {
+                       bool extrapolate = false,
+                       int lanes = 1) {
   const auto& sc = testing::ShippedScenario(name);
   HybridOptions o = run::HybridOptionsOf(sc);
   if (tolerance_s > 0.0) o.tsg.tolerance_s = tolerance_s;
   o.n1 = n1;
   o.n2 = n2;
   o.extrapolate = extrapolate;
+  o.lanes = lanes;
   HybridGovernor gov(testing::ShippedModel(name), p, o, &testing::ShippedCertificate(name));
   return sim::RunMission(testing::ShippedModel(name), &gov, testing::NominalDeputy(name),
                          sc.mission);
@@ -121,6 +124,112 @@ TEST(HybridGovernor, ASlowTrendGrowsInsteadOfCrawling) {
   EXPECT_TRUE(r.success) << r.message;
   EXPECT_EQ(r.bisection_updates, 0);
   EXPECT_GT(r.extrapolated_verified, 10);
+}
+
+// A network that knows the TSG's answer b (its bisection from the same state) and proposes
+// t_prev + factor (b - t_prev): factor 2 overshoots, 0.5 is timid.
+class OraclePredictor final : public ShiftPredictor {
+ public:
+  OraclePredictor(const std::string& name, double factor)
+      : model_(&testing::ShippedModel(name)),
+        tsg_(*model_,
+             run::HybridOptionsOf(testing::ShippedScenario(name)).tsg,
+             &testing::ShippedCertificate(name)),
+        factor_(factor) {}
+  void Reset() override {}
+  void Observe(double t_s, const State&, const State& deputy, double t_back_prev_s) override {
+    k_ = std::lround(t_s / model_->dt_s());
+    deputy_ = deputy;
+    prev_ = t_back_prev_s;
+  }
+  ShiftPrediction Predict() override {
+    if (prev_ == 0.0 || std::abs(prev_) >= model_->period_s()) return {};  // the initial search
+    UpdateSummary s;
+    PredictionResult accepted;
+    const double b = tsg_.Improve(k_, deputy_, prev_, &s, &accepted);
+    return Propose(prev_ + factor_ * (b - prev_));
+  }
+
+ private:
+  const ClosedLoopModel* model_;
+  TsgBisection tsg_;
+  double factor_;
+  long k_ = 0;
+  State deputy_ = State::Zero();
+  double prev_ = 0.0;
+};
+
+TEST(HybridGovernor, LanesCatchAnOvershootingNetworkInsideTheFeasibleSet) {
+  // Twice the TSG's change: one lane is rejected whenever the boundary has moved; four lanes
+  // (1/2, 1, 3/2, 2 of the proposed change) hold the TSG's answer in their first lane.
+  OraclePredictor p("leo", 2.0);
+  const sim::MissionResult one = Fly(p, "leo", 5, 3);
+  const sim::MissionResult four = Fly(p, "leo", 5, 3, 0.0, false, 4);
+  ExpectSafe(four);
+  EXPECT_TRUE(four.success) << four.message;
+  EXPECT_EQ(one.lane_closer_verified + one.lane_farther_verified, 0);
+  EXPECT_GT(four.lane_farther_verified, 0);
+  EXPECT_LT(four.learned_rejected, one.learned_rejected / 2);
+  EXPECT_LT(four.bisection_updates, one.bisection_updates);
+}
+
+TEST(HybridGovernor, LanesReachTheBoundaryThatATimidNetworkFallsShortOf) {
+  // Half the TSG's change: one lane verifies but lags; the fourth lane (twice the proposed
+  // change) is the TSG's answer.
+  OraclePredictor p("leo", 0.5);
+  const sim::MissionResult one = Fly(p, "leo", 5, 3);
+  const sim::MissionResult four = Fly(p, "leo", 5, 3, 0.0, false, 4);
+  ExpectSafe(four);
+  ASSERT_TRUE(one.success) << one.message;
+  EXPECT_TRUE(four.success) << four.message;
+  EXPECT_GT(four.lane_closer_verified, four.learned_verified / 2);
+  EXPECT_LT(four.dock_time_s.value_or(1e300), one.dock_time_s.value_or(0.0));
+}
+
+TEST(HybridGovernor, LaddersAloneDockWithoutBisections) {
+  // No network at all: every update tries the ladder (rungs from the tolerance to 0). A failed
+  // ladder stands in for a bisection that found nothing, so none runs, yet the Deputy docks.
+  for (const char* name : {"leo", "molniya", "leo_plus_vbar"}) {
+    SCOPED_TRACE(name);
+    ScriptedPredictor p([](int, double) { return ShiftPrediction{}; });
+    const sim::MissionResult r = Fly(p, name, 5, 3, 0.0, false, 4);
+    EXPECT_EQ(r.violations, 0);
+    // The shift only moves toward 0, from either side (+V-bar: t_back >= 0 falling).
+    for (std::size_t i = 1; i < r.trajectory.size(); ++i) {
+      ASSERT_LE(std::abs(r.trajectory[i].t_back_s), std::abs(r.trajectory[i - 1].t_back_s));
+      ASSERT_GE(r.trajectory[i].t_back_s * r.trajectory[i - 1].t_back_s, 0.0);
+    }
+    EXPECT_TRUE(r.success) << r.message;
+    EXPECT_EQ(r.bisection_updates, 0);
+    EXPECT_GT(r.ladder_verified, 0);
+    EXPECT_GT(r.ladder_rejected, 0);
+    EXPECT_EQ(r.learned_held, r.active_updates);
+  }
+}
+
+TEST(HybridGovernor, AStuckNetworkWithLanesNeverWaitsForTheFallback) {
+  // The network never moves the shift: one lane bisects every N1 updates; with four the ladder
+  // moves it or shows that the bisection could not.
+  ScriptedPredictor p(
+      [](int n, double prev) { return n == 1 ? ShiftPrediction{} : Propose(prev - 5.0); });
+  const sim::MissionResult one = Fly(p, "leo", 5, 3);
+  const sim::MissionResult four = Fly(p, "leo", 5, 3, 0.0, false, 4);
+  ExpectSafe(four);
+  EXPECT_TRUE(four.success) << four.message;
+  EXPECT_GT(one.bisection_updates, 0);
+  EXPECT_EQ(four.bisection_updates, 0);
+  EXPECT_EQ(four.learned_unchanged, four.active_updates);
+}
+
+TEST(HybridGovernor, LanesOutsideOneToEightAreRefused) {
+  ScriptedPredictor p([](int, double) { return Propose(0.0); });
+  HybridOptions o = run::HybridOptionsOf(testing::ShippedScenario("leo"));
+  for (const int lanes : {0, 9}) {
+    o.lanes = lanes;
+    EXPECT_THROW(
+        HybridGovernor(testing::ShippedModel("leo"), p, o, &testing::ShippedCertificate("leo")),
+        std::invalid_argument);
+  }
 }
 
 TEST(HybridGovernor, HeldUpdatesDoNotCountTowardTheFallback) {

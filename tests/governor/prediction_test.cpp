@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ltsg/governor/initial_shift.hpp"
 #include "ltsg/sim/mission.hpp"
 #include "testing/fixtures.hpp"
 
@@ -86,6 +87,69 @@ TEST(Prediction, NonFiniteStateIsInfeasible) {
   const PredictionResult p = PredictClosedLoop(model, 0, x0, -10.0);
   EXPECT_FALSE(p.feasible);
   EXPECT_EQ(p.violation, constraints::Violation::kNonFinite);
+}
+
+// Every field of a lane's result equals the one-lane prediction's, bit for bit.
+void ExpectSameResult(const PredictionResult& lane, const PredictionResult& one, double s) {
+  SCOPED_TRACE(::testing::Message() << "t_back = " << s);
+  EXPECT_EQ(lane.feasible, one.feasible);
+  EXPECT_EQ(lane.steps, one.steps);
+  EXPECT_EQ(lane.violation_step, one.violation_step);
+  EXPECT_EQ(lane.violation, one.violation);
+  EXPECT_EQ(lane.certified, one.certified);
+  EXPECT_EQ(lane.saturated_until, one.saturated_until);
+  EXPECT_EQ(lane.final_state, one.final_state);
+}
+
+// Shifts from the initial one to 0 (the first verify, the last do not), flown in 1 to 8 lanes
+// from the start and from a state later in the mission, with and without the certificate.
+TEST(PredictionLanes, EachLaneEqualsItsOneLanePrediction) {
+  for (const char* name : {"leo", "molniya"}) {
+    SCOPED_TRACE(name);
+    const ClosedLoopModel& model = testing::ShippedModel(name);
+    const TerminalCertificate& cert = testing::ShippedCertificate(name);
+    const State x0 = testing::NominalDeputy(name);
+    const InitialShiftSummary init =
+        FindInitialShift(model, 0, x0, testing::ShippedScenario(name).tsg, &cert);
+    ASSERT_TRUE(init.feasible);
+    double shifts[kMaxLanes];
+    for (int i = 0; i < kMaxLanes; ++i) shifts[i] = init.t_back_s * (1.0 - i / 7.0);
+    const long k_later = 500;
+    State x_later = x0;
+    for (long k = 0; k < k_later; ++k) {
+      x_later = model.Propagate(x_later, model.Control(k, x_later, init.t_back_s));
+    }
+    int feasible = 0;
+    int infeasible = 0;
+    for (const auto& [k0, x] : {std::pair{0L, x0}, std::pair{k_later, x_later}}) {
+      for (const TerminalCertificate* c :
+           {static_cast<const TerminalCertificate*>(nullptr), &cert}) {
+        for (const int horizon : {model.horizon_steps(), 700}) {
+          for (int n = 1; n <= kMaxLanes; ++n) {
+            PredictionResult lanes[kMaxLanes];
+            PredictClosedLoopLanes(model, k0, x, {shifts, static_cast<std::size_t>(n)}, horizon, c,
+                                   {lanes, static_cast<std::size_t>(n)});
+            for (int i = 0; i < n; ++i) {
+              const PredictionResult one = PredictClosedLoop(model, k0, x, shifts[i], horizon, c);
+              ExpectSameResult(lanes[i], one, shifts[i]);
+              (one.feasible ? feasible : infeasible) += 1;
+            }
+          }
+        }
+      }
+    }
+    EXPECT_GT(feasible, 0);  // the set mixes verdicts, so lanes stop at different steps
+    EXPECT_GT(infeasible, 0);
+  }
+}
+
+TEST(PredictionLanes, RefusesMoreLanesThanItHas) {
+  const ClosedLoopModel& model = testing::ShippedModel("leo");
+  double shifts[kMaxLanes + 1] = {};
+  PredictionResult results[kMaxLanes + 1];
+  EXPECT_THROW(PredictClosedLoopLanes(model, 0, testing::NominalDeputy("leo"), shifts,
+                                      model.horizon_steps(), nullptr, results),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -85,6 +85,12 @@ class ClosedLoopModel {
     return astro::PropagateZoh(deputy, u, dt_s_, options_.substeps, options_.mu_km3_s2);
   }
 
+  /// Advances the m Deputy states x[0..m) over one control period, x[l] under u[l]: each as
+  /// Propagate does, bit for bit, the lanes interleaved (astro::Rk4StepLanes).
+  void PropagateLanes(int m, State* x, const Vector3* u) const {
+    astro::PropagateZohLanes(m, x, u, dt_s_, options_.substeps, options_.mu_km3_s2);
+  }
+
   /// Number of control steps covering one Chief period: ceil(period / dt).
   int horizon_steps() const { return horizon_steps_; }
   /// Sign of every admissible time shift (SPEC §5): -1 for -V-bar (t_back <= 0, the virtual

@@ -20,6 +20,17 @@ struct HybridRule {
   /// Beyond Algorithm 1: when the network leaves the shift where it is, verify one more
   /// candidate that continues the shift's rate of change between its last two changes.
   bool extrapolate = false;
+  /// Beyond Algorithm 1: candidates verified side by side (1 to kMaxLanes; docs/learning.md,
+  /// "Candidates in lanes"). For a proposal that moves the shift from t_prev to c, lane i of L
+  /// tries t_prev + (c - t_prev) 2 i / L (i = 1..L, clipped to 0): L = 4 tries half, all, one
+  /// and a half and twice the proposed change. The verified candidate closest to 0 is flown.
+  /// With 3 lanes or more, when the network gives no change (no prediction yet, or one that
+  /// clips to the shift in force) or every candidate fails, the lanes try a ladder instead of
+  /// extrapolating (2 lanes would make it 0 and one tolerance, which crawls): rungs
+  /// toward 0 from the bisection's tolerance to 0 itself, about geometric (powers of 2 of the
+  /// tolerance). A failed ladder stands in for a bisection that found nothing: N1 and N2 count
+  /// again from 0. 1: the proposal alone (Algorithm 1).
+  int lanes = 1;
   void Validate() const;
 };
 
@@ -52,6 +63,17 @@ class HybridGovernor final : public ShiftGovernor {
   /// One verification, its wall time added to s->verification_time_s; *p gets the prediction.
   bool VerifyTimed(
       long k, const State& deputy, double t_back_s, UpdateSummary* s, PredictionResult* p);
+  /// Verifies the lanes' candidates for a proposal that moves the shift from prev to cand;
+  /// returns the verified one closest to 0 (its prediction in *accepted), prev when none.
+  double VerifyCandidates(long k,
+                          const State& deputy,
+                          double prev,
+                          double cand,
+                          UpdateSummary* s,
+                          PredictionResult* accepted);
+  /// The ladder of HybridRule::lanes toward 0 from prev, in one batch of lanes.
+  void TryLadder(
+      long k, const State& deputy, double prev, UpdateSummary* s, PredictionResult* accepted);
   void TryExtrapolation(
       long k, const State& deputy, double prev, UpdateSummary* s, PredictionResult* accepted);
 

@@ -3,6 +3,8 @@
 // feasibility test and its hot path. Stops at the first violation; allocates nothing.
 #pragma once
 
+#include <span>
+
 #include "ltsg/constraints/constraint_set.hpp"
 #include "ltsg/governor/certificate.hpp"
 #include "ltsg/governor/closed_loop_model.hpp"
@@ -49,5 +51,22 @@ inline PredictionResult PredictClosedLoop(const ClosedLoopModel& model,
                                           const TerminalCertificate* certificate = nullptr) {
   return PredictClosedLoop(model, k0, deputy, t_back_s, model.horizon_steps(), certificate);
 }
+
+/// Most candidate shifts one PredictClosedLoopLanes call simulates side by side.
+inline constexpr int kMaxLanes = astro::kMaxRk4Lanes;
+
+/// Simulates the closed loop from the same (k0, deputy) for each shift of `shifts` (1 to
+/// kMaxLanes), the lanes interleaved step by step so that their independent dependency chains
+/// overlap in the core (docs/learning.md, "Candidates in lanes"). results[i] equals
+/// PredictClosedLoop(model, k0, deputy, shifts[i], horizon_steps, certificate) bit for bit; a
+/// lane stops at its first violation or certificate, the call when every lane has stopped.
+/// Precondition: results.size() == shifts.size(). Allocates nothing.
+void PredictClosedLoopLanes(const ClosedLoopModel& model,
+                            long k0,
+                            const State& deputy,
+                            std::span<const double> shifts,
+                            int horizon_steps,
+                            const TerminalCertificate* certificate,
+                            std::span<PredictionResult> results);
 
 }  // namespace ltsg::governor

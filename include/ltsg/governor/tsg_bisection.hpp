@@ -39,6 +39,15 @@ class TsgBisection {
               UpdateSummary* s,
               PredictionResult* p = nullptr) const;
 
+  /// Verify for several shifts side by side (PredictClosedLoopLanes): the budget left is shared
+  /// equally between the lanes. Returns the mask of the lanes that verified (bit i: shifts[i]);
+  /// results[i] receives each prediction. Precondition: results.size() == shifts.size().
+  unsigned VerifyLanes(long k,
+                       const State& deputy,
+                       std::span<const double> shifts,
+                       UpdateSummary* s,
+                       std::span<PredictionResult> results) const;
+
   /// Moves toward 0 from `t_back_prev_s`: tests 0 first (test_zero_first), then bisects between
   /// the shift in force and 0. Returns the best shift verified, t_back_prev_s when none; then
   /// *accepted holds its prediction. Leaves the kept shift's verification to Keep.
@@ -77,6 +86,10 @@ class TsgBisection {
   const TerminalCertificate* certificate() const { return certificate_; }
 
  private:
+  /// Steps each of `lanes` predictions may run within the update's budget (0: none left, and
+  /// s->budget_limited set); the horizon when there is no budget.
+  int StepsLeft(int lanes, UpdateSummary* s) const;
+
   const ClosedLoopModel* model_;
   TsgOptions options_;
   const TerminalCertificate* certificate_;

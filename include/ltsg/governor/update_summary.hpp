@@ -59,6 +59,13 @@ struct UpdateSummary {
   /// The hybrid governor's extrapolated candidate (HybridOptions::extrapolate).
   enum class Extrapolation : std::uint8_t { kNotTried, kVerified, kRejected };
   Extrapolation extrapolation = Extrapolation::kNotTried;
+  /// HybridRule::lanes > 1: the flown candidate's change over the proposed change (1: the
+  /// proposal itself, > 1: a lane closer to 0, < 1: farther); 0 when no proposal was flown.
+  double candidate_scale = 0.0;
+  /// The hybrid governor's ladder of lanes (HybridRule::lanes > 1) when the network gave no
+  /// change or its candidates failed.
+  enum class Ladder : std::uint8_t { kNotTried, kVerified, kRejected };
+  Ladder ladder = Ladder::kNotTried;
   double inference_time_s = 0.0;     ///< wall time in the predictor
   double verification_time_s = 0.0;  ///< wall time verifying the predicted shift
   double bisection_time_s = 0.0;     ///< wall time in the bisection fallback

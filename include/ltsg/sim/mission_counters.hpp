@@ -35,6 +35,10 @@ struct MissionCounters {
   long learned_held = 0;           ///< hybrid: updates without a prediction (window not full)
   long extrapolated_verified = 0;  ///< hybrid: extrapolated shifts verified and used
   long extrapolated_rejected = 0;  ///< hybrid: extrapolated shifts that failed verification
+  long lane_closer_verified = 0;   ///< hybrid lanes: flown candidate closer to 0 than proposed
+  long lane_farther_verified = 0;  ///< hybrid lanes: flown candidate farther from 0 than proposed
+  long ladder_verified = 0;        ///< hybrid lanes: ladder shifts verified and used
+  long ladder_rejected = 0;        ///< hybrid lanes: ladders where no shift verified
   long update_steps_max = 0;       ///< largest steps + extension_steps of an active update
   // Thrust guidance (thrust_guidance.hpp, the MPC peer): its planning updates.
   long lp_solves = 0;              ///< planning updates (one LP each)
