@@ -203,6 +203,16 @@ double HybridGovernor::VerifyCandidates(long k,
     if (n > 0 && t == shifts[n - 1]) break;  // the rest clip to 0 as well
     shifts[n++] = t;
   }
+  const int i = VerifyClosest(k, deputy, shifts, n, s, accepted);
+  return i >= 0 ? shifts[i] : prev;
+}
+
+int HybridGovernor::VerifyClosest(long k,
+                                  const State& deputy,
+                                  const double* shifts,
+                                  int n,
+                                  UpdateSummary* s,
+                                  PredictionResult* accepted) {
   PredictionResult results[kMaxLanes];
   const auto start = Clock::now();
   const unsigned verified = bisection_.VerifyLanes(k, deputy, {shifts, static_cast<std::size_t>(n)},
@@ -211,10 +221,10 @@ double HybridGovernor::VerifyCandidates(long k,
   for (int i = n - 1; i >= 0; --i) {  // the lanes grow toward 0
     if ((verified >> i & 1U) != 0) {
       *accepted = results[i];
-      return shifts[i];
+      return i;
     }
   }
-  return prev;
+  return -1;
 }
 
 void HybridGovernor::TryLadder(
@@ -238,21 +248,13 @@ void HybridGovernor::TryLadder(
     shifts[n++] = t;
   }
   if (n == 0) return;
-  PredictionResult results[kMaxLanes];
-  const auto start = Clock::now();
-  const unsigned verified = bisection_.VerifyLanes(k, deputy, {shifts, static_cast<std::size_t>(n)},
-                                                   s, {results, static_cast<std::size_t>(n)});
-  s->verification_time_s += SecondsSince(start);
-  s->ladder = UpdateSummary::Ladder::kRejected;
-  for (int i = n - 1; i >= 0; --i) {  // the lanes grow toward 0
-    if ((verified >> i & 1U) != 0) {
-      s->ladder = UpdateSummary::Ladder::kVerified;
-      s->t_back_s = shifts[i];
-      *accepted = results[i];
-      unchanged_ = rejected_ = 0;
-      return;
-    }
+  if (const int i = VerifyClosest(k, deputy, shifts, n, s, accepted); i >= 0) {
+    s->ladder = UpdateSummary::Ladder::kVerified;
+    s->t_back_s = shifts[i];
+    unchanged_ = rejected_ = 0;
+    return;
   }
+  s->ladder = UpdateSummary::Ladder::kRejected;
   // Rungs 4x apart down to within the tolerance of prev leave the bisection nothing it could
   // resolve (its midpoints between the rungs fail too, when feasibility is monotone): the
   // failed ladder stands in for a bisection that found nothing, and the counts restart.

@@ -71,6 +71,14 @@ class HybridGovernor final : public ShiftGovernor {
                           double cand,
                           UpdateSummary* s,
                           PredictionResult* accepted);
+  /// Verifies shifts[0..n), ordered toward 0, in lanes; returns the index of the verified one
+  /// closest to 0 (its prediction in *accepted), -1 when none verified.
+  int VerifyClosest(long k,
+                    const State& deputy,
+                    const double* shifts,
+                    int n,
+                    UpdateSummary* s,
+                    PredictionResult* accepted);
   /// The ladder of HybridRule::lanes toward 0 from prev, in one batch of lanes.
   void TryLadder(
       long k, const State& deputy, double prev, UpdateSummary* s, PredictionResult* accepted);
