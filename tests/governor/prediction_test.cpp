@@ -30,6 +30,7 @@ TEST(Prediction, ReproducesTheExecutedTrajectoryBitForBit) {
       PredictClosedLoop(model, k0, r.trajectory[k0].deputy, r.t_back_initial_s, n);
   EXPECT_TRUE(p.feasible);
   EXPECT_EQ(p.steps, n);
+  EXPECT_EQ(p.final_state, r.trajectory[k0 + n].deputy);  // the plant's state, bit for bit
 }
 
 TEST(Prediction, StopsAtTheFirstViolation) {
