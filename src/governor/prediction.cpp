@@ -69,7 +69,10 @@ void PredictClosedLoopLanes(const ClosedLoopModel& model,
       if (v != Violation::kNone) stop(a, j, false, false, v);
     }
     if (j == horizon_steps) {
-      for (int a = 0; m > 0; a = 0) stop(a, j, true, false, Violation::kNone);
+      while (m > 0) {  // each stop moves the last running lane into slot 0
+        int a = 0;
+        stop(a, j, true, false, Violation::kNone);
+      }
       break;
     }
     for (int a = 0; a < m; ++a) {
