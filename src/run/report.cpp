@@ -506,9 +506,13 @@ std::vector<std::pair<std::string, std::string>> ScenarioParameters(const config
       {"governor",
        fmt::format("update every {:.4g} s, tolerance {:.4g} s, {} verification", sc.update_period_s,
                    sc.tsg.tolerance_s, governor::ToString(sc.tsg.verification))},
-      {"L-TSG rule", fmt::format("N1 = {}, N2 = {}, extrapolation {}, {} lane{}", sc.hybrid.n1,
-                                 sc.hybrid.n2, sc.hybrid.extrapolate ? "on" : "off",
-                                 sc.hybrid.lanes, sc.hybrid.lanes > 1 ? "s" : "")},
+      {"L-TSG rule",
+       sc.hybrid.lanes >= 3
+           ? fmt::format("N1 = {}, N2 = {}, {} lanes with the ladder (no extrapolation)",
+                         sc.hybrid.n1, sc.hybrid.n2, sc.hybrid.lanes)
+           : fmt::format("N1 = {}, N2 = {}, extrapolation {}, {} lane{}", sc.hybrid.n1,
+                         sc.hybrid.n2, sc.hybrid.extrapolate ? "on" : "off", sc.hybrid.lanes,
+                         sc.hybrid.lanes > 1 ? "s" : "")},
       {"dispersion",
        sc.dispersion.in_vnb
            ? fmt::format("VNB sigmas [{}] km, [{}] m/s (rotating frame)",
