@@ -173,11 +173,6 @@ double ClipProposal(double t_back_s, double bound_s, double tolerance_s) {
   return std::abs(c) <= tolerance_s ? 0.0 : c;
 }
 
-double HybridGovernor::SnapToZero(double t_back_s) const {
-  return std::abs(t_back_s) <= options_.tsg.tolerance_s ? 0.0
-                                                        : t_back_s;  // a sigmoid never reaches 0
-}
-
 bool HybridGovernor::VerifyTimed(
     long k, const State& deputy, double t_back_s, UpdateSummary* s, PredictionResult* p) {
   const auto start = Clock::now();
@@ -194,12 +189,11 @@ double HybridGovernor::VerifyCandidates(long k,
                                         PredictionResult* accepted) {
   const int lanes = options_.lanes;
   if (lanes == 1) return VerifyTimed(k, deputy, cand, s, accepted) ? cand : prev;
-  const double sign = model_->shift_sign();
   double shifts[kMaxLanes];
   int n = 0;
   for (int i = 1; i <= lanes; ++i) {
     const double c = prev + (cand - prev) * (2.0 * i / lanes);
-    const double t = SnapToZero(sign < 0.0 ? std::min(0.0, c) : std::max(0.0, c));
+    const double t = ClipProposal(c, prev, options_.tsg.tolerance_s);
     if (n > 0 && t == shifts[n - 1]) break;  // the rest clip to 0 as well
     shifts[n++] = t;
   }
@@ -241,7 +235,7 @@ void HybridGovernor::TryLadder(
   bool finest_at_tolerance = false;  // rung 1 (tol from prev, or 0) is in the ladder
   for (int i = 1; i <= lanes; ++i) {
     const double d = i == lanes ? std::abs(prev) : std::ldexp(tol, e * (i - 1) / (lanes - 1));
-    const double t = SnapToZero(d >= std::abs(prev) ? 0.0 : prev - std::copysign(d, prev));
+    const double t = ClipProposal(prev - std::copysign(d, prev), prev, tol);
     if (n > 0 && t == shifts[n - 1]) continue;
     if (std::abs(t - prev) < options_.eps_s) continue;
     finest_at_tolerance = finest_at_tolerance || i == 1;
@@ -255,9 +249,9 @@ void HybridGovernor::TryLadder(
     return;
   }
   s->ladder = UpdateSummary::Ladder::kRejected;
-  // Rungs 4x apart down to within the tolerance of prev leave the bisection nothing it could
-  // resolve (its midpoints between the rungs fail too, when feasibility is monotone): the
-  // failed ladder stands in for a bisection that found nothing, and the counts restart.
+  // Rungs down to one tolerance from prev leave the bisection nothing it could resolve (its
+  // midpoints between the rungs fail too, when feasibility is monotone): the failed ladder
+  // stands in for a bisection that found nothing, and the counts restart.
   if (!s->budget_limited && finest_at_tolerance) {
     unchanged_ = rejected_ = 0;
   }
@@ -269,7 +263,7 @@ void HybridGovernor::TryExtrapolation(
   // A shift that has not moved toward 0 (or was recovered) gives no trend.
   if (!(sign * rate_ < 0.0)) return;
   const double next = prev + rate_ * static_cast<double>(k - k_change_);
-  const double cand = SnapToZero(sign < 0.0 ? std::min(0.0, next) : std::max(0.0, next));
+  const double cand = ClipProposal(next, prev, options_.tsg.tolerance_s);
   if (std::abs(cand - prev) < options_.eps_s) return;
   PredictionResult p;
   if (!VerifyTimed(k, deputy, cand, s, &p)) {

@@ -58,8 +58,6 @@ class HybridGovernor final : public ShiftGovernor {
   UpdateSummary Update(long k, const State& deputy) override;
 
  private:
-  /// A shift within the bisection tolerance of 0 is tried as 0.
-  double SnapToZero(double t_back_s) const;
   /// One verification, its wall time added to s->verification_time_s; *p gets the prediction.
   bool VerifyTimed(
       long k, const State& deputy, double t_back_s, UpdateSummary* s, PredictionResult* p);

@@ -62,7 +62,7 @@ struct UpdateSummary {
   /// HybridRule::lanes > 1: the flown candidate's change over the proposed change (1: the
   /// proposal itself, > 1: a lane closer to 0, < 1: farther); 0 when no proposal was flown.
   double candidate_scale = 0.0;
-  /// The hybrid governor's ladder of lanes (HybridRule::lanes > 1) when the network gave no
+  /// The hybrid governor's ladder of lanes (HybridRule::lanes >= 3) when the network gave no
   /// change or its candidates failed.
   enum class Ladder : std::uint8_t { kNotTried, kVerified, kRejected };
   Ladder ladder = Ladder::kNotTried;
