@@ -87,11 +87,17 @@ ltsg_register_layer(learn_torch "" SOURCES learn/trainer.cpp learn/evaluate.cpp
 ltsg_set_warnings(ltsg_learn_torch)
 ltsg_apply_sanitizers(ltsg_learn_torch)
 # train: TrainPredictor, the training run (grid search, final training, model directory).
-add_library(ltsg_train STATIC run/train_predictor.cpp)
+# ltsg learn's default training configuration is configs/leo.toml, compiled in.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/leo.toml)
+file(READ ${PROJECT_SOURCE_DIR}/configs/leo.toml LTSG_LEARN_CONFIG_TEXT)
+configure_file(run/learn_default_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/learn_default_config.cpp
+               @ONLY)
+add_library(ltsg_train STATIC run/train_predictor.cpp run/learn_model.cpp
+                              ${CMAKE_CURRENT_BINARY_DIR}/learn_default_config.cpp)
 add_library(ltsg::train ALIAS ltsg_train)
 target_include_directories(ltsg_train PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ltsg_train PUBLIC ltsg::run ltsg::learn_torch
                       PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
-ltsg_register_layer(train "" SOURCES run/train_predictor.cpp DEPENDS ltsg::run ltsg::learn_torch)
+ltsg_register_layer(train "" SOURCES run/train_predictor.cpp run/learn_model.cpp DEPENDS ltsg::run ltsg::learn_torch)
 ltsg_set_warnings(ltsg_train)
 ltsg_apply_sanitizers(ltsg_train)

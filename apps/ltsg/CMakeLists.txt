@@ -30,10 +30,10 @@ install(FILES ${PROJECT_SOURCE_DIR}/scripts/report_figures.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg/scripts)
 
 if(LTSG_WITH_TORCH)
-  add_executable(ltsg_train_cli train_main.cpp train.cpp)
+  add_executable(ltsg_train_cli train_main.cpp train.cpp learn.cpp)
   set_target_properties(ltsg_train_cli PROPERTIES OUTPUT_NAME ltsg-train)
   target_link_libraries(ltsg_train_cli PRIVATE ltsg_cli_common ltsg::train ltsg::io)
-  ltsg_register_layer(train_cli "" SOURCES train_main.cpp train.cpp
+  ltsg_register_layer(train_cli "" SOURCES train_main.cpp train.cpp learn.cpp
                       DEPENDS ltsg::cli_common ltsg::train)
   ltsg_set_warnings(ltsg_train_cli)
   ltsg_apply_sanitizers(ltsg_train_cli)

@@ -26,6 +26,7 @@ Runner AddRerunCommand(CLI::App& app);
 Runner AddDatasetCommand(CLI::App& app);
 Runner AddInspectCommand(CLI::App& app);
 Runner AddTrainCommand(CLI::App& app);
+Runner AddLearnCommand(CLI::App& app);
 Runner AddReportCommand(CLI::App& app);
 Runner AddExportGovernorCommand(CLI::App& app);
 

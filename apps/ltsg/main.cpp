@@ -20,8 +20,9 @@
 namespace {
 
 // Replaces this process by ltsg-train from the directory of this executable, with the arguments
-// after "train"; returns only on failure.
+// after "train" (or "learn" and them); returns only on failure.
 int ExecTrain(int argc, char** argv) {
+  const bool learn = std::string(argv[1]) == "learn";
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::filesystem::path train =
@@ -29,19 +30,20 @@ int ExecTrain(int argc, char** argv) {
   std::vector<char*> args;
   std::string name = train.string();
   args.push_back(name.data());
-  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  for (int i = learn ? 1 : 2; i < argc; ++i) args.push_back(argv[i]);
   args.push_back(nullptr);
   execv(name.c_str(), args.data());
   fmt::print(stderr,
-             "ltsg: error: train: cannot run {}: {} (training is the ltsg-train program, built "
+             "ltsg: error: {}: cannot run {}: {} (training is the ltsg-train program, built "
              "with LibTorch: LTSG_WITH_TORCH=ON)\n",
-             name, std::strerror(errno));
+             argv[1], name, std::strerror(errno));
   return static_cast<int>(ltsg::ExitCode::kRuntime);
 }
 
 int Run(int argc, char** argv) {
   namespace apps = ltsg::apps;
-  if (argc >= 2 && std::string(argv[1]) == "train") return ExecTrain(argc, argv);
+  if (argc >= 2 && (std::string(argv[1]) == "train" || std::string(argv[1]) == "learn"))
+    return ExecTrain(argc, argv);
   CLI::App app{"ltsg: constraint-enforcing rendezvous and docking with the Time Shift Governor"};
   app.require_subcommand(1);
   std::vector<apps::Command> commands;
@@ -61,6 +63,10 @@ int Run(int argc, char** argv) {
   app.add_subcommand("train",
                      "Train the time-shift predictor on a dataset (runs ltsg-train, which links "
                      "LibTorch; grid search optional)");
+  app.add_subcommand(
+      "learn",
+      "A model of the scenario in one command: dataset, one DAgger round, "
+      "evaluation against the TSG, report, within --budget-minutes (runs ltsg-train)");
   add("report", "Figures and report.md of a campaign (--retain full) or a simulate comparison",
       apps::AddReportCommand);
   add("inspect", "Validate a dataset or a run record and print what it holds",

@@ -22,6 +22,7 @@ struct Args {
   std::vector<std::string> data;
   std::string scenario, out, config, grid, shard = "0/1";
   int folds = 0, jobs = 1, train_stride = 0;
+  double budget_minutes = 0.0;
   bool resume = false, quiet = false, mpi = false, force = false;
   std::vector<std::string> sets;
 };
@@ -48,6 +49,11 @@ Runner AddTrainCommand(CLI::App& app) {
                  "Every N-th training window per epoch, rotating (default: config's "
                  "training.train_stride)")
       ->check(IntegerIn<int>(1));
+  app.add_option("--budget-minutes", a->budget_minutes,
+                 "Wall time of the final training: each phase model stops after the epoch that "
+                 "would pass its share, keeping its best epoch (0: no limit)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
   app.add_option("--jobs", a->jobs, "Parallel trainings (each single-threaded)")
       ->check(IntegerIn<int>(1))
       ->capture_default_str();
@@ -74,6 +80,7 @@ Runner AddTrainCommand(CLI::App& app) {
     if (a->folds != 0) o.config.folds = a->folds;  // >= 2, checked by the option
     if (a->train_stride != 0) o.config.options.train_stride = a->train_stride;
     o.jobs = a->jobs;
+    o.budget_seconds = 60.0 * a->budget_minutes;
     run::ParseShard(a->shard, &o.shard_index, &o.shard_count);
     CheckNoShardWithMpi(a->mpi, shard_option->count() > 0, a->shard);
     const MpiSession mpi(a->mpi);

@@ -327,6 +327,8 @@ void TrainOptions::Validate() const {
   if (threads < 1) bad("threads", "must be >= 1");
   if (train_stride < 1) bad("train_stride", "must be >= 1");
   if (validation_stride < 1) bad("validation_stride", "must be >= 1");
+  if (!(max_epoch_seconds >= 0.0) || !std::isfinite(max_epoch_seconds))
+    bad("max_epoch_seconds", "must be finite and >= 0");
 }
 
 std::string LibTorchVersion() { return TORCH_VERSION; }
@@ -530,6 +532,12 @@ TrainResult TrainPhase(const TrajectoryTable& table,
   for (int epoch = st.start_epoch; epoch <= options.max_epochs && !stopped; ++epoch) {
     if (options.cancel != nullptr && options.cancel->load()) {
       result.interrupted = true;
+      break;
+    }
+    const double mean_epoch_s = epoch > 1 ? result.epoch_seconds / (epoch - 1) : 0.0;
+    if (options.max_epoch_seconds > 0.0 && epoch > 1 &&
+        result.epoch_seconds + mean_epoch_s > options.max_epoch_seconds) {
+      result.out_of_time = true;
       break;
     }
     const auto t0 = std::chrono::steady_clock::now();

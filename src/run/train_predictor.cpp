@@ -238,6 +238,7 @@ TrainingSetup MakeTrainingSetup(const config::Scenario& sc,
                       h.hidden, h.dropout, h.batch, h.learning_rate, h.eta));
   }
   if (!o.grid.empty()) t.Add("grid_sha256", digest::Sha256Hex(io::ReadTextFile(o.grid)));
+  if (o.budget_seconds > 0.0) t.Add("budget_s", fmt::format("{:.1f}", o.budget_seconds));
   return t;
 }
 
@@ -366,6 +367,32 @@ Step RunGridSearch(const config::Scenario& sc,
   return std::nullopt;
 }
 
+// Per phase, the seconds of epochs it may spend (0: no limit) out of o.budget_seconds of wall
+// time. A phase's cost is its training windows x window x 4h(h + F), the multiply-adds of an
+// LSTM step; phases share o.jobs workers, so phase p gets budget * min(1, jobs * cost_p / sum).
+std::vector<double> PhaseAllowances(const config::Scenario& sc,
+                                    const TrainPredictorOptions& o,
+                                    const TrainingData& data,
+                                    const std::vector<learn::HyperParams>& chosen) {
+  const std::size_t phases = sc.phases.phases.size();
+  std::vector<double> out(phases, 0.0);
+  if (o.budget_seconds <= 0.0) return out;
+  std::vector<double> cost(phases, 0.0);
+  double total = 0.0;
+  const double f = data.table.feature_count;
+  for (std::size_t p = 0; p < phases; ++p) {
+    const double windows = static_cast<double>(
+        learn::PhaseWindows(data.table, sc.phases, static_cast<int>(p), data.train).size());
+    const double h = chosen[p].hidden;
+    cost[p] = windows * sc.phases.phases[p].window * 4.0 * h * (h + f);
+    total += cost[p];
+  }
+  for (std::size_t p = 0; p < phases; ++p)
+    out[p] = o.budget_seconds * (total > 0.0 ? std::min(1.0, o.jobs * cost[p] / total)
+                                             : 1.0 / static_cast<double>(phases));
+  return out;
+}
+
 // The final training of every phase (checkpointed in `work`), its test metrics and the
 // closed-loop verified share of its test windows.
 std::vector<learn::TrainResult> TrainFinalModels(
@@ -383,6 +410,7 @@ std::vector<learn::TrainResult> TrainFinalModels(
   if (sc.tsg.verification == governor::Verification::kCertified)
     cert = std::make_unique<governor::TerminalCertificate>(model, sc.certificate);
   std::vector<learn::TrainResult> results(phases);
+  const std::vector<double> allowance = PhaseAllowances(sc, o, data, chosen);
   RunTasks(phases, o.jobs, o.cancel, 0, static_cast<int>(phases),
            [&](std::size_t p) {
              const std::string name = learn::ToString(layout.phases[p].kind);
@@ -391,6 +419,7 @@ std::vector<learn::TrainResult> TrainFinalModels(
              po.seed = opt.seed + 1000 * static_cast<std::uint64_t>(p);
              po.checkpoint_path = (work / (name + ".ckpt")).string();
              po.resume = o.resume;
+             po.max_epoch_seconds = allowance[p];
              results[p] = learn::TrainPhase(
                  data.table, layout, phase, chosen[p], data.train, data.val, po,
                  [&](const learn::EpochReport& r) {
@@ -406,10 +435,13 @@ std::vector<learn::TrainResult> TrainFinalModels(
              VerifyShare(sc, model, cert.get(), data.table, layout, phase, data.test,
                          o.config.verify_windows, &pm);
              say(fmt::format(
-                 "  {:<7} done: best epoch {} of {}, test MAE {:.3f} s, unsafe {:.1f} %, "
+                 "  {:<7} done: best epoch {} of {}{}, test MAE {:.3f} s, unsafe {:.1f} %, "
                  "verified {:.1f} %",
-                 name, pm.metrics.best_epoch, pm.metrics.epochs_run, pm.metrics.test_mae_s,
-                 100.0 * pm.metrics.test_unsafe_share, 100.0 * pm.metrics.test_verified_share));
+                 name, pm.metrics.best_epoch, pm.metrics.epochs_run,
+                 results[p].out_of_time ? fmt::format(" (time allowance {:.0f} s)", allowance[p])
+                                        : std::string(),
+                 pm.metrics.test_mae_s, 100.0 * pm.metrics.test_unsafe_share,
+                 100.0 * pm.metrics.test_verified_share));
            },
            {});
   return results;

@@ -662,5 +662,104 @@ TEST_F(LearnCliTest, TrainingOnTheDatasetOfAnotherScenarioIsADatasetError) {
   EXPECT_NE(r.output.find("training.max_epoch"), std::string::npos) << r.output;
 }
 
+// `ltsg learn` at toy size on an orbit of no scenario file: the budget sizes the dataset (at its
+// floor of 20 trajectories), one DAgger round, the evaluation and learn.md; then what a user
+// does next: rerun it, resume it, change an argument, interrupt it, point it at a directory of
+// something else.
+TEST_F(LearnCliTest, LearnInOneCommandResumesAndOwnsItsOutputs) {
+  const std::string sso = Write("sso.toml", [&] {
+    std::string t = LeoText();
+    auto set = [&t](const std::string& key, const std::string& line) {
+      const auto at = t.find("\n" + key + " = ");
+      ASSERT_NE(at, std::string::npos) << key;
+      t.replace(at + 1, t.find('\n', at + 1) - at - 1, line);
+    };
+    set("name", "name = \"sso\"");
+    set("a_km", "a_km = 6878.137");  // 500 km, 97.4 deg
+    set("i_rad", "i_rad = 1.7");
+    set("raan_rad", "raan_rad = 0.3");
+    set("nu0_rad", "nu0_rad = 1.0");
+    set("dr_eci_km", "dr_vnb_km = [-35.0, 0.5, 0.0]");
+    set("dv_eci_km_s", "dv_vnb_km_s = [-0.003, 0.0, -0.006]");
+    return t;
+  }());
+  const std::string cfg = Write("toy.toml",
+                                "[training]\nmax_epochs = 2\nverify_windows = 20\n"
+                                "[far]\nhidden = 8\n[near]\nhidden = 8\n[initial]\nhidden = 8\n");
+  auto args = [&](const std::string& out) {
+    return "learn " + sso + " --budget-minutes 0.1 --eval-runs 2 --jobs 2 --config " + cfg +
+           " --out " + (dir_ / out).string();
+  };
+  auto text = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  CliRun r = RunCli("learn --help");  // through ltsg-train, like train
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--budget-minutes"), std::string::npos) << r.output;
+  r = RunCli(args("ref"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("faster per update than the TSG"), std::string::npos) << r.output;
+  for (const char* f : {"model.json", "far.h5", "training.md", "learn.md"})
+    EXPECT_TRUE(fs::exists(dir_ / "ref" / f)) << f;
+  const std::string report = text(dir_ / "ref" / "learn.md");
+  for (const char* row : {"| docked | 2 / 2 | 2 / 2 |", "| constraint violations | 0 | 0 |",
+                          "| dataset | 20 TSG trajectories (from the budget", "| train-1 |",
+                          "| relabel-1 |", "| evaluate | 2 runs"})
+    EXPECT_NE(report.find(row), std::string::npos) << row << "\n" << report;
+  const auto plan = nlohmann::json::parse(text(dir_ / "ref.learn" / "plan.json"));
+  EXPECT_EQ(plan["sizes"]["trajectories"], 20);
+  EXPECT_EQ(plan["steps"].size(), 6u) << plan.dump();  // probe, dataset, 2 trainings, relabel, eval
+  // The model flies the orbit it was made for.
+  r = RunCli("simulate " + sso + " --governor ltsg --models " + (dir_ / "ref").string() +
+             " --out " + (dir_ / "fly").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(text(dir_ / "fly" / "summary.json"))["violations"], 0);
+
+  // Rerun: refused; resumed: nothing is redone, nothing changes; other arguments: refused.
+  const std::string model_json = text(dir_ / "ref" / "model.json");
+  r = RunCli(args("ref"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--resume"), std::string::npos) << r.output;
+  r = RunCli(args("ref") + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("learn: evaluate done earlier"), std::string::npos) << r.output;
+  EXPECT_EQ(text(dir_ / "ref" / "model.json"), model_json);
+  r = RunCli(args("ref") + " --resume --trajectories 7");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("arguments.trajectories"), std::string::npos) << r.output;
+
+  // Interrupted once the first round is trained, then resumed: the same model and results.
+  const std::string marker = (dir_ / "cut.learn" / "model-0" / "model.json").string();
+  r = RunCommand("sh -c '" + std::string(LTSG_CLI_PATH) + " " + args("cut") +
+                 " & pid=$!; while [ ! -f " + marker +
+                 " ]; do sleep 0.02; done; kill -INT $pid;"
+                 " wait $pid; echo rc=$?'");
+  EXPECT_NE(r.output.find("rc=130"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rerun the same command with --resume"), std::string::npos) << r.output;
+  r = RunCli(args("cut") + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto ref = nlohmann::json::parse(model_json);
+  const auto cut = nlohmann::json::parse(text(dir_ / "cut" / "model.json"));
+  for (std::size_t p = 0; p < ref["phases"].size(); ++p)
+    EXPECT_EQ(cut["phases"][p]["weights_sha256"], ref["phases"][p]["weights_sha256"]) << p;
+  auto results = [&](const std::string& dir) {
+    return nlohmann::json::parse(
+        text(dir_ / (dir + ".learn") / "campaign" / "summary.json"))["results_sha256"];
+  };
+  EXPECT_EQ(results("cut"), results("ref"));
+
+  // A directory of something else is never replaced without --force.
+  fs::create_directories(dir_ / "mine");
+  std::ofstream(dir_ / "mine" / "notes.txt") << "keep";
+  r = RunCli(args("mine"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("already holds files"), std::string::npos) << r.output;
+  EXPECT_EQ(text(dir_ / "mine" / "notes.txt"), "keep");
+  r = RunCli("learn " + sso + " --budget-minutes 0 --out " + (dir_ / "x").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--trajectories"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace ltsg

@@ -66,6 +66,26 @@ TEST(TrainPhase, IsBitReproducibleAndLearns) {
   EXPECT_LE(a.model.label_max_s, 0.0);
 }
 
+// A time allowance stops like early stopping, after a whole epoch, keeping the best so far: the
+// same weights as a training of that many epochs.
+TEST(TrainPhase, ATimeAllowanceStopsAfterAWholeEpochWithTheBestSoFar) {
+  const Small& d = Data();
+  TrainOptions o = Quick(6);
+  o.max_epoch_seconds = 1e-9;  // every epoch takes longer: only the first runs
+  const TrainResult cut = TrainPhase(d.table, d.layout, 1, d.hyper, d.train, d.val, o);
+  EXPECT_TRUE(cut.out_of_time);
+  EXPECT_EQ(cut.model.metrics.epochs_run, 1);
+  const TrainResult one = TrainPhase(d.table, d.layout, 1, d.hyper, d.train, d.val, Quick(1));
+  EXPECT_FALSE(one.out_of_time);
+  EXPECT_TRUE(SameWeights(cut.model.weights, one.model.weights));
+  o.max_epoch_seconds = 1e6;  // never reached
+  const TrainResult all = TrainPhase(d.table, d.layout, 1, d.hyper, d.train, d.val, o);
+  EXPECT_FALSE(all.out_of_time);
+  EXPECT_EQ(all.model.metrics.epochs_run, 6);
+  o.max_epoch_seconds = -1.0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
 TEST(TrainPhase, SinglePrecisionTrainsReproduciblyAndStoresDoubleWeights) {
   const Small& d = Data();
   TrainOptions o = Quick(6);

@@ -35,6 +35,10 @@ struct TrainOptions {
   /// Arithmetic of training (the weights are stored in double either way). SPEC §6 trains in
   /// double; single is LibTorch's default and faster (docs/learning.md measures both).
   Precision precision = Precision::kDouble;
+  /// Wall-time allowance of the epochs, s (0 = none): no epoch starts when the epochs so far
+  /// (resumed-from runs included) plus one of the mean length would pass it. The best epoch so
+  /// far is kept, as with early stopping; the epoch count then depends on the machine's speed.
+  double max_epoch_seconds = 0.0;
   std::string checkpoint_path;  ///< written atomically after every epoch; "" = none
   bool resume = false;          ///< continue from checkpoint_path if it exists
   /// The training data's identity (a dataset's content_sha256, or of a union): bound into the
@@ -58,6 +62,7 @@ struct TrainResult {
   std::vector<double> train_history, validation_history;
   double epoch_seconds = 0.0;  ///< wall time of all epochs, those of resumed-from runs included
   bool resumed = false;        ///< continued from a checkpoint
+  bool out_of_time = false;    ///< stopped by max_epoch_seconds
 };
 
 /// Trains phase `phase` of `layout` on the windows of `train` trajectories, stopping early on

@@ -28,6 +28,9 @@ struct TrainPredictorOptions {
   int shard_count = 1;
   bool resume = false;  ///< continue from checkpoints; a finished model of this training is kept
   bool force = false;   ///< replace a finished model of another training
+  /// Wall-time allowance of the final training, s (0 = none): shared between the phase models
+  /// by their cost and `jobs` (learn::TrainOptions::max_epoch_seconds), docs/learning.md.
+  double budget_seconds = 0.0;
   /// False on the processes of a distributed grid search that leave the final training to one.
   bool train_final = true;
   /// Joins the processes of a distributed grid search: true when every one passed true.

@@ -1,0 +1,494 @@
+// SPDX-License-Identifier: MIT
+#include "ltsg/run/learn_model.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "json_file.hpp"
+#include "ltsg/common/errors.hpp"
+#include "ltsg/io/campaign_summary.hpp"
+#include "ltsg/io/files.hpp"
+#include "ltsg/io/model_file.hpp"
+#include "ltsg/run/campaign.hpp"
+#include "ltsg/run/dataset_generation.hpp"
+#include "ltsg/run/governor_factory.hpp"
+#include "ltsg/run/output_lock.hpp"
+#include "ltsg/run/output_path.hpp"
+#include "ltsg/run/train_predictor.hpp"
+
+namespace ltsg::run {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+constexpr int kPlanSchema = 1;
+// Sizing (docs/learning.md, "Your own model in one command"), measured on the LEO orbits: a
+// TSG trajectory costs 1.3x the probe's when every core flies; a relabelled one (the L-TSG's
+// flight and the TSG's answer at each update) 2.7x a TSG one; an evaluation run pair 1.6x.
+constexpr double kParallelCost = 1.3;  // probe trajectories per dataset trajectory
+constexpr double kRelabelCost = 2.7;   // TSG trajectories
+constexpr double kEvalCost = 1.6;      // TSG trajectories per run (TSG + L-TSG)
+constexpr double kFlightShare = 0.3;   // of the budget left after the evaluation
+constexpr int kMinTrajectories = 20;
+constexpr int kMaxTrajectories = 500;  // the shipped models' datasets
+constexpr int kProbeTrajectories = 2;
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Every value of a training configuration that changes a model, as text: what the plan binds.
+std::string ConfigIdentity(const config::TrainConfig& c) {
+  const learn::TrainOptions& o = c.options;
+  std::string s = fmt::format(
+      "features={} label={} architecture={} precision={} max_epochs={} patience={} seed={} "
+      "train_stride={} validation_stride={} verify_windows={}",
+      learn::ToString(c.features), learn::ToString(c.label), learn::ToString(o.architecture),
+      learn::ToString(o.precision), o.max_epochs, o.patience, o.seed, o.train_stride,
+      o.validation_stride, c.verify_windows);
+  for (const learn::HyperParams& h : c.hyper)
+    s += fmt::format(" h={},dropout={},batch={},lr={},eta={}", h.hidden, h.dropout, h.batch,
+                     h.learning_rate, h.eta);
+  return s;
+}
+
+// The job's plan (<out>.learn/plan.json): the arguments it was started with, the sizes chosen
+// from the budget, and the wall time of each finished step (summed over runs).
+struct Plan {
+  fs::path path;
+  json j;
+  void Save() const { io::WriteFileAtomic(path.string(), j.dump(1) + "\n"); }
+  bool Done(const std::string& step) const { return j["steps"].contains(step); }
+  double Elapsed() const {
+    double s = 0.0;
+    for (const auto& [k, v] : j["steps"].items()) s += v.get<double>();
+    return s + j.value("unfinished_s", 0.0);
+  }
+};
+
+// The arguments a plan is bound to; a resumed job must give the same.
+json Arguments(const config::Scenario& sc, const LearnOptions& o) {
+  return json{{"scenario", sc.name},
+              {"scenario_hash", sc.hash},
+              {"config", ConfigIdentity(o.config)},
+              {"budget_minutes", o.budget_minutes},
+              {"trajectories", o.trajectories},
+              {"max_epochs", o.max_epochs},
+              {"eval_runs", o.eval_runs},
+              {"seed", o.seed},
+              {"eval_seed", o.eval_seed}};
+}
+
+Plan StartOrResume(const config::Scenario& sc,
+                   const LearnOptions& o,
+                   const fs::path& work,
+                   const std::string& out) {
+  Plan plan{work / "plan.json", {}};
+  const json args = Arguments(sc, o);
+  const bool have_plan = fs::exists(plan.path);
+  if (have_plan && o.resume && !o.force) {
+    plan.j = internal::ReadJsonFile(plan.path);
+    if (plan.j.value("schema", 0) != kPlanSchema || !plan.j.contains("arguments") ||
+        !plan.j.contains("steps"))
+      throw InputError(plan.path.string(), "schema",
+                       fmt::format("not a plan of this ltsg learn (schema {})", kPlanSchema));
+    for (const auto& [key, want] : args.items()) {
+      const json& had = plan.j["arguments"].value(key, json());
+      if (had != want)
+        throw InputError(plan.path.string(), "arguments." + key,
+                         fmt::format("the job was started with {} = {}, this command gives {}: "
+                                     "rerun with the same arguments, or pass --force to start "
+                                     "over",
+                                     key, had.dump(), want.dump()));
+    }
+    return plan;
+  }
+  if (have_plan && !o.force)
+    throw InputError(work.string(), "--out",
+                     "holds an unfinished or finished ltsg learn job (plan.json): rerun with "
+                     "--resume to continue it, or --force to start over");
+  if (!have_plan && !o.force && !AbsentOrEmpty(work.string()))
+    throw InputError(work.string(), "--out",
+                     "holds files and no plan.json (not the work of ltsg learn); remove it or "
+                     "pass --force to replace it");
+  if (!o.force && !AbsentOrEmpty(out))
+    throw InputError(out, "--out",
+                     "already holds files: ltsg learn writes a model there; pass --force to "
+                     "replace it, or choose another --out");
+  if (o.resume && !have_plan && o.say)
+    o.say(fmt::format("learn: no plan.json in {}: starting the job", work.string()));
+  if (fs::exists(work)) fs::remove_all(work);
+  fs::create_directories(work);
+  plan.j = json{{"schema", kPlanSchema}, {"command", o.command},    {"arguments", args},
+                {"jobs", o.jobs},        {"sizes", json::object()}, {"steps", json::object()}};
+  plan.Save();
+  return plan;
+}
+
+// One step: skipped when the plan has it and its output exists; else run, and its wall time
+// added to the plan (also when interrupted, so that the budget counts every run).
+template <typename F>
+bool RunStep(Plan* plan,
+             const std::string& step,
+             const fs::path& output,
+             const LearnOptions& o,
+             const std::string& what,
+             F&& body) {
+  if (plan->Done(step) && fs::exists(output)) {
+    if (o.say) o.say(fmt::format("learn: {} done earlier ({})", step, output.string()));
+    return true;
+  }
+  if (o.say) o.say(fmt::format("learn: {}: {}", step, what));
+  const double t0 = Now();
+  bool finished = false;
+  try {
+    finished = body();
+  } catch (...) {
+    plan->j["unfinished_s"] = plan->j.value("unfinished_s", 0.0) + (Now() - t0);
+    plan->Save();
+    throw;
+  }
+  if (finished)
+    plan->j["steps"][step] = plan->j["steps"].value(step, 0.0) + (Now() - t0);
+  else
+    plan->j["unfinished_s"] = plan->j.value("unfinished_s", 0.0) + (Now() - t0);
+  plan->Save();
+  return finished;
+}
+
+struct Probe {
+  double seconds_per_trajectory = 0.0;
+  double samples_per_trajectory = 0.0;
+};
+
+// Flies the first trajectories of the dataset once, on one core, to size the job.
+Probe FlyProbe(const config::Scenario& sc, std::uint64_t seed) {
+  const ScenarioModel flight(sc);
+  Probe p;
+  const double t0 = Now();
+  for (int i = 0; i < kProbeTrajectories; ++i)
+    p.samples_per_trajectory += static_cast<double>(
+        SampleTrajectory(sc, flight.model(), flight.certificate(), seed, i).time_s.size());
+  p.seconds_per_trajectory = (Now() - t0) / kProbeTrajectories;
+  p.samples_per_trajectory /= kProbeTrajectories;
+  return p;
+}
+
+// "far 37 of 80 (time)" per phase of a model directory: epochs run, and why it stopped.
+std::string Epochs(const std::string& dir, int max_epochs, int patience, bool* cut) {
+  const learn::PredictorModel m = io::ReadModel(dir, nullptr);
+  std::string s;
+  for (const learn::PhaseModel& p : m.phases) {
+    const int run = p.metrics.epochs_run, best = p.metrics.best_epoch;
+    const char* why = run >= max_epochs        ? "all"
+                      : run - best >= patience ? "early stop"
+                                               : "time allowance";
+    *cut = *cut || (run < max_epochs && run - best < patience);
+    s += fmt::format("{}{} {}/{} ({}, best {})", s.empty() ? "" : ", ",
+                     learn::ToString(p.spec.kind), run, max_epochs, why, best);
+  }
+  return s;
+}
+
+std::string Ratio(double num, double den) {
+  return den > 0.0 ? fmt::format("{:.3f}", num / den) : std::string("-");
+}
+
+std::string Report(const config::Scenario& sc,
+                   const LearnOptions& o,
+                   const Plan& plan,
+                   const std::string& out,
+                   const fs::path& work,
+                   const std::optional<record::CampaignSummary>& eval) {
+  const json& sizes = plan.j["sizes"];
+  const int max_epochs = o.max_epochs > 0 ? o.max_epochs : o.config.options.max_epochs;
+  std::string md = fmt::format("# ltsg learn: {}\n\n", fs::path(out).filename().string());
+  md += fmt::format(
+      "Scenario `{}` ({}, {}), budget {}, seed {}, {} job(s). Command: `{}`.\n\n", sc.name,
+      sc.hash.substr(0, 12), sc.source,
+      o.budget_minutes > 0.0 ? fmt::format("{:g} min", o.budget_minutes) : std::string("none"),
+      o.seed, plan.j.value("jobs", o.jobs), plan.j.value("command", std::string()));
+  if (eval) {
+    const record::GovernorSummary* t = eval->Find("tsg");
+    const record::GovernorSummary* l = eval->Find("ltsg");
+    if (t != nullptr && l != nullptr) {
+      const double speed =
+          l->update_time_mean_s > 0.0 ? t->update_time_mean_s / l->update_time_mean_s : 0.0;
+      md += fmt::format(
+          "## What it achieved\n\nEvaluation campaign: {} runs of seed {} (starts not in the "
+          "dataset), TSG and L-TSG from the same starts, the scenario's hybrid rule.\n\n",
+          eval->runs, eval->seed);
+      md += "| | TSG | L-TSG |\n|---|---|---|\n";
+      md += fmt::format("| docked | {} / {} | {} / {} |\n", t->successes, t->runs, l->successes,
+                        l->runs);
+      md += fmt::format("| constraint violations | {} | {} |\n", t->violations_total,
+                        l->violations_total);
+      md += fmt::format("| bisections avoided | 0 % | {:.1f} % |\n", 100.0 * l->bisections_avoided);
+      md += fmt::format("| proposals verified / rejected | - | {} / {} |\n",
+                        l->totals.learned_verified, l->totals.learned_rejected);
+      md += fmt::format("| mean delta-V (km/s) | {:.4f} | {:.4f} (ratio {}) |\n",
+                        t->delta_v_mean_km_s, l->delta_v_mean_km_s,
+                        Ratio(l->delta_v_mean_km_s, t->delta_v_mean_km_s));
+      md += fmt::format("| mean update time (ms) | {:.3f} | {:.3f} ({:.2f}x faster) |\n\n",
+                        1e3 * t->update_time_mean_s, 1e3 * l->update_time_mean_s, speed);
+      md += fmt::format(
+          "Results SHA-256 `{}` (timings excluded). Update times are wall clock "
+          "on this machine, both governors in one campaign.\n\n",
+          eval->results_sha256.substr(0, 16));
+      if (l->violations_total > 0 || t->violations_total > 0)
+        md += "**Constraint violations under the nominal plant: a bug, report it.**\n\n";
+    }
+  } else {
+    md += "No evaluation campaign (--eval-runs 0).\n\n";
+  }
+  md += "## Steps\n\n| step | what | wall time (s) |\n|---|---|---|\n";
+  const json& steps = plan.j["steps"];
+  auto row = [&](const char* step, const std::string& what) {
+    if (steps.contains(step))
+      md += fmt::format("| {} | {} | {:.0f} |\n", step, what, steps[step].get<double>());
+  };
+  if (sizes.contains("probe_s_per_trajectory"))
+    row("probe", fmt::format("{} TSG trajectories on one core: {:.2f} s each, {:.0f} updates",
+                             kProbeTrajectories, sizes["probe_s_per_trajectory"].get<double>(),
+                             sizes["probe_samples_per_trajectory"].get<double>()));
+  const int n = sizes.value("trajectories", 0);
+  row("dataset",
+      fmt::format("{} TSG trajectories ({})", n, sizes.value("trajectories_from", std::string())));
+  const double patience = o.config.options.patience;
+  bool cut = false;
+  auto train_row = [&](const char* step, const std::string& dir, const char* budget_key) {
+    if (!steps.contains(step) || !fs::exists(fs::path(dir) / "model.json")) return;
+    const double b = sizes.value(budget_key, 0.0);
+    row(step, fmt::format("epochs {}{}", Epochs(dir, max_epochs, static_cast<int>(patience), &cut),
+                          b > 0.0 ? fmt::format("; allowance {:.0f} s", b) : std::string()));
+  };
+  train_row("train-0", (work / "model-0").string(), "train_0_budget_s");
+  row("relabel-1", fmt::format("the {} starts flown by round 0's L-TSG, labelled by the TSG", n));
+  train_row("train-1", out, "train_1_budget_s");
+  row("evaluate", fmt::format("{} runs, TSG and L-TSG", o.eval_runs));
+  md += fmt::format("\nTotal {:.1f} min", plan.Elapsed() / 60.0);
+  if (o.budget_minutes > 0.0) md += fmt::format(" of a {:g} min budget", o.budget_minutes);
+  md += ".\n\n";
+  md += cut ? fmt::format(
+                  "A time allowance cut some training: its epochs depend on the "
+                  "machine's speed. `--budget-minutes 0 --trajectories {} --max-epochs "
+                  "E` fixes every size (docs/learning.md).",
+                  n)
+            : fmt::format(
+                  "No training was cut by its time allowance: `--budget-minutes 0 "
+                  "--trajectories {}` with the same other arguments gives this model "
+                  "bit for bit on this machine.",
+                  n);
+  md += fmt::format(" Work files: {}/.\n", work.string());
+  return md;
+}
+
+}  // namespace
+
+LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
+  const double t_start = Now();
+  if (!(o.budget_minutes >= 0.0) || !std::isfinite(o.budget_minutes))
+    throw InputError("--budget-minutes", fmt::format("{}", o.budget_minutes),
+                     "must be finite and >= 0");
+  if (o.budget_minutes == 0.0 && o.trajectories == 0)
+    throw InputError("--trajectories", "0",
+                     "without a budget (--budget-minutes 0) the dataset size must be given");
+  if (o.trajectories < 0) throw InputError("--trajectories", "", "must be >= 0");
+  if (o.eval_runs < 0) throw InputError("--eval-runs", "", "must be >= 0");
+  if (o.max_epochs < 0) throw InputError("--max-epochs", "", "must be >= 0");
+  if (o.jobs < 1) throw InputError("--jobs", "", "must be >= 1");
+  const std::string out = ResolveOutput(o.out, "--out", OutputShape::kDirectory);
+  const fs::path work = ResolveOutput(out + ".learn", "--out", OutputShape::kDirectory);
+  const OutputLock lock(work.string(), o.command.empty() ? "ltsg learn" : o.command);
+  std::vector<std::string> inputs = {sc.source};
+  if (!o.config.source.empty()) inputs.push_back(o.config.source);
+  CheckInputsOutside(out, inputs, "--out");
+  CheckInputsOutside(work.string(), inputs, "--out");
+  Plan plan = StartOrResume(sc, o, work, out);
+  const double budget_s = 60.0 * o.budget_minutes;
+  const int jobs = o.jobs;
+  LearnSummary summary;
+  auto interrupted = [&](const std::string& step) {
+    summary.interrupted = true;
+    summary.message =
+        fmt::format("interrupted in step {}; rerun the same command with --resume", step);
+    summary.seconds = plan.Elapsed();
+    return summary;
+  };
+  auto flights = [&](const std::string& step) {
+    return [&o, step](const Progress& p) {
+      if (o.progress) o.progress(step, p);
+    };
+  };
+  json& sizes = plan.j["sizes"];
+
+  // Sizes: a probe of the flight cost, then the dataset size from the budget.
+  if (o.trajectories == 0 && !sizes.contains("trajectories")) {
+    const Probe p = FlyProbe(sc, o.seed);
+    const double t = kParallelCost * p.seconds_per_trajectory;
+    const double eval_s = o.eval_runs * kEvalCost * t / jobs;
+    const double n = kFlightShare * (budget_s - eval_s) * jobs / ((1.0 + kRelabelCost) * t);
+    const int trajectories = static_cast<int>(
+        std::clamp(std::floor(n), double{kMinTrajectories}, double{kMaxTrajectories}));
+    sizes["probe_s_per_trajectory"] = p.seconds_per_trajectory;
+    sizes["probe_samples_per_trajectory"] = p.samples_per_trajectory;
+    sizes["trajectories"] = trajectories;
+    sizes["trajectories_from"] =
+        fmt::format("from the budget: {:.2f} s per TSG trajectory", p.seconds_per_trajectory);
+    plan.j["steps"]["probe"] = Now() - t_start;
+    plan.Save();
+    const double need_s = trajectories * (1.0 + kRelabelCost) * t / jobs + eval_s;
+    if (o.say) {
+      o.say(
+          fmt::format("learn: a TSG trajectory takes {:.2f} s on one core: {} trajectories, "
+                      "{} evaluation runs",
+                      p.seconds_per_trajectory, trajectories, o.eval_runs));
+      if (need_s > 0.8 * budget_s)
+        o.say(
+            fmt::format("learn: warning: the flights alone need about {:.1f} min of the {:g} "
+                        "min budget; training gets little time (raise --budget-minutes, "
+                        "lower --eval-runs)",
+                        need_s / 60.0, o.budget_minutes));
+    }
+  } else if (o.trajectories > 0 && !sizes.contains("trajectories")) {
+    sizes["trajectories"] = o.trajectories;
+    sizes["trajectories_from"] = "--trajectories";
+    plan.Save();
+  }
+  const int n = sizes["trajectories"].get<int>();
+  // Seconds per TSG trajectory on one core: the probe's, else the dataset's own.
+  auto flight_s = [&]() {
+    if (sizes.contains("probe_s_per_trajectory"))
+      return kParallelCost * sizes["probe_s_per_trajectory"].get<double>();
+    return plan.j["steps"].value("dataset", 0.0) * jobs / n;
+  };
+
+  const fs::path dataset = work / "dataset.h5";
+  if (!RunStep(&plan, "dataset", dataset, o, fmt::format("{} TSG trajectories", n), [&] {
+        DatasetOptions d;
+        d.trajectories = n;
+        d.jobs = jobs;
+        d.seed = o.seed;
+        d.out_path = dataset.string();
+        d.resume = true;
+        d.command = o.command;
+        return !GenerateDataset(sc, d, flights("dataset"), o.cancel).interrupted;
+      }))
+    return interrupted("dataset");
+
+  config::TrainConfig cfg = o.config;
+  if (o.max_epochs > 0) cfg.options.max_epochs = o.max_epochs;
+  // Per round, the wall time left once the flights still to come are paid, split evenly over
+  // the rounds still to train; recorded, so that a resumed training keeps its allowance.
+  const double margin_s = 0.03 * budget_s + 10.0;
+  auto allowance = [&](const char* key, int rounds_left, double flights_left_s) {
+    if (budget_s <= 0.0) return 0.0;
+    if (!sizes.contains(key)) {
+      const double left = budget_s - plan.Elapsed() - flights_left_s - margin_s * rounds_left;
+      sizes[key] = std::max(30.0, left / rounds_left);
+      plan.Save();
+    }
+    return sizes[key].get<double>();
+  };
+  const double eval_s = o.eval_runs * kEvalCost * flight_s() / jobs;
+  auto train = [&](const std::vector<std::string>& data, const std::string& dir, int stride,
+                   double budget, bool force) {
+    TrainPredictorOptions t;
+    t.data = data;
+    t.out = dir;
+    t.config = cfg;
+    t.config.options.train_stride = stride;
+    t.jobs = std::min(jobs, 3);
+    t.resume = true;
+    t.force = force;
+    t.budget_seconds = budget;
+    t.command = o.command;
+    t.progress = o.say;
+    t.cancel = o.cancel;
+    return TrainPredictor(sc, t).outcome != TrainPredictorSummary::Outcome::kInterrupted;
+  };
+  const int stride = cfg.options.train_stride;
+  const fs::path model0 = work / "model-0";
+  const double budget0 =
+      allowance("train_0_budget_s", 2, n * kRelabelCost * flight_s() / jobs + eval_s);
+  if (!RunStep(&plan, "train-0", model0 / "model.json", o,
+               fmt::format("round 0 on the TSG dataset{}",
+                           budget0 > 0.0 ? fmt::format(", {:.0f} s allowance", budget0) : ""),
+               [&] { return train({dataset.string()}, model0.string(), stride, budget0, false); }))
+    return interrupted("train-0");
+
+  const fs::path relabel = work / "relabel-1.h5";
+  if (!RunStep(&plan, "relabel-1", relabel, o,
+               fmt::format("the {} starts flown by round 0's L-TSG, labelled by the TSG", n), [&] {
+                 DatasetOptions d;
+                 d.trajectories = n;
+                 d.jobs = jobs;
+                 d.seed = o.seed;
+                 d.out_path = relabel.string();
+                 d.resume = true;
+                 d.command = o.command;
+                 d.relabel_models = model0.string();
+                 d.round = 1;
+                 return !GenerateDataset(sc, d, flights("relabel"), o.cancel).interrupted;
+               }))
+    return interrupted("relabel-1");
+
+  // Round 1 trains on the union with twice the stride: an epoch costs what one of round 0 did
+  // (scripts/dagger.py, --epoch-budget round-0).
+  const double budget1 = allowance("train_1_budget_s", 1, eval_s);
+  if (!RunStep(
+          &plan, "train-1", fs::path(out) / "model.json", o,
+          fmt::format("round 1 on the TSG and relabelled datasets into {}{}", out,
+                      budget1 > 0.0 ? fmt::format(", {:.0f} s allowance", budget1) : ""),
+          [&] {
+            return train({dataset.string(), relabel.string()}, out, 2 * stride, budget1, o.force);
+          }))
+    return interrupted("train-1");
+
+  const fs::path campaign = work / "campaign";
+  if (o.eval_runs > 0) {
+    if (!RunStep(&plan, "evaluate", campaign / "summary.json", o,
+                 fmt::format("{} runs of seed {}, TSG and L-TSG", o.eval_runs, o.eval_seed), [&] {
+                   CampaignOptions c;
+                   c.runs = o.eval_runs;
+                   c.governors = {"tsg", "ltsg"};
+                   c.models_dir = out;
+                   c.jobs = jobs;
+                   c.seed = o.eval_seed;
+                   c.out_dir = campaign.string();
+                   c.resume = fs::exists(campaign);
+                   c.retain = Retain::kSummary;
+                   c.command = o.command;
+                   return RunCampaign(sc, c, flights("evaluate"), o.cancel).complete;
+                 }))
+      return interrupted("evaluate");
+    summary.evaluation = io::ReadCampaignSummary((campaign / "summary.json").string());
+  }
+  summary.report = Report(sc, o, plan, out, work, summary.evaluation);
+  io::WriteFileAtomic((work / "learn.md").string(), summary.report);
+  io::WriteFileAtomic((fs::path(out) / "learn.md").string(), summary.report);
+  summary.seconds = plan.Elapsed();
+  summary.message = fmt::format("{}: trained in {:.1f} min; report {}/learn.md", out,
+                                summary.seconds / 60.0, out);
+  if (summary.evaluation) {
+    const record::GovernorSummary* t = summary.evaluation->Find("tsg");
+    const record::GovernorSummary* l = summary.evaluation->Find("ltsg");
+    if (t != nullptr && l != nullptr && l->update_time_mean_s > 0.0)
+      summary.message += fmt::format(
+          "\n  evaluation ({} runs of seed {}): L-TSG docked {}/{}, {} violations, {:.1f} % of "
+          "bisections avoided, {:.2f}x faster per update than the TSG, delta-V ratio {}",
+          summary.evaluation->runs, summary.evaluation->seed, l->successes, l->runs,
+          l->violations_total + t->violations_total, 100.0 * l->bisections_avoided,
+          t->update_time_mean_s / l->update_time_mean_s,
+          Ratio(l->delta_v_mean_km_s, t->delta_v_mean_km_s));
+  }
+  return summary;
+}
+
+}  // namespace ltsg::run
