@@ -33,7 +33,10 @@ demo: configure
 # then one DAgger round per orbit (scripts/dagger.py: train on the TSG dataset, fly that model
 # and relabel its states with the TSG, retrain on the union) with configs/<scenario>.toml, the
 # round's files in data/models/<scenario>/. The MLP ablation trains on the TSG dataset alone.
-# Resumable: rerun after an interruption. Wall time on the 2-core machine: docs/learning.md.
+# models/leo_sso is `ltsg learn` with the sizes its 15-minute budget chose (docs/learning.md,
+# "Your own model in one command"). Resumable: rerun after an interruption. Wall time on the
+# 2-core machine: about 2.5 h, the sum of the steps' measured times (docs/learning.md, "Shipped
+# models"); it was never timed as one run.
 models: build
 	test -f data/leo-500.h5 || $(LTSG) dataset scenarios/leo.toml --trajectories 500 --seed 1 \
 	  --out data/leo-500.h5 --resume
@@ -47,6 +50,8 @@ models: build
 	  --out data/models/molniya --jobs $(JOBS) --install models/molniya
 	$(LTSG) train --data data/molniya-500.h5 --scenario scenarios/molniya.toml \
 	  --config configs/molniya-mlp.toml --out models/molniya-mlp --jobs $(JOBS) --resume --force
+	$(LTSG) learn scenarios/leo_sso.toml --out models/leo_sso --budget-minutes 0 --trajectories 500 \
+	  --jobs $(JOBS) $$(test -f models/leo_sso.learn/plan.json && echo --resume || echo --force)
 
 # A Debian package of the whole install (CPack, CMakeLists.txt): $(BUILD_DIR)/ltsg_<version>_<arch>.deb.
 package: build

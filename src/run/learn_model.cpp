@@ -369,17 +369,22 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
     return plan.j["steps"].value("dataset", 0.0) * jobs / n;
   };
 
+  // The N starts of the seed, flown by the TSG or (relabel_models) by that model's L-TSG.
+  auto fly = [&](const fs::path& path, const std::string& relabel_models, const char* step) {
+    DatasetOptions d;
+    d.trajectories = n;
+    d.jobs = jobs;
+    d.seed = o.seed;
+    d.out_path = path.string();
+    d.resume = true;
+    d.command = o.command;
+    d.relabel_models = relabel_models;
+    d.round = 1;
+    return !GenerateDataset(sc, d, flights(step), o.cancel).interrupted;
+  };
   const fs::path dataset = work / "dataset.h5";
-  if (!RunStep(&plan, "dataset", dataset, o, fmt::format("{} TSG trajectories", n), [&] {
-        DatasetOptions d;
-        d.trajectories = n;
-        d.jobs = jobs;
-        d.seed = o.seed;
-        d.out_path = dataset.string();
-        d.resume = true;
-        d.command = o.command;
-        return !GenerateDataset(sc, d, flights("dataset"), o.cancel).interrupted;
-      }))
+  if (!RunStep(&plan, "dataset", dataset, o, fmt::format("{} TSG trajectories", n),
+               [&] { return fly(dataset, "", "dataset"); }))
     return interrupted("dataset");
 
   config::TrainConfig cfg = o.config;
@@ -425,18 +430,8 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
 
   const fs::path relabel = work / "relabel-1.h5";
   if (!RunStep(&plan, "relabel-1", relabel, o,
-               fmt::format("the {} starts flown by round 0's L-TSG, labelled by the TSG", n), [&] {
-                 DatasetOptions d;
-                 d.trajectories = n;
-                 d.jobs = jobs;
-                 d.seed = o.seed;
-                 d.out_path = relabel.string();
-                 d.resume = true;
-                 d.command = o.command;
-                 d.relabel_models = model0.string();
-                 d.round = 1;
-                 return !GenerateDataset(sc, d, flights("relabel"), o.cancel).interrupted;
-               }))
+               fmt::format("the {} starts flown by round 0's L-TSG, labelled by the TSG", n),
+               [&] { return fly(relabel, model0.string(), "relabel"); }))
     return interrupted("relabel-1");
 
   // Round 1 trains on the union with twice the stride: an epoch costs what one of round 0 did
