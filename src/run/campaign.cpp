@@ -330,10 +330,13 @@ CampaignResult RunCampaign(const Scenario& sc,
     result.complete = true;
     return result;
   }
-  for (const auto& g : o.governors) fs::create_directories(kept.dir / "runs" / g);
-  WriteFileAtomic((kept.dir / "manifest.json").string(),
-                  Manifest(sc, o, kept.retain, kept.format).dump(2) + "\n");
+  // The manifest before anything else: a job stopped here (a full disk) leaves an empty
+  // directory, which runs again, or a manifest, which resumes; never files without a manifest.
+  const std::string manifest = Manifest(sc, o, kept.retain, kept.format).dump(2) + "\n";
+  fs::create_directories(kept.dir);
+  WriteFileAtomic((kept.dir / "manifest.json").string(), manifest);
   WriteFileAtomic((kept.dir / "config.resolved.toml").string(), sc.resolved_toml);
+  for (const auto& g : o.governors) fs::create_directories(kept.dir / "runs" / g);
   int total = 0, resumed = 0;
   const std::vector<Task> todo = RunsToFly(sc, o, kept, &total, &resumed);
 

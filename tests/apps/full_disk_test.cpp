@@ -68,6 +68,19 @@ TEST_F(FullDiskTest, SimulateKeepsTheOutputItReplacesAndRunsAgainOnceSpaceIsBack
   EXPECT_NO_THROW(io::ResultsFile(dir_ / "s" / "results.h5").Validate());
 }
 
+// A disk full at the manifest leaves nothing a rerun would refuse; at config.resolved.toml, a
+// manifest that --resume continues.
+TEST_F(FullDiskTest, ACampaignStoppedAtItsManifestRunsAgain) {
+  const std::string cmd = "campaign " + Leo() + " --runs 2 --jobs 2 --quiet --out " + P("c");
+  ExpectDiskFull(RunCli(cmd, "manifest.json"), "manifest.json");
+  EXPECT_FALSE(fs::exists(dir_ / "c" / "runs"));
+  ExpectDiskFull(RunCli(cmd, "config.resolved.toml"), "config.resolved.toml");
+  EXPECT_TRUE(fs::exists(dir_ / "c" / "manifest.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "c" / "runs"));
+  ASSERT_EQ(RunCli(cmd + " --resume").exit_code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "c" / "summary.json"));
+}
+
 TEST_F(FullDiskTest, ACampaignKeepsItsRecordsAndResumes) {
   const std::string cmd = "campaign " + Leo() + " --runs 2 --jobs 2 --quiet --out " + P("c");
   ExpectDiskFull(RunCli(cmd, "run_000001.json"), "run_000001.json");
