@@ -5,12 +5,14 @@
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 
 #include "commands.hpp"
 #include "ltsg/io/config_files.hpp"
 #include "ltsg/run/learn_model.hpp"
+#include "ltsg/run/scenario_options.hpp"
 
 namespace ltsg::apps {
 namespace {
@@ -101,6 +103,12 @@ Runner AddLearnCommand(CLI::App& app) {
       return 130;
     }
     fmt::print("{}\n", r.message);
+    // Where `simulate --governor ltsg` looks without --models (learning.models_dir, else
+    // models/<scenario> beside the scenario's directory).
+    std::error_code ec;
+    const bool found = std::filesystem::equivalent(a->out, run::DefaultModelDir(sc), ec);
+    fmt::print("  fly it: ltsg simulate {} --governor ltsg,tsg{}\n", a->scenario,
+               found ? std::string() : " --models " + a->out);
     return 0;
   };
 }

@@ -700,6 +700,10 @@ TEST_F(LearnCliTest, LearnInOneCommandResumesAndOwnsItsOutputs) {
   r = RunCli(args("ref"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("faster per update than the TSG"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("fly it: ltsg simulate " + sso + " --governor ltsg,tsg --models " +
+                          (dir_ / "ref").string()),
+            std::string::npos)
+      << r.output;
   for (const char* f : {"model.json", "far.h5", "training.md", "learn.md"})
     EXPECT_TRUE(fs::exists(dir_ / "ref" / f)) << f;
   const std::string report = text(dir_ / "ref" / "learn.md");
