@@ -534,9 +534,10 @@ TrainResult TrainPhase(const TrajectoryTable& table,
       result.interrupted = true;
       break;
     }
-    const double mean_epoch_s = epoch > 1 ? result.epoch_seconds / (epoch - 1) : 0.0;
+    // epoch - 1 epochs have run (resumed ones included): stop when one more of their mean
+    // length would pass the allowance.
     if (options.max_epoch_seconds > 0.0 && epoch > 1 &&
-        result.epoch_seconds + mean_epoch_s > options.max_epoch_seconds) {
+        result.epoch_seconds * epoch / (epoch - 1) > options.max_epoch_seconds) {
       result.out_of_time = true;
       break;
     }

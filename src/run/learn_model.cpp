@@ -147,18 +147,18 @@ bool RunStep(Plan* plan,
   if (o.say) o.say(fmt::format("learn: {}: {}", step, what));
   const double t0 = Now();
   bool finished = false;
+  const auto record = [&] {
+    json& total = finished ? plan->j["steps"][step] : plan->j["unfinished_s"];
+    total = total.is_number() ? total.get<double>() + (Now() - t0) : Now() - t0;
+    plan->Save();
+  };
   try {
     finished = body();
   } catch (...) {
-    plan->j["unfinished_s"] = plan->j.value("unfinished_s", 0.0) + (Now() - t0);
-    plan->Save();
+    record();
     throw;
   }
-  if (finished)
-    plan->j["steps"][step] = plan->j["steps"].value(step, 0.0) + (Now() - t0);
-  else
-    plan->j["unfinished_s"] = plan->j.value("unfinished_s", 0.0) + (Now() - t0);
-  plan->Save();
+  record();
   return finished;
 }
 
@@ -202,12 +202,13 @@ std::string Ratio(double num, double den) {
 
 std::string Report(const config::Scenario& sc,
                    const LearnOptions& o,
+                   const config::TrainConfig& cfg,
                    const Plan& plan,
                    const std::string& out,
                    const fs::path& work,
                    const std::optional<record::CampaignSummary>& eval) {
   const json& sizes = plan.j["sizes"];
-  const int max_epochs = o.max_epochs > 0 ? o.max_epochs : o.config.options.max_epochs;
+  const int max_epochs = cfg.options.max_epochs;
   std::string md = fmt::format("# ltsg learn: {}\n\n", fs::path(out).filename().string());
   md += fmt::format(
       "Scenario `{}` ({}, {}), budget {}, seed {}, {} job(s). Command: `{}`.\n\n", sc.name,
@@ -260,12 +261,11 @@ std::string Report(const config::Scenario& sc,
   const int n = sizes.value("trajectories", 0);
   row("dataset",
       fmt::format("{} TSG trajectories ({})", n, sizes.value("trajectories_from", std::string())));
-  const double patience = o.config.options.patience;
   bool cut = false;
   auto train_row = [&](const char* step, const std::string& dir, const char* budget_key) {
     if (!steps.contains(step) || !fs::exists(fs::path(dir) / "model.json")) return;
     const double b = sizes.value(budget_key, 0.0);
-    row(step, fmt::format("epochs {}{}", Epochs(dir, max_epochs, static_cast<int>(patience), &cut),
+    row(step, fmt::format("epochs {}{}", Epochs(dir, max_epochs, cfg.options.patience, &cut),
                           b > 0.0 ? fmt::format("; allowance {:.0f} s", b) : std::string()));
   };
   train_row("train-0", (work / "model-0").string(), "train_0_budget_s");
@@ -328,22 +328,30 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
   };
   json& sizes = plan.j["sizes"];
 
+  // Seconds per TSG trajectory on one core while every core flies: the probe's, else the
+  // dataset's own; and the evaluation's expected wall time.
+  const auto flight_s = [&] {
+    if (sizes.contains("probe_s_per_trajectory"))
+      return kParallelCost * sizes["probe_s_per_trajectory"].get<double>();
+    return plan.j["steps"].value("dataset", 0.0) * jobs / sizes["trajectories"].get<int>();
+  };
+  const auto eval_s = [&] { return o.eval_runs * kEvalCost * flight_s() / jobs; };
+
   // Sizes: a probe of the flight cost, then the dataset size from the budget.
   if (o.trajectories == 0 && !sizes.contains("trajectories")) {
     const Probe p = FlyProbe(sc, o.seed);
-    const double t = kParallelCost * p.seconds_per_trajectory;
-    const double eval_s = o.eval_runs * kEvalCost * t / jobs;
-    const double n = kFlightShare * (budget_s - eval_s) * jobs / ((1.0 + kRelabelCost) * t);
-    const int trajectories = static_cast<int>(
-        std::clamp(std::floor(n), double{kMinTrajectories}, double{kMaxTrajectories}));
     sizes["probe_s_per_trajectory"] = p.seconds_per_trajectory;
     sizes["probe_samples_per_trajectory"] = p.samples_per_trajectory;
+    const double t = flight_s();
+    const double n = kFlightShare * (budget_s - eval_s()) * jobs / ((1.0 + kRelabelCost) * t);
+    const int trajectories = static_cast<int>(
+        std::clamp(std::floor(n), double{kMinTrajectories}, double{kMaxTrajectories}));
     sizes["trajectories"] = trajectories;
     sizes["trajectories_from"] =
         fmt::format("from the budget: {:.2f} s per TSG trajectory", p.seconds_per_trajectory);
     plan.j["steps"]["probe"] = Now() - t_start;
     plan.Save();
-    const double need_s = trajectories * (1.0 + kRelabelCost) * t / jobs + eval_s;
+    const double need_s = trajectories * (1.0 + kRelabelCost) * t / jobs + eval_s();
     if (o.say) {
       o.say(
           fmt::format("learn: a TSG trajectory takes {:.2f} s on one core: {} trajectories, "
@@ -362,12 +370,6 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
     plan.Save();
   }
   const int n = sizes["trajectories"].get<int>();
-  // Seconds per TSG trajectory on one core: the probe's, else the dataset's own.
-  auto flight_s = [&]() {
-    if (sizes.contains("probe_s_per_trajectory"))
-      return kParallelCost * sizes["probe_s_per_trajectory"].get<double>();
-    return plan.j["steps"].value("dataset", 0.0) * jobs / n;
-  };
 
   // The N starts of the seed, flown by the TSG or (relabel_models) by that model's L-TSG.
   auto fly = [&](const fs::path& path, const std::string& relabel_models, const char* step) {
@@ -401,7 +403,6 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
     }
     return sizes[key].get<double>();
   };
-  const double eval_s = o.eval_runs * kEvalCost * flight_s() / jobs;
   auto train = [&](const std::vector<std::string>& data, const std::string& dir, int stride,
                    double budget, bool force) {
     TrainPredictorOptions t;
@@ -421,7 +422,7 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
   const int stride = cfg.options.train_stride;
   const fs::path model0 = work / "model-0";
   const double budget0 =
-      allowance("train_0_budget_s", 2, n * kRelabelCost * flight_s() / jobs + eval_s);
+      allowance("train_0_budget_s", 2, n * kRelabelCost * flight_s() / jobs + eval_s());
   if (!RunStep(&plan, "train-0", model0 / "model.json", o,
                fmt::format("round 0 on the TSG dataset{}",
                            budget0 > 0.0 ? fmt::format(", {:.0f} s allowance", budget0) : ""),
@@ -436,7 +437,7 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
 
   // Round 1 trains on the union with twice the stride: an epoch costs what one of round 0 did
   // (scripts/dagger.py, --epoch-budget round-0).
-  const double budget1 = allowance("train_1_budget_s", 1, eval_s);
+  const double budget1 = allowance("train_1_budget_s", 1, eval_s());
   if (!RunStep(
           &plan, "train-1", fs::path(out) / "model.json", o,
           fmt::format("round 1 on the TSG and relabelled datasets into {}{}", out,
@@ -465,7 +466,7 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
       return interrupted("evaluate");
     summary.evaluation = io::ReadCampaignSummary((campaign / "summary.json").string());
   }
-  summary.report = Report(sc, o, plan, out, work, summary.evaluation);
+  summary.report = Report(sc, o, cfg, plan, out, work, summary.evaluation);
   io::WriteFileAtomic((work / "learn.md").string(), summary.report);
   io::WriteFileAtomic((fs::path(out) / "learn.md").string(), summary.report);
   summary.seconds = plan.Elapsed();
