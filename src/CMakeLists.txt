@@ -35,7 +35,7 @@ ltsg_add_module(digest COMPONENT io
 ltsg_add_module(config COMPONENT io
   SOURCES config/scenario_values.cpp config/scenario_keys.cpp config/scenario_start.cpp
           config/scenario_checks.cpp
-          config/scenario_loader.cpp config/train_config.cpp
+          config/scenario_loader.cpp config/train_config.cpp config/family.cpp
   DEPENDS ltsg::sim ltsg::learn ltsg::mpc ltsg::digest
   PRIVATE_DEPENDS tomlplusplus::tomlplusplus fmt::fmt)
 # record: what a flight produced, as data: run records, the campaign summary and its field
@@ -92,12 +92,12 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 file(READ ${PROJECT_SOURCE_DIR}/configs/leo.toml LTSG_LEARN_CONFIG_TEXT)
 configure_file(run/learn_default_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/learn_default_config.cpp
                @ONLY)
-add_library(ltsg_train STATIC run/train_predictor.cpp run/learn_model.cpp
+add_library(ltsg_train STATIC run/train_predictor.cpp run/learn_model.cpp run/learn_family.cpp
                               ${CMAKE_CURRENT_BINARY_DIR}/learn_default_config.cpp)
 add_library(ltsg::train ALIAS ltsg_train)
 target_include_directories(ltsg_train PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ltsg_train PUBLIC ltsg::run ltsg::learn_torch
                       PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
-ltsg_register_layer(train "" SOURCES run/train_predictor.cpp run/learn_model.cpp DEPENDS ltsg::run ltsg::learn_torch)
+ltsg_register_layer(train "" SOURCES run/train_predictor.cpp run/learn_model.cpp run/learn_family.cpp DEPENDS ltsg::run ltsg::learn_torch)
 ltsg_set_warnings(ltsg_train)
 ltsg_apply_sanitizers(ltsg_train)

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
+#include "ltsg/common/errors.hpp"
 #include "ltsg/io/config_files.hpp"
 #include "ltsg/run/learn_model.hpp"
 #include "ltsg/run/scenario_options.hpp"
@@ -21,6 +23,7 @@ struct Args {
   std::string scenario, out, config;
   double budget_minutes = 15.0;
   int trajectories = 0, max_epochs = 0, eval_runs = 100, jobs = 1;
+  int eval_orbits = 20, per_orbit = 10;
   std::uint64_t seed = 1, eval_seed = 2;
   bool resume = false, force = false, quiet = false;
   std::vector<std::string> sets;
@@ -30,7 +33,9 @@ struct Args {
 
 Runner AddLearnCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
-  app.add_option("scenario", a->scenario, "Scenario TOML file")->required();
+  app.add_option("scenario", a->scenario,
+                 "Scenario TOML file, or a family file ([family]: one model for its orbits)")
+      ->required();
   app.add_option("--out", a->out,
                  "Model directory to write (models/NAME); work files go to NAME.learn/ beside it")
       ->required();
@@ -48,6 +53,14 @@ Runner AddLearnCommand(CLI::App& app) {
   app.add_option("--eval-runs", a->eval_runs,
                  "Runs of the evaluation campaign, TSG and L-TSG from the same starts (0: none)")
       ->check(IntegerIn<int>(0))
+      ->capture_default_str();
+  app.add_option("--eval-orbits", a->eval_orbits,
+                 "A family: unseen orbits the evaluation flies (--eval-runs spread over them)")
+      ->check(IntegerIn<int>(1))
+      ->capture_default_str();
+  app.add_option("--trajectories-per-orbit", a->per_orbit,
+                 "A family: TSG trajectories of each training orbit")
+      ->check(IntegerIn<int>(5))
       ->capture_default_str();
   app.add_option("--seed", a->seed, "Seed of the dataset's starts and of the training")
       ->check(IntegerIn<std::uint64_t>(0))
@@ -68,8 +81,21 @@ Runner AddLearnCommand(CLI::App& app) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [a]() -> int {
-    const config::Scenario sc = io::LoadScenario(a->scenario, a->sets);
+    std::optional<config::Family> family;
+    config::Scenario sc;
+    if (io::IsFamilyFile(a->scenario)) {
+      if (!a->sets.empty())
+        throw InputError(a->scenario, "--set",
+                         "a family file's base scenario is set in its own file (family.scenario)");
+      family = io::LoadFamily(a->scenario);
+      sc = family->base;
+      sc.name = family->orbits.name;
+    } else {
+      sc = io::LoadScenario(a->scenario, a->sets);
+    }
     run::LearnOptions o;
+    o.eval_orbits = a->eval_orbits;
+    o.trajectories_per_orbit = a->per_orbit;
     o.out = a->out;
     o.budget_minutes = a->budget_minutes;
     o.trajectories = a->trajectories;
@@ -79,6 +105,8 @@ Runner AddLearnCommand(CLI::App& app) {
     o.eval_seed = a->eval_seed;
     o.jobs = a->jobs;
     if (!a->config.empty()) o.config = io::LoadTrainConfig(a->config);
+    // A family's default: configs/leo.toml with the orbit features (docs/learning.md).
+    if (family && a->config.empty()) o.config.features = learn::FeatureSet::kOrbit;
     o.resume = a->resume;
     o.force = a->force;
     o.command = CommandLine();
@@ -97,12 +125,18 @@ Runner AddLearnCommand(CLI::App& app) {
     o.cancel = &g_cancel;
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
-    const run::LearnSummary r = run::LearnModel(sc, o);
+    const run::LearnSummary r = family ? run::LearnFamily(*family, o) : run::LearnModel(sc, o);
     if (r.interrupted) {
       fmt::print(stderr, "ltsg learn: {}\n", r.message);
       return 130;
     }
     fmt::print("{}\n", r.message);
+    if (family) {
+      fmt::print("  fly it on any orbit of the family: ltsg simulate SCENARIO --governor ltsg,tsg "
+                 "--models {} (e.g. {}.learn/orbits/eval-000.toml)\n",
+                 a->out, a->out);
+      return 0;
+    }
     // Where `simulate --governor ltsg` looks without --models (learning.models_dir, else
     // models/<scenario> beside the scenario's directory).
     std::error_code ec;

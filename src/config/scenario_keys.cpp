@@ -316,6 +316,10 @@ const std::vector<KeySpec>& Specs() {
       {"learning.hybrid_extrapolate", Kind::kBool, kOptional, Any(),
        "when the network leaves the shift unchanged, verify its trend once (beyond the paper)",
        To([](auto& s) -> auto& { return s.hybrid.extrapolate; })},
+      {"learning.outside_family", Kind::kString, kOptional, OneOf({"error", "warn"}),
+       "a family model (docs/learning.md) on an orbit outside its family: refuse it, or fly it "
+       "with a warning (every proposal is still verified)",
+       To([](auto& s) -> auto& { return s.outside_family; })},
       {"learning.hybrid_lanes", Kind::kInt, kOptional, IntIn(1, 8),
        "candidates verified side by side: lane i of L at 2 i / L of the proposed change, and a "
        "ladder from the tolerance to 0 when the network gives no change (beyond the paper; 1: "

@@ -202,7 +202,17 @@ enum class Sections {
              ///< (same verdicts either way, docs/certificate.md) change without invalidating them
   kFaults,   ///< [faults] only
   kMpc,      ///< [mpc] only: the MPC peer's options, bound by campaigns that fly it
+  kLoop,     ///< Scenario::loop_hash's keys
 };
+
+// The keys of Sections::kLoop.
+bool IsLoopKey(const std::string& path) {
+  const std::string sec = path.substr(0, path.find('.'));
+  if (sec == "controller" || sec == "constraints") return true;
+  if (sec == "governor") return !IsVerificationKey(path);
+  return path == "deputy.u_max_km_s2" || path == "chief.mu_km3_s2" ||
+         path == "chief.body_radius_km";
+}
 
 std::string ResolvedToml(const std::map<std::string, Value>& values, Sections which) {
   std::string out = "# Resolved ltsg scenario: every key, defaults filled in.\n";
@@ -215,6 +225,7 @@ std::string ResolvedToml(const std::map<std::string, Value>& values, Sections wh
       continue;
     if (which == Sections::kFaults && sec != "faults") continue;
     if (which == Sections::kMpc && sec != "mpc") continue;
+    if (which == Sections::kLoop && !IsLoopKey(path)) continue;
     const auto value = values.find(path);
     if (value == values.end()) continue;  // a start form not given
     if (sec != section) {
@@ -254,6 +265,7 @@ Scenario Build(const std::map<std::string, Value>& v,
   s.resolved_toml = ResolvedToml(v, Sections::kAll);
   s.hash = digest::Sha256Hex(ResolvedToml(v, Sections::kNominal));
   s.mpc_hash = digest::Sha256Hex(ResolvedToml(v, Sections::kMpc));
+  s.loop_hash = digest::Sha256Hex(ResolvedToml(v, Sections::kLoop));
   const auto& f = s.mission.faults;
   if (f.PlantFaulty() || f.Tightens())
     s.faults_hash = digest::Sha256Hex(ResolvedToml(v, Sections::kFaults));

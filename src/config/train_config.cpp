@@ -103,7 +103,7 @@ TrainConfig ParseTrainConfig(std::string_view text, const std::string& path) {
                   "seed", "train_stride", "validation_stride", "folds", "verify_windows"});
   const std::string f = tr.Str("features", learn::ToString(c.features));
   if (!learn::ParseFeatureSet(f, &c.features))
-    tr.Bad("features", "\"" + f + "\": expected \"physics\" or \"raw_eci\"");
+    tr.Bad("features", "\"" + f + "\": expected \"physics\", \"raw_eci\" or \"orbit\"");
   const std::string label = tr.Str("label", "t_back");
   if (label == "t_back")
     c.label = learn::LabelKind::kTBack;

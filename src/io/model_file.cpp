@@ -14,6 +14,7 @@
 #include "io/hdf5_internal.hpp"
 #include "ltsg/astro/kepler.hpp"
 #include "ltsg/common/errors.hpp"
+#include "ltsg/config/family.hpp"
 #include "ltsg/digest/sha256.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/results.hpp"
@@ -288,6 +289,22 @@ void WriteModel(const learn::PredictorModel& m,
          {"near_distance_km", m.near_distance_km},
          {"phases", phases},
          {"program", json::parse(ProgramIdentityJson())}};
+  if (m.family) {
+    const learn::OrbitFamily& f = *m.family;
+    const auto range = [](const learn::ElementRange& r) { return json::array({r.lo, r.hi}); };
+    j["family"] = json{{"name", f.name},
+                       {"hash", f.hash},
+                       {"loop_hash", f.loop_hash},
+                       {"mu_km3_s2", f.mu_km3_s2},
+                       {"body_radius_km", f.body_radius_km},
+                       {"label_unit", "period"},
+                       {"perigee_altitude_km", range(f.perigee_altitude_km)},
+                       {"eccentricity", range(f.eccentricity)},
+                       {"inclination_rad", range(f.inclination_rad)},
+                       {"raan_rad", range(f.raan_rad)},
+                       {"argp_rad", range(f.argp_rad)},
+                       {"nu0_rad", range(f.nu0_rad)}};
+  }
   j[kModelContentKey] = ModelContentSha256(nlohmann::json::parse(j.dump()));
   WriteFileAtomic((tmp / "model.json").string(), j.dump(2) + "\n");
   for (const auto& [name, content] : extra_files) WriteFileAtomic((tmp / name).string(), content);
@@ -323,7 +340,7 @@ learn::PredictorModel ParseModelManifest(std::string_view text,
   if (j.contains("training_setup")) m.training_setup = top.Str("training_setup");
   const std::string fs_name = top.Str("features");
   if (!learn::ParseFeatureSet(fs_name, &m.features))
-    Bad(file, "features", "\"" + fs_name + "\" is not a feature set (raw_eci, physics)");
+    Bad(file, "features", "\"" + fs_name + "\" is not a feature set (raw_eci, physics, orbit)");
   const json& names = top.At("feature_names");
   std::vector<std::string> name_list;
   if (names.is_array())
@@ -332,6 +349,38 @@ learn::PredictorModel ParseModelManifest(std::string_view text,
     Bad(file, "feature_names", "do not match the feature set " + fs_name + " (order matters)");
   m.period_s = top.Num("period_s");
   m.near_distance_km = top.Num("near_distance_km");
+  if (j.contains("family")) {
+    const Fields ff(file, top.At("family"), "family.");
+    learn::OrbitFamily f;
+    f.name = ff.Str("name");
+    f.hash = ff.Str("hash");
+    f.loop_hash = ff.Str("loop_hash");
+    f.mu_km3_s2 = ff.Num("mu_km3_s2");
+    f.body_radius_km = ff.Num("body_radius_km");
+    if (ff.Str("label_unit") != "period")
+      Bad(file, "family.label_unit", "expected \"period\" (the only unit of family models)");
+    if (!(f.mu_km3_s2 > 0.0)) Bad(file, "family.mu_km3_s2", "must be > 0");
+    const auto range = [&](const char* key) {
+      const json& r = ff.At(key);
+      if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() ||
+          !(r[0].get<double>() <= r[1].get<double>()))
+        Bad(file, std::string("family.") + key, "expected [lo, hi] with lo <= hi");
+      return learn::ElementRange{r[0].get<double>(), r[1].get<double>()};
+    };
+    f.perigee_altitude_km = range("perigee_altitude_km");
+    f.eccentricity = range("eccentricity");
+    f.inclination_rad = range("inclination_rad");
+    f.raan_rad = range("raan_rad");
+    f.argp_rad = range("argp_rad");
+    f.nu0_rad = range("nu0_rad");
+    if (m.scenario_hash != f.hash)
+      Bad(file, "scenario_hash", "a family model's scenario_hash must be its family.hash");
+    m.family = f;
+  }
+  if ((m.features == learn::FeatureSet::kOrbit) != m.family.has_value())
+    Bad(file, m.family ? "features" : "family",
+        m.family ? "a family model has the orbit features"
+                 : "orbit features need a family (the orbits the model flies)");
   const json& phases = top.At("phases");
   if (!phases.is_array() || phases.empty()) Bad(file, "phases", "expected a non-empty array");
   const int features = learn::FeatureCount(m.features);
@@ -433,8 +482,25 @@ learn::PredictorModel ReadModel(const std::string& dir, const config::Scenario* 
               "weights_sha256: the file was modified, truncated or replaced");
     p.weights = ReadWeights(wpath, p.weights, learn::ToString(p.spec.kind));
   }
+  if (scenario != nullptr && m.family) {
+    const std::string why = config::WhyOutside(*m.family, *scenario);
+    if (!why.empty()) {
+      if (scenario->outside_family != "warn" || why.find("loop hash") != std::string::npos)
+        Bad(file, "family",
+            fmt::format("model of the orbit family \"{}\", and {} (\"{}\"): {}{}", m.family->name,
+                        scenario->source, scenario->name, why,
+                        why.find("loop hash") != std::string::npos
+                            ? ": retrain, or pass --models"
+                            : "; --set learning.outside_family=warn flies it anyway (every "
+                              "proposal is still verified)"));
+      fmt::print(stderr,
+                 "ltsg: warning: {}: family: {} is outside the orbit family \"{}\" ({}); flown "
+                 "anyway (learning.outside_family = \"warn\"), every proposal verified\n",
+                 file, scenario->source, m.family->name, why);
+    }
+  }
   if (scenario != nullptr) {
-    if (m.scenario_hash != scenario->hash)
+    if (!m.family && m.scenario_hash != scenario->hash)
       Bad(file, "scenario_hash",
           fmt::format("model trained for scenario \"{}\" ({}), not for {} \"{}\" ({}): retrain or "
                       "pass --models",
@@ -443,7 +509,7 @@ learn::PredictorModel ReadModel(const std::string& dir, const config::Scenario* 
     // The period sets the phase features: outside the hashes, so checked against the orbit.
     const double period =
         astro::KeplerOrbit(scenario->chief, scenario->closed_loop.mu_km3_s2).period_s();
-    if (!(std::abs(m.period_s - period) <= 1e-9 * period))
+    if (!m.family && !(std::abs(m.period_s - period) <= 1e-9 * period))
       Bad(file, "period_s",
           fmt::format("= {} s, but the scenario's Chief period is {} s: the file was edited, or "
                       "trained for another orbit",

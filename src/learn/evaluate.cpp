@@ -26,9 +26,10 @@ PhaseMetrics EvaluatePhase(const TrajectoryTable& table,
     const double yh = net.Forward(table.x.data() + (j - w + 1) * f, w);
     const std::size_t s = static_cast<std::size_t>(j);
     const double label = table.t_back_s[s];
-    const double t_hat = model.Shift(yh, table.t_back_prev_s[s]);
+    const double unit = table.LabelUnitAt(s);
+    const double t_hat = model.Shift(yh, table.t_back_prev_s[s], unit);
     y_hat.push_back(yh);
-    y.push_back(model.Normalize(model.Target(label, table.t_back_prev_s[s])));
+    y.push_back(model.Normalize(model.Target(label, table.t_back_prev_s[s], unit)));
     se += (t_hat - label) * (t_hat - label);
     ae += std::abs(t_hat - label);
     // Closer to 0 than the label: a shift the verification will reject (SPEC §6).

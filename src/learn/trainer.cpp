@@ -252,7 +252,7 @@ torch::Tensor Labels(const TrajectoryTable& t,
   double* out = y.data_ptr<double>();
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t s = static_cast<std::size_t>(ends[static_cast<std::size_t>(order[i])]);
-    out[i] = m.Normalize(m.Target(t.t_back_s[s], t.t_back_prev_s[s]));
+    out[i] = m.Normalize(m.Target(t.t_back_s[s], t.t_back_prev_s[s], t.LabelUnitAt(s)));
   }
   return y;
 }
@@ -509,7 +509,8 @@ TrainResult TrainPhase(const TrajectoryTable& table,
   m.label_max_s = -std::numeric_limits<double>::infinity();
   for (std::int64_t j : train_ends) {
     const std::size_t s = static_cast<std::size_t>(j);
-    const double target = m.Target(table.t_back_s[s], table.t_back_prev_s[s]);
+    const double target =
+        m.Target(table.t_back_s[s], table.t_back_prev_s[s], table.LabelUnitAt(s));
     m.label_min_s = std::min(m.label_min_s, target);
     m.label_max_s = std::max(m.label_max_s, target);
   }

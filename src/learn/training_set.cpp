@@ -20,7 +20,8 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
                                     const std::vector<State>& chief_eci,
                                     const std::vector<State>& deputy_eci,
                                     const std::vector<double>& t_back_s,
-                                    const std::vector<double>& t_back_prev_s) {
+                                    const std::vector<double>& t_back_prev_s,
+                                    double mu_km3_s2) {
   const std::size_t n = t_back_s.size();
   if (offset.size() != split.size() + 1 || time_s.size() != n || chief_eci.size() != n ||
       deputy_eci.size() != n || offset.back() != static_cast<std::int64_t>(n) ||
@@ -28,6 +29,8 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
     ::ltsg::internal::ThrowInvalidArgument("MakeTrajectoryTable: inconsistent array sizes");
   if (shift_sign != -1.0 && shift_sign != 1.0)
     ::ltsg::internal::ThrowInvalidArgument("MakeTrajectoryTable: shift_sign must be -1 or +1");
+  if (features == FeatureSet::kOrbit && !(mu_km3_s2 > 0.0))
+    ::ltsg::internal::ThrowInvalidArgument("MakeTrajectoryTable: orbit features need mu > 0");
   TrajectoryTable t;
   t.features = features;
   t.feature_count = FeatureCount(features);
@@ -44,12 +47,15 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
   t.t_back_prev_s = t_back_prev_s.empty() ? TsgShiftsInForce(offset, t_back_s, shift_sign, period_s)
                                           : t_back_prev_s;
   t.distance_km.resize(n);
+  t.label_unit_s.resize(n);
   for (std::size_t tr = 0; tr < split.size(); ++tr) {
     for (std::int64_t j = offset[tr]; j < offset[tr + 1]; ++j) {
       const std::size_t s = static_cast<std::size_t>(j);
       t.distance_km[s] = (Position(deputy_eci[s]) - Position(chief_eci[s])).norm();
       ComputeFeatures(features, time_s[s], chief_eci[s], deputy_eci[s], t.t_back_prev_s[s],
-                      period_s, t.x.data() + s * static_cast<std::size_t>(t.feature_count));
+                      period_s, t.x.data() + s * static_cast<std::size_t>(t.feature_count),
+                      mu_km3_s2);
+      t.label_unit_s[s] = LabelUnit(features, chief_eci[s], mu_km3_s2);
     }
   }
   return t;

@@ -54,6 +54,10 @@ ExportedGovernor ExportGovernor(const config::Scenario& sc, const ExportGovernor
   std::optional<learn::PredictorModel> predictor;
   if (o.governor == "ltsg") {
     predictor = PredictorModelFor({"ltsg"}, sc, o.models_dir);
+    if (predictor->features == learn::FeatureSet::kOrbit)
+      throw InputError(o.models_dir.empty() ? "--models" : o.models_dir, "features",
+                       "a family model (orbit features) is not in governor files v1 "
+                       "(docs/flight.md): export a model trained for this orbit (ltsg learn)");
     s.kind = flight::GovernorKind::kLtsg;
     s.predictor = &*predictor;
     s.model_name = predictor->name;

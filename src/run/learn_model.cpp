@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "json_file.hpp"
+#include "learn_steps.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/campaign_summary.hpp"
 #include "ltsg/io/files.hpp"
@@ -24,53 +24,7 @@
 namespace ltsg::run {
 namespace {
 
-namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
-
-constexpr int kPlanSchema = 1;
-// Sizing (docs/learning.md, "Your own model in one command"), measured on the LEO orbits: a
-// TSG trajectory costs 1.3x the probe's when every core flies; a relabelled one (the L-TSG's
-// flight and the TSG's answer at each update) 2.7x a TSG one; an evaluation run pair 1.6x.
-constexpr double kParallelCost = 1.3;  // probe trajectories per dataset trajectory
-constexpr double kRelabelCost = 2.7;   // TSG trajectories
-constexpr double kEvalCost = 1.6;      // TSG trajectories per run (TSG + L-TSG)
-constexpr double kFlightShare = 0.3;   // of the budget left after the evaluation
-constexpr int kMinTrajectories = 20;
-constexpr int kMaxTrajectories = 500;  // the shipped models' datasets
-constexpr int kProbeTrajectories = 2;
-
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// Every value of a training configuration that changes a model, as text: what the plan binds.
-std::string ConfigIdentity(const config::TrainConfig& c) {
-  const learn::TrainOptions& o = c.options;
-  std::string s = fmt::format(
-      "features={} label={} architecture={} precision={} max_epochs={} patience={} seed={} "
-      "train_stride={} validation_stride={} verify_windows={}",
-      learn::ToString(c.features), learn::ToString(c.label), learn::ToString(o.architecture),
-      learn::ToString(o.precision), o.max_epochs, o.patience, o.seed, o.train_stride,
-      o.validation_stride, c.verify_windows);
-  for (const learn::HyperParams& h : c.hyper)
-    s += fmt::format(" h={},dropout={},batch={},lr={},eta={}", h.hidden, h.dropout, h.batch,
-                     h.learning_rate, h.eta);
-  return s;
-}
-
-// The job's plan (<out>.learn/plan.json): the arguments it was started with, the sizes chosen
-// from the budget, and the wall time of each finished step (summed over runs).
-struct Plan {
-  fs::path path;
-  json j;
-  void Save() const { io::WriteFileAtomic(path.string(), j.dump(1) + "\n"); }
-  bool Done(const std::string& step) const { return j["steps"].contains(step); }
-  double Elapsed() const {
-    double s = 0.0;
-    for (const auto& [k, v] : j["steps"].items()) s += v.get<double>();
-    return s + j.value("unfinished_s", 0.0);
-  }
-};
+using namespace learn_steps;  // NOLINT(google-build-using-namespace): this command's steps
 
 // The arguments a plan is bound to; a resumed job must give the same.
 json Arguments(const config::Scenario& sc, const LearnOptions& o) {
@@ -83,121 +37,6 @@ json Arguments(const config::Scenario& sc, const LearnOptions& o) {
               {"eval_runs", o.eval_runs},
               {"seed", o.seed},
               {"eval_seed", o.eval_seed}};
-}
-
-Plan StartOrResume(const config::Scenario& sc,
-                   const LearnOptions& o,
-                   const fs::path& work,
-                   const std::string& out) {
-  Plan plan{work / "plan.json", {}};
-  const json args = Arguments(sc, o);
-  const bool have_plan = fs::exists(plan.path);
-  if (have_plan && o.resume && !o.force) {
-    plan.j = internal::ReadJsonFile(plan.path);
-    if (plan.j.value("schema", 0) != kPlanSchema || !plan.j.contains("arguments") ||
-        !plan.j.contains("steps"))
-      throw InputError(plan.path.string(), "schema",
-                       fmt::format("not a plan of this ltsg learn (schema {})", kPlanSchema));
-    for (const auto& [key, want] : args.items()) {
-      const json& had = plan.j["arguments"].value(key, json());
-      if (had != want)
-        throw InputError(plan.path.string(), "arguments." + key,
-                         fmt::format("the job was started with {} = {}, this command gives {}: "
-                                     "rerun with the same arguments, or pass --force to start "
-                                     "over",
-                                     key, had.dump(), want.dump()));
-    }
-    return plan;
-  }
-  if (have_plan && !o.force)
-    throw InputError(work.string(), "--out",
-                     "holds an unfinished or finished ltsg learn job (plan.json): rerun with "
-                     "--resume to continue it, or --force to start over");
-  if (!have_plan && !o.force && !AbsentOrEmpty(work.string()))
-    throw InputError(work.string(), "--out",
-                     "holds files and no plan.json (not the work of ltsg learn); remove it or "
-                     "pass --force to replace it");
-  if (!o.force && !AbsentOrEmpty(out))
-    throw InputError(out, "--out",
-                     "already holds files: ltsg learn writes a model there; pass --force to "
-                     "replace it, or choose another --out");
-  if (o.resume && !have_plan && o.say)
-    o.say(fmt::format("learn: no plan.json in {}: starting the job", work.string()));
-  if (fs::exists(work)) fs::remove_all(work);
-  fs::create_directories(work);
-  plan.j = json{{"schema", kPlanSchema}, {"command", o.command},    {"arguments", args},
-                {"jobs", o.jobs},        {"sizes", json::object()}, {"steps", json::object()}};
-  plan.Save();
-  return plan;
-}
-
-// One step: skipped when the plan has it and its output exists; else run, and its wall time
-// added to the plan (also when interrupted, so that the budget counts every run).
-template <typename F>
-bool RunStep(Plan* plan,
-             const std::string& step,
-             const fs::path& output,
-             const LearnOptions& o,
-             const std::string& what,
-             F&& body) {
-  if (plan->Done(step) && fs::exists(output)) {
-    if (o.say) o.say(fmt::format("learn: {} done earlier ({})", step, output.string()));
-    return true;
-  }
-  if (o.say) o.say(fmt::format("learn: {}: {}", step, what));
-  const double t0 = Now();
-  bool finished = false;
-  const auto record = [&] {
-    json& total = finished ? plan->j["steps"][step] : plan->j["unfinished_s"];
-    total = total.is_number() ? total.get<double>() + (Now() - t0) : Now() - t0;
-    plan->Save();
-  };
-  try {
-    finished = body();
-  } catch (...) {
-    record();
-    throw;
-  }
-  record();
-  return finished;
-}
-
-struct Probe {
-  double seconds_per_trajectory = 0.0;
-  double samples_per_trajectory = 0.0;
-};
-
-// Flies the first trajectories of the dataset once, on one core, to size the job.
-Probe FlyProbe(const config::Scenario& sc, std::uint64_t seed) {
-  const ScenarioModel flight(sc);
-  Probe p;
-  const double t0 = Now();
-  for (int i = 0; i < kProbeTrajectories; ++i)
-    p.samples_per_trajectory += static_cast<double>(
-        SampleTrajectory(sc, flight.model(), flight.certificate(), seed, i).time_s.size());
-  p.seconds_per_trajectory = (Now() - t0) / kProbeTrajectories;
-  p.samples_per_trajectory /= kProbeTrajectories;
-  return p;
-}
-
-// "far 37 of 80 (time)" per phase of a model directory: epochs run, and why it stopped.
-std::string Epochs(const std::string& dir, int max_epochs, int patience, bool* cut) {
-  const learn::PredictorModel m = io::ReadModel(dir, nullptr);
-  std::string s;
-  for (const learn::PhaseModel& p : m.phases) {
-    const int run = p.metrics.epochs_run, best = p.metrics.best_epoch;
-    const char* why = run >= max_epochs        ? "all"
-                      : run - best >= patience ? "early stop"
-                                               : "time allowance";
-    *cut = *cut || (run < max_epochs && run - best < patience);
-    s += fmt::format("{}{} {}/{} ({}, best {})", s.empty() ? "" : ", ",
-                     learn::ToString(p.spec.kind), run, max_epochs, why, best);
-  }
-  return s;
-}
-
-std::string Ratio(double num, double den) {
-  return den > 0.0 ? fmt::format("{:.3f}", num / den) : std::string("-");
 }
 
 std::string Report(const config::Scenario& sc,
@@ -293,16 +132,7 @@ std::string Report(const config::Scenario& sc,
 
 LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
   const double t_start = Now();
-  if (!(o.budget_minutes >= 0.0) || !std::isfinite(o.budget_minutes))
-    throw InputError("--budget-minutes", fmt::format("{}", o.budget_minutes),
-                     "must be finite and >= 0");
-  if (o.budget_minutes == 0.0 && o.trajectories == 0)
-    throw InputError("--trajectories", "0",
-                     "without a budget (--budget-minutes 0) the dataset size must be given");
-  if (o.trajectories < 0) throw InputError("--trajectories", "", "must be >= 0");
-  if (o.eval_runs < 0) throw InputError("--eval-runs", "", "must be >= 0");
-  if (o.max_epochs < 0) throw InputError("--max-epochs", "", "must be >= 0");
-  if (o.jobs < 1) throw InputError("--jobs", "", "must be >= 1");
+  CheckLearnOptions(o);
   const std::string out = ResolveOutput(o.out, "--out", OutputShape::kDirectory);
   const fs::path work = ResolveOutput(out + ".learn", "--out", OutputShape::kDirectory);
   const OutputLock lock(work.string(), o.command.empty() ? "ltsg learn" : o.command);
@@ -310,7 +140,7 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
   if (!o.config.source.empty()) inputs.push_back(o.config.source);
   CheckInputsOutside(out, inputs, "--out");
   CheckInputsOutside(work.string(), inputs, "--out");
-  Plan plan = StartOrResume(sc, o, work, out);
+  Plan plan = StartOrResume(Arguments(sc, o), o, work, out);
   const double budget_s = 60.0 * o.budget_minutes;
   const int jobs = o.jobs;
   LearnSummary summary;

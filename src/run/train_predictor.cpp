@@ -174,14 +174,33 @@ TrainingData LoadTrainingData(const config::Scenario& sc, const TrainPredictorOp
                          fmt::format("is the same dataset as {} (content_sha256 {}): each "
                                      "dataset is given once, or its windows would count twice",
                                      o.data[i], d.datasets.back().content_sha256.substr(0, 12)));
-    CheckDatasetMatchesScenario(d.datasets.back(), sc);
+    if (o.family == nullptr) {
+      CheckDatasetMatchesScenario(d.datasets.back(), sc);
+    } else {
+      const config::Scenario& member = o.data_scenarios.at(d.datasets.size() - 1);
+      CheckDatasetMatchesScenario(d.datasets.back(), member);
+      if (const std::string why = config::WhyOutside(o.family->orbits, member); !why.empty())
+        throw InputError(path, "--data",
+                         fmt::format("flown with {}, outside the family {}: {}", member.source,
+                                     o.family->source, why),
+                         ExitCode::kDataset);
+    }
     d.files += (d.files.empty() ? "" : ", ") + path;
     d.hashes += (d.hashes.empty() ? "" : "+") + d.datasets.back().content_sha256;
   }
   d.sha256 =
       d.datasets.size() == 1 ? d.datasets.front().content_sha256 : digest::Sha256Hex(d.hashes);
+  if (o.family != nullptr && o.data_scenarios.size() != o.data.size())
+    throw InputError("--data", "", "a family training needs the member scenario of each dataset");
+  if ((o.family != nullptr) != (cfg.features == learn::FeatureSet::kOrbit))
+    throw InputError(cfg.source.empty() ? "--config" : cfg.source, "training.features",
+                     o.family != nullptr
+                         ? "a family model needs features = \"orbit\" (scaled by each orbit)"
+                         : "\"orbit\" features make a family model: train it on a family "
+                           "(ltsg learn FAMILY.toml)");
   d.table = TrainingTable(d.datasets, cfg.features,
-                          constraints::SideSign(sc.closed_loop.constraints.approach));
+                          constraints::SideSign(sc.closed_loop.constraints.approach),
+                          sc.closed_loop.mu_km3_s2);
   d.train = learn::TrajectoriesOfSplit(d.table, 0);
   d.val = learn::TrajectoriesOfSplit(d.table, 1);
   d.test = learn::TrajectoriesOfSplit(d.table, 2);
@@ -228,7 +247,7 @@ TrainingSetup MakeTrainingSetup(const config::Scenario& sc,
   if (opt.precision != learn::Precision::kDouble)
     t.Add("precision", learn::ToString(opt.precision));
   t.grid_items = t.items.size();
-  t.Add("scenario", sc.hash);
+  t.Add("scenario", o.family != nullptr ? o.family->orbits.hash : sc.hash);
   t.Add("verify_windows", fmt::format("{}", cfg.verify_windows));
   t.Add("near_km", fmt::format("{}", sc.phases.near_distance_km));
   for (std::size_t p = 0; p < hyper.size(); ++p) {
@@ -432,8 +451,11 @@ std::vector<learn::TrainResult> TrainFinalModels(
              learn::PhaseModel& pm = results[p].model;
              pm.metrics =
                  learn::EvaluatePhase(data.table, layout, phase, pm, data.test, opt.penalty);
-             VerifyShare(sc, model, cert.get(), data.table, layout, phase, data.test,
-                         o.config.verify_windows, &pm);
+             // A family's test windows fly many orbits: the evaluation on unseen orbits
+             // measures their proposals instead (docs/learning.md).
+             if (o.family == nullptr)
+               VerifyShare(sc, model, cert.get(), data.table, layout, phase, data.test,
+                           o.config.verify_windows, &pm);
              say(fmt::format(
                  "  {:<7} done: best epoch {} of {}{}, test MAE {:.3f} s, unsafe {:.1f} %, "
                  "verified {:.1f} %",
@@ -469,6 +491,12 @@ void WriteTrainedModel(const config::Scenario& sc,
   m.training_setup = setup.Text();
   m.features = o.config.features;
   m.period_s = data.datasets.front().period_s;
+  if (o.family != nullptr) {
+    m.scenario_name = o.family->orbits.name;
+    m.scenario_hash = o.family->orbits.hash;
+    m.period_s = 0.0;
+    m.family = o.family->orbits;
+  }
   m.near_distance_km = layout.near_distance_km;
   json history = json::object();
   double epoch_seconds = 0.0;
@@ -488,7 +516,7 @@ void WriteTrainedModel(const config::Scenario& sc,
   io::WriteModel(
       m, out_dir,
       {{"training.md", Report(m, o.config, timing)}, {"history.json", history.dump(1) + "\n"}});
-  io::ReadModel(out_dir, &sc);  // validate what was written
+  io::ReadModel(out_dir, o.family != nullptr ? nullptr : &sc);  // validate what was written
   for (const learn::PhaseSpec& spec : layout.phases)
     fs::remove(work / (std::string(learn::ToString(spec.kind)) + ".ckpt"));
   if (fs::is_empty(work)) fs::remove(work);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <tuple>
 #include <string>
 #include <utility>
 
@@ -15,7 +16,8 @@ namespace ltsg::run {
 
 learn::TrajectoryTable TrainingTable(const std::vector<io::Dataset>& datasets,
                                      learn::FeatureSet features,
-                                     double shift_sign) {
+                                     double shift_sign,
+                                     double mu_km3_s2) {
   if (datasets.empty()) throw InputError("--data", "", "at least one dataset is required");
   std::vector<std::int64_t> offset = {0};
   std::vector<std::uint8_t> split;
@@ -27,9 +29,9 @@ learn::TrajectoryTable TrainingTable(const std::vector<io::Dataset>& datasets,
     std::uint64_t id;
     const std::string* file;
   };
-  std::map<std::pair<std::uint64_t, std::uint64_t>, Seen> starts;
+  std::map<std::tuple<std::string, std::uint64_t, std::uint64_t>, Seen> starts;
   for (const io::Dataset& d : datasets) {
-    if (d.period_s != datasets.front().period_s)
+    if (features != learn::FeatureSet::kOrbit && d.period_s != datasets.front().period_s)
       throw InputError(d.path, "attribute period_s",
                        fmt::format("= {} s, but {} has {} s: datasets of one scenario only",
                                    d.period_s, datasets.front().path, datasets.front().period_s));
@@ -37,7 +39,7 @@ learn::TrajectoryTable TrainingTable(const std::vector<io::Dataset>& datasets,
         d.relabel ? d.t_back_prev_s
                   : learn::TsgShiftsInForce(d.offset, d.t_back_s, shift_sign, d.period_s);
     for (std::size_t t = 0; t < d.trajectories(); ++t) {
-      const auto key = std::make_pair(d.seed, d.trajectory_index[t]);
+      const auto key = std::make_tuple(d.scenario_hash, d.seed, d.trajectory_index[t]);
       const auto [it, added] =
           starts.emplace(key, Seen{d.split[t], static_cast<std::uint64_t>(starts.size()), &d.path});
       if (!added && it->second.split != d.split[t])
@@ -46,7 +48,8 @@ learn::TrajectoryTable TrainingTable(const std::vector<io::Dataset>& datasets,
             fmt::format("trajectory {} of seed {} is in split {} here and {} in {}: the union "
                         "would train on a start it tests on. Relabel with the same --seed and "
                         "--trajectories as the TSG dataset",
-                        key.second, key.first, d.split[t], it->second.split, *it->second.file),
+                        std::get<2>(key), std::get<1>(key), d.split[t], it->second.split,
+                        *it->second.file),
             ExitCode::kDataset);
       split.push_back(d.split[t]);
       start.push_back(it->second.id);
@@ -62,7 +65,7 @@ learn::TrajectoryTable TrainingTable(const std::vector<io::Dataset>& datasets,
   }
   learn::TrajectoryTable table =
       learn::MakeTrajectoryTable(features, datasets.front().period_s, shift_sign, offset, split,
-                                 time, chief, deputy, t_back, prev);
+                                 time, chief, deputy, t_back, prev, mu_km3_s2);
   table.start = std::move(start);
   return table;
 }

@@ -62,11 +62,18 @@ struct Scenario {
   governor::HybridRule hybrid;        ///< the L-TSG's rule; it verifies with `tsg`
   learn::InferenceOptions inference;  ///< the networks' precision and kernels (eigen_net.hpp)
   std::string models_dir;             ///< learning.models_dir as written ("" = default)
+  /// learning.outside_family: "error" (refuse a family model outside its family) or "warn".
+  std::string outside_family = "error";
   mpc::MpcOptions mpc;                ///< the MPC peer (docs/peers.md)
   std::string resolved_toml;          ///< canonical TOML of every key, defaults included
   /// SHA-256 (hex) of resolved_toml without [learning] and [faults]: what datasets and models
   /// depend on.
   std::string hash;
+  /// SHA-256 (hex) of what shapes the closed loop and its constraints without the orbit: the
+  /// [controller], [constraints] and [governor] sections (no verification keys), the thrust bound
+  /// and the central body (chief.mu_km3_s2, chief.body_radius_km). Not the Chief's elements, the
+  /// start, [mission] or [dispersion]: what a family model depends on (config/family.hpp).
+  std::string loop_hash;
   /// SHA-256 (hex) of the resolved [faults] section; empty when no fault or tightening is on.
   std::string faults_hash;
   /// SHA-256 (hex) of the resolved [mpc] section (not in `hash`: no dataset or model uses it).

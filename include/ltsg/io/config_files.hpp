@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ltsg/config/family.hpp"
 #include "ltsg/config/scenario.hpp"
 #include "ltsg/config/train_config.hpp"
 
@@ -15,6 +16,13 @@ namespace ltsg::io {
 /// Reads and validates a scenario file, then applies `overrides` (config::ParseScenario).
 config::Scenario LoadScenario(const std::string& path,
                               const std::vector<std::string>& overrides = {});
+
+/// Reads a family file and its base scenario (family.scenario, relative to the family file's
+/// directory; config::ParseFamily).
+config::Family LoadFamily(const std::string& path);
+
+/// True when `path` is a TOML file with a [family] table (a family, not a scenario).
+bool IsFamilyFile(const std::string& path);
 
 /// Reads a training configuration (config::ParseTrainConfig).
 config::TrainConfig LoadTrainConfig(const std::string& path);

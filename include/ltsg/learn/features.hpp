@@ -14,27 +14,38 @@ namespace ltsg::learn {
 
 /// Feature sets. kRawEci is the paper's [X_c, X_d] (dim 12, ECI, km and km/s). kPhysics is the
 /// Deputy's state relative to the Chief in VNB axes (6), the Chief's orbital phase as
-/// sin/cos(2 pi t / P) (2) and the shift in force divided by the period (1), dim 9.
-enum class FeatureSet : std::uint8_t { kRawEci, kPhysics };
+/// sin/cos(2 pi t / P) (2) and the shift in force divided by the period (1), dim 9. kOrbit is
+/// scaled by the Chief's own orbit, computed from its state, so that one model flies a family of
+/// orbits (docs/learning.md, "One model for a family of orbits"): the relative position in VNB,
+/// km (3), the relative velocity in VNB divided by the mean motion n, km (3), sin/cos of the
+/// Chief's true anomaly (2), the shift in force over the period (1), ln(P / 1 h) (1) and the
+/// eccentricity (1), dim 11; its labels are in periods (OrbitScale).
+enum class FeatureSet : std::uint8_t { kRawEci, kPhysics, kOrbit };
 
 inline constexpr int kMaxFeatures = 12;
 
 const char* ToString(FeatureSet f);
-/// Parses "raw_eci" or "physics"; returns false for anything else.
+/// Parses "raw_eci", "physics" or "orbit"; returns false for anything else.
 bool ParseFeatureSet(std::string_view name, FeatureSet* out);
 int FeatureCount(FeatureSet f);
 /// Names in order, with units (what model.json records).
 std::vector<std::string> FeatureNames(FeatureSet f);
 
 /// Writes FeatureCount(f) features of one sample to out. `t_back_prev_s` is the shift in force
-/// before the update (-period at the first one), `period_s` the Chief period.
+/// before the update (-period at the first one), `period_s` the Chief period (kRawEci, kPhysics),
+/// `mu_km3_s2` the central body's (kOrbit: the orbit comes from the Chief's state).
 void ComputeFeatures(FeatureSet f,
                      double time_s,
                      const State& chief_eci,
                      const State& deputy_eci,
                      double t_back_prev_s,
                      double period_s,
-                     double* out);
+                     double* out,
+                     double mu_km3_s2 = 0.0);
+
+/// The unit a model of feature set `f` learns its labels in, s: the Chief period of its state for
+/// kOrbit (so that a shift is a fraction of the orbit), 1 s otherwise.
+double LabelUnit(FeatureSet f, const State& chief_eci, double mu_km3_s2);
 
 /// When a phase model is used (PA-SW).
 enum class PhaseKind : std::uint8_t {

@@ -33,6 +33,7 @@ class NetworkPredictor final : public governor::ShiftPredictor {
   long observed_ = 0;
   double last_distance_km_ = 0.0;
   double last_t_back_prev_s_ = 0.0;
+  double label_unit_s_ = 1.0;  // LabelUnit of the last observed Chief state, s
 };
 
 }  // namespace ltsg::learn

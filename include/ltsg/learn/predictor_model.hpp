@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -57,19 +58,37 @@ struct PhaseModel {
   std::string weights_file;  ///< file name inside the model directory
   NetWeights weights;
   PhaseMetrics metrics;
-  /// The label of a sample, s.
-  double Target(double t_back_s, double t_back_prev_s) const {
-    return label == LabelKind::kIncrement ? t_back_s - t_back_prev_s : t_back_s;
+  /// The label of a sample in units of `unit_s` (LabelUnit: 1 s, or the Chief period of an
+  /// orbit-scaled model; then label_min_s and label_max_s are in periods).
+  double Target(double t_back_s, double t_back_prev_s, double unit_s = 1.0) const {
+    return (label == LabelKind::kIncrement ? t_back_s - t_back_prev_s : t_back_s) / unit_s;
   }
   /// The shift the network output y in [0, 1] stands for, s.
-  double Shift(double y, double t_back_prev_s) const {
-    const double v = Denormalize(y);
+  double Shift(double y, double t_back_prev_s, double unit_s = 1.0) const {
+    const double v = Denormalize(y) * unit_s;
     return label == LabelKind::kIncrement ? t_back_prev_s + v : v;
   }
   double Denormalize(double y) const { return label_min_s + y * (label_max_s - label_min_s); }
   double Normalize(double label_s) const {
     return (label_s - label_min_s) / (label_max_s - label_min_s);
   }
+};
+
+/// A closed interval of one orbital element (angles in rad).
+struct ElementRange {
+  double lo = 0.0, hi = 0.0;
+};
+
+/// The orbits one model flies (docs/learning.md, "One model for a family of orbits"): what a
+/// family file declares (config/family.hpp), recorded in model.json and checked against a
+/// scenario's Chief (config::WhyOutside).
+struct OrbitFamily {
+  std::string name;
+  std::string hash;       ///< SHA-256 of the family's canonical text (config::Family)
+  std::string loop_hash;  ///< the base scenario's config::Scenario::loop_hash
+  double mu_km3_s2 = 0.0;
+  double body_radius_km = 0.0;
+  ElementRange perigee_altitude_km, eccentricity, inclination_rad, raan_rad, argp_rad, nu0_rad;
 };
 
 struct PredictorModel {
@@ -85,7 +104,10 @@ struct PredictorModel {
   /// "" in models written before it was recorded.
   std::string training_setup;
   FeatureSet features = FeatureSet::kPhysics;
-  double period_s = 0.0;
+  double period_s = 0.0;  ///< the Chief period; 0 in a family model (each orbit its own)
+  /// Family models only (features kOrbit): the orbits it flies. Then scenario_hash is the
+  /// family's hash, and a scenario is checked by its loop_hash and Chief elements.
+  std::optional<OrbitFamily> family;
   double near_distance_km = 1.0;
   std::vector<PhaseModel> phases;
   PhaseLayout Layout() const;

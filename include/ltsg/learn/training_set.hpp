@@ -24,16 +24,20 @@ struct TrajectoryTable {
   std::vector<double> x;              ///< feature rows, samples x F
   std::vector<double> t_back_s;       ///< labels
   std::vector<double> t_back_prev_s;  ///< shift in force before each update (+-period first)
+  std::vector<double> label_unit_s;   ///< per sample: LabelUnit (the period for kOrbit, else 1)
   std::vector<double> time_s, distance_km;
   std::vector<State> chief_eci, deputy_eci;
   std::size_t trajectories() const { return split.size(); }
   std::size_t samples() const { return t_back_s.size(); }
+  /// label_unit_s[s], or 1 s for a table built without it.
+  double LabelUnitAt(std::size_t s) const { return label_unit_s.empty() ? 1.0 : label_unit_s[s]; }
 };
 
 /// Builds the table; `offset` has trajectories + 1 entries over the per-sample vectors.
 /// `shift_sign` is the approach side's (governor::ClosedLoopModel::shift_sign): -1 or +1.
 /// `t_back_prev_s`: the shift in force before each sample (stored in relabelled datasets);
-/// empty: TsgShiftsInForce. `start` is set to the trajectory's position.
+/// empty: TsgShiftsInForce. `start` is set to the trajectory's position. `mu_km3_s2`: the central
+/// body's, used by FeatureSet::kOrbit only (its features and label unit come from each state).
 TrajectoryTable MakeTrajectoryTable(FeatureSet features,
                                     double period_s,
                                     double shift_sign,
@@ -43,7 +47,8 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
                                     const std::vector<State>& chief_eci,
                                     const std::vector<State>& deputy_eci,
                                     const std::vector<double>& t_back_s,
-                                    const std::vector<double>& t_back_prev_s = {});
+                                    const std::vector<double>& t_back_prev_s = {},
+                                    double mu_km3_s2 = 0.0);
 
 /// The shift in force before each sample of TSG trajectories: the previous sample's label, and
 /// `shift_sign * period_s` at each trajectory's first (no shift is in force yet, SPEC §6).

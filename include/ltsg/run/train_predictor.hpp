@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ltsg/config/family.hpp"
 #include "ltsg/config/scenario.hpp"
 #include "ltsg/config/train_config.hpp"
 
@@ -21,6 +22,11 @@ struct TrainPredictorOptions {
   /// (DAgger). A start (seed, trajectory index) flown in several keeps one split (checked).
   std::vector<std::string> data;
   std::string out;   ///< model directory to write; checkpoints go to <out>.work/
+  /// A family model (training.features = "orbit"): the family, and for each `data` entry the
+  /// member scenario it was flown with (checked as the scenario is otherwise). The scenario
+  /// passed to TrainPredictor is then the family's base. nullptr: a model of one scenario.
+  const config::Family* family = nullptr;
+  std::vector<config::Scenario> data_scenarios;
   std::string grid;  ///< hyperparameter grid TOML; empty: no grid search
   config::TrainConfig config;
   int jobs = 1;         ///< parallel trainings (each single-threaded)
