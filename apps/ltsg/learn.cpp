@@ -132,9 +132,10 @@ Runner AddLearnCommand(CLI::App& app) {
     }
     fmt::print("{}\n", r.message);
     if (family) {
-      fmt::print("  fly it on any orbit of the family: ltsg simulate SCENARIO --governor ltsg,tsg "
-                 "--models {} (e.g. {}.learn/orbits/eval-000.toml)\n",
-                 a->out, a->out);
+      fmt::print(
+          "  fly it on any orbit of the family: ltsg simulate SCENARIO --governor ltsg,tsg "
+          "--models {} (e.g. {}.learn/orbits/eval-000.toml)\n",
+          a->out, a->out);
       return 0;
     }
     // Where `simulate --governor ltsg` looks without --models (learning.models_dir, else

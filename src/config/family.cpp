@@ -23,8 +23,9 @@ constexpr std::uint64_t kOrbitStream = 0x6f72626974ULL;  // "orbit": not a run's
 
 const std::set<std::string>& FamilyKeys() {
   static const std::set<std::string> keys = {
-      "name",           "description", "scenario", "perigee_altitude_km", "eccentricity",
-      "inclination_deg", "raan_deg",   "argp_deg", "nu0_deg"};
+      "name",         "description",     "scenario", "perigee_altitude_km",
+      "eccentricity", "inclination_deg", "raan_deg", "argp_deg",
+      "nu0_deg"};
   return keys;
 }
 
@@ -78,14 +79,15 @@ learn::ElementRange Range(const toml::table& f,
       v[i] = static_cast<double>(k->get());
     else
       throw InputError(source, fmt::format("{}[{}]", path, i), "expected a number");
-    if (!std::isfinite(v[i])) throw InputError(source, fmt::format("{}[{}]", path, i), "not finite");
+    if (!std::isfinite(v[i]))
+      throw InputError(source, fmt::format("{}[{}]", path, i), "not finite");
   }
   if (!(v[0] <= v[1]))
     throw InputError(source, path, fmt::format("[{}, {}]: lo must be <= hi", v[0], v[1]));
   if (v[0] < domain_lo || v[1] > domain_hi || (upper_open && v[1] >= domain_hi))
     throw InputError(source, path,
-                     fmt::format("[{}, {}]: outside {}{}, {}]", v[0], v[1],
-                                 upper_open ? "[" : "[", domain_lo, domain_hi));
+                     fmt::format("[{}, {}]: outside {}{}, {}]", v[0], v[1], upper_open ? "[" : "[",
+                                 domain_lo, domain_hi));
   return {v[0], v[1]};
 }
 
@@ -127,8 +129,7 @@ Family ParseFamily(std::string_view text,
   Family fam;
   fam.source = source;
   fam.orbits.name = Str(f, source, "name", true);
-  if (fam.orbits.name.empty() ||
-      fam.orbits.name.find_first_of("/\\ \t\n\"") != std::string::npos)
+  if (fam.orbits.name.empty() || fam.orbits.name.find_first_of("/\\ \t\n\"") != std::string::npos)
     throw InputError(source, "family.name", "must be a non-empty word (no spaces, quotes or /)");
   fam.description = Str(f, source, "description", false);
   fam.scenario_path = scenario_path;
@@ -146,7 +147,8 @@ Family ParseFamily(std::string_view text,
   o.body_radius_km = fam.base.body_radius_km;
   o.perigee_altitude_km = Range(f, source, "perigee_altitude_km", true, {}, 0.0, 1e6);
   o.eccentricity = Range(f, source, "eccentricity", true, {}, 0.0, 1.0, true);
-  const learn::ElementRange i = Range(f, source, "inclination_deg", false, {0.0, 180.0}, 0.0, 180.0);
+  const learn::ElementRange i =
+      Range(f, source, "inclination_deg", false, {0.0, 180.0}, 0.0, 180.0);
   o.inclination_rad = {i.lo * kDeg, i.hi * kDeg};
   const auto angle = [&](const char* key) {
     const learn::ElementRange a = Range(f, source, key, false, {0.0, 360.0}, -360.0, 720.0);
@@ -232,8 +234,8 @@ std::string WhyOutside(const learn::OrbitFamily& family, const Scenario& sc) {
        {in("perigee altitude", hp, family.perigee_altitude_km, 1.0, " km"),
         in("eccentricity", c.e, family.eccentricity, 1.0, ""),
         in("inclination", c.i_rad, family.inclination_rad, 1.0 / kDeg, " deg"),
-        angle("RAAN", c.raan_rad, family.raan_rad), angle("argument of perigee", c.argp_rad,
-                                                          family.argp_rad),
+        angle("RAAN", c.raan_rad, family.raan_rad),
+        angle("argument of perigee", c.argp_rad, family.argp_rad),
         angle("true anomaly at t = 0", c.nu_rad, family.nu0_rad)})
     if (!why.empty()) return why;
   return "";

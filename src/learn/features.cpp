@@ -43,17 +43,10 @@ std::vector<std::string> FeatureNames(FeatureSet f) {
             "chief_vy_km_s", "chief_vz_km_s",  "deputy_x_km",    "deputy_y_km",
             "deputy_z_km",   "deputy_vx_km_s", "deputy_vy_km_s", "deputy_vz_km_s"};
   if (f == FeatureSet::kOrbit)
-    return {"rel_v_km",
-            "rel_n_km",
-            "rel_b_km",
-            "rel_vv_over_n_km",
-            "rel_vn_over_n_km",
-            "rel_vb_over_n_km",
-            "sin_true_anomaly",
-            "cos_true_anomaly",
-            "t_back_prev_over_period",
-            "log_period_over_1h",
-            "eccentricity"};
+    return {"rel_v_km",           "rel_n_km",         "rel_b_km",
+            "rel_vv_over_n_km",   "rel_vn_over_n_km", "rel_vb_over_n_km",
+            "sin_true_anomaly",   "cos_true_anomaly", "t_back_prev_over_period",
+            "log_period_over_1h", "eccentricity"};
   return {"rel_v_km",    "rel_n_km",    "rel_b_km",
           "rel_vv_km_s", "rel_vn_km_s", "rel_vb_km_s",
           "sin_phase",   "cos_phase",   "t_back_prev_over_period"};

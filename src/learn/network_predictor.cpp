@@ -100,7 +100,8 @@ governor::ShiftPrediction NetworkPredictor::Predict() {
   const double y = nets_[static_cast<std::size_t>(phase)].Forward(x, w);
   out.available = true;
   out.phase = phase;
-  out.t_back_s = model_.phases[static_cast<std::size_t>(phase)].Shift(y, last_t_back_prev_s_, label_unit_s_);
+  out.t_back_s =
+      model_.phases[static_cast<std::size_t>(phase)].Shift(y, last_t_back_prev_s_, label_unit_s_);
   return out;
 }
 

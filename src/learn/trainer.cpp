@@ -509,8 +509,7 @@ TrainResult TrainPhase(const TrajectoryTable& table,
   m.label_max_s = -std::numeric_limits<double>::infinity();
   for (std::int64_t j : train_ends) {
     const std::size_t s = static_cast<std::size_t>(j);
-    const double target =
-        m.Target(table.t_back_s[s], table.t_back_prev_s[s], table.LabelUnitAt(s));
+    const double target = m.Target(table.t_back_s[s], table.t_back_prev_s[s], table.LabelUnitAt(s));
     m.label_min_s = std::min(m.label_min_s, target);
     m.label_max_s = std::max(m.label_max_s, target);
   }

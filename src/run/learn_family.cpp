@@ -73,8 +73,8 @@ std::string OrbitText(const config::Scenario& sc) {
 struct Totals {
   long runs = 0, docked_tsg = 0, docked_ltsg = 0, violations = 0;
   long active = 0, bisections = 0, verified = 0, rejected = 0;
-  double dv_tsg = 0.0, dv_ltsg = 0.0;            // sums of run means x runs
-  double time_tsg = 0.0, time_ltsg = 0.0;        // sums of update time x active updates
+  double dv_tsg = 0.0, dv_ltsg = 0.0;      // sums of run means x runs
+  double time_tsg = 0.0, time_ltsg = 0.0;  // sums of update time x active updates
   long active_tsg = 0;
   void Add(const record::GovernorSummary& t, const record::GovernorSummary& l) {
     runs += l.runs;
@@ -136,13 +136,12 @@ std::string FamilyReport(const config::Family& f,
       all.Add(*t, *l);
       Totals one;
       one.Add(*t, *l);
-      rows += fmt::format("| {} | {} | {} / {} | {} / {} | {} | {:.1f} % | {} / {} | {} | {:.2f}x |\n",
-                          fs::path(eval_orbits[k].source).stem().string(),
-                          OrbitText(eval_orbits[k]), t->successes, t->runs, l->successes,
-                          l->runs, t->violations_total + l->violations_total,
-                          100.0 * one.Avoided(), l->totals.learned_verified,
-                          l->totals.learned_rejected,
-                          Ratio(l->delta_v_mean_km_s, t->delta_v_mean_km_s), one.Speedup());
+      rows += fmt::format(
+          "| {} | {} | {} / {} | {} / {} | {} | {:.1f} % | {} / {} | {} | {:.2f}x |\n",
+          fs::path(eval_orbits[k].source).stem().string(), OrbitText(eval_orbits[k]), t->successes,
+          t->runs, l->successes, l->runs, t->violations_total + l->violations_total,
+          100.0 * one.Avoided(), l->totals.learned_verified, l->totals.learned_rejected,
+          Ratio(l->delta_v_mean_km_s, t->delta_v_mean_km_s), one.Speedup());
     }
     md += fmt::format(
         "## What it achieved on {} orbits it was never trained on\n\nEach orbit drawn from the "
@@ -150,8 +149,8 @@ std::string FamilyReport(const config::Family& f,
         "L-TSG from the same starts, the base scenario's hybrid rule.\n\n",
         evals.size(), o.eval_seed, work.string(), evals.front().runs, o.eval_seed);
     md += "| | TSG | L-TSG |\n|---|---|---|\n";
-    md += fmt::format("| docked | {} / {} | {} / {} |\n", all.docked_tsg, all.runs,
-                      all.docked_ltsg, all.runs);
+    md += fmt::format("| docked | {} / {} | {} / {} |\n", all.docked_tsg, all.runs, all.docked_ltsg,
+                      all.runs);
     md += fmt::format("| constraint violations (both) | {} | |\n", all.violations);
     md += fmt::format("| bisections avoided | 0 % | {:.1f} % |\n", 100.0 * all.Avoided());
     md += fmt::format("| proposals verified / rejected | - | {} / {} |\n", all.verified,
@@ -160,12 +159,14 @@ std::string FamilyReport(const config::Family& f,
                       all.dv_tsg / static_cast<double>(all.runs),
                       all.dv_ltsg / static_cast<double>(all.runs), Ratio(all.dv_ltsg, all.dv_tsg));
     md += fmt::format("| update time | | {:.2f}x faster |\n\n", all.Speedup());
-    md += "| orbit | perigee x apogee altitude, e, i | TSG docked | L-TSG docked | violations | "
-          "avoided | verified / rejected | delta-V ratio | speed-up |\n"
-          "|---|---|---|---|---|---|---|---|---|\n" +
-          rows + "\n";
-    md += "Update times are wall clock on this machine, both governors in each campaign. Delta-V "
-          "and update time are pooled over the orbits (means over runs and over updates).\n\n";
+    md +=
+        "| orbit | perigee x apogee altitude, e, i | TSG docked | L-TSG docked | violations | "
+        "avoided | verified / rejected | delta-V ratio | speed-up |\n"
+        "|---|---|---|---|---|---|---|---|---|\n" +
+        rows + "\n";
+    md +=
+        "Update times are wall clock on this machine, both governors in each campaign. Delta-V "
+        "and update time are pooled over the orbits (means over runs and over updates).\n\n";
     if (all.violations > 0)
       md += "**Constraint violations under the nominal plant: a bug, report it.**\n\n";
   } else {
@@ -192,21 +193,23 @@ std::string FamilyReport(const config::Family& f,
                           b > 0.0 ? fmt::format("; allowance {:.0f} s", b) : std::string()));
   };
   train_row("train-0", (work / "model-0").string(), "train_0_budget_s");
-  row("relabel-1", fmt::format("the {} x {} starts flown by round 0's L-TSG, labelled by the TSG",
-                               k, per));
+  row("relabel-1",
+      fmt::format("the {} x {} starts flown by round 0's L-TSG, labelled by the TSG", k, per));
   train_row("train-1", out, "train_1_budget_s");
   row("evaluate", fmt::format("{} unseen orbits, TSG and L-TSG", evals.size()));
   md += fmt::format("\nTotal {:.1f} min", plan.Elapsed() / 60.0);
   if (o.budget_minutes > 0.0) md += fmt::format(" of a {:g} min budget", o.budget_minutes);
   md += ".\n\n";
-  md += cut ? fmt::format("A time allowance cut some training: its epochs depend on the machine's "
-                          "speed. `--budget-minutes 0 --trajectories {}` with --max-epochs fixes "
-                          "every size.",
-                          k * per)
-            : fmt::format("No training was cut by its time allowance: `--budget-minutes 0 "
-                          "--trajectories {}` with the same other arguments gives this model bit "
-                          "for bit on this machine.",
-                          k * per);
+  md += cut ? fmt::format(
+                  "A time allowance cut some training: its epochs depend on the machine's "
+                  "speed. `--budget-minutes 0 --trajectories {}` with --max-epochs fixes "
+                  "every size.",
+                  k * per)
+            : fmt::format(
+                  "No training was cut by its time allowance: `--budget-minutes 0 "
+                  "--trajectories {}` with the same other arguments gives this model bit "
+                  "for bit on this machine.",
+                  k * per);
   md += fmt::format(" Work files: {}/.\n", work.string());
   return md;
 }
@@ -279,9 +282,10 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
     sizes["trajectories"] = orbits * per;
     plan.Save();
     if (o.say)
-      o.say(fmt::format("learn: family {}: {} training orbits x {} trajectories, {} unseen "
-                        "orbits x {} evaluation runs",
-                        f.orbits.name, orbits, per, eval_orbit_count, runs_per_orbit));
+      o.say(
+          fmt::format("learn: family {}: {} training orbits x {} trajectories, {} unseen "
+                      "orbits x {} evaluation runs",
+                      f.orbits.name, orbits, per, eval_orbit_count, runs_per_orbit));
   }
   const int orbits = sizes["orbits"].get<int>();
   std::vector<config::Scenario> train_orbits = {first};
@@ -427,8 +431,7 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
       summary.orbit_evaluations.push_back(
           io::ReadCampaignSummary((campaign_dir(k) / "summary.json").string()));
   }
-  summary.report =
-      FamilyReport(f, o, cfg, plan, out, work, eval_orbits, summary.orbit_evaluations);
+  summary.report = FamilyReport(f, o, cfg, plan, out, work, eval_orbits, summary.orbit_evaluations);
   io::WriteFileAtomic((work / "learn.md").string(), summary.report);
   io::WriteFileAtomic((fs::path(out) / "learn.md").string(), summary.report);
   summary.seconds = plan.Elapsed();

@@ -87,9 +87,9 @@ struct Plan {
 };
 
 inline Plan StartOrResume(const json& args,
-                   const LearnOptions& o,
-                   const fs::path& work,
-                   const std::string& out) {
+                          const LearnOptions& o,
+                          const fs::path& work,
+                          const std::string& out) {
   Plan plan{work / "plan.json", {}};
   const bool have_plan = fs::exists(plan.path);
   if (have_plan && o.resume && !o.force) {
@@ -199,6 +199,5 @@ inline std::string Epochs(const std::string& dir, int max_epochs, int patience, 
 inline std::string Ratio(double num, double den) {
   return den > 0.0 ? fmt::format("{:.3f}", num / den) : std::string("-");
 }
-
 
 }  // namespace ltsg::run::learn_steps

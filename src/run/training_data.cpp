@@ -4,8 +4,8 @@
 #include <fmt/format.h>
 
 #include <map>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "ltsg/astro/kepler.hpp"

@@ -765,5 +765,74 @@ TEST_F(LearnCliTest, LearnInOneCommandResumesAndOwnsItsOutputs) {
   EXPECT_NE(r.output.find("--trajectories"), std::string::npos) << r.output;
 }
 
+// One model for a family of orbits at toy size (2 training orbits of 10 starts, 2 epochs, 2
+// unseen orbits): it flies an orbit of the family that no file holds, refuses one outside or
+// warns when asked, and refuses another loop whatever the user asks.
+TEST_F(LearnCliTest, AFamilyModelFliesOrbitsOfItsFamilyAndRefusesOthers) {
+  const std::string family = testing::SourcePath("families/leo.toml");
+  const std::string sso = testing::SourcePath("scenarios/leo_sso.toml");
+  const std::string cfg = Write("toy.toml",
+                                "[training]\nfeatures = \"orbit\"\nmax_epochs = 2\n"
+                                "[far]\nhidden = 8\n[near]\nhidden = 8\n[initial]\nhidden = 8\n");
+  const std::string model = (dir_ / "fam").string();
+  CliRun r = RunCli("learn " + family + " --budget-minutes 0 --trajectories 20 --eval-runs 4 " +
+                    "--eval-orbits 2 --jobs 2 --quiet --config " + cfg + " --out " + model);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("evaluation (2 unseen orbits, 4 runs)"), std::string::npos) << r.output;
+  std::ifstream in(dir_ / "fam" / "learn.md");
+  const std::string report((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* row : {"on 2 orbits it was never trained on", "| eval-000 |", "| eval-001 |",
+                          "| dataset | 2 orbits x 10 TSG trajectories", "| train-1 |"})
+    EXPECT_NE(report.find(row), std::string::npos) << row << "\n" << report;
+  for (const char* f : {"train-000.toml", "train-001.toml", "eval-000.toml", "eval-001.toml"})
+    EXPECT_TRUE(fs::exists(dir_ / "fam.learn" / "orbits" / f)) << f;
+  const auto m = nlohmann::json::parse(std::ifstream(dir_ / "fam" / "model.json"));
+  EXPECT_EQ(m["features"], "orbit");
+  EXPECT_EQ(m["family"]["name"], "leo_family");
+  EXPECT_EQ(m["scenario_hash"], m["family"]["hash"]);
+
+  // An orbit of the family in no file: 1200 km, 30 deg.
+  const std::string fly = " --governor ltsg --models " + model + " --set chief.a_km=7578.137 ";
+  r = RunCli("simulate " + sso + fly + "--set chief.i_rad=0.52 --out " + (dir_ / "in").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir_ / "in" / "summary.json"))["violations"], 0);
+  // Outside (2489 km perigee): refused, or flown with a warning when the user says so.
+  const std::string outside = " --governor ltsg --models " + model + " --set chief.a_km=8878.137";
+  r = RunCli("simulate " + sso + outside + " --out " + (dir_ / "out1").string());
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("family: model of the orbit family \"leo_family\""), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("perigee altitude 2489.35 km is outside the family's [300, 2000] km"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("learning.outside_family=warn"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out1"));
+  r = RunCli("simulate " + sso + outside + " --set learning.outside_family=warn --out " +
+             (dir_ / "out2").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning:"), std::string::npos) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir_ / "out2" / "summary.json"))["violations"], 0);
+  // Another cone is another loop: refused even with warn.
+  r = RunCli(
+      "simulate " + sso + fly +
+      "--set constraints.cone_half_angle_deg=25.0 --set learning.outside_family=warn --out " +
+      (dir_ / "out3").string());
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("loop hash"), std::string::npos) << r.output;
+  // Not in governor files v1; a family trained with the per-orbit features; --set on a family.
+  r = RunCli("export-governor " + sso + " --governor ltsg --models " + model + " --out " +
+             (dir_ / "gov.ltsg").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("family model"), std::string::npos) << r.output;
+  const std::string physics = Write("physics.toml", "[training]\nfeatures = \"physics\"\n");
+  r = RunCli("learn " + family + " --budget-minutes 0 --trajectories 20 --config " + physics +
+             " --out " + (dir_ / "fam2").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("training.features"), std::string::npos) << r.output;
+  r = RunCli("learn " + family + " --set chief.e=0.1 --out " + (dir_ / "fam3").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--set"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace ltsg

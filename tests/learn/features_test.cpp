@@ -3,8 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "learn/learn_fixtures.hpp"
 #include "ltsg/astro/frames.hpp"
+#include "ltsg/astro/orbital_elements.hpp"
+#include "ltsg/learn/predictor_model.hpp"
 #include "ltsg/learn/training_set.hpp"
 
 namespace ltsg::learn {
@@ -15,6 +20,67 @@ TEST(Features, NamesMatchCounts) {
   EXPECT_EQ(FeatureNames(FeatureSet::kPhysics).size(), 9u);
   EXPECT_EQ(FeatureCount(FeatureSet::kRawEci), 12);
   EXPECT_EQ(FeatureCount(FeatureSet::kPhysics), 9);
+  EXPECT_EQ(FeatureNames(FeatureSet::kOrbit).size(), 11u);
+  EXPECT_EQ(FeatureCount(FeatureSet::kOrbit), 11);
+  for (FeatureSet f : {FeatureSet::kRawEci, FeatureSet::kPhysics, FeatureSet::kOrbit}) {
+    FeatureSet back = FeatureSet::kRawEci;
+    ASSERT_TRUE(ParseFeatureSet(ToString(f), &back));
+    EXPECT_EQ(back, f);
+  }
+}
+
+// The orbit features read the orbit off the Chief's state: the same relative state on two
+// orbits differs only in what the orbit scales (velocity over n, shift over P, ln P, e, nu).
+TEST(Features, OrbitFeaturesAreScaledByTheChiefsOwnOrbit) {
+  constexpr double kMu = 398600.4418;
+  double x[kMaxFeatures], y[kMaxFeatures];
+  astro::OrbitalElements low{6778.137, 0.001, 0.9, 0.2, 0.3, 1.1};
+  astro::OrbitalElements high = low;
+  high.a_km = 8378.137;
+  const State cl = astro::ElementsToState(low, kMu), ch = astro::ElementsToState(high, kMu);
+  const State d_rel = (State() << -10.0, 0.2, 0.1, 0.001, -0.002, 0.0005).finished();
+  const auto deputy = [&](const State& c) {  // the Chief plus d_rel along its VNB axes
+    const Matrix3 r = astro::VnbRotationFromEci(c);
+    State d = c;
+    d.head<3>() += r.transpose() * d_rel.head<3>();
+    d.tail<3>() += r.transpose() * d_rel.tail<3>();
+    return d;
+  };
+  const State dl = deputy(cl), dh = deputy(ch);
+  const double pl = astro::OrbitalPeriod(low.a_km, kMu), ph = astro::OrbitalPeriod(high.a_km, kMu);
+  ComputeFeatures(FeatureSet::kOrbit, 123.0, cl, dl, -0.25 * pl, 0.0, x, kMu);
+  ComputeFeatures(FeatureSet::kOrbit, 123.0, ch, dh, -0.25 * ph, 0.0, y, kMu);
+  const State rl = astro::RelativeStateVnb(cl, dl);
+  const double nl = 2.0 * std::numbers::pi / pl;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(x[i], rl[i], 1e-9);
+  for (int i = 3; i < 6; ++i) EXPECT_NEAR(x[i], rl[i] / nl, 1e-6);
+  EXPECT_NEAR(x[6], std::sin(1.1), 1e-9);
+  EXPECT_NEAR(x[7], std::cos(1.1), 1e-9);
+  EXPECT_NEAR(x[8], -0.25, 1e-12);  // a quarter orbit back on both orbits
+  EXPECT_NEAR(y[8], -0.25, 1e-12);
+  EXPECT_NEAR(x[9], std::log(pl / 3600.0), 1e-12);
+  EXPECT_NEAR(y[9], std::log(ph / 3600.0), 1e-12);
+  EXPECT_NEAR(x[10], 0.001, 1e-12);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(x[i], y[i], 1e-6);  // km stay km
+  EXPECT_NEAR(LabelUnit(FeatureSet::kOrbit, ch, kMu), ph, 1e-6 * ph);
+  EXPECT_EQ(LabelUnit(FeatureSet::kPhysics, ch, kMu), 1.0);
+}
+
+// A label in periods comes back as the same shift in seconds; in seconds (unit 1), exactly.
+TEST(Features, LabelsInPeriodsDenormalizeToSeconds) {
+  PhaseModel m;
+  m.label = LabelKind::kIncrement;
+  m.label_min_s = 0.0;
+  m.label_max_s = 0.05;  // periods
+  const double period = 6000.0, prev = -900.0, shift = -600.0;
+  const double y = m.Normalize(m.Target(shift, prev, period));
+  EXPECT_NEAR(m.Shift(y, prev, period), shift, 1e-9);
+  m.label = LabelKind::kTBack;
+  m.label_min_s = -1.0;
+  m.label_max_s = 0.0;
+  EXPECT_NEAR(m.Shift(m.Normalize(m.Target(shift, prev, period)), prev, period), shift, 1e-9);
+  m.label_min_s = -6000.0;
+  EXPECT_EQ(m.Shift(m.Normalize(m.Target(shift, prev)), prev), shift);
 }
 
 TEST(Features, PhysicsFeaturesAreTheVnbRelativeStatePhaseAndPreviousShift) {

@@ -64,8 +64,8 @@ struct Scenario {
   std::string models_dir;             ///< learning.models_dir as written ("" = default)
   /// learning.outside_family: "error" (refuse a family model outside its family) or "warn".
   std::string outside_family = "error";
-  mpc::MpcOptions mpc;                ///< the MPC peer (docs/peers.md)
-  std::string resolved_toml;          ///< canonical TOML of every key, defaults included
+  mpc::MpcOptions mpc;        ///< the MPC peer (docs/peers.md)
+  std::string resolved_toml;  ///< canonical TOML of every key, defaults included
   /// SHA-256 (hex) of resolved_toml without [learning] and [faults]: what datasets and models
   /// depend on.
   std::string hash;

@@ -34,8 +34,8 @@ struct LearnOptions {
   /// the trajectories of each training orbit (the dataset has trajectories / this orbits).
   int eval_orbits = 20;
   int trajectories_per_orbit = 10;
-  std::uint64_t seed = 1;        ///< dataset starts and training
-  std::uint64_t eval_seed = 2;   ///< evaluation starts: another seed than the training starts
+  std::uint64_t seed = 1;       ///< dataset starts and training
+  std::uint64_t eval_seed = 2;  ///< evaluation starts: another seed than the training starts
   int jobs = 1;
   config::TrainConfig config = LearnDefaultConfig();
   bool resume = false;  ///< continue the job recorded in <out>.learn/plan.json

@@ -21,7 +21,7 @@ struct TrainPredictorOptions {
   /// Dataset HDF5 files (ltsg dataset), trained on as one: TSG datasets and relabelled ones
   /// (DAgger). A start (seed, trajectory index) flown in several keeps one split (checked).
   std::vector<std::string> data;
-  std::string out;   ///< model directory to write; checkpoints go to <out>.work/
+  std::string out;  ///< model directory to write; checkpoints go to <out>.work/
   /// A family model (training.features = "orbit"): the family, and for each `data` entry the
   /// member scenario it was flown with (checked as the scenario is otherwise). The scenario
   /// passed to TrainPredictor is then the family's base. nullptr: a model of one scenario.
