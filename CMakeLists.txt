@@ -153,8 +153,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/ltsgConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ltsg COMPONENT devel)
 # share/ltsg: the scenarios and, beside them, the shipped models they name (models/<scenario>,
-# as DefaultModelDir looks for them), so the installed ltsg flies --governor ltsg as is.
-install(DIRECTORY scenarios models DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg)
+# as DefaultModelDir looks for them), so the installed ltsg flies --governor ltsg as is; the
+# family files (their base scenarios are ../scenarios/). Not the work directories of ltsg learn
+# (models/NAME.learn/: datasets and checkpoints).
+install(DIRECTORY scenarios families models DESTINATION ${CMAKE_INSTALL_DATADIR}/ltsg
+        PATTERN "*.learn" EXCLUDE PATTERN "*.work" EXCLUDE)
 
 # The layering check's input (cmake/check_layering.cmake): every library and program registered
 # by ltsg_register_layer above.

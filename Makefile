@@ -34,7 +34,8 @@ demo: configure
 # and relabel its states with the TSG, retrain on the union) with configs/<scenario>.toml, the
 # round's files in data/models/<scenario>/. The MLP ablation trains on the TSG dataset alone.
 # models/leo_sso is `ltsg learn` with the sizes its 15-minute budget chose (docs/learning.md,
-# "Your own model in one command"). Resumable: rerun after an interruption. Wall time on the
+# "Your own model in one command"); models/leo_family and models/heo_family are `ltsg learn` on
+# the family files (docs/learning.md, "One model for a family of orbits"). Resumable: rerun after an interruption. Wall time on the
 # 2-core machine: about 2.5 h, the sum of the steps' measured times (docs/learning.md, "Shipped
 # models"); it was never timed as one run.
 models: build
@@ -52,6 +53,11 @@ models: build
 	  --config configs/molniya-mlp.toml --out models/molniya-mlp --jobs $(JOBS) --resume --force
 	$(LTSG) learn scenarios/leo_sso.toml --out models/leo_sso --budget-minutes 0 --trajectories 500 \
 	  --jobs $(JOBS) $$(test -f models/leo_sso.learn/plan.json && echo --resume || echo --force)
+	$(LTSG) learn families/leo.toml --out models/leo_family --budget-minutes 0 --trajectories 500 \
+	  --jobs $(JOBS) $$(test -f models/leo_family.learn/plan.json && echo --resume || echo --force)
+	$(LTSG) learn families/heo.toml --config configs/heo_family.toml --out models/heo_family \
+	  --budget-minutes 0 --trajectories 300 --jobs $(JOBS) \
+	  $$(test -f models/heo_family.learn/plan.json && echo --resume || echo --force)
 
 # A Debian package of the whole install (CPack, CMakeLists.txt): $(BUILD_DIR)/ltsg_<version>_<arch>.deb.
 package: build

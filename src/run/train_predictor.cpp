@@ -87,15 +87,18 @@ std::string Report(const learn::PredictorModel& m,
     const auto& x = p.metrics;
     s += fmt::format(
         "| {} | {} | {} / {} / {} / {:g} / {:g} | {} ({}) | {} / {} / {} | {:.3e} | "
-        "{:.3e} | {:.3e} | {:.3f} | {:.1f} % | {:.1f} % of {} |\n",
+        "{:.3e} | {:.3e} | {:.3f} | {:.1f} % | {} |\n",
         learn::ToString(p.spec.kind), p.spec.window, p.hyper.hidden, p.hyper.dropout, p.hyper.batch,
         p.hyper.learning_rate, p.hyper.eta, x.epochs_run, x.best_epoch, x.train_windows,
         x.validation_windows, x.test_windows, x.validation_loss, x.test_loss, x.test_mse_s2,
-        x.test_mae_s, 100.0 * x.test_unsafe_share, 100.0 * x.test_verified_share,
-        x.verified_windows);
+        x.test_mae_s, 100.0 * x.test_unsafe_share,
+        x.verified_windows > 0
+            ? fmt::format("{:.1f} % of {}", 100.0 * x.test_verified_share, x.verified_windows)
+            : std::string("-"));
   }
   s += "\n`unsafe`: test predictions closer to 0 than the label. `verified`: test windows whose "
-       "predicted shift, clipped to [t_back_prev, 0], passes one closed-loop verification.\n";
+       "predicted shift, clipped to [t_back_prev, 0], passes one closed-loop verification (-: "
+       "not measured; a family model is measured by its evaluation on unseen orbits).\n";
   return s;
 }
 
@@ -458,12 +461,14 @@ std::vector<learn::TrainResult> TrainFinalModels(
                            o.config.verify_windows, &pm);
              say(fmt::format(
                  "  {:<7} done: best epoch {} of {}{}, test MAE {:.3f} s, unsafe {:.1f} %, "
-                 "verified {:.1f} %",
+                 "verified {}",
                  name, pm.metrics.best_epoch, pm.metrics.epochs_run,
                  results[p].out_of_time ? fmt::format(" (time allowance {:.0f} s)", allowance[p])
                                         : std::string(),
                  pm.metrics.test_mae_s, 100.0 * pm.metrics.test_unsafe_share,
-                 100.0 * pm.metrics.test_verified_share));
+                 pm.metrics.verified_windows > 0
+                     ? fmt::format("{:.1f} %", 100.0 * pm.metrics.test_verified_share)
+                     : std::string("not measured")));
            },
            {});
   return results;
