@@ -86,8 +86,8 @@ learn::ElementRange Range(const toml::table& f,
     throw InputError(source, path, fmt::format("[{}, {}]: lo must be <= hi", v[0], v[1]));
   if (v[0] < domain_lo || v[1] > domain_hi || (upper_open && v[1] >= domain_hi))
     throw InputError(source, path,
-                     fmt::format("[{}, {}]: outside {}{}, {}]", v[0], v[1], upper_open ? "[" : "[",
-                                 domain_lo, domain_hi));
+                     fmt::format("[{}, {}]: outside [{}, {}{}", v[0], v[1], domain_lo, domain_hi,
+                                 upper_open ? ")" : "]"));
   return {v[0], v[1]};
 }
 

@@ -446,6 +446,8 @@ std::vector<std::uint8_t> EncodeGovernorFile(const governor::ClosedLoopModel& mo
                                              const GovernorFileSettings& s) {
   LTSG_CHECK_ARG(s.kind != GovernorKind::kLtsg || s.predictor != nullptr,
                  "an L-TSG governor file needs its predictor model");
+  LTSG_CHECK_ARG(s.predictor == nullptr || s.predictor->features != learn::FeatureSet::kOrbit,
+                 "a family model (orbit features) is not in governor files v1");
   LTSG_CHECK_ARG(
       s.options.tsg.verification != governor::Verification::kCertified || certificate != nullptr,
       "certified verification needs the certificate");

@@ -289,9 +289,11 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
   }
   const int orbits = sizes["orbits"].get<int>();
   std::vector<config::Scenario> train_orbits = {first};
+  train_orbits.reserve(static_cast<std::size_t>(orbits));
   for (int k = 1; k < orbits; ++k)
     train_orbits.push_back(Orbit(f, o.seed, k, fmt::format("train-{:03}", k), work));
   std::vector<config::Scenario> eval_orbits;
+  eval_orbits.reserve(static_cast<std::size_t>(eval_orbit_count));
   for (int k = 0; k < eval_orbit_count; ++k)
     eval_orbits.push_back(Orbit(f, o.eval_seed, k, fmt::format("eval-{:03}", k), work));
 

@@ -23,7 +23,8 @@ run(dpkg-deb -x ${deb} ${root})
 foreach(f usr/bin/ltsg usr/share/man/man1/ltsg.1 usr/lib/pkgconfig/ltsg.pc
           usr/lib/pkgconfig/ltsg-governor.pc usr/lib/cmake/ltsg/ltsgConfig.cmake
           usr/include/ltsg/governor/tsg_bisection.hpp usr/share/ltsg/scenarios/leo.toml
-          usr/share/ltsg/models/leo/model.json usr/share/ltsg/scripts/report_html.py)
+          usr/share/ltsg/models/leo/model.json usr/share/ltsg/scripts/report_html.py
+          usr/share/ltsg/families/leo.toml)
   if(NOT EXISTS ${root}/${f})
     message(FATAL_ERROR "the package does not hold ${f}")
   endif()
@@ -35,6 +36,14 @@ run(${root}/usr/bin/ltsg simulate ${root}/usr/share/ltsg/scenarios/leo.toml --go
 file(READ ${WORK_DIR}/fly/ltsg/summary.json summary)
 if(NOT summary MATCHES "\"status\": \"success\"")
   message(FATAL_ERROR "the packaged ltsg did not dock:\n${summary}")
+endif()
+
+# The packaged family model flies a family orbit of its own scenarios (leo_sso: 550 km).
+run(${root}/usr/bin/ltsg simulate ${root}/usr/share/ltsg/scenarios/leo_sso.toml --governor ltsg
+    --models ${root}/usr/share/ltsg/models/leo_family --quiet --out ${WORK_DIR}/fly_family)
+file(READ ${WORK_DIR}/fly_family/summary.json summary)
+if(NOT summary MATCHES "\"violations\": 0")
+  message(FATAL_ERROR "the packaged family model flew with violations:\n${summary}")
 endif()
 
 # A LANGUAGES CXX client that never sets CMAKE_CXX_STANDARD (examples/CMakeLists.txt).
