@@ -36,7 +36,7 @@ demo: configure
 # models/leo_sso is `ltsg learn` with the sizes its 15-minute budget chose (docs/learning.md,
 # "Your own model in one command"); models/leo_family and models/heo_family are `ltsg learn` on
 # the family files (docs/learning.md, "One model for a family of orbits"). Resumable: rerun after an interruption. Wall time on the
-# 2-core machine: about 2.5 h, the sum of the steps' measured times (docs/learning.md, "Shipped
+# 2-core machine: about 3.1 h, the sum of the steps' measured times (docs/learning.md, "Shipped
 # models"); it was never timed as one run.
 models: build
 	test -f data/leo-500.h5 || $(LTSG) dataset scenarios/leo.toml --trajectories 500 --seed 1 \
