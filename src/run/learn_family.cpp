@@ -172,46 +172,19 @@ std::string FamilyReport(const config::Family& f,
   } else {
     md += "No evaluation (--eval-runs 0).\n\n";
   }
-  md += "## Steps\n\n| step | what | wall time (s) |\n|---|---|---|\n";
-  const json& steps = plan.j["steps"];
-  auto row = [&](const char* step, const std::string& what) {
-    if (steps.contains(step))
-      md += fmt::format("| {} | {} | {:.0f} |\n", step, what, steps[step].get<double>());
-  };
+  StepsTable t{plan, cfg};
   const int k = sizes.value("orbits", 0), per = o.trajectories_per_orbit;
   if (sizes.contains("probe_s_per_trajectory"))
-    row("probe", fmt::format("{} TSG trajectories of the first orbit on one core: {:.2f} s each",
-                             kProbeTrajectories, sizes["probe_s_per_trajectory"].get<double>()));
-  row("dataset", fmt::format("{} orbits x {} TSG trajectories ({})", k, per,
-                             sizes.value("trajectories_from", std::string())));
-  bool cut = false;
-  const int max_epochs = cfg.options.max_epochs;
-  auto train_row = [&](const char* step, const std::string& dir, const char* budget_key) {
-    if (!steps.contains(step) || !fs::exists(fs::path(dir) / "model.json")) return;
-    const double b = sizes.value(budget_key, 0.0);
-    row(step, fmt::format("epochs {}{}", Epochs(dir, max_epochs, cfg.options.patience, &cut),
-                          b > 0.0 ? fmt::format("; allowance {:.0f} s", b) : std::string()));
-  };
-  train_row("train-0", (work / "model-0").string(), "train_0_budget_s");
-  row("relabel-1",
-      fmt::format("the {} x {} starts flown by round 0's L-TSG, labelled by the TSG", k, per));
-  train_row("train-1", out, "train_1_budget_s");
-  row("evaluate", fmt::format("{} unseen orbits, TSG and L-TSG", evals.size()));
-  md += fmt::format("\nTotal {:.1f} min", plan.Elapsed() / 60.0);
-  if (o.budget_minutes > 0.0) md += fmt::format(" of a {:g} min budget", o.budget_minutes);
-  md += ".\n\n";
-  md += cut ? fmt::format(
-                  "A time allowance cut some training: its epochs depend on the machine's "
-                  "speed. `--budget-minutes 0 --trajectories {}` with --max-epochs fixes "
-                  "every size.",
-                  k * per)
-            : fmt::format(
-                  "No training was cut by its time allowance: `--budget-minutes 0 "
-                  "--trajectories {}` with the same other arguments gives this model bit "
-                  "for bit on this machine.",
-                  k * per);
-  md += fmt::format(" Work files: {}/.\n", work.string());
-  return md;
+    t.Row("probe", fmt::format("{} TSG trajectories of the first orbit on one core: {:.2f} s each",
+                               kProbeTrajectories, sizes["probe_s_per_trajectory"].get<double>()));
+  t.Row("dataset", fmt::format("{} orbits x {} TSG trajectories ({})", k, per,
+                               sizes.value("trajectories_from", std::string())));
+  t.Training("train-0", (work / "model-0").string(), "train_0_budget_s");
+  t.Row("relabel-1",
+        fmt::format("the {} x {} starts flown by round 0's L-TSG, labelled by the TSG", k, per));
+  t.Training("train-1", out, "train_1_budget_s");
+  t.Row("evaluate", fmt::format("{} unseen orbits, TSG and L-TSG", evals.size()));
+  return md + t.Close(o, k * per, work);
 }
 
 }  // namespace
@@ -306,15 +279,7 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
     fs::create_directories(work / "data");
     const double t0 = Now();
     for (int k = 0; k < orbits; ++k) {
-      DatasetOptions d;
-      d.trajectories = per;
-      d.jobs = jobs;
-      d.seed = o.seed;
-      d.out_path = data_path(kind, k).string();
-      d.resume = true;
-      d.command = o.command;
-      d.relabel_models = relabel_models;
-      d.round = 1;
+      const DatasetOptions d = StepFlights(o, per, data_path(kind, k), relabel_models);
       const auto progress = [&, k](const Progress& p) {
         if (!o.progress) return;
         Progress all = p;
@@ -337,35 +302,18 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
 
   config::TrainConfig cfg = opt.config;
   if (o.max_epochs > 0) cfg.options.max_epochs = o.max_epochs;
-  const double margin_s = 0.03 * budget_s + 10.0;
   auto allowance = [&](const char* key, int rounds_left, double flights_left_s) {
-    if (budget_s <= 0.0) return 0.0;
-    if (!sizes.contains(key)) {
-      const double left = budget_s - plan.Elapsed() - flights_left_s - margin_s * rounds_left;
-      sizes[key] = std::max(30.0, left / rounds_left);
-      plan.Save();
-    }
-    return sizes[key].get<double>();
+    return RoundAllowance(&plan, key, budget_s, rounds_left, flights_left_s);
   };
   auto train = [&](const std::vector<const char*>& kinds, const std::string& dir, int stride,
                    double budget, bool force) {
-    TrainPredictorOptions t;
+    TrainPredictorOptions t = RoundTraining(o, cfg, dir, stride, budget, force);
     for (const char* kind : kinds)
       for (int k = 0; k < orbits; ++k) {
         t.data.push_back(data_path(kind, k).string());
         t.data_scenarios.push_back(train_orbits[static_cast<std::size_t>(k)]);
       }
     t.family = &f;
-    t.out = dir;
-    t.config = cfg;
-    t.config.options.train_stride = stride;
-    t.jobs = std::min(jobs, 3);
-    t.resume = true;
-    t.force = force;
-    t.budget_seconds = budget;
-    t.command = o.command;
-    t.progress = o.say;
-    t.cancel = o.cancel;
     return TrainPredictor(f.base, t).outcome != TrainPredictorSummary::Outcome::kInterrupted;
   };
   const int n = orbits * per;
@@ -402,16 +350,7 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
                    for (int k = 0; k < eval_orbit_count; ++k) {
                      const fs::path dir = campaign_dir(k);
                      if (fs::exists(dir / "summary.json")) continue;
-                     CampaignOptions c;
-                     c.runs = runs_per_orbit;
-                     c.governors = {"tsg", "ltsg"};
-                     c.models_dir = out;
-                     c.jobs = jobs;
-                     c.seed = o.eval_seed;
-                     c.out_dir = dir.string();
-                     c.resume = fs::exists(dir);
-                     c.retain = Retain::kSummary;
-                     c.command = o.command;
+                     const CampaignOptions c = EvaluationCampaign(o, out, runs_per_orbit, dir);
                      const auto progress = [&, k](const Progress& p) {
                        if (!o.progress) return;
                        Progress all = p;
@@ -444,11 +383,10 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
     for (const record::CampaignSummary& e : summary.orbit_evaluations)
       if (e.Find("tsg") != nullptr && e.Find("ltsg") != nullptr)
         all.Add(*e.Find("tsg"), *e.Find("ltsg"));
-    summary.message += fmt::format(
-        "\n  evaluation ({} unseen orbits, {} runs): L-TSG docked {}/{}, {} violations, {:.1f} % "
-        "of bisections avoided, {:.2f}x faster per update than the TSG, delta-V ratio {}",
-        summary.orbit_evaluations.size(), all.runs, all.docked_ltsg, all.runs, all.violations,
-        100.0 * all.Avoided(), all.Speedup(), Ratio(all.dv_ltsg, all.dv_tsg));
+    summary.message += EvaluationLine(
+        fmt::format("{} unseen orbits, {} runs", summary.orbit_evaluations.size(), all.runs),
+        all.docked_ltsg, all.runs, all.violations, all.Avoided(), all.Speedup(),
+        Ratio(all.dv_ltsg, all.dv_tsg));
   }
   return summary;
 }

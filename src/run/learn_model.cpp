@@ -47,7 +47,6 @@ std::string Report(const config::Scenario& sc,
                    const fs::path& work,
                    const std::optional<record::CampaignSummary>& eval) {
   const json& sizes = plan.j["sizes"];
-  const int max_epochs = cfg.options.max_epochs;
   std::string md = fmt::format("# ltsg learn: {}\n\n", fs::path(out).filename().string());
   md += fmt::format(
       "Scenario `{}` ({}, {}), budget {}, seed {}, {} job(s). Command: `{}`.\n\n", sc.name,
@@ -87,45 +86,19 @@ std::string Report(const config::Scenario& sc,
   } else {
     md += "No evaluation campaign (--eval-runs 0).\n\n";
   }
-  md += "## Steps\n\n| step | what | wall time (s) |\n|---|---|---|\n";
-  const json& steps = plan.j["steps"];
-  auto row = [&](const char* step, const std::string& what) {
-    if (steps.contains(step))
-      md += fmt::format("| {} | {} | {:.0f} |\n", step, what, steps[step].get<double>());
-  };
+  StepsTable t{plan, cfg};
   if (sizes.contains("probe_s_per_trajectory"))
-    row("probe", fmt::format("{} TSG trajectories on one core: {:.2f} s each, {:.0f} updates",
-                             kProbeTrajectories, sizes["probe_s_per_trajectory"].get<double>(),
-                             sizes["probe_samples_per_trajectory"].get<double>()));
+    t.Row("probe", fmt::format("{} TSG trajectories on one core: {:.2f} s each, {:.0f} updates",
+                               kProbeTrajectories, sizes["probe_s_per_trajectory"].get<double>(),
+                               sizes["probe_samples_per_trajectory"].get<double>()));
   const int n = sizes.value("trajectories", 0);
-  row("dataset",
-      fmt::format("{} TSG trajectories ({})", n, sizes.value("trajectories_from", std::string())));
-  bool cut = false;
-  auto train_row = [&](const char* step, const std::string& dir, const char* budget_key) {
-    if (!steps.contains(step) || !fs::exists(fs::path(dir) / "model.json")) return;
-    const double b = sizes.value(budget_key, 0.0);
-    row(step, fmt::format("epochs {}{}", Epochs(dir, max_epochs, cfg.options.patience, &cut),
-                          b > 0.0 ? fmt::format("; allowance {:.0f} s", b) : std::string()));
-  };
-  train_row("train-0", (work / "model-0").string(), "train_0_budget_s");
-  row("relabel-1", fmt::format("the {} starts flown by round 0's L-TSG, labelled by the TSG", n));
-  train_row("train-1", out, "train_1_budget_s");
-  row("evaluate", fmt::format("{} runs, TSG and L-TSG", o.eval_runs));
-  md += fmt::format("\nTotal {:.1f} min", plan.Elapsed() / 60.0);
-  if (o.budget_minutes > 0.0) md += fmt::format(" of a {:g} min budget", o.budget_minutes);
-  md += ".\n\n";
-  md += cut ? fmt::format(
-                  "A time allowance cut some training: its epochs depend on the "
-                  "machine's speed. `--budget-minutes 0 --trajectories {} --max-epochs "
-                  "E` fixes every size (docs/learning.md).",
-                  n)
-            : fmt::format(
-                  "No training was cut by its time allowance: `--budget-minutes 0 "
-                  "--trajectories {}` with the same other arguments gives this model "
-                  "bit for bit on this machine.",
-                  n);
-  md += fmt::format(" Work files: {}/.\n", work.string());
-  return md;
+  t.Row("dataset", fmt::format("{} TSG trajectories ({})", n,
+                               sizes.value("trajectories_from", std::string())));
+  t.Training("train-0", (work / "model-0").string(), "train_0_budget_s");
+  t.Row("relabel-1", fmt::format("the {} starts flown by round 0's L-TSG, labelled by the TSG", n));
+  t.Training("train-1", out, "train_1_budget_s");
+  t.Row("evaluate", fmt::format("{} runs, TSG and L-TSG", o.eval_runs));
+  return md + t.Close(o, n, work);
 }
 
 }  // namespace
@@ -203,16 +176,8 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
 
   // The N starts of the seed, flown by the TSG or (relabel_models) by that model's L-TSG.
   auto fly = [&](const fs::path& path, const std::string& relabel_models, const char* step) {
-    DatasetOptions d;
-    d.trajectories = n;
-    d.jobs = jobs;
-    d.seed = o.seed;
-    d.out_path = path.string();
-    d.resume = true;
-    d.command = o.command;
-    d.relabel_models = relabel_models;
-    d.round = 1;
-    return !GenerateDataset(sc, d, flights(step), o.cancel).interrupted;
+    return !GenerateDataset(sc, StepFlights(o, n, path, relabel_models), flights(step), o.cancel)
+                .interrupted;
   };
   const fs::path dataset = work / "dataset.h5";
   if (!RunStep(&plan, "dataset", dataset, o, fmt::format("{} TSG trajectories", n),
@@ -221,32 +186,13 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
 
   config::TrainConfig cfg = o.config;
   if (o.max_epochs > 0) cfg.options.max_epochs = o.max_epochs;
-  // Per round, the wall time left once the flights still to come are paid, split evenly over
-  // the rounds still to train; recorded, so that a resumed training keeps its allowance.
-  const double margin_s = 0.03 * budget_s + 10.0;
   auto allowance = [&](const char* key, int rounds_left, double flights_left_s) {
-    if (budget_s <= 0.0) return 0.0;
-    if (!sizes.contains(key)) {
-      const double left = budget_s - plan.Elapsed() - flights_left_s - margin_s * rounds_left;
-      sizes[key] = std::max(30.0, left / rounds_left);
-      plan.Save();
-    }
-    return sizes[key].get<double>();
+    return RoundAllowance(&plan, key, budget_s, rounds_left, flights_left_s);
   };
   auto train = [&](const std::vector<std::string>& data, const std::string& dir, int stride,
                    double budget, bool force) {
-    TrainPredictorOptions t;
+    TrainPredictorOptions t = RoundTraining(o, cfg, dir, stride, budget, force);
     t.data = data;
-    t.out = dir;
-    t.config = cfg;
-    t.config.options.train_stride = stride;
-    t.jobs = std::min(jobs, 3);
-    t.resume = true;
-    t.force = force;
-    t.budget_seconds = budget;
-    t.command = o.command;
-    t.progress = o.say;
-    t.cancel = o.cancel;
     return TrainPredictor(sc, t).outcome != TrainPredictorSummary::Outcome::kInterrupted;
   };
   const int stride = cfg.options.train_stride;
@@ -281,16 +227,7 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
   if (o.eval_runs > 0) {
     if (!RunStep(&plan, "evaluate", campaign / "summary.json", o,
                  fmt::format("{} runs of seed {}, TSG and L-TSG", o.eval_runs, o.eval_seed), [&] {
-                   CampaignOptions c;
-                   c.runs = o.eval_runs;
-                   c.governors = {"tsg", "ltsg"};
-                   c.models_dir = out;
-                   c.jobs = jobs;
-                   c.seed = o.eval_seed;
-                   c.out_dir = campaign.string();
-                   c.resume = fs::exists(campaign);
-                   c.retain = Retain::kSummary;
-                   c.command = o.command;
+                   const CampaignOptions c = EvaluationCampaign(o, out, o.eval_runs, campaign);
                    return RunCampaign(sc, c, flights("evaluate"), o.cancel).complete;
                  }))
       return interrupted("evaluate");
@@ -306,11 +243,9 @@ LearnSummary LearnModel(const config::Scenario& sc, const LearnOptions& o) {
     const record::GovernorSummary* t = summary.evaluation->Find("tsg");
     const record::GovernorSummary* l = summary.evaluation->Find("ltsg");
     if (t != nullptr && l != nullptr && l->update_time_mean_s > 0.0)
-      summary.message += fmt::format(
-          "\n  evaluation ({} runs of seed {}): L-TSG docked {}/{}, {} violations, {:.1f} % of "
-          "bisections avoided, {:.2f}x faster per update than the TSG, delta-V ratio {}",
-          summary.evaluation->runs, summary.evaluation->seed, l->successes, l->runs,
-          l->violations_total + t->violations_total, 100.0 * l->bisections_avoided,
+      summary.message += EvaluationLine(
+          fmt::format("{} runs of seed {}", summary.evaluation->runs, summary.evaluation->seed),
+          l->successes, l->runs, l->violations_total + t->violations_total, l->bisections_avoided,
           t->update_time_mean_s / l->update_time_mean_s,
           Ratio(l->delta_v_mean_km_s, t->delta_v_mean_km_s));
   }

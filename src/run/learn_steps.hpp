@@ -12,15 +12,18 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "json_file.hpp"
 #include "ltsg/common/errors.hpp"
 #include "ltsg/io/files.hpp"
 #include "ltsg/io/model_file.hpp"
+#include "ltsg/run/campaign.hpp"
 #include "ltsg/run/dataset_generation.hpp"
 #include "ltsg/run/governor_factory.hpp"
 #include "ltsg/run/learn_model.hpp"
 #include "ltsg/run/output_path.hpp"
+#include "ltsg/run/train_predictor.hpp"
 
 namespace ltsg::run::learn_steps {
 
@@ -198,6 +201,130 @@ inline std::string Epochs(const std::string& dir, int max_epochs, int patience, 
 
 inline std::string Ratio(double num, double den) {
   return den > 0.0 ? fmt::format("{:.3f}", num / den) : std::string("-");
+}
+
+// A round's wall-time allowance, s (0 without a budget): the time left once the flights still to
+// come and a margin per round are paid, split evenly over the rounds still to train; recorded in
+// the plan's sizes, so that a resumed training keeps it.
+inline double RoundAllowance(
+    Plan* plan, const char* key, double budget_s, int rounds_left, double flights_left_s) {
+  if (budget_s <= 0.0) return 0.0;
+  json& sizes = plan->j["sizes"];
+  if (!sizes.contains(key)) {
+    const double margin_s = 0.03 * budget_s + 10.0;
+    const double left = budget_s - plan->Elapsed() - flights_left_s - margin_s * rounds_left;
+    sizes[key] = std::max(30.0, left / rounds_left);
+    plan->Save();
+  }
+  return sizes[key].get<double>();
+}
+
+// The training of one round into `dir`, resumable, with the job's progress and cancel.
+inline TrainPredictorOptions RoundTraining(const LearnOptions& o,
+                                           const config::TrainConfig& cfg,
+                                           const std::string& dir,
+                                           int stride,
+                                           double budget_s,
+                                           bool force) {
+  TrainPredictorOptions t;
+  t.out = dir;
+  t.config = cfg;
+  t.config.options.train_stride = stride;
+  t.jobs = std::min(o.jobs, 3);
+  t.resume = true;
+  t.force = force;
+  t.budget_seconds = budget_s;
+  t.command = o.command;
+  t.progress = o.say;
+  t.cancel = o.cancel;
+  return t;
+}
+
+// The flights of a dataset step: `trajectories` starts of --seed into `path`, flown by the TSG
+// or (relabel_models) by that model's L-TSG and labelled by the TSG; resumable.
+inline DatasetOptions StepFlights(const LearnOptions& o,
+                                  int trajectories,
+                                  const fs::path& path,
+                                  const std::string& relabel_models) {
+  DatasetOptions d;
+  d.trajectories = trajectories;
+  d.jobs = o.jobs;
+  d.seed = o.seed;
+  d.out_path = path.string();
+  d.resume = true;
+  d.command = o.command;
+  d.relabel_models = relabel_models;
+  d.round = 1;
+  return d;
+}
+
+// An evaluation campaign: `runs` runs of --eval-seed into `dir`, TSG and the L-TSG of `models`.
+inline CampaignOptions EvaluationCampaign(const LearnOptions& o,
+                                          const std::string& models,
+                                          int runs,
+                                          const fs::path& dir) {
+  CampaignOptions c;
+  c.runs = runs;
+  c.governors = {"tsg", "ltsg"};
+  c.models_dir = models;
+  c.jobs = o.jobs;
+  c.seed = o.eval_seed;
+  c.out_dir = dir.string();
+  c.resume = fs::exists(dir);
+  c.retain = Retain::kSummary;
+  c.command = o.command;
+  return c;
+}
+
+// learn.md's steps table: one row per finished step, its wall time from the plan.
+struct StepsTable {
+  const Plan& plan;
+  const config::TrainConfig& cfg;
+  std::string md = "## Steps\n\n| step | what | wall time (s) |\n|---|---|---|\n";
+  bool cut = false;  // a time allowance stopped some training
+  void Row(const char* step, const std::string& what) {
+    const json& steps = plan.j["steps"];
+    if (steps.contains(step))
+      md += fmt::format("| {} | {} | {:.0f} |\n", step, what, steps[step].get<double>());
+  }
+  void Training(const char* step, const std::string& dir, const char* budget_key) {
+    if (!plan.j["steps"].contains(step) || !fs::exists(fs::path(dir) / "model.json")) return;
+    const double b = plan.j["sizes"].value(budget_key, 0.0);
+    Row(step,
+        fmt::format("epochs {}{}", Epochs(dir, cfg.options.max_epochs, cfg.options.patience, &cut),
+                    b > 0.0 ? fmt::format("; allowance {:.0f} s", b) : std::string()));
+  }
+  // The total, and how to make the same model again (n: the trajectories).
+  std::string Close(const LearnOptions& o, int n, const fs::path& work) const {
+    std::string s = fmt::format("{}\nTotal {:.1f} min", md, plan.Elapsed() / 60.0);
+    if (o.budget_minutes > 0.0) s += fmt::format(" of a {:g} min budget", o.budget_minutes);
+    s += ".\n\n";
+    s += cut ? fmt::format(
+                   "A time allowance cut some training: its epochs depend on the "
+                   "machine's speed. `--budget-minutes 0 --trajectories {} --max-epochs "
+                   "E` fixes every size (docs/learning.md).",
+                   n)
+             : fmt::format(
+                   "No training was cut by its time allowance: `--budget-minutes 0 "
+                   "--trajectories {}` with the same other arguments gives this model "
+                   "bit for bit on this machine.",
+                   n);
+    return s + fmt::format(" Work files: {}/.\n", work.string());
+  }
+};
+
+// The evaluation's line in the command's last message.
+inline std::string EvaluationLine(const std::string& what,
+                                  long docked,
+                                  long runs,
+                                  long violations,
+                                  double avoided,
+                                  double speedup,
+                                  const std::string& delta_v_ratio) {
+  return fmt::format(
+      "\n  evaluation ({}): L-TSG docked {}/{}, {} violations, {:.1f} % of bisections avoided, "
+      "{:.2f}x faster per update than the TSG, delta-V ratio {}",
+      what, docked, runs, violations, 100.0 * avoided, speedup, delta_v_ratio);
 }
 
 }  // namespace ltsg::run::learn_steps
