@@ -82,14 +82,12 @@ Runner AddLearnCommand(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   return [a]() -> int {
     std::optional<config::Family> family;
-    config::Scenario sc;
+    std::optional<config::Scenario> sc;
     if (io::IsFamilyFile(a->scenario)) {
       if (!a->sets.empty())
         throw InputError(a->scenario, "--set",
                          "a family file's base scenario is set in its own file (family.scenario)");
       family = io::LoadFamily(a->scenario);
-      sc = family->base;
-      sc.name = family->orbits.name;
     } else {
       sc = io::LoadScenario(a->scenario, a->sets);
     }
@@ -116,7 +114,8 @@ Runner AddLearnCommand(CLI::App& app) {
         fmt::print("{}\n", line);
         std::fflush(stdout);
       };
-      o.progress = [bars, name = sc.name](const std::string& step, const run::Progress& p) {
+      o.progress = [bars, name = family ? family->orbits.name : sc->name](const std::string& step,
+                                                                          const run::Progress& p) {
         auto it = bars->find(step);
         if (it == bars->end()) it = bars->emplace(step, Progress(name + " " + step, false)).first;
         it->second(p);
@@ -125,7 +124,7 @@ Runner AddLearnCommand(CLI::App& app) {
     o.cancel = &g_cancel;
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
-    const run::LearnSummary r = family ? run::LearnFamily(*family, o) : run::LearnModel(sc, o);
+    const run::LearnSummary r = family ? run::LearnFamily(*family, o) : run::LearnModel(*sc, o);
     if (r.interrupted) {
       fmt::print(stderr, "ltsg learn: {}\n", r.message);
       return 130;
@@ -141,7 +140,7 @@ Runner AddLearnCommand(CLI::App& app) {
     // Where `simulate --governor ltsg` looks without --models (learning.models_dir, else
     // models/<scenario> beside the scenario's directory).
     std::error_code ec;
-    const bool found = std::filesystem::equivalent(a->out, run::DefaultModelDir(sc), ec);
+    const bool found = std::filesystem::equivalent(a->out, run::DefaultModelDir(*sc), ec);
     fmt::print("  fly it: ltsg simulate {} --governor ltsg,tsg{}\n", a->scenario,
                found ? std::string() : " --models " + a->out);
     return 0;

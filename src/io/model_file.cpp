@@ -484,20 +484,22 @@ learn::PredictorModel ReadModel(const std::string& dir, const config::Scenario* 
   }
   if (scenario != nullptr && m.family) {
     const std::string why = config::WhyOutside(*m.family, *scenario);
-    if (!why.empty()) {
-      if (scenario->outside_family != "warn" || why.find("loop hash") != std::string::npos)
-        Bad(file, "family",
-            fmt::format("model of the orbit family \"{}\", and {} (\"{}\"): {}{}", m.family->name,
-                        scenario->source, scenario->name, why,
-                        why.find("loop hash") != std::string::npos
-                            ? ": retrain, or pass --models"
-                            : "; --set learning.outside_family=warn flies it anyway (every "
-                              "proposal is still verified)"));
+    const auto refuse = [&](const char* hint) {
+      Bad(file, "family",
+          fmt::format("model of the orbit family \"{}\", and {} (\"{}\"): {}{}", m.family->name,
+                      scenario->source, scenario->name, why, hint));
+    };
+    // Another loop is another model, whatever the user asks; an orbit outside, their choice.
+    if (scenario->loop_hash != m.family->loop_hash) refuse(": retrain, or pass --models");
+    if (!why.empty() && scenario->outside_family != "warn")
+      refuse(
+          "; --set learning.outside_family=warn flies it anyway (every proposal is still "
+          "verified)");
+    if (!why.empty())
       fmt::print(stderr,
                  "ltsg: warning: {}: family: {} is outside the orbit family \"{}\" ({}); flown "
                  "anyway (learning.outside_family = \"warn\"), every proposal verified\n",
                  file, scenario->source, m.family->name, why);
-    }
   }
   if (scenario != nullptr) {
     if (!m.family && m.scenario_hash != scenario->hash)

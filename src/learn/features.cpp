@@ -54,22 +54,21 @@ std::vector<std::string> FeatureNames(FeatureSet f) {
 
 double LabelUnit(FeatureSet f, const State& chief_eci, double mu_km3_s2) {
   if (f != FeatureSet::kOrbit) return 1.0;
-  const astro::OrbitalElements e = astro::StateToElements(chief_eci, mu_km3_s2);
-  return astro::OrbitalPeriod(e.a_km, mu_km3_s2);
+  return astro::OrbitalPeriod(astro::StateToElements(chief_eci, mu_km3_s2).a_km, mu_km3_s2);
 }
 
-void ComputeFeatures(FeatureSet f,
-                     double time_s,
-                     const State& chief_eci,
-                     const State& deputy_eci,
-                     double t_back_prev_s,
-                     double period_s,
-                     double* out,
-                     double mu_km3_s2) {
+double ComputeFeatures(FeatureSet f,
+                       double time_s,
+                       const State& chief_eci,
+                       const State& deputy_eci,
+                       double t_back_prev_s,
+                       double period_s,
+                       double* out,
+                       double mu_km3_s2) {
   if (f == FeatureSet::kRawEci) {
     for (int i = 0; i < 6; ++i) out[i] = chief_eci[i];
     for (int i = 0; i < 6; ++i) out[6 + i] = deputy_eci[i];
-    return;
+    return 1.0;
   }
   const State rel = astro::RelativeStateVnb(chief_eci, deputy_eci);
   if (f == FeatureSet::kOrbit) {
@@ -83,13 +82,14 @@ void ComputeFeatures(FeatureSet f,
     out[8] = t_back_prev_s / period;
     out[9] = std::log(period / 3600.0);
     out[10] = e.e;
-    return;
+    return period;
   }
   for (int i = 0; i < 6; ++i) out[i] = rel[i];
   const double phase = 2.0 * std::numbers::pi * std::fmod(time_s, period_s) / period_s;
   out[6] = std::sin(phase);
   out[7] = std::cos(phase);
   out[8] = t_back_prev_s / period_s;
+  return 1.0;
 }
 
 const char* ToString(PhaseKind k) {

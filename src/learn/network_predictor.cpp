@@ -81,9 +81,8 @@ void NetworkPredictor::Observe(double time_s,
   if (max_window_ > 1)
     std::copy(history_.begin() + static_cast<std::ptrdiff_t>(f), history_.end(), history_.begin());
   const double mu = model_.family ? model_.family->mu_km3_s2 : 0.0;
-  ComputeFeatures(model_.features, time_s, chief_eci, deputy_eci, t_back_prev_s, model_.period_s,
-                  history_.data() + history_.size() - f, mu);
-  label_unit_s_ = LabelUnit(model_.features, chief_eci, mu);
+  label_unit_s_ = ComputeFeatures(model_.features, time_s, chief_eci, deputy_eci, t_back_prev_s,
+                                  model_.period_s, history_.data() + history_.size() - f, mu);
   last_distance_km_ = (Position(deputy_eci) - Position(chief_eci)).norm();
   last_t_back_prev_s_ = t_back_prev_s;
   ++observed_;

@@ -52,10 +52,9 @@ TrajectoryTable MakeTrajectoryTable(FeatureSet features,
     for (std::int64_t j = offset[tr]; j < offset[tr + 1]; ++j) {
       const std::size_t s = static_cast<std::size_t>(j);
       t.distance_km[s] = (Position(deputy_eci[s]) - Position(chief_eci[s])).norm();
-      ComputeFeatures(features, time_s[s], chief_eci[s], deputy_eci[s], t.t_back_prev_s[s],
-                      period_s, t.x.data() + s * static_cast<std::size_t>(t.feature_count),
-                      mu_km3_s2);
-      t.label_unit_s[s] = LabelUnit(features, chief_eci[s], mu_km3_s2);
+      t.label_unit_s[s] = ComputeFeatures(
+          features, time_s[s], chief_eci[s], deputy_eci[s], t.t_back_prev_s[s], period_s,
+          t.x.data() + s * static_cast<std::size_t>(t.feature_count), mu_km3_s2);
     }
   }
   return t;

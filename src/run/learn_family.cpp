@@ -202,7 +202,6 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
                      fmt::format("= \"{}\": a family model needs \"orbit\" (features scaled by "
                                  "each orbit, docs/learning.md)",
                                  learn::ToString(o.config.features)));
-  const LearnOptions& opt = o;
   const std::string out = ResolveOutput(o.out, "--out", OutputShape::kDirectory);
   const fs::path work = ResolveOutput(out + ".learn", "--out", OutputShape::kDirectory);
   const OutputLock lock(work.string(), o.command.empty() ? "ltsg learn" : o.command);
@@ -210,7 +209,7 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
   if (!o.config.source.empty()) inputs.push_back(o.config.source);
   CheckInputsOutside(out, inputs, "--out");
   CheckInputsOutside(work.string(), inputs, "--out");
-  Plan plan = StartOrResume(FamilyArguments(f, opt), opt, work, out);
+  Plan plan = StartOrResume(FamilyArguments(f, o), o, work, out);
   const double budget_s = 60.0 * o.budget_minutes;
   const int jobs = o.jobs;
   const int per = o.trajectories_per_orbit;
@@ -300,7 +299,7 @@ LearnSummary LearnFamily(const config::Family& f, const LearnOptions& o) {
                [&] { return fly("dataset", "", "dataset"); }))
     return interrupted("dataset");
 
-  config::TrainConfig cfg = opt.config;
+  config::TrainConfig cfg = o.config;
   if (o.max_epochs > 0) cfg.options.max_epochs = o.max_epochs;
   auto allowance = [&](const char* key, int rounds_left, double flights_left_s) {
     return RoundAllowance(&plan, key, budget_s, rounds_left, flights_left_s);

@@ -31,17 +31,18 @@ int FeatureCount(FeatureSet f);
 /// Names in order, with units (what model.json records).
 std::vector<std::string> FeatureNames(FeatureSet f);
 
-/// Writes FeatureCount(f) features of one sample to out. `t_back_prev_s` is the shift in force
-/// before the update (-period at the first one), `period_s` the Chief period (kRawEci, kPhysics),
-/// `mu_km3_s2` the central body's (kOrbit: the orbit comes from the Chief's state).
-void ComputeFeatures(FeatureSet f,
-                     double time_s,
-                     const State& chief_eci,
-                     const State& deputy_eci,
-                     double t_back_prev_s,
-                     double period_s,
-                     double* out,
-                     double mu_km3_s2 = 0.0);
+/// Writes FeatureCount(f) features of one sample to out and returns the sample's LabelUnit, s
+/// (the orbit is read off the Chief's state once for both). `t_back_prev_s` is the shift in
+/// force before the update (-period at the first one), `period_s` the Chief period (kRawEci,
+/// kPhysics), `mu_km3_s2` the central body's (kOrbit: the orbit comes from the Chief's state).
+double ComputeFeatures(FeatureSet f,
+                       double time_s,
+                       const State& chief_eci,
+                       const State& deputy_eci,
+                       double t_back_prev_s,
+                       double period_s,
+                       double* out,
+                       double mu_km3_s2 = 0.0);
 
 /// The unit a model of feature set `f` learns its labels in, s: the Chief period of its state for
 /// kOrbit (so that a shift is a fraction of the orbit), 1 s otherwise.
